@@ -1,0 +1,93 @@
+cmake_minimum_required(VERSION 3.20)
+project(cmpcc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CMPCC_BUILD_TESTS "Build the tests" ON)
+option(CMPCC_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(CMPCC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(CMPCC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Layers, innermost first. Each layer's sources are globbed from its own folder so that adding a
+# file never needs an edit here; a layer may depend only on the layers listed before it.
+#   core   (src/core, include/cmpcc/{common,trajectory,geometry,qp,mpc}): math only, no I/O
+#   io     (src/io, include/cmpcc/io): file formats, depends on core
+#   sim    (src/sim, include/cmpcc/sim): quadrotor simulator and flight runs, depends on core
+#   report (src/report, include/cmpcc/report): HTML report writer
+#   cli    (src/cli): the `cmpcc` executable
+file(GLOB_RECURSE CMPCC_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.cpp)
+add_library(cmpcc_core ${CMPCC_CORE_SOURCES})
+add_library(cmpcc::cmpcc ALIAS cmpcc_core)
+set_target_properties(cmpcc_core PROPERTIES EXPORT_NAME cmpcc OUTPUT_NAME cmpcc)
+target_include_directories(cmpcc_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(cmpcc_core PUBLIC Eigen3::Eigen)
+
+file(GLOB_RECURSE CMPCC_IO_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/*.cpp)
+add_library(cmpcc_io ${CMPCC_IO_SOURCES})
+add_library(cmpcc::io ALIAS cmpcc_io)
+set_target_properties(cmpcc_io PROPERTIES EXPORT_NAME io)
+target_link_libraries(cmpcc_io PUBLIC cmpcc_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+
+file(GLOB_RECURSE CMPCC_SIM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/sim/*.cpp)
+if(CMPCC_SIM_SOURCES)
+  add_library(cmpcc_sim ${CMPCC_SIM_SOURCES})
+else()
+  add_library(cmpcc_sim INTERFACE)
+endif()
+if(CMPCC_SIM_SOURCES)
+  target_link_libraries(cmpcc_sim PUBLIC cmpcc_core)
+else()
+  target_link_libraries(cmpcc_sim INTERFACE cmpcc_core)
+endif()
+
+include(cmake/report_bundle.cmake)
+
+file(GLOB_RECURSE CMPCC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(cmpcc_cli ${CMPCC_CLI_SOURCES})
+set_target_properties(cmpcc_cli PROPERTIES OUTPUT_NAME cmpcc RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(cmpcc_cli PRIVATE cmpcc_core cmpcc_io cmpcc_sim cmpcc_report CLI11::CLI11
+  nlohmann_json::nlohmann_json)
+
+# Installed CMake package: find_package(cmpcc) gives cmpcc::cmpcc (core) and cmpcc::io (loaders).
+include(CMakePackageConfigHelpers)
+install(TARGETS cmpcc_core cmpcc_io EXPORT cmpccTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS cmpcc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/cmpcc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  PATTERN "sim" EXCLUDE PATTERN "report" EXCLUDE)
+install(EXPORT cmpccTargets NAMESPACE cmpcc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cmpcc)
+configure_package_config_file(cmake/cmpccConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/cmpccConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cmpcc)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/cmpccConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/cmpccConfig.cmake ${PROJECT_BINARY_DIR}/cmpccConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cmpcc)
+
+if(CMPCC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CMPCC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs everything cmpcc needs from Debian's packages and npm, then configures and builds
+# the project in Release into build/. Idempotent: installed packages are not fetched again.
+# Usage: scripts/setup.sh [--sanitize]   (--sanitize also builds build-sanitize/ with ASan+UBSan)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+
+packages=(build-essential cmake git pkg-config libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev
+  libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libalglib-dev nodejs npm chromium)
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  echo "setup: installing ${missing[*]}"
+  "${sudo_cmd[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  "${sudo_cmd[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+if [ -f report/package-lock.json ]; then
+  (cd report && npm ci --no-audit --no-fund --loglevel=error && npm run --silent build)
+fi
+
+jobs="$(nproc 2>/dev/null || echo 2)"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j "$jobs"
+if [ "${1:-}" = "--sanitize" ]; then
+  cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMPCC_SANITIZE=ON -DCMPCC_BUILD_BENCHMARKS=OFF
+  cmake --build build-sanitize -j "$jobs"
+fi

@@ -1,0 +1,11 @@
+#pragma once
+// Each subcommand of `cmpcc` lives in its own file and registers itself on the app here.
+// A registered command stores its handler with CLI::App::callback; the handler returns the
+// process exit code through the shared `exit_code`.
+
+#include <CLI/CLI.hpp>
+
+namespace cmpcc::cli {
+
+
+}  // namespace cmpcc::cli

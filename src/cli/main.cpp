@@ -1,0 +1,21 @@
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"cmpcc: corridor-based model predictive contouring control for drones"};
+  app.require_subcommand(1);
+  int exit_code = 0;
+  app.add_subcommand("version", "print the version")->callback([] { std::cout << "cmpcc 0.1.0\n"; });
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? 0 : 2;
+  } catch (const std::exception& error) {
+    std::cerr << "cmpcc: error: " << error.what() << "\n";
+    return 2;
+  }
+  return exit_code;
+}

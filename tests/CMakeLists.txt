@@ -1,0 +1,36 @@
+find_package(GTest REQUIRED)
+find_package(ALGLIB REQUIRED)
+include(GoogleTest)
+
+# Every tests/<layer>/*.cpp is one test executable named test_<layer>_<file>.
+file(GLOB CMPCC_TEST_LAYERS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(layer ${CMPCC_TEST_LAYERS})
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${layer} OR layer STREQUAL "install" OR layer STREQUAL "data")
+    continue()
+  endif()
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+  foreach(source ${test_sources})
+    get_filename_component(stem ${source} NAME_WE)
+    set(target test_${layer}_${stem})
+    add_executable(${target} ${source})
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${ALGLIB_INCLUDE_DIRS})
+    target_link_libraries(${target} PRIVATE cmpcc_core cmpcc_io cmpcc_sim cmpcc_report
+      nlohmann_json::nlohmann_json yaml-cpp ${ALGLIB_LIB} GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${target} PRIVATE
+      CMPCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CMPCC_BINARY_DIR="${PROJECT_BINARY_DIR}"
+      CMPCC_EXECUTABLE="$<TARGET_FILE:cmpcc_cli>")
+    add_dependencies(${target} cmpcc_cli)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+  endforeach()
+endforeach()
+
+# The installed package works for a downstream project: install into a scratch prefix, then
+# configure and build tests/install/downstream against it with find_package(cmpcc).
+if(NOT CMPCC_SANITIZE)
+  add_test(NAME install_package_downstream
+    COMMAND ${CMAKE_COMMAND}
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+      -DSCRATCH_DIR=${PROJECT_BINARY_DIR}/install-test
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
+  set_tests_properties(install_package_downstream PROPERTIES LABELS install)
+endif()

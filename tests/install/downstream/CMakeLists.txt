@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.20)
+project(cmpcc_downstream LANGUAGES CXX)
+find_package(cmpcc REQUIRED)
+add_executable(downstream main.cpp)
+target_link_libraries(downstream PRIVATE cmpcc::cmpcc)

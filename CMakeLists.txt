@@ -41,23 +41,22 @@ target_include_directories(cmpcc_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(cmpcc_core PUBLIC Eigen3::Eigen)
 
-file(GLOB_RECURSE CMPCC_IO_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/*.cpp)
-add_library(cmpcc_io ${CMPCC_IO_SOURCES})
+# A layer library from the sources under src/<folder>; an interface library while it has none.
+function(cmpcc_add_layer target folder)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${folder}/*.cpp)
+  if(sources)
+    add_library(${target} ${sources})
+    target_link_libraries(${target} PUBLIC cmpcc_core ${ARGN})
+  else()
+    add_library(${target} INTERFACE)
+    target_link_libraries(${target} INTERFACE cmpcc_core)
+  endif()
+endfunction()
+
+cmpcc_add_layer(cmpcc_io io yaml-cpp nlohmann_json::nlohmann_json)
 add_library(cmpcc::io ALIAS cmpcc_io)
 set_target_properties(cmpcc_io PROPERTIES EXPORT_NAME io)
-target_link_libraries(cmpcc_io PUBLIC cmpcc_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
-
-file(GLOB_RECURSE CMPCC_SIM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/sim/*.cpp)
-if(CMPCC_SIM_SOURCES)
-  add_library(cmpcc_sim ${CMPCC_SIM_SOURCES})
-else()
-  add_library(cmpcc_sim INTERFACE)
-endif()
-if(CMPCC_SIM_SOURCES)
-  target_link_libraries(cmpcc_sim PUBLIC cmpcc_core)
-else()
-  target_link_libraries(cmpcc_sim INTERFACE cmpcc_core)
-endif()
+cmpcc_add_layer(cmpcc_sim sim)
 
 include(cmake/report_bundle.cmake)
 

@@ -5,7 +5,4 @@
 
 #include <CLI/CLI.hpp>
 
-namespace cmpcc::cli {
-
-
-}  // namespace cmpcc::cli
+namespace cmpcc::cli {}  // namespace cmpcc::cli

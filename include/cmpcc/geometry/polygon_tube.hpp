@@ -1,0 +1,127 @@
+#pragma once
+/// @file
+/// The polygon tube of the paper: the safety constraint C pos <= b on one stage's position.
+///
+/// The normal plane through a reference point p (normal: the unit tangent tau) cuts a convex
+/// polyhedron in a convex polygon Omega (the slice). Sweeping each edge of Omega along tau gives
+/// one half-space per edge; their intersection (the tube) is the prism Omega + R tau. For the
+/// polyhedron face (n, d) that carries an edge, with m = n - (n.tau) tau, the row is
+///     (m/|m|) . pos <= (d - (n.tau)(tau.p)) / |m|.
+/// Faces whose line misses Omega or only touches it at a vertex, duplicated faces and faces
+/// parallel to the normal plane contribute no row.
+///
+/// Real-time use: the functions here do not allocate; all storage is inside PolygonTube with a
+/// fixed capacity of PolygonTube::kMaxFaces faces. Reuse one PolygonTube per stage.
+///
+/// Units: metres for positions, offsets and tolerances; the tangent is unitless (any non-zero
+/// length, normalised inside). Frames: all 3-D quantities are in the frame of the polyhedra.
+
+#include <Eigen/Core>
+
+#include "cmpcc/geometry/corridor.hpp"
+#include "cmpcc/geometry/polyhedron.hpp"
+
+namespace cmpcc {
+
+/// Outcome of a tube construction. Only kOk and kOutside can come with rows (see PolygonTube).
+enum class TubeStatus {
+  kOk,               ///< p inside (within tolerance), slice bounded with positive area.
+  kOutside,          ///< p outside the polyhedron (corridor: outside every one) by more than
+                     ///< the tolerance; rows filled when the slice is still a polygon.
+  kEmptySlice,       ///< p inside, but the plane only touches the polyhedron (point or segment).
+  kUnboundedSlice,   ///< the slice is unbounded (the polyhedron is unbounded); no rows.
+  kZeroTangent,      ///< the tangent is the zero vector.
+  kNonFiniteInput,   ///< the point or the tangent has a NaN or infinite component.
+  kTooManyFaces,     ///< a polyhedron has more than PolygonTube::kMaxFaces faces.
+  kEmptyCorridor,    ///< the corridor has no polyhedra.
+  kInvalidSettings,  ///< TubeSettings::isValid() is false.
+};
+
+/// A short English description of the status (static storage, never null).
+const char* toString(TubeStatus status);
+
+/// Tolerances and corridor search options. Validate once at set-up.
+struct TubeSettings {
+  /// p counts as inside a polyhedron when max_i (n_i . p - d_i) <= this (m). Default 1e-9.
+  double containmentTolerance = 1e-9;
+  /// A face whose |m| = |n - (n.tau) tau| (the sine of the angle between n and tau) is at most
+  /// this is parallel to the normal plane: vacuous there if p is on its inner side within
+  /// containmentTolerance, otherwise the slice is empty. The same bound on the sine of the
+  /// angle between two slice lines makes them parallel. Unitless, in [0, 1). Default 1e-9.
+  double parallelTolerance = 1e-9;
+  /// Slice edges not longer than this (m) are dropped: their face touches Omega at a vertex
+  /// only, and parallel lines closer than this are duplicates. Default 1e-9.
+  double edgeTolerance = 1e-9;
+  /// Corridor search with a hint: polyhedra hint-window .. hint+window are tried first. >= 0.
+  int window = 2;
+  /// Corridor search with a hint: the window wraps around the ends (closed-loop corridors).
+  bool wrapWindow = false;
+  /// Corridor: when p is outside every polyhedron, return the tube of the nearest one (by
+  /// signed distance) with status kOutside instead of no rows.
+  bool fallbackToNearest = true;
+
+  bool isValid() const;
+  /// Throws std::invalid_argument naming the offending field and its value.
+  void validate() const;
+};
+
+/// The result of a tube construction; fixed capacity, so reusing it never allocates.
+///
+/// Rows, faces and vertices share one ordering: counter-clockwise around tau (right-handed:
+/// looking against tau, i.e. from its tip). Row i is the edge from vertex i to vertex i+1
+/// (mod vertexCount), so row i holds with equality at exactly those two vertices.
+struct PolygonTube {
+  static constexpr int kMaxFaces = 64;
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor, kMaxFaces, 3>;
+  using Offsets = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxFaces, 1>;
+  using Points2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor, kMaxFaces, 2>;
+  using Indices = Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxFaces, 1>;
+
+  TubeStatus status = TubeStatus::kEmptySlice;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();    ///< p (m).
+  Eigen::Vector3d tangent = Eigen::Vector3d::Zero();  ///< unit tau.
+  /// Orthonormal basis of the normal plane; (e1, e2, tau) is right-handed. e1 is tau crossed
+  /// with the coordinate axis least aligned with tau (lowest index on ties), normalised.
+  Eigen::Vector3d e1 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d e2 = Eigen::Vector3d::Zero();
+
+  Rows C;             ///< unit rows of C pos <= b, each parallel to the normal plane.
+  Offsets b;          ///< right-hand sides (m).
+  Indices faces;      ///< faces(i): the polyhedron face that row i came from.
+  Rows vertices;      ///< slice vertices in 3-D (m), on the normal plane.
+  Points2 vertices2;  ///< the same vertices as p + x e1 + y e2: row (x, y) (m).
+  double area = 0.0;  ///< area of the slice (m^2); 0 when there are no rows.
+  /// max_i (n_i . p - d_i) of the chosen polyhedron (m): negative inside.
+  double signedDistance = 0.0;
+  /// Corridor: index of the chosen polyhedron; -1 when none (and for single polyhedra).
+  int polyhedron = -1;
+
+  int rowCount() const { return static_cast<int>(C.rows()); }
+  int vertexCount() const { return static_cast<int>(vertices.rows()); }
+  /// True when the rows describe a bounded slice of positive area (usable as a constraint).
+  bool hasRows() const { return C.rows() > 0; }
+};
+
+/// Sentinel for "no hint" in the corridor search.
+constexpr int kNoTubeHint = -1;
+
+/// The tube of one polyhedron at p with tangent direction `tangent`. Fills `out` and returns
+/// out.status. When p is outside (kOutside) the slice is still computed, so the rows are there
+/// if the plane still cuts the polyhedron in a polygon. Never allocates, never throws.
+TubeStatus buildTube(const Polyhedron& polyhedron, const Eigen::Vector3d& point,
+                     const Eigen::Vector3d& tangent, PolygonTube& out,
+                     const TubeSettings& settings = TubeSettings());
+
+/// The tube of a corridor at p: among the polyhedra that contain p (within
+/// containmentTolerance), the one whose slice has the largest area (the paper's rule; ties go
+/// to the lowest index). With a hint in [0, size), only the window around the hint is searched
+/// first, and all polyhedra only if none in the window contains p: the choice can then differ
+/// from the global rule, which is intended where the corridor passes near itself. A hint out of
+/// range means no hint. If p is outside every polyhedron the status is kOutside and, with
+/// fallbackToNearest, `out` holds the tube of the polyhedron of least signed distance.
+/// Never allocates, never throws.
+TubeStatus buildTube(const Corridor& corridor, const Eigen::Vector3d& point,
+                     const Eigen::Vector3d& tangent, PolygonTube& out,
+                     const TubeSettings& settings = TubeSettings(), int hint = kNoTubeHint);
+
+}  // namespace cmpcc

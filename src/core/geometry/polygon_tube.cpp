@@ -1,0 +1,457 @@
+#include "cmpcc/geometry/polygon_tube.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace cmpcc {
+
+namespace {
+
+constexpr int kMaxFaces = PolygonTube::kMaxFaces;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The normal plane at p: unit tangent and the in-plane basis.
+struct Frame {
+  Eigen::Vector3d p;
+  Eigen::Vector3d tau;
+  Eigen::Vector3d e1;
+  Eigen::Vector3d e2;
+};
+
+void clearRows(PolygonTube& out) {
+  out.C.resize(0, 3);
+  out.b.resize(0);
+  out.faces.resize(0);
+  out.vertices.resize(0, 3);
+  out.vertices2.resize(0, 2);
+  out.area = 0.0;
+}
+
+void reset(PolygonTube& out, TubeStatus status) {
+  clearRows(out);
+  out.status = status;
+  out.signedDistance = 0.0;
+  out.polyhedron = -1;
+}
+
+/// Checks the inputs and builds the frame; on failure returns the status to report.
+bool makeFrame(const Eigen::Vector3d& point, const Eigen::Vector3d& tangent,
+               const TubeSettings& settings, Frame& frame, TubeStatus& status) {
+  if (!settings.isValid()) {
+    status = TubeStatus::kInvalidSettings;
+    return false;
+  }
+  if (!point.allFinite() || !tangent.allFinite()) {
+    status = TubeStatus::kNonFiniteInput;
+    return false;
+  }
+  // Scaling by the largest component first keeps tiny (1e-200) and huge tangents from
+  // underflowing or overflowing in the squared norm.
+  const double scale = tangent.cwiseAbs().maxCoeff();
+  if (scale == 0.0) {
+    status = TubeStatus::kZeroTangent;
+    return false;
+  }
+  frame.p = point;
+  frame.tau = (tangent / scale).normalized();
+  int axis = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (std::abs(frame.tau(k)) < std::abs(frame.tau(axis))) {
+      axis = k;
+    }
+  }
+  // The least aligned axis makes |tau x axis| >= sqrt(2/3): the basis is always well
+  // conditioned.
+  frame.e1 = frame.tau.cross(Eigen::Vector3d::Unit(axis)).normalized();
+  frame.e2 = frame.tau.cross(frame.e1);
+  status = TubeStatus::kOk;
+  return true;
+}
+
+double signedDistanceOf(const Polyhedron& polyhedron, const Eigen::Vector3d& point) {
+  const Polyhedron::Normals& normals = polyhedron.normals();
+  const Eigen::VectorXd& offsets = polyhedron.offsets();
+  double distance = -kInf;
+  for (Eigen::Index face = 0; face < normals.rows(); ++face) {
+    const double value = normals(face, 0) * point(0) + normals(face, 1) * point(1) +
+                         normals(face, 2) * point(2) - offsets(face);
+    distance = value > distance ? value : distance;
+  }
+  return distance;
+}
+
+/// Cheap monotone stand-in for atan2 of a unit vector, in [0, 4): orders the edges by the
+/// angle of their outward normal counter-clockwise from e1.
+double pseudoAngle(double x, double y) { return y >= 0.0 ? 1.0 - x : 3.0 + x; }
+
+/// Slice of one polyhedron (face count already checked) into `out`.
+///
+/// In plane coordinates q = (x, y), pos = p + x e1 + y e2, face (n, d) reads
+/// a . q <= c with a = (n.e1, n.e2), |a| = |m|, c = d - n.p. Each line is normalised to
+/// unit normal u and offset h = c/|a|. Instead of clipping a polygon incrementally (which
+/// accumulates error), every line is intersected with all others: the points of line i that
+/// satisfy every other half-plane form an interval [lo, hi] along the direction
+/// t = (-u_y, u_x); it is an edge of the slice when its length exceeds edgeTolerance. Each
+/// vertex is then the intersection of two input lines, computed from the input directly.
+TubeStatus sliceInto(const Polyhedron& polyhedron, const Frame& frame, const TubeSettings& settings,
+                     PolygonTube& out) {
+  const Polyhedron::Normals& normals = polyhedron.normals();
+  const Eigen::VectorXd& offsets = polyhedron.offsets();
+  const int faceCount = static_cast<int>(normals.rows());
+
+  double ux[kMaxFaces];
+  double uy[kMaxFaces];
+  double h[kMaxFaces];
+  int lineFace[kMaxFaces];
+  int lines = 0;
+  bool infeasible = false;
+  double distance = -kInf;
+  for (int face = 0; face < faceCount; ++face) {
+    const Eigen::Vector3d n = normals.row(face).transpose();
+    const double c = offsets(face) - n.dot(frame.p);
+    distance = -c > distance ? -c : distance;
+    const double ax = n.dot(frame.e1);
+    const double ay = n.dot(frame.e2);
+    const double length = std::sqrt(ax * ax + ay * ay);
+    if (length <= settings.parallelTolerance) {
+      // The face is (nearly) the normal plane itself: on the plane its constraint is
+      // 0 <= c, vacuous or infeasible; never divide by the tiny |m|.
+      if (c < -settings.containmentTolerance) {
+        infeasible = true;
+      }
+      continue;
+    }
+    ux[lines] = ax / length;
+    uy[lines] = ay / length;
+    h[lines] = c / length;
+    lineFace[lines] = face;
+    ++lines;
+  }
+
+  clearRows(out);
+  out.signedDistance = distance;
+  out.point = frame.p;
+  out.tangent = frame.tau;
+  out.e1 = frame.e1;
+  out.e2 = frame.e2;
+  const bool outside = distance > settings.containmentTolerance;
+  out.status = outside ? TubeStatus::kOutside : TubeStatus::kOk;
+
+  double lo[kMaxFaces];
+  double key[kMaxFaces];
+  int edge[kMaxFaces];
+  int edges = 0;
+  bool unbounded = false;
+  const double parallel = settings.parallelTolerance;
+  const double minLength = settings.edgeTolerance;
+  for (int i = 0; i < lines && !infeasible; ++i) {
+    double low = -kInf;
+    double high = kInf;
+    bool keep = true;
+    for (int j = 0; j < lines; ++j) {
+      if (j == i) {
+        continue;
+      }
+      const double den = ux[i] * uy[j] - uy[i] * ux[j];
+      const double cosine = ux[i] * ux[j] + uy[i] * uy[j];
+      if (std::abs(den) <= parallel) {
+        if (cosine > 0.0) {
+          // Same direction: only the tightest line survives; exact comparison with the
+          // index as tie-break is a strict total order, so exactly one of a group of
+          // duplicates is kept.
+          if (h[j] < h[i] || (h[j] == h[i] && j < i)) {
+            keep = false;
+            break;
+          }
+        } else if (h[i] + h[j] < -minLength) {
+          // Opposite directions with the slab between them empty.
+          infeasible = true;
+          keep = false;
+          break;
+        }
+        continue;
+      }
+      const double s = (h[j] - h[i] * cosine) / den;
+      if (den > 0.0) {
+        high = s < high ? s : high;
+      } else {
+        low = s > low ? s : low;
+      }
+      if (high - low <= minLength) {
+        keep = false;
+        break;
+      }
+    }
+    if (!keep) {
+      continue;
+    }
+    if (std::isinf(low) || std::isinf(high)) {
+      unbounded = true;
+    }
+    lo[edges] = low;
+    key[edges] = pseudoAngle(ux[i], uy[i]);
+    edge[edges] = i;
+    ++edges;
+  }
+
+  if (infeasible) {
+    return out.status = outside ? TubeStatus::kOutside : TubeStatus::kEmptySlice;
+  }
+  if (unbounded || lines == 0) {
+    return out.status = outside ? TubeStatus::kOutside : TubeStatus::kUnboundedSlice;
+  }
+  if (edges < 3) {
+    return out.status = outside ? TubeStatus::kOutside : TubeStatus::kEmptySlice;
+  }
+
+  // Insertion sort: at most kMaxFaces entries, usually fewer than a dozen, and no allocation.
+  int order[kMaxFaces];
+  for (int k = 0; k < edges; ++k) {
+    int pos = k;
+    while (pos > 0 && key[order[pos - 1]] > key[k]) {
+      order[pos] = order[pos - 1];
+      --pos;
+    }
+    order[pos] = k;
+  }
+
+  out.C.resize(edges, 3);
+  out.b.resize(edges);
+  out.faces.resize(edges);
+  out.vertices.resize(edges, 3);
+  out.vertices2.resize(edges, 2);
+  for (int k = 0; k < edges; ++k) {
+    const int e = order[k];
+    const int i = edge[e];
+    const Eigen::Vector3d row = ux[i] * frame.e1 + uy[i] * frame.e2;
+    out.C.row(k) = row.transpose();
+    // Same as (d - (n.tau)(tau.p))/|m|, written so the 3-D row and the 2-D line agree exactly.
+    out.b(k) = row.dot(frame.p) + h[i];
+    out.faces(k) = lineFace[i];
+    const double x = h[i] * ux[i] - lo[e] * uy[i];
+    const double y = h[i] * uy[i] + lo[e] * ux[i];
+    out.vertices2(k, 0) = x;
+    out.vertices2(k, 1) = y;
+    out.vertices.row(k) = (frame.p + x * frame.e1 + y * frame.e2).transpose();
+  }
+  double twiceArea = 0.0;
+  for (int k = 0; k < edges; ++k) {
+    const int next = k + 1 == edges ? 0 : k + 1;
+    twiceArea +=
+        out.vertices2(k, 0) * out.vertices2(next, 1) - out.vertices2(k, 1) * out.vertices2(next, 0);
+  }
+  out.area = 0.5 * twiceArea;
+  return out.status;
+}
+
+}  // namespace
+
+const char* toString(TubeStatus status) {
+  switch (status) {
+    case TubeStatus::kOk:
+      return "ok";
+    case TubeStatus::kOutside:
+      return "the point is outside the polyhedron (or every polyhedron of the corridor)";
+    case TubeStatus::kEmptySlice:
+      return "the normal plane only touches the polyhedron: the slice has no interior";
+    case TubeStatus::kUnboundedSlice:
+      return "the slice is unbounded (unbounded polyhedron)";
+    case TubeStatus::kZeroTangent:
+      return "the tangent is the zero vector";
+    case TubeStatus::kNonFiniteInput:
+      return "the point or the tangent is not finite";
+    case TubeStatus::kTooManyFaces:
+      return "a polyhedron has more faces than PolygonTube::kMaxFaces";
+    case TubeStatus::kEmptyCorridor:
+      return "the corridor has no polyhedra";
+    case TubeStatus::kInvalidSettings:
+      return "invalid tube settings (see TubeSettings::validate)";
+  }
+  return "unknown tube status";
+}
+
+bool TubeSettings::isValid() const {
+  return std::isfinite(containmentTolerance) && containmentTolerance >= 0.0 &&
+         std::isfinite(parallelTolerance) && parallelTolerance >= 0.0 && parallelTolerance < 1.0 &&
+         std::isfinite(edgeTolerance) && edgeTolerance >= 0.0 && window >= 0;
+}
+
+void TubeSettings::validate() const {
+  const auto fail = [](const char* field, double value, const char* rule) {
+    std::ostringstream message;
+    message << "TubeSettings." << field << " must be " << rule << ", got " << value;
+    throw std::invalid_argument(message.str());
+  };
+  if (!std::isfinite(containmentTolerance) || containmentTolerance < 0.0) {
+    fail("containmentTolerance", containmentTolerance, "finite and >= 0 (m)");
+  }
+  if (!std::isfinite(parallelTolerance) || parallelTolerance < 0.0 || parallelTolerance >= 1.0) {
+    fail("parallelTolerance", parallelTolerance, "in [0, 1)");
+  }
+  if (!std::isfinite(edgeTolerance) || edgeTolerance < 0.0) {
+    fail("edgeTolerance", edgeTolerance, "finite and >= 0 (m)");
+  }
+  if (window < 0) {
+    fail("window", window, ">= 0");
+  }
+}
+
+TubeStatus buildTube(const Polyhedron& polyhedron, const Eigen::Vector3d& point,
+                     const Eigen::Vector3d& tangent, PolygonTube& out,
+                     const TubeSettings& settings) {
+  Frame frame;
+  TubeStatus status;
+  if (!makeFrame(point, tangent, settings, frame, status)) {
+    reset(out, status);
+    return status;
+  }
+  if (polyhedron.faceCount() > kMaxFaces) {
+    reset(out, TubeStatus::kTooManyFaces);
+    return out.status;
+  }
+  out.polyhedron = -1;
+  return sliceInto(polyhedron, frame, settings, out);
+}
+
+namespace {
+
+/// Running choice among candidate polyhedra; two buffers (the caller's output and a stack
+/// scratch) alternate so that a better candidate never needs a copy until the very end.
+class Selection {
+ public:
+  Selection(const Corridor& corridor, const Frame& frame, const TubeSettings& settings,
+            PolygonTube& out, PolygonTube& scratch)
+      : corridor_(corridor),
+        frame_(frame),
+        settings_(settings),
+        candidate_(&out),
+        spare_(&scratch) {}
+
+  void visit(int index) {
+    const Polyhedron& polyhedron = corridor_.polyhedron(static_cast<std::size_t>(index));
+    const double distance = signedDistanceOf(polyhedron, frame_.p);
+    if (distance < nearestDistance_ || (distance == nearestDistance_ && index < nearest_)) {
+      nearestDistance_ = distance;
+      nearest_ = index;
+    }
+    if (!(distance <= settings_.containmentTolerance)) {
+      return;
+    }
+    sliceInto(polyhedron, frame_, settings_, *candidate_);
+    candidate_->polyhedron = index;
+    if (better(*candidate_)) {
+      best_ = candidate_;
+      candidate_ = spare_;
+      spare_ = best_;
+    }
+  }
+
+  bool foundUsable() const { return best_ != nullptr && best_->status == TubeStatus::kOk; }
+  void forget() { best_ = nullptr; }
+  const PolygonTube* best() const { return best_; }
+  int nearest() const { return nearest_; }
+  double nearestDistance() const { return nearestDistance_; }
+
+ private:
+  bool better(const PolygonTube& candidate) const {
+    if (best_ == nullptr) {
+      return true;
+    }
+    const bool candidateOk = candidate.status == TubeStatus::kOk;
+    const bool bestOk = best_->status == TubeStatus::kOk;
+    if (candidateOk != bestOk) {
+      return candidateOk;
+    }
+    if (!candidateOk) {
+      return candidate.polyhedron < best_->polyhedron;
+    }
+    return candidate.area > best_->area ||
+           (candidate.area == best_->area && candidate.polyhedron < best_->polyhedron);
+  }
+
+  const Corridor& corridor_;
+  const Frame& frame_;
+  const TubeSettings& settings_;
+  PolygonTube* candidate_;
+  PolygonTube* spare_;
+  PolygonTube* best_ = nullptr;
+  int nearest_ = -1;
+  double nearestDistance_ = kInf;
+};
+
+}  // namespace
+
+TubeStatus buildTube(const Corridor& corridor, const Eigen::Vector3d& point,
+                     const Eigen::Vector3d& tangent, PolygonTube& out, const TubeSettings& settings,
+                     int hint) {
+  Frame frame;
+  TubeStatus status;
+  if (!makeFrame(point, tangent, settings, frame, status)) {
+    reset(out, status);
+    return status;
+  }
+  if (corridor.empty()) {
+    reset(out, TubeStatus::kEmptyCorridor);
+    return out.status;
+  }
+  if (corridor.maxFaceCount() > kMaxFaces) {
+    reset(out, TubeStatus::kTooManyFaces);
+    return out.status;
+  }
+
+  const int size = static_cast<int>(corridor.size());
+  PolygonTube scratch;
+  Selection selection(corridor, frame, settings, out, scratch);
+  const bool hinted = hint >= 0 && hint < size;
+  if (hinted) {
+    const int window = settings.window;
+    if (settings.wrapWindow && 2 * window + 1 >= size) {
+      for (int index = 0; index < size; ++index) {
+        selection.visit(index);
+      }
+    } else if (settings.wrapWindow) {
+      for (int offset = -window; offset <= window; ++offset) {
+        selection.visit(((hint + offset) % size + size) % size);
+      }
+    } else {
+      const int first = hint - window < 0 ? 0 : hint - window;
+      const int last = hint + window >= size ? size - 1 : hint + window;
+      for (int index = first; index <= last; ++index) {
+        selection.visit(index);
+      }
+    }
+  }
+  if (!selection.foundUsable()) {
+    selection.forget();
+    for (int index = 0; index < size; ++index) {
+      selection.visit(index);
+    }
+  }
+
+  if (selection.best() != nullptr) {
+    if (selection.best() != &out) {
+      out = *selection.best();
+    }
+    return out.status;
+  }
+  const int nearest = selection.nearest();
+  if (settings.fallbackToNearest) {
+    sliceInto(corridor.polyhedron(static_cast<std::size_t>(nearest)), frame, settings, out);
+  } else {
+    clearRows(out);
+    out.point = frame.p;
+    out.tangent = frame.tau;
+    out.e1 = frame.e1;
+    out.e2 = frame.e2;
+    out.signedDistance = selection.nearestDistance();
+  }
+  out.status = TubeStatus::kOutside;
+  out.polyhedron = nearest;
+  return out.status;
+}
+
+}  // namespace cmpcc

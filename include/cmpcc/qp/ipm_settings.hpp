@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// Settings of the interior-point OCP-QP solver.
+
+namespace cmpcc {
+
+/// Tolerances are on the residual inf-norms divided by (1 + the matching data norm), see
+/// docs/solver.md: stationarity by 1 + max|q, r, z|, equality by 1 + max|b, x0|, inequality by
+/// 1 + max finite |bound|; complementarity is the mean product mu (absolute).
+struct IpmSettings {
+  double tol_stationarity = 1e-8;       ///< scaled inf-norm of the Lagrangian gradient
+  double tol_equality = 1e-8;           ///< scaled inf-norm of the dynamics residual
+  double tol_inequality = 1e-8;         ///< scaled inf-norm of the inequality residual
+  double tol_complementarity = 1e-8;    ///< mean complementarity mu
+  int max_iterations = 50;              ///< Newton iterations (each: one factorisation, two solves)
+  double mu0 = 1.0;                     ///< initial complementarity target for a cold start
+  double fraction_to_boundary = 0.995;  ///< tau in alpha = min(1, tau * alpha_max), in (0, 1)
+  /// Start from the primal/dual values in the solution passed to solve() (e.g. the previous
+  /// solution shifted one stage), pushed into the interior by `warm_start_min_slack`.
+  bool warm_start = false;
+  double warm_start_min_slack = 1e-2;  ///< smallest slack / multiplier kept from a warm start
+  /// Primal infeasibility: declared when the largest inequality multiplier exceeds this value
+  /// times (1 + max|q, r, z|) while the inequality residual is still above tolerance.
+  double infeasibility_dual_bound = 1e8;
+  /// Dual infeasibility (unbounded QP): primal iterate inf-norm above this times
+  /// (1 + max finite |bound|, |b|, |x0|) while stationarity is still above tolerance.
+  double unboundedness_primal_bound = 1e10;
+
+  /// Defaults above: tight tolerances, 50 iterations.
+  static IpmSettings robust();
+  /// 1e-6 tolerances, 25 iterations, warm start on: for the receding-horizon controller.
+  static IpmSettings speed();
+
+  /// Throws std::invalid_argument naming the field and value when out of range.
+  void validate() const;
+};
+
+}  // namespace cmpcc

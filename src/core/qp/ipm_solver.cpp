@@ -1,0 +1,867 @@
+#include "cmpcc/qp/ipm_solver.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cmpcc {
+namespace detail {
+
+class IpmKernelBase {
+ public:
+  virtual ~IpmKernelBase() = default;
+  virtual void solve(const OcpQp& qp, const IpmSettings& settings, OcpQpSolution& sol,
+                     IpmInfo& info) = 0;
+};
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// A nonzero of a sparse stage matrix: M(row, col) = value.
+struct Nonzero {
+  int row;
+  int col;
+  double value;
+};
+
+/// One finite side of a bound: sign * (a' w) - beta + s >= 0 (s only for soft rows).
+/// Lower side: sign = +1, beta = lb. Upper side: sign = -1, beta = -ub.
+struct Side {
+  enum Kind : int { state_box = 0, input_box = 1, general = 2 };
+  int kind;
+  int index;  ///< component of x (state_box), of u (input_box), or the general row
+  int slot;   ///< position in the box list (box) or row index (general)
+  int soft;   ///< position in idxs, or -1 for a hard side
+  double sign;
+  double beta;
+  double z;  ///< soft linear weight
+  double Z;  ///< soft quadratic weight
+};
+
+/// In-place Cholesky of a small SPD matrix (lower triangle). Returns false when a pivot is
+/// not positive: the Riccati recursion lost definiteness.
+template <typename Mat>
+bool choleskyInPlace(Mat& m) {
+  const Eigen::Index n = m.rows();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double pivot = m(j, j);
+    for (Eigen::Index k = 0; k < j; ++k) pivot -= m(j, k) * m(j, k);
+    if (!(pivot > 0.0)) return false;
+    const double l = std::sqrt(pivot);
+    m(j, j) = l;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double v = m(i, j);
+      for (Eigen::Index k = 0; k < j; ++k) v -= m(i, k) * m(j, k);
+      m(i, j) = v / l;
+    }
+  }
+  return true;
+}
+
+/// Resizes dynamic-size storage; fixed-size storage keeps its compile-time size (the terminal
+/// stage of the fixed kernel has nu = 0 and simply leaves its input blocks unused).
+template <typename M>
+void sizeMatrix(M& m, Eigen::Index rows, Eigen::Index cols) {
+  if constexpr (M::SizeAtCompileTime == Eigen::Dynamic) m.resize(rows, cols);
+  m.setZero();
+}
+
+template <int NX, int NU>
+class IpmKernel final : public IpmKernelBase {
+  using VecX = Eigen::Matrix<double, NX, 1>;
+  using VecU = Eigen::Matrix<double, NU, 1>;
+  using MatXX = Eigen::Matrix<double, NX, NX>;
+  using MatUU = Eigen::Matrix<double, NU, NU>;
+  using MatUX = Eigen::Matrix<double, NU, NX>;
+  using MatXU = Eigen::Matrix<double, NX, NU>;
+
+ public:
+  explicit IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
+    const auto stages = static_cast<std::size_t>(N_) + 1;
+    auto sizeAll = [&](auto& v, auto rows, auto cols) {
+      v.resize(stages);
+      for (std::size_t k = 0; k < stages; ++k) sizeMatrix(v[k], rows(k), cols(k));
+    };
+    auto nxk = [&](std::size_t k) { return dims_.nx[k]; };
+    auto nxk1 = [&](std::size_t k) { return k < stages - 1 ? dims_.nx[k + 1] : dims_.nx[k]; };
+    auto nuk = [&](std::size_t k) { return dims_.nu[k]; };
+    auto one = [](std::size_t) { return 1; };
+    sizeAll(A_, nxk1, nxk);
+    sizeAll(B_, nxk1, nuk);
+    sizeAll(b_, nxk1, one);
+    sizeAll(Q_, nxk, nxk);
+    sizeAll(S_, nuk, nxk);
+    sizeAll(R_, nuk, nuk);
+    sizeAll(q_, nxk, one);
+    sizeAll(r_, nuk, one);
+    sizeAll(x_, nxk, one);
+    sizeAll(u_, nuk, one);
+    sizeAll(pi_, nxk1, one);
+    sizeAll(dx_, nxk, one);
+    sizeAll(du_, nuk, one);
+    sizeAll(dpi_, nxk1, one);
+    sizeAll(rdx_, nxk, one);
+    sizeAll(rdu_, nuk, one);
+    sizeAll(req_, nxk1, one);
+    sizeAll(gx_, nxk, one);
+    sizeAll(gu_, nuk, one);
+    sizeAll(Qt_, nxk, nxk);
+    sizeAll(St_, nuk, nxk);
+    sizeAll(Rt_, nuk, nuk);
+    sizeAll(P_, nxk, nxk);
+    sizeAll(p_, nxk, one);
+    sizeAll(L_, nuk, nuk);
+    sizeAll(W_, nuk, nxk);
+    sizeAll(v_, nuk, one);
+    sizeAll(PA_, nxk, nxk);  // P_{k+1} A_k is nx[k+1] x nx[k]; resized below
+    sizeAll(PB_, nxk, nuk);
+    sizeAll(phat_, nxk1, one);
+    for (std::size_t k = 0; k < stages; ++k) {
+      sizeMatrix(PA_[k], nxk1(k), nxk(k));
+      sizeMatrix(PB_[k], nxk1(k), nuk(k));
+    }
+    Anz_.resize(stages);
+    Bnz_.resize(stages);
+    rowNz_.resize(stages);
+    rowStart_.resize(stages);
+    rowSoft_.resize(stages);
+    gval_.resize(stages);
+    dg_.resize(stages);
+    rowLam_.resize(stages);
+    rowD_.resize(stages);
+    rowRho_.resize(stages);
+    sideBegin_.assign(stages + 1, 0);
+    std::size_t sides = 0;
+    for (std::size_t k = 0; k < stages; ++k) {
+      const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
+      Anz_[k].reserve(static_cast<std::size_t>(nxk1(k) * nx));
+      Bnz_[k].reserve(static_cast<std::size_t>(nxk1(k) * nu));
+      rowNz_[k].reserve(static_cast<std::size_t>(ng * (nx + nu)));
+      rowStart_[k].assign(static_cast<std::size_t>(ng) + 1, 0);
+      rowSoft_[k].assign(static_cast<std::size_t>(ng), -1);
+      gval_[k] = Eigen::VectorXd::Zero(ng);
+      dg_[k] = Eigen::VectorXd::Zero(ng);
+      rowLam_[k] = Eigen::VectorXd::Zero(ng);
+      rowD_[k] = Eigen::VectorXd::Zero(ng);
+      rowRho_[k] = Eigen::VectorXd::Zero(ng);
+      sides += 2 * static_cast<std::size_t>(dims_.nbx[k] + dims_.nbu[k] + ng);
+    }
+    sides_.reserve(sides);
+    const auto cap = static_cast<Eigen::Index>(sides);
+    for (Eigen::VectorXd* v : {&t_, &lam_, &s_, &nu_, &dt_, &dlam_, &ds_, &dnu_, &rp_, &rs_, &d_,
+                               &zeta_, &rhot_, &rhos_, &rc1_, &rc2_}) {
+      *v = Eigen::VectorXd::Zero(cap);
+    }
+  }
+
+  void solve(const OcpQp& qp, const IpmSettings& settings, OcpQpSolution& sol,
+             IpmInfo& info) override {
+    info = IpmInfo();
+    if (!loadProblem(qp)) {
+      info.status = IpmStatus::primal_infeasible;
+      info.iterations = 0;
+      initialise(qp, settings, sol, false);
+      computeResiduals();
+      fillInfo(info);
+      writeSolution(sol);
+      return;
+    }
+    initialise(qp, settings, sol, settings.warm_start);
+
+    for (int iter = 0;; ++iter) {
+      computeResiduals();
+      fillInfo(info);
+      info.iterations = iter;
+      if (!allFinite()) {
+        info.status = IpmStatus::numerical_failure;
+        break;
+      }
+      const bool primalOk = res_eq_ <= settings.tol_equality * scaleEq_ &&
+                            res_ineq_ <= settings.tol_inequality * scaleIneq_;
+      const bool dualOk = res_stat_ <= settings.tol_stationarity * scaleStat_;
+      if (primalOk && dualOk && mu_ <= settings.tol_complementarity) {
+        info.status = IpmStatus::solved;
+        break;
+      }
+      if (!primalOk && maxDual() > settings.infeasibility_dual_bound * scaleStat_) {
+        info.status = IpmStatus::primal_infeasible;
+        break;
+      }
+      if (!dualOk && maxPrimal() > settings.unboundedness_primal_bound * scalePrimal_) {
+        info.status = IpmStatus::dual_infeasible;
+        break;
+      }
+      if (iter >= settings.max_iterations) {
+        info.status = IpmStatus::max_iterations;
+        break;
+      }
+      if (!factorise()) {
+        info.status = IpmStatus::numerical_failure;
+        break;
+      }
+      // Predictor (affine scaling): target zero complementarity.
+      for (int i = 0; i < m_; ++i) {
+        rc1_(i) = lam_(i) * t_(i);
+        rc2_(i) = sides_[static_cast<std::size_t>(i)].soft >= 0 ? nu_(i) * s_(i) : 0.0;
+      }
+      solveNewton();
+      const double alphaAff = maxStep();
+      double muAff = 0.0;
+      for (int i = 0; i < m_; ++i) {
+        muAff += (lam_(i) + alphaAff * dlam_(i)) * (t_(i) + alphaAff * dt_(i));
+        if (sides_[static_cast<std::size_t>(i)].soft >= 0) {
+          muAff += (nu_(i) + alphaAff * dnu_(i)) * (s_(i) + alphaAff * ds_(i));
+        }
+      }
+      muAff /= static_cast<double>(std::max(pairs_, 1));
+      const double ratio = mu_ > 0.0 ? muAff / mu_ : 0.0;
+      const double sigma = std::min(1.0, ratio * ratio * ratio);
+      const double target = sigma * mu_;
+      // Corrector: centring plus the second-order term of the affine step.
+      for (int i = 0; i < m_; ++i) {
+        rc1_(i) = lam_(i) * t_(i) + dlam_(i) * dt_(i) - target;
+        rc2_(i) = sides_[static_cast<std::size_t>(i)].soft >= 0
+                      ? nu_(i) * s_(i) + dnu_(i) * ds_(i) - target
+                      : 0.0;
+      }
+      solveNewton();
+      const double alpha = std::min(1.0, settings.fraction_to_boundary * maxStep());
+      takeStep(alpha);
+    }
+    writeSolution(sol);
+  }
+
+ private:
+  // ---------------------------------------------------------------- problem set-up
+  /// Copies the stage data, builds the sparsity lists and the list of finite bound sides.
+  /// Returns false when a hard bound has lower > upper (primal infeasible by inspection).
+  bool loadProblem(const OcpQp& qp) {
+    bool consistent = true;
+    sides_.clear();
+    double maxLinear = 0.0, maxEq = 0.0, maxBound = 0.0;
+    for (int i = 0; i < qp.x0.size(); ++i) maxEq = std::max(maxEq, std::abs(qp.x0(i)));
+    for (int k = 0; k <= N_; ++k) {
+      const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
+      if (k < N_) {
+        A_[k] = qp.A[k];
+        B_[k] = qp.B[k];
+        b_[k] = qp.b[k];
+        buildNonzeros(qp.A[k], Anz_[k]);
+        buildNonzeros(qp.B[k], Bnz_[k]);
+        if (b_[k].size() > 0) maxEq = std::max(maxEq, b_[k].cwiseAbs().maxCoeff());
+      }
+      Q_[k] = qp.Q[k];
+      q_[k] = qp.q[k];
+      if (nu > 0) {
+        S_[k] = qp.S[k];
+        R_[k] = qp.R[k];
+        r_[k] = qp.r[k];
+      }
+      if (k > 0 && nx > 0) maxLinear = std::max(maxLinear, q_[k].cwiseAbs().maxCoeff());
+      if (nu > 0) maxLinear = std::max(maxLinear, r_[k].cwiseAbs().maxCoeff());
+
+      sideBegin_[static_cast<std::size_t>(k)] = static_cast<int>(sides_.size());
+      auto addBox = [&](int kind, const std::vector<int>& idx, const Eigen::VectorXd& lb,
+                        const Eigen::VectorXd& ub) {
+        for (std::size_t j = 0; j < idx.size(); ++j) {
+          const auto jj = static_cast<Eigen::Index>(j);
+          if (lb(jj) > ub(jj)) consistent = false;
+          if (std::isfinite(lb(jj))) {
+            sides_.push_back({kind, idx[j], static_cast<int>(j), -1, 1.0, lb(jj), 0.0, 0.0});
+            maxBound = std::max(maxBound, std::abs(lb(jj)));
+          }
+          if (std::isfinite(ub(jj))) {
+            sides_.push_back({kind, idx[j], static_cast<int>(j), -1, -1.0, -ub(jj), 0.0, 0.0});
+            maxBound = std::max(maxBound, std::abs(ub(jj)));
+          }
+        }
+      };
+      addBox(Side::state_box, qp.idxbx[k], qp.lbx[k], qp.ubx[k]);
+      addBox(Side::input_box, qp.idxbu[k], qp.lbu[k], qp.ubu[k]);
+
+      // General rows: nonzeros over the stacked stage vector [x; u].
+      auto& nz = rowNz_[k];
+      nz.clear();
+      auto& start = rowStart_[k];
+      auto& soft = rowSoft_[k];
+      std::fill(soft.begin(), soft.end(), -1);
+      for (int s = 0; s < dims_.ns[k]; ++s) soft[static_cast<std::size_t>(qp.idxs[k][s])] = s;
+      for (int i = 0; i < ng; ++i) {
+        start[static_cast<std::size_t>(i)] = static_cast<int>(nz.size());
+        for (int j = 0; j < nx; ++j) {
+          if (qp.C[k](i, j) != 0.0) nz.push_back({i, j, qp.C[k](i, j)});
+        }
+        for (int j = 0; j < nu; ++j) {
+          if (qp.D[k](i, j) != 0.0) nz.push_back({i, nx + j, qp.D[k](i, j)});
+        }
+        const int sp = soft[static_cast<std::size_t>(i)];
+        const double z = sp >= 0 ? qp.zs[k](sp) : 0.0;
+        const double Z = sp >= 0 ? qp.Zs[k](sp) : 0.0;
+        if (sp >= 0) maxLinear = std::max(maxLinear, z);
+        const double lo = qp.lg[k](i), hi = qp.ug[k](i);
+        if (sp < 0 && lo > hi) consistent = false;
+        if (std::isfinite(lo)) {
+          sides_.push_back({Side::general, i, i, sp, 1.0, lo, z, Z});
+          maxBound = std::max(maxBound, std::abs(lo));
+        }
+        if (std::isfinite(hi)) {
+          sides_.push_back({Side::general, i, i, sp, -1.0, -hi, z, Z});
+          maxBound = std::max(maxBound, std::abs(hi));
+        }
+      }
+      start[static_cast<std::size_t>(ng)] = static_cast<int>(nz.size());
+    }
+    sideBegin_[static_cast<std::size_t>(N_) + 1] = static_cast<int>(sides_.size());
+    m_ = static_cast<int>(sides_.size());
+    pairs_ = 0;
+    for (const Side& s : sides_) pairs_ += s.soft >= 0 ? 2 : 1;
+    scaleStat_ = 1.0 + maxLinear;
+    scaleEq_ = 1.0 + maxEq;
+    scaleIneq_ = 1.0 + maxBound;
+    scalePrimal_ = 1.0 + std::max(maxBound, maxEq);
+    return consistent;
+  }
+
+  template <typename Mat>
+  static void buildNonzeros(const Mat& m, std::vector<Nonzero>& nz) {
+    nz.clear();
+    for (int j = 0; j < m.cols(); ++j) {
+      for (int i = 0; i < m.rows(); ++i) {
+        if (m(i, j) != 0.0) nz.push_back({i, j, m(i, j)});
+      }
+    }
+  }
+
+  /// Value of a' w (without sign) for a side, at the stage iterate (x, u) or step (dx, du).
+  double sideValue(const Side& s, int k, bool step) const {
+    switch (s.kind) {
+      case Side::state_box:
+        return step ? dx_[k](s.index) : x_[k](s.index);
+      case Side::input_box:
+        return step ? du_[k](s.index) : u_[k](s.index);
+      default:
+        return step ? dg_[k](s.index) : gval_[k](s.index);
+    }
+  }
+
+  void computeRowValues(int k, bool step) {
+    const int nx = dims_.nx[k];
+    auto& out = step ? dg_[k] : gval_[k];
+    const auto& xs = step ? dx_[k] : x_[k];
+    const auto& us = step ? du_[k] : u_[k];
+    const auto& nz = rowNz_[k];
+    const auto& start = rowStart_[k];
+    for (int i = 0; i < dims_.ng[k]; ++i) {
+      double v = 0.0;
+      for (int e = start[static_cast<std::size_t>(i)]; e < start[static_cast<std::size_t>(i) + 1];
+           ++e) {
+        const Nonzero& n = nz[static_cast<std::size_t>(e)];
+        v += n.value * (n.col < nx ? xs(n.col) : us(n.col - nx));
+      }
+      out(i) = v;
+    }
+  }
+
+  void initialise(const OcpQp& qp, const IpmSettings& settings, const OcpQpSolution& sol,
+                  bool warm) {
+    x_[0] = qp.x0;
+    for (int k = 0; k <= N_; ++k) {
+      if (warm) {
+        if (k > 0) x_[k] = sol.x[k];
+        if (dims_.nu[k] > 0) u_[k] = sol.u[k];
+        if (k < N_) pi_[k] = sol.pi[k];
+      } else {
+        if (k > 0) x_[k].setZero();
+        u_[k].setZero();
+        if (k < N_) pi_[k].setZero();
+      }
+      computeRowValues(k, false);
+    }
+    const double floor = warm ? settings.warm_start_min_slack : 1.0;
+    for (int k = 0; k <= N_; ++k) {
+      for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
+        const Side& sd = sides_[static_cast<std::size_t>(i)];
+        const double r0 = sd.sign * sideValue(sd, k, false) - sd.beta;
+        double lam = 0.0, nu = 0.0, s = 0.0;
+        if (warm) {
+          lam = warmMultiplier(sd, k, sol);
+          if (sd.soft >= 0) {
+            s = sd.sign > 0 ? sol.sl[k](sd.soft) : sol.su[k](sd.soft);
+            nu = sd.sign > 0 ? sol.nu_sl[k](sd.soft) : sol.nu_su[k](sd.soft);
+          }
+        }
+        if (sd.soft >= 0) {
+          s = std::max({s, floor, floor - r0});
+          nu = warm ? std::max(nu, floor) : settings.mu0 / s;
+          s_(i) = s;
+          nu_(i) = nu;
+        } else {
+          s_(i) = 0.0;
+          nu_(i) = 0.0;
+        }
+        t_(i) = std::max(r0 + s_(i), floor);
+        lam_(i) = warm ? std::max(lam, floor) : settings.mu0 / t_(i);
+      }
+    }
+  }
+
+  static double warmMultiplier(const Side& sd, int k, const OcpQpSolution& sol) {
+    const bool lower = sd.sign > 0;
+    switch (sd.kind) {
+      case Side::state_box:
+        return lower ? sol.lam_lbx[k](sd.slot) : sol.lam_ubx[k](sd.slot);
+      case Side::input_box:
+        return lower ? sol.lam_lbu[k](sd.slot) : sol.lam_ubu[k](sd.slot);
+      default:
+        return lower ? sol.lam_lg[k](sd.slot) : sol.lam_ug[k](sd.slot);
+    }
+  }
+
+  // ---------------------------------------------------------------- residuals
+  void computeResiduals() {
+    res_stat_ = res_eq_ = res_ineq_ = 0.0;
+    double comp = 0.0;
+    for (int k = 0; k <= N_; ++k) {
+      const int nu = dims_.nu[k];
+      computeRowValues(k, false);
+      rowLam_[k].setZero();
+      // Stationarity: H w + g + dynamics terms - sum a_i lam_i.
+      rdx_[k].noalias() = Q_[k] * x_[k] + q_[k];
+      if (nu > 0) {
+        rdx_[k].noalias() += S_[k].transpose() * u_[k];
+        rdu_[k].noalias() = S_[k] * x_[k] + R_[k] * u_[k] + r_[k];
+      }
+      if (k < N_) {
+        sparseTransposeTimes(Anz_[k], pi_[k], rdx_[k]);
+        sparseTransposeTimes(Bnz_[k], pi_[k], rdu_[k]);
+        req_[k] = b_[k] - x_[k + 1];
+        sparseTimes(Anz_[k], x_[k], req_[k]);
+        sparseTimes(Bnz_[k], u_[k], req_[k]);
+        res_eq_ = std::max(res_eq_, req_[k].cwiseAbs().maxCoeff());
+      }
+      if (k > 0) rdx_[k] -= pi_[k - 1];
+      for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
+        const Side& sd = sides_[static_cast<std::size_t>(i)];
+        const double val = sd.sign * sideValue(sd, k, false);
+        rp_(i) = val - sd.beta + s_(i) - t_(i);
+        res_ineq_ = std::max(res_ineq_, std::abs(rp_(i)));
+        comp += lam_(i) * t_(i);
+        const double sl = sd.sign * lam_(i);
+        if (sd.kind == Side::state_box) {
+          rdx_[k](sd.index) -= sl;
+        } else if (sd.kind == Side::input_box) {
+          rdu_[k](sd.index) -= sl;
+        } else {
+          rowLam_[k](sd.index) += sl;
+        }
+        if (sd.soft >= 0) {
+          rs_(i) = sd.z + sd.Z * s_(i) - lam_(i) - nu_(i);
+          res_stat_ = std::max(res_stat_, std::abs(rs_(i)));
+          comp += nu_(i) * s_(i);
+        }
+      }
+      scatterRows(k, rowLam_[k], -1.0, rdx_[k], rdu_[k]);
+      if (k > 0) res_stat_ = std::max(res_stat_, rdx_[k].cwiseAbs().maxCoeff());
+      if (nu > 0) res_stat_ = std::max(res_stat_, rdu_[k].cwiseAbs().maxCoeff());
+    }
+    mu_ = pairs_ > 0 ? comp / pairs_ : 0.0;
+  }
+
+  /// out += M v for a sparse stage matrix.
+  template <typename V, typename Out>
+  static void sparseTimes(const std::vector<Nonzero>& nz, const V& v, Out& out) {
+    for (const Nonzero& n : nz) out(n.row) += n.value * v(n.col);
+  }
+  /// out += M' v.
+  template <typename V, typename Out>
+  static void sparseTransposeTimes(const std::vector<Nonzero>& nz, const V& v, Out& out) {
+    for (const Nonzero& n : nz) out(n.col) += n.value * v(n.row);
+  }
+
+  /// (outx; outu) += factor * sum_rows coeff_row * [C_row, D_row]'.
+  template <typename OutX, typename OutU>
+  void scatterRows(int k, const Eigen::VectorXd& coeff, double factor, OutX& outx,
+                   OutU& outu) const {
+    const int nx = dims_.nx[k];
+    for (const Nonzero& n : rowNz_[k]) {
+      const double c = factor * coeff(n.row) * n.value;
+      if (c == 0.0) continue;
+      if (n.col < nx) {
+        outx(n.col) += c;
+      } else {
+        outu(n.col - nx) += c;
+      }
+    }
+  }
+
+  void fillInfo(IpmInfo& info) const {
+    info.res_stationarity = res_stat_;
+    info.res_equality = res_eq_;
+    info.res_inequality = res_ineq_;
+    info.res_complementarity = mu_;
+    info.objective = objective();
+  }
+
+  double objective() const {
+    double f = 0.0;
+    for (int k = 0; k <= N_; ++k) {
+      f += 0.5 * x_[k].dot(Q_[k] * x_[k]) + q_[k].dot(x_[k]);
+      if (dims_.nu[k] > 0) {
+        f += u_[k].dot(S_[k] * x_[k]) + 0.5 * u_[k].dot(R_[k] * u_[k]) + r_[k].dot(u_[k]);
+      }
+    }
+    for (int i = 0; i < m_; ++i) {
+      const Side& sd = sides_[static_cast<std::size_t>(i)];
+      if (sd.soft >= 0) f += sd.z * s_(i) + 0.5 * sd.Z * s_(i) * s_(i);
+    }
+    return f;
+  }
+
+  bool allFinite() const {
+    if (!std::isfinite(res_stat_) || !std::isfinite(res_eq_) || !std::isfinite(res_ineq_) ||
+        !std::isfinite(mu_)) {
+      return false;
+    }
+    return true;
+  }
+
+  double maxDual() const {
+    double v = 0.0;
+    for (int i = 0; i < m_; ++i) v = std::max(v, lam_(i));
+    for (int k = 0; k < N_; ++k) v = std::max(v, pi_[k].cwiseAbs().maxCoeff());
+    return v;
+  }
+
+  double maxPrimal() const {
+    double v = 0.0;
+    for (int k = 0; k <= N_; ++k) {
+      if (k > 0) v = std::max(v, x_[k].cwiseAbs().maxCoeff());
+      if (dims_.nu[k] > 0) v = std::max(v, u_[k].cwiseAbs().maxCoeff());
+    }
+    return v;
+  }
+
+  // ---------------------------------------------------------------- Newton system
+  /// Barrier-augmented stage Hessians and the Riccati factorisation.
+  bool factorise() {
+    for (int k = 0; k <= N_; ++k) {
+      const int nx = dims_.nx[k], nu = dims_.nu[k];
+      Qt_[k] = Q_[k];
+      if (nu > 0) {
+        St_[k] = S_[k];
+        Rt_[k] = R_[k];
+      }
+      rowD_[k].setZero();
+      for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
+        const Side& sd = sides_[static_cast<std::size_t>(i)];
+        double d;
+        if (sd.soft >= 0) {
+          zeta_(i) = sd.Z + nu_(i) / s_(i);
+          d = 1.0 / (1.0 / zeta_(i) + t_(i) / lam_(i));
+        } else {
+          d = lam_(i) / t_(i);
+        }
+        d_(i) = d;
+        if (sd.kind == Side::state_box) {
+          Qt_[k](sd.index, sd.index) += d;
+        } else if (sd.kind == Side::input_box) {
+          Rt_[k](sd.index, sd.index) += d;
+        } else {
+          rowD_[k](sd.index) += d;
+        }
+      }
+      // Rows: d_row * a a' over the row's nonzeros only.
+      const auto& nz = rowNz_[k];
+      const auto& start = rowStart_[k];
+      for (int row = 0; row < dims_.ng[k]; ++row) {
+        const double w = rowD_[k](row);
+        if (w == 0.0) continue;
+        const int e0 = start[static_cast<std::size_t>(row)];
+        const int e1 = start[static_cast<std::size_t>(row) + 1];
+        for (int a = e0; a < e1; ++a) {
+          const Nonzero& na = nz[static_cast<std::size_t>(a)];
+          for (int c = e0; c < e1; ++c) {
+            const Nonzero& nc = nz[static_cast<std::size_t>(c)];
+            const double h = w * na.value * nc.value;
+            if (na.col < nx) {
+              if (nc.col < nx) {
+                Qt_[k](na.col, nc.col) += h;
+              } else {
+                St_[k](nc.col - nx, na.col) += h;
+              }
+            } else if (nc.col >= nx) {
+              Rt_[k](na.col - nx, nc.col - nx) += h;
+            }
+          }
+        }
+      }
+    }
+
+    P_[N_] = Qt_[N_];
+    for (int k = N_ - 1; k >= 0; --k) {
+      const auto& P1 = P_[k + 1];
+      auto& PA = PA_[k];
+      auto& PB = PB_[k];
+      PA.setZero();
+      PB.setZero();
+      for (const Nonzero& n : Anz_[k]) PA.col(n.col) += n.value * P1.col(n.row);
+      for (const Nonzero& n : Bnz_[k]) PB.col(n.col) += n.value * P1.col(n.row);
+      auto& L = L_[k];
+      auto& W = W_[k];
+      L = Rt_[k];
+      W = St_[k];
+      for (const Nonzero& n : Bnz_[k]) {
+        L.row(n.col) += n.value * PB.row(n.row);
+        W.row(n.col) += n.value * PA.row(n.row);
+      }
+      if (!choleskyInPlace(L)) return false;
+      L.template triangularView<Eigen::Lower>().solveInPlace(W);
+      if (k > 0) {
+        auto& P = P_[k];
+        P = Qt_[k];
+        for (const Nonzero& n : Anz_[k]) P.row(n.col) += n.value * PA.row(n.row);
+        P.noalias() -= W.transpose() * W;
+      }
+    }
+    return true;
+  }
+
+  /// Solves the Newton system for the current rc1_, rc2_ (complementarity targets) and
+  /// recovers the inequality steps.
+  void solveNewton() {
+    for (int k = 0; k <= N_; ++k) {
+      gx_[k] = rdx_[k];
+      if (dims_.nu[k] > 0) gu_[k] = rdu_[k];
+      rowRho_[k].setZero();
+      for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
+        const Side& sd = sides_[static_cast<std::size_t>(i)];
+        double rho = -rp_(i) - rc1_(i) / lam_(i);
+        if (sd.soft >= 0) {
+          rhos_(i) = rs_(i) + rc2_(i) / s_(i);
+          rho += rhos_(i) / zeta_(i);
+        }
+        rhot_(i) = rho;
+        const double c = sd.sign * d_(i) * rho;
+        if (sd.kind == Side::state_box) {
+          gx_[k](sd.index) -= c;
+        } else if (sd.kind == Side::input_box) {
+          gu_[k](sd.index) -= c;
+        } else {
+          rowRho_[k](sd.index) += c;
+        }
+      }
+      scatterRows(k, rowRho_[k], -1.0, gx_[k], gu_[k]);
+    }
+
+    // Backward sweep of the linear term.
+    p_[N_] = gx_[N_];
+    for (int k = N_ - 1; k >= 0; --k) {
+      auto& phat = phat_[k];
+      phat = p_[k + 1];
+      phat.noalias() -= P_[k + 1] * req_[k];  // e_k = -req_k
+      auto& v = v_[k];
+      v = gu_[k];
+      sparseTransposeTimes(Bnz_[k], phat, v);
+      L_[k].template triangularView<Eigen::Lower>().solveInPlace(v);
+      if (k > 0) {
+        p_[k] = gx_[k];
+        sparseTransposeTimes(Anz_[k], phat, p_[k]);
+        p_[k].noalias() -= W_[k].transpose() * v;
+      }
+    }
+    // Forward rollout.
+    dx_[0].setZero();
+    for (int k = 0; k < N_; ++k) {
+      auto& du = du_[k];
+      du = v_[k];
+      if (k > 0) du.noalias() += W_[k] * dx_[k];
+      L_[k].template triangularView<Eigen::Lower>().transpose().solveInPlace(du);
+      du = -du;
+      auto& dxn = dx_[k + 1];
+      dxn = -req_[k];
+      sparseTimes(Anz_[k], dx_[k], dxn);
+      sparseTimes(Bnz_[k], du, dxn);
+      dpi_[k] = p_[k + 1];
+      dpi_[k].noalias() += P_[k + 1] * dxn;
+    }
+    // Inequality steps.
+    for (int k = 0; k <= N_; ++k) {
+      computeRowValues(k, true);
+      for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
+        const Side& sd = sides_[static_cast<std::size_t>(i)];
+        const double adw = sd.sign * sideValue(sd, k, true);
+        dlam_(i) = d_(i) * (rhot_(i) - adw);
+        if (sd.soft >= 0) {
+          ds_(i) = (dlam_(i) - rhos_(i)) / zeta_(i);
+          dnu_(i) = (-rc2_(i) - nu_(i) * ds_(i)) / s_(i);
+        } else {
+          ds_(i) = 0.0;
+          dnu_(i) = 0.0;
+        }
+        dt_(i) = (-rc1_(i) - t_(i) * dlam_(i)) / lam_(i);
+      }
+    }
+  }
+
+  double maxStep() const {
+    double alpha = 1.0;
+    auto limit = [&alpha](double value, double step) {
+      if (step < 0.0) alpha = std::min(alpha, -value / step);
+    };
+    for (int i = 0; i < m_; ++i) {
+      limit(t_(i), dt_(i));
+      limit(lam_(i), dlam_(i));
+      if (sides_[static_cast<std::size_t>(i)].soft >= 0) {
+        limit(s_(i), ds_(i));
+        limit(nu_(i), dnu_(i));
+      }
+    }
+    return alpha;
+  }
+
+  void takeStep(double alpha) {
+    for (int k = 0; k <= N_; ++k) {
+      if (k > 0) x_[k] += alpha * dx_[k];
+      if (dims_.nu[k] > 0) u_[k] += alpha * du_[k];
+      if (k < N_) pi_[k] += alpha * dpi_[k];
+    }
+    for (int i = 0; i < m_; ++i) {
+      t_(i) += alpha * dt_(i);
+      lam_(i) += alpha * dlam_(i);
+      if (sides_[static_cast<std::size_t>(i)].soft >= 0) {
+        s_(i) += alpha * ds_(i);
+        nu_(i) += alpha * dnu_(i);
+      }
+    }
+  }
+
+  // ---------------------------------------------------------------- output
+  void writeSolution(OcpQpSolution& sol) const {
+    for (int k = 0; k <= N_; ++k) {
+      sol.x[k] = x_[k];
+      if (dims_.nu[k] > 0) sol.u[k] = u_[k];
+      if (k < N_) sol.pi[k] = pi_[k];
+      sol.lam_lbx[k].setZero();
+      sol.lam_ubx[k].setZero();
+      sol.lam_lbu[k].setZero();
+      sol.lam_ubu[k].setZero();
+      sol.lam_lg[k].setZero();
+      sol.lam_ug[k].setZero();
+      sol.sl[k].setZero();
+      sol.su[k].setZero();
+      sol.nu_sl[k].setZero();
+      sol.nu_su[k].setZero();
+      for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
+        const Side& sd = sides_[static_cast<std::size_t>(i)];
+        const bool lower = sd.sign > 0;
+        switch (sd.kind) {
+          case Side::state_box:
+            (lower ? sol.lam_lbx : sol.lam_ubx)[k](sd.slot) = lam_(i);
+            break;
+          case Side::input_box:
+            (lower ? sol.lam_lbu : sol.lam_ubu)[k](sd.slot) = lam_(i);
+            break;
+          default:
+            (lower ? sol.lam_lg : sol.lam_ug)[k](sd.slot) = lam_(i);
+            if (sd.soft >= 0) {
+              (lower ? sol.sl : sol.su)[k](sd.soft) = s_(i);
+              (lower ? sol.nu_sl : sol.nu_su)[k](sd.soft) = nu_(i);
+            }
+        }
+      }
+    }
+  }
+
+  OcpQpDims dims_;
+  int N_;
+  std::vector<MatXX> A_, Q_, Qt_, P_, PA_;
+  std::vector<MatXU> B_, PB_;
+  std::vector<MatUX> S_, St_, W_;
+  std::vector<MatUU> R_, Rt_, L_;
+  std::vector<VecX> b_, q_, x_, pi_, dx_, dpi_, rdx_, req_, gx_, p_, phat_;
+  std::vector<VecU> r_, u_, du_, rdu_, gu_, v_;
+  std::vector<std::vector<Nonzero>> Anz_, Bnz_, rowNz_;
+  std::vector<std::vector<int>> rowStart_, rowSoft_;
+  std::vector<Eigen::VectorXd> gval_, dg_, rowLam_, rowD_, rowRho_;
+  std::vector<Side> sides_;
+  std::vector<int> sideBegin_;
+  int m_ = 0;
+  int pairs_ = 0;
+  Eigen::VectorXd t_, lam_, s_, nu_, dt_, dlam_, ds_, dnu_;
+  Eigen::VectorXd rp_, rs_, d_, zeta_, rhot_, rhos_, rc1_, rc2_;
+  double res_stat_ = 0.0, res_eq_ = 0.0, res_ineq_ = 0.0, mu_ = 0.0;
+  double scaleStat_ = 1.0, scaleEq_ = 1.0, scaleIneq_ = 1.0, scalePrimal_ = 1.0;
+};
+
+}  // namespace
+}  // namespace detail
+
+namespace {
+
+bool isCmpccShape(const OcpQpDims& dims) {
+  for (int k = 0; k <= dims.N; ++k) {
+    if (dims.nx[k] != 12) return false;
+    if (dims.nu[k] != (k < dims.N ? 4 : 0)) return false;
+  }
+  return true;
+}
+
+bool sameDims(const OcpQpDims& a, const OcpQpDims& b) {
+  return a.N == b.N && a.nx == b.nx && a.nu == b.nu && a.nbx == b.nbx && a.nbu == b.nbu &&
+         a.ng == b.ng && a.ns == b.ns;
+}
+
+}  // namespace
+
+IpmWorkspace::IpmWorkspace(const OcpQpDims& dims) : dims_(dims) {
+  dims_.validate();
+  fixed_size_ = isCmpccShape(dims_);
+  if (fixed_size_) {
+    kernel_ = std::make_unique<detail::IpmKernel<12, 4>>(dims_);
+  } else {
+    kernel_ = std::make_unique<detail::IpmKernel<Eigen::Dynamic, Eigen::Dynamic>>(dims_);
+  }
+}
+
+IpmWorkspace::~IpmWorkspace() = default;
+IpmWorkspace::IpmWorkspace(IpmWorkspace&&) noexcept = default;
+IpmWorkspace& IpmWorkspace::operator=(IpmWorkspace&&) noexcept = default;
+
+IpmInfo solveOcpQp(const OcpQp& qp, const IpmSettings& settings, IpmWorkspace& workspace,
+                   OcpQpSolution& solution) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!sameDims(qp.dims, workspace.dims_)) {
+    throw std::invalid_argument("solveOcpQp: problem dims differ from the workspace dims");
+  }
+  if (!sameDims(solution.dims, workspace.dims_)) {
+    throw std::invalid_argument("solveOcpQp: solution dims differ from the workspace dims");
+  }
+  IpmInfo info;
+  workspace.kernel_->solve(qp, settings, solution, info);
+  info.solve_time_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  return info;
+}
+
+IpmSolver::IpmSolver(const OcpQpDims& dims, const IpmSettings& settings)
+    : settings_(settings), workspace_(dims) {
+  settings_.validate();
+}
+
+const IpmInfo& IpmSolver::solve(const OcpQp& qp, OcpQpSolution& solution) {
+  info_ = solveOcpQp(qp, settings_, workspace_, solution);
+  return info_;
+}
+
+void IpmSolver::setSettings(const IpmSettings& settings) {
+  settings.validate();
+  settings_ = settings;
+}
+
+}  // namespace cmpcc

@@ -1,0 +1,104 @@
+#include "cmpcc/sim/odometry.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace cmpcc::sim {
+namespace {
+
+// Absorbs the rounding of accumulated simulation time against the k / rate schedule.
+constexpr double kTimeTolerance = 1e-9;
+
+void requireNonNegative(const char* name, double value) {
+  if (!std::isfinite(value) || value < 0.0) {
+    std::ostringstream message;
+    message << "OdometrySettings." << name << " must be finite and >= 0, got " << value;
+    throw std::invalid_argument(message.str());
+  }
+}
+
+}  // namespace
+
+void OdometrySettings::validate() const {
+  if (!std::isfinite(rate) || rate <= 0.0) {
+    std::ostringstream message;
+    message << "OdometrySettings.rate must be finite and > 0 Hz, got " << rate;
+    throw std::invalid_argument(message.str());
+  }
+  requireNonNegative("delay", delay);
+  requireNonNegative("position_noise_std", position_noise_std);
+  requireNonNegative("velocity_noise_std", velocity_noise_std);
+  requireNonNegative("attitude_noise_std", attitude_noise_std);
+  requireNonNegative("angular_velocity_noise_std", angular_velocity_noise_std);
+}
+
+Odometry::Odometry(const OdometrySettings& settings, double start_time,
+                   const QuadrotorState& initial)
+    : settings_(settings), sampler_(settings.seed), start_time_(start_time) {
+  settings_.validate();
+  // Pending stamps lie within one delay and are at least half a period apart (one per update,
+  // at most one per due time), hence this capacity.
+  const double pending = std::ceil(settings_.delay * settings_.rate);
+  pending_.resize(2 * static_cast<std::size_t>(pending) + 2);
+  latest_.stamp = start_time;
+  latest_.position = initial.position;
+  latest_.velocity = initial.velocity;
+  latest_.attitude = initial.attitude;
+  latest_.angular_velocity = initial.angular_velocity;
+}
+
+OdometrySample Odometry::measure(double time, const QuadrotorState& truth) {
+  OdometrySample sample;
+  sample.stamp = time;
+  sample.position = truth.position;
+  sample.velocity = truth.velocity;
+  sample.attitude = truth.attitude;
+  sample.angular_velocity = truth.angular_velocity;
+  // Every noise draw happens whatever the std, so changing one std leaves the others' sequences.
+  for (int i = 0; i < 3; ++i)
+    sample.position[i] += settings_.position_noise_std * sampler_.standard();
+  for (int i = 0; i < 3; ++i)
+    sample.velocity[i] += settings_.velocity_noise_std * sampler_.standard();
+  Eigen::Vector3d tilt;
+  for (int i = 0; i < 3; ++i) tilt[i] = settings_.attitude_noise_std * sampler_.standard();
+  for (int i = 0; i < 3; ++i) {
+    sample.angular_velocity[i] += settings_.angular_velocity_noise_std * sampler_.standard();
+  }
+  const double angle = tilt.norm();
+  if (angle > 0.0) {
+    sample.attitude =
+        (truth.attitude * Eigen::Quaterniond(Eigen::AngleAxisd(angle, tilt / angle))).normalized();
+  }
+  return sample;
+}
+
+bool Odometry::update(double time, const QuadrotorState& truth) {
+  const double period = 1.0 / settings_.rate;
+  const double due = start_time_ + static_cast<double>(next_index_) * period;
+  if (time + kTimeTolerance >= due) {
+    const std::size_t capacity = pending_.size();
+    if (count_ == capacity) {  // only reachable with a step longer than the delay window
+      head_ = (head_ + 1) % capacity;
+      --count_;
+    }
+    pending_[(head_ + count_) % capacity] = measure(time, truth);
+    ++count_;
+    // Skip due times that this (long) step already covered: one sample per update at most.
+    next_index_ = static_cast<std::uint64_t>(
+                      std::floor((time + kTimeTolerance - start_time_) * settings_.rate)) +
+                  1;
+  }
+  bool published = false;
+  while (count_ > 0 && pending_[head_].stamp + settings_.delay <= time + kTimeTolerance) {
+    latest_ = pending_[head_];
+    head_ = (head_ + 1) % pending_.size();
+    --count_;
+    ++published_;
+    published = true;
+  }
+  return published;
+}
+
+}  // namespace cmpcc::sim

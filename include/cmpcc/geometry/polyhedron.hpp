@@ -8,7 +8,7 @@ namespace cmpcc {
 
 /// Face normals are stored one per row (unit length), offsets d_i alongside.
 /// Construction normalises each row; it does not remove redundant faces or check the interior:
-/// see geometry/polyhedron_builder.hpp for the cleaned, validated constructor.
+/// see geometry/polyhedron_cleanup.hpp for cleaning and validation.
 class Polyhedron {
  public:
   using Normals = Eigen::Matrix<double, Eigen::Dynamic, 3>;

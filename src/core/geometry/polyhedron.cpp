@@ -32,7 +32,13 @@ double Polyhedron::signedDistance(const Eigen::Vector3d& point) const {
   if (normals_.rows() == 0) {
     return -std::numeric_limits<double>::infinity();
   }
-  return (normals_ * point - offsets_).maxCoeff();
+  // A loop rather than an Eigen product expression: no temporary, so no allocation per call.
+  double worst = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index face = 0; face < normals_.rows(); ++face) {
+    const double violation = normals_.row(face).dot(point) - offsets_(face);
+    worst = violation > worst ? violation : worst;
+  }
+  return worst;
 }
 
 bool Polyhedron::contains(const Eigen::Vector3d& point, double tolerance) const {

@@ -1,0 +1,178 @@
+// Polygon tube: no heap allocation on the per-step path.
+//
+// This executable replaces the global operator new/delete with counting versions and, on glibc
+// without sanitizers, also interposes malloc and friends (Eigen allocates through malloc, not
+// operator new), then counts allocations made inside buildTube after set-up.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "cmpcc/geometry/corridor.hpp"
+#include "cmpcc/geometry/polygon_tube.hpp"
+#include "cmpcc/geometry/polyhedron.hpp"
+
+namespace {
+std::atomic<long> gAllocations{0};
+
+void* countedAllocate(std::size_t size) {
+  gAllocations.fetch_add(1, std::memory_order_relaxed);
+  void* pointer = std::malloc(size == 0 ? 1 : size);
+  if (pointer == nullptr) {
+    throw std::bad_alloc();
+  }
+  return pointer;
+}
+}  // namespace
+
+void* operator new(std::size_t size) { return countedAllocate(size); }
+void* operator new[](std::size_t size) { return countedAllocate(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  gAllocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(size == 0 ? 1 : size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  gAllocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(size == 0 ? 1 : size);
+}
+void operator delete(void* pointer) noexcept { std::free(pointer); }
+void operator delete[](void* pointer) noexcept { std::free(pointer); }
+void operator delete(void* pointer, std::size_t) noexcept { std::free(pointer); }
+void operator delete[](void* pointer, std::size_t) noexcept { std::free(pointer); }
+void operator delete(void* pointer, const std::nothrow_t&) noexcept { std::free(pointer); }
+void operator delete[](void* pointer, const std::nothrow_t&) noexcept { std::free(pointer); }
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer)
+#define CMPCC_TEST_SANITIZED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define CMPCC_TEST_SANITIZED 1
+#endif
+
+#if defined(__GLIBC__) && !defined(CMPCC_TEST_SANITIZED)
+#define CMPCC_TEST_COUNTS_MALLOC 1
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+void __libc_free(void* pointer);
+
+void* malloc(std::size_t size) {
+  gAllocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  gAllocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) {
+  gAllocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(pointer, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  gAllocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  gAllocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  gAllocations.fetch_add(1, std::memory_order_relaxed);
+  *out = __libc_memalign(alignment, size);
+  return *out == nullptr ? 12 /* ENOMEM */ : 0;
+}
+void free(void* pointer) { __libc_free(pointer); }
+}
+#endif
+
+namespace cmpcc {
+namespace {
+
+// A box [x0, x0 + 1.5] x [-w, w]^2 with its vertical edges chamfered: 10 faces.
+Polyhedron chamferedBox(double x0, double w) {
+  Polyhedron::Normals normals(10, 3);
+  Eigen::VectorXd offsets(10);
+  normals << -1, 0, 0, 1, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, -1, 0, 0, 1, 1, 1, 0, 1, -1, 0, -1, 1, 0,
+      -1, -1, 0;
+  offsets << -x0, x0 + 1.5, w, w, w, w, 0, 0, 0, 0;
+  for (int k = 6; k < 10; ++k) {
+    const Eigen::Vector3d n = normals.row(k).transpose().normalized();
+    normals.row(k) = n.transpose();
+    // Through the point (centre-x +- 0.65, +-0.9 w): cuts the vertical edges.
+    offsets(k) = n.dot(Eigen::Vector3d(x0 + 0.75 + 0.65 * normals(k, 0) / std::abs(normals(k, 0)),
+                                       0.9 * w * normals(k, 1) / std::abs(normals(k, 1)), 0));
+  }
+  return Polyhedron(normals, offsets);
+}
+
+TEST(PolygonTubeAllocation, CounterSeesAllocations) {
+  const long before = gAllocations.load();
+  std::vector<double>* vector = new std::vector<double>(100, 1.0);
+  delete vector;
+  EXPECT_GE(gAllocations.load() - before, 2);
+#ifdef CMPCC_TEST_COUNTS_MALLOC
+  const long beforeEigen = gAllocations.load();
+  {
+    Eigen::VectorXd dynamic = Eigen::VectorXd::Ones(100);
+    EXPECT_EQ(dynamic.sum(), 100.0);
+  }
+  EXPECT_GE(gAllocations.load() - beforeEigen, 1);
+#endif
+}
+
+TEST(PolygonTubeAllocation, BuildTubeDoesNotAllocateAfterSetUp) {
+  std::vector<Polyhedron> polyhedra;
+  for (int i = 0; i < 30; ++i) {
+    polyhedra.push_back(chamferedBox(i, 1.0 + 0.25 * (i % 3)));
+  }
+  const Corridor corridor(polyhedra);
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector3d> tangents;
+  for (int k = 0; k < 200; ++k) {
+    points.emplace_back(0.15 * k, 0.3 * std::sin(0.1 * k), 0.2 * std::cos(0.07 * k));
+    tangents.emplace_back(1.0, 0.4 * std::cos(0.05 * k), 0.3 * std::sin(0.03 * k));
+  }
+  points.emplace_back(-3.0, 0.0, 0.0);  // outside every polyhedron
+  tangents.emplace_back(0.0, 1.0, 0.0);
+  points.emplace_back(1.0, 0.0, 0.0);
+  tangents.emplace_back(0.0, 0.0, 0.0);  // zero tangent
+  TubeSettings noFallback;
+  noFallback.fallbackToNearest = false;
+  TubeSettings wrapping;
+  wrapping.wrapWindow = true;
+  const Corridor empty;
+  PolygonTube tube;
+  long ok = 0;
+  long outside = 0;
+
+  const long before = gAllocations.load();
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const int hint = static_cast<int>(points[k].x());
+    ok += buildTube(corridor, points[k], tangents[k], tube) == TubeStatus::kOk;
+    ok +=
+        buildTube(corridor, points[k], tangents[k], tube, TubeSettings(), hint) == TubeStatus::kOk;
+    ok += buildTube(corridor, points[k], tangents[k], tube, wrapping, 29 - hint) == TubeStatus::kOk;
+    outside +=
+        buildTube(corridor, points[k], tangents[k], tube, noFallback, hint) == TubeStatus::kOutside;
+    ok += buildTube(corridor.polyhedron(k % 30), points[k], tangents[k], tube) == TubeStatus::kOk;
+    buildTube(empty, points[k], tangents[k], tube);
+  }
+  const long allocations = gAllocations.load() - before;
+
+  EXPECT_EQ(allocations, 0);
+  // The measured region exercised the intended paths.
+  EXPECT_GT(ok, 600);
+  EXPECT_EQ(outside, 1);
+}
+
+}  // namespace
+}  // namespace cmpcc

@@ -29,7 +29,9 @@ enum class TrajectoryTopology {
 };
 
 /// Piecewise polynomial reference p(t) over [start_time, start_time + sum(durations)].
-/// Evaluation is exact (Horner on the stored coefficients) and allocation-free.
+/// Evaluation is exact (Horner on the stored coefficients) and allocation-free; pieces are found
+/// by binary search over the breakpoints. For a closed lap, evaluation is continuous in p, p', p''
+/// across the seam (checked at construction); p''' may jump there and at any breakpoint.
 class Trajectory {
  public:
   /// Throws std::invalid_argument on no segments, a non-positive or non-finite duration,
@@ -43,7 +45,8 @@ class Trajectory {
   bool isClosed() const { return topology_ == TrajectoryTopology::closed; }
   TrajectoryTopology topology() const { return topology_; }
 
-  /// Maps any t into [start, end]: modulo the lap for closed, clamped for open.
+  /// Maps any t into [start, end]: modulo the lap for closed (result in [start, end)), clamped
+  /// for open. A NaN stays NaN.
   double normalizeTime(double t) const;
 
   Eigen::Vector3d position(double t) const;
@@ -52,12 +55,21 @@ class Trajectory {
   Eigen::Vector3d jerk(double t) const;
   TrajectorySample evaluate(double t) const;
 
+  /// Index of the piece that evaluates normalizeTime(t): binary search over the breakpoints,
+  /// O(log n). A time exactly on breakpoint k belongs to piece k; the end time of an open
+  /// trajectory belongs to the last piece.
+  std::size_t segmentIndex(double t) const;
+
   std::size_t segmentCount() const { return segments_.size(); }
   const PolynomialSegment& segment(std::size_t index) const { return segments_[index]; }
   /// Absolute start time of each segment, plus the end time (size segmentCount() + 1).
   const std::vector<double>& breakpoints() const { return breakpoints_; }
 
  private:
+  /// p and its derivatives up to kOrder at t (normalised first); out[j] = d^j p / dt^j.
+  template <int kOrder>
+  void derivativesAt(double t, Eigen::Vector3d (&out)[kOrder + 1]) const;
+
   double start_time_;
   double end_time_;
   TrajectoryTopology topology_;

@@ -2,3 +2,27 @@
 # files there are embedded into the library at build time so that a report needs no files at run
 # time. Owned by the report work; see docs/report.md.
 cmpcc_add_layer(cmpcc_report report nlohmann_json::nlohmann_json)
+
+# The embedding step runs on every build (cheap: it compares the bundle's hashes with a stamp) so
+# that a bundle built, rebuilt or removed after configuring is picked up without re-configuring.
+# Without report/dist the library still builds and writeReport() says how to build the bundle.
+set(CMPCC_REPORT_BUNDLE_CPP ${PROJECT_BINARY_DIR}/generated/report_bundle_data.cpp)
+set(cmpcc_report_bundle_args
+  -DSCRIPT=${PROJECT_SOURCE_DIR}/report/dist/report.js
+  -DSTYLE=${PROJECT_SOURCE_DIR}/report/dist/report.css
+  -DOUTPUT=${CMPCC_REPORT_BUNDLE_CPP}
+  -P ${CMAKE_CURRENT_LIST_DIR}/embed_report_bundle.cmake)
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/generated)
+execute_process(COMMAND ${CMAKE_COMMAND} ${cmpcc_report_bundle_args} RESULT_VARIABLE cmpcc_report_bundle_result)
+if(NOT cmpcc_report_bundle_result EQUAL 0)
+  message(FATAL_ERROR "embedding report/dist failed")
+endif()
+if(NOT EXISTS ${PROJECT_SOURCE_DIR}/report/dist/report.js)
+  message(STATUS "report bundle not built (report/dist missing): `cmpcc report` will ask for scripts/setup.sh")
+endif()
+add_custom_target(cmpcc_report_bundle
+  COMMAND ${CMAKE_COMMAND} ${cmpcc_report_bundle_args}
+  BYPRODUCTS ${CMPCC_REPORT_BUNDLE_CPP}
+  VERBATIM)
+target_sources(cmpcc_report PRIVATE ${CMPCC_REPORT_BUNDLE_CPP})
+add_dependencies(cmpcc_report cmpcc_report_bundle)

@@ -5,4 +5,6 @@
 
 #include <CLI/CLI.hpp>
 
-namespace cmpcc::cli {}  // namespace cmpcc::cli
+namespace cmpcc::cli {
+void addReportCommand(CLI::App& app, int& exit_code);
+}  // namespace cmpcc::cli

@@ -7,6 +7,7 @@ int main(int argc, char** argv) {
   CLI::App app{"cmpcc: corridor-based model predictive contouring control for drones"};
   app.require_subcommand(1);
   int exit_code = 0;
+  cmpcc::cli::addReportCommand(app, exit_code);
   app.add_subcommand("version", "print the version")->callback([] {
     std::cout << "cmpcc 0.1.0\n";
   });

@@ -1,0 +1,194 @@
+// Reading the embedded run data and the small numeric helpers shared by the 3D view and the plots.
+// The data layout is specified in docs/report.md (report_data.json, format version 1).
+
+export const COLORS = {
+  reference: '#1f77b4',
+  cmpcc: '#d62728',
+  undisturbed: '#c440c4',
+  tracking: '#2ca02c',
+  corridor: '#8c8c8c',
+  tube: '#9467bd',
+  horizon: '#7a1010',
+  impulse: '#ff7f0e',
+  fan: '#17becf',
+};
+const EXTRA_COLORS = ['#8c564b', '#bcbd22', '#7f7f7f', '#e377c2'];
+
+/** Reads the JSON that the C++ writer put in <script type="application/json" id="cmpcc-report-data">. */
+export function readEmbeddedData(doc) {
+  const element = doc.getElementById('cmpcc-report-data');
+  if (!element) throw new Error('report data element #cmpcc-report-data is missing');
+  return JSON.parse(element.textContent);
+}
+
+/** Controllers in a stable order: cmpcc first, tracking second, then the rest as written. */
+export function controllerEntries(data) {
+  const controllers = data.controllers || {};
+  const names = Object.keys(controllers);
+  const rank = (name) => (name === 'cmpcc' ? 0 : name === 'tracking' ? 1 : 2);
+  names.sort((a, b) => rank(a) - rank(b));
+  let extra = 0;
+  return names.map((name) => {
+    const c = controllers[name];
+    const color = COLORS[name] || EXTRA_COLORS[extra++ % EXTRA_COLORS.length];
+    const label = c.label || (name === 'cmpcc' ? 'CMPCC' : name === 'tracking' ? 'Tracking baseline' : name);
+    return { name, label, color, series: withSpeed(c.series), plans: c.plans || null };
+  });
+}
+
+// Speed is optional in the data: derive it from the velocity, or else from the positions.
+function withSpeed(series) {
+  if (Array.isArray(series.speed)) return series;
+  const n = series.time.length;
+  const speed = new Array(n);
+  if (Array.isArray(series.vx)) {
+    for (let i = 0; i < n; ++i) speed[i] = Math.hypot(series.vx[i], series.vy[i], series.vz[i]);
+  } else {
+    for (let i = 0; i < n; ++i) {
+      const a = Math.max(0, i - 1);
+      const b = Math.min(n - 1, i + 1);
+      const dt = series.time[b] - series.time[a];
+      speed[i] = dt > 0
+        ? Math.hypot(series.x[b] - series.x[a], series.y[b] - series.y[a], series.z[b] - series.z[a]) / dt
+        : 0;
+    }
+  }
+  return { ...series, speed };
+}
+
+/** Index i with times[i] <= t < times[i+1] (clamped to the ends); times non-decreasing. */
+export function lowerIndex(times, t) {
+  let lo = 0;
+  let hi = times.length - 1;
+  if (hi <= 0 || t <= times[0]) return 0;
+  if (t >= times[hi]) return hi;
+  while (hi - lo > 1) {
+    const mid = (lo + hi) >> 1;
+    if (times[mid] <= t) lo = mid;
+    else hi = mid;
+  }
+  return lo;
+}
+
+/** Position (linear) and attitude (normalised lerp, sign-aligned) of a series at flight time t. */
+export function poseAt(series, t) {
+  const times = series.time;
+  const i = lowerIndex(times, t);
+  const j = Math.min(times.length - 1, i + 1);
+  const span = times[j] - times[i];
+  const s = span > 0 ? Math.min(1, Math.max(0, (t - times[i]) / span)) : 0;
+  const lerp = (key) => series[key][i] + (series[key][j] - series[key][i]) * s;
+  const position = [lerp('x'), lerp('y'), lerp('z')];
+  let quaternion = [1, 0, 0, 0];
+  if (Array.isArray(series.qw)) {
+    const a = [series.qw[i], series.qx[i], series.qy[i], series.qz[i]];
+    let b = [series.qw[j], series.qx[j], series.qy[j], series.qz[j]];
+    if (a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] < 0) b = b.map((v) => -v);
+    const q = a.map((v, k) => v + (b[k] - v) * s);
+    const n = Math.hypot(...q) || 1;
+    quaternion = q.map((v) => v / n);
+  }
+  return { position, quaternion, index: i };
+}
+
+/** Flattens nested objects into "a.b.c" keys; arrays and scalars are leaves. */
+export function flatten(object, prefix = '', out = []) {
+  for (const [key, value] of Object.entries(object)) {
+    const path = prefix ? `${prefix}.${key}` : key;
+    if (value !== null && typeof value === 'object' && !Array.isArray(value)) flatten(value, path, out);
+    else out.push([path, value]);
+  }
+  return out;
+}
+
+/** The text a metrics cell shows: numbers exactly as JSON has them (shortest round-trip form). */
+export function formatValue(value) {
+  if (value === undefined) return '';
+  if (typeof value === 'string') return value;
+  return JSON.stringify(value);
+}
+
+/** Intervals [t0, t1] where flag is 1, from a sampled 0/1 series. */
+export function flagIntervals(times, flags) {
+  const intervals = [];
+  let start = null;
+  for (let i = 0; i < times.length; ++i) {
+    if (flags[i] && start === null) start = times[i];
+    if (!flags[i] && start !== null) {
+      intervals.push([start, times[i]]);
+      start = null;
+    }
+  }
+  if (start !== null) intervals.push([start, times[times.length - 1]]);
+  return intervals;
+}
+
+/** Latest flight time over all controllers (the slider's end). */
+export function endTime(controllers) {
+  let end = 0;
+  for (const c of controllers) end = Math.max(end, c.series.time[c.series.time.length - 1] || 0);
+  return end;
+}
+
+/** 2-D convex hull (Andrew's monotone chain) of [x, y] points, counter-clockwise. */
+export function convexHull(points) {
+  const p = points.slice().sort((a, b) => a[0] - b[0] || a[1] - b[1]);
+  if (p.length < 3) return p;
+  const cross = (o, a, b) => (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  const lower = [];
+  for (const q of p) {
+    while (lower.length >= 2 && cross(lower[lower.length - 2], lower[lower.length - 1], q) <= 0) lower.pop();
+    lower.push(q);
+  }
+  const upper = [];
+  for (let i = p.length - 1; i >= 0; --i) {
+    const q = p[i];
+    while (upper.length >= 2 && cross(upper[upper.length - 2], upper[upper.length - 1], q) <= 0) upper.pop();
+    upper.push(q);
+  }
+  upper.pop();
+  lower.pop();
+  return lower.concat(upper);
+}
+
+/** Outline points (x, y) of a fan region seen from above. */
+export function fanFootprint(fan) {
+  if (fan.shape === 'cylinder') {
+    const points = [];
+    for (const end of [fan.center, [fan.center[0] + fan.axis[0], fan.center[1] + fan.axis[1], fan.center[2] + fan.axis[2]]]) {
+      const axis = unitVector(fan.axis);
+      const [u, v] = perpendicularBasis(axis);
+      for (let k = 0; k < 24; ++k) {
+        const a = (2 * Math.PI * k) / 24;
+        points.push([
+          end[0] + fan.radius * (Math.cos(a) * u[0] + Math.sin(a) * v[0]),
+          end[1] + fan.radius * (Math.cos(a) * u[1] + Math.sin(a) * v[1]),
+        ]);
+      }
+    }
+    return convexHull(points);
+  }
+  return [
+    [fan.min[0], fan.min[1]],
+    [fan.max[0], fan.min[1]],
+    [fan.max[0], fan.max[1]],
+    [fan.min[0], fan.max[1]],
+  ];
+}
+
+export function unitVector(v) {
+  const n = Math.hypot(v[0], v[1], v[2]);
+  return n > 0 ? [v[0] / n, v[1] / n, v[2] / n] : [0, 0, 1];
+}
+
+/** Two unit vectors completing `axis` (unit) to a right-handed orthonormal basis. */
+export function perpendicularBasis(axis) {
+  const helper = Math.abs(axis[2]) < 0.9 ? [0, 0, 1] : [1, 0, 0];
+  const u = unitVector([
+    helper[1] * axis[2] - helper[2] * axis[1],
+    helper[2] * axis[0] - helper[0] * axis[2],
+    helper[0] * axis[1] - helper[1] * axis[0],
+  ]);
+  const v = [axis[1] * u[2] - axis[2] * u[1], axis[2] * u[0] - axis[0] * u[2], axis[0] * u[1] - axis[1] * u[0]];
+  return [u, v];
+}

@@ -1,0 +1,321 @@
+// The 3D view: corridor, reference, flown paths, drones, the current plan and its polygon tubes,
+// and the disturbances. World frame z up, metres. Renders on demand (controls or time change).
+
+import * as THREE from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { COLORS, lowerIndex, poseAt, unitVector, perpendicularBasis } from './data.js';
+
+function webglAvailable() {
+  try {
+    const canvas = document.createElement('canvas');
+    return !!(window.WebGLRenderingContext && (canvas.getContext('webgl2') || canvas.getContext('webgl')));
+  } catch (error) {
+    return false;
+  }
+}
+
+function lineFrom(xs, ys, zs, material) {
+  const n = xs.length;
+  const positions = new Float32Array(3 * n);
+  for (let i = 0; i < n; ++i) {
+    positions[3 * i] = xs[i];
+    positions[3 * i + 1] = ys[i];
+    positions[3 * i + 2] = zs[i];
+  }
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+  return new THREE.Line(geometry, material);
+}
+
+// All corridor faces in one translucent mesh (fan triangulation of each convex face) plus one
+// set of edges, so that a corridor of hundreds of polyhedra is still two draw calls.
+function corridorObjects(corridor) {
+  const triangles = [];
+  const edges = [];
+  for (const polyhedron of corridor) {
+    for (const face of polyhedron) {
+      const k = face.length / 3;
+      for (let i = 1; i + 1 < k; ++i) {
+        triangles.push(face[0], face[1], face[2], face[3 * i], face[3 * i + 1], face[3 * i + 2],
+          face[3 * i + 3], face[3 * i + 4], face[3 * i + 5]);
+      }
+      for (let i = 0; i < k; ++i) {
+        const j = (i + 1) % k;
+        edges.push(face[3 * i], face[3 * i + 1], face[3 * i + 2], face[3 * j], face[3 * j + 1], face[3 * j + 2]);
+      }
+    }
+  }
+  const group = new THREE.Group();
+  const faces = new THREE.BufferGeometry();
+  faces.setAttribute('position', new THREE.Float32BufferAttribute(triangles, 3));
+  group.add(new THREE.Mesh(faces, new THREE.MeshBasicMaterial({
+    color: COLORS.corridor, transparent: true, opacity: 0.08, side: THREE.DoubleSide, depthWrite: false,
+  })));
+  const lines = new THREE.BufferGeometry();
+  lines.setAttribute('position', new THREE.Float32BufferAttribute(edges, 3));
+  group.add(new THREE.LineSegments(lines, new THREE.LineBasicMaterial({ color: COLORS.corridor, transparent: true, opacity: 0.35 })));
+  return group;
+}
+
+// A quadrotor of 0.4 m span: two arms, four rotor discs and a nose marker along body +x.
+function droneModel(color) {
+  const group = new THREE.Group();
+  const body = new THREE.MeshLambertMaterial({ color });
+  const dark = new THREE.MeshLambertMaterial({ color: 0x333333 });
+  const armGeometry = new THREE.BoxGeometry(0.4, 0.03, 0.02);
+  for (const angle of [Math.PI / 4, -Math.PI / 4]) {
+    const arm = new THREE.Mesh(armGeometry, body);
+    arm.rotation.z = angle;
+    group.add(arm);
+  }
+  const rotorGeometry = new THREE.CylinderGeometry(0.07, 0.07, 0.01, 20);
+  for (let k = 0; k < 4; ++k) {
+    const a = Math.PI / 4 + (k * Math.PI) / 2;
+    const rotor = new THREE.Mesh(rotorGeometry, dark);
+    rotor.rotation.x = Math.PI / 2;  // cylinder axis (y) onto body z
+    rotor.position.set(0.14 * Math.cos(a), 0.14 * Math.sin(a), 0.02);
+    group.add(rotor);
+  }
+  const hub = new THREE.Mesh(new THREE.BoxGeometry(0.09, 0.07, 0.05), body);
+  group.add(hub);
+  const nose = new THREE.Mesh(new THREE.ConeGeometry(0.025, 0.08, 12), body);
+  nose.rotation.z = -Math.PI / 2;  // cone axis (y) onto body +x
+  nose.position.set(0.09, 0, 0);
+  group.add(nose);
+  return group;
+}
+
+function arrow(from, direction, length, color) {
+  const d = new THREE.Vector3(...unitVector(direction));
+  return new THREE.ArrowHelper(d, new THREE.Vector3(...from), length, color, Math.min(0.25, 0.3 * length), 0.1);
+}
+
+function disturbanceObjects(disturbances, bounds) {
+  const group = new THREE.Group();
+  const impulses = [];
+  for (const hit of disturbances.impulses || []) {
+    const direction = unitVector(hit.force);
+    const length = 1.0;
+    const tail = hit.point.map((v, a) => v - direction[a] * length);
+    const marker = new THREE.Group();
+    marker.add(arrow(tail, direction, length, COLORS.impulse));
+    const dot = new THREE.Mesh(new THREE.SphereGeometry(0.06, 16, 12), new THREE.MeshBasicMaterial({ color: COLORS.impulse }));
+    dot.position.set(...hit.point);
+    marker.add(dot);
+    group.add(marker);
+    impulses.push({ hit, marker });
+  }
+  for (const fan of disturbances.fans || []) {
+    const material = new THREE.MeshBasicMaterial({ color: COLORS.fan, transparent: true, opacity: 0.1, depthWrite: false, side: THREE.DoubleSide });
+    const edgeMaterial = new THREE.LineBasicMaterial({ color: COLORS.fan });
+    let geometry;
+    let center;
+    if (fan.shape === 'cylinder') {
+      const axis = new THREE.Vector3(...fan.axis);
+      geometry = new THREE.CylinderGeometry(fan.radius, fan.radius, axis.length(), 24, 1, true);
+      center = new THREE.Vector3(...fan.center).addScaledVector(axis, 0.5);
+      const mesh = new THREE.Mesh(geometry, material);
+      mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), axis.clone().normalize());
+      mesh.position.copy(center);
+      group.add(mesh);
+      const edges = new THREE.LineSegments(new THREE.EdgesGeometry(geometry), edgeMaterial);
+      edges.quaternion.copy(mesh.quaternion);
+      edges.position.copy(center);
+      group.add(edges);
+    } else {
+      const size = fan.max.map((v, a) => v - fan.min[a]);
+      geometry = new THREE.BoxGeometry(...size);
+      center = new THREE.Vector3(...fan.min.map((v, a) => v + size[a] / 2));
+      const mesh = new THREE.Mesh(geometry, material);
+      mesh.position.copy(center);
+      group.add(mesh);
+      const edges = new THREE.LineSegments(new THREE.EdgesGeometry(geometry), edgeMaterial);
+      edges.position.copy(center);
+      group.add(edges);
+    }
+    // Wind arrows through the region's centre and two offsets across it.
+    const wind = unitVector(fan.wind);
+    const [u, v] = perpendicularBasis(wind);
+    const reach = fan.shape === 'cylinder' ? fan.radius : 0.25 * Math.min(...fan.max.map((m, a) => m - fan.min[a]));
+    for (const [a, b] of [[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1]]) {
+      const start = [0, 1, 2].map((k) => center.getComponent(k) + reach * (a * u[k] + b * v[k]) - 0.5 * wind[k]);
+      group.add(arrow(start, wind, 1.0, COLORS.fan));
+    }
+  }
+  if (Array.isArray(disturbances.wind) && Math.hypot(...disturbances.wind) > 0) {
+    const corner = [bounds.min.x, bounds.max.y, bounds.max.z];
+    group.add(arrow(corner, disturbances.wind, 1.2, 0x555555));
+  }
+  return { group, impulses };
+}
+
+/**
+ * Builds the view in `container`. Returns null (after showing a message) when WebGL is missing.
+ * The returned object: setTime(t), dronePosition(name), render(), canvas.
+ */
+export function createScene(container, data, controllers) {
+  if (!webglAvailable()) {
+    const message = document.createElement('div');
+    message.className = 'webgl-missing';
+    message.textContent = '3D view unavailable: this browser could not start WebGL. The plots and metrics below are complete.';
+    container.appendChild(message);
+    return null;
+  }
+  let renderer;
+  try {
+    renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  } catch (error) {
+    const message = document.createElement('div');
+    message.className = 'webgl-missing';
+    message.textContent = `3D view unavailable: WebGL failed to start (${error.message}).`;
+    container.appendChild(message);
+    return null;
+  }
+  const canvas = renderer.domElement;
+  canvas.className = 'scene-canvas';
+  container.appendChild(canvas);
+  renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
+  renderer.setClearColor(0xffffff, 1);
+
+  const scene = new THREE.Scene();
+  scene.add(new THREE.AmbientLight(0xffffff, 1.6));
+  const sun = new THREE.DirectionalLight(0xffffff, 1.6);
+  sun.position.set(3, -4, 8);
+  scene.add(sun);
+
+  const ref = data.reference;
+  scene.add(lineFrom(ref.x, ref.y, ref.z, new THREE.LineBasicMaterial({ color: COLORS.reference })));
+  if (data.corridor && data.corridor.length) scene.add(corridorObjects(data.corridor));
+
+  const bounds = new THREE.Box3().setFromObject(scene);
+  for (const c of controllers) {
+    for (let i = 0; i < c.series.x.length; ++i) bounds.expandByPoint(new THREE.Vector3(c.series.x[i], c.series.y[i], c.series.z[i]));
+  }
+  const size = bounds.getSize(new THREE.Vector3());
+  const center = bounds.getCenter(new THREE.Vector3());
+
+  const ground = new THREE.GridHelper(Math.ceil(Math.max(size.x, size.y) + 2), Math.ceil(Math.max(size.x, size.y) + 2), 0xcccccc, 0xe6e6e6);
+  ground.rotation.x = Math.PI / 2;  // GridHelper lies in x-z; the world's ground is x-y
+  ground.position.set(Math.round(center.x), Math.round(center.y), 0);
+  scene.add(ground);
+  const axes = new THREE.AxesHelper(0.5);
+  scene.add(axes);
+
+  const disturbances = disturbanceObjects(data.disturbances || {}, bounds);
+  scene.add(disturbances.group);
+
+  const flights = controllers.map((c) => {
+    const s = c.series;
+    const ghost = lineFrom(s.x, s.y, s.z, new THREE.LineBasicMaterial({ color: c.color, transparent: true, opacity: 0.25 }));
+    const flown = lineFrom(s.x, s.y, s.z, new THREE.LineBasicMaterial({ color: c.color }));
+    const drone = droneModel(c.color);
+    scene.add(ghost, flown, drone);
+    return { c, flown, drone };
+  });
+
+  // The current plan: one line for the horizon, one LineSegments for all stage polygons, reused
+  // across plans (buffers sized for the largest plan).
+  const planned = controllers.find((c) => c.plans && c.plans.time.length);
+  let plan = null;
+  if (planned) {
+    const maxHorizon = Math.max(...planned.plans.horizon.map((h) => h.length));
+    const maxTube = Math.max(...planned.plans.tubes.map((stages) => stages.reduce((n, loop) => n + 2 * loop.length, 0)));
+    const horizonGeometry = new THREE.BufferGeometry();
+    horizonGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(Math.max(3, maxHorizon)), 3));
+    const tubeGeometry = new THREE.BufferGeometry();
+    tubeGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(Math.max(6, maxTube)), 3));
+    const horizon = new THREE.Line(horizonGeometry, new THREE.LineBasicMaterial({ color: COLORS.horizon }));
+    const horizonPoints = new THREE.Points(horizonGeometry, new THREE.PointsMaterial({ color: COLORS.horizon, size: 5, sizeAttenuation: false }));
+    const tubes = new THREE.LineSegments(tubeGeometry, new THREE.LineBasicMaterial({ color: COLORS.tube }));
+    for (const object of [horizon, horizonPoints, tubes]) object.frustumCulled = false;
+    scene.add(horizon, horizonPoints, tubes);
+    plan = { plans: planned.plans, horizonGeometry, tubeGeometry, shown: -1 };
+  }
+
+  const camera = new THREE.PerspectiveCamera(45, 16 / 9, 0.05, 500);
+  camera.up.set(0, 0, 1);
+  const distance = 1.3 * Math.max(size.x, size.y, size.z, 2);
+  camera.position.set(center.x - 0.6 * distance, center.y - 1.0 * distance, center.z + 0.8 * distance);
+  const controls = new OrbitControls(camera, canvas);
+  controls.target.copy(center);
+  controls.enableDamping = false;
+  controls.screenSpacePanning = true;
+  controls.update();
+
+  function resize() {
+    const width = Math.max(1, container.clientWidth);
+    const height = Math.max(1, Math.round(width * 0.56));
+    renderer.setSize(width, height, true);
+    camera.aspect = width / height;
+    camera.updateProjectionMatrix();
+  }
+  function render() {
+    renderer.render(scene, camera);
+  }
+  controls.addEventListener('change', render);
+  window.addEventListener('resize', () => {
+    resize();
+    render();
+  });
+
+  function showPlan(t) {
+    if (!plan) return;
+    const index = t < plan.plans.time[0] ? -1 : lowerIndex(plan.plans.time, t);
+    if (index === plan.shown) return;
+    plan.shown = index;
+    const horizon = index >= 0 ? plan.plans.horizon[index] : [];
+    const h = plan.horizonGeometry.attributes.position;
+    h.array.set(horizon);
+    h.needsUpdate = true;
+    plan.horizonGeometry.setDrawRange(0, horizon.length / 3);
+    const stages = index >= 0 ? plan.plans.tubes[index] : [];
+    const segments = plan.tubeGeometry.attributes.position;
+    let n = 0;
+    for (const loop of stages) {
+      const k = loop.length / 3;
+      for (let i = 0; i < k; ++i) {
+        const j = (i + 1) % k;
+        segments.array.set([loop[3 * i], loop[3 * i + 1], loop[3 * i + 2], loop[3 * j], loop[3 * j + 1], loop[3 * j + 2]], n);
+        n += 6;
+      }
+    }
+    segments.needsUpdate = true;
+    plan.tubeGeometry.setDrawRange(0, n / 3);
+  }
+
+  function setTime(t) {
+    for (const f of flights) {
+      const pose = poseAt(f.c.series, t);
+      f.drone.position.set(...pose.position);
+      const [w, x, y, z] = pose.quaternion;
+      f.drone.quaternion.set(x, y, z, w);
+      f.flown.geometry.setDrawRange(0, pose.index + 1);
+    }
+    for (const { hit, marker } of disturbances.impulses) {
+      // The hit's marker grows while the force acts and for a moment after.
+      const active = t >= hit.t && t <= hit.t + hit.duration + 0.5;
+      marker.children[1].scale.setScalar(active ? 2.2 : 1);
+    }
+    showPlan(t);
+    render();
+  }
+
+  resize();
+  return {
+    canvas,
+    setTime,
+    render,
+    dronePosition(name) {
+      const f = flights.find((g) => g.c.name === name);
+      return f ? f.drone.position.toArray() : null;
+    },
+    /** Pixel coordinates (CSS px, from the canvas' top-left) of a drone on screen. */
+    droneScreen(name) {
+      const f = flights.find((g) => g.c.name === name);
+      if (!f) return null;
+      const p = f.drone.position.clone().project(camera);
+      const rect = canvas.getBoundingClientRect();
+      return [((p.x + 1) / 2) * rect.width, ((1 - p.y) / 2) * rect.height];
+    },
+  };
+}

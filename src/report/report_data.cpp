@@ -1,0 +1,415 @@
+#include "cmpcc/report/report_data.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <vector>
+
+#include "cmpcc/io/load_error.hpp"
+
+namespace cmpcc::report {
+
+using nlohmann::json;
+
+void ReportLimits::validate() const {
+  if (max_series_samples < 2)
+    throw std::invalid_argument("ReportLimits.max_series_samples must be >= 2");
+  if (max_reference_samples < 2)
+    throw std::invalid_argument("ReportLimits.max_reference_samples must be >= 2");
+  if (max_plan_numbers == 0)
+    throw std::invalid_argument("ReportLimits.max_plan_numbers must be > 0");
+  if (significant_digits < 1 || significant_digits > 17) {
+    throw std::invalid_argument("ReportLimits.significant_digits must be in 1..17 (value: " +
+                                std::to_string(significant_digits) + ")");
+  }
+}
+
+namespace {
+
+// Field names of a controller's series (docs/report.md). Groups are all-or-none.
+const char* const kRequiredSeries[] = {"time",           "x",         "y",      "z",
+                                       "tracking_error", "clearance", "outside"};
+const std::vector<std::vector<const char*>> kOptionalSeriesGroups = {{"qw", "qx", "qy", "qz"},
+                                                                     {"vx", "vy", "vz"},
+                                                                     {"speed"},
+                                                                     {"ref_t"},
+                                                                     {"solve_us"},
+                                                                     {"iterations"}};
+
+std::string shortDump(const json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+std::string index(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+std::string dot(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+// Throws LoadError for one file; every check names the field path it looked at.
+class Checker {
+ public:
+  explicit Checker(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& message,
+                         const json* value = nullptr) const {
+    throw io::LoadError(file_, path, message, value ? shortDump(*value) : std::string());
+  }
+
+  const json& object(const json& value, const std::string& path) const {
+    if (!value.is_object()) fail(path, "expected an object", &value);
+    return value;
+  }
+  const json& member(const json& parent, const std::string& path, const std::string& key) const {
+    const auto it = parent.find(key);
+    if (it == parent.end()) fail(dot(path, key), "missing field");
+    return *it;
+  }
+  const json* optional(const json& parent, const std::string& key) const {
+    const auto it = parent.find(key);
+    return it == parent.end() ? nullptr : &*it;
+  }
+  double number(const json& value, const std::string& path) const {
+    if (!value.is_number()) fail(path, "expected a number", &value);
+    return value.get<double>();
+  }
+  void string(const json& value, const std::string& path) const {
+    if (!value.is_string()) fail(path, "expected a string", &value);
+  }
+  // An array of numbers with at least `min_size` elements; returns its size.
+  std::size_t numbers(const json& value, const std::string& path, std::size_t min_size = 0) const {
+    if (!value.is_array()) fail(path, "expected an array of numbers", &value);
+    for (std::size_t i = 0; i < value.size(); ++i) number(value[i], index(path, i));
+    if (value.size() < min_size) {
+      fail(path, "expected at least " + std::to_string(min_size) + " numbers, got " +
+                     std::to_string(value.size()));
+    }
+    return value.size();
+  }
+  void vec3(const json& value, const std::string& path) const {
+    if (!value.is_array() || value.size() != 3) fail(path, "expected [x, y, z]", &value);
+    numbers(value, path);
+  }
+  // Flat vertex list x0, y0, z0, x1, ... of at least `min_vertices` vertices.
+  void vertices(const json& value, const std::string& path, std::size_t min_vertices) const {
+    const std::size_t n = numbers(value, path);
+    if (n % 3 != 0 || n < 3 * min_vertices) {
+      fail(path, "expected a flat list of at least " + std::to_string(min_vertices) +
+                     " vertices (3 numbers each), got " + std::to_string(n) + " numbers");
+    }
+  }
+  void nonDecreasing(const json& values, const std::string& path) const {
+    for (std::size_t i = 1; i < values.size(); ++i) {
+      if (values[i].get<double>() < values[i - 1].get<double>())
+        fail(index(path, i), "times must not decrease", &values[i]);
+    }
+  }
+  void sameLength(const json& values, const std::string& path, std::size_t n,
+                  const std::string& reference) const {
+    if (values.size() != n) {
+      fail(path, "has " + std::to_string(values.size()) + " samples but " + reference + " has " +
+                     std::to_string(n));
+    }
+  }
+
+ private:
+  std::string file_;
+};
+
+void checkSeries(const Checker& c, const json& series, const std::string& path) {
+  c.object(series, path);
+  const std::size_t n = c.numbers(c.member(series, path, "time"), dot(path, "time"), 1);
+  c.nonDecreasing(series["time"], dot(path, "time"));
+  for (const char* key : kRequiredSeries) {
+    const std::string field = dot(path, key);
+    c.numbers(c.member(series, path, key), field);
+    c.sameLength(series[key], field, n, dot(path, "time"));
+  }
+  for (const auto& group : kOptionalSeriesGroups) {
+    const bool any =
+        std::any_of(group.begin(), group.end(), [&](const char* k) { return series.contains(k); });
+    if (!any) continue;
+    for (const char* key : group) {
+      const std::string field = dot(path, key);
+      if (!series.contains(key))
+        c.fail(field, std::string("missing field (needed with ") + group.front() + ")");
+      c.numbers(series[key], field);
+      c.sameLength(series[key], field, n, dot(path, "time"));
+    }
+  }
+  const json& outside = series["outside"];
+  for (std::size_t i = 0; i < n; ++i) {
+    const double flag = outside[i].get<double>();
+    if (flag != 0.0 && flag != 1.0)
+      c.fail(index(dot(path, "outside"), i), "expected 0 or 1", &outside[i]);
+  }
+  // Extra arrays ride along with decimation, so they must be samples too.
+  for (const auto& [key, value] : series.items()) {
+    c.numbers(value, dot(path, key));
+    c.sameLength(value, dot(path, key), n, dot(path, "time"));
+  }
+}
+
+void checkPlans(const Checker& c, const json& plans, const std::string& path) {
+  c.object(plans, path);
+  const std::size_t p = c.numbers(c.member(plans, path, "time"), dot(path, "time"));
+  c.nonDecreasing(plans["time"], dot(path, "time"));
+  const json& horizon = c.member(plans, path, "horizon");
+  const json& tubes = c.member(plans, path, "tubes");
+  if (!horizon.is_array()) c.fail(dot(path, "horizon"), "expected an array of plans", &horizon);
+  if (!tubes.is_array()) c.fail(dot(path, "tubes"), "expected an array of plans", &tubes);
+  c.sameLength(horizon, dot(path, "horizon"), p, dot(path, "time"));
+  c.sameLength(tubes, dot(path, "tubes"), p, dot(path, "time"));
+  for (std::size_t i = 0; i < p; ++i) {
+    c.vertices(horizon[i], index(dot(path, "horizon"), i), 1);
+    const std::string stages = index(dot(path, "tubes"), i);
+    if (!tubes[i].is_array()) c.fail(stages, "expected an array of stage polygons", &tubes[i]);
+    for (std::size_t k = 0; k < tubes[i].size(); ++k) c.vertices(tubes[i][k], index(stages, k), 3);
+  }
+}
+
+void checkDisturbances(const Checker& c, const json& d) {
+  const std::string path = "disturbances";
+  c.object(d, path);
+  if (const json* impulses = c.optional(d, "impulses")) {
+    if (!impulses->is_array()) c.fail(dot(path, "impulses"), "expected an array", impulses);
+    for (std::size_t i = 0; i < impulses->size(); ++i) {
+      const std::string at = index(dot(path, "impulses"), i);
+      const json& hit = c.object((*impulses)[i], at);
+      c.number(c.member(hit, at, "t"), dot(at, "t"));
+      if (c.number(c.member(hit, at, "duration"), dot(at, "duration")) < 0.0) {
+        c.fail(dot(at, "duration"), "must not be negative", &hit["duration"]);
+      }
+      c.vec3(c.member(hit, at, "point"), dot(at, "point"));
+      c.vec3(c.member(hit, at, "force"), dot(at, "force"));
+    }
+  }
+  if (const json* fans = c.optional(d, "fans")) {
+    if (!fans->is_array()) c.fail(dot(path, "fans"), "expected an array", fans);
+    for (std::size_t i = 0; i < fans->size(); ++i) {
+      const std::string at = index(dot(path, "fans"), i);
+      const json& fan = c.object((*fans)[i], at);
+      const json& shape = c.member(fan, at, "shape");
+      c.vec3(c.member(fan, at, "wind"), dot(at, "wind"));
+      if (shape == "box") {
+        c.vec3(c.member(fan, at, "min"), dot(at, "min"));
+        c.vec3(c.member(fan, at, "max"), dot(at, "max"));
+        for (int a = 0; a < 3; ++a) {
+          if (fan["min"][a].get<double>() > fan["max"][a].get<double>()) {
+            c.fail(dot(at, "max"), "must not be below min on any axis", &fan["max"]);
+          }
+        }
+      } else if (shape == "cylinder") {
+        c.vec3(c.member(fan, at, "center"), dot(at, "center"));
+        c.vec3(c.member(fan, at, "axis"), dot(at, "axis"));
+        const json& axis = fan["axis"];
+        if (std::hypot(axis[0].get<double>(), axis[1].get<double>(), axis[2].get<double>()) <=
+            0.0) {
+          c.fail(dot(at, "axis"), "must not be zero", &axis);
+        }
+        if (c.number(c.member(fan, at, "radius"), dot(at, "radius")) <= 0.0) {
+          c.fail(dot(at, "radius"), "must be positive", &fan["radius"]);
+        }
+      } else {
+        c.fail(dot(at, "shape"), "expected \"box\" or \"cylinder\"", &shape);
+      }
+    }
+  }
+  if (const json* wind = c.optional(d, "wind")) c.vec3(*wind, dot(path, "wind"));
+  if (const json* gusts = c.optional(d, "gusts")) {
+    c.object(*gusts, dot(path, "gusts"));
+    for (const auto& [key, value] : gusts->items()) {
+      if (value.is_structured())
+        c.fail(dot(dot(path, "gusts"), key), "expected a number or a string", &value);
+    }
+  }
+}
+
+// Indices 0, s, 2s, ... and the last; plus every index in `keep`. Sorted, unique.
+std::vector<std::size_t> strided(std::size_t n, std::size_t max_count,
+                                 std::vector<std::size_t> keep = {}) {
+  const std::size_t stride = n <= max_count ? 1 : (n + max_count - 1) / max_count;
+  for (std::size_t i = 0; i < n; i += stride) keep.push_back(i);
+  if (n > 0) keep.push_back(n - 1);
+  std::sort(keep.begin(), keep.end());
+  keep.erase(std::unique(keep.begin(), keep.end()), keep.end());
+  return keep;
+}
+
+json pick(const json& values, const std::vector<std::size_t>& indices) {
+  json out = json::array();
+  for (const std::size_t i : indices) out.push_back(values[i]);
+  return out;
+}
+
+std::size_t argExtreme(const json& values, bool largest) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < values.size(); ++i) {
+    const double v = values[i].get<double>();
+    const double b = values[best].get<double>();
+    if (largest ? v > b : v < b) best = i;
+  }
+  return best;
+}
+
+json shrinkSeries(const json& series, std::size_t max_samples) {
+  const std::size_t n = series["time"].size();
+  if (n <= max_samples) return series;
+  // Strided samples alone would hide short corridor exits and the extremes that summary.json
+  // reports; keep those samples.
+  std::vector<std::size_t> keep;
+  const json& outside = series["outside"];
+  for (std::size_t i = 1; i < n; ++i) {
+    if (outside[i] != outside[i - 1]) {
+      keep.push_back(i - 1);
+      keep.push_back(i);
+    }
+  }
+  keep.push_back(argExtreme(series["tracking_error"], true));
+  keep.push_back(argExtreme(series["clearance"], false));
+  if (series.contains("solve_us")) keep.push_back(argExtreme(series["solve_us"], true));
+  const std::vector<std::size_t> indices = strided(n, max_samples, keep);
+  json out = json::object();
+  for (const auto& [key, values] : series.items()) out[key] = pick(values, indices);
+  return out;
+}
+
+json shrinkPlans(const json& plans, std::size_t max_numbers) {
+  const std::size_t p = plans["time"].size();
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < p; ++i) {
+    total += plans["horizon"][i].size();
+    for (const json& loop : plans["tubes"][i]) total += loop.size();
+  }
+  if (total <= max_numbers || p == 0) return plans;
+  const std::size_t stride = (total + max_numbers - 1) / max_numbers;
+  std::vector<std::size_t> indices;
+  for (std::size_t i = 0; i < p; i += stride) indices.push_back(i);
+  json out = plans;
+  out["time"] = pick(plans["time"], indices);
+  out["horizon"] = pick(plans["horizon"], indices);
+  out["tubes"] = pick(plans["tubes"], indices);
+  return out;
+}
+
+double roundSignificant(double value, int digits) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.*g", digits, value);
+  return std::strtod(text, nullptr);
+}
+
+void roundAll(json& value, int digits) {
+  if (value.is_number_float()) {
+    value = roundSignificant(value.get<double>(), digits);
+  } else if (value.is_structured()) {
+    for (auto& element : value) roundAll(element, digits);
+  }
+}
+
+}  // namespace
+
+void validateReportData(const json& data, const std::string& file) {
+  const Checker c(file);
+  c.object(data, "");
+  const json& format = c.member(data, "", "format");
+  if (format != "cmpcc-report-data") c.fail("format", "expected \"cmpcc-report-data\"", &format);
+  const json& version = c.member(data, "", "version");
+  if (version != 1) c.fail("version", "unsupported version (this cmpcc reads version 1)", &version);
+  if (const json* title = c.optional(data, "title")) c.string(*title, "title");
+
+  const json& reference = c.object(c.member(data, "", "reference"), "reference");
+  const std::size_t m = c.numbers(c.member(reference, "reference", "t"), "reference.t", 2);
+  c.nonDecreasing(reference["t"], "reference.t");
+  for (const char* key : {"x", "y", "z"}) {
+    const std::string field = dot("reference", key);
+    c.numbers(c.member(reference, "reference", key), field);
+    c.sameLength(reference[key], field, m, "reference.t");
+  }
+
+  const json& corridor = c.member(data, "", "corridor");
+  if (!corridor.is_array()) c.fail("corridor", "expected an array of polyhedra", &corridor);
+  for (std::size_t i = 0; i < corridor.size(); ++i) {
+    const std::string at = index("corridor", i);
+    if (!corridor[i].is_array() || corridor[i].empty())
+      c.fail(at, "expected a non-empty array of faces", &corridor[i]);
+    for (std::size_t f = 0; f < corridor[i].size(); ++f)
+      c.vertices(corridor[i][f], index(at, f), 3);
+  }
+
+  if (const json* d = c.optional(data, "disturbances")) checkDisturbances(c, *d);
+
+  const json& controllers = c.object(c.member(data, "", "controllers"), "controllers");
+  if (controllers.empty()) c.fail("controllers", "expected at least one controller");
+  for (const auto& [name, controller] : controllers.items()) {
+    const std::string at = dot("controllers", name);
+    c.object(controller, at);
+    if (const json* label = c.optional(controller, "label")) c.string(*label, dot(at, "label"));
+    checkSeries(c, c.member(controller, at, "series"), dot(at, "series"));
+    if (const json* plans = c.optional(controller, "plans"))
+      checkPlans(c, *plans, dot(at, "plans"));
+  }
+
+  if (const json* calm = c.optional(data, "undisturbed")) {
+    c.object(*calm, "undisturbed");
+    const std::size_t n = c.numbers(c.member(*calm, "undisturbed", "time"), "undisturbed.time", 1);
+    c.nonDecreasing((*calm)["time"], "undisturbed.time");
+    c.numbers(c.member(*calm, "undisturbed", "ref_t"), "undisturbed.ref_t");
+    c.sameLength((*calm)["ref_t"], "undisturbed.ref_t", n, "undisturbed.time");
+  }
+}
+
+void validateSummary(const json& summary, const std::string& file) {
+  const Checker c(file);
+  c.object(summary, "");
+  if (summary.empty()) c.fail("", "expected at least one controller");
+  for (const auto& [name, metrics] : summary.items()) {
+    c.object(metrics, name);
+    const json& completed = c.member(metrics, name, "completed");
+    if (!completed.is_boolean())
+      c.fail(dot(name, "completed"), "expected true or false", &completed);
+    for (const char* key : {"flight_time_s", "reference_duration_s", "rms_tracking_error_m",
+                            "max_tracking_error_m", "min_clearance_m", "time_outside_s"}) {
+      c.number(c.member(metrics, name, key), dot(name, key));
+    }
+    for (const char* key : {"corridor_exits", "fallbacks"}) {
+      const json& count = c.member(metrics, name, key);
+      if (!count.is_number_integer() || count.get<long long>() < 0) {
+        c.fail(dot(name, key), "expected a non-negative integer", &count);
+      }
+    }
+    const std::string solve = dot(name, "solve_us");
+    c.object(c.member(metrics, name, "solve_us"), solve);
+    for (const char* key : {"median", "p99", "max"})
+      c.number(c.member(metrics["solve_us"], solve, key), dot(solve, key));
+  }
+}
+
+json shrinkReportData(const json& data, const ReportLimits& limits) {
+  limits.validate();
+  json out = data;
+  const json& reference = data["reference"];
+  const std::vector<std::size_t> kept =
+      strided(reference["t"].size(), limits.max_reference_samples);
+  for (const char* key : {"t", "x", "y", "z"}) out["reference"][key] = pick(reference[key], kept);
+  for (auto& [name, controller] : out["controllers"].items()) {
+    controller["series"] = shrinkSeries(controller["series"], limits.max_series_samples);
+    if (controller.contains("plans"))
+      controller["plans"] = shrinkPlans(controller["plans"], limits.max_plan_numbers);
+  }
+  if (data.contains("undisturbed")) {
+    const json& calm = data["undisturbed"];
+    const std::vector<std::size_t> indices =
+        strided(calm["time"].size(), limits.max_series_samples);
+    out["undisturbed"]["time"] = pick(calm["time"], indices);
+    out["undisturbed"]["ref_t"] = pick(calm["ref_t"], indices);
+  }
+  roundAll(out, limits.significant_digits);
+  return out;
+}
+
+}  // namespace cmpcc::report

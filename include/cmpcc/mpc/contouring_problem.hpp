@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// The CMPCC quadratic program of one receding-horizon step, built into a reusable OcpQp.
+///
+/// Stages k = 0..N with x_k = [x, vx, ax, y, vy, ay, z, vz, az, tau, vt, at] and
+/// u_k = [jx, jy, jz, jt]. Inside the QP the re-timing variable is tau = t - t0, relative to the
+/// reference time t0 of the initial state: with absolute t the problem is badly conditioned (see
+/// docs/decisions.md). Stage k = 1..N carries
+///   - the linearised contouring cost |pos_k - g_k tau_k - c_k|^2 - rho vt_k, with
+///     g_k = p'(theta_k) and c_k = p(theta_k) - g_k (theta_k - t0), in the solver's 1/2 z'Hz form;
+///   - box bounds on v, a (x, y, z) and tau, vt, at; at k = N the velocity bound is tightened to
+///     |p'_mu(theta_N)| (the terminal velocity constraint);
+///   - the polygon tube C_k pos_k <= b_k, softened by L1 slacks unless the tube is hard.
+/// Stage k = 0..N-1 carries the jerk regularisation and jerk bounds.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "cmpcc/geometry/polygon_tube.hpp"
+#include "cmpcc/mpc/mpc_settings.hpp"
+#include "cmpcc/mpc/trajectory_plan.hpp"
+#include "cmpcc/qp/ocp_qp.hpp"
+#include "cmpcc/trajectory/trajectory.hpp"
+
+namespace cmpcc {
+
+/// Where the reference is linearised for one stage.
+struct StageLinearization {
+  double theta = 0.0;                                  ///< absolute reference time (s)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< p(theta) (m)
+  Eigen::Vector3d tangent = Eigen::Vector3d::Zero();   ///< p'(theta) (m/s)
+};
+
+class ContouringProblem {
+ public:
+  /// Allocates the QP for `settings.horizon` stages with room for `tube_rows` tube rows per
+  /// stage (rows a tube does not use are switched off with infinite bounds).
+  /// Throws std::invalid_argument when the settings are invalid or tube_rows is out of
+  /// [0, PolygonTube::kMaxFaces].
+  ContouringProblem(const MpcSettings& settings, int tube_rows);
+
+  const MpcSettings& settings() const { return settings_; }
+  int tubeRowCapacity() const { return tube_rows_; }
+  const OcpQp& qp() const { return qp_; }
+
+  /// Fills the stage data of the QP. `initial` is the current state with absolute t (its tau is
+  /// set to 0 inside the QP); `stages[k]` for k = 1..N the linearisation; `tubes[k]` for
+  /// k = 1..N the tube of stage k (a tube without rows leaves the stage unconstrained);
+  /// `time_lower` / `time_upper` bound absolute t (infinite for none). No allocation.
+  void update(const MpcState& initial, const std::vector<StageLinearization>& stages,
+              const std::vector<PolygonTube>& tubes, double time_lower, double time_upper);
+
+  /// Copies a QP solution into `plan`, adding t0 back to the re-timing states.
+  void extractPlan(const std::vector<Eigen::VectorXd>& states,
+                   const std::vector<Eigen::VectorXd>& inputs, TrajectoryPlan& plan) const;
+
+  double initialReferenceTime() const { return t0_; }
+
+  /// Box-bounded state components: v, a of x, y, z, then tau, vt, at.
+  static constexpr int kBoundedStates = 9;
+
+ private:
+  MpcSettings settings_;
+  int tube_rows_;
+  double t0_ = 0.0;
+  OcpQp qp_;
+};
+
+}  // namespace cmpcc

@@ -1,0 +1,146 @@
+#pragma once
+/// @file
+/// The receding-horizon CMPCC controller: call step() at 1/dt with the current state estimate,
+/// sample the returned plan at controller rate for position, velocity and acceleration commands.
+///
+/// Every buffer is sized in the constructor (and again only when the reference or the corridor
+/// is replaced); step() does not allocate. step() never returns a plan with NaN: when a solve
+/// fails it keeps the previous plan (time-stamped, so sampling it later is the shift in time),
+/// after `max_consecutive_failures` failures in a row it re-initialises, and when even that
+/// fails it commands a stop at the current position. Every fallback is counted and reported.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "cmpcc/geometry/corridor.hpp"
+#include "cmpcc/geometry/polygon_tube.hpp"
+#include "cmpcc/mpc/contouring_problem.hpp"
+#include "cmpcc/mpc/controller_settings.hpp"
+#include "cmpcc/mpc/trajectory_plan.hpp"
+#include "cmpcc/qp/ipm_info.hpp"
+#include "cmpcc/qp/ipm_solver.hpp"
+#include "cmpcc/qp/ocp_qp_solution.hpp"
+#include "cmpcc/trajectory/closest_point.hpp"
+#include "cmpcc/trajectory/trajectory.hpp"
+
+namespace cmpcc {
+
+/// What the flight stack measures: world-frame position (m) and velocity (m/s).
+struct StateEstimate {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+};
+
+/// Where the plan of a step came from.
+enum class PlanSource {
+  solved,         ///< this step's QP solution
+  previous_plan,  ///< the solve failed: the previous plan, continued in time
+  reinitialized,  ///< failures in a row: state re-initialised and solved from cold
+  stop,           ///< nothing usable: hold the current position (brake)
+};
+const char* toString(PlanSource source);
+
+/// Why a solve was not used (none when it was).
+enum class FailureReason {
+  none,
+  solver_status,     ///< the solver reported a failure status (see StepReport::solver.status)
+  non_finite,        ///< the solution contains NaN or Inf
+  invalid_estimate,  ///< the state estimate contains NaN or Inf: it was not used
+};
+const char* toString(FailureReason reason);
+
+/// Report of the latest step.
+struct StepReport {
+  PlanSource source = PlanSource::stop;
+  FailureReason failure = FailureReason::none;
+  IpmInfo solver;
+  /// Reference time the step started from (projection of the position), s.
+  double reference_time = 0.0;
+  /// Distance from the position to the reference at reference_time (m).
+  double contouring_distance = 0.0;
+  /// Largest tube slack the plan uses (m): 0 when the hard tube is feasible.
+  double max_tube_slack = 0.0;
+  /// Stages whose tube had no rows (the reference point outside every polyhedron).
+  int stages_without_tube = 0;
+  /// Polyhedron of the stage-1 tube (-1 when none).
+  int polyhedron = -1;
+  int consecutive_failures = 0;
+  /// Wall time of the whole step (projection, tubes, QP build, solve), microseconds.
+  double step_time_us = 0.0;
+};
+
+/// Counts over the controller's life.
+struct ControllerStatistics {
+  std::int64_t steps = 0;
+  std::int64_t failed_solves = 0;
+  std::int64_t fallbacks = 0;  ///< steps that did not use their own solve
+  std::int64_t resets = 0;
+  std::int64_t stops = 0;
+  std::int64_t iterations = 0;
+};
+
+class CmpccController {
+ public:
+  /// Copies the reference and the corridor; sizes every buffer. Throws std::invalid_argument on
+  /// invalid settings or an empty corridor.
+  CmpccController(const Trajectory& reference, const Corridor& corridor,
+                  const ControllerSettings& settings = ControllerSettings());
+
+  /// One receding-horizon step at `time` (s, the flight clock) from `estimate`. Returns the plan
+  /// to sample until the next step. Never allocates, never throws, never returns NaN.
+  const TrajectoryPlan& step(double time, const StateEstimate& estimate);
+
+  /// Forgets the plan: the next step initialises from the estimate alone.
+  void reset();
+  /// Replaces the reference between steps (a replan of the global planner): t is re-projected
+  /// onto the new reference and the linearisation keeps its offsets, so t does not jump.
+  /// Allocates (new projection table).
+  void replaceReference(const Trajectory& reference);
+  /// Replaces the corridor between steps; re-sizes the QP if it has more faces. Allocates.
+  void replaceCorridor(const Corridor& corridor);
+
+  const TrajectoryPlan& plan() const { return plan_; }
+  /// Tube of stage k = 1..N used by the latest solve attempt.
+  const PolygonTube& tube(int stage) const { return tubes_[static_cast<std::size_t>(stage)]; }
+  const StepReport& lastStep() const { return report_; }
+  const ControllerStatistics& statistics() const { return statistics_; }
+  const ControllerSettings& settings() const { return settings_; }
+  const Trajectory& reference() const { return projector_.trajectory(); }
+  const Corridor& corridor() const { return corridor_; }
+  bool initialized() const { return initialized_; }
+
+ private:
+  void initialize(double time, const StateEstimate& estimate);
+  /// The initial state of this step: the estimate, the previous plan's accelerations and
+  /// re-timing rates, and t projected near the plan's t.
+  MpcState currentState(double time, const StateEstimate& estimate);
+  void linearize(double time, double reference_time);
+  void buildTubes();
+  /// Builds and solves the QP from `initial`; true when the solution is usable.
+  bool solve(double time, const MpcState& initial, bool warm);
+  void holdPosition(double time, const Eigen::Vector3d& position);
+  double timeLower() const;
+  double timeUpper() const;
+
+  ControllerSettings settings_;
+  Corridor corridor_;
+  ClosestPointProjector projector_;
+  ContouringProblem problem_;
+  IpmWorkspace workspace_;
+  OcpQpSolution solution_;
+
+  std::vector<StageLinearization> stages_;
+  std::vector<PolygonTube> tubes_;
+  TrajectoryPlan plan_;
+  TrajectoryPlan candidate_;
+
+  bool initialized_ = false;
+  bool have_solution_ = false;
+  /// t0 of the solution held in solution_ (its re-timing is relative to it).
+  double solution_reference_time_ = 0.0;
+  StepReport report_;
+  ControllerStatistics statistics_;
+};
+
+}  // namespace cmpcc

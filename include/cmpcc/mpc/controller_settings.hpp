@@ -1,0 +1,29 @@
+#pragma once
+/// @file
+/// Settings of the receding-horizon CMPCC controller.
+
+#include "cmpcc/geometry/polygon_tube.hpp"
+#include "cmpcc/mpc/mpc_settings.hpp"
+#include "cmpcc/qp/ipm_settings.hpp"
+#include "cmpcc/trajectory/closest_point.hpp"
+
+namespace cmpcc {
+
+struct ControllerSettings {
+  MpcSettings mpc;
+  /// The speed preset: 1e-6 tolerances, warm start on (see docs/solver.md).
+  IpmSettings solver = IpmSettings::speed();
+  ProjectionSettings projection;
+  TubeSettings tube;
+  /// After this many failed solves in a row the controller resets and re-initialises
+  /// (the authors' release: more than 3). >= 1.
+  int max_consecutive_failures = 3;
+  /// A solve that stops at the iteration cap is still used when its residuals are within this
+  /// factor of the tolerances: a slightly inexact plan is safer than an old one. >= 1.
+  double inexact_acceptance_factor = 100.0;
+
+  /// Validates every part; throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+}  // namespace cmpcc

@@ -1,0 +1,51 @@
+#pragma once
+/// @file
+/// The numbers that judge a flight: completion, timing, tracking, safety, effort, solver.
+
+#include "cmpcc/sim/flight_run.hpp"
+
+namespace cmpcc::sim {
+
+struct Percentiles {
+  double median = 0.0;
+  double p90 = 0.0;
+  double p99 = 0.0;
+  double max = 0.0;
+};
+
+/// Median, 90th, 99th percentile (nearest rank) and maximum; zeros for no samples.
+Percentiles percentiles(std::vector<double> samples);
+
+struct FlightMetrics {
+  bool completed = false;    ///< reached the end with no corridor exit
+  bool reached_end = false;  ///< reached the end (laps / the open end), exits or not
+  double flight_time_s = 0.0;
+  double reference_duration_s = 0.0;
+  /// Contouring error: distance from the vehicle to the closest point of the reference path.
+  double rms_tracking_error_m = 0.0;
+  double max_tracking_error_m = 0.0;
+  /// Temporal lag behind the reference's timing: (start + flight time) - t of the closest point,
+  /// at the end of the flight and its maximum (s; > 0 behind).
+  double final_time_lag_s = 0.0;
+  double max_time_lag_s = 0.0;
+  /// Signed clearance to the corridor boundary (> 0 inside).
+  double min_clearance_m = 0.0;
+  int corridor_exits = 0;  ///< inside -> outside transitions (an exit is a collision)
+  double time_outside_s = 0.0;
+  double max_speed_mps = 0.0;
+  double max_acceleration_mps2 = 0.0;  ///< from the velocity at command ticks
+  Percentiles solve_us;                ///< QP solve time per planner step (wall clock)
+  Percentiles step_us;  ///< whole planner step: projection, tubes, QP build and solve
+  double mean_iterations = 0.0;
+  long planner_steps = 0;
+  long fallbacks = 0;
+  long resets = 0;
+  long stops = 0;
+  double max_tube_slack_m = 0.0;
+  double wall_time_s = 0.0;
+  double real_time_factor = 0.0;  ///< simulated time / wall time
+};
+
+FlightMetrics computeMetrics(const FlightLog& log);
+
+}  // namespace cmpcc::sim

@@ -1,0 +1,115 @@
+#pragma once
+/// @file
+/// A closed-loop flight: a trajectory controller (CMPCC, or the tracking-only baseline) on the
+/// simulated quadrotor under the configured disturbances, with a log of every command tick.
+///
+/// Timing (defaults as the authors' system): the planner runs every mpc.dt (20 Hz) on the latest
+/// odometry; the position command (position, velocity, acceleration feed-forward) goes to the
+/// flight controller at command_rate (100 Hz), sampled from the current plan; the SO(3)
+/// controller and the dynamics run at the simulator's 1 kHz.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "cmpcc/geometry/corridor.hpp"
+#include "cmpcc/mpc/controller.hpp"
+#include "cmpcc/mpc/controller_settings.hpp"
+#include "cmpcc/sim/simulator.hpp"
+#include "cmpcc/trajectory/trajectory.hpp"
+
+namespace cmpcc::sim {
+
+enum class ControllerKind {
+  cmpcc,    ///< the CMPCC planner between reference and flight controller
+  tracking  ///< baseline: the flight controller tracks p(t) with t = flight time
+};
+const char* toString(ControllerKind kind);
+
+struct FlightSettings {
+  ControllerKind controller = ControllerKind::cmpcc;
+  ControllerSettings cmpcc;
+  SimulatorSettings simulator;
+  /// Rate of the position command to the flight controller (Hz), a divisor of 1/simulator.dt.
+  double command_rate = 100.0;
+  /// Closed reference: laps to fly. Open reference: ignored (the flight ends at the end).
+  double laps = 1.0;
+  /// > 0: fly exactly this long (s) instead of until completion.
+  double duration = 0.0;
+  /// A flight that has not completed by (this factor) x (reference duration) + 5 s is stopped
+  /// and reported not completed.
+  double timeout_factor = 2.0;
+  /// A new plan becomes usable only after its measured step time (wall clock, so the flight is
+  /// then no longer bit-reproducible). Off by default.
+  bool apply_solve_latency = false;
+  /// Keep one plan (states and tubes) every this many planner steps for the report (0: none).
+  int plan_snapshot_every = 10;
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+/// One command tick (command_rate). Positions m, velocities m/s, times s.
+struct FlightTick {
+  double time = 0.0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d command_position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d command_velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d command_acceleration = Eigen::Vector3d::Zero();
+  /// The controller's re-timing t (unwrapped; the baseline: flight time + reference start).
+  double reference_time = 0.0;
+  double progress_rate = 1.0;
+  /// Reference time of the closest point of the path to the vehicle (unwrapped).
+  double closest_time = 0.0;
+  /// Distance from the vehicle to the closest point of the reference path (contouring error).
+  double tracking_error = 0.0;
+  /// Signed clearance to the corridor boundary (m): > 0 inside.
+  double clearance = 0.0;
+  int polyhedron = -1;
+  /// Latest planner step: solver status (as int of IpmStatus; -1 for the baseline), plan source,
+  /// iterations, tube slack.
+  int solve_status = -1;
+  int plan_source = -1;
+  int iterations = 0;
+  double tube_slack = 0.0;
+  Eigen::Vector3d disturbance_force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d wind = Eigen::Vector3d::Zero();
+};
+
+/// A plan kept for display: predicted positions and the tube slices of its stages.
+struct PlanSnapshot {
+  double time = 0.0;
+  std::vector<Eigen::Vector3d> positions;
+  /// Per stage 1..N the slice polygon's vertices (empty when the stage had no tube).
+  std::vector<std::vector<Eigen::Vector3d>> tube_polygons;
+};
+
+/// Wall-clock timing of one planner step (not part of the deterministic log).
+struct PlannerTiming {
+  double time = 0.0;
+  double solve_us = 0.0;
+  double step_us = 0.0;
+  int iterations = 0;
+};
+
+struct FlightLog {
+  ControllerKind controller = ControllerKind::cmpcc;
+  std::vector<FlightTick> ticks;
+  std::vector<PlannerTiming> timings;
+  std::vector<PlanSnapshot> plans;
+  bool completed = false;           ///< reached the end (laps) with no corridor exit
+  bool reached_end = false;         ///< progress reached the end, exits or not
+  double flight_time = 0.0;         ///< s until the end was reached (or the flight stopped)
+  double reference_duration = 0.0;  ///< laps x lap time, or the open reference's duration
+  ControllerStatistics statistics;  ///< CMPCC only
+  double wall_time_s = 0.0;
+};
+
+/// Flies one controller. Throws std::invalid_argument on invalid settings or inputs.
+FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
+                    const FlightSettings& settings);
+
+}  // namespace cmpcc::sim

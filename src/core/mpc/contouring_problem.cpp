@@ -1,0 +1,153 @@
+#include "cmpcc/mpc/contouring_problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "cmpcc/mpc/triple_integrator.hpp"
+
+namespace cmpcc {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr int kPositionIndex[3] = {kAxisX, kAxisY, kAxisZ};
+constexpr int kBoundedStateIndex[ContouringProblem::kBoundedStates] = {1, 2, 4, 5, 7, 8, 9, 10, 11};
+
+OcpQpDims makeDims(const MpcSettings& settings, int tube_rows) {
+  OcpQpDims dims(settings.horizon, 12, 4);
+  for (int k = 0; k < settings.horizon; ++k) dims.nbu[k] = 4;
+  for (int k = 1; k <= settings.horizon; ++k) {
+    dims.nbx[k] = ContouringProblem::kBoundedStates;
+    dims.ng[k] = settings.tube_constraints ? tube_rows : 0;
+    dims.ns[k] = settings.tube_constraints && settings.soft_tube ? tube_rows : 0;
+  }
+  return dims;
+}
+
+int validatedRows(const MpcSettings& settings, int tube_rows) {
+  settings.validate();
+  if (tube_rows < 0 || tube_rows > PolygonTube::kMaxFaces) {
+    throw std::invalid_argument("ContouringProblem: tube_rows = " + std::to_string(tube_rows) +
+                                ": must be in [0, " + std::to_string(PolygonTube::kMaxFaces) + "]");
+  }
+  return tube_rows;
+}
+
+}  // namespace
+
+ContouringProblem::ContouringProblem(const MpcSettings& settings, int tube_rows)
+    : settings_(settings),
+      tube_rows_(validatedRows(settings, tube_rows)),
+      qp_(makeDims(settings, tube_rows)) {
+  const int horizon = settings_.horizon;
+  const Eigen::Matrix3d a = TripleIntegrator::transition(settings_.dt);
+  const Eigen::Vector3d b = TripleIntegrator::input(settings_.dt);
+  for (int k = 0; k < horizon; ++k) {
+    qp_.A[k].setZero();
+    qp_.B[k].setZero();
+    for (int axis = 0; axis < 4; ++axis) {
+      qp_.A[k].block<3, 3>(3 * axis, 3 * axis) = a;
+      qp_.B[k].block<3, 1>(3 * axis, axis) = b;
+    }
+    // The solver minimises 1/2 u'Ru: R = 2 w I is the cost w |u|^2.
+    qp_.R[k] = 2.0 * settings_.jerk_weight * Eigen::Matrix4d::Identity();
+    for (int axis = 0; axis < 4; ++axis) qp_.idxbu[k][axis] = axis;
+    qp_.lbu[k] << -settings_.jerk_limit, -settings_.progress_jerk_limit;
+    qp_.ubu[k] << settings_.jerk_limit, settings_.progress_jerk_limit;
+  }
+  for (int k = 1; k <= horizon; ++k) {
+    for (int i = 0; i < kBoundedStates; ++i) qp_.idxbx[k][i] = kBoundedStateIndex[i];
+    for (int axis = 0; axis < 3; ++axis) {
+      qp_.lbx[k](2 * axis) = -settings_.velocity_limit(axis);
+      qp_.ubx[k](2 * axis) = settings_.velocity_limit(axis);
+      qp_.lbx[k](2 * axis + 1) = -settings_.acceleration_limit(axis);
+      qp_.ubx[k](2 * axis + 1) = settings_.acceleration_limit(axis);
+    }
+    qp_.lbx[k](7) = settings_.progress_rate_min;
+    qp_.ubx[k](7) = settings_.progress_rate_max;
+    qp_.lbx[k](8) = -settings_.progress_acceleration_limit;
+    qp_.ubx[k](8) = settings_.progress_acceleration_limit;
+    if (qp_.dims.ng[k] > 0) {
+      qp_.C[k].setZero();
+      qp_.lg[k].setConstant(-kInfinity);
+      qp_.ug[k].setConstant(kInfinity);
+    }
+    if (qp_.dims.ns[k] > 0) {
+      for (int row = 0; row < qp_.dims.ns[k]; ++row) qp_.idxs[k][row] = row;
+      qp_.zs[k].setConstant(settings_.tube_slack_weight);
+      qp_.Zs[k].setZero();
+    }
+  }
+}
+
+void ContouringProblem::update(const MpcState& initial,
+                               const std::vector<StageLinearization>& stages,
+                               const std::vector<PolygonTube>& tubes, double time_lower,
+                               double time_upper) {
+  const int horizon = settings_.horizon;
+  t0_ = initial(kAxisT);
+  qp_.x0 = initial;
+  qp_.x0(kAxisT) = 0.0;
+  const double relative_lower = std::isfinite(time_lower) ? time_lower - t0_ : -kInfinity;
+  const double relative_upper = std::isfinite(time_upper) ? time_upper - t0_ : kInfinity;
+
+  for (int k = 1; k <= horizon; ++k) {
+    const StageLinearization& stage = stages[k];
+    const Eigen::Vector3d& g = stage.tangent;
+    const Eigen::Vector3d c = stage.position - g * (stage.theta - t0_);
+    // Cost |pos - g tau - c|^2 = 1/2 z' H z + h' z + const on z = (pos, tau).
+    Eigen::MatrixXd& hessian = qp_.Q[k];
+    Eigen::VectorXd& gradient = qp_.q[k];
+    hessian.setZero();
+    gradient.setZero();
+    for (int i = 0; i < 3; ++i) {
+      const int row = kPositionIndex[i];
+      hessian(row, row) = 2.0;
+      hessian(row, kAxisT) = -2.0 * g(i);
+      hessian(kAxisT, row) = -2.0 * g(i);
+      gradient(row) = -2.0 * c(i);
+    }
+    hessian(kAxisT, kAxisT) = 2.0 * g.squaredNorm();
+    gradient(kAxisT) = 2.0 * g.dot(c);
+    gradient(kAxisT + 1) = -settings_.progress_weight;
+
+    qp_.lbx[k](6) = relative_lower;
+    qp_.ubx[k](6) = relative_upper;
+    if (k == horizon && settings_.terminal_velocity_constraint) {
+      for (int axis = 0; axis < 3; ++axis) {
+        const double limit = std::min(settings_.velocity_limit(axis),
+                                      std::abs(g(axis)) + settings_.terminal_velocity_margin);
+        qp_.lbx[k](2 * axis) = -limit;
+        qp_.ubx[k](2 * axis) = limit;
+      }
+    }
+
+    if (qp_.dims.ng[k] == 0) continue;
+    const PolygonTube& tube = tubes[k];
+    const int rows = tube.hasRows() ? std::min(tube.rowCount(), tube_rows_) : 0;
+    for (int row = 0; row < tube_rows_; ++row) {
+      if (row < rows) {
+        for (int i = 0; i < 3; ++i) qp_.C[k](row, kPositionIndex[i]) = tube.C(row, i);
+        qp_.ug[k](row) = tube.b(row);
+      } else {
+        for (int i = 0; i < 3; ++i) qp_.C[k](row, kPositionIndex[i]) = 0.0;
+        qp_.ug[k](row) = kInfinity;
+      }
+    }
+  }
+}
+
+void ContouringProblem::extractPlan(const std::vector<Eigen::VectorXd>& states,
+                                    const std::vector<Eigen::VectorXd>& inputs,
+                                    TrajectoryPlan& plan) const {
+  const int horizon = settings_.horizon;
+  for (int k = 0; k <= horizon; ++k) {
+    plan.state(k) = states[k];
+    plan.state(k)(kAxisT) += t0_;
+  }
+  for (int k = 0; k < horizon; ++k) plan.input(k) = inputs[k];
+}
+
+}  // namespace cmpcc

@@ -1,0 +1,337 @@
+#include "cmpcc/mpc/controller.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace cmpcc {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Below this speed (m/s) a reference tangent gives no direction for the tube.
+constexpr double kTangentFloor = 1e-9;
+
+int tubeCapacity(const Corridor& corridor) {
+  if (corridor.empty()) {
+    throw std::invalid_argument("CmpccController: the corridor has no polyhedra");
+  }
+  return static_cast<int>(std::min<Eigen::Index>(corridor.maxFaceCount(), PolygonTube::kMaxFaces));
+}
+
+const ControllerSettings& validated(const ControllerSettings& settings) {
+  settings.validate();
+  return settings;
+}
+
+bool acceptable(const IpmInfo& info, const IpmSettings& settings, double factor) {
+  if (info.status == IpmStatus::solved) return true;
+  if (info.status != IpmStatus::max_iterations) return false;
+  // Residuals here are unscaled; the solver's tolerances are scaled by (1 + data norm), so this
+  // only accepts iterates that are close in absolute terms too.
+  return info.res_stationarity <= factor * settings.tol_stationarity &&
+         info.res_equality <= factor * settings.tol_equality &&
+         info.res_inequality <= factor * settings.tol_inequality &&
+         info.res_complementarity <= factor * settings.tol_complementarity;
+}
+
+bool solutionFinite(const OcpQpSolution& solution) {
+  for (const Eigen::VectorXd& x : solution.x) {
+    if (!x.allFinite()) return false;
+  }
+  for (const Eigen::VectorXd& u : solution.u) {
+    if (!u.allFinite()) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+const char* toString(PlanSource source) {
+  switch (source) {
+    case PlanSource::solved:
+      return "solved";
+    case PlanSource::previous_plan:
+      return "previous plan (solve failed)";
+    case PlanSource::reinitialized:
+      return "re-initialised after repeated failures";
+    case PlanSource::stop:
+      return "stop: holding position";
+  }
+  return "unknown";
+}
+
+const char* toString(FailureReason reason) {
+  switch (reason) {
+    case FailureReason::none:
+      return "none";
+    case FailureReason::solver_status:
+      return "the QP solver failed";
+    case FailureReason::non_finite:
+      return "the QP solution is not finite";
+    case FailureReason::invalid_estimate:
+      return "the state estimate is not finite";
+  }
+  return "unknown";
+}
+
+CmpccController::CmpccController(const Trajectory& reference, const Corridor& corridor,
+                                 const ControllerSettings& settings)
+    : settings_(validated(settings)),
+      corridor_(corridor),
+      projector_(reference, settings.projection),
+      problem_(settings.mpc, tubeCapacity(corridor)),
+      workspace_(problem_.qp().dims),
+      solution_(problem_.qp().dims),
+      stages_(static_cast<std::size_t>(settings.mpc.horizon) + 1),
+      tubes_(static_cast<std::size_t>(settings.mpc.horizon) + 1),
+      plan_(settings.mpc.horizon, settings.mpc.dt),
+      candidate_(settings.mpc.horizon, settings.mpc.dt) {
+  settings_.tube.wrapWindow = reference.isClosed();
+}
+
+void CmpccController::reset() {
+  initialized_ = false;
+  have_solution_ = false;
+}
+
+double CmpccController::timeLower() const {
+  const Trajectory& reference = projector_.trajectory();
+  return reference.isClosed() ? -kInfinity
+                              : reference.startTime() + settings_.mpc.time_lower_margin;
+}
+
+double CmpccController::timeUpper() const {
+  const Trajectory& reference = projector_.trajectory();
+  return reference.isClosed() ? kInfinity : reference.endTime();
+}
+
+void CmpccController::initialize(double time, const StateEstimate& estimate) {
+  const Projection projection = projector_.projectGlobal(estimate.position);
+  const TrajectorySample sample = projector_.trajectory().evaluate(projection.t);
+  const double speed_squared = sample.velocity.squaredNorm();
+  double progress_rate = 0.0;
+  if (speed_squared > kTangentFloor) {
+    progress_rate = estimate.velocity.dot(sample.velocity) / speed_squared;
+  }
+  progress_rate =
+      std::clamp(progress_rate, settings_.mpc.progress_rate_min, settings_.mpc.progress_rate_max);
+
+  plan_.setStartTime(time);
+  MpcState& initial = plan_.state(0);
+  initial.setZero();
+  for (int axis = 0; axis < 3; ++axis) {
+    initial(3 * axis) = estimate.position(axis);
+    initial(3 * axis + 1) = estimate.velocity(axis);
+  }
+  initial(kAxisT) = projection.t;
+  initial(kAxisT + 1) = progress_rate;
+  // Until a first solve the plan holds the estimate and assumes nominal progress, which is where
+  // the first linearisation looks ahead.
+  const double nominal_rate = std::max(progress_rate, 0.5 * settings_.mpc.progress_rate_max);
+  for (int k = 1; k <= plan_.horizon(); ++k) {
+    plan_.state(k) = initial;
+    plan_.state(k)(kAxisT) = projection.t + nominal_rate * settings_.mpc.dt * k;
+    plan_.state(k)(kAxisT + 1) = nominal_rate;
+  }
+  for (int k = 0; k < plan_.horizon(); ++k) plan_.input(k).setZero();
+  initialized_ = true;
+  have_solution_ = false;
+}
+
+MpcState CmpccController::currentState(double time, const StateEstimate& estimate) {
+  const MpcState predicted = plan_.stateAt(time);
+  const Trajectory& reference = projector_.trajectory();
+  const double predicted_t = predicted(kAxisT);
+  const Projection projection = projector_.project(estimate.position, predicted_t);
+  // Keep t unwrapped (continuous over laps): move from the predicted t by the wrapped difference.
+  double difference = projection.t - reference.normalizeTime(predicted_t);
+  if (reference.isClosed()) {
+    const double lap = reference.duration();
+    difference -= lap * std::round(difference / lap);
+  }
+  MpcState initial = predicted;
+  for (int axis = 0; axis < 3; ++axis) {
+    initial(3 * axis) = estimate.position(axis);
+    initial(3 * axis + 1) = estimate.velocity(axis);
+  }
+  initial(kAxisT) = predicted_t + difference;
+  report_.contouring_distance = projection.distance;
+  return initial;
+}
+
+void CmpccController::linearize(double time, double reference_time) {
+  const Trajectory& reference = projector_.trajectory();
+  // theta_k is the previous plan's t at this step's stage k (its stage k + 1 when steps come
+  // every dt), moved with the projection so the linearisation follows the measured t.
+  const double shift = reference_time - plan_.stateAt(time)(kAxisT);
+  for (int k = 0; k <= settings_.mpc.horizon; ++k) {
+    StageLinearization& stage = stages_[static_cast<std::size_t>(k)];
+    stage.theta = plan_.stateAt(time + settings_.mpc.dt * k)(kAxisT) + shift;
+    const double wrapped = reference.normalizeTime(stage.theta);
+    stage.position = reference.position(wrapped);
+    stage.tangent = reference.velocity(wrapped);
+  }
+}
+
+void CmpccController::buildTubes() {
+  const int horizon = settings_.mpc.horizon;
+  report_.stages_without_tube = 0;
+  // A stage whose tangent vanishes (the reference at rest) borrows the nearest usable direction.
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
+  for (int k = horizon; k >= 1; --k) {
+    const Eigen::Vector3d& tangent = stages_[static_cast<std::size_t>(k)].tangent;
+    if (tangent.norm() > kTangentFloor) direction = tangent;
+  }
+  // The previous step's stage 2 is this step's stage 1: start the corridor search there.
+  int hint = tubes_[static_cast<std::size_t>(std::min(2, horizon))].polyhedron;
+  for (int k = 1; k <= horizon; ++k) {
+    const StageLinearization& stage = stages_[static_cast<std::size_t>(k)];
+    if (stage.tangent.norm() > kTangentFloor) direction = stage.tangent;
+    PolygonTube& tube = tubes_[static_cast<std::size_t>(k)];
+    buildTube(corridor_, stage.position, direction, tube, settings_.tube, hint);
+    if (!tube.hasRows()) ++report_.stages_without_tube;
+    if (tube.polyhedron >= 0) hint = tube.polyhedron;
+  }
+  report_.polyhedron = tubes_[1].polyhedron;
+}
+
+bool CmpccController::solve(double time, const MpcState& initial, bool warm) {
+  problem_.update(initial, stages_, tubes_, timeLower(), timeUpper());
+  IpmSettings solver_settings = settings_.solver;
+  if (warm && have_solution_ && solver_settings.warm_start) {
+    solution_.shift();
+    // The shifted re-timing is relative to the previous t0: express it relative to the new one.
+    const double offset = initial(kAxisT) - solution_reference_time_;
+    for (Eigen::VectorXd& x : solution_.x) x(kAxisT) -= offset;
+  } else {
+    solver_settings.warm_start = false;
+  }
+  solution_.x[0] = problem_.qp().x0;
+  report_.solver = solveOcpQp(problem_.qp(), solver_settings, workspace_, solution_);
+  statistics_.iterations += report_.solver.iterations;
+  solution_reference_time_ = initial(kAxisT);
+  if (!acceptable(report_.solver, solver_settings, settings_.inexact_acceptance_factor)) {
+    report_.failure = FailureReason::solver_status;
+    have_solution_ = false;
+    return false;
+  }
+  if (!solutionFinite(solution_)) {
+    report_.failure = FailureReason::non_finite;
+    have_solution_ = false;
+    return false;
+  }
+  problem_.extractPlan(solution_.x, solution_.u, candidate_);
+  candidate_.setStartTime(time);
+  std::swap(plan_, candidate_);
+  report_.max_tube_slack = solution_.maxSlack();
+  have_solution_ = true;
+  return true;
+}
+
+void CmpccController::holdPosition(double time, const Eigen::Vector3d& position) {
+  const double reference_time = plan_.stateAt(time)(kAxisT);
+  plan_.setStartTime(time);
+  for (int k = 0; k <= plan_.horizon(); ++k) {
+    MpcState& state = plan_.state(k);
+    state.setZero();
+    for (int axis = 0; axis < 3; ++axis) state(3 * axis) = position(axis);
+    state(kAxisT) = reference_time;
+  }
+  for (int k = 0; k < plan_.horizon(); ++k) plan_.input(k).setZero();
+}
+
+const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& estimate) {
+  const auto started = std::chrono::steady_clock::now();
+  ++statistics_.steps;
+  const int consecutive_failures = report_.consecutive_failures;
+  report_ = StepReport{};
+  report_.consecutive_failures = consecutive_failures;
+
+  const bool estimate_valid =
+      estimate.position.allFinite() && estimate.velocity.allFinite() && std::isfinite(time);
+  bool solved = false;
+  if (!estimate_valid) {
+    report_.failure = FailureReason::invalid_estimate;
+  } else {
+    if (!initialized_) initialize(time, estimate);
+    const MpcState initial = currentState(time, estimate);
+    report_.reference_time = initial(kAxisT);
+    linearize(time, initial(kAxisT));
+    buildTubes();
+    solved = solve(time, initial, true);
+  }
+
+  if (solved) {
+    report_.source = PlanSource::solved;
+    report_.consecutive_failures = 0;
+  } else {
+    ++statistics_.failed_solves;
+    ++statistics_.fallbacks;
+    ++report_.consecutive_failures;
+    report_.source = PlanSource::previous_plan;
+    if (estimate_valid && report_.consecutive_failures > settings_.max_consecutive_failures) {
+      // Re-initialise from the estimate alone: zero accelerations, t re-projected, cold start.
+      ++statistics_.resets;
+      const FailureReason first_failure = report_.failure;
+      initialize(time, estimate);
+      const MpcState initial = currentState(time, estimate);
+      report_.reference_time = initial(kAxisT);
+      linearize(time, initial(kAxisT));
+      buildTubes();
+      if (solve(time, initial, false)) {
+        report_.source = PlanSource::reinitialized;
+        report_.consecutive_failures = 0;
+      } else {
+        ++statistics_.stops;
+        holdPosition(time, estimate.position);
+        report_.source = PlanSource::stop;
+      }
+      if (report_.failure == FailureReason::none) report_.failure = first_failure;
+    } else if (!initialized_ || time > plan_.endTime()) {
+      // Nothing left of the previous plan to follow.
+      ++statistics_.stops;
+      holdPosition(time, estimate_valid ? estimate.position : plan_.sample(time).position);
+      report_.source = PlanSource::stop;
+    }
+  }
+  report_.step_time_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
+  return plan_;
+}
+
+void CmpccController::replaceReference(const Trajectory& reference) {
+  projector_ = ClosestPointProjector(reference, settings_.projection);
+  settings_.tube.wrapWindow = reference.isClosed();
+  for (PolygonTube& tube : tubes_) tube.polyhedron = -1;
+  have_solution_ = false;
+  if (!initialized_) return;
+  // Re-project the plan's start onto the new reference (near its old t, which a replan of the
+  // same track keeps close) and move the plan's re-timing by the difference: progress and its
+  // rate carry over, so t does not jump.
+  const MpcState& start = plan_.state(0);
+  const double old_t = start(kAxisT);
+  const Projection projection =
+      projector_.project(Eigen::Vector3d(start(kAxisX), start(kAxisY), start(kAxisZ)), old_t);
+  double offset = projection.t - reference.normalizeTime(old_t);
+  if (reference.isClosed()) {
+    offset -= reference.duration() * std::round(offset / reference.duration());
+  }
+  for (int k = 0; k <= plan_.horizon(); ++k) plan_.state(k)(kAxisT) += offset;
+}
+
+void CmpccController::replaceCorridor(const Corridor& corridor) {
+  const int capacity = tubeCapacity(corridor);
+  corridor_ = corridor;
+  if (capacity > problem_.tubeRowCapacity()) {
+    problem_ = ContouringProblem(settings_.mpc, capacity);
+    workspace_ = IpmWorkspace(problem_.qp().dims);
+    solution_ = OcpQpSolution(problem_.qp().dims);
+    have_solution_ = false;
+  }
+  for (PolygonTube& tube : tubes_) tube.polyhedron = -1;
+}
+
+}  // namespace cmpcc

@@ -1,0 +1,61 @@
+#include <gtest/gtest.h>
+
+#include "cmpcc/mpc/controller.hpp"
+#include "test_track.hpp"
+
+namespace cmpcc {
+namespace {
+
+using test::corridorClearance;
+using test::FigureEight;
+
+StateEstimate estimateFrom(const TrajectoryPlan& plan, double time) {
+  const PlanSample sample = plan.sample(time);
+  return {sample.position, sample.velocity};
+}
+
+// Perfect tracking: the next state is the plan's predicted state one step later.
+TEST(ControllerClosedLoop, PerfectTrackingFliesTwoLapsInsideTheCorridorAtFullProgress) {
+  const Trajectory reference = test::figureEightTrajectory();
+  const Corridor corridor = test::figureEightCorridor();
+  CmpccController controller(reference, corridor);
+  const double dt = controller.settings().mpc.dt;
+  StateEstimate estimate{reference.position(0.0), Eigen::Vector3d::Zero()};
+  double time = 0.0;
+  double min_clearance = 1e300;
+  double max_slack = 0.0;
+  double progress_rate_sum = 0.0;
+  int second_lap_steps = 0;
+  double max_distance = 0.0;
+  const int steps = static_cast<int>(2.0 * FigureEight::kLap / dt);
+  for (int step = 0; step < steps; ++step) {
+    const TrajectoryPlan& plan = controller.step(time, estimate);
+    const StepReport& report = controller.lastStep();
+    ASSERT_EQ(report.source, PlanSource::solved)
+        << "step " << step << ": " << toString(report.failure) << " / "
+        << toString(report.solver.status);
+    ASSERT_TRUE(plan.isFinite());
+    max_slack = std::max(max_slack, report.max_tube_slack);
+    min_clearance = std::min(min_clearance, corridorClearance(corridor, estimate.position));
+    if (time > FigureEight::kLap) {
+      progress_rate_sum += plan.sample(time).progress_rate;
+      ++second_lap_steps;
+      max_distance = std::max(max_distance, report.contouring_distance);
+    }
+    time += dt;
+    estimate = estimateFrom(plan, time);
+  }
+  // The hard tube is feasible all along: the exact penalty leaves the slacks at the solver's
+  // tolerance (1e-6 relative) only.
+  EXPECT_LT(max_slack, 1e-5);
+  EXPECT_GT(min_clearance, 0.0);
+  // vt <= 1 is the only brake on progress once the lap is under way: its mean is near 1.
+  EXPECT_GT(progress_rate_sum / second_lap_steps, 0.95);
+  EXPECT_LT(max_distance, 0.1);
+  // It completed (almost) two laps of reference time in two laps of flight time.
+  EXPECT_GT(controller.lastStep().reference_time, 2.0 * FigureEight::kLap - 1.0);
+  EXPECT_EQ(controller.statistics().fallbacks, 0);
+}
+
+}  // namespace
+}  // namespace cmpcc

@@ -1,0 +1,182 @@
+#include "cmpcc/geometry/corridor_validation.hpp"
+
+#include <gtest/gtest.h>
+
+#include "cmpcc/geometry/corridor_builder.hpp"
+#include "geometry/test_shapes.hpp"
+#include "geometry/test_trajectories.hpp"
+
+namespace {
+
+using cmpcc::Corridor;
+using cmpcc::CorridorValidationSettings;
+using cmpcc::Polyhedron;
+using cmpcc::Trajectory;
+using cmpcc::validateCorridor;
+using cmpcc::test::box;
+
+// p(t) = (t, 0, 0) on [0, 10].
+Trajectory straightLine() {
+  cmpcc::PolynomialSegment segment;
+  segment.duration = 10.0;
+  segment.coefficients = Eigen::Matrix<double, 3, 2>::Zero();
+  segment.coefficients(0, 1) = 1.0;
+  return Trajectory(0.0, {segment});
+}
+
+TEST(CorridorValidation, StraightLineWithAGap) {
+  const Corridor corridor({box({-1, -1, -1}, {4, 1, 1}), box({3.5, -1, -1}, {7, 1, 1}),
+                           box({7.5, -1, -1}, {11, 1, 1})});
+  CorridorValidationSettings settings;
+  settings.sample_step = 0.013;  // no sample lands on a crossing or on the worst point
+  const auto result = validateCorridor(corridor, straightLine(), settings);
+  ASSERT_EQ(result.coverage.size(), 3u);
+  ASSERT_EQ(result.coverage[0].size(), 1u);
+  ASSERT_EQ(result.coverage[1].size(), 1u);
+  ASSERT_EQ(result.coverage[2].size(), 1u);
+  // Ends bisected to 1e-9 s; the 1e-6 m tolerance moves a crossing by 1e-6 s at 1 m/s.
+  EXPECT_DOUBLE_EQ(result.coverage[0][0].begin, 0.0);
+  EXPECT_NEAR(result.coverage[0][0].end, 4.0 + 1e-6, 2e-9);
+  EXPECT_NEAR(result.coverage[1][0].begin, 3.5 - 1e-6, 2e-9);
+  EXPECT_NEAR(result.coverage[1][0].end, 7.0 + 1e-6, 2e-9);
+  EXPECT_NEAR(result.coverage[2][0].begin, 7.5 - 1e-6, 2e-9);
+  EXPECT_DOUBLE_EQ(result.coverage[2][0].end, 10.0);
+  ASSERT_EQ(result.gaps.size(), 1u);
+  EXPECT_NEAR(result.gaps[0].begin, 7.0 + 1e-6, 2e-9);
+  EXPECT_NEAR(result.gaps[0].end, 7.5 - 1e-6, 2e-9);
+  EXPECT_FALSE(result.covered());
+  ASSERT_EQ(result.non_overlapping.size(), 1u);
+  EXPECT_EQ(result.non_overlapping[0].first, 1u);
+  EXPECT_EQ(result.non_overlapping[0].second, 2u);
+  EXPECT_NEAR(result.non_overlapping[0].intersection_radius, -0.25, 1e-12);
+  // Worst point: the middle of the gap, 0.25 m outside both neighbours.
+  EXPECT_NEAR(result.min_clearance, -0.25, 1e-9);
+  EXPECT_NEAR(result.min_clearance_time, 7.25, 1e-8);
+}
+
+TEST(CorridorValidation, ClearanceOfACoveredLineIsTheNarrowestPoint) {
+  // The second box is narrow (0.2 m half-height); its overlap with the first is at x in [3, 4].
+  const Corridor corridor({box({-1, -1, -1}, {4, 1, 1}), box({3, -1, -0.2}, {11, 1, 0.2})});
+  const auto result = validateCorridor(corridor, straightLine());
+  EXPECT_TRUE(result.covered());
+  EXPECT_TRUE(result.non_overlapping.empty());
+  // Box 0 gives min(t + 1, 4 - t, 1), box 1 min(t - 3, 11 - t, 0.2). Their max is >= 1 on
+  // [0, 3], >= 0.2 on [3, 3.8] and exactly 0.2 on [3.8, 10].
+  EXPECT_NEAR(result.min_clearance, 0.2, 1e-12);
+  EXPECT_EQ(result.min_clearance_polyhedron, 1u);
+  EXPECT_GE(result.min_clearance_time, 3.8 - 1e-9);
+  EXPECT_LE(result.min_clearance_time, 10.0);
+}
+
+class CircleCorridor : public ::testing::Test {
+ protected:
+  static constexpr int kBoxes = 16;
+  static constexpr double kPeriod = 8.0;
+  // Points at angles (k + 1/2) * 2 pi / 16, so that chord 15 straddles the seam at angle 0.
+  static std::vector<Eigen::Vector3d> points() {
+    std::vector<Eigen::Vector3d> result;
+    for (int k = 0; k < kBoxes; ++k) {
+      const double angle = (k + 0.5) * 2.0 * M_PI / kBoxes;
+      result.emplace_back(3.0 * std::cos(angle), 3.0 * std::sin(angle), 1.0);
+    }
+    return result;
+  }
+  Trajectory lap_ = cmpcc::test::circleLap(3.0, 1.0, kPeriod, 12);
+  cmpcc::ChordBoxShape shape_;
+};
+
+TEST_F(CircleCorridor, ClosedChainCoversAndEachBoxHoldsOneStretch) {
+  const Corridor corridor = cmpcc::corridorAroundPath(points(), shape_, true);
+  const auto result = validateCorridor(corridor, lap_);
+  EXPECT_TRUE(result.covered());
+  EXPECT_TRUE(result.non_overlapping.empty());
+  for (int i = 0; i < kBoxes; ++i) {
+    ASSERT_EQ(result.coverage[i].size(), 1u) << "box " << i;
+    const auto& interval = result.coverage[i][0];
+    EXPECT_GE(interval.begin, 0.0);
+    EXPECT_LT(interval.begin, kPeriod);
+    // Box i holds chord i, from angle (i + 1/2) to (i + 3/2) steps: its stretch contains it.
+    const double chord_mid = (i + 1.0) * kPeriod / kBoxes;
+    EXPECT_LT(interval.begin, chord_mid);
+    EXPECT_GT(interval.end, chord_mid);
+  }
+  // Chord 15 straddles the seam: its interval runs across the end of the lap.
+  EXPECT_GT(result.coverage[15][0].end, kPeriod);
+  // The clearance is positive and at most the half-height of the boxes.
+  EXPECT_GT(result.min_clearance, 0.0);
+  EXPECT_LE(result.min_clearance, shape_.half_height);
+}
+
+TEST_F(CircleCorridor, MinimumClearanceMatchesDenseSampling) {
+  const Corridor corridor = cmpcc::corridorAroundPath(points(), shape_, true);
+  const auto result = validateCorridor(corridor, lap_);
+  double brute = std::numeric_limits<double>::infinity();
+  const double step = 1e-4;
+  for (double t = 0.0; t < kPeriod; t += step) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (const auto& p : corridor.polyhedra())
+      best = std::max(best, -p.signedDistance(lap_.position(t)));
+    brute = std::min(brute, best);
+  }
+  // The reported value is attained at a real time, so it cannot be below the true minimum;
+  // dense sampling overestimates the true minimum by at most speed * step / 2 (~1.2e-4 m).
+  const double speed = 3.0 * 2.0 * M_PI / kPeriod;
+  EXPECT_LE(result.min_clearance, brute + 1e-12);
+  EXPECT_GE(result.min_clearance, brute - speed * step / 2.0);
+}
+
+TEST_F(CircleCorridor, MissingBoxAcrossTheSeamLeavesAWrappedGap) {
+  auto boxes = cmpcc::corridorAroundPath(points(), shape_, true).polyhedra();
+  boxes.pop_back();  // chord 15, across the seam
+  const Corridor corridor(boxes);
+  const auto result = validateCorridor(corridor, lap_);
+  ASSERT_EQ(result.gaps.size(), 1u);
+  const auto& gap = result.gaps[0];
+  EXPECT_LT(gap.begin, kPeriod);
+  EXPECT_GT(gap.end, kPeriod);
+  // The gap is shorter than the chord's time, by the margins of the neighbours.
+  EXPECT_GT(gap.length(), 0.0);
+  EXPECT_LT(gap.length(), kPeriod / kBoxes);
+  // The ends are crossings of the neighbours' boundaries, to the bisection accuracy: the
+  // reference moves at 2.36 m/s, so 1e-9 s is 2.4e-9 m past the 1e-6 m tolerance.
+  const double speed = 3.0 * 2.0 * M_PI / kPeriod;
+  const double tolerance = 1e-6;
+  EXPECT_NEAR(boxes[14].signedDistance(lap_.position(gap.begin)), tolerance, speed * 1e-9 + 1e-12);
+  EXPECT_NEAR(boxes[0].signedDistance(lap_.position(lap_.normalizeTime(gap.end))), tolerance,
+              speed * 1e-9 + 1e-12);
+  // 15 boxes in a closed chain: pair (14, 0) now closes the loop and does not overlap.
+  ASSERT_EQ(result.non_overlapping.size(), 1u);
+  EXPECT_EQ(result.non_overlapping[0].first, 14u);
+  EXPECT_EQ(result.non_overlapping[0].second, 0u);
+  EXPECT_LT(result.min_clearance, 0.0);
+  // Coverage and gaps agree at random times.
+  std::mt19937_64 rng(5);
+  for (int k = 0; k < 2000; ++k) {
+    const double t = 0.5 * (cmpcc::test::uniform(rng) + 1.0) * kPeriod;
+    bool in_gap = false;
+    for (double shift : {0.0, kPeriod}) {
+      in_gap = in_gap || (t + shift > gap.begin && t + shift < gap.end);
+    }
+    bool inside = false;
+    for (const auto& p : boxes) inside = inside || p.contains(lap_.position(t), tolerance);
+    EXPECT_NE(in_gap, inside) << "t = " << t;
+  }
+}
+
+TEST_F(CircleCorridor, AnOpenLineOutsideEveryBoxIsOneGap) {
+  const Corridor corridor({box({100, 100, 100}, {101, 101, 101})});
+  const auto result = validateCorridor(corridor, straightLine());
+  ASSERT_EQ(result.gaps.size(), 1u);
+  EXPECT_DOUBLE_EQ(result.gaps[0].begin, 0.0);
+  EXPECT_DOUBLE_EQ(result.gaps[0].end, 10.0);
+  EXPECT_TRUE(result.coverage[0].empty());
+}
+
+TEST(CorridorValidation, RejectsBadSettingsAndEmptyCorridor) {
+  CorridorValidationSettings settings;
+  settings.sample_step = 0.0;
+  EXPECT_THROW(settings.validate(), std::invalid_argument);
+  EXPECT_THROW(validateCorridor(Corridor{}, straightLine()), std::invalid_argument);
+}
+
+}  // namespace

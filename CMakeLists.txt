@@ -30,6 +30,7 @@ find_package(CLI11 REQUIRED)
 #   core   (src/core, include/cmpcc/{common,trajectory,geometry,qp,mpc}): math only, no I/O
 #   io     (src/io, include/cmpcc/io): file formats, depends on core
 #   sim    (src/sim, include/cmpcc/sim): quadrotor simulator and flight runs, depends on core
+#   scenario (src/scenario, include/cmpcc/scenario): scenarios, depends on io and sim
 #   report (src/report, include/cmpcc/report): HTML report writer
 #   cli    (src/cli): the `cmpcc` executable
 file(GLOB_RECURSE CMPCC_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.cpp)
@@ -57,13 +58,15 @@ cmpcc_add_layer(cmpcc_io io yaml-cpp nlohmann_json::nlohmann_json)
 add_library(cmpcc::io ALIAS cmpcc_io)
 set_target_properties(cmpcc_io PROPERTIES EXPORT_NAME io)
 cmpcc_add_layer(cmpcc_sim sim)
+# Scenarios: a reference, a corridor and disturbances together, built in or loaded from YAML.
+cmpcc_add_layer(cmpcc_scenario scenario cmpcc_io cmpcc_sim yaml-cpp)
 
 include(cmake/report_bundle.cmake)
 
 file(GLOB_RECURSE CMPCC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(cmpcc_cli ${CMPCC_CLI_SOURCES})
 set_target_properties(cmpcc_cli PROPERTIES OUTPUT_NAME cmpcc RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(cmpcc_cli PRIVATE cmpcc_core cmpcc_io cmpcc_sim cmpcc_report CLI11::CLI11
+target_link_libraries(cmpcc_cli PRIVATE cmpcc_core cmpcc_io cmpcc_sim cmpcc_scenario cmpcc_report CLI11::CLI11
   nlohmann_json::nlohmann_json)
 
 # Installed CMake package: find_package(cmpcc) gives cmpcc::cmpcc (core) and cmpcc::io (loaders).

@@ -7,7 +7,6 @@ namespace cmpcc {
 namespace {
 
 using test::corridorClearance;
-using test::FigureEight;
 
 StateEstimate estimateFrom(const TrajectoryPlan& plan, double time) {
   const PlanSample sample = plan.sample(time);
@@ -16,8 +15,8 @@ StateEstimate estimateFrom(const TrajectoryPlan& plan, double time) {
 
 // Perfect tracking: the next state is the plan's predicted state one step later.
 TEST(ControllerClosedLoop, PerfectTrackingFliesTwoLapsInsideTheCorridorAtFullProgress) {
-  const Trajectory reference = test::figureEightTrajectory();
-  const Corridor corridor = test::figureEightCorridor();
+  const Trajectory reference = scenario::figureEightReference();
+  const Corridor corridor = scenario::figureEightCorridor();
   CmpccController controller(reference, corridor);
   const double dt = controller.settings().mpc.dt;
   StateEstimate estimate{reference.position(0.0), Eigen::Vector3d::Zero()};
@@ -27,7 +26,7 @@ TEST(ControllerClosedLoop, PerfectTrackingFliesTwoLapsInsideTheCorridorAtFullPro
   double progress_rate_sum = 0.0;
   int second_lap_steps = 0;
   double max_distance = 0.0;
-  const int steps = static_cast<int>(2.0 * FigureEight::kLap / dt);
+  const int steps = static_cast<int>(2.0 * test::kLapTime / dt);
   for (int step = 0; step < steps; ++step) {
     const TrajectoryPlan& plan = controller.step(time, estimate);
     const StepReport& report = controller.lastStep();
@@ -37,7 +36,7 @@ TEST(ControllerClosedLoop, PerfectTrackingFliesTwoLapsInsideTheCorridorAtFullPro
     ASSERT_TRUE(plan.isFinite());
     max_slack = std::max(max_slack, report.max_tube_slack);
     min_clearance = std::min(min_clearance, corridorClearance(corridor, estimate.position));
-    if (time > FigureEight::kLap) {
+    if (time > test::kLapTime) {
       progress_rate_sum += plan.sample(time).progress_rate;
       ++second_lap_steps;
       max_distance = std::max(max_distance, report.contouring_distance);
@@ -53,7 +52,7 @@ TEST(ControllerClosedLoop, PerfectTrackingFliesTwoLapsInsideTheCorridorAtFullPro
   EXPECT_GT(progress_rate_sum / second_lap_steps, 0.95);
   EXPECT_LT(max_distance, 0.1);
   // It completed (almost) two laps of reference time in two laps of flight time.
-  EXPECT_GT(controller.lastStep().reference_time, 2.0 * FigureEight::kLap - 1.0);
+  EXPECT_GT(controller.lastStep().reference_time, 2.0 * test::kLapTime - 1.0);
   EXPECT_EQ(controller.statistics().fallbacks, 0);
 }
 

@@ -104,6 +104,10 @@ class CmpccController {
   /// Tube of stage k = 1..N used by the latest solve attempt.
   const PolygonTube& tube(int stage) const { return tubes_[static_cast<std::size_t>(stage)]; }
   const StepReport& lastStep() const { return report_; }
+  /// The QP of the latest solve attempt and its solution (relative re-timing, see
+  /// ContouringProblem): for export and for cross-checks against other solvers.
+  const OcpQp& lastQp() const { return problem_.qp(); }
+  const OcpQpSolution& lastSolution() const { return solution_; }
   const ControllerStatistics& statistics() const { return statistics_; }
   const ControllerSettings& settings() const { return settings_; }
   const Trajectory& reference() const { return projector_.trajectory(); }

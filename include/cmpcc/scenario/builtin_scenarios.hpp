@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// Scenarios built into cmpcc, so that `cmpcc fly` needs no files.
+
+#include <string>
+#include <vector>
+
+#include "cmpcc/scenario/scenario.hpp"
+
+namespace cmpcc::scenario {
+
+/// The example lap: p(t) = (4 sin(w t), 2 sin(2 w t), 1.5 + 0.5 cos(w t)), w = 2 pi / 20 s,
+/// a figure-eight crossing itself at (0, 0) at heights 2.0 m and 1.0 m, as `segments` quintic
+/// Hermite pieces matching p, p', p'' at their knots (closed, C2).
+Trajectory figureEightReference(int segments = 80);
+
+/// Oriented boxes (half-width 0.5 m, half-height 0.35 m, 0.3 m overlap) along chords of the
+/// figure-eight taken every 0.5 s of reference time: 40 polyhedra, every other one with
+/// chamfered edges (14 faces), so tubes are not all rectangles.
+Corridor figureEightCorridor();
+
+/// Names of the built-in scenarios; the first is the default of `cmpcc fly`.
+std::vector<std::string> builtinScenarioNames();
+
+/// A built-in scenario by name. Throws std::invalid_argument naming the unknown name and the
+/// known ones.
+///   - "figure-eight": the lap with a fan blowing across the track and a hit (the default);
+///   - "figure-eight-calm": the same lap undisturbed;
+///   - "figure-eight-fan": only the fan;
+///   - "figure-eight-hit": only the hit.
+Scenario builtinScenario(const std::string& name);
+
+}  // namespace cmpcc::scenario

@@ -1,0 +1,24 @@
+#pragma once
+/// @file
+/// A scenario: what a flight needs besides the controller settings: a reference, a corridor,
+/// the disturbances, and how long to fly.
+
+#include <string>
+
+#include "cmpcc/geometry/corridor.hpp"
+#include "cmpcc/sim/disturbance.hpp"
+#include "cmpcc/trajectory/trajectory.hpp"
+
+namespace cmpcc::scenario {
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  Trajectory reference;
+  Corridor corridor;
+  sim::DisturbanceSpec disturbances;
+  /// Laps of a closed reference (ignored for an open one).
+  double laps = 1.0;
+};
+
+}  // namespace cmpcc::scenario

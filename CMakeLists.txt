@@ -32,6 +32,7 @@ find_package(CLI11 REQUIRED)
 #   sim    (src/sim, include/cmpcc/sim): quadrotor simulator and flight runs, depends on core
 #   scenario (src/scenario, include/cmpcc/scenario): scenarios, depends on io and sim
 #   report (src/report, include/cmpcc/report): HTML report writer
+#   run    (src/run, include/cmpcc/run): a flight's output files, depends on scenario and report
 #   cli    (src/cli): the `cmpcc` executable
 file(GLOB_RECURSE CMPCC_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.cpp)
 add_library(cmpcc_core ${CMPCC_CORE_SOURCES})
@@ -62,11 +63,13 @@ cmpcc_add_layer(cmpcc_sim sim)
 cmpcc_add_layer(cmpcc_scenario scenario cmpcc_io cmpcc_sim yaml-cpp)
 
 include(cmake/report_bundle.cmake)
+# Flight runs as files: run log, summary.json, report_data.json; depends on scenario and report.
+cmpcc_add_layer(cmpcc_run run cmpcc_scenario cmpcc_report nlohmann_json::nlohmann_json)
 
 file(GLOB_RECURSE CMPCC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(cmpcc_cli ${CMPCC_CLI_SOURCES})
 set_target_properties(cmpcc_cli PROPERTIES OUTPUT_NAME cmpcc RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(cmpcc_cli PRIVATE cmpcc_core cmpcc_io cmpcc_sim cmpcc_scenario cmpcc_report CLI11::CLI11
+target_link_libraries(cmpcc_cli PRIVATE cmpcc_core cmpcc_io cmpcc_sim cmpcc_scenario cmpcc_report cmpcc_run CLI11::CLI11
   nlohmann_json::nlohmann_json)
 
 # Installed CMake package: find_package(cmpcc) gives cmpcc::cmpcc (core) and cmpcc::io (loaders).

@@ -1,0 +1,320 @@
+#include "cmpcc/run/run_output.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "cmpcc/geometry/polyhedron_vertices.hpp"
+#include "cmpcc/report/report_writer.hpp"
+
+namespace cmpcc::run {
+namespace {
+
+// Shortest round-trip text of a double: the same value gives the same characters everywhere.
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  double parsed = 0.0;
+  for (int digits = 6; digits < 17; ++digits) {
+    char shorter[32];
+    std::snprintf(shorter, sizeof shorter, "%.*g", digits, value);
+    parsed = std::strtod(shorter, nullptr);
+    if (parsed == value) return shorter;
+  }
+  return buffer;
+}
+
+void writeAtomically(const std::filesystem::path& path, const std::string& content) {
+  const std::filesystem::path temporary = path.string() + ".partial";
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    if (!out) throw std::runtime_error(temporary.string() + ": cannot open for writing");
+    out << content;
+    out.flush();
+    if (!out) throw std::runtime_error(temporary.string() + ": write failed");
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+nlohmann::json percentilesJson(const sim::Percentiles& p) {
+  return {{"median", p.median}, {"p90", p.p90}, {"p99", p.p99}, {"max", p.max}};
+}
+
+nlohmann::json flatPoints(const std::vector<Eigen::Vector3d>& points) {
+  nlohmann::json flat = nlohmann::json::array();
+  for (const Eigen::Vector3d& point : points) {
+    flat.push_back(point.x());
+    flat.push_back(point.y());
+    flat.push_back(point.z());
+  }
+  return flat;
+}
+
+nlohmann::json seriesJson(const std::vector<sim::FlightTick>& ticks,
+                          const std::vector<sim::PlannerTiming>& timings) {
+  nlohmann::json series;
+  const char* keys[] = {
+      "time",      "x",       "y",         "z",  "qw",    "qx",    "qy",
+      "qz",        "vx",      "vy",        "vz", "speed", "ref_t", "tracking_error",
+      "clearance", "outside", "iterations"};
+  for (const char* key : keys) series[key] = nlohmann::json::array();
+  const bool planned = !timings.empty();
+  if (planned) series["solve_us"] = nlohmann::json::array();
+  std::size_t timing = 0;
+  for (const sim::FlightTick& tick : ticks) {
+    series["time"].push_back(tick.time);
+    series["x"].push_back(tick.position.x());
+    series["y"].push_back(tick.position.y());
+    series["z"].push_back(tick.position.z());
+    series["qw"].push_back(tick.attitude.w());
+    series["qx"].push_back(tick.attitude.x());
+    series["qy"].push_back(tick.attitude.y());
+    series["qz"].push_back(tick.attitude.z());
+    series["vx"].push_back(tick.velocity.x());
+    series["vy"].push_back(tick.velocity.y());
+    series["vz"].push_back(tick.velocity.z());
+    series["speed"].push_back(tick.velocity.norm());
+    series["ref_t"].push_back(tick.reference_time);
+    series["tracking_error"].push_back(tick.tracking_error);
+    series["clearance"].push_back(tick.clearance);
+    series["outside"].push_back(tick.clearance < 0.0 ? 1 : 0);
+    series["iterations"].push_back(tick.iterations);
+    if (planned) {
+      while (timing + 1 < timings.size() && timings[timing + 1].time <= tick.time + 1e-9) {
+        ++timing;
+      }
+      series["solve_us"].push_back(timings[timing].solve_us);
+    }
+  }
+  if (!planned) series.erase("iterations");
+  return series;
+}
+
+}  // namespace
+
+void writeFlightLog(std::ostream& out, const sim::FlightLog& log) {
+  out << "time,x,y,z,vx,vy,vz,qw,qx,qy,qz,cmd_x,cmd_y,cmd_z,cmd_vx,cmd_vy,cmd_vz,cmd_ax,cmd_ay,"
+         "cmd_az,reference_t,progress_rate,closest_t,tracking_error,clearance,polyhedron,"
+         "solve_status,plan_source,iterations,tube_slack,disturbance_fx,disturbance_fy,"
+         "disturbance_fz,wind_x,wind_y,wind_z\n";
+  for (const sim::FlightTick& tick : log.ticks) {
+    std::string row = number(tick.time);
+    const auto add = [&row](double value) {
+      row += ',';
+      row += number(value);
+    };
+    const auto addVector = [&add](const Eigen::Vector3d& v) {
+      add(v.x());
+      add(v.y());
+      add(v.z());
+    };
+    addVector(tick.position);
+    addVector(tick.velocity);
+    add(tick.attitude.w());
+    add(tick.attitude.x());
+    add(tick.attitude.y());
+    add(tick.attitude.z());
+    addVector(tick.command_position);
+    addVector(tick.command_velocity);
+    addVector(tick.command_acceleration);
+    add(tick.reference_time);
+    add(tick.progress_rate);
+    add(tick.closest_time);
+    add(tick.tracking_error);
+    add(tick.clearance);
+    row += ',' + std::to_string(tick.polyhedron) + ',' + std::to_string(tick.solve_status) + ',' +
+           std::to_string(tick.plan_source) + ',' + std::to_string(tick.iterations);
+    add(tick.tube_slack);
+    addVector(tick.disturbance_force);
+    addVector(tick.wind);
+    out << row << '\n';
+  }
+}
+
+void writeTimingLog(std::ostream& out, const sim::FlightLog& log) {
+  out << "time,solve_us,step_us,iterations\n";
+  for (const sim::PlannerTiming& timing : log.timings) {
+    out << number(timing.time) << ',' << number(timing.solve_us) << ',' << number(timing.step_us)
+        << ',' << timing.iterations << '\n';
+  }
+}
+
+nlohmann::json metricsToJson(const sim::FlightMetrics& m) {
+  return {{"completed", m.completed},
+          {"reached_end", m.reached_end},
+          {"flight_time_s", m.flight_time_s},
+          {"reference_duration_s", m.reference_duration_s},
+          {"rms_tracking_error_m", m.rms_tracking_error_m},
+          {"max_tracking_error_m", m.max_tracking_error_m},
+          {"final_time_lag_s", m.final_time_lag_s},
+          {"max_time_lag_s", m.max_time_lag_s},
+          {"min_clearance_m", m.min_clearance_m},
+          {"corridor_exits", m.corridor_exits},
+          {"time_outside_s", m.time_outside_s},
+          {"max_speed_mps", m.max_speed_mps},
+          {"max_acceleration_mps2", m.max_acceleration_mps2},
+          {"solve_us", percentilesJson(m.solve_us)},
+          {"step_us", percentilesJson(m.step_us)},
+          {"mean_iterations", m.mean_iterations},
+          {"planner_steps", m.planner_steps},
+          {"fallbacks", m.fallbacks},
+          {"resets", m.resets},
+          {"stops", m.stops},
+          {"max_tube_slack_m", m.max_tube_slack_m},
+          {"wall_time_s", m.wall_time_s},
+          {"real_time_factor", m.real_time_factor}};
+}
+
+nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& result) {
+  nlohmann::json data;
+  data["format"] = "cmpcc-report-data";
+  data["version"] = 1;
+  data["title"] = scenario.name + (scenario.description.empty() ? "" : ": " + scenario.description);
+
+  const Trajectory& reference = scenario.reference;
+  nlohmann::json ref{{"t", nlohmann::json::array()},
+                     {"x", nlohmann::json::array()},
+                     {"y", nlohmann::json::array()},
+                     {"z", nlohmann::json::array()}};
+  const int samples = 1000;
+  for (int i = 0; i <= samples; ++i) {
+    const double t = reference.startTime() + reference.duration() * i / samples;
+    const Eigen::Vector3d p = reference.position(t);
+    ref["t"].push_back(t);
+    ref["x"].push_back(p.x());
+    ref["y"].push_back(p.y());
+    ref["z"].push_back(p.z());
+  }
+  data["reference"] = ref;
+
+  nlohmann::json corridor = nlohmann::json::array();
+  for (const Polyhedron& polyhedron : scenario.corridor.polyhedra()) {
+    nlohmann::json faces = nlohmann::json::array();
+    for (const FacePolygon& face : polyhedronFacePolygons(polyhedron)) {
+      faces.push_back(flatPoints(face.vertices));
+    }
+    corridor.push_back(faces);
+  }
+  data["corridor"] = corridor;
+
+  nlohmann::json disturbances = nlohmann::json::object();
+  const sim::DisturbanceSpec& spec = scenario.disturbances;
+  if (!spec.impulses.empty()) {
+    disturbances["impulses"] = nlohmann::json::array();
+    for (const sim::ImpulseDisturbance& impulse : spec.impulses) {
+      // Where the hit landed: the CMPCC vehicle's position at the hit's start.
+      Eigen::Vector3d point = reference.position(reference.normalizeTime(impulse.start_time));
+      for (const FlownController& flight : result.flights) {
+        if (flight.log.controller != sim::ControllerKind::cmpcc) continue;
+        for (const sim::FlightTick& tick : flight.log.ticks) {
+          if (tick.time >= impulse.start_time) {
+            point = tick.position;
+            break;
+          }
+        }
+      }
+      disturbances["impulses"].push_back(
+          {{"t", impulse.start_time},
+           {"duration", impulse.duration},
+           {"point", {point.x(), point.y(), point.z()}},
+           {"force", {impulse.force.x(), impulse.force.y(), impulse.force.z()}}});
+    }
+  }
+  if (!spec.fans.empty()) {
+    disturbances["fans"] = nlohmann::json::array();
+    for (const sim::FanDisturbance& fan : spec.fans) {
+      nlohmann::json entry{{"wind", {fan.wind.x(), fan.wind.y(), fan.wind.z()}}};
+      if (fan.region.shape == sim::RegionShape::box) {
+        entry["shape"] = "box";
+        const Eigen::Vector3d& lo = fan.region.box_min;
+        const Eigen::Vector3d& hi = fan.region.box_max;
+        entry["min"] = {lo.x(), lo.y(), lo.z()};
+        entry["max"] = {hi.x(), hi.y(), hi.z()};
+      } else {
+        entry["shape"] = "cylinder";
+        const Eigen::Vector3d axis = fan.region.axis_direction.normalized();
+        const Eigen::Vector3d centre = fan.region.axis_point + 0.5 * fan.region.length * axis;
+        entry["center"] = {centre.x(), centre.y(), centre.z()};
+        entry["axis"] = {axis.x() * fan.region.length, axis.y() * fan.region.length,
+                         axis.z() * fan.region.length};
+        entry["radius"] = fan.region.radius;
+      }
+      disturbances["fans"].push_back(entry);
+    }
+  }
+  if (spec.constant_wind.norm() > 0.0) {
+    disturbances["wind"] = {spec.constant_wind.x(), spec.constant_wind.y(), spec.constant_wind.z()};
+  }
+  if (!spec.gusts.empty()) {
+    disturbances["gusts"] = {{"intensity_mps", spec.gusts.front().intensity},
+                             {"correlation_time_s", spec.gusts.front().correlation_time}};
+  }
+  if (spec.mismatch.mass_factor != 1.0 || spec.mismatch.drag_factor != 1.0) {
+    disturbances["mismatch"] = {{"mass_factor", spec.mismatch.mass_factor},
+                                {"drag_factor", spec.mismatch.drag_factor}};
+  }
+  data["disturbances"] = disturbances;
+
+  nlohmann::json controllers = nlohmann::json::object();
+  for (const FlownController& flight : result.flights) {
+    const bool is_cmpcc = flight.log.controller == sim::ControllerKind::cmpcc;
+    nlohmann::json entry;
+    entry["label"] = is_cmpcc ? "CMPCC" : "Tracking baseline";
+    entry["series"] = seriesJson(flight.log.ticks, flight.log.timings);
+    if (is_cmpcc) {
+      nlohmann::json plans{{"time", nlohmann::json::array()},
+                           {"horizon", nlohmann::json::array()},
+                           {"tubes", nlohmann::json::array()}};
+      for (const sim::PlanSnapshot& plan : flight.log.plans) {
+        plans["time"].push_back(plan.time);
+        plans["horizon"].push_back(flatPoints(plan.positions));
+        nlohmann::json tubes = nlohmann::json::array();
+        for (const std::vector<Eigen::Vector3d>& polygon : plan.tube_polygons) {
+          tubes.push_back(flatPoints(polygon));
+        }
+        plans["tubes"].push_back(tubes);
+      }
+      entry["plans"] = plans;
+    }
+    controllers[sim::toString(flight.log.controller)] = entry;
+  }
+  data["controllers"] = controllers;
+
+  if (!result.undisturbed_cmpcc.empty()) {
+    nlohmann::json undisturbed{{"time", nlohmann::json::array()},
+                               {"ref_t", nlohmann::json::array()}};
+    for (const sim::FlightTick& tick : result.undisturbed_cmpcc) {
+      undisturbed["time"].push_back(tick.time);
+      undisturbed["ref_t"].push_back(tick.reference_time);
+    }
+    data["undisturbed"] = undisturbed;
+  }
+  return data;
+}
+
+std::string writeRunDirectory(const std::string& directory, const scenario::Scenario& scenario,
+                              const RunResult& result) {
+  const std::filesystem::path root(directory);
+  std::filesystem::create_directories(root);
+  nlohmann::json summary = nlohmann::json::object();
+  for (const FlownController& flight : result.flights) {
+    const std::string name = sim::toString(flight.log.controller);
+    std::ostringstream log;
+    writeFlightLog(log, flight.log);
+    writeAtomically(root / ("log_" + name + ".csv"), log.str());
+    if (!flight.log.timings.empty()) {
+      std::ostringstream timing;
+      writeTimingLog(timing, flight.log);
+      writeAtomically(root / ("timing_" + name + ".csv"), timing.str());
+    }
+    summary[name] = metricsToJson(flight.metrics);
+  }
+  writeAtomically(root / "summary.json", summary.dump(2) + "\n");
+  writeAtomically(root / "report_data.json", reportData(scenario, result).dump() + "\n");
+  return report::writeReport(root.string());
+}
+
+}  // namespace cmpcc::run

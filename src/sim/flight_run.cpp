@@ -72,7 +72,7 @@ void FlightSettings::validate() const {
 }
 
 FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
-                    const FlightSettings& settings) {
+                    const FlightSettings& settings, const FlightProgress& progress) {
   settings.validate();
   if (corridor.empty()) throw std::invalid_argument("runFlight: the corridor has no polyhedra");
   const auto wall_start = std::chrono::steady_clock::now();
@@ -111,8 +111,10 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
   double closest_time = reference.startTime();
   FlightTick last_planner_info;
   long planner_count = 0;
+  const long progress_steps = std::lround(1.0 / sim_dt);
   for (long step = 0; step <= total_steps; ++step) {
     const double time = step * sim_dt;
+    if (progress && step % progress_steps == 0) progress(time, end_time);
     if (controller && step % planner_steps == 0) {
       const OdometrySample& odometry = simulator.odometry();
       const StateEstimate estimate{odometry.position, odometry.velocity};

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -108,8 +109,11 @@ struct FlightLog {
   double wall_time_s = 0.0;
 };
 
+/// Called about once per simulated second with the simulated time (s) and the planned end (s).
+using FlightProgress = std::function<void(double time, double end_time)>;
+
 /// Flies one controller. Throws std::invalid_argument on invalid settings or inputs.
 FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
-                    const FlightSettings& settings);
+                    const FlightSettings& settings, const FlightProgress& progress = {});
 
 }  // namespace cmpcc::sim

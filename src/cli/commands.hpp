@@ -6,5 +6,7 @@
 #include <CLI/CLI.hpp>
 
 namespace cmpcc::cli {
+void addCheckCommand(CLI::App& app, int& exit_code);
 void addReportCommand(CLI::App& app, int& exit_code);
+void addFlyCommand(CLI::App& app, int& exit_code);
 }  // namespace cmpcc::cli

@@ -7,7 +7,9 @@ int main(int argc, char** argv) {
   CLI::App app{"cmpcc: corridor-based model predictive contouring control for drones"};
   app.require_subcommand(1);
   int exit_code = 0;
+  cmpcc::cli::addFlyCommand(app, exit_code);
   cmpcc::cli::addReportCommand(app, exit_code);
+  cmpcc::cli::addCheckCommand(app, exit_code);
   app.add_subcommand("version", "print the version")->callback([] {
     std::cout << "cmpcc 0.1.0\n";
   });

@@ -1,5 +1,6 @@
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
 

@@ -184,12 +184,13 @@ class IpmKernel final : public IpmKernelBase {
       }
       const bool primalOk = res_eq_ <= settings.tol_equality * scaleEq_ &&
                             res_ineq_ <= settings.tol_inequality * scaleIneq_;
-      const bool dualOk = res_stat_ <= settings.tol_stationarity * scaleStat_;
+      const bool dualOk = res_stat_w_ <= settings.tol_stationarity * scaleStat_ &&
+                          res_stat_s_ <= settings.tol_stationarity * scaleSoft_;
       if (primalOk && dualOk && mu_ <= settings.tol_complementarity) {
         info.status = IpmStatus::solved;
         break;
       }
-      if (!primalOk && maxDual() > settings.infeasibility_dual_bound * scaleStat_) {
+      if (!primalOk && maxDual() > settings.infeasibility_dual_bound * scaleDual_) {
         info.status = IpmStatus::primal_infeasible;
         break;
       }
@@ -211,7 +212,7 @@ class IpmKernel final : public IpmKernelBase {
         rc2_(i) = sides_[static_cast<std::size_t>(i)].soft >= 0 ? nu_(i) * s_(i) : 0.0;
       }
       solveNewton();
-      const double alphaAff = maxStep();
+      const double alphaAff = std::min(1.0, maxStep());
       double muAff = 0.0;
       for (int i = 0; i < m_; ++i) {
         muAff += (lam_(i) + alphaAff * dlam_(i)) * (t_(i) + alphaAff * dt_(i));
@@ -222,7 +223,10 @@ class IpmKernel final : public IpmKernelBase {
       muAff /= static_cast<double>(std::max(pairs_, 1));
       const double ratio = mu_ > 0.0 ? muAff / mu_ : 0.0;
       const double sigma = std::min(1.0, ratio * ratio * ratio);
-      const double target = sigma * mu_;
+      // Never aim below a tenth of the complementarity tolerance: pushing mu further only
+      // inflates the barrier weights lam / t (to 1e15 and more), the Riccati factors lose
+      // accuracy and the stationarity residual grows instead of shrinking.
+      const double target = std::max(sigma * mu_, 0.1 * settings.tol_complementarity);
       // Corrector: centring plus the second-order term of the affine step.
       for (int i = 0; i < m_; ++i) {
         rc1_(i) = lam_(i) * t_(i) + dlam_(i) * dt_(i) - target;
@@ -244,7 +248,7 @@ class IpmKernel final : public IpmKernelBase {
   bool loadProblem(const OcpQp& qp) {
     bool consistent = true;
     sides_.clear();
-    double maxLinear = 0.0, maxEq = 0.0, maxBound = 0.0;
+    double maxLinear = 0.0, maxSoft = 0.0, maxEq = 0.0, maxBound = 0.0;
     for (int i = 0; i < qp.x0.size(); ++i) maxEq = std::max(maxEq, std::abs(qp.x0(i)));
     for (int k = 0; k <= N_; ++k) {
       const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
@@ -303,7 +307,7 @@ class IpmKernel final : public IpmKernelBase {
         const int sp = soft[static_cast<std::size_t>(i)];
         const double z = sp >= 0 ? qp.zs[k](sp) : 0.0;
         const double Z = sp >= 0 ? qp.Zs[k](sp) : 0.0;
-        if (sp >= 0) maxLinear = std::max(maxLinear, z);
+        if (sp >= 0) maxSoft = std::max(maxSoft, z);
         const double lo = qp.lg[k](i), hi = qp.ug[k](i);
         if (sp < 0 && lo > hi) consistent = false;
         if (std::isfinite(lo)) {
@@ -322,6 +326,8 @@ class IpmKernel final : public IpmKernelBase {
     pairs_ = 0;
     for (const Side& s : sides_) pairs_ += s.soft >= 0 ? 2 : 1;
     scaleStat_ = 1.0 + maxLinear;
+    scaleSoft_ = 1.0 + maxSoft;
+    scaleDual_ = 1.0 + std::max(maxLinear, maxSoft);
     scaleEq_ = 1.0 + maxEq;
     scaleIneq_ = 1.0 + maxBound;
     scalePrimal_ = 1.0 + std::max(maxBound, maxEq);
@@ -398,15 +404,22 @@ class IpmKernel final : public IpmKernelBase {
         }
         if (sd.soft >= 0) {
           s = std::max({s, floor, floor - r0});
-          nu = warm ? std::max(nu, floor) : settings.mu0 / s;
           s_(i) = s;
-          nu_(i) = nu;
         } else {
           s_(i) = 0.0;
-          nu_(i) = 0.0;
         }
         t_(i) = std::max(r0 + s_(i), floor);
-        lam_(i) = warm ? std::max(lam, floor) : settings.mu0 / t_(i);
+        if (sd.soft >= 0) {
+          // Split z + Z s evenly between lam and nu: the soft stationarity residual starts at
+          // zero; starting from mu0 / t instead leaves a residual of size z that large
+          // penalty weights (1e3 and more) make the iteration crawl through.
+          const double half = 0.5 * (sd.z + sd.Z * s);
+          lam_(i) = warm ? std::max(lam, floor) : half;
+          nu_(i) = warm ? std::max(nu, floor) : half;
+        } else {
+          lam_(i) = warm ? std::max(lam, floor) : settings.mu0 / t_(i);
+          nu_(i) = 0.0;
+        }
       }
     }
   }
@@ -425,7 +438,7 @@ class IpmKernel final : public IpmKernelBase {
 
   // ---------------------------------------------------------------- residuals
   void computeResiduals() {
-    res_stat_ = res_eq_ = res_ineq_ = 0.0;
+    res_stat_w_ = res_stat_s_ = res_eq_ = res_ineq_ = 0.0;
     double comp = 0.0;
     for (int k = 0; k <= N_; ++k) {
       const int nu = dims_.nu[k];
@@ -462,15 +475,16 @@ class IpmKernel final : public IpmKernelBase {
         }
         if (sd.soft >= 0) {
           rs_(i) = sd.z + sd.Z * s_(i) - lam_(i) - nu_(i);
-          res_stat_ = std::max(res_stat_, std::abs(rs_(i)));
+          res_stat_s_ = std::max(res_stat_s_, std::abs(rs_(i)));
           comp += nu_(i) * s_(i);
         }
       }
       scatterRows(k, rowLam_[k], -1.0, rdx_[k], rdu_[k]);
-      if (k > 0) res_stat_ = std::max(res_stat_, rdx_[k].cwiseAbs().maxCoeff());
-      if (nu > 0) res_stat_ = std::max(res_stat_, rdu_[k].cwiseAbs().maxCoeff());
+      if (k > 0) res_stat_w_ = std::max(res_stat_w_, rdx_[k].cwiseAbs().maxCoeff());
+      if (nu > 0) res_stat_w_ = std::max(res_stat_w_, rdu_[k].cwiseAbs().maxCoeff());
     }
     mu_ = pairs_ > 0 ? comp / pairs_ : 0.0;
+    res_stat_ = std::max(res_stat_w_, res_stat_s_);
   }
 
   /// out += M v for a sparse stage matrix.
@@ -664,7 +678,7 @@ class IpmKernel final : public IpmKernelBase {
     for (int k = N_ - 1; k >= 0; --k) {
       auto& phat = phat_[k];
       phat = p_[k + 1];
-      phat.noalias() -= P_[k + 1] * req_[k];  // e_k = -req_k
+      phat.noalias() += P_[k + 1] * req_[k];
       auto& v = v_[k];
       v = gu_[k];
       sparseTransposeTimes(Bnz_[k], phat, v);
@@ -684,7 +698,7 @@ class IpmKernel final : public IpmKernelBase {
       L_[k].template triangularView<Eigen::Lower>().transpose().solveInPlace(du);
       du = -du;
       auto& dxn = dx_[k + 1];
-      dxn = -req_[k];
+      dxn = req_[k];
       sparseTimes(Anz_[k], dx_[k], dxn);
       sparseTimes(Bnz_[k], du, dxn);
       dpi_[k] = p_[k + 1];
@@ -709,8 +723,9 @@ class IpmKernel final : public IpmKernelBase {
     }
   }
 
+  /// Largest step keeping every slack and multiplier non-negative (may exceed 1).
   double maxStep() const {
-    double alpha = 1.0;
+    double alpha = 1e30;
     auto limit = [&alpha](double value, double step) {
       if (step < 0.0) alpha = std::min(alpha, -value / step);
     };
@@ -795,8 +810,10 @@ class IpmKernel final : public IpmKernelBase {
   int pairs_ = 0;
   Eigen::VectorXd t_, lam_, s_, nu_, dt_, dlam_, ds_, dnu_;
   Eigen::VectorXd rp_, rs_, d_, zeta_, rhot_, rhos_, rc1_, rc2_;
-  double res_stat_ = 0.0, res_eq_ = 0.0, res_ineq_ = 0.0, mu_ = 0.0;
-  double scaleStat_ = 1.0, scaleEq_ = 1.0, scaleIneq_ = 1.0, scalePrimal_ = 1.0;
+  double res_stat_ = 0.0, res_stat_w_ = 0.0, res_stat_s_ = 0.0, res_eq_ = 0.0, res_ineq_ = 0.0,
+         mu_ = 0.0;
+  double scaleStat_ = 1.0, scaleSoft_ = 1.0, scaleDual_ = 1.0, scaleEq_ = 1.0, scaleIneq_ = 1.0,
+         scalePrimal_ = 1.0;
 };
 
 }  // namespace

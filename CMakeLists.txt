@@ -64,7 +64,9 @@ cmpcc_add_layer(cmpcc_scenario scenario cmpcc_io cmpcc_sim yaml-cpp)
 
 include(cmake/report_bundle.cmake)
 # Flight runs as files: run log, summary.json, report_data.json; depends on scenario and report.
-cmpcc_add_layer(cmpcc_run run cmpcc_scenario cmpcc_report nlohmann_json::nlohmann_json)
+find_package(ALGLIB REQUIRED)
+cmpcc_add_layer(cmpcc_run run cmpcc_scenario cmpcc_report nlohmann_json::nlohmann_json ${ALGLIB_LIB})
+target_include_directories(cmpcc_run PRIVATE ${ALGLIB_INCLUDE_DIRS})
 
 file(GLOB_RECURSE CMPCC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(cmpcc_cli ${CMPCC_CLI_SOURCES})

@@ -9,4 +9,5 @@ namespace cmpcc::cli {
 void addCheckCommand(CLI::App& app, int& exit_code);
 void addReportCommand(CLI::App& app, int& exit_code);
 void addFlyCommand(CLI::App& app, int& exit_code);
+void addBenchCommand(CLI::App& app, int& exit_code);
 }  // namespace cmpcc::cli

@@ -8,6 +8,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = 0;
   cmpcc::cli::addFlyCommand(app, exit_code);
+  cmpcc::cli::addBenchCommand(app, exit_code);
   cmpcc::cli::addReportCommand(app, exit_code);
   cmpcc::cli::addCheckCommand(app, exit_code);
   app.add_subcommand("version", "print the version")->callback([] {

@@ -1,0 +1,42 @@
+#pragma once
+/// @file
+/// The controller-step benchmark behind `cmpcc bench`: perfect-tracking runs at several horizons,
+/// timing every step (projection, tubes, QP construction and solve), with ALGLIB solving a sample
+/// of the same QPs for comparison.
+
+#include <vector>
+
+#include "cmpcc/geometry/corridor.hpp"
+#include "cmpcc/mpc/controller_settings.hpp"
+#include "cmpcc/sim/flight_metrics.hpp"
+#include "cmpcc/trajectory/trajectory.hpp"
+
+namespace cmpcc::run {
+
+struct StepBenchmarkSettings {
+  std::vector<int> horizons{10, 20, 40, 80, 160};
+  int steps = 400;          ///< planner steps per horizon (400 = 20 s at dt 0.05)
+  int warmup_steps = 20;    ///< first steps not timed (caches, first solves from cold)
+  int alglib_samples = 10;  ///< QPs per horizon also solved by ALGLIB (0: none)
+  ControllerSettings controller;
+};
+
+struct StepBenchmarkRow {
+  int horizon = 0;
+  int steps = 0;
+  sim::Percentiles step_us;   ///< whole step
+  sim::Percentiles solve_us;  ///< our QP solve alone
+  double mean_iterations = 0.0;
+  long fallbacks = 0;
+  int alglib_solved = 0;
+  double alglib_median_us = 0.0;
+  /// ALGLIB's median solve time / ours, on the same QPs.
+  double alglib_ratio = 0.0;
+  /// Largest |objective(ours) - objective(ALGLIB)| / (1 + |objective(ALGLIB)|) on those QPs.
+  double max_objective_gap = 0.0;
+};
+
+std::vector<StepBenchmarkRow> benchmarkSteps(const Trajectory& reference, const Corridor& corridor,
+                                             const StepBenchmarkSettings& settings);
+
+}  // namespace cmpcc::run

@@ -205,7 +205,7 @@ function main() {
   api.timings.plotsMs = performance.now() - mark;
 
   const sceneStart = performance.now();
-  const scene = createScene(viewer, data, controllers);
+  const scene = createScene(viewer, data, controllers, api.timings);
   api.webgl = scene !== null;
   api.timings.sceneMs = performance.now() - sceneStart;
 

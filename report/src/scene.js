@@ -5,13 +5,25 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { COLORS, lowerIndex, poseAt, unitVector, perpendicularBasis } from './data.js';
 
-function webglAvailable() {
+// One WebGL2 context (three.js needs WebGL2), made here rather than by three.js so that a browser
+// without it gets a message instead of an error in the console.
+function createContext(canvas) {
   try {
-    const canvas = document.createElement('canvas');
-    return !!(window.WebGLRenderingContext && (canvas.getContext('webgl2') || canvas.getContext('webgl')));
+    return canvas.getContext('webgl2', {
+      alpha: true, depth: true, stencil: false, antialias: true, premultipliedAlpha: true,
+      preserveDrawingBuffer: true,  // lets tests and screenshots read the pixels back
+      powerPreference: 'default',
+    });
   } catch (error) {
-    return false;
+    return null;
   }
+}
+
+function showMissing(container, text) {
+  const message = document.createElement('div');
+  message.className = 'webgl-missing';
+  message.textContent = text;
+  container.appendChild(message);
 }
 
 function lineFrom(xs, ys, zs, material) {
@@ -153,25 +165,22 @@ function disturbanceObjects(disturbances, bounds) {
  * Builds the view in `container`. Returns null (after showing a message) when WebGL is missing.
  * The returned object: setTime(t), dronePosition(name), render(), canvas.
  */
-export function createScene(container, data, controllers) {
-  if (!webglAvailable()) {
-    const message = document.createElement('div');
-    message.className = 'webgl-missing';
-    message.textContent = '3D view unavailable: this browser could not start WebGL. The plots and metrics below are complete.';
-    container.appendChild(message);
+export function createScene(container, data, controllers, timings = {}) {
+  const started = performance.now();
+  const canvas = document.createElement('canvas');
+  const context = createContext(canvas);
+  if (!context) {
+    showMissing(container, '3D view unavailable: this browser could not start WebGL 2. The plots and metrics below are complete.');
     return null;
   }
   let renderer;
   try {
-    renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    renderer = new THREE.WebGLRenderer({ canvas, context, antialias: true, preserveDrawingBuffer: true });
   } catch (error) {
-    const message = document.createElement('div');
-    message.className = 'webgl-missing';
-    message.textContent = `3D view unavailable: WebGL failed to start (${error.message}).`;
-    container.appendChild(message);
+    showMissing(container, `3D view unavailable: WebGL failed to start (${error.message}).`);
     return null;
   }
-  const canvas = renderer.domElement;
+  timings.rendererMs = performance.now() - started;
   canvas.className = 'scene-canvas';
   container.appendChild(canvas);
   renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
@@ -301,6 +310,7 @@ export function createScene(container, data, controllers) {
   }
 
   resize();
+  timings.geometryMs = performance.now() - started - timings.rendererMs;
   return {
     canvas,
     setTime,

@@ -38,6 +38,12 @@ const std::vector<std::vector<const char*>> kOptionalSeriesGroups = {{"qw", "qx"
                                                                      {"solve_us"},
                                                                      {"iterations"}};
 
+std::string groupName(const std::vector<const char*>& group) {
+  std::string name;
+  for (const char* key : group) name += std::string(name.empty() ? "" : ", ") + key;
+  return name;
+}
+
 std::string shortDump(const json& value) {
   std::string text = value.dump();
   if (text.size() > 60) text = text.substr(0, 57) + "...";
@@ -112,7 +118,7 @@ class Checker {
   void sameLength(const json& values, const std::string& path, std::size_t n,
                   const std::string& reference) const {
     if (values.size() != n) {
-      fail(path, "has " + std::to_string(values.size()) + " samples but " + reference + " has " +
+      fail(path, "has " + std::to_string(values.size()) + " entries but " + reference + " has " +
                      std::to_string(n));
     }
   }
@@ -135,11 +141,9 @@ void checkSeries(const Checker& c, const json& series, const std::string& path) 
         std::any_of(group.begin(), group.end(), [&](const char* k) { return series.contains(k); });
     if (!any) continue;
     for (const char* key : group) {
-      const std::string field = dot(path, key);
-      if (!series.contains(key))
-        c.fail(field, std::string("missing field (needed with ") + group.front() + ")");
-      c.numbers(series[key], field);
-      c.sameLength(series[key], field, n, dot(path, "time"));
+      if (!series.contains(key)) {
+        c.fail(dot(path, key), "missing field (" + groupName(group) + " come all or none)");
+      }
     }
   }
   const json& outside = series["outside"];
@@ -148,7 +152,7 @@ void checkSeries(const Checker& c, const json& series, const std::string& path) 
     if (flag != 0.0 && flag != 1.0)
       c.fail(index(dot(path, "outside"), i), "expected 0 or 1", &outside[i]);
   }
-  // Extra arrays ride along with decimation, so they must be samples too.
+  // Every array, optional or extra, is decimated with the series, so each must be samples too.
   for (const auto& [key, value] : series.items()) {
     c.numbers(value, dot(path, key));
     c.sameLength(value, dot(path, key), n, dot(path, "time"));

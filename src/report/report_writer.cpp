@@ -42,20 +42,21 @@ json readJson(const std::string& path) {
   }
 }
 
-// Case-insensitive replacement of every `needle` (lower-case ASCII) in `text`.
-std::string replaceInsensitive(const std::string& text, const std::string& needle,
-                               const std::string& replacement) {
+// Writes every "</tag" (any letter case; `closing` is lower-case, e.g. "</script") as "<\/tag",
+// keeping the original letters.
+std::string escapeClosingTag(const std::string& text, const std::string& closing) {
   std::string out;
   out.reserve(text.size());
   std::size_t i = 0;
   while (i < text.size()) {
-    bool match = i + needle.size() <= text.size();
-    for (std::size_t k = 0; match && k < needle.size(); ++k) {
-      match = std::tolower(static_cast<unsigned char>(text[i + k])) == needle[k];
+    bool match = i + closing.size() <= text.size();
+    for (std::size_t k = 0; match && k < closing.size(); ++k) {
+      match = std::tolower(static_cast<unsigned char>(text[i + k])) == closing[k];
     }
     if (match) {
-      out += replacement;
-      i += needle.size();
+      out += "<\\/";
+      out.append(text, i + 2, closing.size() - 2);
+      i += closing.size();
     } else {
       out += text[i++];
     }
@@ -122,9 +123,9 @@ std::string renderReportHtml(const json& summary, const json& data, const std::s
   if (bundle.script.empty()) throw std::invalid_argument("report bundle: the script is empty");
   // "<\/script" means the same in every JavaScript context where "</script" can legally occur
   // (strings, templates, regular expressions, comments); likewise "<\/style" in CSS strings.
-  const std::string script = replaceInsensitive(bundle.script, "</script", "<\\/script");
-  const std::string style = replaceInsensitive(bundle.style, "</style", "<\\/style");
-  if (replaceInsensitive(script, "<!--", "").size() != script.size()) {
+  const std::string script = escapeClosingTag(bundle.script, "</script");
+  const std::string style = escapeClosingTag(bundle.style, "</style");
+  if (script.find("<!--") != std::string::npos) {
     throw std::invalid_argument(
         "report bundle: the script contains '<!--', which HTML script parsing treats specially");
   }

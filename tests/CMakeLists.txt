@@ -34,3 +34,14 @@ if(NOT CMPCC_SANITIZE)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
   set_tests_properties(install_package_downstream PROPERTIES LABELS install)
 endif()
+
+# ---- report: the HTML report in a real browser (docs/report.md) ----------------------------------
+# Headless Chromium from Debian driven by playwright-core from report/node_modules; writes
+# screenshots into test-artifacts/report. Needs scripts/setup.sh's npm ci and bundle build.
+if(NOT CMPCC_SANITIZE)
+  find_program(CMPCC_NODE node)
+  add_test(NAME report_browser
+    COMMAND ${CMPCC_NODE} ${PROJECT_SOURCE_DIR}/report/tests/browser.test.mjs
+      --cmpcc $<TARGET_FILE:cmpcc_cli> --out ${PROJECT_BINARY_DIR}/test-artifacts/report)
+  set_tests_properties(report_browser PROPERTIES LABELS browser TIMEOUT 300)
+endif()

@@ -143,6 +143,8 @@ export function linePlot(figure, spec) {
   for (const s of spec.series) {
     let d = '';
     let pen = false;
+    let lastX = 0;
+    let lastY = 0;
     const n = Math.min(s.x.length, s.y.length);
     for (let i = 0; i < n; ++i) {
       const xv = s.x[i];
@@ -151,9 +153,16 @@ export function linePlot(figure, spec) {
         pen = false;
         continue;
       }
-      d += `${pen ? 'L' : 'M'}${X(xv).toFixed(1)} ${Y(yv).toFixed(1)}`;
-      pen = true;
       ++points;
+      const px = X(xv);
+      const py = Y(yv);
+      // Points closer than half a pixel to the last one drawn change nothing on screen but cost
+      // layout time; the last point of a series is always drawn.
+      if (pen && i + 1 < n && Math.abs(px - lastX) < 0.5 && Math.abs(py - lastY) < 0.5) continue;
+      d += `${pen ? 'L' : 'M'}${px.toFixed(1)} ${py.toFixed(1)}`;
+      pen = true;
+      lastX = px;
+      lastY = py;
     }
     el('path', {
       d, fill: 'none', stroke: s.color, 'stroke-width': s.width || 1.6, 'stroke-linejoin': 'round',

@@ -72,8 +72,10 @@ function corridorObjects(corridor) {
 // A quadrotor of 0.4 m span: two arms, four rotor discs and a nose marker along body +x.
 function droneModel(color) {
   const group = new THREE.Group();
-  const body = new THREE.MeshLambertMaterial({ color });
-  const dark = new THREE.MeshLambertMaterial({ color: 0x333333 });
+  // Unlit materials: one shader program fewer to compile (slow on software WebGL), and a drone
+  // this small reads well flat.
+  const body = new THREE.MeshBasicMaterial({ color });
+  const dark = new THREE.MeshBasicMaterial({ color: 0x333333 });
   const armGeometry = new THREE.BoxGeometry(0.4, 0.03, 0.02);
   for (const angle of [Math.PI / 4, -Math.PI / 4]) {
     const arm = new THREE.Mesh(armGeometry, body);
@@ -94,6 +96,31 @@ function droneModel(color) {
   nose.rotation.z = -Math.PI / 2;  // cone axis (y) onto body +x
   nose.position.set(0.09, 0, 0);
   group.add(nose);
+  return group;
+}
+
+// A 1 m grid on the ground (z = 0) under the scene, and x/y/z axes of 0.5 m at the origin, in
+// plain line materials (GridHelper and AxesHelper would each add a vertex-colour shader).
+function groundGrid(bounds) {
+  const x0 = Math.floor(bounds.min.x) - 1;
+  const x1 = Math.ceil(bounds.max.x) + 1;
+  const y0 = Math.floor(bounds.min.y) - 1;
+  const y1 = Math.ceil(bounds.max.y) + 1;
+  const points = [];
+  for (let x = x0; x <= x1; ++x) points.push(x, y0, 0, x, y1, 0);
+  for (let y = y0; y <= y1; ++y) points.push(x0, y, 0, x1, y, 0);
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.Float32BufferAttribute(points, 3));
+  return new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color: 0xdddddd }));
+}
+
+function axesMarker() {
+  const group = new THREE.Group();
+  [[0xd62728, [0.5, 0, 0]], [0x2ca02c, [0, 0.5, 0]], [0x1f77b4, [0, 0, 0.5]]].forEach(([color, end]) => {
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.Float32BufferAttribute([0, 0, 0, ...end], 3));
+    group.add(new THREE.Line(geometry, new THREE.LineBasicMaterial({ color })));
+  });
   return group;
 }
 
@@ -187,10 +214,6 @@ export function createScene(container, data, controllers, timings = {}) {
   renderer.setClearColor(0xffffff, 1);
 
   const scene = new THREE.Scene();
-  scene.add(new THREE.AmbientLight(0xffffff, 1.6));
-  const sun = new THREE.DirectionalLight(0xffffff, 1.6);
-  sun.position.set(3, -4, 8);
-  scene.add(sun);
 
   const ref = data.reference;
   scene.add(lineFrom(ref.x, ref.y, ref.z, new THREE.LineBasicMaterial({ color: COLORS.reference })));
@@ -203,12 +226,7 @@ export function createScene(container, data, controllers, timings = {}) {
   const size = bounds.getSize(new THREE.Vector3());
   const center = bounds.getCenter(new THREE.Vector3());
 
-  const ground = new THREE.GridHelper(Math.ceil(Math.max(size.x, size.y) + 2), Math.ceil(Math.max(size.x, size.y) + 2), 0xcccccc, 0xe6e6e6);
-  ground.rotation.x = Math.PI / 2;  // GridHelper lies in x-z; the world's ground is x-y
-  ground.position.set(Math.round(center.x), Math.round(center.y), 0);
-  scene.add(ground);
-  const axes = new THREE.AxesHelper(0.5);
-  scene.add(axes);
+  scene.add(groundGrid(bounds), axesMarker());
 
   const disturbances = disturbanceObjects(data.disturbances || {}, bounds);
   scene.add(disturbances.group);

@@ -1,0 +1,120 @@
+// The controller fails safe: never NaN, falls back on its previous plan, re-initialises after
+// repeated failures, stops when nothing works, and says why.
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "cmpcc/mpc/controller.hpp"
+#include "cmpcc/scenario/builtin_scenarios.hpp"
+#include "mpc/test_track.hpp"
+
+namespace cmpcc {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Loop {
+  explicit Loop(const ControllerSettings& settings = ControllerSettings())
+      : reference(scenario::figureEightReference()),
+        corridor(scenario::figureEightCorridor()),
+        controller(reference, corridor, settings),
+        estimate{reference.position(0.0), Eigen::Vector3d::Zero()} {}
+
+  const TrajectoryPlan& step() {
+    const TrajectoryPlan& plan = controller.step(time, estimate);
+    time += controller.settings().mpc.dt;
+    const PlanSample next = plan.sample(time);
+    estimate = {next.position, next.velocity};
+    return plan;
+  }
+
+  Trajectory reference;
+  Corridor corridor;
+  CmpccController controller;
+  StateEstimate estimate;
+  double time = 0.0;
+};
+
+TEST(ControllerFailures, NonFiniteEstimateKeepsThePreviousPlanAndSaysWhy) {
+  Loop loop;
+  for (int i = 0; i < 20; ++i) loop.step();
+  const PlanSample before = loop.controller.plan().sample(loop.time);
+  const auto fallbacks_before = loop.controller.statistics().fallbacks;
+  StateEstimate broken = loop.estimate;
+  broken.velocity.y() = kNaN;
+  const TrajectoryPlan& plan = loop.controller.step(loop.time, broken);
+  const StepReport& report = loop.controller.lastStep();
+  EXPECT_EQ(report.failure, FailureReason::invalid_estimate);
+  EXPECT_EQ(report.source, PlanSource::previous_plan);
+  EXPECT_TRUE(plan.isFinite());
+  // The previous plan, continued in time: the same command as before the failure.
+  EXPECT_LT((plan.sample(loop.time).position - before.position).norm(), 1e-12);
+  EXPECT_EQ(loop.controller.statistics().fallbacks, fallbacks_before + 1);
+}
+
+TEST(ControllerFailures, HardTubeFarOutsideTheCorridorFallsBackThenStopsWithoutNaN) {
+  ControllerSettings settings;
+  settings.mpc.soft_tube = false;
+  Loop loop(settings);
+  for (int i = 0; i < 10; ++i) loop.step();
+  // Teleport 3 m sideways and upwards at speed: no plan can satisfy the hard tube of the stages.
+  StateEstimate thrown = loop.estimate;
+  thrown.position += Eigen::Vector3d(0.0, 0.0, 3.0);
+  thrown.velocity += Eigen::Vector3d(0.0, 0.0, 6.0);
+  int previous_plan = 0;
+  int reinitialized_or_stopped = 0;
+  for (int i = 0; i < 8; ++i) {
+    const TrajectoryPlan& plan = loop.controller.step(loop.time, thrown);
+    loop.time += settings.mpc.dt;
+    ASSERT_TRUE(plan.isFinite());
+    const StepReport& report = loop.controller.lastStep();
+    EXPECT_NE(report.failure, FailureReason::none);
+    if (report.source == PlanSource::previous_plan) ++previous_plan;
+    if (report.source == PlanSource::reinitialized || report.source == PlanSource::stop) {
+      ++reinitialized_or_stopped;
+    }
+  }
+  // Three failures use the previous plan; the fourth re-initialises (and, still infeasible,
+  // stops), as ControllerSettings::max_consecutive_failures = 3 says.
+  EXPECT_EQ(previous_plan, 3);
+  EXPECT_GE(reinitialized_or_stopped, 1);
+  EXPECT_GE(loop.controller.statistics().resets, 1);
+}
+
+TEST(ControllerFailures, SoftTubeKeepsSolvingOutsideTheCorridorAndReportsTheSlack) {
+  Loop loop;
+  for (int i = 0; i < 10; ++i) loop.step();
+  StateEstimate thrown = loop.estimate;
+  thrown.position += Eigen::Vector3d(0.0, 0.0, 1.0);
+  loop.controller.step(loop.time, thrown);
+  const StepReport& report = loop.controller.lastStep();
+  EXPECT_EQ(report.source, PlanSource::solved) << toString(report.solver.status);
+  // 1 m up from a box 0.35 m half-height: the first stages must be outside by ~0.6 m.
+  EXPECT_GT(report.max_tube_slack, 0.3);
+  EXPECT_TRUE(loop.controller.plan().isFinite());
+}
+
+TEST(ControllerFailures, ReplacingTheReferenceKeepsTheReTimingContinuous) {
+  Loop loop;
+  for (int i = 0; i < 60; ++i) loop.step();
+  const double before = loop.controller.lastStep().reference_time;
+  // The same lap from a finer fit: projections agree to the fit error, so t must not jump.
+  loop.controller.replaceReference(scenario::figureEightReference(160));
+  loop.step();
+  const double after = loop.controller.lastStep().reference_time;
+  EXPECT_EQ(loop.controller.lastStep().source, PlanSource::solved);
+  EXPECT_NEAR(after, before + loop.controller.settings().mpc.dt, 0.03);
+}
+
+TEST(ControllerFailures, ConstructionRejectsAnEmptyCorridorAndBadSettings) {
+  const Trajectory reference = scenario::figureEightReference();
+  EXPECT_THROW(CmpccController(reference, Corridor{}), std::invalid_argument);
+  ControllerSettings settings;
+  settings.max_consecutive_failures = 0;
+  EXPECT_THROW(CmpccController(reference, scenario::figureEightCorridor(), settings),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cmpcc

@@ -261,7 +261,7 @@ export function createScene(container, data, controllers, timings = {}) {
 
   const camera = new THREE.PerspectiveCamera(45, 16 / 9, 0.05, 500);
   camera.up.set(0, 0, 1);
-  const distance = 1.3 * Math.max(size.x, size.y, size.z, 2);
+  const distance = 0.8 * Math.max(size.x, size.y, size.z, 2);
   camera.position.set(center.x - 0.6 * distance, center.y - 1.0 * distance, center.z + 0.8 * distance);
   const controls = new OrbitControls(camera, canvas);
   controls.target.copy(center);

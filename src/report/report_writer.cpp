@@ -24,14 +24,15 @@ std::string joinPath(const std::string& dir, const std::string& name) {
   return dir.back() == '/' ? dir + name : dir + "/" + name;
 }
 
-json readJson(const std::string& path) {
+template <class Json>
+Json readJson(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw io::LoadError(path, "", std::string("cannot open: ") + std::strerror(errno));
   std::ostringstream text;
   text << in.rdbuf();
   try {
-    return json::parse(text.str());
-  } catch (const json::parse_error& error) {
+    return Json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& error) {
     // nlohmann reports a byte offset; a line number is what an editor can jump to.
     const std::string content = text.str();
     const std::size_t offset =
@@ -66,8 +67,9 @@ std::string escapeClosingTag(const std::string& text, const std::string& closing
 
 // JSON inside <script type="application/json">: '<', '>' and '&' occur only inside strings in
 // compact JSON, where their \u escapes mean the same; without them no "</script" or "<!--" is left.
-std::string scriptSafeJson(const json& value) {
-  const std::string text = value.dump(-1, ' ', false, json::error_handler_t::strict);
+template <class Json>
+std::string scriptSafeJson(const Json& value) {
+  const std::string text = value.dump(-1, ' ', false, nlohmann::json::error_handler_t::strict);
   std::string out;
   out.reserve(text.size() + 64);
   for (const char ch : text) {
@@ -118,8 +120,8 @@ std::string runName(const std::string& run_dir) {
 
 }  // namespace
 
-std::string renderReportHtml(const json& summary, const json& data, const std::string& run_name,
-                             const Bundle& bundle) {
+std::string renderReportHtml(const nlohmann::ordered_json& summary, const json& data,
+                             const std::string& run_name, const Bundle& bundle) {
   if (bundle.script.empty()) throw std::invalid_argument("report bundle: the script is empty");
   // "<\/script" means the same in every JavaScript context where "</script" can legally occur
   // (strings, templates, regular expressions, comments); likewise "<\/style" in CSS strings.
@@ -129,9 +131,7 @@ std::string renderReportHtml(const json& summary, const json& data, const std::s
     throw std::invalid_argument(
         "report bundle: the script contains '<!--', which HTML script parsing treats specially");
   }
-  const json page = {{"summary", summary},
-                     {"data", data},
-                     {"source", {{"run_dir", run_name}, {"generator", "cmpcc report"}}}};
+  const json source = {{"run_dir", run_name}, {"generator", "cmpcc report"}};
   const std::string title =
       data.contains("title") ? data["title"].get<std::string>() : "cmpcc flight report";
 
@@ -143,7 +143,8 @@ std::string renderReportHtml(const json& summary, const json& data, const std::s
   html += "<title>" + escapeHtml(title) + "</title>\n";
   html += "<style>\n" + style + "\n</style>\n</head>\n<body>\n<div id=\"app\"></div>\n";
   html += "<script type=\"application/json\" id=\"cmpcc-report-data\">";
-  html += scriptSafeJson(page);
+  html += "{\"summary\":" + scriptSafeJson(summary) + ",\"data\":" + scriptSafeJson(data) +
+          ",\"source\":" + scriptSafeJson(source) + "}";
   html += "</script>\n<script>\n" + script + "\n</script>\n</body>\n</html>\n";
   return html;
 }
@@ -153,9 +154,9 @@ std::string writeReport(const std::string& run_dir, const Bundle& bundle,
   limits.validate();
   const std::string summary_path = joinPath(run_dir, "summary.json");
   const std::string data_path = joinPath(run_dir, "report_data.json");
-  const json summary = readJson(summary_path);
+  const json summary = readJson<json>(summary_path);
   validateSummary(summary, summary_path);
-  const json data = readJson(data_path);
+  const json data = readJson<json>(data_path);
   validateReportData(data, data_path);
   for (const auto& [name, controller] : data["controllers"].items()) {
     if (!summary.contains(name)) {
@@ -170,7 +171,9 @@ std::string writeReport(const std::string& run_dir, const Bundle& bundle,
     }
   }
   const std::string html =
-      renderReportHtml(summary, shrinkReportData(data, limits), runName(run_dir), bundle);
+      // The table lists the metrics in summary.json's order, so it is inlined as read.
+      renderReportHtml(readJson<nlohmann::ordered_json>(summary_path),
+                       shrinkReportData(data, limits), runName(run_dir), bundle);
 
   const std::string path = joinPath(run_dir, "report.html");
   const std::string temp = joinPath(run_dir, ".report.html.tmp." + std::to_string(::getpid()));

@@ -87,6 +87,18 @@ TEST_F(ReportWriter, InlinesBundleAndDataIntoOnePage) {
   EXPECT_TRUE(extraFiles(dir_) == std::vector<std::string>{"report.html"});
 }
 
+TEST_F(ReportWriter, SummaryKeepsItsKeyOrder) {
+  writeRun(dir_, summary_, data_);
+  // Keys out of alphabetical order, as a person would write them.
+  writeFile(dir_ + "/summary.json", "{\"tracking\": " + summaryOf(2.0).dump() +
+                                        ", \"cmpcc\": {\"zeta\": 1, " +
+                                        summaryOf(1.9).dump().substr(1) + "}");
+  const std::string html = readFile(writeReport(dir_, kBundle));
+  const std::size_t tracking = html.find("{\"summary\":{\"tracking\":");
+  EXPECT_NE(tracking, std::string::npos);
+  EXPECT_NE(html.find("\"cmpcc\":{\"zeta\":1,\"completed\":true", tracking), std::string::npos);
+}
+
 TEST_F(ReportWriter, DataCannotCloseItsScriptElement) {
   data_["title"] = "</script><script>alert('x')</script> & <!-- \"quoted\"";
   data_["controllers"]["cmpcc"]["label"] = "a</SCRIPT >b";

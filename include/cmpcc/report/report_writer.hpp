@@ -22,10 +22,11 @@ std::string writeReport(const std::string& run_dir, const Bundle& bundle,
 /// built: run scripts/setup.sh ...") when the library was built without it.
 std::string writeReport(const std::string& run_dir);
 
-/// The complete page for already validated inputs: `data` is inlined as given (shrink it first),
+/// The complete page for already validated inputs: `summary` and `data` are inlined as given
+/// (shrink `data` first; `summary` keeps its key order for the metrics table),
 /// `run_name` is shown as the run's name. Inline text is escaped so that no "</script" or
 /// "</style" in the data or the bundle can end its element early.
-std::string renderReportHtml(const nlohmann::json& summary, const nlohmann::json& data,
+std::string renderReportHtml(const nlohmann::ordered_json& summary, const nlohmann::json& data,
                              const std::string& run_name, const Bundle& bundle);
 
 }  // namespace cmpcc::report

@@ -281,6 +281,30 @@ TEST(PolygonTubeDegenerate, TangentNearlyAlongAFaceNormal) {
   EXPECT_EQ(faceSet(tube), (std::set<int>{2, 3, 4, 5}));
 }
 
+TEST(PolygonTubeDegenerate, NearlyCoincidentFaces) {
+  const Polyhedron cube = unitCube();
+  PolygonTube tube;
+  // A face 1e-10 rad from y <= 1 and 1e-12 m inside it: within parallelTolerance the two
+  // lines are parallel and only the tighter one (the new face, 6) is kept.
+  const Polyhedron twin = withExtraFaces(cube, {{0, 1, 1e-10}}, {1.0 - 1e-12});
+  ASSERT_EQ(buildTube(twin, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::kOk);
+  expectConsistent(tube, twin);
+  // The new face is the tighter one over the whole square: a trapezoid.
+  EXPECT_NEAR(tube.area, 1.0 - 1e-12 - 0.5e-10, 1e-14);
+  EXPECT_EQ(faceSet(tube), (std::set<int>{2, 4, 5, 6}));
+  // Tilted by 1e-7 rad and crossing y = 1 at z = 0.5: above the tolerance, both lines are
+  // edges and cut a sliver of area 0.5 * 0.5 * 0.5e-7 off the square. The crossing of two
+  // lines 1e-7 rad apart is determined to ~1e-16 / 1e-7 along them.
+  const double tilt = 1e-7;
+  const Polyhedron tilted = withExtraFaces(cube, {{0, 1, tilt}}, {1.0 + 0.5 * tilt});
+  ASSERT_EQ(buildTube(tilted, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::kOk);
+  expectConsistent(tube, tilted, 1e-12);
+  EXPECT_NEAR(tube.area, 1.0 - 0.125 * tilt, 1e-14);
+  EXPECT_EQ(faceSet(tube), (std::set<int>{2, 3, 4, 5, 6}));
+  expectVertices(
+      tube, {{0.5, 0, 0}, {0.5, 1, 0}, {0.5, 1, 0.5}, {0.5, 1 - 0.5 * tilt, 1}, {0.5, 0, 1}}, 1e-8);
+}
+
 TEST(PolygonTubeDegenerate, PointOnAFaceGivesAZeroSlackRow) {
   const Polyhedron cube = unitCube();
   const Eigen::Vector3d p(1, 0.5, 0.5);

@@ -65,7 +65,8 @@ struct TubeSettings {
   void validate() const;
 };
 
-/// The result of a tube construction; fixed capacity, so reusing it never allocates.
+/// The result of a tube construction; fixed capacity (about 5 KB), so reusing it never
+/// allocates.
 ///
 /// Rows, faces and vertices share one ordering: counter-clockwise around tau (right-handed:
 /// looking against tau, i.e. from its tip). Row i is the edge from vertex i to vertex i+1
@@ -93,7 +94,8 @@ struct PolygonTube {
   double area = 0.0;  ///< area of the slice (m^2); 0 when there are no rows.
   /// max_i (n_i . p - d_i) of the chosen polyhedron (m): negative inside.
   double signedDistance = 0.0;
-  /// Corridor: index of the chosen polyhedron; -1 when none (and for single polyhedra).
+  /// Corridor: index of the chosen polyhedron; with kOutside the nearest one (least signed
+  /// distance). -1 for single polyhedra and for input errors.
   int polyhedron = -1;
 
   int rowCount() const { return static_cast<int>(C.rows()); }

@@ -42,6 +42,7 @@ struct FlyOptions {
   double rho = -1.0;
   int horizon = 0;
   double progress_rate_max = -1.0;
+  double jerk_limit = -1.0;
   bool hard_tube = false;
   bool no_tube = false;
   bool solve_latency = false;
@@ -53,39 +54,34 @@ struct FlyOptions {
   bool no_undisturbed = false;
 };
 
-std::vector<double> parseNumbers(const std::string &text, std::size_t count,
-                                 const char *option) {
+std::vector<double> parseNumbers(const std::string& text, std::size_t count, const char* option) {
   std::vector<double> values;
   std::stringstream stream(text);
   std::string item;
   while (std::getline(stream, item, ',')) {
-    char *end = nullptr;
+    char* end = nullptr;
     const double value = std::strtod(item.c_str(), &end);
-    if (item.empty() || end == item.c_str() || *end != '\0' ||
-        !std::isfinite(value)) {
-      throw std::invalid_argument(std::string(option) + ": '" + item +
-                                  "' is not a number (in '" + text + "')");
+    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(value)) {
+      throw std::invalid_argument(std::string(option) + ": '" + item + "' is not a number (in '" +
+                                  text + "')");
     }
     values.push_back(value);
   }
   if (values.size() != count) {
-    throw std::invalid_argument(std::string(option) + ": expected " +
-                                std::to_string(count) +
+    throw std::invalid_argument(std::string(option) + ": expected " + std::to_string(count) +
                                 " comma-separated numbers, got '" + text + "'");
   }
   return values;
 }
 
-scenario::Scenario loadInputs(const FlyOptions &options) {
+scenario::Scenario loadInputs(const FlyOptions& options) {
   if (!options.scenario.empty()) {
     if (!options.reference.empty() || !options.corridor.empty()) {
-      throw std::invalid_argument(
-          "--scenario cannot be combined with --reference/--corridor");
+      throw std::invalid_argument("--scenario cannot be combined with --reference/--corridor");
     }
     const std::vector<std::string> names = scenario::builtinScenarioNames();
-    for (const std::string &name : names) {
-      if (name == options.scenario)
-        return scenario::builtinScenario(name);
+    for (const std::string& name : names) {
+      if (name == options.scenario) return scenario::builtinScenario(name);
     }
     return scenario::loadScenario(options.scenario);
   }
@@ -96,21 +92,17 @@ scenario::Scenario loadInputs(const FlyOptions &options) {
     return scenario::builtinScenario(scenario::builtinScenarioNames().front());
   }
   // A reference and a corridor fly undisturbed unless a disturbance is given.
-  return scenario::Scenario{
-      std::filesystem::path(options.reference).stem().string(),
-      options.reference + " in " + options.corridor,
-      io::loadTrajectory(options.reference),
-      io::loadCorridor(options.corridor),
-      {},
-      1.0};
+  return scenario::Scenario{std::filesystem::path(options.reference).stem().string(),
+                            options.reference + " in " + options.corridor,
+                            io::loadTrajectory(options.reference),
+                            io::loadCorridor(options.corridor),
+                            {},
+                            1.0};
 }
 
-void applyDisturbanceOptions(const FlyOptions &options,
-                             sim::DisturbanceSpec &spec) {
-  if (options.no_disturbance)
-    spec = sim::DisturbanceSpec{};
-  if (options.seed_given)
-    spec.seed = options.seed;
+void applyDisturbanceOptions(const FlyOptions& options, sim::DisturbanceSpec& spec) {
+  if (options.no_disturbance) spec = sim::DisturbanceSpec{};
+  if (options.seed_given) spec.seed = options.seed;
   if (!options.wind.empty()) {
     const std::vector<double> v = parseNumbers(options.wind, 3, "--wind");
     spec.constant_wind = Eigen::Vector3d(v[0], v[1], v[2]);
@@ -145,16 +137,16 @@ std::string defaultOutputDirectory() {
   return candidate;
 }
 
-void printTable(const run::RunResult &result) {
+void printTable(const run::RunResult& result) {
   std::vector<std::string> names;
-  std::vector<const sim::FlightMetrics *> metrics;
-  for (const run::FlownController &flight : result.flights) {
+  std::vector<const sim::FlightMetrics*> metrics;
+  for (const run::FlownController& flight : result.flights) {
     names.push_back(sim::toString(flight.log.controller));
     metrics.push_back(&flight.metrics);
   }
-  const auto row = [&](const char *label, auto value) {
+  const auto row = [&](const char* label, auto value) {
     std::cout << std::left << std::setw(26) << label;
-    for (const sim::FlightMetrics *m : metrics)
+    for (const sim::FlightMetrics* m : metrics)
       std::cout << std::right << std::setw(14) << value(*m);
     std::cout << "\n";
   };
@@ -164,60 +156,41 @@ void printTable(const run::RunResult &result) {
     return out.str();
   };
   std::cout << std::left << std::setw(26) << "metric";
-  for (const std::string &name : names)
-    std::cout << std::right << std::setw(14) << name;
+  for (const std::string& name : names) std::cout << std::right << std::setw(14) << name;
   std::cout << "\n";
-  row("completed",
-      [](const sim::FlightMetrics &m) { return m.completed ? "yes" : "no"; });
-  row("flight time (s)",
-      [&](const sim::FlightMetrics &m) { return fixed(m.flight_time_s, 2); });
-  row("reference duration (s)", [&](const sim::FlightMetrics &m) {
-    return fixed(m.reference_duration_s, 2);
-  });
-  row("rms tracking error (m)", [&](const sim::FlightMetrics &m) {
-    return fixed(m.rms_tracking_error_m, 3);
-  });
-  row("max tracking error (m)", [&](const sim::FlightMetrics &m) {
-    return fixed(m.max_tracking_error_m, 3);
-  });
-  row("final time lag (s)", [&](const sim::FlightMetrics &m) {
-    return fixed(m.final_time_lag_s, 2);
-  });
+  row("completed", [](const sim::FlightMetrics& m) { return m.completed ? "yes" : "no"; });
+  row("flight time (s)", [&](const sim::FlightMetrics& m) { return fixed(m.flight_time_s, 2); });
+  row("reference duration (s)",
+      [&](const sim::FlightMetrics& m) { return fixed(m.reference_duration_s, 2); });
+  row("rms tracking error (m)",
+      [&](const sim::FlightMetrics& m) { return fixed(m.rms_tracking_error_m, 3); });
+  row("max tracking error (m)",
+      [&](const sim::FlightMetrics& m) { return fixed(m.max_tracking_error_m, 3); });
+  row("final time lag (s)",
+      [&](const sim::FlightMetrics& m) { return fixed(m.final_time_lag_s, 2); });
   row("min clearance (m)",
-      [&](const sim::FlightMetrics &m) { return fixed(m.min_clearance_m, 3); });
-  row("corridor exits", [](const sim::FlightMetrics &m) {
-    return std::to_string(m.corridor_exits);
-  });
-  row("time outside (s)",
-      [&](const sim::FlightMetrics &m) { return fixed(m.time_outside_s, 2); });
-  row("max speed (m/s)",
-      [&](const sim::FlightMetrics &m) { return fixed(m.max_speed_mps, 2); });
-  row("max acceleration (m/s2)", [&](const sim::FlightMetrics &m) {
-    return fixed(m.max_acceleration_mps2, 2);
-  });
+      [&](const sim::FlightMetrics& m) { return fixed(m.min_clearance_m, 3); });
+  row("corridor exits",
+      [](const sim::FlightMetrics& m) { return std::to_string(m.corridor_exits); });
+  row("time outside (s)", [&](const sim::FlightMetrics& m) { return fixed(m.time_outside_s, 2); });
+  row("max speed (m/s)", [&](const sim::FlightMetrics& m) { return fixed(m.max_speed_mps, 2); });
+  row("max acceleration (m/s2)",
+      [&](const sim::FlightMetrics& m) { return fixed(m.max_acceleration_mps2, 2); });
   row("solve median (us)",
-      [&](const sim::FlightMetrics &m) { return fixed(m.solve_us.median, 1); });
-  row("solve p99 (us)",
-      [&](const sim::FlightMetrics &m) { return fixed(m.solve_us.p99, 1); });
-  row("solve max (us)",
-      [&](const sim::FlightMetrics &m) { return fixed(m.solve_us.max, 1); });
-  row("step median (us)",
-      [&](const sim::FlightMetrics &m) { return fixed(m.step_us.median, 1); });
-  row("mean iterations",
-      [&](const sim::FlightMetrics &m) { return fixed(m.mean_iterations, 2); });
-  row("fallbacks",
-      [](const sim::FlightMetrics &m) { return std::to_string(m.fallbacks); });
-  row("resets",
-      [](const sim::FlightMetrics &m) { return std::to_string(m.resets); });
-  row("max tube slack (m)", [&](const sim::FlightMetrics &m) {
-    return fixed(m.max_tube_slack_m, 4);
-  });
-  row("real-time factor", [&](const sim::FlightMetrics &m) {
-    return fixed(m.real_time_factor, 1);
-  });
+      [&](const sim::FlightMetrics& m) { return fixed(m.solve_us.median, 1); });
+  row("solve p99 (us)", [&](const sim::FlightMetrics& m) { return fixed(m.solve_us.p99, 1); });
+  row("solve max (us)", [&](const sim::FlightMetrics& m) { return fixed(m.solve_us.max, 1); });
+  row("step median (us)", [&](const sim::FlightMetrics& m) { return fixed(m.step_us.median, 1); });
+  row("mean iterations", [&](const sim::FlightMetrics& m) { return fixed(m.mean_iterations, 2); });
+  row("fallbacks", [](const sim::FlightMetrics& m) { return std::to_string(m.fallbacks); });
+  row("resets", [](const sim::FlightMetrics& m) { return std::to_string(m.resets); });
+  row("max tube slack (m)",
+      [&](const sim::FlightMetrics& m) { return fixed(m.max_tube_slack_m, 4); });
+  row("real-time factor",
+      [&](const sim::FlightMetrics& m) { return fixed(m.real_time_factor, 1); });
 }
 
-int fly(const FlyOptions &options) {
+int fly(const FlyOptions& options) {
   scenario::Scenario scenario = loadInputs(options);
   applyDisturbanceOptions(options, scenario.disturbances);
 
@@ -225,16 +198,13 @@ int fly(const FlyOptions &options) {
   settings.laps = options.laps > 0.0 ? options.laps : scenario.laps;
   settings.duration = options.duration;
   settings.apply_solve_latency = options.solve_latency;
-  if (options.rho >= 0.0)
-    settings.cmpcc.mpc.progress_weight = options.rho;
-  if (options.horizon > 0)
-    settings.cmpcc.mpc.horizon = options.horizon;
+  if (options.rho >= 0.0) settings.cmpcc.mpc.progress_weight = options.rho;
+  if (options.horizon > 0) settings.cmpcc.mpc.horizon = options.horizon;
   if (options.progress_rate_max > 0.0)
     settings.cmpcc.mpc.progress_rate_max = options.progress_rate_max;
-  if (options.hard_tube)
-    settings.cmpcc.mpc.soft_tube = false;
-  if (options.no_tube)
-    settings.cmpcc.mpc.tube_constraints = false;
+  if (options.jerk_limit > 0.0) settings.cmpcc.mpc.jerk_limit.setConstant(options.jerk_limit);
+  if (options.hard_tube) settings.cmpcc.mpc.soft_tube = false;
+  if (options.no_tube) settings.cmpcc.mpc.tube_constraints = false;
   settings.simulator.disturbances = scenario.disturbances;
   settings.validate();
 
@@ -245,8 +215,7 @@ int fly(const FlyOptions &options) {
   if (options.controller == "tracking" || options.controller == "both") {
     kinds.push_back(sim::ControllerKind::tracking);
   }
-  const std::string out =
-      options.out.empty() ? defaultOutputDirectory() : options.out;
+  const std::string out = options.out.empty() ? defaultOutputDirectory() : options.out;
 
   const bool terminal = isatty(STDOUT_FILENO) != 0;
   run::RunResult result;
@@ -256,36 +225,31 @@ int fly(const FlyOptions &options) {
     sim::FlightProgress progress;
     if (terminal) {
       progress = [kind](double time, double end) {
-        std::fprintf(stdout, "\rflying %-8s %6.1f s (at most %.0f s)",
-                     sim::toString(kind), time, end);
+        std::fprintf(stdout, "\rflying %-8s %6.1f s (at most %.0f s)", sim::toString(kind), time,
+                     end);
         std::fflush(stdout);
       };
     }
     run::FlownController flown{
-        sim::runFlight(scenario.reference, scenario.corridor, flight, progress),
-        {}};
-    if (terminal)
-      std::fprintf(stdout, "\r%60s\r", "");
+        sim::runFlight(scenario.reference, scenario.corridor, flight, progress), {}};
+    if (terminal) std::fprintf(stdout, "\r%60s\r", "");
     flown.metrics = sim::computeMetrics(flown.log);
     result.flights.push_back(std::move(flown));
   }
-  const bool disturbed = !scenario.disturbances.impulses.empty() ||
-                         !scenario.disturbances.fans.empty() ||
-                         !scenario.disturbances.gusts.empty() ||
-                         scenario.disturbances.constant_wind.norm() > 0.0;
+  const bool disturbed =
+      !scenario.disturbances.impulses.empty() || !scenario.disturbances.fans.empty() ||
+      !scenario.disturbances.gusts.empty() || scenario.disturbances.constant_wind.norm() > 0.0;
   if (disturbed && !options.no_undisturbed && !kinds.empty() &&
       kinds.front() == sim::ControllerKind::cmpcc) {
     sim::FlightSettings calm = settings;
     calm.controller = sim::ControllerKind::cmpcc;
     calm.simulator.disturbances = sim::DisturbanceSpec{};
     calm.plan_snapshot_every = 0;
-    result.undisturbed_cmpcc =
-        sim::runFlight(scenario.reference, scenario.corridor, calm).ticks;
+    result.undisturbed_cmpcc = sim::runFlight(scenario.reference, scenario.corridor, calm).ticks;
   }
 
   std::cout << "scenario: " << scenario.name;
-  if (!scenario.description.empty())
-    std::cout << " (" << scenario.description << ")";
+  if (!scenario.description.empty()) std::cout << " (" << scenario.description << ")";
   std::cout << "\n\n";
   printTable(result);
   const std::string report = run::writeRunDirectory(out, scenario, result);
@@ -293,71 +257,58 @@ int fly(const FlyOptions &options) {
   return 0;
 }
 
-} // namespace
+}  // namespace
 
-void addFlyCommand(CLI::App &app, int &exit_code) {
+void addFlyCommand(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<FlyOptions>();
-  CLI::App *command = app.add_subcommand(
-      "fly",
-      "fly CMPCC and the tracking baseline in the simulator and compare them");
-  command->add_option("--reference", options->reference,
-                      "reference trajectory file (.yaml, .csv)");
-  command->add_option(
-      "--corridor", options->corridor,
-      "corridor file (cmpcc YAML or the authors' corridor.yaml)");
-  command->add_option(
-      "--scenario", options->scenario,
-      "a built-in scenario name (figure-eight, figure-eight-calm, "
-      "figure-eight-fan, figure-eight-hit) or a scenario file");
-  command
-      ->add_option("--controller", options->controller,
-                   "cmpcc, tracking or both")
+  CLI::App* command = app.add_subcommand(
+      "fly", "fly CMPCC and the tracking baseline in the simulator and compare them");
+  command->add_option("--reference", options->reference, "reference trajectory file (.yaml, .csv)");
+  command->add_option("--corridor", options->corridor,
+                      "corridor file (cmpcc YAML or the authors' corridor.yaml)");
+  command->add_option("--scenario", options->scenario,
+                      "a built-in scenario name (figure-eight, figure-eight-calm, "
+                      "figure-eight-fan, figure-eight-hit) or a scenario file");
+  command->add_option("--controller", options->controller, "cmpcc, tracking or both")
       ->check(CLI::IsMember({"cmpcc", "tracking", "both"}));
-  command
-      ->add_option("--duration", options->duration, "fly exactly this long (s)")
+  command->add_option("--duration", options->duration, "fly exactly this long (s)")
       ->check(CLI::PositiveNumber);
   command->add_option("--laps", options->laps, "laps of a closed reference")
       ->check(CLI::PositiveNumber);
-  command
-      ->add_option("--seed", options->seed, "seed of the random disturbances")
-      ->each([options](const std::string &) { options->seed_given = true; });
+  command->add_option("--seed", options->seed, "seed of the random disturbances")
+      ->each([options](const std::string&) { options->seed_given = true; });
   command->add_option("--rho", options->rho, "progress weight (default 0.005)")
       ->check(CLI::NonNegativeNumber);
-  command
-      ->add_option("--horizon", options->horizon, "MPC stages N (default 20)")
+  command->add_option("--horizon", options->horizon, "MPC stages N (default 20)")
       ->check(CLI::Range(5, 400));
   command
       ->add_option("--vt-max", options->progress_rate_max,
                    "upper bound of the progress rate vt (default 1)")
       ->check(CLI::PositiveNumber);
-  command->add_flag("--hard-tube", options->hard_tube,
-                    "no slacks on the tube (the paper's QP)");
-  command->add_flag("--no-tube", options->no_tube,
-                    "no tube constraints at all");
-  command->add_flag(
-      "--solve-latency", options->solve_latency,
-      "a plan is usable only after its measured solve time (not reproducible)");
-  command->add_option("--out", options->out,
-                      "output folder (default: a new one under runs/)");
+  command->add_option("--jerk-limit", options->jerk_limit,
+                      "jerk bound of x, y, z (m/s^3, default 8)")
+      ->check(CLI::PositiveNumber);
+  command->add_flag("--hard-tube", options->hard_tube, "no slacks on the tube (the paper's QP)");
+  command->add_flag("--no-tube", options->no_tube, "no tube constraints at all");
+  command->add_flag("--solve-latency", options->solve_latency,
+                    "a plan is usable only after its measured solve time (not reproducible)");
+  command->add_option("--out", options->out, "output folder (default: a new one under runs/)");
   command->add_option("--wind", options->wind, "constant wind vx,vy,vz (m/s)");
-  command->add_option("--hit", options->hit,
-                      "an impulse t,fx,fy,fz,duration (s, N, s)");
+  command->add_option("--hit", options->hit, "an impulse t,fx,fy,fz,duration (s, N, s)");
   command->add_option("--gust", options->gust, "gust intensity (m/s)")
       ->check(CLI::NonNegativeNumber);
-  command->add_flag(
-      "--no-disturbance", options->no_disturbance,
-      "drop the scenario's disturbances (options given here still apply)");
-  command->add_flag(
-      "--no-undisturbed", options->no_undisturbed,
-      "skip the undisturbed CMPCC flight for the report's time profile");
+  command->add_flag("--no-disturbance", options->no_disturbance,
+                    "drop the scenario's disturbances (options given here still apply)");
+  command->add_flag("--no-undisturbed", options->no_undisturbed,
+                    "skip the undisturbed CMPCC flight for the report's time profile");
   command->callback([options, &exit_code] {
     try {
       exit_code = fly(*options);
-    } catch (const std::exception &error) {
+    } catch (const std::exception& error) {
       std::cerr << "cmpcc fly: error: " << error.what() << "\n";
       exit_code = 2;
     }
   });
 }
 
-} // namespace cmpcc::cli
+}  // namespace cmpcc::cli

@@ -95,7 +95,13 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
   log.timings.reserve(static_cast<std::size_t>(total_steps / planner_steps + 2));
 
   const TrajectorySample start = reference.evaluate(reference.startTime());
-  Simulator simulator(settings.simulator, start.position, 0.0);
+  QuadrotorState initial;
+  initial.position = start.position;
+  initial.velocity = settings.flying_start ? start.velocity : Eigen::Vector3d::Zero();
+  initial.motor_rpm.setConstant(
+      applyMismatch(settings.simulator.vehicle, settings.simulator.disturbances.mismatch)
+          .hoverRpm());
+  Simulator simulator(settings.simulator, initial);
   ClosestPointProjector path(reference, settings.cmpcc.projection);
   std::unique_ptr<CmpccController> controller;
   TrajectoryPlan active;

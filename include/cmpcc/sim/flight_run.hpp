@@ -44,6 +44,10 @@ struct FlightSettings {
   /// A new plan becomes usable only after its measured step time (wall clock, so the flight is
   /// then no longer bit-reproducible). Off by default.
   bool apply_solve_latency = false;
+  /// Start on the reference at its initial velocity (already flying the track, as in the
+  /// paper's experiments) instead of at rest. A reference that starts at speed cannot be flown
+  /// on time from rest with vt <= 1.
+  bool flying_start = true;
   /// Keep one plan (states and tubes) every this many planner steps for the report (0: none).
   int plan_snapshot_every = 10;
 

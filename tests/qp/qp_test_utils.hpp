@@ -2,7 +2,7 @@
 // Shared helpers of the QP tests: seeded problem generators, a KKT checker that uses only the
 // problem and the returned solution (none of the solver's internals), and an ALGLIB reference.
 
-#include <optimization.h>
+#include <libalglib/optimization.h>
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -9,7 +9,7 @@
 ///   cmpcc::OcpQpSolution sol(dims);
 ///   while (flying) {
 ///     fill(qp);                            // same dims every cycle
-///     sol.shift();                         // warm start from the previous plan
+///     sol.shift();                         // previous plan, one stage on
 ///     const cmpcc::IpmInfo& info = solver.solve(qp, sol);     // no heap allocation
 ///     if (info.status != cmpcc::IpmStatus::solved) { ... }
 ///   }
@@ -63,6 +63,8 @@ IpmInfo solveOcpQp(const OcpQp& qp, const IpmSettings& settings, IpmWorkspace& w
 class IpmSolver {
  public:
   explicit IpmSolver(const OcpQpDims& dims, const IpmSettings& settings = IpmSettings());
+  /// With settings.warm_start, warm-starts from `solution` only when the previous call
+  /// returned solved (the first call and any call after a failure start cold).
   const IpmInfo& solve(const OcpQp& qp, OcpQpSolution& solution);
   const IpmInfo& info() const { return info_; }
   const IpmSettings& settings() const { return settings_; }
@@ -74,6 +76,7 @@ class IpmSolver {
   IpmSettings settings_;
   IpmWorkspace workspace_;
   IpmInfo info_;
+  bool last_solved_ = false;
 };
 
 }  // namespace cmpcc

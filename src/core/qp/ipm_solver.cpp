@@ -72,6 +72,26 @@ void sizeMatrix(M& m, Eigen::Index rows, Eigen::Index cols) {
   m.setZero();
 }
 
+/// Solves L X = B in place for lower-triangular L (row-oriented: the rows of B are short
+/// fixed-size vectors, which keeps it vectorised and allocation-free).
+template <typename MatL, typename MatB>
+void lowerSolveInPlace(const MatL& L, MatB& B) {
+  for (Eigen::Index i = 0; i < L.rows(); ++i) {
+    for (Eigen::Index j = 0; j < i; ++j) B.row(i) -= L(i, j) * B.row(j);
+    B.row(i) *= 1.0 / L(i, i);
+  }
+}
+
+/// Solves L' x = b in place.
+template <typename MatL, typename Vec>
+void upperTransposeSolveInPlace(const MatL& L, Vec& b) {
+  for (Eigen::Index i = L.rows() - 1; i >= 0; --i) {
+    double v = b(i);
+    for (Eigen::Index j = i + 1; j < L.rows(); ++j) v -= L(j, i) * b(j);
+    b(i) = v / L(i, i);
+  }
+}
+
 template <int NX, int NU>
 class IpmKernel final : public IpmKernelBase {
   using VecX = Eigen::Matrix<double, NX, 1>;
@@ -155,7 +175,7 @@ class IpmKernel final : public IpmKernelBase {
     sides_.reserve(sides);
     const auto cap = static_cast<Eigen::Index>(sides);
     for (Eigen::VectorXd* v : {&t_, &lam_, &s_, &nu_, &dt_, &dlam_, &ds_, &dnu_, &rp_, &rs_, &d_,
-                               &zeta_, &rhot_, &rhos_, &rc1_, &rc2_}) {
+                               &zeta_, &rhot_, &rhos_, &rc1_, &rc2_, &invLam_, &invS_, &invZeta_}) {
       *v = Eigen::VectorXd::Zero(cap);
     }
   }
@@ -169,6 +189,7 @@ class IpmKernel final : public IpmKernelBase {
       initialise(qp, settings, sol, false);
       computeResiduals();
       fillInfo(info);
+      info.objective = objective();
       writeSolution(sol);
       return;
     }
@@ -238,6 +259,7 @@ class IpmKernel final : public IpmKernelBase {
       const double alpha = std::min(1.0, settings.fraction_to_boundary * maxStep());
       takeStep(alpha);
     }
+    info.objective = objective();
     writeSolution(sol);
   }
 
@@ -383,12 +405,31 @@ class IpmKernel final : public IpmKernelBase {
         if (dims_.nu[k] > 0) u_[k] = sol.u[k];
         if (k < N_) pi_[k] = sol.pi[k];
       } else {
-        if (k > 0) x_[k].setZero();
+        // Cold start: inputs at the point of their box nearest to zero, states rolled out
+        // from x_0 so that the dynamics hold from the first iterate.
         u_[k].setZero();
+        for (int j = 0; j < dims_.nbu[k]; ++j) {
+          const int c = qp.idxbu[k][j];
+          u_[k](c) = std::min(std::max(0.0, qp.lbu[k](j)), qp.ubu[k](j));
+          if (!std::isfinite(u_[k](c))) u_[k](c) = 0.0;
+        }
+        if (k > 0) {
+          x_[k] = b_[k - 1];
+          sparseTimes(Anz_[k - 1], x_[k - 1], x_[k]);
+          sparseTimes(Bnz_[k - 1], u_[k - 1], x_[k]);
+        }
         if (k < N_) pi_[k].setZero();
       }
-      computeRowValues(k, false);
     }
+    if (!warm) {
+      // An unstable A can blow the roll-out up over a long horizon: fall back to zeros.
+      double worst = 0.0;
+      for (int k = 1; k <= N_; ++k) worst = std::max(worst, x_[k].cwiseAbs().maxCoeff());
+      if (!(worst < 1e6 * scalePrimal_)) {
+        for (int k = 1; k <= N_; ++k) x_[k].setZero();
+      }
+    }
+    for (int k = 0; k <= N_; ++k) computeRowValues(k, false);
     const double floor = warm ? settings.warm_start_min_slack : 1.0;
     for (int k = 0; k <= N_; ++k) {
       for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
@@ -415,7 +456,8 @@ class IpmKernel final : public IpmKernelBase {
           // penalty weights (1e3 and more) make the iteration crawl through.
           const double half = 0.5 * (sd.z + sd.Z * s);
           lam_(i) = warm ? std::max(lam, floor) : half;
-          nu_(i) = warm ? std::max(nu, floor) : half;
+          // A warm guess with nu = 0 (e.g. a fresh solution) would leave z unbalanced.
+          nu_(i) = warm ? std::max({nu, floor, sd.z + sd.Z * s - lam_(i)}) : half;
         } else {
           lam_(i) = warm ? std::max(lam, floor) : settings.mu0 / t_(i);
           nu_(i) = 0.0;
@@ -445,10 +487,13 @@ class IpmKernel final : public IpmKernelBase {
       computeRowValues(k, false);
       rowLam_[k].setZero();
       // Stationarity: H w + g + dynamics terms - sum a_i lam_i.
-      rdx_[k].noalias() = Q_[k] * x_[k] + q_[k];
+      rdx_[k] = q_[k];
+      rdx_[k].noalias() += Q_[k].lazyProduct(x_[k]);
       if (nu > 0) {
-        rdx_[k].noalias() += S_[k].transpose() * u_[k];
-        rdu_[k].noalias() = S_[k] * x_[k] + R_[k] * u_[k] + r_[k];
+        rdx_[k].noalias() += S_[k].transpose().lazyProduct(u_[k]);
+        rdu_[k] = r_[k];
+        rdu_[k].noalias() += S_[k].lazyProduct(x_[k]);
+        rdu_[k].noalias() += R_[k].lazyProduct(u_[k]);
       }
       if (k < N_) {
         sparseTransposeTimes(Anz_[k], pi_[k], rdx_[k]);
@@ -519,7 +564,6 @@ class IpmKernel final : public IpmKernelBase {
     info.res_equality = res_eq_;
     info.res_inequality = res_ineq_;
     info.res_complementarity = mu_;
-    info.objective = objective();
   }
 
   double objective() const {
@@ -575,9 +619,12 @@ class IpmKernel final : public IpmKernelBase {
       for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
         const Side& sd = sides_[static_cast<std::size_t>(i)];
         double d;
+        invLam_(i) = 1.0 / lam_(i);
         if (sd.soft >= 0) {
-          zeta_(i) = sd.Z + nu_(i) / s_(i);
-          d = 1.0 / (1.0 / zeta_(i) + t_(i) / lam_(i));
+          invS_(i) = 1.0 / s_(i);
+          zeta_(i) = sd.Z + nu_(i) * invS_(i);
+          invZeta_(i) = 1.0 / zeta_(i);
+          d = 1.0 / (invZeta_(i) + t_(i) * invLam_(i));
         } else {
           d = lam_(i) / t_(i);
         }
@@ -635,12 +682,12 @@ class IpmKernel final : public IpmKernelBase {
         W.row(n.col) += n.value * PA.row(n.row);
       }
       if (!choleskyInPlace(L)) return false;
-      L.template triangularView<Eigen::Lower>().solveInPlace(W);
+      lowerSolveInPlace(L, W);
       if (k > 0) {
         auto& P = P_[k];
         P = Qt_[k];
         for (const Nonzero& n : Anz_[k]) P.row(n.col) += n.value * PA.row(n.row);
-        P.noalias() -= W.transpose() * W;
+        P.noalias() -= W.transpose().lazyProduct(W);
       }
     }
     return true;
@@ -655,10 +702,10 @@ class IpmKernel final : public IpmKernelBase {
       rowRho_[k].setZero();
       for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
         const Side& sd = sides_[static_cast<std::size_t>(i)];
-        double rho = -rp_(i) - rc1_(i) / lam_(i);
+        double rho = -rp_(i) - rc1_(i) * invLam_(i);
         if (sd.soft >= 0) {
-          rhos_(i) = rs_(i) + rc2_(i) / s_(i);
-          rho += rhos_(i) / zeta_(i);
+          rhos_(i) = rs_(i) + rc2_(i) * invS_(i);
+          rho += rhos_(i) * invZeta_(i);
         }
         rhot_(i) = rho;
         const double c = sd.sign * d_(i) * rho;
@@ -678,15 +725,15 @@ class IpmKernel final : public IpmKernelBase {
     for (int k = N_ - 1; k >= 0; --k) {
       auto& phat = phat_[k];
       phat = p_[k + 1];
-      phat.noalias() += P_[k + 1] * req_[k];
+      phat.noalias() += P_[k + 1].lazyProduct(req_[k]);
       auto& v = v_[k];
       v = gu_[k];
       sparseTransposeTimes(Bnz_[k], phat, v);
-      L_[k].template triangularView<Eigen::Lower>().solveInPlace(v);
+      lowerSolveInPlace(L_[k], v);
       if (k > 0) {
         p_[k] = gx_[k];
         sparseTransposeTimes(Anz_[k], phat, p_[k]);
-        p_[k].noalias() -= W_[k].transpose() * v;
+        p_[k].noalias() -= W_[k].transpose().lazyProduct(v);
       }
     }
     // Forward rollout.
@@ -694,15 +741,15 @@ class IpmKernel final : public IpmKernelBase {
     for (int k = 0; k < N_; ++k) {
       auto& du = du_[k];
       du = v_[k];
-      if (k > 0) du.noalias() += W_[k] * dx_[k];
-      L_[k].template triangularView<Eigen::Lower>().transpose().solveInPlace(du);
+      if (k > 0) du.noalias() += W_[k].lazyProduct(dx_[k]);
+      upperTransposeSolveInPlace(L_[k], du);
       du = -du;
       auto& dxn = dx_[k + 1];
       dxn = req_[k];
       sparseTimes(Anz_[k], dx_[k], dxn);
       sparseTimes(Bnz_[k], du, dxn);
       dpi_[k] = p_[k + 1];
-      dpi_[k].noalias() += P_[k + 1] * dxn;
+      dpi_[k].noalias() += P_[k + 1].lazyProduct(dxn);
     }
     // Inequality steps.
     for (int k = 0; k <= N_; ++k) {
@@ -712,13 +759,13 @@ class IpmKernel final : public IpmKernelBase {
         const double adw = sd.sign * sideValue(sd, k, true);
         dlam_(i) = d_(i) * (rhot_(i) - adw);
         if (sd.soft >= 0) {
-          ds_(i) = (dlam_(i) - rhos_(i)) / zeta_(i);
-          dnu_(i) = (-rc2_(i) - nu_(i) * ds_(i)) / s_(i);
+          ds_(i) = (dlam_(i) - rhos_(i)) * invZeta_(i);
+          dnu_(i) = (-rc2_(i) - nu_(i) * ds_(i)) * invS_(i);
         } else {
           ds_(i) = 0.0;
           dnu_(i) = 0.0;
         }
-        dt_(i) = (-rc1_(i) - t_(i) * dlam_(i)) / lam_(i);
+        dt_(i) = (-rc1_(i) - t_(i) * dlam_(i)) * invLam_(i);
       }
     }
   }
@@ -809,7 +856,7 @@ class IpmKernel final : public IpmKernelBase {
   int m_ = 0;
   int pairs_ = 0;
   Eigen::VectorXd t_, lam_, s_, nu_, dt_, dlam_, ds_, dnu_;
-  Eigen::VectorXd rp_, rs_, d_, zeta_, rhot_, rhos_, rc1_, rc2_;
+  Eigen::VectorXd rp_, rs_, d_, zeta_, rhot_, rhos_, rc1_, rc2_, invLam_, invS_, invZeta_;
   double res_stat_ = 0.0, res_stat_w_ = 0.0, res_stat_s_ = 0.0, res_eq_ = 0.0, res_ineq_ = 0.0,
          mu_ = 0.0;
   double scaleStat_ = 1.0, scaleSoft_ = 1.0, scaleDual_ = 1.0, scaleEq_ = 1.0, scaleIneq_ = 1.0,
@@ -872,7 +919,16 @@ IpmSolver::IpmSolver(const OcpQpDims& dims, const IpmSettings& settings)
 }
 
 const IpmInfo& IpmSolver::solve(const OcpQp& qp, OcpQpSolution& solution) {
-  info_ = solveOcpQp(qp, settings_, workspace_, solution);
+  // A warm start from an unsolved guess (the first call, or after a failure) is worse than a
+  // cold start: it begins with small, unbalanced multipliers far from the central path.
+  if (settings_.warm_start && !last_solved_) {
+    IpmSettings cold = settings_;
+    cold.warm_start = false;
+    info_ = solveOcpQp(qp, cold, workspace_, solution);
+  } else {
+    info_ = solveOcpQp(qp, settings_, workspace_, solution);
+  }
+  last_solved_ = info_.status == IpmStatus::solved;
   return info_;
 }
 

@@ -93,5 +93,246 @@ TEST(IpmCases, UnconstrainedMatchesDenseKkt) {
   }
 }
 
+/// Scalar chain x_{k+1} = x_k + u_k, cost sum 1/2 (x_k - 1)^2 + 1/2 u_k^2, used for the cases
+/// whose answer is known by hand.
+OcpQp scalarChain(int N) {
+  OcpQpDims dims(N, 1, 1);
+  OcpQp qp(dims);
+  for (int k = 0; k <= N; ++k) {
+    if (k < N) {
+      qp.A[k](0, 0) = 1.0;
+      qp.B[k](0, 0) = 1.0;
+      qp.R[k](0, 0) = 1.0;
+    }
+    qp.Q[k](0, 0) = 1.0;
+    qp.q[k](0) = -1.0;
+  }
+  return qp;
+}
+
+IpmInfo solveChecked(const OcpQp& qp, OcpQpSolution& sol, double kkt_tol = 1e-8,
+                     bool tight = true) {
+  IpmSolver solver(qp.dims, tight ? tightSettings() : IpmSettings::robust());
+  const IpmInfo info = solver.solve(qp, sol);
+  EXPECT_EQ(info.status, IpmStatus::solved) << toString(info.status);
+  EXPECT_LT(test::checkKkt(qp, sol).worst(), kkt_tol);
+  return info;
+}
+
+TEST(IpmCases, ActiveInputBoxMatchesAlglib) {
+  // Every input wants to be ~+1 early on; an upper bound of 0.2 is active at several stages.
+  OcpQp qp = scalarChain(6);
+  OcpQpDims dims = qp.dims;
+  for (int k = 0; k < 6; ++k) dims.nbu[k] = 1;
+  OcpQp boxed(dims);
+  boxed.A = qp.A;
+  boxed.B = qp.B;
+  boxed.Q = qp.Q;
+  boxed.R = qp.R;
+  boxed.q = qp.q;
+  for (int k = 0; k < 6; ++k) {
+    boxed.lbu[k](0) = -kInf;
+    boxed.ubu[k](0) = 0.2;
+  }
+  OcpQpSolution sol(dims);
+  solveChecked(boxed, sol);
+  EXPECT_NEAR(sol.u[0](0), 0.2, 1e-8);  // active: the unconstrained optimum is larger
+  int active = 0;
+  for (int k = 0; k < 6; ++k) active += sol.lam_ubu[k](0) > 1e-6 ? 1 : 0;
+  EXPECT_GE(active, 2);
+  const test::AlglibResult ref = test::solveWithAlglib(toStandardForm(boxed));
+  EXPECT_LT((stackSolution(boxed, sol) - ref.z).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(IpmCases, ZeroWidthBoxAndOneSidedInfiniteBounds) {
+  // x_2 pinned by lb == ub, x_3 only bounded below, u_0 only bounded above.
+  OcpQp base = scalarChain(4);
+  OcpQpDims dims = base.dims;
+  dims.nbx[2] = dims.nbx[3] = 1;
+  dims.nbu[0] = 1;
+  OcpQp qp(dims);
+  qp.A = base.A;
+  qp.B = base.B;
+  qp.Q = base.Q;
+  qp.R = base.R;
+  qp.q = base.q;
+  qp.lbx[2](0) = qp.ubx[2](0) = 0.3;
+  qp.lbx[3](0) = 0.6;  // ubx stays +inf
+  qp.ubu[0](0) = 0.1;  // lbu stays -inf
+  OcpQpSolution sol(dims);
+  solveChecked(qp, sol, 1e-7);
+  EXPECT_NEAR(sol.x[2](0), 0.3, 1e-8);
+  EXPECT_GE(sol.x[3](0), 0.6 - 1e-9);
+  EXPECT_LE(sol.u[0](0), 0.1 + 1e-9);
+  const test::AlglibResult ref = test::solveWithAlglib(toStandardForm(qp));
+  EXPECT_LT((stackSolution(qp, sol) - ref.z).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(IpmCases, DuplicatedRowsAgreeWithSingleRow) {
+  Rng rng(9);
+  test::CmpccOptions opt;
+  opt.N = 8;
+  opt.min_rows = opt.max_rows = 4;
+  opt.soft = false;
+  const OcpQp single = test::randomCmpccQp(rng, opt);
+  OcpQpDims dims = single.dims;
+  for (int k = 1; k <= opt.N; ++k) dims.ng[k] = 8;
+  OcpQp doubled(dims);
+  doubled.x0 = single.x0;
+  doubled.A = single.A;
+  doubled.B = single.B;
+  doubled.Q = single.Q;
+  doubled.R = single.R;
+  doubled.q = single.q;
+  doubled.idxbx = single.idxbx;
+  doubled.lbx = single.lbx;
+  doubled.ubx = single.ubx;
+  doubled.idxbu = single.idxbu;
+  doubled.lbu = single.lbu;
+  doubled.ubu = single.ubu;
+  for (int k = 1; k <= opt.N; ++k) {
+    doubled.C[k] << single.C[k], single.C[k];
+    doubled.lg[k] << single.lg[k], single.lg[k];
+    doubled.ug[k] << single.ug[k], single.ug[k];
+  }
+  OcpQpSolution a(single.dims), b(dims);
+  const IpmInfo ia = solveChecked(single, a);
+  const IpmInfo ib = solveChecked(doubled, b);
+  EXPECT_NEAR(ia.objective, ib.objective, 1e-7 * (1.0 + std::abs(ia.objective)));
+  for (int k = 1; k <= opt.N; ++k) {
+    EXPECT_LT((a.x[k] - b.x[k]).cwiseAbs().maxCoeff(), 1e-4);
+    // The multipliers of a duplicated pair share the single row's multiplier.
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_NEAR(b.lam_ug[k](i) + b.lam_ug[k](i + 4), a.lam_ug[k](i),
+                  1e-5 * (1.0 + a.lam_ug[k](i)));
+    }
+  }
+}
+
+/// A hard position constraint at stage 3 that the jerk box makes unreachable.
+OcpQp unreachableTarget(bool soft, double weight) {
+  const int N = 5;
+  OcpQpDims dims(N, 12, 4);
+  for (int k = 0; k < N; ++k) dims.nbu[k] = 4;
+  dims.ng[3] = 1;
+  dims.ns[3] = soft ? 1 : 0;
+  OcpQp qp(dims);
+  for (int k = 0; k < N; ++k) {
+    qp.A[k] = test::cmpccA(0.05);
+    qp.B[k] = test::cmpccB(0.05);
+    qp.R[k] = 1e-2 * Eigen::MatrixXd::Identity(4, 4);
+    qp.lbu[k].setConstant(-1.0);
+    qp.ubu[k].setConstant(1.0);
+  }
+  for (int k = 1; k <= N; ++k) qp.Q[k] = 1e-2 * Eigen::MatrixXd::Identity(12, 12);
+  // From rest, |jerk| <= 1 moves x by at most 27 dt^3 / 6 = 5.6e-4 m in 3 steps.
+  qp.C[3](0, 0) = 1.0;
+  qp.lg[3](0) = 0.1;
+  if (soft) qp.zs[3](0) = weight;
+  return qp;
+}
+
+TEST(IpmCases, InfeasibleHardProblemIsReported) {
+  const OcpQp qp = unreachableTarget(false, 0.0);
+  IpmSolver solver(qp.dims);
+  OcpQpSolution sol(qp.dims);
+  const IpmInfo& info = solver.solve(qp, sol);
+  EXPECT_EQ(info.status, IpmStatus::primal_infeasible) << toString(info.status);
+  EXPECT_LT(info.iterations, solver.settings().max_iterations);
+  for (int k = 1; k <= qp.dims.N; ++k) EXPECT_TRUE(sol.x[k].allFinite());
+}
+
+TEST(IpmCases, InconsistentBoxIsPrimalInfeasibleWithoutIterating) {
+  OcpQp qp = scalarChain(3);
+  OcpQpDims dims = qp.dims;
+  dims.nbu[1] = 1;
+  OcpQp bad(dims);
+  bad.A = qp.A;
+  bad.B = qp.B;
+  bad.R = qp.R;
+  bad.lbu[1](0) = 1.0;
+  bad.ubu[1](0) = 0.5;
+  IpmSolver solver(dims);
+  OcpQpSolution sol(dims);
+  EXPECT_EQ(solver.solve(bad, sol).status, IpmStatus::primal_infeasible);
+  EXPECT_EQ(solver.info().iterations, 0);
+}
+
+TEST(IpmCases, SoftRowRestoresFeasibilityWithMinimalViolation) {
+  const OcpQp qp = unreachableTarget(true, 1e4);
+  OcpQpSolution sol(qp.dims);
+  solveChecked(qp, sol, 1e-6);
+  // With a large exact-penalty weight the plan goes as far towards x >= 0.1 as the jerk box
+  // allows: full positive jerk on x for the first three steps; the slack is the shortfall.
+  const double dt = 0.05, reach = 27.0 * dt * dt * dt / 6.0;
+  EXPECT_NEAR(sol.x[3](0), reach, 1e-8);
+  EXPECT_NEAR(sol.maxSlack(), 0.1 - reach, 1e-8);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(sol.u[k](0), 1.0, 1e-6);
+}
+
+TEST(IpmCases, TubeActiveAtEveryStage) {
+  // Reference pulls the position to x = 1; the tube x <= 0.02 holds it at every stage.
+  const int N = 15;
+  OcpQpDims dims(N, 12, 4);
+  for (int k = 1; k <= N; ++k) dims.ng[k] = 1;
+  OcpQp qp(dims);
+  for (int k = 0; k < N; ++k) {
+    qp.A[k] = test::cmpccA(0.05);
+    qp.B[k] = test::cmpccB(0.05);
+    qp.R[k] = 1e-4 * Eigen::MatrixXd::Identity(4, 4);
+  }
+  qp.x0(0) = 0.3;  // starts on the tube wall, at rest
+  for (int k = 1; k <= N; ++k) {
+    qp.Q[k](0, 0) = 2.0;
+    qp.q[k](0) = -2.0;
+    for (int j = 1; j < 12; ++j) qp.Q[k](j, j) = 1e-2;
+    qp.C[k](0, 0) = 1.0;
+    qp.ug[k](0) = 0.3;
+  }
+  OcpQpSolution sol(dims);
+  solveChecked(qp, sol, 1e-7);
+  int active = 0;
+  for (int k = 1; k <= N; ++k) active += sol.lam_ug[k](0) > 1e-6 ? 1 : 0;
+  EXPECT_EQ(active, N);
+  const test::AlglibResult ref = test::solveWithAlglib(toStandardForm(qp));
+  EXPECT_LT((stackSolution(qp, sol) - ref.z).cwiseAbs().maxCoeff(), 1e-4);
+}
+
+TEST(IpmCases, ShortAndLongHorizons) {
+  // CMPCC shape at N = 5 and a general shape at N = 400 (linear cost: Riccati, not dense).
+  Rng rng(400);
+  test::CmpccOptions opt;
+  opt.N = 5;
+  opt.jerk_weight = 0.05;
+  const OcpQp shortQp = test::randomCmpccQp(rng, opt);
+  const OcpQp longQp = test::randomGeneralQp(rng, 400, false);
+  for (const OcpQp* qp : {&shortQp, &longQp}) {
+    OcpQpSolution sol(qp->dims);
+    const IpmInfo info = solveChecked(*qp, sol, 1e-6, false);
+    const test::AlglibResult ref = test::solveWithAlglib(toStandardForm(*qp));
+    EXPECT_NEAR(info.objective, ref.objective, 1e-6 * (1.0 + std::abs(ref.objective)))
+        << qp->dims.N;
+  }
+}
+
+TEST(IpmCases, SettingsAndDimsValidation) {
+  IpmSettings s;
+  s.max_iterations = 0;
+  EXPECT_THROW(s.validate(), std::invalid_argument);
+  s = IpmSettings();
+  s.fraction_to_boundary = 1.0;
+  EXPECT_THROW(s.validate(), std::invalid_argument);
+  EXPECT_NO_THROW(IpmSettings::speed().validate());
+  OcpQpDims dims(3, 2, 1);
+  dims.nbx[0] = 1;
+  EXPECT_THROW(dims.validate(), std::invalid_argument);
+  OcpQp qp(OcpQpDims(3, 2, 1));
+  qp.A[1](0, 0) = std::nan("");
+  EXPECT_THROW(qp.validate(), std::invalid_argument);
+  IpmSolver solver(OcpQpDims(3, 2, 1));
+  OcpQpSolution wrong(OcpQpDims(4, 2, 1));
+  EXPECT_THROW(solver.solve(OcpQp(OcpQpDims(3, 2, 1)), wrong), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace cmpcc

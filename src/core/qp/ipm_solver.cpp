@@ -137,6 +137,7 @@ class IpmKernel final : public IpmKernelBase {
     sizeAll(P_, nxk, nxk);
     sizeAll(p_, nxk, one);
     sizeAll(L_, nuk, nuk);
+    sizeAll(Rbar_, nuk, nuk);
     sizeAll(W_, nuk, nxk);
     sizeAll(v_, nuk, one);
     sizeAll(PA_, nxk, nxk);  // P_{k+1} A_k is nx[k+1] x nx[k]; resized below
@@ -681,7 +682,15 @@ class IpmKernel final : public IpmKernelBase {
         L.row(n.col) += n.value * PB.row(n.row);
         W.row(n.col) += n.value * PA.row(n.row);
       }
-      if (!choleskyInPlace(L)) return false;
+      Rbar_[k] = L;
+      if (!choleskyInPlace(L)) {
+        // Cancellation in P = Qbar - W'W (barrier weights of 1e12 and more late in the solve)
+        // can leave Rbar numerically indefinite: retry once with a small diagonal shift.
+        L = Rbar_[k];
+        const double shift = 1e-9 * (1.0 + Rbar_[k].diagonal().cwiseAbs().maxCoeff());
+        L.diagonal().array() += shift;
+        if (!choleskyInPlace(L)) return false;
+      }
       lowerSolveInPlace(L, W);
       if (k > 0) {
         auto& P = P_[k];
@@ -846,6 +855,7 @@ class IpmKernel final : public IpmKernelBase {
   std::vector<MatXU> B_, PB_;
   std::vector<MatUX> S_, St_, W_;
   std::vector<MatUU> R_, Rt_, L_;
+  std::vector<MatUU> Rbar_;
   std::vector<VecX> b_, q_, x_, pi_, dx_, dpi_, rdx_, req_, gx_, p_, phat_;
   std::vector<VecU> r_, u_, du_, rdu_, gu_, v_;
   std::vector<std::vector<Nonzero>> Anz_, Bnz_, rowNz_;

@@ -10,4 +10,5 @@ void addCheckCommand(CLI::App& app, int& exit_code);
 void addReportCommand(CLI::App& app, int& exit_code);
 void addFlyCommand(CLI::App& app, int& exit_code);
 void addBenchCommand(CLI::App& app, int& exit_code);
+void addExportQpCommand(CLI::App& app, int& exit_code);
 }  // namespace cmpcc::cli

@@ -285,8 +285,8 @@ void addFlyCommand(CLI::App& app, int& exit_code) {
       ->add_option("--vt-max", options->progress_rate_max,
                    "upper bound of the progress rate vt (default 1)")
       ->check(CLI::PositiveNumber);
-  command->add_option("--jerk-limit", options->jerk_limit,
-                      "jerk bound of x, y, z (m/s^3, default 8)")
+  command
+      ->add_option("--jerk-limit", options->jerk_limit, "jerk bound of x, y, z (m/s^3, default 8)")
       ->check(CLI::PositiveNumber);
   command->add_flag("--hard-tube", options->hard_tube, "no slacks on the tube (the paper's QP)");
   command->add_flag("--no-tube", options->no_tube, "no tube constraints at all");

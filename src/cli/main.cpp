@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   cmpcc::cli::addFlyCommand(app, exit_code);
   cmpcc::cli::addBenchCommand(app, exit_code);
+  cmpcc::cli::addExportQpCommand(app, exit_code);
   cmpcc::cli::addReportCommand(app, exit_code);
   cmpcc::cli::addCheckCommand(app, exit_code);
   app.add_subcommand("version", "print the version")->callback([] {

@@ -1,0 +1,151 @@
+// `cmpcc fly`, `cmpcc bench` and `cmpcc export-qp` run end to end through the executable.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_test_support.hpp"
+#include "cmpcc/io/qp_export.hpp"
+
+namespace cmpcc {
+namespace {
+
+using test::readFile;
+using test::runCmpcc;
+using test::scratchDirectory;
+
+const std::string kExamples = std::string(CMPCC_SOURCE_DIR) + "/examples/";
+
+TEST(FlyCommand, WritesSummaryLogsAndReportWithTheDocumentedKeys) {
+  const auto scratch = scratchDirectory("fly_summary");
+  const auto out = scratch / "run";
+  const test::CommandRun run = runCmpcc(
+      "fly --scenario figure-eight-calm --duration 3 --out '" + out.string() + "'", scratch);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("rms tracking error"), std::string::npos);
+  const nlohmann::json summary = nlohmann::json::parse(readFile(out / "summary.json"));
+  for (const char* controller : {"cmpcc", "tracking"}) {
+    ASSERT_TRUE(summary.contains(controller)) << controller;
+    const nlohmann::json& metrics = summary[controller];
+    for (const char* key : {"completed", "flight_time_s", "reference_duration_s",
+                            "rms_tracking_error_m", "max_tracking_error_m", "min_clearance_m",
+                            "corridor_exits", "time_outside_s", "solve_us", "fallbacks"}) {
+      EXPECT_TRUE(metrics.contains(key)) << controller << "." << key;
+    }
+    EXPECT_TRUE(metrics["solve_us"].contains("median"));
+    EXPECT_TRUE(metrics["solve_us"].contains("p99"));
+    EXPECT_TRUE(metrics["solve_us"].contains("max"));
+    // 3 s undisturbed on the example lap: no exit, and the flight is the requested 3 s.
+    EXPECT_EQ(metrics["corridor_exits"].get<int>(), 0) << controller;
+    EXPECT_LT(metrics["rms_tracking_error_m"].get<double>(), 0.05) << controller;
+  }
+  EXPECT_TRUE(std::filesystem::exists(out / "log_cmpcc.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out / "log_tracking.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out / "timing_cmpcc.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out / "report.html"));
+  // 3 s at 100 Hz: 301 command ticks and the header.
+  const std::string log = readFile(out / "log_cmpcc.csv");
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 302);
+}
+
+TEST(FlyCommand, SameInputsAndSeedGiveIdenticalLogs) {
+  const auto scratch = scratchDirectory("fly_determinism");
+  std::string logs[2];
+  for (int i = 0; i < 2; ++i) {
+    const auto out = scratch / ("run" + std::to_string(i));
+    const test::CommandRun run = runCmpcc(
+        "fly --scenario figure-eight --gust 0.5 --seed 7 --duration 4 --controller cmpcc "
+        "--no-undisturbed --out '" +
+            out.string() + "'",
+        scratch);
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    logs[i] = readFile(out / "log_cmpcc.csv");
+  }
+  EXPECT_FALSE(logs[0].empty());
+  EXPECT_EQ(logs[0], logs[1]);
+}
+
+TEST(FlyCommand, ReferenceAndCorridorFilesFlyUndisturbed) {
+  const auto scratch = scratchDirectory("fly_files");
+  const auto out = scratch / "run";
+  const test::CommandRun run =
+      runCmpcc("fly --reference '" + kExamples + "lap_reference.csv' --corridor '" + kExamples +
+                   "lap_corridor_authors.yaml' --controller tracking --duration 2 --out '" +
+                   out.string() + "'",
+               scratch);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json data = nlohmann::json::parse(readFile(out / "report_data.json"));
+  EXPECT_TRUE(data["disturbances"].empty());
+}
+
+TEST(FlyCommand, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
+  const auto scratch = scratchDirectory("fly_bad");
+  const auto out = scratch / "run";
+  test::CommandRun run = runCmpcc("fly --reference '" + kExamples + "missing.yaml' --corridor '" +
+                                      kExamples + "lap_corridor.yaml' --out '" + out.string() + "'",
+                                  scratch);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("missing.yaml"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  run = runCmpcc("fly --scenario figure-eight --hit 1,2,3 --out '" + out.string() + "'", scratch);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--hit"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  run = runCmpcc("fly --scenario no-such-scenario --out '" + out.string() + "'", scratch);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("no-such-scenario"), std::string::npos) << run.err;
+}
+
+TEST(BenchCommand, JsonHasOneRowPerHorizonWithTheDocumentedKeys) {
+  const auto scratch = scratchDirectory("bench_json");
+  const test::CommandRun run =
+      runCmpcc("bench --horizons 10,20 --steps 60 --alglib-samples 1 --json", scratch);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json rows = nlohmann::json::parse(run.out);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["N"].get<int>(), 10);
+  EXPECT_EQ(rows[1]["N"].get<int>(), 20);
+  for (const nlohmann::json& row : rows) {
+    for (const char* key : {"N", "median_us", "p99_us", "max_us", "mean_iterations", "fallbacks"}) {
+      EXPECT_TRUE(row.contains(key)) << key;
+    }
+    EXPECT_GT(row["median_us"].get<double>(), 0.0);
+    EXPECT_LE(row["median_us"].get<double>(), row["p99_us"].get<double>());
+    EXPECT_LE(row["p99_us"].get<double>(), row["max_us"].get<double>());
+    EXPECT_GT(row["mean_iterations"].get<double>(), 1.0);
+  }
+}
+
+TEST(ExportQpCommand, WritesEveryKthStepWithASolutionThatMatchesItsObjective) {
+  const auto scratch = scratchDirectory("export_qp");
+  const auto out = scratch / "qps";
+  const test::CommandRun run = runCmpcc(
+      "export-qp --reference '" + kExamples + "lap_reference.yaml' --corridor '" + kExamples +
+          "lap_corridor.yaml' --every 20 --steps 60 --out '" + out.string() + "'",
+      scratch);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  for (const char* name : {"step_00000.qp", "step_00020.qp", "step_00040.qp"}) {
+    ASSERT_TRUE(std::filesystem::exists(out / name)) << name;
+    const io::ExportedQp exported = io::readQp((out / name).string());
+    EXPECT_EQ(exported.solution.size(), exported.qp.n);
+    EXPECT_NEAR(exported.qp.objective(exported.solution), exported.objective,
+                1e-9 * (1.0 + std::abs(exported.objective)));
+    // The exported solution satisfies l <= Ax <= u to the solver's tolerance.
+    Eigen::VectorXd ax = Eigen::VectorXd::Zero(exported.qp.m);
+    for (const Triplet& entry : exported.qp.A) {
+      ax(entry.row) += entry.value * exported.solution(entry.col);
+    }
+    for (int i = 0; i < exported.qp.m; ++i) {
+      EXPECT_GE(ax(i), exported.qp.l(i) - 1e-5) << name << " row " << i;
+      EXPECT_LE(ax(i), exported.qp.u(i) + 1e-5) << name << " row " << i;
+    }
+  }
+  EXPECT_FALSE(std::filesystem::exists(out / "step_00010.qp"));
+}
+
+}  // namespace
+}  // namespace cmpcc

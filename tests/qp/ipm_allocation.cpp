@@ -52,7 +52,9 @@ void expectNoAllocation(const std::vector<OcpQp>& problems, IpmSettings settings
   }
   const long after = g_allocations.load();
   EXPECT_EQ(after - before, 0);
-  if (must_solve) EXPECT_EQ(solved, 3 * static_cast<int>(problems.size()));
+  if (must_solve) {
+    EXPECT_EQ(solved, 3 * static_cast<int>(problems.size()));
+  }
 }
 
 TEST(IpmAllocation, FixedSizeKernelSolvesWithoutHeap) {

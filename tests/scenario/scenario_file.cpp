@@ -1,0 +1,113 @@
+#include "cmpcc/scenario/scenario_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "cmpcc/io/load_error.hpp"
+#include "cmpcc/scenario/builtin_scenarios.hpp"
+
+namespace cmpcc::scenario {
+namespace {
+
+const std::string kExamples = std::string(CMPCC_SOURCE_DIR) + "/examples/";
+
+std::string writeScenario(const std::string& name, const std::string& body) {
+  const auto dir = std::filesystem::path(CMPCC_BINARY_DIR) / "test-scratch" / "scenario_file";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::ofstream(path) << "format: cmpcc-scenario\nversion: 1\nreference: " << kExamples
+                      << "lap_reference.yaml\ncorridor: " << kExamples << "lap_corridor.yaml\n"
+                      << body;
+  return path.string();
+}
+
+void expectError(const std::string& body, const std::string& field, const std::string& value) {
+  const std::string path = writeScenario("bad.yaml", body);
+  try {
+    loadScenario(path);
+    FAIL() << "accepted: " << body;
+  } catch (const io::LoadError& error) {
+    const std::string what = error.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(field), std::string::npos) << what;
+    EXPECT_NE(what.find(value), std::string::npos) << what;
+  }
+}
+
+TEST(ScenarioFile, TheShippedExampleLoadsWithItsDisturbances) {
+  const Scenario scenario = loadScenario(kExamples + "lap_fan_scenario.yaml");
+  EXPECT_EQ(scenario.name, "lap-fan");
+  EXPECT_TRUE(scenario.reference.isClosed());
+  EXPECT_DOUBLE_EQ(scenario.reference.duration(), 20.0);
+  EXPECT_EQ(scenario.corridor.size(), 36u);
+  ASSERT_EQ(scenario.disturbances.fans.size(), 1u);
+  EXPECT_DOUBLE_EQ(scenario.disturbances.fans[0].wind.x(), 8.0);
+  ASSERT_EQ(scenario.disturbances.impulses.size(), 1u);
+  EXPECT_DOUBLE_EQ(scenario.disturbances.impulses[0].start_time, 11.0);
+  EXPECT_DOUBLE_EQ(scenario.laps, 1.0);
+}
+
+TEST(ScenarioFile, EveryPartParses) {
+  const Scenario scenario = loadScenario(writeScenario(
+      "full.yaml",
+      "laps: 2.5\ndisturbances:\n  seed: 9\n  constant_wind: [1, 2, 3]\n  fans:\n"
+      "    - cylinder: {point: [0, 0, 0], direction: [0, 0, 2], radius: 0.5, length: 2}\n"
+      "      wind: [0, 0, -4]\n  gusts:\n    - {intensity: 0.5}\n"
+      "  mismatch: {mass_factor: 1.1}\n"));
+  EXPECT_DOUBLE_EQ(scenario.laps, 2.5);
+  EXPECT_EQ(scenario.disturbances.seed, 9u);
+  EXPECT_DOUBLE_EQ(scenario.disturbances.constant_wind.z(), 3.0);
+  EXPECT_EQ(scenario.disturbances.fans[0].region.shape, sim::RegionShape::cylinder);
+  EXPECT_DOUBLE_EQ(scenario.disturbances.gusts[0].correlation_time, 0.5);
+  EXPECT_DOUBLE_EQ(scenario.disturbances.mismatch.mass_factor, 1.1);
+  EXPECT_DOUBLE_EQ(scenario.disturbances.mismatch.drag_factor, 1.0);
+}
+
+TEST(ScenarioFile, BadFieldsNameFileFieldAndValue) {
+  expectError(
+      "disturbances:\n  fans:\n    - box: {min: [0, 0, 0], max: [1, 1, 1]}\n"
+      "      wind: [1, x, 0]\n",
+      "disturbances.fans[0].wind[1]", "x");
+  expectError("disturbances:\n  impulses:\n    - {force: [1, 2], start: 1, duration: 1}\n",
+              "disturbances.impulses[0].force", "[1, 2]");
+  expectError("laps: -1\n", "laps", "-1");
+  expectError("disturbances:\n  seed: 1.5\n", "disturbances.seed", "1.5");
+  expectError("disturbances:\n  fans:\n    - wind: [1, 0, 0]\n", "disturbances.fans[0]", "");
+  expectError("disturbances:\n  gusts:\n    - {intensity: .nan}\n",
+              "disturbances.gusts[0].intensity", "nan");
+}
+
+TEST(ScenarioFile, MissingFileAndWrongFormatAreErrors) {
+  EXPECT_THROW(loadScenario(kExamples + "no-such-scenario.yaml"), io::LoadError);
+  const auto dir = std::filesystem::path(CMPCC_BINARY_DIR) / "test-scratch" / "scenario_file";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "format.yaml") << "format: cmpcc-corridor\nversion: 1\n";
+  try {
+    loadScenario((dir / "format.yaml").string());
+    FAIL();
+  } catch (const io::LoadError& error) {
+    EXPECT_NE(std::string(error.what()).find("cmpcc-corridor"), std::string::npos);
+  }
+}
+
+TEST(BuiltinScenarios, NamesResolveAndUnknownNamesAreListed) {
+  for (const std::string& name : builtinScenarioNames()) {
+    const Scenario scenario = builtinScenario(name);
+    EXPECT_EQ(scenario.name, name);
+    EXPECT_EQ(scenario.corridor.size(), 40u);
+  }
+  EXPECT_TRUE(builtinScenario("figure-eight-calm").disturbances.fans.empty());
+  EXPECT_FALSE(builtinScenario("figure-eight").disturbances.impulses.empty());
+  try {
+    builtinScenario("nope");
+    FAIL();
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("figure-eight-hit"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace cmpcc::scenario

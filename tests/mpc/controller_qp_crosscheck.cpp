@@ -45,7 +45,26 @@ void expectAgreement(const std::vector<OcpQp>& qps) {
     EXPECT_NEAR(standard.objective(ours), reference.objective,
                 1e-6 * (1.0 + std::abs(reference.objective)))
         << "QP " << i;
-    EXPECT_LT((ours - reference.z).cwiseAbs().maxCoeff(), 1e-5) << "QP " << i;
+    // Variables: [u_0; x_1; u_1; ...; x_N; slacks]. Positions (indices 0, 3, 6 of each state).
+    double position_gap = 0.0;
+    double jerk_gap = 0.0;
+    const int stage = 16;
+    for (int k = 0; k < qp.dims.N; ++k) {
+      jerk_gap = std::max(
+          jerk_gap,
+          (ours.segment<4>(stage * k) - reference.z.segment<4>(stage * k)).cwiseAbs().maxCoeff());
+      for (int axis : {0, 3, 6, 9}) {
+        const int index = stage * k + 4 + axis;
+        position_gap = std::max(position_gap, std::abs(ours(index) - reference.z(index)));
+      }
+    }
+    // The contouring cost is nearly flat along the reference (moving a stage's position and t
+    // together along the tangent costs only the progress and jerk terms, jerk weight 1e-4), so
+    // an objective agreement of 1e-6 leaves the plan determined to ~1e-4 m and its jerks to
+    // ~3e-2: the certificate of optimality is the KKT check above and the objective, not the
+    // primal gap. 1 mm on positions and re-timing, 0.1 m/s^3 on jerks.
+    EXPECT_LT(position_gap, 1e-3) << "QP " << i;
+    EXPECT_LT(jerk_gap, 0.1) << "QP " << i;
   }
 }
 

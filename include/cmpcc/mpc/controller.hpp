@@ -77,6 +77,8 @@ struct ControllerStatistics {
   std::int64_t fallbacks = 0;  ///< steps that did not use their own solve
   std::int64_t resets = 0;
   std::int64_t stops = 0;
+  /// Warm-started solves that failed and were repeated from cold in the same step.
+  std::int64_t cold_retries = 0;
   std::int64_t iterations = 0;
 };
 

@@ -201,7 +201,8 @@ void CmpccController::buildTubes() {
 bool CmpccController::solve(double time, const MpcState& initial, bool warm) {
   problem_.update(initial, stages_, tubes_, timeLower(), timeUpper());
   IpmSettings solver_settings = settings_.solver;
-  if (warm && have_solution_ && solver_settings.warm_start) {
+  const bool warm_start = warm && have_solution_ && solver_settings.warm_start;
+  if (warm_start) {
     solution_.shift();
     // The shifted re-timing is relative to the previous t0: express it relative to the new one.
     const double offset = initial(kAxisT) - solution_reference_time_;
@@ -212,6 +213,16 @@ bool CmpccController::solve(double time, const MpcState& initial, bool warm) {
   solution_.x[0] = problem_.qp().x0;
   report_.solver = solveOcpQp(problem_.qp(), solver_settings, workspace_, solution_);
   statistics_.iterations += report_.solver.iterations;
+  if (warm_start &&
+      !acceptable(report_.solver, solver_settings, settings_.inexact_acceptance_factor)) {
+    // A disturbance can move the optimum far from the shifted guess: retry once from cold.
+    const double warm_time_us = report_.solver.solve_time_us;
+    solver_settings.warm_start = false;
+    report_.solver = solveOcpQp(problem_.qp(), solver_settings, workspace_, solution_);
+    report_.solver.solve_time_us += warm_time_us;
+    statistics_.iterations += report_.solver.iterations;
+    ++statistics_.cold_retries;
+  }
   solution_reference_time_ = initial(kAxisT);
   if (!acceptable(report_.solver, solver_settings, settings_.inexact_acceptance_factor)) {
     report_.failure = FailureReason::solver_status;

@@ -44,4 +44,10 @@ if(NOT CMPCC_SANITIZE)
     COMMAND ${CMPCC_NODE} ${PROJECT_SOURCE_DIR}/report/tests/browser.test.mjs
       --cmpcc $<TARGET_FILE:cmpcc_cli> --out ${PROJECT_BINARY_DIR}/test-artifacts/report)
   set_tests_properties(report_browser PROPERTIES LABELS browser TIMEOUT 300)
+  # The same checks on a real 60 s `cmpcc fly` of the default scenario.
+  add_test(NAME report_browser_fly
+    COMMAND ${CMPCC_NODE} ${PROJECT_SOURCE_DIR}/report/tests/browser.test.mjs
+      --cmpcc $<TARGET_FILE:cmpcc_cli> --out ${PROJECT_BINARY_DIR}/test-artifacts/report-fly
+      --source fly)
+  set_tests_properties(report_browser_fly PROPERTIES LABELS browser TIMEOUT 300)
 endif()

@@ -27,11 +27,11 @@ const CHROMIUM_FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--no-fir
   '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 
 function parseArgs(argv) {
-  const options = { cmpcc: null, out: null, chromium: '/usr/bin/chromium' };
+  const options = { cmpcc: null, out: null, chromium: '/usr/bin/chromium', source: 'sample' };
   for (let i = 0; i < argv.length; i += 2) {
     const key = argv[i].replace(/^--/, '');
     if (!(key in options) || argv[i + 1] === undefined) throw new Error(`bad argument '${argv[i]}'`);
-    options[key] = resolve(argv[i + 1]);
+    options[key] = key === 'source' ? argv[i + 1] : resolve(argv[i + 1]);
   }
   if (!options.cmpcc || !options.out) throw new Error('usage: browser.test.mjs --cmpcc PATH --out DIR [--chromium PATH]');
   return options;
@@ -128,9 +128,15 @@ let options = null;
 async function main() {
   options = parseArgs(process.argv.slice(2));
   mkdirSync(options.out, { recursive: true });
-  const run = join(options.out, 'sample-run-60s');
+  // --source fly: a real 60 s flight of the default scenario (three laps) by `cmpcc fly`;
+  // --source sample: the synthetic run of tools/make-sample-run.mjs.
+  const run = join(options.out, options.source === 'fly' ? 'fly-run-60s' : 'sample-run-60s');
   rmSync(run, { recursive: true, force: true });
-  execFileSync(process.execPath, [join(here, '..', 'tools', 'make-sample-run.mjs'), run, '--laps', '3'], { stdio: 'inherit' });
+  if (options.source === 'fly') {
+    execFileSync(options.cmpcc, ['fly', '--laps', '3', '--out', run], { stdio: 'inherit' });
+  } else {
+    execFileSync(process.execPath, [join(here, '..', 'tools', 'make-sample-run.mjs'), run, '--laps', '3'], { stdio: 'inherit' });
+  }
   const summary = JSON.parse(readFileSync(join(run, 'summary.json'), 'utf8'));
 
   let reportPath = null;
@@ -255,7 +261,7 @@ async function main() {
       assert(isDeepStrictEqual(labels('spatial'), ['reference', 'CMPCC', 'Tracking baseline']), `spatial: ${labels('spatial')}`);
       assert(isDeepStrictEqual(labels('time-profile'), ['reference', 'CMPCC', 'CMPCC without disturbance']), `time profile: ${labels('time-profile')}`);
       // The baseline leaves the corridor in the sample: every controller's exits are marked.
-      assert(summary.tracking.corridor_exits > 0, 'the sample baseline should leave the corridor');
+      if (options.source === 'sample') assert(summary.tracking.corridor_exits > 0, 'the sample baseline should leave the corridor');
       const exits = Object.values(summary).reduce((n, m) => n + m.corridor_exits, 0);
       for (const id of ['tracking-error', 'clearance']) {
         const bands = plots.find((p) => p.id === id).bands;

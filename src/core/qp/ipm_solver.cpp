@@ -2,11 +2,13 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace cmpcc {
@@ -143,6 +145,7 @@ class IpmKernel final : public IpmKernelBase {
     sizeAll(PA_, nxk, nxk);  // P_{k+1} A_k is nx[k+1] x nx[k]; resized below
     sizeAll(PB_, nxk, nuk);
     sizeAll(phat_, nxk1, one);
+    sizeAll(Pe_, nxk1, one);
     for (std::size_t k = 0; k < stages; ++k) {
       sizeMatrix(PA_[k], nxk1(k), nxk(k));
       sizeMatrix(PB_[k], nxk1(k), nuk(k));
@@ -158,6 +161,7 @@ class IpmKernel final : public IpmKernelBase {
     rowD_.resize(stages);
     rowRho_.resize(stages);
     sideBegin_.assign(stages + 1, 0);
+    seg_.assign(stages, {0, 0, 0, 0, 0});
     std::size_t sides = 0;
     for (std::size_t k = 0; k < stages; ++k) {
       const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
@@ -229,18 +233,15 @@ class IpmKernel final : public IpmKernelBase {
         break;
       }
       // Predictor (affine scaling): target zero complementarity.
-      for (int i = 0; i < m_; ++i) {
-        rc1_(i) = lam_(i) * t_(i);
-        rc2_(i) = sides_[static_cast<std::size_t>(i)].soft >= 0 ? nu_(i) * s_(i) : 0.0;
-      }
+      // rc2 is read for soft sides only (hard sides have s = nu = 0).
+      rc1_.head(m_) = lam_.head(m_).cwiseProduct(t_.head(m_));
+      rc2_.head(m_) = nu_.head(m_).cwiseProduct(s_.head(m_));
       solveNewton();
       const double alphaAff = std::min(1.0, maxStep());
       double muAff = 0.0;
       for (int i = 0; i < m_; ++i) {
-        muAff += (lam_(i) + alphaAff * dlam_(i)) * (t_(i) + alphaAff * dt_(i));
-        if (sides_[static_cast<std::size_t>(i)].soft >= 0) {
-          muAff += (nu_(i) + alphaAff * dnu_(i)) * (s_(i) + alphaAff * ds_(i));
-        }
+        muAff += (lam_(i) + alphaAff * dlam_(i)) * (t_(i) + alphaAff * dt_(i)) +
+                 (nu_(i) + alphaAff * dnu_(i)) * (s_(i) + alphaAff * ds_(i));
       }
       muAff /= static_cast<double>(std::max(pairs_, 1));
       const double ratio = mu_ > 0.0 ? muAff / mu_ : 0.0;
@@ -252,9 +253,7 @@ class IpmKernel final : public IpmKernelBase {
       // Corrector: centring plus the second-order term of the affine step.
       for (int i = 0; i < m_; ++i) {
         rc1_(i) = lam_(i) * t_(i) + dlam_(i) * dt_(i) - target;
-        rc2_(i) = sides_[static_cast<std::size_t>(i)].soft >= 0
-                      ? nu_(i) * s_(i) + dnu_(i) * ds_(i) - target
-                      : 0.0;
+        rc2_(i) = nu_(i) * s_(i) + dnu_(i) * ds_(i) - target;
       }
       solveNewton();
       const double alpha = std::min(1.0, settings.fraction_to_boundary * maxStep());
@@ -310,6 +309,7 @@ class IpmKernel final : public IpmKernelBase {
         }
       };
       addBox(Side::state_box, qp.idxbx[k], qp.lbx[k], qp.ubx[k]);
+      seg_[static_cast<std::size_t>(k)][1] = static_cast<int>(sides_.size());
       addBox(Side::input_box, qp.idxbu[k], qp.lbu[k], qp.ubu[k]);
 
       // General rows: nonzeros over the stacked stage vector [x; u].
@@ -319,29 +319,45 @@ class IpmKernel final : public IpmKernelBase {
       auto& soft = rowSoft_[k];
       std::fill(soft.begin(), soft.end(), -1);
       for (int s = 0; s < dims_.ns[k]; ++s) soft[static_cast<std::size_t>(qp.idxs[k][s])] = s;
+      auto& seg = seg_[static_cast<std::size_t>(k)];
+      seg[0] = sideBegin_[static_cast<std::size_t>(k)];
+      seg[2] = static_cast<int>(sides_.size());
       for (int i = 0; i < ng; ++i) {
         start[static_cast<std::size_t>(i)] = static_cast<int>(nz.size());
+        const double lo = qp.lg[k](i), hi = qp.ug[k](i);
+        // Rows with both sides infinite (padding) carry no side: skip their nonzeros so the
+        // per-iteration row products never touch them.
+        if (!std::isfinite(lo) && !std::isfinite(hi)) continue;
         for (int j = 0; j < nx; ++j) {
           if (qp.C[k](i, j) != 0.0) nz.push_back({i, j, qp.C[k](i, j)});
         }
         for (int j = 0; j < nu; ++j) {
           if (qp.D[k](i, j) != 0.0) nz.push_back({i, nx + j, qp.D[k](i, j)});
         }
-        const int sp = soft[static_cast<std::size_t>(i)];
-        const double z = sp >= 0 ? qp.zs[k](sp) : 0.0;
-        const double Z = sp >= 0 ? qp.Zs[k](sp) : 0.0;
-        if (sp >= 0) maxSoft = std::max(maxSoft, z);
-        const double lo = qp.lg[k](i), hi = qp.ug[k](i);
-        if (sp < 0 && lo > hi) consistent = false;
-        if (std::isfinite(lo)) {
-          sides_.push_back({Side::general, i, i, sp, 1.0, lo, z, Z});
-          maxBound = std::max(maxBound, std::abs(lo));
-        }
-        if (std::isfinite(hi)) {
-          sides_.push_back({Side::general, i, i, sp, -1.0, -hi, z, Z});
-          maxBound = std::max(maxBound, std::abs(hi));
+      }
+      // Hard rows first, then soft rows: every per-iteration loop then runs over contiguous
+      // segments of one kind without a per-side branch.
+      for (int pass = 0; pass < 2; ++pass) {
+        if (pass == 1) seg[3] = static_cast<int>(sides_.size());
+        for (int i = 0; i < ng; ++i) {
+          const int sp = soft[static_cast<std::size_t>(i)];
+          if ((sp >= 0) != (pass == 1)) continue;
+          const double z = sp >= 0 ? qp.zs[k](sp) : 0.0;
+          const double Z = sp >= 0 ? qp.Zs[k](sp) : 0.0;
+          if (sp >= 0) maxSoft = std::max(maxSoft, z);
+          const double lo = qp.lg[k](i), hi = qp.ug[k](i);
+          if (sp < 0 && lo > hi) consistent = false;
+          if (std::isfinite(lo)) {
+            sides_.push_back({Side::general, i, i, sp, 1.0, lo, z, Z});
+            maxBound = std::max(maxBound, std::abs(lo));
+          }
+          if (std::isfinite(hi)) {
+            sides_.push_back({Side::general, i, i, sp, -1.0, -hi, z, Z});
+            maxBound = std::max(maxBound, std::abs(hi));
+          }
         }
       }
+      seg[4] = static_cast<int>(sides_.size());
       start[static_cast<std::size_t>(ng)] = static_cast<int>(nz.size());
     }
     sideBegin_[static_cast<std::size_t>(N_) + 1] = static_cast<int>(sides_.size());
@@ -376,6 +392,33 @@ class IpmKernel final : public IpmKernelBase {
         return step ? du_[k](s.index) : u_[k](s.index);
       default:
         return step ? dg_[k](s.index) : gval_[k](s.index);
+    }
+  }
+
+  using Hard = std::false_type;
+  using Soft = std::true_type;
+  template <int Kind>
+  using KindTag = std::integral_constant<int, Kind>;
+
+  /// Calls f(KindTag, soft tag, begin, end) for the four side segments of stage k.
+  template <typename F>
+  void forSegments(int k, F&& f) const {
+    const auto& sg = seg_[static_cast<std::size_t>(k)];
+    f(KindTag<Side::state_box>{}, Hard{}, sg[0], sg[1]);
+    f(KindTag<Side::input_box>{}, Hard{}, sg[1], sg[2]);
+    f(KindTag<Side::general>{}, Hard{}, sg[2], sg[3]);
+    f(KindTag<Side::general>{}, Soft{}, sg[3], sg[4]);
+  }
+
+  /// The stage vector a side of kind Kind indexes: x, u or the general row values.
+  template <int Kind, typename VX, typename VU, typename VG>
+  static auto& pick(VX& vx, VU& vu, VG& vg) {
+    if constexpr (Kind == Side::state_box) {
+      return vx;
+    } else if constexpr (Kind == Side::input_box) {
+      return vu;
+    } else {
+      return vg;
     }
   }
 
@@ -431,6 +474,9 @@ class IpmKernel final : public IpmKernelBase {
       }
     }
     for (int k = 0; k <= N_; ++k) computeRowValues(k, false);
+    // Hard sides must keep zero soft-slack steps (the side order changes between solves).
+    ds_.setZero();
+    dnu_.setZero();
     const double floor = warm ? settings.warm_start_min_slack : 1.0;
     for (int k = 0; k <= N_; ++k) {
       for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
@@ -505,26 +551,27 @@ class IpmKernel final : public IpmKernelBase {
         res_eq_ = std::max(res_eq_, req_[k].cwiseAbs().maxCoeff());
       }
       if (k > 0) rdx_[k] -= pi_[k - 1];
-      for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
-        const Side& sd = sides_[static_cast<std::size_t>(i)];
-        const double val = sd.sign * sideValue(sd, k, false);
-        rp_(i) = val - sd.beta + s_(i) - t_(i);
-        res_ineq_ = std::max(res_ineq_, std::abs(rp_(i)));
-        comp += lam_(i) * t_(i);
-        const double sl = sd.sign * lam_(i);
-        if (sd.kind == Side::state_box) {
-          rdx_[k](sd.index) -= sl;
-        } else if (sd.kind == Side::input_box) {
-          rdu_[k](sd.index) -= sl;
-        } else {
-          rowLam_[k](sd.index) += sl;
+      forSegments(k, [&](auto kind, auto soft, int b, int e) {
+        constexpr int K = decltype(kind)::value;
+        const auto& val = pick<K>(x_[k], u_[k], gval_[k]);
+        auto& out = pick<K>(rdx_[k], rdu_[k], rowLam_[k]);
+        // Box multipliers enter stationarity with -sign, row multipliers are gathered first.
+        const double dir = K == Side::general ? 1.0 : -1.0;
+        for (int i = b; i < e; ++i) {
+          const Side& sd = sides_[static_cast<std::size_t>(i)];
+          double r = sd.sign * val(sd.index) - sd.beta - t_(i);
+          if constexpr (decltype(soft)::value) r += s_(i);
+          rp_(i) = r;
+          res_ineq_ = std::max(res_ineq_, std::abs(r));
+          comp += lam_(i) * t_(i);
+          out(sd.index) += dir * sd.sign * lam_(i);
+          if constexpr (decltype(soft)::value) {
+            rs_(i) = sd.z + sd.Z * s_(i) - lam_(i) - nu_(i);
+            res_stat_s_ = std::max(res_stat_s_, std::abs(rs_(i)));
+            comp += nu_(i) * s_(i);
+          }
         }
-        if (sd.soft >= 0) {
-          rs_(i) = sd.z + sd.Z * s_(i) - lam_(i) - nu_(i);
-          res_stat_s_ = std::max(res_stat_s_, std::abs(rs_(i)));
-          comp += nu_(i) * s_(i);
-        }
-      }
+      });
       scatterRows(k, rowLam_[k], -1.0, rdx_[k], rdu_[k]);
       if (k > 0) res_stat_w_ = std::max(res_stat_w_, rdx_[k].cwiseAbs().maxCoeff());
       if (nu > 0) res_stat_w_ = std::max(res_stat_w_, rdu_[k].cwiseAbs().maxCoeff());
@@ -617,27 +664,30 @@ class IpmKernel final : public IpmKernelBase {
         Rt_[k] = R_[k];
       }
       rowD_[k].setZero();
-      for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
-        const Side& sd = sides_[static_cast<std::size_t>(i)];
-        double d;
-        invLam_(i) = 1.0 / lam_(i);
-        if (sd.soft >= 0) {
-          invS_(i) = 1.0 / s_(i);
-          zeta_(i) = sd.Z + nu_(i) * invS_(i);
-          invZeta_(i) = 1.0 / zeta_(i);
-          d = 1.0 / (invZeta_(i) + t_(i) * invLam_(i));
-        } else {
-          d = lam_(i) / t_(i);
+      forSegments(k, [&](auto kind, auto soft, int b, int e) {
+        constexpr int K = decltype(kind)::value;
+        for (int i = b; i < e; ++i) {
+          const Side& sd = sides_[static_cast<std::size_t>(i)];
+          double d;
+          invLam_(i) = 1.0 / lam_(i);
+          if constexpr (decltype(soft)::value) {
+            invS_(i) = 1.0 / s_(i);
+            zeta_(i) = sd.Z + nu_(i) * invS_(i);
+            invZeta_(i) = 1.0 / zeta_(i);
+            d = 1.0 / (invZeta_(i) + t_(i) * invLam_(i));
+          } else {
+            d = lam_(i) / t_(i);
+          }
+          d_(i) = d;
+          if constexpr (K == Side::state_box) {
+            Qt_[k](sd.index, sd.index) += d;
+          } else if constexpr (K == Side::input_box) {
+            Rt_[k](sd.index, sd.index) += d;
+          } else {
+            rowD_[k](sd.index) += d;
+          }
         }
-        d_(i) = d;
-        if (sd.kind == Side::state_box) {
-          Qt_[k](sd.index, sd.index) += d;
-        } else if (sd.kind == Side::input_box) {
-          Rt_[k](sd.index, sd.index) += d;
-        } else {
-          rowD_[k](sd.index) += d;
-        }
-      }
+      });
       // Rows: d_row * a a' over the row's nonzeros only.
       const auto& nz = rowNz_[k];
       const auto& start = rowStart_[k];
@@ -668,6 +718,8 @@ class IpmKernel final : public IpmKernelBase {
     P_[N_] = Qt_[N_];
     for (int k = N_ - 1; k >= 0; --k) {
       const auto& P1 = P_[k + 1];
+      // P_{k+1} e_k is the same in the predictor and the corrector solve.
+      Pe_[k].noalias() = P1.lazyProduct(req_[k]);
       auto& PA = PA_[k];
       auto& PB = PB_[k];
       PA.setZero();
@@ -709,23 +761,21 @@ class IpmKernel final : public IpmKernelBase {
       gx_[k] = rdx_[k];
       if (dims_.nu[k] > 0) gu_[k] = rdu_[k];
       rowRho_[k].setZero();
-      for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
-        const Side& sd = sides_[static_cast<std::size_t>(i)];
-        double rho = -rp_(i) - rc1_(i) * invLam_(i);
-        if (sd.soft >= 0) {
-          rhos_(i) = rs_(i) + rc2_(i) * invS_(i);
-          rho += rhos_(i) * invZeta_(i);
+      forSegments(k, [&](auto kind, auto soft, int b, int e) {
+        constexpr int K = decltype(kind)::value;
+        auto& out = pick<K>(gx_[k], gu_[k], rowRho_[k]);
+        const double dir = K == Side::general ? 1.0 : -1.0;
+        for (int i = b; i < e; ++i) {
+          const Side& sd = sides_[static_cast<std::size_t>(i)];
+          double rho = -rp_(i) - rc1_(i) * invLam_(i);
+          if constexpr (decltype(soft)::value) {
+            rhos_(i) = rs_(i) + rc2_(i) * invS_(i);
+            rho += rhos_(i) * invZeta_(i);
+          }
+          rhot_(i) = rho;
+          out(sd.index) += dir * sd.sign * d_(i) * rho;
         }
-        rhot_(i) = rho;
-        const double c = sd.sign * d_(i) * rho;
-        if (sd.kind == Side::state_box) {
-          gx_[k](sd.index) -= c;
-        } else if (sd.kind == Side::input_box) {
-          gu_[k](sd.index) -= c;
-        } else {
-          rowRho_[k](sd.index) += c;
-        }
-      }
+      });
       scatterRows(k, rowRho_[k], -1.0, gx_[k], gu_[k]);
     }
 
@@ -733,8 +783,7 @@ class IpmKernel final : public IpmKernelBase {
     p_[N_] = gx_[N_];
     for (int k = N_ - 1; k >= 0; --k) {
       auto& phat = phat_[k];
-      phat = p_[k + 1];
-      phat.noalias() += P_[k + 1].lazyProduct(req_[k]);
+      phat = p_[k + 1] + Pe_[k];
       auto& v = v_[k];
       v = gu_[k];
       sparseTransposeTimes(Bnz_[k], phat, v);
@@ -763,19 +812,20 @@ class IpmKernel final : public IpmKernelBase {
     // Inequality steps.
     for (int k = 0; k <= N_; ++k) {
       computeRowValues(k, true);
-      for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
-        const Side& sd = sides_[static_cast<std::size_t>(i)];
-        const double adw = sd.sign * sideValue(sd, k, true);
-        dlam_(i) = d_(i) * (rhot_(i) - adw);
-        if (sd.soft >= 0) {
-          ds_(i) = (dlam_(i) - rhos_(i)) * invZeta_(i);
-          dnu_(i) = (-rc2_(i) - nu_(i) * ds_(i)) * invS_(i);
-        } else {
-          ds_(i) = 0.0;
-          dnu_(i) = 0.0;
+      forSegments(k, [&](auto kind, auto soft, int b, int e) {
+        constexpr int K = decltype(kind)::value;
+        const auto& step = pick<K>(dx_[k], du_[k], dg_[k]);
+        for (int i = b; i < e; ++i) {
+          const Side& sd = sides_[static_cast<std::size_t>(i)];
+          dlam_(i) = d_(i) * (rhot_(i) - sd.sign * step(sd.index));
+          // Hard sides keep s = nu = ds = dnu = 0, so the global loops need no branch.
+          if constexpr (decltype(soft)::value) {
+            ds_(i) = (dlam_(i) - rhos_(i)) * invZeta_(i);
+            dnu_(i) = (-rc2_(i) - nu_(i) * ds_(i)) * invS_(i);
+          }
+          dt_(i) = (-rc1_(i) - t_(i) * dlam_(i)) * invLam_(i);
         }
-        dt_(i) = (-rc1_(i) - t_(i) * dlam_(i)) * invLam_(i);
-      }
+      });
     }
   }
 
@@ -785,13 +835,12 @@ class IpmKernel final : public IpmKernelBase {
     auto limit = [&alpha](double value, double step) {
       if (step < 0.0) alpha = std::min(alpha, -value / step);
     };
+    // Hard sides have ds = dnu = 0 and impose no limit through them.
     for (int i = 0; i < m_; ++i) {
       limit(t_(i), dt_(i));
       limit(lam_(i), dlam_(i));
-      if (sides_[static_cast<std::size_t>(i)].soft >= 0) {
-        limit(s_(i), ds_(i));
-        limit(nu_(i), dnu_(i));
-      }
+      limit(s_(i), ds_(i));
+      limit(nu_(i), dnu_(i));
     }
     return alpha;
   }
@@ -802,14 +851,10 @@ class IpmKernel final : public IpmKernelBase {
       if (dims_.nu[k] > 0) u_[k] += alpha * du_[k];
       if (k < N_) pi_[k] += alpha * dpi_[k];
     }
-    for (int i = 0; i < m_; ++i) {
-      t_(i) += alpha * dt_(i);
-      lam_(i) += alpha * dlam_(i);
-      if (sides_[static_cast<std::size_t>(i)].soft >= 0) {
-        s_(i) += alpha * ds_(i);
-        nu_(i) += alpha * dnu_(i);
-      }
-    }
+    t_.head(m_) += alpha * dt_.head(m_);
+    lam_.head(m_) += alpha * dlam_.head(m_);
+    s_.head(m_) += alpha * ds_.head(m_);
+    nu_.head(m_) += alpha * dnu_.head(m_);
   }
 
   // ---------------------------------------------------------------- output
@@ -856,13 +901,15 @@ class IpmKernel final : public IpmKernelBase {
   std::vector<MatUX> S_, St_, W_;
   std::vector<MatUU> R_, Rt_, L_;
   std::vector<MatUU> Rbar_;
-  std::vector<VecX> b_, q_, x_, pi_, dx_, dpi_, rdx_, req_, gx_, p_, phat_;
+  std::vector<VecX> b_, q_, x_, pi_, dx_, dpi_, rdx_, req_, gx_, p_, phat_, Pe_;
   std::vector<VecU> r_, u_, du_, rdu_, gu_, v_;
   std::vector<std::vector<Nonzero>> Anz_, Bnz_, rowNz_;
   std::vector<std::vector<int>> rowStart_, rowSoft_;
   std::vector<Eigen::VectorXd> gval_, dg_, rowLam_, rowD_, rowRho_;
   std::vector<Side> sides_;
   std::vector<int> sideBegin_;
+  /// Per stage, side index boundaries [state boxes | input boxes | hard rows | soft rows].
+  std::vector<std::array<int, 5>> seg_;
   int m_ = 0;
   int pairs_ = 0;
   Eigen::VectorXd t_, lam_, s_, nu_, dt_, dlam_, ds_, dnu_;

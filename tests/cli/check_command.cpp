@@ -22,7 +22,9 @@ struct CheckRun {
 };
 
 std::string scratch(const std::string& name) {
-  const auto dir = std::filesystem::path(CMPCC_BINARY_DIR) / "test-scratch" / "check_command";
+  // One folder per test: ctest runs the tests of this file in parallel processes.
+  const auto dir = std::filesystem::path(CMPCC_BINARY_DIR) / "test-scratch" / "check_command" /
+                   ::testing::UnitTest::GetInstance()->current_test_info()->name();
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }

@@ -15,8 +15,9 @@ using cmpcc::io::loadCorridor;
 using cmpcc::io::LoadError;
 
 std::string scratchPath(const std::string& name) {
-  const std::filesystem::path dir =
-      std::filesystem::path(CMPCC_BINARY_DIR) / "test-scratch" / "corridor_file";
+  const std::filesystem::path dir = std::filesystem::path(CMPCC_BINARY_DIR) / "test-scratch" /
+                                    "corridor_file" /
+                                    ::testing::UnitTest::GetInstance()->current_test_info()->name();
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }

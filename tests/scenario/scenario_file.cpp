@@ -15,7 +15,8 @@ namespace {
 const std::string kExamples = std::string(CMPCC_SOURCE_DIR) + "/examples/";
 
 std::string writeScenario(const std::string& name, const std::string& body) {
-  const auto dir = std::filesystem::path(CMPCC_BINARY_DIR) / "test-scratch" / "scenario_file";
+  const auto dir = std::filesystem::path(CMPCC_BINARY_DIR) / "test-scratch" / "scenario_file" /
+                   ::testing::UnitTest::GetInstance()->current_test_info()->name();
   std::filesystem::create_directories(dir);
   const auto path = dir / name;
   std::ofstream(path) << "format: cmpcc-scenario\nversion: 1\nreference: " << kExamples
@@ -82,7 +83,8 @@ TEST(ScenarioFile, BadFieldsNameFileFieldAndValue) {
 
 TEST(ScenarioFile, MissingFileAndWrongFormatAreErrors) {
   EXPECT_THROW(loadScenario(kExamples + "no-such-scenario.yaml"), io::LoadError);
-  const auto dir = std::filesystem::path(CMPCC_BINARY_DIR) / "test-scratch" / "scenario_file";
+  const auto dir = std::filesystem::path(CMPCC_BINARY_DIR) / "test-scratch" / "scenario_file" /
+                   ::testing::UnitTest::GetInstance()->current_test_info()->name();
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "format.yaml") << "format: cmpcc-corridor\nversion: 1\n";
   try {

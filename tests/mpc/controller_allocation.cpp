@@ -1,5 +1,5 @@
-// The controller's per-step path does not touch the heap after set-up: global operator new is
-// replaced by a counting one, and steps after the first few must not call it.
+// The controller's per-step path does not touch the heap after set-up: operator new (and malloc,
+// where it can be interposed) are counted, and steps after the first few must not call them.
 
 #include <gtest/gtest.h>
 
@@ -12,41 +12,31 @@
 
 #include "cmpcc/mpc/controller.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load()) ++g_allocations;
-  if (void* pointer = std::malloc(size == 0 ? 1 : size)) return pointer;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* pointer) noexcept { std::free(pointer); }
-void operator delete[](void* pointer) noexcept { std::free(pointer); }
-void operator delete(void* pointer, std::size_t) noexcept { std::free(pointer); }
-void operator delete[](void* pointer, std::size_t) noexcept { std::free(pointer); }
+#include "support/allocation_counter.hpp"
 
 namespace cmpcc {
 namespace {
 
 long allocationsDuring(const std::function<void()>& work) {
-  g_allocations = 0;
-  g_counting = true;
+  const long before = test::allocationCount();
   work();
-  g_counting = false;
-  return g_allocations.load();
+  return test::allocationCount() - before;
 }
 
-TEST(ControllerAllocation, CountingOperatorNewSeesAllocations) {
-  // The counter itself works: a vector allocates.
-  const long count = allocationsDuring([] {
-    std::vector<double> values(100, 1.0);
-    ASSERT_EQ(values.size(), 100u);
-  });
-  EXPECT_GE(count, 1);
+TEST(ControllerAllocation, TheCounterSeesVectorsAndEigenBuffers) {
+  EXPECT_GE(allocationsDuring([] {
+              std::vector<double> values(100, 1.0);
+              ASSERT_EQ(values.size(), 100u);
+            }),
+            1);
+  if (test::countsMalloc()) {
+    // Eigen's dynamic matrices allocate through malloc, not operator new.
+    EXPECT_GE(allocationsDuring([] {
+                Eigen::MatrixXd matrix = Eigen::MatrixXd::Identity(30, 30);
+                ASSERT_DOUBLE_EQ(matrix.trace(), 30.0);
+              }),
+              1);
+  }
 }
 
 TEST(ControllerAllocation, StepsAfterSetUpDoNotAllocate) {

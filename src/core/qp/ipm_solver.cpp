@@ -84,6 +84,16 @@ void lowerSolveInPlace(const MatL& L, MatB& B) {
   }
 }
 
+/// Solves X L' = B in place for lower-triangular L, i.e. the transpose of lowerSolveInPlace
+/// on B' (the columns of B are contiguous).
+template <typename MatL, typename MatB>
+void lowerSolveColumnsInPlace(const MatL& L, MatB& B) {
+  for (Eigen::Index i = 0; i < L.rows(); ++i) {
+    for (Eigen::Index j = 0; j < i; ++j) B.col(i) -= L(i, j) * B.col(j);
+    B.col(i) *= 1.0 / L(i, i);
+  }
+}
+
 /// Solves L' x = b in place.
 template <typename MatL, typename Vec>
 void upperTransposeSolveInPlace(const MatL& L, Vec& b) {
@@ -114,8 +124,6 @@ class IpmKernel final : public IpmKernelBase {
     auto nxk1 = [&](std::size_t k) { return k < stages - 1 ? dims_.nx[k + 1] : dims_.nx[k]; };
     auto nuk = [&](std::size_t k) { return dims_.nu[k]; };
     auto one = [](std::size_t) { return 1; };
-    sizeAll(A_, nxk1, nxk);
-    sizeAll(B_, nxk1, nuk);
     sizeAll(b_, nxk1, one);
     sizeAll(Q_, nxk, nxk);
     sizeAll(S_, nuk, nxk);
@@ -133,14 +141,13 @@ class IpmKernel final : public IpmKernelBase {
     sizeAll(req_, nxk1, one);
     sizeAll(gx_, nxk, one);
     sizeAll(gu_, nuk, one);
-    sizeAll(Qt_, nxk, nxk);
     sizeAll(St_, nuk, nxk);
     sizeAll(Rt_, nuk, nuk);
     sizeAll(P_, nxk, nxk);
     sizeAll(p_, nxk, one);
     sizeAll(L_, nuk, nuk);
     sizeAll(Rbar_, nuk, nuk);
-    sizeAll(W_, nuk, nxk);
+    sizeAll(Wt_, nxk, nuk);
     sizeAll(v_, nuk, one);
     sizeAll(PA_, nxk, nxk);  // P_{k+1} A_k is nx[k+1] x nx[k]; resized below
     sizeAll(PB_, nxk, nuk);
@@ -275,8 +282,6 @@ class IpmKernel final : public IpmKernelBase {
     for (int k = 0; k <= N_; ++k) {
       const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
       if (k < N_) {
-        A_[k] = qp.A[k];
-        B_[k] = qp.B[k];
         b_[k] = qp.b[k];
         buildNonzeros(qp.A[k], Anz_[k]);
         buildNonzeros(qp.B[k], Bnz_[k]);
@@ -658,7 +663,9 @@ class IpmKernel final : public IpmKernelBase {
   bool factorise() {
     for (int k = 0; k <= N_; ++k) {
       const int nx = dims_.nx[k], nu = dims_.nu[k];
-      Qt_[k] = Q_[k];
+      // The barrier-augmented Q~ is assembled straight into P_k, which the Riccati recursion
+      // starts from (P_k = Q~_k + A'PA - W'W), saving a 12 x 12 copy per stage.
+      P_[k] = Q_[k];
       if (nu > 0) {
         St_[k] = S_[k];
         Rt_[k] = R_[k];
@@ -680,7 +687,7 @@ class IpmKernel final : public IpmKernelBase {
           }
           d_(i) = d;
           if constexpr (K == Side::state_box) {
-            Qt_[k](sd.index, sd.index) += d;
+            P_[k](sd.index, sd.index) += d;
           } else if constexpr (K == Side::input_box) {
             Rt_[k](sd.index, sd.index) += d;
           } else {
@@ -703,7 +710,7 @@ class IpmKernel final : public IpmKernelBase {
             const double h = w * na.value * nc.value;
             if (na.col < nx) {
               if (nc.col < nx) {
-                Qt_[k](na.col, nc.col) += h;
+                P_[k](na.col, nc.col) += h;
               } else {
                 St_[k](nc.col - nx, na.col) += h;
               }
@@ -715,7 +722,6 @@ class IpmKernel final : public IpmKernelBase {
       }
     }
 
-    P_[N_] = Qt_[N_];
     for (int k = N_ - 1; k >= 0; --k) {
       const auto& P1 = P_[k + 1];
       // P_{k+1} e_k is the same in the predictor and the corrector solve.
@@ -727,12 +733,14 @@ class IpmKernel final : public IpmKernelBase {
       for (const Nonzero& n : Anz_[k]) PA.col(n.col) += n.value * P1.col(n.row);
       for (const Nonzero& n : Bnz_[k]) PB.col(n.col) += n.value * P1.col(n.row);
       auto& L = L_[k];
-      auto& W = W_[k];
+      // W is kept transposed (nx x nu, column-major): the triangular solve, W'W and the
+      // products with W then run over contiguous columns.
+      auto& Wt = Wt_[k];
       L = Rt_[k];
-      W = St_[k];
+      Wt = St_[k].transpose();
       for (const Nonzero& n : Bnz_[k]) {
         L.row(n.col) += n.value * PB.row(n.row);
-        W.row(n.col) += n.value * PA.row(n.row);
+        Wt.col(n.col) += n.value * PA.row(n.row).transpose();
       }
       Rbar_[k] = L;
       if (!choleskyInPlace(L)) {
@@ -743,12 +751,11 @@ class IpmKernel final : public IpmKernelBase {
         L.diagonal().array() += shift;
         if (!choleskyInPlace(L)) return false;
       }
-      lowerSolveInPlace(L, W);
+      lowerSolveColumnsInPlace(L, Wt);
       if (k > 0) {
         auto& P = P_[k];
-        P = Qt_[k];
         for (const Nonzero& n : Anz_[k]) P.row(n.col) += n.value * PA.row(n.row);
-        P.noalias() -= W.transpose().lazyProduct(W);
+        P.noalias() -= Wt.lazyProduct(Wt.transpose());
       }
     }
     return true;
@@ -791,7 +798,7 @@ class IpmKernel final : public IpmKernelBase {
       if (k > 0) {
         p_[k] = gx_[k];
         sparseTransposeTimes(Anz_[k], phat, p_[k]);
-        p_[k].noalias() -= W_[k].transpose().lazyProduct(v);
+        p_[k].noalias() -= Wt_[k].lazyProduct(v);
       }
     }
     // Forward rollout.
@@ -799,7 +806,7 @@ class IpmKernel final : public IpmKernelBase {
     for (int k = 0; k < N_; ++k) {
       auto& du = du_[k];
       du = v_[k];
-      if (k > 0) du.noalias() += W_[k].lazyProduct(dx_[k]);
+      if (k > 0) du.noalias() += Wt_[k].transpose().lazyProduct(dx_[k]);
       upperTransposeSolveInPlace(L_[k], du);
       du = -du;
       auto& dxn = dx_[k + 1];
@@ -896,9 +903,10 @@ class IpmKernel final : public IpmKernelBase {
 
   OcpQpDims dims_;
   int N_;
-  std::vector<MatXX> A_, Q_, Qt_, P_, PA_;
-  std::vector<MatXU> B_, PB_;
-  std::vector<MatUX> S_, St_, W_;
+  std::vector<MatXX> Q_, P_, PA_;
+  std::vector<MatXU> PB_;
+  std::vector<MatUX> S_, St_;
+  std::vector<MatXU> Wt_;
   std::vector<MatUU> R_, Rt_, L_;
   std::vector<MatUU> Rbar_;
   std::vector<VecX> b_, q_, x_, pi_, dx_, dpi_, rdx_, req_, gx_, p_, phat_, Pe_;

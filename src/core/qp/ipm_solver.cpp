@@ -258,10 +258,10 @@ class IpmKernel final : public IpmKernelBase {
       // accuracy and the stationarity residual grows instead of shrinking.
       const double target = std::max(sigma * mu_, 0.1 * settings.tol_complementarity);
       // Corrector: centring plus the second-order term of the affine step.
-      for (int i = 0; i < m_; ++i) {
-        rc1_(i) = lam_(i) * t_(i) + dlam_(i) * dt_(i) - target;
-        rc2_(i) = nu_(i) * s_(i) + dnu_(i) * ds_(i) - target;
-      }
+      rc1_.head(m_).array() = lam_.head(m_).array() * t_.head(m_).array() +
+                              dlam_.head(m_).array() * dt_.head(m_).array() - target;
+      rc2_.head(m_).array() = nu_.head(m_).array() * s_.head(m_).array() +
+                              dnu_.head(m_).array() * ds_.head(m_).array() - target;
       solveNewton();
       const double alpha = std::min(1.0, settings.fraction_to_boundary * maxStep());
       takeStep(alpha);

@@ -33,6 +33,6 @@ jobs="$(nproc 2>/dev/null || echo 2)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$jobs"
 if [ "${1:-}" = "--sanitize" ]; then
-  cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Release -DCMPCC_SANITIZE=ON -DCMPCC_BUILD_BENCHMARKS=OFF
+  cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCMPCC_SANITIZE=ON -DCMPCC_BUILD_BENCHMARKS=OFF
   cmake --build build-sanitize -j "$jobs"
 fi

@@ -166,13 +166,15 @@ void CmpccController::linearize(double time, double reference_time) {
   const Trajectory& reference = projector_.trajectory();
   // theta_k is the previous plan's t at this step's stage k (its stage k + 1 when steps come
   // every dt), moved with the projection so the linearisation follows the measured t.
-  const double shift = reference_time - plan_.stateAt(time)(kAxisT);
+  const double predicted_t = plan_.stateAt(time)(kAxisT);
   for (int k = 0; k <= settings_.mpc.horizon; ++k) {
     StageLinearization& stage = stages_[static_cast<std::size_t>(k)];
-    stage.theta = plan_.stateAt(time + settings_.mpc.dt * k)(kAxisT) + shift;
-    const double wrapped = reference.normalizeTime(stage.theta);
-    stage.position = reference.position(wrapped);
-    stage.tangent = reference.velocity(wrapped);
+    stage.theta =
+        k == 0 ? reference_time
+               : plan_.stateAt(time + settings_.mpc.dt * k)(kAxisT) - predicted_t + reference_time;
+    const TrajectorySample sample = reference.evaluate(reference.normalizeTime(stage.theta));
+    stage.position = sample.position;
+    stage.tangent = sample.velocity;
   }
 }
 

@@ -43,6 +43,8 @@ struct FlyOptions {
   int horizon = 0;
   double progress_rate_max = -1.0;
   double jerk_limit = -1.0;
+  double observer_gain = -1.0;
+  bool no_observer = false;
   bool hard_tube = false;
   bool no_tube = false;
   bool solve_latency = false;
@@ -202,7 +204,10 @@ int fly(const FlyOptions& options) {
   if (options.horizon > 0) settings.cmpcc.mpc.horizon = options.horizon;
   if (options.progress_rate_max > 0.0)
     settings.cmpcc.mpc.progress_rate_max = options.progress_rate_max;
+  if (scenario.jerk_limit > 0.0) settings.cmpcc.mpc.jerk_limit.setConstant(scenario.jerk_limit);
   if (options.jerk_limit > 0.0) settings.cmpcc.mpc.jerk_limit.setConstant(options.jerk_limit);
+  if (options.observer_gain > 0.0) settings.cmpcc.disturbance_observer.gain = options.observer_gain;
+  if (options.no_observer) settings.cmpcc.disturbance_observer.enabled = false;
   if (options.hard_tube) settings.cmpcc.mpc.soft_tube = false;
   if (options.no_tube) settings.cmpcc.mpc.tube_constraints = false;
   settings.simulator.disturbances = scenario.disturbances;
@@ -286,8 +291,15 @@ void addFlyCommand(CLI::App& app, int& exit_code) {
                    "upper bound of the progress rate vt (default 1)")
       ->check(CLI::PositiveNumber);
   command
-      ->add_option("--jerk-limit", options->jerk_limit, "jerk bound of x, y, z (m/s^3, default 8)")
+      ->add_option("--jerk-limit", options->jerk_limit,
+                   "jerk bound of x, y, z (m/s^3; default: the scenario's, else 8)")
       ->check(CLI::PositiveNumber);
+  command
+      ->add_option("--observer-gain", options->observer_gain,
+                   "gain of the disturbance observer per step, in (0, 1] (default 0.5)")
+      ->check(CLI::Range(1e-6, 1.0));
+  command->add_flag("--no-observer", options->no_observer,
+                    "no disturbance estimate: feed-forward the planned acceleration (the paper)");
   command->add_flag("--hard-tube", options->hard_tube, "no slacks on the tube (the paper's QP)");
   command->add_flag("--no-tube", options->no_tube, "no tube constraints at all");
   command->add_flag("--solve-latency", options->solve_latency,

@@ -212,6 +212,11 @@ Scenario loadScenario(const std::string& path) {
   if (!(scenario.laps > 0.0)) {
     reader.fail("laps", "must be > 0", std::to_string(scenario.laps));
   }
+  scenario.jerk_limit = reader.number(root, "jerk_limit", "jerk_limit", 0.0);
+  if (!(std::isfinite(scenario.jerk_limit) && scenario.jerk_limit >= 0.0)) {
+    reader.fail("jerk_limit", "must be a finite number >= 0 (0: the default)",
+                root["jerk_limit"].Scalar());
+  }
   return scenario;
 }
 

@@ -172,7 +172,7 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
         const PlanSample sample = active.sample(time);
         command.position = sample.position;
         command.velocity = sample.velocity;
-        command.acceleration = sample.acceleration;
+        command.acceleration = sample.feedforward_acceleration;
         reference_time = sample.reference_time;
         progress_rate = sample.progress_rate;
       } else {

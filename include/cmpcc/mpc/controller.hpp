@@ -17,6 +17,7 @@
 #include "cmpcc/geometry/polygon_tube.hpp"
 #include "cmpcc/mpc/contouring_problem.hpp"
 #include "cmpcc/mpc/controller_settings.hpp"
+#include "cmpcc/mpc/disturbance_observer.hpp"
 #include "cmpcc/mpc/trajectory_plan.hpp"
 #include "cmpcc/qp/ipm_info.hpp"
 #include "cmpcc/qp/ipm_solver.hpp"
@@ -66,6 +67,10 @@ struct StepReport {
   /// Polyhedron of the stage-1 tube (-1 when none).
   int polyhedron = -1;
   int consecutive_failures = 0;
+  /// External acceleration estimated at this step (m/s^2); the plan's feed-forward subtracts it.
+  Eigen::Vector3d disturbance_estimate = Eigen::Vector3d::Zero();
+  /// True when this step updated the estimate (the previous step's plan was a fresh solve).
+  bool disturbance_updated = false;
   /// Wall time of the whole step (projection, tubes, QP build, solve), microseconds.
   double step_time_us = 0.0;
 };
@@ -93,7 +98,8 @@ class CmpccController {
   /// to sample until the next step. Never allocates, never throws, never returns NaN.
   const TrajectoryPlan& step(double time, const StateEstimate& estimate);
 
-  /// Forgets the plan: the next step initialises from the estimate alone.
+  /// Forgets the plan and the disturbance estimate: the next step initialises from the state
+  /// estimate alone.
   void reset();
   /// Replaces the reference between steps (a replan of the global planner): t is re-projected
   /// onto the new reference and the linearisation keeps its offsets, so t does not jump.
@@ -111,6 +117,7 @@ class CmpccController {
   const OcpQp& lastQp() const { return problem_.qp(); }
   const OcpQpSolution& lastSolution() const { return solution_; }
   const ControllerStatistics& statistics() const { return statistics_; }
+  const DisturbanceObserver& disturbanceObserver() const { return observer_; }
   const ControllerSettings& settings() const { return settings_; }
   const Trajectory& reference() const { return projector_.trajectory(); }
   const Corridor& corridor() const { return corridor_; }
@@ -135,6 +142,7 @@ class CmpccController {
   ContouringProblem problem_;
   IpmWorkspace workspace_;
   OcpQpSolution solution_;
+  DisturbanceObserver observer_;
 
   std::vector<StageLinearization> stages_;
   std::vector<PolygonTube> tubes_;
@@ -143,6 +151,9 @@ class CmpccController {
 
   bool initialized_ = false;
   bool have_solution_ = false;
+  /// plan_ was solved by the previous step from a measured state: its prediction error at this
+  /// step measures the disturbance.
+  bool plan_observable_ = false;
   /// t0 of the solution held in solution_ (its re-timing is relative to it).
   double solution_reference_time_ = 0.0;
   StepReport report_;

@@ -3,6 +3,7 @@
 /// Settings of the receding-horizon CMPCC controller.
 
 #include "cmpcc/geometry/polygon_tube.hpp"
+#include "cmpcc/mpc/disturbance_observer.hpp"
 #include "cmpcc/mpc/mpc_settings.hpp"
 #include "cmpcc/qp/ipm_settings.hpp"
 #include "cmpcc/trajectory/closest_point.hpp"
@@ -15,6 +16,9 @@ struct ControllerSettings {
   IpmSettings solver = IpmSettings::speed();
   ProjectionSettings projection;
   TubeSettings tube;
+  /// External-acceleration estimate compensated in the feed-forward (on by default; off is the
+  /// paper's controller, see docs/decisions.md).
+  DisturbanceObserverSettings disturbance_observer;
   /// After this many failed solves in a row the controller resets and re-initialises
   /// (the authors' release: more than 3). >= 1.
   int max_consecutive_failures = 3;

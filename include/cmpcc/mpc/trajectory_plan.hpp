@@ -22,6 +22,9 @@ struct PlanSample {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
   Eigen::Vector3d jerk = Eigen::Vector3d::Zero();
+  /// The acceleration to command: the planned acceleration minus the estimated external
+  /// acceleration of the plan (see DisturbanceObserver). Equal to `acceleration` without one.
+  Eigen::Vector3d feedforward_acceleration = Eigen::Vector3d::Zero();
   /// Re-timing t, its rate vt and acceleration at (reference time, unwrapped).
   double reference_time = 0.0;
   double progress_rate = 0.0;
@@ -39,6 +42,12 @@ class TrajectoryPlan {
   double startTime() const { return start_time_; }
   double endTime() const { return start_time_ + dt_ * horizon(); }
   void setStartTime(double time) { start_time_ = time; }
+  /// External acceleration (m/s^2) the plan expects to act on the vehicle; the feed-forward of
+  /// every sample compensates it.
+  const Eigen::Vector3d& disturbanceAcceleration() const { return disturbance_; }
+  void setDisturbanceAcceleration(const Eigen::Vector3d& acceleration) {
+    disturbance_ = acceleration;
+  }
 
   /// Stage k = 0..N (state 0 is the initial state of the solve).
   MpcState& state(int k) { return states_[k]; }
@@ -59,6 +68,7 @@ class TrajectoryPlan {
  private:
   double start_time_ = 0.0;
   double dt_ = 0.05;
+  Eigen::Vector3d disturbance_ = Eigen::Vector3d::Zero();
   std::vector<MpcState> states_;
   std::vector<MpcInput> inputs_;
 };

@@ -14,10 +14,12 @@ namespace cmpcc::scenario {
 /// Hermite pieces matching p, p', p'' at their knots (closed, C2).
 Trajectory figureEightReference(int segments = 80);
 
-/// Oriented boxes (half-width 0.5 m, half-height 0.35 m, 0.3 m overlap) along chords of the
-/// figure-eight taken every 0.5 s of reference time: 40 polyhedra, every other one with
-/// chamfered edges (14 faces), so tubes are not all rectangles.
-Corridor figureEightCorridor();
+/// Oriented boxes (half-width `half_width` m, default 0.5, half-height 0.35 m, 0.3 m overlap)
+/// along chords of the figure-eight taken every 0.5 s of reference time: 40 polyhedra, every
+/// other one with chamfered edges (14 faces), so tubes are not all rectangles. Throws
+/// std::invalid_argument unless half_width is in [0.2, 1.5] m (wider boxes reach across the
+/// loops of the track).
+Corridor figureEightCorridor(double half_width = 0.5);
 
 /// Names of the built-in scenarios; the first is the default of `cmpcc fly`.
 std::vector<std::string> builtinScenarioNames();

@@ -30,7 +30,7 @@ struct So3ControllerSettings {
   /// N m s / rad on the body rate error (the authors' kOm).
   Eigen::Vector3d angular_rate_gain = Eigen::Vector3d(0.13, 0.13, 0.1);
   /// rad, largest angle between the commanded force and world z; in (0, pi/2).
-  double max_tilt = 0.7853981633974483;
+  double max_tilt = 1.0471975511965976;
   /// m/s^2, lower bound of the vertical component of the commanded specific force, > 0, so the
   /// desired attitude stays defined when the command asks for free fall or worse.
   double min_vertical_acceleration = 1.0;

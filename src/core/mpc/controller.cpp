@@ -85,6 +85,7 @@ CmpccController::CmpccController(const Trajectory& reference, const Corridor& co
       problem_(settings.mpc, tubeCapacity(corridor)),
       workspace_(problem_.qp().dims),
       solution_(problem_.qp().dims),
+      observer_(settings.disturbance_observer),
       stages_(static_cast<std::size_t>(settings.mpc.horizon) + 1),
       tubes_(static_cast<std::size_t>(settings.mpc.horizon) + 1),
       plan_(settings.mpc.horizon, settings.mpc.dt),
@@ -95,6 +96,8 @@ CmpccController::CmpccController(const Trajectory& reference, const Corridor& co
 void CmpccController::reset() {
   initialized_ = false;
   have_solution_ = false;
+  plan_observable_ = false;
+  observer_.reset();
 }
 
 double CmpccController::timeLower() const {
@@ -269,6 +272,10 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
   if (!estimate_valid) {
     report_.failure = FailureReason::invalid_estimate;
   } else {
+    if (initialized_ && plan_observable_) {
+      report_.disturbance_updated = observer_.update(estimate.velocity, plan_.sample(time).velocity,
+                                                     time - plan_.startTime());
+    }
     if (!initialized_) initialize(time, estimate);
     const MpcState initial = currentState(time, estimate);
     report_.reference_time = initial(kAxisT);
@@ -277,6 +284,7 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
     solved = solve(time, initial, true);
   }
 
+  plan_observable_ = solved;
   if (solved) {
     report_.source = PlanSource::solved;
     report_.consecutive_failures = 0;
@@ -295,6 +303,7 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
       linearize(time, initial(kAxisT));
       buildTubes();
       if (solve(time, initial, false)) {
+        plan_observable_ = true;
         report_.source = PlanSource::reinitialized;
         report_.consecutive_failures = 0;
       } else {
@@ -310,6 +319,8 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
       report_.source = PlanSource::stop;
     }
   }
+  plan_.setDisturbanceAcceleration(observer_.estimate());
+  report_.disturbance_estimate = observer_.estimate();
   report_.step_time_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
   return plan_;

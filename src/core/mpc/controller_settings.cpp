@@ -10,6 +10,7 @@ void ControllerSettings::validate() const {
   solver.validate();
   projection.validate();
   tube.validate();
+  disturbance_observer.validate();
   if (max_consecutive_failures < 1) {
     throw std::invalid_argument("ControllerSettings.max_consecutive_failures = " +
                                 std::to_string(max_consecutive_failures) + ": must be >= 1");

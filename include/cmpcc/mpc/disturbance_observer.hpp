@@ -1,0 +1,54 @@
+#pragma once
+/// @file
+/// Estimate of the external acceleration (wind, a push, model mismatch) acting on the vehicle,
+/// from how far the measured velocity drifts from the plan between two controller steps.
+///
+/// The plan of a step starts at the measured position and velocity, so any velocity the vehicle
+/// gains beyond the plan by the next step was caused by something the plan did not contain: its
+/// mean over the interval is the residual acceleration. The estimate integrates that residual
+/// (a discrete integral action); the flight stack subtracts the estimate from the acceleration
+/// feed-forward (PlanSample::feedforward_acceleration), so the planned motion is flown while the
+/// commanded thrust absorbs the disturbance. The MPC keeps planning the vehicle's motion, which
+/// its jerk and acceleration bounds limit; the compensation is not rate-limited by them.
+
+#include <Eigen/Core>
+
+namespace cmpcc {
+
+struct DisturbanceObserverSettings {
+  /// Off: the estimate stays zero and the feed-forward is the planned acceleration (the paper).
+  bool enabled = true;
+  /// Fraction of the residual acceleration added per update, in (0, 1]. The position loop of the
+  /// flight controller removes about 20 % of the drift within one 50 ms step, so 0.5 converges
+  /// to 10 % of a step change in about 5 steps without overshoot (see docs/decisions.md).
+  double gain = 0.5;
+  /// Bound on the norm of the estimate (m/s^2): a wrong estimate can push at most this hard.
+  double max_acceleration = 10.0;
+  /// An update needs a plan no older than this (s); older predictions are skipped.
+  double max_interval = 0.25;
+
+  /// Throws std::invalid_argument naming the field and the value.
+  void validate() const;
+};
+
+class DisturbanceObserver {
+ public:
+  explicit DisturbanceObserver(const DisturbanceObserverSettings& settings = {});
+
+  /// One update from the measured velocity and the velocity the plan predicted for the same time,
+  /// `interval` seconds after the plan started from a measured state. Returns false (and keeps
+  /// the estimate) when disabled, when the interval is not in (0, max_interval] or when the
+  /// inputs are not finite.
+  bool update(const Eigen::Vector3d& measured_velocity, const Eigen::Vector3d& predicted_velocity,
+              double interval);
+  /// Estimated external acceleration, m/s^2, world frame.
+  const Eigen::Vector3d& estimate() const { return estimate_; }
+  void reset() { estimate_.setZero(); }
+  const DisturbanceObserverSettings& settings() const { return settings_; }
+
+ private:
+  DisturbanceObserverSettings settings_;
+  Eigen::Vector3d estimate_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace cmpcc

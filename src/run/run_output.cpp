@@ -99,7 +99,8 @@ void writeFlightLog(std::ostream& out, const sim::FlightLog& log) {
   out << "time,x,y,z,vx,vy,vz,qw,qx,qy,qz,cmd_x,cmd_y,cmd_z,cmd_vx,cmd_vy,cmd_vz,cmd_ax,cmd_ay,"
          "cmd_az,reference_t,progress_rate,closest_t,tracking_error,clearance,polyhedron,"
          "solve_status,plan_source,iterations,tube_slack,disturbance_fx,disturbance_fy,"
-         "disturbance_fz,wind_x,wind_y,wind_z\n";
+         "disturbance_fz,wind_x,wind_y,wind_z,disturbance_estimate_x,disturbance_estimate_y,"
+         "disturbance_estimate_z\n";
   for (const sim::FlightTick& tick : log.ticks) {
     std::string row = number(tick.time);
     const auto add = [&row](double value) {
@@ -130,6 +131,7 @@ void writeFlightLog(std::ostream& out, const sim::FlightLog& log) {
     add(tick.tube_slack);
     addVector(tick.disturbance_force);
     addVector(tick.wind);
+    addVector(tick.disturbance_estimate);
     out << row << '\n';
   }
 }

@@ -82,6 +82,9 @@ struct FlightTick {
   double tube_slack = 0.0;
   Eigen::Vector3d disturbance_force = Eigen::Vector3d::Zero();
   Eigen::Vector3d wind = Eigen::Vector3d::Zero();
+  /// CMPCC: the latest step's estimate of the external acceleration (m/s^2, see
+  /// DisturbanceObserver); zero for the baseline.
+  Eigen::Vector3d disturbance_estimate = Eigen::Vector3d::Zero();
 };
 
 /// A plan kept for display: predicted positions and the tube slices of its stages.

@@ -1,0 +1,135 @@
+// What CMPCC buys under physical disturbances, on the built-in scenarios: a fan that pushes the
+// tracking baseline out of the corridor but not CMPCC, and a hit that throws CMPCC half a metre
+// off, after which it stays inside, rejoins the reference and re-times (lags) its progress.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "cmpcc/scenario/builtin_scenarios.hpp"
+#include "cmpcc/sim/flight_metrics.hpp"
+#include "cmpcc/sim/flight_run.hpp"
+
+namespace cmpcc::sim {
+namespace {
+
+FlightSettings settingsFor(const scenario::Scenario& scenario, ControllerKind kind) {
+  FlightSettings settings;
+  settings.controller = kind;
+  settings.laps = scenario.laps;
+  settings.simulator.disturbances = scenario.disturbances;
+  if (scenario.jerk_limit > 0.0) settings.cmpcc.mpc.jerk_limit.setConstant(scenario.jerk_limit);
+  return settings;
+}
+
+FlightLog fly(const scenario::Scenario& scenario, const FlightSettings& settings) {
+  return runFlight(scenario.reference, scenario.corridor, settings);
+}
+
+double maxError(const FlightLog& log, double from, double to) {
+  double worst = 0.0;
+  for (const FlightTick& tick : log.ticks) {
+    if (tick.time >= from && tick.time <= to) worst = std::max(worst, tick.tracking_error);
+  }
+  return worst;
+}
+
+TEST(DisturbanceRejection, FanPushesTheBaselineOutOfTheCorridorButNotCmpcc) {
+  const scenario::Scenario fan = scenario::builtinScenario("figure-eight-fan");
+  const FlightLog cmpcc = fly(fan, settingsFor(fan, ControllerKind::cmpcc));
+  const FlightLog tracking = fly(fan, settingsFor(fan, ControllerKind::tracking));
+  const FlightMetrics with = computeMetrics(cmpcc);
+  const FlightMetrics baseline = computeMetrics(tracking);
+  // The fan blows 16 m/s across the first leg: about 10 N of drag, 1 g sideways. The baseline's
+  // PD loop (16 /s^2) settles about 0.6 m off and leaves the 0.5 m half-width box.
+  EXPECT_GE(baseline.corridor_exits, 1);
+  EXPECT_LT(baseline.min_clearance_m, 0.0);
+  EXPECT_GT(baseline.max_tracking_error_m, 0.5);
+  // CMPCC estimates the push within a few steps and compensates it: the margin it keeps (about
+  // 0.12 m here) is well above the vehicle's few-millimetre step-to-step motion.
+  EXPECT_TRUE(with.completed);
+  EXPECT_EQ(with.corridor_exits, 0);
+  EXPECT_GT(with.min_clearance_m, 0.05);
+  EXPECT_LT(with.max_tracking_error_m, 0.75 * baseline.max_tracking_error_m);
+  EXPECT_EQ(with.fallbacks, 0);
+
+  // Half a second into the fan the estimate matches the drag the fan adds (force / mass) to
+  // within 15 %: what is left is the inner loop's lag, which the estimate also absorbs.
+  int checked = 0;
+  for (std::size_t i = 0; i + 1 < cmpcc.ticks.size(); ++i) {
+    const FlightTick& tick = cmpcc.ticks[i];
+    bool in_fan_half_a_second = tick.disturbance_force.norm() > 5.0;
+    for (std::size_t j = i; j > 0 && j + 50 > i; --j) {
+      in_fan_half_a_second = in_fan_half_a_second && cmpcc.ticks[j].disturbance_force.norm() > 5.0;
+    }
+    if (!in_fan_half_a_second || i < 50) continue;
+    const Eigen::Vector3d truth = tick.disturbance_force / QuadrotorParams().mass;
+    EXPECT_LT((tick.disturbance_estimate - truth).norm(), 0.15 * truth.norm()) << "t " << tick.time;
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+}
+
+TEST(DisturbanceRejection, WithoutTheObserverTheFanPushesCmpccOutToo) {
+  // The paper's controller (no disturbance estimate, re-based on the measured state every step)
+  // has no integral action: the documented reason for the observer (docs/decisions.md).
+  const scenario::Scenario fan = scenario::builtinScenario("figure-eight-fan");
+  FlightSettings settings = settingsFor(fan, ControllerKind::cmpcc);
+  settings.cmpcc.disturbance_observer.enabled = false;
+  const FlightMetrics metrics = computeMetrics(fly(fan, settings));
+  EXPECT_GE(metrics.corridor_exits, 1);
+}
+
+TEST(DisturbanceRejection, AfterAHitCmpccStaysInsideRejoinsAndLags) {
+  const scenario::Scenario hit = scenario::builtinScenario("figure-eight-hit");
+  ASSERT_EQ(hit.disturbances.impulses.size(), 1u);
+  const ImpulseDisturbance& impulse = hit.disturbances.impulses.front();
+  const double hit_time = impulse.start_time;
+  const FlightLog log = fly(hit, settingsFor(hit, ControllerKind::cmpcc));
+  const FlightMetrics metrics = computeMetrics(log);
+
+  // 3 N s sideways: thrown at least half a metre off the reference...
+  EXPECT_GE(maxError(log, hit_time, hit_time + 2.0), 0.5);
+  // ...inside the corridor throughout, and back within 10 cm two seconds later, to stay.
+  EXPECT_EQ(metrics.corridor_exits, 0);
+  EXPECT_GT(metrics.min_clearance_m, 0.0);
+  EXPECT_TRUE(metrics.completed);
+  EXPECT_LT(maxError(log, hit_time + 2.0, hit_time + 6.0), 0.1);
+  EXPECT_EQ(metrics.fallbacks, 0);
+
+  // The re-timing: before the hit t runs with the clock; afterwards it lags behind it (the
+  // paper's time profile): progress slowed while the drone was off the path.
+  const auto lagAt = [&](double time) {
+    for (const FlightTick& tick : log.ticks) {
+      if (tick.time >= time)
+        return tick.time - (tick.reference_time - log.ticks.front().reference_time);
+    }
+    return 0.0;
+  };
+  const double lag_before = lagAt(hit_time - 0.1);
+  const double lag_after = lagAt(hit_time + 3.0);
+  EXPECT_LT(std::abs(lag_before), 0.05);
+  EXPECT_GT(lag_after, lag_before + 0.1);
+  double slowest = 1.0;
+  for (const FlightTick& tick : log.ticks) {
+    if (tick.time > hit_time && tick.time < hit_time + 2.0) {
+      slowest = std::min(slowest, tick.progress_rate);
+    }
+  }
+  EXPECT_LT(slowest, 0.9);
+}
+
+TEST(DisturbanceRejection, DefaultScenarioBaselineExitsCmpccDoesNot) {
+  const scenario::Scenario scenario =
+      scenario::builtinScenario(scenario::builtinScenarioNames()[0]);
+  const FlightMetrics with =
+      computeMetrics(fly(scenario, settingsFor(scenario, ControllerKind::cmpcc)));
+  const FlightMetrics baseline =
+      computeMetrics(fly(scenario, settingsFor(scenario, ControllerKind::tracking)));
+  EXPECT_GE(baseline.corridor_exits, 1);
+  EXPECT_EQ(with.corridor_exits, 0);
+  EXPECT_TRUE(with.completed);
+}
+
+}  // namespace
+}  // namespace cmpcc::sim

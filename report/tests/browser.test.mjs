@@ -260,8 +260,9 @@ async function main() {
       const labels = (id) => plots.find((p) => p.id === id).series.map((s) => s.label);
       assert(isDeepStrictEqual(labels('spatial'), ['reference', 'CMPCC', 'Tracking baseline']), `spatial: ${labels('spatial')}`);
       assert(isDeepStrictEqual(labels('time-profile'), ['reference', 'CMPCC', 'CMPCC without disturbance']), `time profile: ${labels('time-profile')}`);
-      // The baseline leaves the corridor in the sample: every controller's exits are marked.
-      if (options.source === 'sample') assert(summary.tracking.corridor_exits > 0, 'the sample baseline should leave the corridor');
+      // The baseline leaves the corridor in the sample and in the default scenario (its fan):
+      // every controller's exits are marked.
+      assert(summary.tracking.corridor_exits > 0, 'the baseline should leave the corridor');
       const exits = Object.values(summary).reduce((n, m) => n + m.corridor_exits, 0);
       for (const id of ['tracking-error', 'clearance']) {
         const bands = plots.find((p) => p.id === id).bands;

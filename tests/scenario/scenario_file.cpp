@@ -54,11 +54,12 @@ TEST(ScenarioFile, TheShippedExampleLoadsWithItsDisturbances) {
 TEST(ScenarioFile, EveryPartParses) {
   const Scenario scenario = loadScenario(writeScenario(
       "full.yaml",
-      "laps: 2.5\ndisturbances:\n  seed: 9\n  constant_wind: [1, 2, 3]\n  fans:\n"
+      "laps: 2.5\njerk_limit: 25\ndisturbances:\n  seed: 9\n  constant_wind: [1, 2, 3]\n  fans:\n"
       "    - cylinder: {point: [0, 0, 0], direction: [0, 0, 2], radius: 0.5, length: 2}\n"
       "      wind: [0, 0, -4]\n  gusts:\n    - {intensity: 0.5}\n"
       "  mismatch: {mass_factor: 1.1}\n"));
   EXPECT_DOUBLE_EQ(scenario.laps, 2.5);
+  EXPECT_DOUBLE_EQ(scenario.jerk_limit, 25.0);
   EXPECT_EQ(scenario.disturbances.seed, 9u);
   EXPECT_DOUBLE_EQ(scenario.disturbances.constant_wind.z(), 3.0);
   EXPECT_EQ(scenario.disturbances.fans[0].region.shape, sim::RegionShape::cylinder);
@@ -95,12 +96,23 @@ TEST(ScenarioFile, MissingFileAndWrongFormatAreErrors) {
   }
 }
 
+TEST(ScenarioFile, JerkLimitIsOptionalAndChecked) {
+  EXPECT_DOUBLE_EQ(loadScenario(writeScenario("none.yaml", "laps: 1\n")).jerk_limit, 0.0);
+  EXPECT_DOUBLE_EQ(loadScenario(writeScenario("some.yaml", "jerk_limit: 25\n")).jerk_limit, 25.0);
+  expectError("jerk_limit: -3\n", "jerk_limit", "-3");
+  expectError("jerk_limit: fast\n", "jerk_limit", "fast");
+  expectError("jerk_limit: .inf\n", "jerk_limit", ".inf");
+}
+
 TEST(BuiltinScenarios, NamesResolveAndUnknownNamesAreListed) {
   for (const std::string& name : builtinScenarioNames()) {
     const Scenario scenario = builtinScenario(name);
     EXPECT_EQ(scenario.name, name);
     EXPECT_EQ(scenario.corridor.size(), 40u);
+    EXPECT_DOUBLE_EQ(scenario.jerk_limit, 30.0);
   }
+  EXPECT_THROW(figureEightCorridor(0.1), std::invalid_argument);
+  EXPECT_THROW(figureEightCorridor(2.0), std::invalid_argument);
   EXPECT_TRUE(builtinScenario("figure-eight-calm").disturbances.fans.empty());
   EXPECT_FALSE(builtinScenario("figure-eight").disturbances.impulses.empty());
   try {

@@ -11,10 +11,15 @@ namespace {
 
 using test::Rng;
 
+/// At a degenerate constraint (multiplier and slack both ~0 at the optimum) an interior point
+/// stops with both ~sqrt(mu): mu = 1e-11 left trial 47 (N = 40) 8.6e-5 from the optimum with
+/// one floating-point order and 2e-7 with another (both paths converge to ALGLIB's point to
+/// 7e-9 when pushed further), so the 1e-5 primal comparison needs mu <= 1e-12 (worst ratio to
+/// the tolerance then 0.43 over the 200 problems, both paths).
 IpmSettings tightSettings() {
   IpmSettings s = IpmSettings::robust();
   s.tol_stationarity = s.tol_equality = s.tol_inequality = 1e-9;
-  s.tol_complementarity = 1e-11;
+  s.tol_complementarity = 1e-12;
   s.max_iterations = 100;
   return s;
 }

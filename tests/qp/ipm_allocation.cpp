@@ -68,8 +68,16 @@ TEST(IpmAllocation, FixedSizeKernelSolvesWithoutHeap) {
   }
   ASSERT_TRUE(IpmWorkspace(problems[0].dims).usesFixedSizeKernel());
   IpmSettings cold = IpmSettings::robust();
+  {
+    IpmSolver solver(problems[0].dims, cold);
+    OcpQpSolution sol(problems[0].dims);
+    ASSERT_TRUE(solver.solve(problems[0], sol).structured);  // the integrator-chain path
+  }
   expectNoAllocation(problems, cold, true);
   expectNoAllocation(problems, IpmSettings::speed(), false);
+  IpmSettings general = cold;
+  general.exploit_structure = false;  // the general fixed-size path
+  expectNoAllocation(problems, general, true);
 }
 
 TEST(IpmAllocation, DynamicKernelSolvesWithoutHeap) {

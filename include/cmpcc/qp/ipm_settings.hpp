@@ -25,6 +25,11 @@ struct IpmSettings {
   /// Dual infeasibility (unbounded QP): primal iterate inf-norm above this times
   /// (1 + max finite |bound|, |b|, |x0|) while stationarity is still above tolerance.
   double unboundedness_primal_bound = 1e10;
+  /// Use the dedicated integrator-chain path when the dynamics have that structure (nx = 12,
+  /// nu = 4, A = four identical unit upper-triangular 3x3 blocks, B = the matching 3x1 blocks,
+  /// the CMPCC triple integrator; detected per solve, docs/solver.md). false: always the
+  /// general path (same answers to rounding; for tests and comparisons).
+  bool exploit_structure = true;
 
   /// Defaults above: tight tolerances, 50 iterations.
   static IpmSettings robust();

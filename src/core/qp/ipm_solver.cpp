@@ -46,6 +46,18 @@ struct Side {
   double Z;  ///< soft quadratic weight
 };
 
+/// Dynamics of one stage with the integrator-chain structure, in the solver's internal state
+/// order [p_0..p_3, v_0..v_3, a_0..a_3] (derivative-major; the user order is axis-major
+/// [p_0, v_0, a_0, p_1, ...]): A = A3 (x) I_4 with A3 = [[1, a01, a02], [0, 1, a12], [0, 0, 1]],
+/// B = [b0; b1; b2] (x) I_4. Every product with A, A', B, B' is then a short combination of
+/// contiguous 4-blocks.
+struct Chain {
+  double a01, a02, a12, b0, b1, b2;
+};
+
+/// User state index -> internal index of the chain layout: 3 * axis + order -> 4 * order + axis.
+constexpr int kChainPerm[12] = {0, 4, 8, 1, 5, 9, 2, 6, 10, 3, 7, 11};
+
 /// In-place Cholesky of a small SPD matrix (lower triangle). Returns false when a pivot is
 /// not positive: the Riccati recursion lost definiteness.
 template <typename Mat>
@@ -159,6 +171,8 @@ class IpmKernel final : public IpmKernelBase {
     }
     Anz_.resize(stages);
     Bnz_.resize(stages);
+    chain_.assign(stages, Chain{0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
+    hasS_.assign(stages, 1);
     rowNz_.resize(stages);
     rowStart_.resize(stages);
     rowSoft_.resize(stages);
@@ -195,6 +209,8 @@ class IpmKernel final : public IpmKernelBase {
   void solve(const OcpQp& qp, const IpmSettings& settings, OcpQpSolution& sol,
              IpmInfo& info) override {
     info = IpmInfo();
+    structured_ = settings.exploit_structure && detectChain(qp);
+    info.structured = structured_;
     if (!loadProblem(qp)) {
       info.status = IpmStatus::primal_infeasible;
       info.iterations = 0;
@@ -281,19 +297,36 @@ class IpmKernel final : public IpmKernelBase {
     for (int i = 0; i < qp.x0.size(); ++i) maxEq = std::max(maxEq, std::abs(qp.x0(i)));
     for (int k = 0; k <= N_; ++k) {
       const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
-      if (k < N_) {
-        b_[k] = qp.b[k];
-        buildNonzeros(qp.A[k], Anz_[k]);
-        buildNonzeros(qp.B[k], Bnz_[k]);
-        if (b_[k].size() > 0) maxEq = std::max(maxEq, b_[k].cwiseAbs().maxCoeff());
+      if (structured_) {
+        // Internal chain order: permute the state-indexed data once here.
+        if (k < N_) {
+          for (int i = 0; i < nx; ++i) b_[k](kChainPerm[i]) = qp.b[k](i);
+          Anz_[k].clear();
+          Bnz_[k].clear();
+        }
+        for (int j = 0; j < nx; ++j) {
+          const int pj = kChainPerm[j];
+          for (int i = 0; i < nx; ++i) Q_[k](kChainPerm[i], pj) = qp.Q[k](i, j);
+          q_[k](pj) = qp.q[k](j);
+          if (nu > 0) S_[k].col(pj) = qp.S[k].col(j);
+        }
+      } else {
+        if (k < N_) {
+          b_[k] = qp.b[k];
+          buildNonzeros(qp.A[k], Anz_[k]);
+          buildNonzeros(qp.B[k], Bnz_[k]);
+        }
+        Q_[k] = qp.Q[k];
+        q_[k] = qp.q[k];
+        if (nu > 0) S_[k] = qp.S[k];
       }
-      Q_[k] = qp.Q[k];
-      q_[k] = qp.q[k];
+      if (k < N_ && b_[k].size() > 0) maxEq = std::max(maxEq, b_[k].cwiseAbs().maxCoeff());
       if (nu > 0) {
-        S_[k] = qp.S[k];
         R_[k] = qp.R[k];
         r_[k] = qp.r[k];
       }
+      // S = 0 (CMPCC): its products add exact zeros, skip them.
+      hasS_[static_cast<std::size_t>(k)] = nu > 0 && !S_[k].isZero(0.0);
       if (k > 0 && nx > 0) maxLinear = std::max(maxLinear, q_[k].cwiseAbs().maxCoeff());
       if (nu > 0) maxLinear = std::max(maxLinear, r_[k].cwiseAbs().maxCoeff());
 
@@ -303,12 +336,13 @@ class IpmKernel final : public IpmKernelBase {
         for (std::size_t j = 0; j < idx.size(); ++j) {
           const auto jj = static_cast<Eigen::Index>(j);
           if (lb(jj) > ub(jj)) consistent = false;
+          const int index = kind == Side::state_box ? px(idx[j]) : idx[j];
           if (std::isfinite(lb(jj))) {
-            sides_.push_back({kind, idx[j], static_cast<int>(j), -1, 1.0, lb(jj), 0.0, 0.0});
+            sides_.push_back({kind, index, static_cast<int>(j), -1, 1.0, lb(jj), 0.0, 0.0});
             maxBound = std::max(maxBound, std::abs(lb(jj)));
           }
           if (std::isfinite(ub(jj))) {
-            sides_.push_back({kind, idx[j], static_cast<int>(j), -1, -1.0, -ub(jj), 0.0, 0.0});
+            sides_.push_back({kind, index, static_cast<int>(j), -1, -1.0, -ub(jj), 0.0, 0.0});
             maxBound = std::max(maxBound, std::abs(ub(jj)));
           }
         }
@@ -334,7 +368,7 @@ class IpmKernel final : public IpmKernelBase {
         // per-iteration row products never touch them.
         if (!std::isfinite(lo) && !std::isfinite(hi)) continue;
         for (int j = 0; j < nx; ++j) {
-          if (qp.C[k](i, j) != 0.0) nz.push_back({i, j, qp.C[k](i, j)});
+          if (qp.C[k](i, j) != 0.0) nz.push_back({i, px(j), qp.C[k](i, j)});
         }
         for (int j = 0; j < nu; ++j) {
           if (qp.D[k](i, j) != 0.0) nz.push_back({i, nx + j, qp.D[k](i, j)});
@@ -376,6 +410,75 @@ class IpmKernel final : public IpmKernelBase {
     scaleIneq_ = 1.0 + maxBound;
     scalePrimal_ = 1.0 + std::max(maxBound, maxEq);
     return consistent;
+  }
+
+  /// Internal index of user state component i (identity unless the chain path is on).
+  int px(int i) const { return structured_ ? kChainPerm[i] : i; }
+
+  /// True when every stage has the integrator-chain dynamics (see Chain); fills chain_.
+  /// Entries are compared exactly, so any other A or B takes the general path.
+  bool detectChain(const OcpQp& qp) {
+    if constexpr (NX != 12 || NU != 4) {
+      return false;
+    } else {
+      if (N_ < 1) return false;
+      for (int k = 0; k < N_; ++k) {
+        const Eigen::MatrixXd& A = qp.A[k];
+        const Eigen::MatrixXd& B = qp.B[k];
+        const double a3[3][3] = {{1.0, A(0, 1), A(0, 2)}, {0.0, 1.0, A(1, 2)}, {0.0, 0.0, 1.0}};
+        const double b3[3] = {B(0, 0), B(1, 0), B(2, 0)};
+        for (int c = 0; c < 12; ++c) {
+          for (int r = 0; r < 12; ++r) {
+            const double expect = r / 3 == c / 3 ? a3[r % 3][c % 3] : 0.0;
+            if (A(r, c) != expect) return false;
+          }
+        }
+        for (int c = 0; c < 4; ++c) {
+          for (int r = 0; r < 12; ++r) {
+            const double expect = r / 3 == c ? b3[r % 3] : 0.0;
+            if (B(r, c) != expect) return false;
+          }
+        }
+        chain_[static_cast<std::size_t>(k)] = {a3[0][1], a3[0][2], a3[1][2], b3[0], b3[1], b3[2]};
+      }
+      return true;
+    }
+  }
+
+  /// out += A_k x + B_k u.
+  template <typename VX, typename VU, typename Out>
+  void dynamicsTimes(int k, const VX& x, const VU& u, Out& out) const {
+    if (structured_) {
+      const Chain& c = chain_[static_cast<std::size_t>(k)];
+      const auto x0 = x.template segment<4>(0);
+      const auto x1 = x.template segment<4>(4);
+      const auto x2 = x.template segment<4>(8);
+      const auto uu = u.template head<4>();
+      out.template segment<4>(0) += x0 + c.a01 * x1 + c.a02 * x2 + c.b0 * uu;
+      out.template segment<4>(4) += x1 + c.a12 * x2 + c.b1 * uu;
+      out.template segment<4>(8) += x2 + c.b2 * uu;
+    } else {
+      sparseTimes(Anz_[k], x, out);
+      sparseTimes(Bnz_[k], u, out);
+    }
+  }
+
+  /// outx += A_k' y, outu += B_k' y.
+  template <typename V, typename OutX, typename OutU>
+  void dynamicsTransposeTimes(int k, const V& y, OutX& outx, OutU& outu) const {
+    if (structured_) {
+      const Chain& c = chain_[static_cast<std::size_t>(k)];
+      const auto y0 = y.template segment<4>(0);
+      const auto y1 = y.template segment<4>(4);
+      const auto y2 = y.template segment<4>(8);
+      outx.template segment<4>(0) += y0;
+      outx.template segment<4>(4) += c.a01 * y0 + y1;
+      outx.template segment<4>(8) += c.a02 * y0 + c.a12 * y1 + y2;
+      outu.template head<4>() += c.b0 * y0 + c.b1 * y1 + c.b2 * y2;
+    } else {
+      sparseTransposeTimes(Anz_[k], y, outx);
+      sparseTransposeTimes(Bnz_[k], y, outu);
+    }
   }
 
   template <typename Mat>
@@ -447,12 +550,12 @@ class IpmKernel final : public IpmKernelBase {
 
   void initialise(const OcpQp& qp, const IpmSettings& settings, const OcpQpSolution& sol,
                   bool warm) {
-    x_[0] = qp.x0;
+    loadState(qp.x0, x_[0]);
     for (int k = 0; k <= N_; ++k) {
       if (warm) {
-        if (k > 0) x_[k] = sol.x[k];
+        if (k > 0) loadState(sol.x[k], x_[k]);
         if (dims_.nu[k] > 0) u_[k] = sol.u[k];
-        if (k < N_) pi_[k] = sol.pi[k];
+        if (k < N_) loadState(sol.pi[k], pi_[k]);
       } else {
         // Cold start: inputs at the point of their box nearest to zero, states rolled out
         // from x_0 so that the dynamics hold from the first iterate.
@@ -464,8 +567,7 @@ class IpmKernel final : public IpmKernelBase {
         }
         if (k > 0) {
           x_[k] = b_[k - 1];
-          sparseTimes(Anz_[k - 1], x_[k - 1], x_[k]);
-          sparseTimes(Bnz_[k - 1], u_[k - 1], x_[k]);
+          dynamicsTimes(k - 1, x_[k - 1], u_[k - 1], x_[k]);
         }
         if (k < N_) pi_[k].setZero();
       }
@@ -518,6 +620,25 @@ class IpmKernel final : public IpmKernelBase {
     }
   }
 
+  /// Internal <- user state order.
+  template <typename V>
+  void loadState(const Eigen::VectorXd& user, V& internal) const {
+    if (structured_) {
+      for (int i = 0; i < 12; ++i) internal(kChainPerm[i]) = user(i);
+    } else {
+      internal = user;
+    }
+  }
+  /// User <- internal state order.
+  template <typename V>
+  void storeState(const V& internal, Eigen::VectorXd& user) const {
+    if (structured_) {
+      for (int i = 0; i < 12; ++i) user(i) = internal(kChainPerm[i]);
+    } else {
+      user = internal;
+    }
+  }
+
   static double warmMultiplier(const Side& sd, int k, const OcpQpSolution& sol) {
     const bool lower = sd.sign > 0;
     switch (sd.kind) {
@@ -542,17 +663,17 @@ class IpmKernel final : public IpmKernelBase {
       rdx_[k] = q_[k];
       rdx_[k].noalias() += Q_[k].lazyProduct(x_[k]);
       if (nu > 0) {
-        rdx_[k].noalias() += S_[k].transpose().lazyProduct(u_[k]);
         rdu_[k] = r_[k];
-        rdu_[k].noalias() += S_[k].lazyProduct(x_[k]);
+        if (hasS_[static_cast<std::size_t>(k)]) {
+          rdx_[k].noalias() += S_[k].transpose().lazyProduct(u_[k]);
+          rdu_[k].noalias() += S_[k].lazyProduct(x_[k]);
+        }
         rdu_[k].noalias() += R_[k].lazyProduct(u_[k]);
       }
       if (k < N_) {
-        sparseTransposeTimes(Anz_[k], pi_[k], rdx_[k]);
-        sparseTransposeTimes(Bnz_[k], pi_[k], rdu_[k]);
+        dynamicsTransposeTimes(k, pi_[k], rdx_[k], rdu_[k]);
         req_[k] = b_[k] - x_[k + 1];
-        sparseTimes(Anz_[k], x_[k], req_[k]);
-        sparseTimes(Bnz_[k], u_[k], req_[k]);
+        dynamicsTimes(k, x_[k], u_[k], req_[k]);
         res_eq_ = std::max(res_eq_, req_[k].cwiseAbs().maxCoeff());
       }
       if (k > 0) rdx_[k] -= pi_[k - 1];
@@ -726,6 +847,10 @@ class IpmKernel final : public IpmKernelBase {
       const auto& P1 = P_[k + 1];
       // P_{k+1} e_k is the same in the predictor and the corrector solve.
       Pe_[k].noalias() = P1.lazyProduct(req_[k]);
+      if (structured_) {
+        if (!chainRiccatiStage(k)) return false;
+        continue;
+      }
       auto& PA = PA_[k];
       auto& PB = PB_[k];
       PA.setZero();
@@ -742,15 +867,7 @@ class IpmKernel final : public IpmKernelBase {
         L.row(n.col) += n.value * PB.row(n.row);
         Wt.col(n.col) += n.value * PA.row(n.row).transpose();
       }
-      Rbar_[k] = L;
-      if (!choleskyInPlace(L)) {
-        // Cancellation in P = Qbar - W'W (barrier weights of 1e12 and more late in the solve)
-        // can leave Rbar numerically indefinite: retry once with a small diagonal shift.
-        L = Rbar_[k];
-        const double shift = 1e-9 * (1.0 + Rbar_[k].diagonal().cwiseAbs().maxCoeff());
-        L.diagonal().array() += shift;
-        if (!choleskyInPlace(L)) return false;
-      }
+      if (!factorRbar(k)) return false;
       lowerSolveColumnsInPlace(L, Wt);
       if (k > 0) {
         auto& P = P_[k];
@@ -759,6 +876,63 @@ class IpmKernel final : public IpmKernelBase {
       }
     }
     return true;
+  }
+
+  /// Cholesky of Rbar_k (in L_k) with one shifted retry.
+  bool factorRbar(int k) {
+    auto& L = L_[k];
+    Rbar_[k] = L;
+    if (choleskyInPlace(L)) return true;
+    // Cancellation in P = Qbar - W'W (barrier weights of 1e12 and more late in the solve)
+    // can leave Rbar numerically indefinite: retry once with a small diagonal shift.
+    L = Rbar_[k];
+    const double shift = 1e-9 * (1.0 + Rbar_[k].diagonal().cwiseAbs().maxCoeff());
+    L.diagonal().array() += shift;
+    return choleskyInPlace(L);
+  }
+
+  /// One Riccati step with the chain dynamics (internal order, 4-blocks): PA = P A is three
+  /// block columns, A'(PA) three block rows, PB one block combination; Sbar' = S~' + A'(PB)
+  /// (P symmetric) avoids forming B'PA.
+  bool chainRiccatiStage(int k) {
+    if constexpr (NX != 12 || NU != 4) {
+      return false;
+    } else {
+      const Chain& c = chain_[static_cast<std::size_t>(k)];
+      const MatXX& P1 = P_[k + 1];
+      const auto P0c = P1.template middleCols<4>(0);
+      const auto P1c = P1.template middleCols<4>(4);
+      const auto P2c = P1.template middleCols<4>(8);
+      MatXU& PB = PB_[k];
+      PB.noalias() = c.b0 * P0c + c.b1 * P1c + c.b2 * P2c;
+      auto& L = L_[k];
+      L.noalias() = Rt_[k] + c.b0 * PB.template middleRows<4>(0) +
+                    c.b1 * PB.template middleRows<4>(4) + c.b2 * PB.template middleRows<4>(8);
+      auto& Wt = Wt_[k];
+      Wt = St_[k].transpose();
+      const auto B0r = PB.template middleRows<4>(0);
+      const auto B1r = PB.template middleRows<4>(4);
+      const auto B2r = PB.template middleRows<4>(8);
+      Wt.template middleRows<4>(0) += B0r;
+      Wt.template middleRows<4>(4) += c.a01 * B0r + B1r;
+      Wt.template middleRows<4>(8) += c.a02 * B0r + c.a12 * B1r + B2r;
+      if (!factorRbar(k)) return false;
+      lowerSolveColumnsInPlace(L, Wt);
+      if (k == 0) return true;
+      MatXX& G = PA_[k];
+      G.template middleCols<4>(0) = P0c;
+      G.template middleCols<4>(4) = c.a01 * P0c + P1c;
+      G.template middleCols<4>(8) = c.a02 * P0c + c.a12 * P1c + P2c;
+      MatXX& P = P_[k];
+      const auto G0r = G.template middleRows<4>(0);
+      const auto G1r = G.template middleRows<4>(4);
+      const auto G2r = G.template middleRows<4>(8);
+      P.template middleRows<4>(0) += G0r;
+      P.template middleRows<4>(4) += c.a01 * G0r + G1r;
+      P.template middleRows<4>(8) += c.a02 * G0r + c.a12 * G1r + G2r;
+      P.noalias() -= Wt.lazyProduct(Wt.transpose());
+      return true;
+    }
   }
 
   /// Solves the Newton system for the current rc1_, rc2_ (complementarity targets) and
@@ -793,6 +967,23 @@ class IpmKernel final : public IpmKernelBase {
       phat = p_[k + 1] + Pe_[k];
       auto& v = v_[k];
       v = gu_[k];
+      if (structured_) {
+        const Chain& c = chain_[static_cast<std::size_t>(k)];
+        v += c.b0 * phat.template segment<4>(0) + c.b1 * phat.template segment<4>(4) +
+             c.b2 * phat.template segment<4>(8);
+        lowerSolveInPlace(L_[k], v);
+        if (k > 0) {
+          auto& p = p_[k];
+          const auto h0 = phat.template segment<4>(0);
+          const auto h1 = phat.template segment<4>(4);
+          const auto h2 = phat.template segment<4>(8);
+          p.template segment<4>(0) = gx_[k].template segment<4>(0) + h0;
+          p.template segment<4>(4) = gx_[k].template segment<4>(4) + c.a01 * h0 + h1;
+          p.template segment<4>(8) = gx_[k].template segment<4>(8) + c.a02 * h0 + c.a12 * h1 + h2;
+          p.noalias() -= Wt_[k].lazyProduct(v);
+        }
+        continue;
+      }
       sparseTransposeTimes(Bnz_[k], phat, v);
       lowerSolveInPlace(L_[k], v);
       if (k > 0) {
@@ -811,8 +1002,7 @@ class IpmKernel final : public IpmKernelBase {
       du = -du;
       auto& dxn = dx_[k + 1];
       dxn = req_[k];
-      sparseTimes(Anz_[k], dx_[k], dxn);
-      sparseTimes(Bnz_[k], du, dxn);
+      dynamicsTimes(k, dx_[k], du, dxn);
       dpi_[k] = p_[k + 1];
       dpi_[k].noalias() += P_[k + 1].lazyProduct(dxn);
     }
@@ -867,9 +1057,9 @@ class IpmKernel final : public IpmKernelBase {
   // ---------------------------------------------------------------- output
   void writeSolution(OcpQpSolution& sol) const {
     for (int k = 0; k <= N_; ++k) {
-      sol.x[k] = x_[k];
+      storeState(x_[k], sol.x[k]);
       if (dims_.nu[k] > 0) sol.u[k] = u_[k];
-      if (k < N_) sol.pi[k] = pi_[k];
+      if (k < N_) storeState(pi_[k], sol.pi[k]);
       sol.lam_lbx[k].setZero();
       sol.lam_ubx[k].setZero();
       sol.lam_lbu[k].setZero();
@@ -912,6 +1102,10 @@ class IpmKernel final : public IpmKernelBase {
   std::vector<VecX> b_, q_, x_, pi_, dx_, dpi_, rdx_, req_, gx_, p_, phat_, Pe_;
   std::vector<VecU> r_, u_, du_, rdu_, gu_, v_;
   std::vector<std::vector<Nonzero>> Anz_, Bnz_, rowNz_;
+  /// Chain path (detected per solve): internal state order, A and B as Chain coefficients.
+  bool structured_ = false;
+  std::vector<Chain> chain_;
+  std::vector<char> hasS_;  ///< per stage: S_k has a nonzero
   std::vector<std::vector<int>> rowStart_, rowSoft_;
   std::vector<Eigen::VectorXd> gval_, dg_, rowLam_, rowD_, rowRho_;
   std::vector<Side> sides_;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
@@ -117,6 +118,33 @@ TEST(DisturbanceRejection, AfterAHitCmpccStaysInsideRejoinsAndLags) {
     }
   }
   EXPECT_LT(slowest, 0.9);
+}
+
+TEST(DisturbanceRejection, NoisyDelayedOdometryDoesNotUnsettleTheEstimate) {
+  // The estimate differences velocities 50 ms apart. Per axis, with white velocity noise s, gain g
+  // and step T, d_k+1 = (1 - g) d_k + (g / T)(n_k - n_k-1) has the stationary standard deviation
+  // (g / T) s sqrt(2 / (2 - g)) = 0.58 m/s^2 for s = 5 cm/s: the norm of three such has the mean
+  // 1.6 x 0.58 = 0.92 and exceeds 4.5 x 0.58 = 2.6 with probability ~1e-4 per step.
+  const scenario::Scenario calm = scenario::builtinScenario("figure-eight-calm");
+  FlightSettings settings = settingsFor(calm, ControllerKind::cmpcc);
+  settings.simulator.odometry.position_noise_std = 0.01;
+  settings.simulator.odometry.velocity_noise_std = 0.05;
+  settings.simulator.odometry.delay = 0.01;
+  const FlightLog log = fly(calm, settings);
+  const FlightMetrics metrics = computeMetrics(log);
+  EXPECT_TRUE(metrics.completed);
+  EXPECT_EQ(metrics.corridor_exits, 0);
+  EXPECT_LE(metrics.rms_tracking_error_m, 0.05);
+  EXPECT_EQ(metrics.fallbacks, 0);
+  double largest = 0.0;
+  double mean_norm = 0.0;
+  for (const FlightTick& tick : log.ticks) {
+    largest = std::max(largest, tick.disturbance_estimate.norm());
+    mean_norm += tick.disturbance_estimate.norm() / static_cast<double>(log.ticks.size());
+  }
+  const double sigma = (0.5 / 0.05) * 0.05 * std::sqrt(2.0 / 1.5);
+  EXPECT_LT(largest, 4.5 * sigma) << "mean " << mean_norm;
+  EXPECT_LT(mean_norm, 1.25 * 1.6 * sigma);
 }
 
 TEST(DisturbanceRejection, DefaultScenarioBaselineExitsCmpccDoesNot) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <limits>
 
 #include "cmpcc/mpc/controller.hpp"
@@ -35,6 +36,32 @@ struct Loop {
   StateEstimate estimate;
   double time = 0.0;
 };
+
+TEST(ControllerFailures, AColdRetryReportsTheIterationsOfBothSolves) {
+  // An iteration cap of 8 lets the first (cold, 7 iterations) and most warm-started solves of
+  // this loop finish (5-8); a push every 1.25 s moves the optimum far from the shifted guess, so
+  // some warm solves stop short: each of those is repeated from cold in the same step, and the step
+  // reports the iterations of both solves.
+  ControllerSettings settings;
+  settings.solver.max_iterations = 8;
+  settings.inexact_acceptance_factor = 1.0;
+  Loop loop(settings);
+  int retried_steps = 0;
+  for (int i = 0; i < 200; ++i) {
+    const ControllerStatistics before = loop.controller.statistics();
+    if (i % 25 == 24) loop.estimate.velocity += Eigen::Vector3d(0.0, 1.5, 0.5);
+    loop.step();
+    const ControllerStatistics& after = loop.controller.statistics();
+    if (after.resets != before.resets) continue;  // a re-initialising solve reports itself only
+    const StepReport& report = loop.controller.lastStep();
+    EXPECT_EQ(report.solver.iterations, after.iterations - before.iterations) << "step " << i;
+    if (after.cold_retries != before.cold_retries) {
+      ++retried_steps;
+      EXPECT_GT(report.solver.iterations, settings.solver.max_iterations) << "step " << i;
+    }
+  }
+  EXPECT_GT(retried_steps, 0);
+}
 
 TEST(ControllerFailures, NonFiniteEstimateKeepsThePreviousPlanAndSaysWhy) {
   Loop loop;

@@ -55,6 +55,8 @@ const char* toString(FailureReason reason);
 struct StepReport {
   PlanSource source = PlanSource::stop;
   FailureReason failure = FailureReason::none;
+  /// The solve of this step; after a cold retry its status and residuals are the retry's, its
+  /// iterations and time those of both solves.
   IpmInfo solver;
   /// Reference time the step started from (projection of the position), s.
   double reference_time = 0.0;

@@ -222,10 +222,12 @@ bool CmpccController::solve(double time, const MpcState& initial, bool warm) {
       !acceptable(report_.solver, solver_settings, settings_.inexact_acceptance_factor)) {
     // A disturbance can move the optimum far from the shifted guess: retry once from cold.
     const double warm_time_us = report_.solver.solve_time_us;
+    const int warm_iterations = report_.solver.iterations;
     solver_settings.warm_start = false;
     report_.solver = solveOcpQp(problem_.qp(), solver_settings, workspace_, solution_);
     report_.solver.solve_time_us += warm_time_us;
-    statistics_.iterations += report_.solver.iterations;
+    report_.solver.iterations += warm_iterations;
+    statistics_.iterations += report_.solver.iterations - warm_iterations;
     ++statistics_.cold_retries;
   }
   solution_reference_time_ = initial(kAxisT);

@@ -2,13 +2,12 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 namespace cmpcc {
@@ -37,9 +36,9 @@ struct Nonzero {
 struct Side {
   enum Kind : int { state_box = 0, input_box = 1, general = 2 };
   int kind;
-  int index;  ///< component of x (state_box), of u (input_box), or the general row
-  int slot;   ///< position in the box list (box) or row index (general)
-  int soft;   ///< position in idxs, or -1 for a hard side
+  int stage;
+  int slot;  ///< position in the box list (box) or row index (general)
+  int soft;  ///< position in idxs, or -1 for a hard side
   double sign;
   double beta;
   double z;  ///< soft linear weight
@@ -174,36 +173,35 @@ class IpmKernel final : public IpmKernelBase {
     chain_.assign(stages, Chain{0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
     hasS_.assign(stages, 1);
     rowNz_.resize(stages);
-    rowStart_.resize(stages);
+    rowHessP_.resize(stages);
+    rowHessS_.resize(stages);
+    rowHessR_.resize(stages);
     rowSoft_.resize(stages);
-    gval_.resize(stages);
-    dg_.resize(stages);
-    rowLam_.resize(stages);
-    rowD_.resize(stages);
-    rowRho_.resize(stages);
-    sideBegin_.assign(stages + 1, 0);
-    seg_.assign(stages, {0, 0, 0, 0, 0});
+    stageOffset_.assign(stages + 1, 0);
     std::size_t sides = 0;
     for (std::size_t k = 0; k < stages; ++k) {
       const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
       Anz_[k].reserve(static_cast<std::size_t>(nxk1(k) * nx));
       Bnz_[k].reserve(static_cast<std::size_t>(nxk1(k) * nu));
       rowNz_[k].reserve(static_cast<std::size_t>(ng * (nx + nu)));
-      rowStart_[k].assign(static_cast<std::size_t>(ng) + 1, 0);
+      rowHessP_[k].reserve(static_cast<std::size_t>(ng * nx * nx));
+      rowHessS_[k].reserve(static_cast<std::size_t>(ng * nx * nu));
+      rowHessR_[k].reserve(static_cast<std::size_t>(ng * nu * nu));
       rowSoft_[k].assign(static_cast<std::size_t>(ng), -1);
-      gval_[k] = Eigen::VectorXd::Zero(ng);
-      dg_[k] = Eigen::VectorXd::Zero(ng);
-      rowLam_[k] = Eigen::VectorXd::Zero(ng);
-      rowD_[k] = Eigen::VectorXd::Zero(ng);
-      rowRho_[k] = Eigen::VectorXd::Zero(ng);
+      stageOffset_[k + 1] = stageOffset_[k] + nx + nu + ng;
       sides += 2 * static_cast<std::size_t>(dims_.nbx[k] + dims_.nbu[k] + ng);
     }
     sides_.reserve(sides);
+    flat_.reserve(sides);
     const auto cap = static_cast<Eigen::Index>(sides);
-    for (Eigen::VectorXd* v : {&t_, &lam_, &s_, &nu_, &dt_, &dlam_, &ds_, &dnu_, &rp_, &rs_, &d_,
-                               &zeta_, &rhot_, &rhos_, &rc1_, &rc2_, &invLam_, &invS_, &invZeta_}) {
+    for (Eigen::VectorXd* v :
+         {&t_,       &lam_,  &s_,    &nu_,   &dt_,   &dlam_,     &ds_,  &dnu_,    &rp_,
+          &rs_,      &d_,    &sd_,   &rhot_, &rhos_, &rc1_,      &rc2_, &invLam_, &invS_,
+          &invZeta_, &sign_, &beta_, &z_,    &Z_,    &gathered_, &coef_}) {
       *v = Eigen::VectorXd::Zero(cap);
     }
+    stageBuffer_ = Eigen::VectorXd::Zero(stageOffset_[stages]);
+    stageAccum_ = Eigen::VectorXd::Zero(stageOffset_[stages]);
   }
 
   void solve(const OcpQp& qp, const IpmSettings& settings, OcpQpSolution& sol,
@@ -223,6 +221,7 @@ class IpmKernel final : public IpmKernelBase {
     }
     initialise(qp, settings, sol, settings.warm_start);
 
+    const int h = mh_, ms = m_ - mh_;
     for (int iter = 0;; ++iter) {
       computeResiduals();
       fillInfo(info);
@@ -255,19 +254,19 @@ class IpmKernel final : public IpmKernelBase {
         info.status = IpmStatus::numerical_failure;
         break;
       }
-      // Predictor (affine scaling): target zero complementarity.
-      // rc2 is read for soft sides only (hard sides have s = nu = 0).
+      // Predictor (affine scaling): target zero complementarity. Sides [0, mh) are hard
+      // (no soft slack), [mh, m) soft.
       rc1_.head(m_) = lam_.head(m_).cwiseProduct(t_.head(m_));
-      rc2_.head(m_) = nu_.head(m_).cwiseProduct(s_.head(m_));
+      rc2_.segment(h, ms) = nu_.segment(h, ms).cwiseProduct(s_.segment(h, ms));
       solveNewton();
-      const double alphaAff = std::min(1.0, maxStep());
-      double muAff = 0.0;
-      for (int i = 0; i < m_; ++i) {
-        muAff += (lam_(i) + alphaAff * dlam_(i)) * (t_(i) + alphaAff * dt_(i)) +
-                 (nu_(i) + alphaAff * dnu_(i)) * (s_(i) + alphaAff * ds_(i));
-      }
-      muAff /= static_cast<double>(std::max(pairs_, 1));
-      const double ratio = mu_ > 0.0 ? muAff / mu_ : 0.0;
+      const double alphaAff = maxStep(1.0);
+      const double muAff = ((lam_.head(m_) + alphaAff * dlam_.head(m_)).array() *
+                            (t_.head(m_) + alphaAff * dt_.head(m_)).array())
+                               .sum() +
+                           ((nu_.segment(h, ms) + alphaAff * dnu_.segment(h, ms)).array() *
+                            (s_.segment(h, ms) + alphaAff * ds_.segment(h, ms)).array())
+                               .sum();
+      const double ratio = mu_ > 0.0 ? muAff / std::max(pairs_, 1) / mu_ : 0.0;
       const double sigma = std::min(1.0, ratio * ratio * ratio);
       // Never aim below a tenth of the complementarity tolerance: pushing mu further only
       // inflates the barrier weights lam / t (to 1e15 and more), the Riccati factors lose
@@ -276,10 +275,13 @@ class IpmKernel final : public IpmKernelBase {
       // Corrector: centring plus the second-order term of the affine step.
       rc1_.head(m_).array() = lam_.head(m_).array() * t_.head(m_).array() +
                               dlam_.head(m_).array() * dt_.head(m_).array() - target;
-      rc2_.head(m_).array() = nu_.head(m_).array() * s_.head(m_).array() +
-                              dnu_.head(m_).array() * ds_.head(m_).array() - target;
+      rc2_.segment(h, ms).array() = nu_.segment(h, ms).array() * s_.segment(h, ms).array() +
+                                    dnu_.segment(h, ms).array() * ds_.segment(h, ms).array() -
+                                    target;
       solveNewton();
-      const double alpha = std::min(1.0, settings.fraction_to_boundary * maxStep());
+      // alpha = min(1, tau * alpha_max) = tau * min(1 / tau, alpha_max).
+      const double tau = settings.fraction_to_boundary;
+      const double alpha = tau * maxStep(1.0 / tau);
       takeStep(alpha);
     }
     info.objective = objective();
@@ -293,6 +295,7 @@ class IpmKernel final : public IpmKernelBase {
   bool loadProblem(const OcpQp& qp) {
     bool consistent = true;
     sides_.clear();
+    flat_.clear();
     double maxLinear = 0.0, maxSoft = 0.0, maxEq = 0.0, maxBound = 0.0;
     for (int i = 0; i < qp.x0.size(); ++i) maxEq = std::max(maxEq, std::abs(qp.x0(i)));
     for (int k = 0; k <= N_; ++k) {
@@ -330,39 +333,13 @@ class IpmKernel final : public IpmKernelBase {
       if (k > 0 && nx > 0) maxLinear = std::max(maxLinear, q_[k].cwiseAbs().maxCoeff());
       if (nu > 0) maxLinear = std::max(maxLinear, r_[k].cwiseAbs().maxCoeff());
 
-      sideBegin_[static_cast<std::size_t>(k)] = static_cast<int>(sides_.size());
-      auto addBox = [&](int kind, const std::vector<int>& idx, const Eigen::VectorXd& lb,
-                        const Eigen::VectorXd& ub) {
-        for (std::size_t j = 0; j < idx.size(); ++j) {
-          const auto jj = static_cast<Eigen::Index>(j);
-          if (lb(jj) > ub(jj)) consistent = false;
-          const int index = kind == Side::state_box ? px(idx[j]) : idx[j];
-          if (std::isfinite(lb(jj))) {
-            sides_.push_back({kind, index, static_cast<int>(j), -1, 1.0, lb(jj), 0.0, 0.0});
-            maxBound = std::max(maxBound, std::abs(lb(jj)));
-          }
-          if (std::isfinite(ub(jj))) {
-            sides_.push_back({kind, index, static_cast<int>(j), -1, -1.0, -ub(jj), 0.0, 0.0});
-            maxBound = std::max(maxBound, std::abs(ub(jj)));
-          }
-        }
-      };
-      addBox(Side::state_box, qp.idxbx[k], qp.lbx[k], qp.ubx[k]);
-      seg_[static_cast<std::size_t>(k)][1] = static_cast<int>(sides_.size());
-      addBox(Side::input_box, qp.idxbu[k], qp.lbu[k], qp.ubu[k]);
-
       // General rows: nonzeros over the stacked stage vector [x; u].
       auto& nz = rowNz_[k];
       nz.clear();
-      auto& start = rowStart_[k];
       auto& soft = rowSoft_[k];
       std::fill(soft.begin(), soft.end(), -1);
       for (int s = 0; s < dims_.ns[k]; ++s) soft[static_cast<std::size_t>(qp.idxs[k][s])] = s;
-      auto& seg = seg_[static_cast<std::size_t>(k)];
-      seg[0] = sideBegin_[static_cast<std::size_t>(k)];
-      seg[2] = static_cast<int>(sides_.size());
       for (int i = 0; i < ng; ++i) {
-        start[static_cast<std::size_t>(i)] = static_cast<int>(nz.size());
         const double lo = qp.lg[k](i), hi = qp.ug[k](i);
         // Rows with both sides infinite (padding) carry no side: skip their nonzeros so the
         // per-iteration row products never touch them.
@@ -374,10 +351,64 @@ class IpmKernel final : public IpmKernelBase {
           if (qp.D[k](i, j) != 0.0) nz.push_back({i, nx + j, qp.D[k](i, j)});
         }
       }
-      // Hard rows first, then soft rows: every per-iteration loop then runs over contiguous
-      // segments of one kind without a per-side branch.
-      for (int pass = 0; pass < 2; ++pass) {
-        if (pass == 1) seg[3] = static_cast<int>(sides_.size());
+      // Products a_j a_l of each row's nonzeros, by target (P, S~ or R~) and column-major
+      // position: the barrier Hessian d_row a a' is then one multiply-add per entry.
+      rowHessP_[k].clear();
+      rowHessS_[k].clear();
+      rowHessR_[k].clear();
+      for (std::size_t e0 = 0; e0 < nz.size();) {
+        std::size_t e1 = e0;
+        while (e1 < nz.size() && nz[e1].row == nz[e0].row) ++e1;
+        for (std::size_t a = e0; a < e1; ++a) {
+          for (std::size_t c = e0; c < e1; ++c) {
+            const Nonzero& na = nz[a];
+            const Nonzero& nc = nz[c];
+            const double v = na.value * nc.value;
+            if (na.col < nx && nc.col < nx) {
+              rowHessP_[k].push_back({na.row, na.col + nx * nc.col, v});
+            } else if (na.col < nx) {
+              rowHessS_[k].push_back({na.row, (nc.col - nx) + nu * na.col, v});  // S~(u, x)
+            } else if (nc.col >= nx) {
+              rowHessR_[k].push_back({na.row, (na.col - nx) + nu * (nc.col - nx), v});
+            }
+          }
+        }
+        e0 = e1;
+      }
+    }
+    // Sides: every hard side of every stage first, then every soft side, so that the
+    // per-iteration side loops are two contiguous, branch-free, vectorisable ranges.
+    for (int pass = 0; pass < 2; ++pass) {
+      if (pass == 1) mh_ = static_cast<int>(sides_.size());
+      for (int k = 0; k <= N_; ++k) {
+        const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
+        const int base = stageOffset_[static_cast<std::size_t>(k)];
+        auto add = [&](const Side& side, int local) {
+          sides_.push_back(side);
+          flat_.push_back(base + local);
+        };
+        if (pass == 0) {
+          auto addBox = [&](int kind, const std::vector<int>& idx, const Eigen::VectorXd& lb,
+                            const Eigen::VectorXd& ub, int offset) {
+            for (std::size_t j = 0; j < idx.size(); ++j) {
+              const auto jj = static_cast<Eigen::Index>(j);
+              if (lb(jj) > ub(jj)) consistent = false;
+              const int index = kind == Side::state_box ? px(idx[j]) : idx[j];
+              const int slot = static_cast<int>(j);
+              if (std::isfinite(lb(jj))) {
+                add({kind, k, slot, -1, 1.0, lb(jj), 0.0, 0.0}, offset + index);
+                maxBound = std::max(maxBound, std::abs(lb(jj)));
+              }
+              if (std::isfinite(ub(jj))) {
+                add({kind, k, slot, -1, -1.0, -ub(jj), 0.0, 0.0}, offset + index);
+                maxBound = std::max(maxBound, std::abs(ub(jj)));
+              }
+            }
+          };
+          addBox(Side::state_box, qp.idxbx[k], qp.lbx[k], qp.ubx[k], 0);
+          addBox(Side::input_box, qp.idxbu[k], qp.lbu[k], qp.ubu[k], nx);
+        }
+        const auto& soft = rowSoft_[k];
         for (int i = 0; i < ng; ++i) {
           const int sp = soft[static_cast<std::size_t>(i)];
           if ((sp >= 0) != (pass == 1)) continue;
@@ -387,22 +418,25 @@ class IpmKernel final : public IpmKernelBase {
           const double lo = qp.lg[k](i), hi = qp.ug[k](i);
           if (sp < 0 && lo > hi) consistent = false;
           if (std::isfinite(lo)) {
-            sides_.push_back({Side::general, i, i, sp, 1.0, lo, z, Z});
+            add({Side::general, k, i, sp, 1.0, lo, z, Z}, nx + nu + i);
             maxBound = std::max(maxBound, std::abs(lo));
           }
           if (std::isfinite(hi)) {
-            sides_.push_back({Side::general, i, i, sp, -1.0, -hi, z, Z});
+            add({Side::general, k, i, sp, -1.0, -hi, z, Z}, nx + nu + i);
             maxBound = std::max(maxBound, std::abs(hi));
           }
         }
       }
-      seg[4] = static_cast<int>(sides_.size());
-      start[static_cast<std::size_t>(ng)] = static_cast<int>(nz.size());
     }
-    sideBegin_[static_cast<std::size_t>(N_) + 1] = static_cast<int>(sides_.size());
     m_ = static_cast<int>(sides_.size());
-    pairs_ = 0;
-    for (const Side& s : sides_) pairs_ += s.soft >= 0 ? 2 : 1;
+    pairs_ = mh_ + 2 * (m_ - mh_);
+    for (int i = 0; i < m_; ++i) {
+      const Side& sd = sides_[static_cast<std::size_t>(i)];
+      sign_(i) = sd.sign;
+      beta_(i) = sd.beta;
+      z_(i) = sd.z;
+      Z_(i) = sd.Z;
+    }
     scaleStat_ = 1.0 + maxLinear;
     scaleSoft_ = 1.0 + maxSoft;
     scaleDual_ = 1.0 + std::max(maxLinear, maxSoft);
@@ -491,61 +525,48 @@ class IpmKernel final : public IpmKernelBase {
     }
   }
 
-  /// Value of a' w (without sign) for a side, at the stage iterate (x, u) or step (dx, du).
-  double sideValue(const Side& s, int k, bool step) const {
-    switch (s.kind) {
-      case Side::state_box:
-        return step ? dx_[k](s.index) : x_[k](s.index);
-      case Side::input_box:
-        return step ? du_[k](s.index) : u_[k](s.index);
-      default:
-        return step ? dg_[k](s.index) : gval_[k](s.index);
+  // ---------------------------------------------------------------- side gather / scatter
+  // Every stage owns the segment [x; u; g] (g = general row values) of a flat buffer; a side
+  // refers to one entry of it (flat_), so gathering the side values and scattering the side
+  // terms are single loops over the sides, whatever their kind.
+
+  /// gathered_(i) = a_i' w for every side, at the iterate (x, u) or the step (dx, du).
+  void gatherSides(bool step) {
+    double* w = stageBuffer_.data();
+    for (int k = 0; k <= N_; ++k) {
+      const int nx = dims_.nx[k], nu = dims_.nu[k];
+      double* seg = w + stageOffset_[static_cast<std::size_t>(k)];
+      Eigen::Map<Eigen::VectorXd>(seg, nx) = step ? dx_[k] : x_[k];
+      if (nu > 0) Eigen::Map<Eigen::VectorXd>(seg + nx, nu) = step ? du_[k] : u_[k];
+      double* g = seg + nx + nu;
+      for (int i = 0; i < dims_.ng[k]; ++i) g[i] = 0.0;
+      for (const Nonzero& n : rowNz_[k]) g[n.row] += n.value * seg[n.col];
+    }
+    const int* f = flat_.data();
+    for (int i = 0; i < m_; ++i) gathered_(i) = w[f[i]];
+  }
+
+  /// stageAccum_ = sum over sides of coef_(i) e_{flat(i)}, then the row entries are pushed
+  /// onto the [x; u] entries through C, D (only over the rows' nonzeros).
+  void scatterSides(bool rows) {
+    double* acc = stageAccum_.data();
+    std::memset(acc, 0, sizeof(double) * static_cast<std::size_t>(stageAccum_.size()));
+    const int* f = flat_.data();
+    for (int i = 0; i < m_; ++i) acc[f[i]] += coef_(i);
+    if (!rows) return;
+    for (int k = 0; k <= N_; ++k) {
+      double* seg = acc + stageOffset_[static_cast<std::size_t>(k)];
+      const double* g = seg + dims_.nx[k] + dims_.nu[k];
+      for (const Nonzero& n : rowNz_[k]) seg[n.col] += n.value * g[n.row];
     }
   }
 
-  using Hard = std::false_type;
-  using Soft = std::true_type;
-  template <int Kind>
-  using KindTag = std::integral_constant<int, Kind>;
-
-  /// Calls f(KindTag, soft tag, begin, end) for the four side segments of stage k.
-  template <typename F>
-  void forSegments(int k, F&& f) const {
-    const auto& sg = seg_[static_cast<std::size_t>(k)];
-    f(KindTag<Side::state_box>{}, Hard{}, sg[0], sg[1]);
-    f(KindTag<Side::input_box>{}, Hard{}, sg[1], sg[2]);
-    f(KindTag<Side::general>{}, Hard{}, sg[2], sg[3]);
-    f(KindTag<Side::general>{}, Soft{}, sg[3], sg[4]);
-  }
-
-  /// The stage vector a side of kind Kind indexes: x, u or the general row values.
-  template <int Kind, typename VX, typename VU, typename VG>
-  static auto& pick(VX& vx, VU& vu, VG& vg) {
-    if constexpr (Kind == Side::state_box) {
-      return vx;
-    } else if constexpr (Kind == Side::input_box) {
-      return vu;
-    } else {
-      return vg;
-    }
-  }
-
-  void computeRowValues(int k, bool step) {
-    const int nx = dims_.nx[k];
-    auto& out = step ? dg_[k] : gval_[k];
-    const auto& xs = step ? dx_[k] : x_[k];
-    const auto& us = step ? du_[k] : u_[k];
-    const auto& nz = rowNz_[k];
-    const auto& start = rowStart_[k];
-    for (int i = 0; i < dims_.ng[k]; ++i) {
-      double v = 0.0;
-      for (int e = start[static_cast<std::size_t>(i)]; e < start[static_cast<std::size_t>(i) + 1];
-           ++e) {
-        const Nonzero& n = nz[static_cast<std::size_t>(e)];
-        v += n.value * (n.col < nx ? xs(n.col) : us(n.col - nx));
-      }
-      out(i) = v;
-    }
+  template <typename VX, typename VU>
+  void subtractAccum(int k, VX& outx, VU& outu) const {
+    const int nx = dims_.nx[k], nu = dims_.nu[k];
+    const double* seg = stageAccum_.data() + stageOffset_[static_cast<std::size_t>(k)];
+    outx -= Eigen::Map<const Eigen::VectorXd>(seg, nx);
+    if (nu > 0) outu -= Eigen::Map<const Eigen::VectorXd>(seg + nx, nu);
   }
 
   void initialise(const OcpQp& qp, const IpmSettings& settings, const OcpQpSolution& sol,
@@ -580,42 +601,38 @@ class IpmKernel final : public IpmKernelBase {
         for (int k = 1; k <= N_; ++k) x_[k].setZero();
       }
     }
-    for (int k = 0; k <= N_; ++k) computeRowValues(k, false);
-    // Hard sides must keep zero soft-slack steps (the side order changes between solves).
-    ds_.setZero();
-    dnu_.setZero();
+    gatherSides(false);
     const double floor = warm ? settings.warm_start_min_slack : 1.0;
-    for (int k = 0; k <= N_; ++k) {
-      for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
-        const Side& sd = sides_[static_cast<std::size_t>(i)];
-        const double r0 = sd.sign * sideValue(sd, k, false) - sd.beta;
-        double lam = 0.0, nu = 0.0, s = 0.0;
-        if (warm) {
-          lam = warmMultiplier(sd, k, sol);
-          if (sd.soft >= 0) {
-            s = sd.sign > 0 ? sol.sl[k](sd.soft) : sol.su[k](sd.soft);
-            nu = sd.sign > 0 ? sol.nu_sl[k](sd.soft) : sol.nu_su[k](sd.soft);
-          }
-        }
+    for (int i = 0; i < m_; ++i) {
+      const Side& sd = sides_[static_cast<std::size_t>(i)];
+      const int k = sd.stage;
+      const double r0 = sd.sign * gathered_(i) - sd.beta;
+      double lam = 0.0, nu = 0.0, s = 0.0;
+      if (warm) {
+        lam = warmMultiplier(sd, sol);
         if (sd.soft >= 0) {
-          s = std::max({s, floor, floor - r0});
-          s_(i) = s;
-        } else {
-          s_(i) = 0.0;
+          s = sd.sign > 0 ? sol.sl[k](sd.soft) : sol.su[k](sd.soft);
+          nu = sd.sign > 0 ? sol.nu_sl[k](sd.soft) : sol.nu_su[k](sd.soft);
         }
-        t_(i) = std::max(r0 + s_(i), floor);
-        if (sd.soft >= 0) {
-          // Split z + Z s evenly between lam and nu: the soft stationarity residual starts at
-          // zero; starting from mu0 / t instead leaves a residual of size z that large
-          // penalty weights (1e3 and more) make the iteration crawl through.
-          const double half = 0.5 * (sd.z + sd.Z * s);
-          lam_(i) = warm ? std::max(lam, floor) : half;
-          // A warm guess with nu = 0 (e.g. a fresh solution) would leave z unbalanced.
-          nu_(i) = warm ? std::max({nu, floor, sd.z + sd.Z * s - lam_(i)}) : half;
-        } else {
-          lam_(i) = warm ? std::max(lam, floor) : settings.mu0 / t_(i);
-          nu_(i) = 0.0;
-        }
+      }
+      if (sd.soft >= 0) {
+        s = std::max({s, floor, floor - r0});
+        s_(i) = s;
+      } else {
+        s_(i) = 0.0;
+      }
+      t_(i) = std::max(r0 + s_(i), floor);
+      if (sd.soft >= 0) {
+        // Split z + Z s evenly between lam and nu: the soft stationarity residual starts at
+        // zero; starting from mu0 / t instead leaves a residual of size z that large
+        // penalty weights (1e3 and more) make the iteration crawl through.
+        const double half = 0.5 * (sd.z + sd.Z * s);
+        lam_(i) = warm ? std::max(lam, floor) : half;
+        // A warm guess with nu = 0 (e.g. a fresh solution) would leave z unbalanced.
+        nu_(i) = warm ? std::max({nu, floor, sd.z + sd.Z * s - lam_(i)}) : half;
+      } else {
+        lam_(i) = warm ? std::max(lam, floor) : settings.mu0 / t_(i);
+        nu_(i) = 0.0;
       }
     }
   }
@@ -639,8 +656,9 @@ class IpmKernel final : public IpmKernelBase {
     }
   }
 
-  static double warmMultiplier(const Side& sd, int k, const OcpQpSolution& sol) {
+  static double warmMultiplier(const Side& sd, const OcpQpSolution& sol) {
     const bool lower = sd.sign > 0;
+    const int k = sd.stage;
     switch (sd.kind) {
       case Side::state_box:
         return lower ? sol.lam_lbx[k](sd.slot) : sol.lam_ubx[k](sd.slot);
@@ -653,12 +671,24 @@ class IpmKernel final : public IpmKernelBase {
 
   // ---------------------------------------------------------------- residuals
   void computeResiduals() {
-    res_stat_w_ = res_stat_s_ = res_eq_ = res_ineq_ = 0.0;
-    double comp = 0.0;
+    res_stat_w_ = res_eq_ = 0.0;
+    const int h = mh_, ms = m_ - mh_;
+    // Inequality residuals, soft stationarity and complementarity over the two side ranges.
+    gatherSides(false);
+    rp_.head(m_).array() = sign_.head(m_).array() * gathered_.head(m_).array() -
+                           beta_.head(m_).array() - t_.head(m_).array();
+    rp_.segment(h, ms) += s_.segment(h, ms);
+    rs_.segment(h, ms).array() = z_.segment(h, ms).array() +
+                                 Z_.segment(h, ms).array() * s_.segment(h, ms).array() -
+                                 lam_.segment(h, ms).array() - nu_.segment(h, ms).array();
+    res_ineq_ = m_ > 0 ? rp_.head(m_).cwiseAbs().maxCoeff() : 0.0;
+    res_stat_s_ = ms > 0 ? rs_.segment(h, ms).cwiseAbs().maxCoeff() : 0.0;
+    const double comp = lam_.head(m_).dot(t_.head(m_)) + nu_.segment(h, ms).dot(s_.segment(h, ms));
+    // Multiplier terms of the stationarity: - sum_i sign_i lam_i a_i.
+    coef_.head(m_) = sign_.head(m_).cwiseProduct(lam_.head(m_));
+    scatterSides(true);
     for (int k = 0; k <= N_; ++k) {
       const int nu = dims_.nu[k];
-      computeRowValues(k, false);
-      rowLam_[k].setZero();
       // Stationarity: H w + g + dynamics terms - sum a_i lam_i.
       rdx_[k] = q_[k];
       rdx_[k].noalias() += Q_[k].lazyProduct(x_[k]);
@@ -677,28 +707,7 @@ class IpmKernel final : public IpmKernelBase {
         res_eq_ = std::max(res_eq_, req_[k].cwiseAbs().maxCoeff());
       }
       if (k > 0) rdx_[k] -= pi_[k - 1];
-      forSegments(k, [&](auto kind, auto soft, int b, int e) {
-        constexpr int K = decltype(kind)::value;
-        const auto& val = pick<K>(x_[k], u_[k], gval_[k]);
-        auto& out = pick<K>(rdx_[k], rdu_[k], rowLam_[k]);
-        // Box multipliers enter stationarity with -sign, row multipliers are gathered first.
-        const double dir = K == Side::general ? 1.0 : -1.0;
-        for (int i = b; i < e; ++i) {
-          const Side& sd = sides_[static_cast<std::size_t>(i)];
-          double r = sd.sign * val(sd.index) - sd.beta - t_(i);
-          if constexpr (decltype(soft)::value) r += s_(i);
-          rp_(i) = r;
-          res_ineq_ = std::max(res_ineq_, std::abs(r));
-          comp += lam_(i) * t_(i);
-          out(sd.index) += dir * sd.sign * lam_(i);
-          if constexpr (decltype(soft)::value) {
-            rs_(i) = sd.z + sd.Z * s_(i) - lam_(i) - nu_(i);
-            res_stat_s_ = std::max(res_stat_s_, std::abs(rs_(i)));
-            comp += nu_(i) * s_(i);
-          }
-        }
-      });
-      scatterRows(k, rowLam_[k], -1.0, rdx_[k], rdu_[k]);
+      subtractAccum(k, rdx_[k], rdu_[k]);
       if (k > 0) res_stat_w_ = std::max(res_stat_w_, rdx_[k].cwiseAbs().maxCoeff());
       if (nu > 0) res_stat_w_ = std::max(res_stat_w_, rdu_[k].cwiseAbs().maxCoeff());
     }
@@ -717,22 +726,6 @@ class IpmKernel final : public IpmKernelBase {
     for (const Nonzero& n : nz) out(n.col) += n.value * v(n.row);
   }
 
-  /// (outx; outu) += factor * sum_rows coeff_row * [C_row, D_row]'.
-  template <typename OutX, typename OutU>
-  void scatterRows(int k, const Eigen::VectorXd& coeff, double factor, OutX& outx,
-                   OutU& outu) const {
-    const int nx = dims_.nx[k];
-    for (const Nonzero& n : rowNz_[k]) {
-      const double c = factor * coeff(n.row) * n.value;
-      if (c == 0.0) continue;
-      if (n.col < nx) {
-        outx(n.col) += c;
-      } else {
-        outu(n.col - nx) += c;
-      }
-    }
-  }
-
   void fillInfo(IpmInfo& info) const {
     info.res_stationarity = res_stat_;
     info.res_equality = res_eq_;
@@ -748,10 +741,7 @@ class IpmKernel final : public IpmKernelBase {
         f += u_[k].dot(S_[k] * x_[k]) + 0.5 * u_[k].dot(R_[k] * u_[k]) + r_[k].dot(u_[k]);
       }
     }
-    for (int i = 0; i < m_; ++i) {
-      const Side& sd = sides_[static_cast<std::size_t>(i)];
-      if (sd.soft >= 0) f += sd.z * s_(i) + 0.5 * sd.Z * s_(i) * s_(i);
-    }
+    for (int i = mh_; i < m_; ++i) f += z_(i) * s_(i) + 0.5 * Z_(i) * s_(i) * s_(i);
     return f;
   }
 
@@ -782,64 +772,41 @@ class IpmKernel final : public IpmKernelBase {
   // ---------------------------------------------------------------- Newton system
   /// Barrier-augmented stage Hessians and the Riccati factorisation.
   bool factorise() {
+    const int h = mh_, ms = m_ - mh_;
+    // Barrier weights: hard d = lam / t; soft zeta = Z + nu / s, d = 1 / (1 / zeta + t / lam).
+    invLam_.head(m_) = lam_.head(m_).cwiseInverse();
+    d_.head(h) = lam_.head(h).cwiseQuotient(t_.head(h));
+    invS_.segment(h, ms) = s_.segment(h, ms).cwiseInverse();
+    invZeta_.segment(h, ms) =
+        (Z_.segment(h, ms) + nu_.segment(h, ms).cwiseProduct(invS_.segment(h, ms))).cwiseInverse();
+    d_.segment(h, ms) =
+        (invZeta_.segment(h, ms) + t_.segment(h, ms).cwiseProduct(invLam_.segment(h, ms)))
+            .cwiseInverse();
+    sd_.head(m_) = sign_.head(m_).cwiseProduct(d_.head(m_));
+    // Diagonal terms d e e' of the boxes and the row weights, through the stage buffer.
+    coef_.head(m_) = d_.head(m_);
+    scatterSides(false);
     for (int k = 0; k <= N_; ++k) {
       const int nx = dims_.nx[k], nu = dims_.nu[k];
+      const double* acc = stageAccum_.data() + stageOffset_[static_cast<std::size_t>(k)];
       // The barrier-augmented Q~ is assembled straight into P_k, which the Riccati recursion
       // starts from (P_k = Q~_k + A'PA - W'W), saving a 12 x 12 copy per stage.
       P_[k] = Q_[k];
+      P_[k].diagonal() += Eigen::Map<const Eigen::VectorXd>(acc, nx);
       if (nu > 0) {
         St_[k] = S_[k];
         Rt_[k] = R_[k];
+        Rt_[k].diagonal() += Eigen::Map<const Eigen::VectorXd>(acc + nx, nu);
       }
-      rowD_[k].setZero();
-      forSegments(k, [&](auto kind, auto soft, int b, int e) {
-        constexpr int K = decltype(kind)::value;
-        for (int i = b; i < e; ++i) {
-          const Side& sd = sides_[static_cast<std::size_t>(i)];
-          double d;
-          invLam_(i) = 1.0 / lam_(i);
-          if constexpr (decltype(soft)::value) {
-            invS_(i) = 1.0 / s_(i);
-            zeta_(i) = sd.Z + nu_(i) * invS_(i);
-            invZeta_(i) = 1.0 / zeta_(i);
-            d = 1.0 / (invZeta_(i) + t_(i) * invLam_(i));
-          } else {
-            d = lam_(i) / t_(i);
-          }
-          d_(i) = d;
-          if constexpr (K == Side::state_box) {
-            P_[k](sd.index, sd.index) += d;
-          } else if constexpr (K == Side::input_box) {
-            Rt_[k](sd.index, sd.index) += d;
-          } else {
-            rowD_[k](sd.index) += d;
-          }
-        }
-      });
-      // Rows: d_row * a a' over the row's nonzeros only.
-      const auto& nz = rowNz_[k];
-      const auto& start = rowStart_[k];
-      for (int row = 0; row < dims_.ng[k]; ++row) {
-        const double w = rowD_[k](row);
-        if (w == 0.0) continue;
-        const int e0 = start[static_cast<std::size_t>(row)];
-        const int e1 = start[static_cast<std::size_t>(row) + 1];
-        for (int a = e0; a < e1; ++a) {
-          const Nonzero& na = nz[static_cast<std::size_t>(a)];
-          for (int c = e0; c < e1; ++c) {
-            const Nonzero& nc = nz[static_cast<std::size_t>(c)];
-            const double h = w * na.value * nc.value;
-            if (na.col < nx) {
-              if (nc.col < nx) {
-                P_[k](na.col, nc.col) += h;
-              } else {
-                St_[k](nc.col - nx, na.col) += h;
-              }
-            } else if (nc.col >= nx) {
-              Rt_[k](na.col - nx, nc.col - nx) += h;
-            }
-          }
-        }
+      // Rows: d_row * a a' over the rows' nonzero products (lists built at set-up).
+      const double* rowD = acc + nx + nu;
+      double* P = P_[k].data();
+      for (const Nonzero& n : rowHessP_[k]) P[n.col] += rowD[n.row] * n.value;
+      if (nu > 0) {
+        double* St = St_[k].data();
+        double* Rt = Rt_[k].data();
+        for (const Nonzero& n : rowHessS_[k]) St[n.col] += rowD[n.row] * n.value;
+        for (const Nonzero& n : rowHessR_[k]) Rt[n.col] += rowD[n.row] * n.value;
       }
     }
 
@@ -938,26 +905,20 @@ class IpmKernel final : public IpmKernelBase {
   /// Solves the Newton system for the current rc1_, rc2_ (complementarity targets) and
   /// recovers the inequality steps.
   void solveNewton() {
+    const int h = mh_, ms = m_ - mh_;
+    // Eliminated inequality terms: rho = -rp - rc1 / lam (+ (rs + rc2 / s) / zeta if soft);
+    // the gradient gets - sum_i sign_i d_i rho_i a_i.
+    rhot_.head(m_).array() =
+        -rp_.head(m_).array() - rc1_.head(m_).array() * invLam_.head(m_).array();
+    rhos_.segment(h, ms).array() =
+        rs_.segment(h, ms).array() + rc2_.segment(h, ms).array() * invS_.segment(h, ms).array();
+    rhot_.segment(h, ms).array() += rhos_.segment(h, ms).array() * invZeta_.segment(h, ms).array();
+    coef_.head(m_) = sd_.head(m_).cwiseProduct(rhot_.head(m_));
+    scatterSides(true);
     for (int k = 0; k <= N_; ++k) {
       gx_[k] = rdx_[k];
       if (dims_.nu[k] > 0) gu_[k] = rdu_[k];
-      rowRho_[k].setZero();
-      forSegments(k, [&](auto kind, auto soft, int b, int e) {
-        constexpr int K = decltype(kind)::value;
-        auto& out = pick<K>(gx_[k], gu_[k], rowRho_[k]);
-        const double dir = K == Side::general ? 1.0 : -1.0;
-        for (int i = b; i < e; ++i) {
-          const Side& sd = sides_[static_cast<std::size_t>(i)];
-          double rho = -rp_(i) - rc1_(i) * invLam_(i);
-          if constexpr (decltype(soft)::value) {
-            rhos_(i) = rs_(i) + rc2_(i) * invS_(i);
-            rho += rhos_(i) * invZeta_(i);
-          }
-          rhot_(i) = rho;
-          out(sd.index) += dir * sd.sign * d_(i) * rho;
-        }
-      });
-      scatterRows(k, rowRho_[k], -1.0, gx_[k], gu_[k]);
+      subtractAccum(k, gx_[k], gu_[k]);
     }
 
     // Backward sweep of the linear term.
@@ -1006,43 +967,51 @@ class IpmKernel final : public IpmKernelBase {
       dpi_[k] = p_[k + 1];
       dpi_[k].noalias() += P_[k + 1].lazyProduct(dxn);
     }
-    // Inequality steps.
-    for (int k = 0; k <= N_; ++k) {
-      computeRowValues(k, true);
-      forSegments(k, [&](auto kind, auto soft, int b, int e) {
-        constexpr int K = decltype(kind)::value;
-        const auto& step = pick<K>(dx_[k], du_[k], dg_[k]);
-        for (int i = b; i < e; ++i) {
-          const Side& sd = sides_[static_cast<std::size_t>(i)];
-          dlam_(i) = d_(i) * (rhot_(i) - sd.sign * step(sd.index));
-          // Hard sides keep s = nu = ds = dnu = 0, so the global loops need no branch.
-          if constexpr (decltype(soft)::value) {
-            ds_(i) = (dlam_(i) - rhos_(i)) * invZeta_(i);
-            dnu_(i) = (-rc2_(i) - nu_(i) * ds_(i)) * invS_(i);
-          }
-          dt_(i) = (-rc1_(i) - t_(i) * dlam_(i)) * invLam_(i);
-        }
-      });
-    }
+    // Inequality steps: dlam = d (rho - sign a'dw), dt = (-rc1 - t dlam) / lam; soft sides
+    // also ds = (dlam - rhos) / zeta, dnu = (-rc2 - nu ds) / s.
+    gatherSides(true);
+    dlam_.head(m_).array() =
+        d_.head(m_).array() *
+        (rhot_.head(m_).array() - sign_.head(m_).array() * gathered_.head(m_).array());
+    dt_.head(m_).array() = (-rc1_.head(m_).array() - t_.head(m_).array() * dlam_.head(m_).array()) *
+                           invLam_.head(m_).array();
+    ds_.segment(h, ms).array() = (dlam_.segment(h, ms).array() - rhos_.segment(h, ms).array()) *
+                                 invZeta_.segment(h, ms).array();
+    dnu_.segment(h, ms).array() =
+        (-rc2_.segment(h, ms).array() - nu_.segment(h, ms).array() * ds_.segment(h, ms).array()) *
+        invS_.segment(h, ms).array();
   }
 
-  /// Largest step keeping every slack and multiplier non-negative (may exceed 1).
-  double maxStep() const {
-    double alpha = 1e30;
-    auto limit = [&alpha](double value, double step) {
-      if (step < 0.0) alpha = std::min(alpha, -value / step);
+  /// min(cap, largest step keeping every slack and multiplier non-negative). A ratio -v/dv
+  /// is only formed when v + alpha dv < 0 for the current alpha (rare, well predicted).
+  double maxStep(double cap) const {
+    double alpha = cap;
+    auto limit = [&alpha](const Eigen::VectorXd& value, const Eigen::VectorXd& step, int b, int e) {
+      const double* v = value.data();
+      const double* s = step.data();
+      using Block = Eigen::Array<double, 8, 1>;
+      int i = b;
+      // Blocks of 8: one vectorised test whether any entry limits the current alpha.
+      for (; i + 8 <= e; i += 8) {
+        const Eigen::Map<const Block> vb(v + i), sb(s + i);
+        if ((vb + alpha * sb).minCoeff() >= 0.0) continue;
+        for (int j = i; j < i + 8; ++j) {
+          if (v[j] + alpha * s[j] < 0.0) alpha = -v[j] / s[j];
+        }
+      }
+      for (; i < e; ++i) {
+        if (v[i] + alpha * s[i] < 0.0) alpha = -v[i] / s[i];
+      }
     };
-    // Hard sides have ds = dnu = 0 and impose no limit through them.
-    for (int i = 0; i < m_; ++i) {
-      limit(t_(i), dt_(i));
-      limit(lam_(i), dlam_(i));
-      limit(s_(i), ds_(i));
-      limit(nu_(i), dnu_(i));
-    }
+    limit(t_, dt_, 0, m_);
+    limit(lam_, dlam_, 0, m_);
+    limit(s_, ds_, mh_, m_);
+    limit(nu_, dnu_, mh_, m_);
     return alpha;
   }
 
   void takeStep(double alpha) {
+    const int h = mh_, ms = m_ - mh_;
     for (int k = 0; k <= N_; ++k) {
       if (k > 0) x_[k] += alpha * dx_[k];
       if (dims_.nu[k] > 0) u_[k] += alpha * du_[k];
@@ -1050,8 +1019,8 @@ class IpmKernel final : public IpmKernelBase {
     }
     t_.head(m_) += alpha * dt_.head(m_);
     lam_.head(m_) += alpha * dlam_.head(m_);
-    s_.head(m_) += alpha * ds_.head(m_);
-    nu_.head(m_) += alpha * dnu_.head(m_);
+    s_.segment(h, ms) += alpha * ds_.segment(h, ms);
+    nu_.segment(h, ms) += alpha * dnu_.segment(h, ms);
   }
 
   // ---------------------------------------------------------------- output
@@ -1070,23 +1039,24 @@ class IpmKernel final : public IpmKernelBase {
       sol.su[k].setZero();
       sol.nu_sl[k].setZero();
       sol.nu_su[k].setZero();
-      for (int i = sideBegin_[k]; i < sideBegin_[k + 1]; ++i) {
-        const Side& sd = sides_[static_cast<std::size_t>(i)];
-        const bool lower = sd.sign > 0;
-        switch (sd.kind) {
-          case Side::state_box:
-            (lower ? sol.lam_lbx : sol.lam_ubx)[k](sd.slot) = lam_(i);
-            break;
-          case Side::input_box:
-            (lower ? sol.lam_lbu : sol.lam_ubu)[k](sd.slot) = lam_(i);
-            break;
-          default:
-            (lower ? sol.lam_lg : sol.lam_ug)[k](sd.slot) = lam_(i);
-            if (sd.soft >= 0) {
-              (lower ? sol.sl : sol.su)[k](sd.soft) = s_(i);
-              (lower ? sol.nu_sl : sol.nu_su)[k](sd.soft) = nu_(i);
-            }
-        }
+    }
+    for (int i = 0; i < m_; ++i) {
+      const Side& sd = sides_[static_cast<std::size_t>(i)];
+      const int k = sd.stage;
+      const bool lower = sd.sign > 0;
+      switch (sd.kind) {
+        case Side::state_box:
+          (lower ? sol.lam_lbx : sol.lam_ubx)[k](sd.slot) = lam_(i);
+          break;
+        case Side::input_box:
+          (lower ? sol.lam_lbu : sol.lam_ubu)[k](sd.slot) = lam_(i);
+          break;
+        default:
+          (lower ? sol.lam_lg : sol.lam_ug)[k](sd.slot) = lam_(i);
+          if (sd.soft >= 0) {
+            (lower ? sol.sl : sol.su)[k](sd.soft) = s_(i);
+            (lower ? sol.nu_sl : sol.nu_su)[k](sd.soft) = nu_(i);
+          }
       }
     }
   }
@@ -1102,20 +1072,25 @@ class IpmKernel final : public IpmKernelBase {
   std::vector<VecX> b_, q_, x_, pi_, dx_, dpi_, rdx_, req_, gx_, p_, phat_, Pe_;
   std::vector<VecU> r_, u_, du_, rdu_, gu_, v_;
   std::vector<std::vector<Nonzero>> Anz_, Bnz_, rowNz_;
+  /// Per stage, the products of each row's nonzeros: {row, column-major entry, a_j a_l} for
+  /// P (x, x), S~ (u, x) and R~ (u, u).
+  std::vector<std::vector<Nonzero>> rowHessP_, rowHessS_, rowHessR_;
   /// Chain path (detected per solve): internal state order, A and B as Chain coefficients.
   bool structured_ = false;
   std::vector<Chain> chain_;
   std::vector<char> hasS_;  ///< per stage: S_k has a nonzero
-  std::vector<std::vector<int>> rowStart_, rowSoft_;
-  std::vector<Eigen::VectorXd> gval_, dg_, rowLam_, rowD_, rowRho_;
+  std::vector<std::vector<int>> rowSoft_;
+  /// Stage k owns [stageOffset_[k], stageOffset_[k+1]) = [x; u; g] of the flat buffers.
+  std::vector<int> stageOffset_;
+  Eigen::VectorXd stageBuffer_, stageAccum_;
   std::vector<Side> sides_;
-  std::vector<int> sideBegin_;
-  /// Per stage, side index boundaries [state boxes | input boxes | hard rows | soft rows].
-  std::vector<std::array<int, 5>> seg_;
-  int m_ = 0;
-  int pairs_ = 0;
+  std::vector<int> flat_;  ///< per side: its entry of the flat stage buffer
+  int m_ = 0;              ///< sides
+  int mh_ = 0;             ///< hard sides: [0, mh_) hard, [mh_, m_) soft
+  int pairs_ = 0;          ///< complementarity pairs: mh_ + 2 (m_ - mh_)
   Eigen::VectorXd t_, lam_, s_, nu_, dt_, dlam_, ds_, dnu_;
-  Eigen::VectorXd rp_, rs_, d_, zeta_, rhot_, rhos_, rc1_, rc2_, invLam_, invS_, invZeta_;
+  Eigen::VectorXd rp_, rs_, d_, sd_, rhot_, rhos_, rc1_, rc2_, invLam_, invS_, invZeta_;
+  Eigen::VectorXd sign_, beta_, z_, Z_, gathered_, coef_;
   double res_stat_ = 0.0, res_stat_w_ = 0.0, res_stat_s_ = 0.0, res_eq_ = 0.0, res_ineq_ = 0.0,
          mu_ = 0.0;
   double scaleStat_ = 1.0, scaleSoft_ = 1.0, scaleDual_ = 1.0, scaleEq_ = 1.0, scaleIneq_ = 1.0,

@@ -322,6 +322,11 @@ TEST(IpmCases, SettingsAndDimsValidation) {
   s = IpmSettings();
   s.fraction_to_boundary = 1.0;
   EXPECT_THROW(s.validate(), std::invalid_argument);
+  s = IpmSettings();
+  s.warm_start_min_complementarity = -1e-6;
+  EXPECT_THROW(s.validate(), std::invalid_argument);
+  s.warm_start_min_complementarity = 0.0;  // off: only the absolute floor
+  EXPECT_NO_THROW(s.validate());
   EXPECT_NO_THROW(IpmSettings::speed().validate());
   OcpQpDims dims(3, 2, 1);
   dims.nbx[0] = 1;

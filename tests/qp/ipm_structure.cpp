@@ -357,6 +357,7 @@ TEST(IpmStructure, WarmStartAndInfeasibilityOnTheChainPath) {
   ASSERT_EQ(cold.info.status, IpmStatus::solved);
   settings.warm_start = true;
   settings.warm_start_min_slack = 1e-9;
+  settings.warm_start_min_complementarity = 0.0;
   OcpQpSolution sol = cold.sol;
   IpmWorkspace ws(qp.dims);
   const IpmInfo warm = solveOcpQp(qp, settings, ws, sol);

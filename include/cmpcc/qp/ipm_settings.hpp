@@ -18,7 +18,11 @@ struct IpmSettings {
   /// Start from the primal/dual values in the solution passed to solve() (e.g. the previous
   /// solution shifted one stage), pushed into the interior by `warm_start_min_slack`.
   bool warm_start = false;
-  double warm_start_min_slack = 1e-2;  ///< smallest slack / multiplier kept from a warm start
+  double warm_start_min_slack = 1e-4;  ///< smallest slack / multiplier kept from a warm start
+  /// Warm start: each pair of a multiplier and its slack starts with lam * t (and nu * s) at
+  /// least this, by raising the multiplier (an inactive side gets lam = this / t): the start
+  /// keeps the active set of the guess and is still this close to the central path.
+  double warm_start_min_complementarity = 1e-4;
   /// Primal infeasibility: declared when the largest inequality multiplier exceeds this value
   /// times (1 + max|q, r, z|) while the inequality residual is still above tolerance.
   double infeasibility_dual_bound = 1e8;

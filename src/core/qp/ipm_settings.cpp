@@ -32,6 +32,11 @@ void IpmSettings::validate() const {
   positive(tol_complementarity, "tol_complementarity");
   positive(mu0, "mu0");
   positive(warm_start_min_slack, "warm_start_min_slack");
+  if (!(warm_start_min_complementarity >= 0.0) || !std::isfinite(warm_start_min_complementarity)) {
+    throw std::invalid_argument(
+        "IpmSettings: warm_start_min_complementarity must be >= 0 and finite, got " +
+        std::to_string(warm_start_min_complementarity));
+  }
   positive(infeasibility_dual_bound, "infeasibility_dual_bound");
   positive(unboundedness_primal_bound, "unboundedness_primal_bound");
   if (max_iterations < 1) {

@@ -603,6 +603,8 @@ class IpmKernel final : public IpmKernelBase {
     }
     gatherSides(false);
     const double floor = warm ? settings.warm_start_min_slack : 1.0;
+    // Warm: lam * t >= muw (nu * s >= muw) by raising the multiplier.
+    const double muw = warm ? settings.warm_start_min_complementarity : 0.0;
     for (int i = 0; i < m_; ++i) {
       const Side& sd = sides_[static_cast<std::size_t>(i)];
       const int k = sd.stage;
@@ -627,11 +629,11 @@ class IpmKernel final : public IpmKernelBase {
         // zero; starting from mu0 / t instead leaves a residual of size z that large
         // penalty weights (1e3 and more) make the iteration crawl through.
         const double half = 0.5 * (sd.z + sd.Z * s);
-        lam_(i) = warm ? std::max(lam, floor) : half;
+        lam_(i) = warm ? std::max({lam, floor, muw / t_(i)}) : half;
         // A warm guess with nu = 0 (e.g. a fresh solution) would leave z unbalanced.
-        nu_(i) = warm ? std::max({nu, floor, sd.z + sd.Z * s - lam_(i)}) : half;
+        nu_(i) = warm ? std::max({nu, floor, sd.z + sd.Z * s - lam_(i), muw / s}) : half;
       } else {
-        lam_(i) = warm ? std::max(lam, floor) : settings.mu0 / t_(i);
+        lam_(i) = warm ? std::max({lam, floor, muw / t_(i)}) : settings.mu0 / t_(i);
         nu_(i) = 0.0;
       }
     }

@@ -44,6 +44,7 @@ struct FlyOptions {
   double progress_rate_max = -1.0;
   double jerk_limit = -1.0;
   double observer_gain = -1.0;
+  double tube_slack_weight = -1.0;
   bool no_observer = false;
   bool hard_tube = false;
   bool no_tube = false;
@@ -208,6 +209,8 @@ int fly(const FlyOptions& options) {
   if (options.jerk_limit > 0.0) settings.cmpcc.mpc.jerk_limit.setConstant(options.jerk_limit);
   if (options.observer_gain > 0.0) settings.cmpcc.disturbance_observer.gain = options.observer_gain;
   if (options.no_observer) settings.cmpcc.disturbance_observer.enabled = false;
+  if (options.tube_slack_weight > 0.0)
+    settings.cmpcc.mpc.tube_slack_weight = options.tube_slack_weight;
   if (options.hard_tube) settings.cmpcc.mpc.soft_tube = false;
   if (options.no_tube) settings.cmpcc.mpc.tube_constraints = false;
   settings.simulator.disturbances = scenario.disturbances;
@@ -300,6 +303,10 @@ void addFlyCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1e-6, 1.0));
   command->add_flag("--no-observer", options->no_observer,
                     "no disturbance estimate: feed-forward the planned acceleration (the paper)");
+  command
+      ->add_option("--tube-slack-weight", options->tube_slack_weight,
+                   "penalty per metre of tube violation per stage (default 100)")
+      ->check(CLI::PositiveNumber);
   command->add_flag("--hard-tube", options->hard_tube, "no slacks on the tube (the paper's QP)");
   command->add_flag("--no-tube", options->no_tube, "no tube constraints at all");
   command->add_flag("--solve-latency", options->solve_latency,

@@ -120,6 +120,30 @@ TEST(DisturbanceRejection, AfterAHitCmpccStaysInsideRejoinsAndLags) {
   EXPECT_LT(slowest, 0.9);
 }
 
+TEST(DisturbanceRejection, ThrownOutOfANarrowCorridorCmpccComesBackAndSettles) {
+  // The 3 N s hit of figure-eight-hit in the 0.5 m half-width corridor: no controller can stay
+  // inside, the question is what happens next. With the tube penalty at 1e3 the return was so
+  // violent that the vehicle swung from wall to wall with a growing amplitude (3 m off, 9
+  // exits); the default penalty (docs/decisions.md) brings it back inside within half a second.
+  scenario::Scenario calm = scenario::builtinScenario("figure-eight-calm");
+  const scenario::Scenario hit = scenario::builtinScenario("figure-eight-hit");
+  calm.disturbances = hit.disturbances;
+  const double hit_time = hit.disturbances.impulses.front().start_time;
+  const FlightLog log = fly(calm, settingsFor(calm, ControllerKind::cmpcc));
+  const FlightMetrics metrics = computeMetrics(log);
+  EXPECT_TRUE(metrics.reached_end);
+  EXPECT_EQ(metrics.corridor_exits, 1);
+  EXPECT_LT(metrics.time_outside_s, 0.5);
+  double last_outside = 0.0;
+  for (const FlightTick& tick : log.ticks) {
+    if (tick.clearance < 0.0) last_outside = tick.time;
+  }
+  EXPECT_LT(last_outside, hit_time + 1.0);
+  EXPECT_LT(maxError(log, hit_time + 3.0, hit_time + 6.0), 0.1);
+  EXPECT_LT(metrics.final_time_lag_s, 1.0);
+  EXPECT_EQ(metrics.fallbacks, 0);
+}
+
 TEST(DisturbanceRejection, NoisyDelayedOdometryDoesNotUnsettleTheEstimate) {
   // The estimate differences velocities 50 ms apart. Per axis, with white velocity noise s, gain g
   // and step T, d_k+1 = (1 - g) d_k + (g / T)(n_k - n_k-1) has the stationary standard deviation

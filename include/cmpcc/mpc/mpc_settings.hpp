@@ -38,7 +38,7 @@ struct MpcSettings {
   bool soft_tube = true;
   /// Linear penalty per metre of tube violation per stage. Must exceed the largest tube multiplier
   /// of the hard problem for the penalty to be exact; see docs/decisions.md for the choice.
-  double tube_slack_weight = 1e3;
+  double tube_slack_weight = 100.0;
   /// Terminal velocity bound |v_mu,N| <= |p'_mu(theta_N)| (+ margin, m/s).
   bool terminal_velocity_constraint = true;
   double terminal_velocity_margin = 0.0;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -31,6 +32,37 @@ struct Nonzero {
   double value;
 };
 
+/// A list with a fixed capacity (allocated by reserve(), outside the solve): push_back is a
+/// plain store, without std::vector's growth path that the compiler does not inline.
+template <typename T>
+class List {
+ public:
+  void reserve(std::size_t capacity) { data_.resize(capacity); }
+  void clear() { size_ = 0; }
+  void push_back(const T& value) {
+    assert(size_ < data_.size());
+    data_[size_++] = value;
+  }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  T* data() { return data_.data(); }
+  const T* data() const { return data_.data(); }
+  const T& operator[](std::size_t i) const { return data_[i]; }
+  const T* begin() const { return data_.data(); }
+  const T* end() const { return data_.data() + size_; }
+
+ private:
+  std::vector<T> data_;
+  std::size_t size_ = 0;
+};
+
+/// A run [begin, end) of a nonzero list that shares one row or column `index`.
+struct Span {
+  int index;
+  int begin;
+  int end;
+};
+
 /// One finite side of a bound: sign * (a' w) - beta + s >= 0 (s only for soft rows).
 /// Lower side: sign = +1, beta = lb. Upper side: sign = -1, beta = -ub.
 struct Side {
@@ -57,21 +89,25 @@ struct Chain {
 /// User state index -> internal index of the chain layout: 3 * axis + order -> 4 * order + axis.
 constexpr int kChainPerm[12] = {0, 4, 8, 1, 5, 9, 2, 6, 10, 3, 7, 11};
 
-/// In-place Cholesky of a small SPD matrix (lower triangle). Returns false when a pivot is
-/// not positive: the Riccati recursion lost definiteness.
-template <typename Mat>
-bool choleskyInPlace(Mat& m) {
+/// In-place Cholesky of a small SPD matrix (lower triangle); `inv` receives the reciprocals
+/// of the diagonal, so that the triangular solves multiply instead of divide (a division is
+/// ~15 cycles on their critical path). Returns false when a pivot is not positive: the Riccati
+/// recursion lost definiteness.
+template <typename Mat, typename Vec>
+bool choleskyInPlace(Mat& m, Vec& inv) {
   const Eigen::Index n = m.rows();
   for (Eigen::Index j = 0; j < n; ++j) {
     double pivot = m(j, j);
     for (Eigen::Index k = 0; k < j; ++k) pivot -= m(j, k) * m(j, k);
     if (!(pivot > 0.0)) return false;
     const double l = std::sqrt(pivot);
+    const double il = 1.0 / l;
     m(j, j) = l;
+    inv(j) = il;
     for (Eigen::Index i = j + 1; i < n; ++i) {
       double v = m(i, j);
       for (Eigen::Index k = 0; k < j; ++k) v -= m(i, k) * m(j, k);
-      m(i, j) = v / l;
+      m(i, j) = v * il;
     }
   }
   return true;
@@ -87,31 +123,31 @@ void sizeMatrix(M& m, Eigen::Index rows, Eigen::Index cols) {
 
 /// Solves L X = B in place for lower-triangular L (row-oriented: the rows of B are short
 /// fixed-size vectors, which keeps it vectorised and allocation-free).
-template <typename MatL, typename MatB>
-void lowerSolveInPlace(const MatL& L, MatB& B) {
+template <typename MatL, typename VecI, typename MatB>
+void lowerSolveInPlace(const MatL& L, const VecI& inv, MatB& B) {
   for (Eigen::Index i = 0; i < L.rows(); ++i) {
     for (Eigen::Index j = 0; j < i; ++j) B.row(i) -= L(i, j) * B.row(j);
-    B.row(i) *= 1.0 / L(i, i);
+    B.row(i) *= inv(i);
   }
 }
 
 /// Solves X L' = B in place for lower-triangular L, i.e. the transpose of lowerSolveInPlace
 /// on B' (the columns of B are contiguous).
-template <typename MatL, typename MatB>
-void lowerSolveColumnsInPlace(const MatL& L, MatB& B) {
+template <typename MatL, typename VecI, typename MatB>
+void lowerSolveColumnsInPlace(const MatL& L, const VecI& inv, MatB& B) {
   for (Eigen::Index i = 0; i < L.rows(); ++i) {
     for (Eigen::Index j = 0; j < i; ++j) B.col(i) -= L(i, j) * B.col(j);
-    B.col(i) *= 1.0 / L(i, i);
+    B.col(i) *= inv(i);
   }
 }
 
 /// Solves L' x = b in place.
-template <typename MatL, typename Vec>
-void upperTransposeSolveInPlace(const MatL& L, Vec& b) {
+template <typename MatL, typename VecI, typename Vec>
+void upperTransposeSolveInPlace(const MatL& L, const VecI& inv, Vec& b) {
   for (Eigen::Index i = L.rows() - 1; i >= 0; --i) {
     double v = b(i);
     for (Eigen::Index j = i + 1; j < L.rows(); ++j) v -= L(j, i) * b(j);
-    b(i) = v / L(i, i);
+    b(i) = v * inv(i);
   }
 }
 
@@ -160,6 +196,7 @@ class IpmKernel final : public IpmKernelBase {
     sizeAll(Rbar_, nuk, nuk);
     sizeAll(Wt_, nxk, nuk);
     sizeAll(v_, nuk, one);
+    sizeAll(Linv_, nuk, one);
     sizeAll(PA_, nxk, nxk);  // P_{k+1} A_k is nx[k+1] x nx[k]; resized below
     sizeAll(PB_, nxk, nuk);
     sizeAll(phat_, nxk1, one);
@@ -174,6 +211,9 @@ class IpmKernel final : public IpmKernelBase {
     hasS_.assign(stages, 1);
     rowNz_.resize(stages);
     rowHessP_.resize(stages);
+    rowSpan_.resize(stages);
+    colNz_.resize(stages);
+    colSpan_.resize(stages);
     rowHessS_.resize(stages);
     rowHessR_.resize(stages);
     rowSoft_.resize(stages);
@@ -185,6 +225,9 @@ class IpmKernel final : public IpmKernelBase {
       Bnz_[k].reserve(static_cast<std::size_t>(nxk1(k) * nu));
       rowNz_[k].reserve(static_cast<std::size_t>(ng * (nx + nu)));
       rowHessP_[k].reserve(static_cast<std::size_t>(ng * nx * nx));
+      rowSpan_[k].reserve(static_cast<std::size_t>(ng));
+      colNz_[k].reserve(static_cast<std::size_t>(ng * (nx + nu)));
+      colSpan_[k].reserve(static_cast<std::size_t>(nx + nu));
       rowHessS_[k].reserve(static_cast<std::size_t>(ng * nx * nu));
       rowHessR_[k].reserve(static_cast<std::size_t>(ng * nu * nu));
       rowSoft_[k].assign(static_cast<std::size_t>(ng), -1);
@@ -351,6 +394,24 @@ class IpmKernel final : public IpmKernelBase {
           if (qp.D[k](i, j) != 0.0) nz.push_back({i, nx + j, qp.D[k](i, j)});
         }
       }
+      // Spans of each row's nonzeros, and the same nonzeros ordered by column.
+      rowSpan_[k].clear();
+      for (std::size_t e0 = 0; e0 < nz.size();) {
+        std::size_t e1 = e0;
+        while (e1 < nz.size() && nz[e1].row == nz[e0].row) ++e1;
+        rowSpan_[k].push_back({nz[e0].row, static_cast<int>(e0), static_cast<int>(e1)});
+        e0 = e1;
+      }
+      colNz_[k].clear();
+      colSpan_[k].clear();
+      for (int col = 0; col < nx + nu; ++col) {
+        const int begin = static_cast<int>(colNz_[k].size());
+        for (const Nonzero& n : nz) {
+          if (n.col == col) colNz_[k].push_back(n);
+        }
+        const int end = static_cast<int>(colNz_[k].size());
+        if (end > begin) colSpan_[k].push_back({col, begin, end});
+      }
       // Products a_j a_l of each row's nonzeros, by target (P, S~ or R~) and column-major
       // position: the barrier Hessian d_row a a' is then one multiply-add per entry.
       rowHessP_[k].clear();
@@ -390,17 +451,22 @@ class IpmKernel final : public IpmKernelBase {
         if (pass == 0) {
           auto addBox = [&](int kind, const std::vector<int>& idx, const Eigen::VectorXd& lb,
                             const Eigen::VectorXd& ub, int offset) {
+            // Lower sides, then upper sides: the two sides of one box are not adjacent, so
+            // the scatter loops do not add to one entry back to back (store-to-load stalls).
             for (std::size_t j = 0; j < idx.size(); ++j) {
               const auto jj = static_cast<Eigen::Index>(j);
               if (lb(jj) > ub(jj)) consistent = false;
-              const int index = kind == Side::state_box ? px(idx[j]) : idx[j];
-              const int slot = static_cast<int>(j);
               if (std::isfinite(lb(jj))) {
-                add({kind, k, slot, -1, 1.0, lb(jj), 0.0, 0.0}, offset + index);
+                const int index = kind == Side::state_box ? px(idx[j]) : idx[j];
+                add({kind, k, static_cast<int>(j), -1, 1.0, lb(jj), 0.0, 0.0}, offset + index);
                 maxBound = std::max(maxBound, std::abs(lb(jj)));
               }
+            }
+            for (std::size_t j = 0; j < idx.size(); ++j) {
+              const auto jj = static_cast<Eigen::Index>(j);
               if (std::isfinite(ub(jj))) {
-                add({kind, k, slot, -1, -1.0, -ub(jj), 0.0, 0.0}, offset + index);
+                const int index = kind == Side::state_box ? px(idx[j]) : idx[j];
+                add({kind, k, static_cast<int>(j), -1, -1.0, -ub(jj), 0.0, 0.0}, offset + index);
                 maxBound = std::max(maxBound, std::abs(ub(jj)));
               }
             }
@@ -516,7 +582,7 @@ class IpmKernel final : public IpmKernelBase {
   }
 
   template <typename Mat>
-  static void buildNonzeros(const Mat& m, std::vector<Nonzero>& nz) {
+  static void buildNonzeros(const Mat& m, List<Nonzero>& nz) {
     nz.clear();
     for (int j = 0; j < m.cols(); ++j) {
       for (int i = 0; i < m.rows(); ++i) {
@@ -540,7 +606,13 @@ class IpmKernel final : public IpmKernelBase {
       if (nu > 0) Eigen::Map<Eigen::VectorXd>(seg + nx, nu) = step ? du_[k] : u_[k];
       double* g = seg + nx + nu;
       for (int i = 0; i < dims_.ng[k]; ++i) g[i] = 0.0;
-      for (const Nonzero& n : rowNz_[k]) g[n.row] += n.value * seg[n.col];
+      // Row by row, summed in a register (a sum through memory stalls on every nonzero).
+      const Nonzero* nz = rowNz_[k].data();
+      for (const Span& r : rowSpan_[k]) {
+        double v = 0.0;
+        for (int e = r.begin; e < r.end; ++e) v += nz[e].value * seg[nz[e].col];
+        g[r.index] = v;
+      }
     }
     const int* f = flat_.data();
     for (int i = 0; i < m_; ++i) gathered_(i) = w[f[i]];
@@ -557,7 +629,13 @@ class IpmKernel final : public IpmKernelBase {
     for (int k = 0; k <= N_; ++k) {
       double* seg = acc + stageOffset_[static_cast<std::size_t>(k)];
       const double* g = seg + dims_.nx[k] + dims_.nu[k];
-      for (const Nonzero& n : rowNz_[k]) seg[n.col] += n.value * g[n.row];
+      // Column by column over the column-ordered copy of the nonzeros (register sums).
+      const Nonzero* nz = colNz_[k].data();
+      for (const Span& c : colSpan_[k]) {
+        double v = seg[c.index];
+        for (int e = c.begin; e < c.end; ++e) v += nz[e].value * g[nz[e].row];
+        seg[c.index] = v;
+      }
     }
   }
 
@@ -719,12 +797,12 @@ class IpmKernel final : public IpmKernelBase {
 
   /// out += M v for a sparse stage matrix.
   template <typename V, typename Out>
-  static void sparseTimes(const std::vector<Nonzero>& nz, const V& v, Out& out) {
+  static void sparseTimes(const List<Nonzero>& nz, const V& v, Out& out) {
     for (const Nonzero& n : nz) out(n.row) += n.value * v(n.col);
   }
   /// out += M' v.
   template <typename V, typename Out>
-  static void sparseTransposeTimes(const std::vector<Nonzero>& nz, const V& v, Out& out) {
+  static void sparseTransposeTimes(const List<Nonzero>& nz, const V& v, Out& out) {
     for (const Nonzero& n : nz) out(n.col) += n.value * v(n.row);
   }
 
@@ -837,7 +915,7 @@ class IpmKernel final : public IpmKernelBase {
         Wt.col(n.col) += n.value * PA.row(n.row).transpose();
       }
       if (!factorRbar(k)) return false;
-      lowerSolveColumnsInPlace(L, Wt);
+      lowerSolveColumnsInPlace(L, Linv_[k], Wt);
       if (k > 0) {
         auto& P = P_[k];
         for (const Nonzero& n : Anz_[k]) P.row(n.col) += n.value * PA.row(n.row);
@@ -851,13 +929,13 @@ class IpmKernel final : public IpmKernelBase {
   bool factorRbar(int k) {
     auto& L = L_[k];
     Rbar_[k] = L;
-    if (choleskyInPlace(L)) return true;
+    if (choleskyInPlace(L, Linv_[k])) return true;
     // Cancellation in P = Qbar - W'W (barrier weights of 1e12 and more late in the solve)
     // can leave Rbar numerically indefinite: retry once with a small diagonal shift.
     L = Rbar_[k];
     const double shift = 1e-9 * (1.0 + Rbar_[k].diagonal().cwiseAbs().maxCoeff());
     L.diagonal().array() += shift;
-    return choleskyInPlace(L);
+    return choleskyInPlace(L, Linv_[k]);
   }
 
   /// One Riccati step with the chain dynamics (internal order, 4-blocks): PA = P A is three
@@ -886,20 +964,34 @@ class IpmKernel final : public IpmKernelBase {
       Wt.template middleRows<4>(4) += c.a01 * B0r + B1r;
       Wt.template middleRows<4>(8) += c.a02 * B0r + c.a12 * B1r + B2r;
       if (!factorRbar(k)) return false;
-      lowerSolveColumnsInPlace(L, Wt);
+      lowerSolveColumnsInPlace(L, Linv_[k], Wt);
       if (k == 0) return true;
       MatXX& G = PA_[k];
       G.template middleCols<4>(0) = P0c;
       G.template middleCols<4>(4) = c.a01 * P0c + P1c;
       G.template middleCols<4>(8) = c.a02 * P0c + c.a12 * P1c + P2c;
+      // P_k = Q~ + A'G - W'W on the lower block triangle (block rows of A'G: [G0; a01 G0 + G1;
+      // a02 G0 + a12 G1 + G2]), then the upper blocks mirrored.
       MatXX& P = P_[k];
-      const auto G0r = G.template middleRows<4>(0);
-      const auto G1r = G.template middleRows<4>(4);
-      const auto G2r = G.template middleRows<4>(8);
-      P.template middleRows<4>(0) += G0r;
-      P.template middleRows<4>(4) += c.a01 * G0r + G1r;
-      P.template middleRows<4>(8) += c.a02 * G0r + c.a12 * G1r + G2r;
-      P.noalias() -= Wt.lazyProduct(Wt.transpose());
+      P.template block<4, 4>(0, 0) += G.template block<4, 4>(0, 0);
+      P.template block<4, 8>(4, 0) +=
+          c.a01 * G.template block<4, 8>(0, 0) + G.template block<4, 8>(4, 0);
+      P.template block<4, 12>(8, 0) += c.a02 * G.template block<4, 12>(0, 0) +
+                                       c.a12 * G.template block<4, 12>(4, 0) +
+                                       G.template block<4, 12>(8, 0);
+      for (int bj = 0; bj < 3; ++bj) {
+        const auto Wj = Wt.template middleRows<4>(4 * bj);
+        for (int bi = bj; bi < 3; ++bi) {
+          P.template block<4, 4>(4 * bi, 4 * bj).noalias() -=
+              Wt.template middleRows<4>(4 * bi).lazyProduct(Wj.transpose());
+        }
+      }
+      for (int bj = 0; bj < 3; ++bj) {
+        for (int bi = bj + 1; bi < 3; ++bi) {
+          P.template block<4, 4>(4 * bj, 4 * bi) =
+              P.template block<4, 4>(4 * bi, 4 * bj).transpose();
+        }
+      }
       return true;
     }
   }
@@ -934,7 +1026,7 @@ class IpmKernel final : public IpmKernelBase {
         const Chain& c = chain_[static_cast<std::size_t>(k)];
         v += c.b0 * phat.template segment<4>(0) + c.b1 * phat.template segment<4>(4) +
              c.b2 * phat.template segment<4>(8);
-        lowerSolveInPlace(L_[k], v);
+        lowerSolveInPlace(L_[k], Linv_[k], v);
         if (k > 0) {
           auto& p = p_[k];
           const auto h0 = phat.template segment<4>(0);
@@ -948,7 +1040,7 @@ class IpmKernel final : public IpmKernelBase {
         continue;
       }
       sparseTransposeTimes(Bnz_[k], phat, v);
-      lowerSolveInPlace(L_[k], v);
+      lowerSolveInPlace(L_[k], Linv_[k], v);
       if (k > 0) {
         p_[k] = gx_[k];
         sparseTransposeTimes(Anz_[k], phat, p_[k]);
@@ -961,7 +1053,7 @@ class IpmKernel final : public IpmKernelBase {
       auto& du = du_[k];
       du = v_[k];
       if (k > 0) du.noalias() += Wt_[k].transpose().lazyProduct(dx_[k]);
-      upperTransposeSolveInPlace(L_[k], du);
+      upperTransposeSolveInPlace(L_[k], Linv_[k], du);
       du = -du;
       auto& dxn = dx_[k + 1];
       dxn = req_[k];
@@ -1072,11 +1164,15 @@ class IpmKernel final : public IpmKernelBase {
   std::vector<MatUU> R_, Rt_, L_;
   std::vector<MatUU> Rbar_;
   std::vector<VecX> b_, q_, x_, pi_, dx_, dpi_, rdx_, req_, gx_, p_, phat_, Pe_;
-  std::vector<VecU> r_, u_, du_, rdu_, gu_, v_;
-  std::vector<std::vector<Nonzero>> Anz_, Bnz_, rowNz_;
+  std::vector<VecU> r_, u_, du_, rdu_, gu_, v_, Linv_;
+  std::vector<List<Nonzero>> Anz_, Bnz_, rowNz_;
   /// Per stage, the products of each row's nonzeros: {row, column-major entry, a_j a_l} for
   /// P (x, x), S~ (u, x) and R~ (u, u).
-  std::vector<std::vector<Nonzero>> rowHessP_, rowHessS_, rowHessR_;
+  std::vector<List<Nonzero>> rowHessP_, rowHessS_, rowHessR_;
+  /// Per stage: [begin, end) of each row's nonzeros in rowNz_ (index = row), and the nonzeros
+  /// ordered by column in colNz_ with their spans (index = column of [x; u]).
+  std::vector<List<Span>> rowSpan_, colSpan_;
+  std::vector<List<Nonzero>> colNz_;
   /// Chain path (detected per solve): internal state order, A and B as Chain coefficients.
   bool structured_ = false;
   std::vector<Chain> chain_;
@@ -1085,11 +1181,11 @@ class IpmKernel final : public IpmKernelBase {
   /// Stage k owns [stageOffset_[k], stageOffset_[k+1]) = [x; u; g] of the flat buffers.
   std::vector<int> stageOffset_;
   Eigen::VectorXd stageBuffer_, stageAccum_;
-  std::vector<Side> sides_;
-  std::vector<int> flat_;  ///< per side: its entry of the flat stage buffer
-  int m_ = 0;              ///< sides
-  int mh_ = 0;             ///< hard sides: [0, mh_) hard, [mh_, m_) soft
-  int pairs_ = 0;          ///< complementarity pairs: mh_ + 2 (m_ - mh_)
+  List<Side> sides_;
+  List<int> flat_;  ///< per side: its entry of the flat stage buffer
+  int m_ = 0;       ///< sides
+  int mh_ = 0;      ///< hard sides: [0, mh_) hard, [mh_, m_) soft
+  int pairs_ = 0;   ///< complementarity pairs: mh_ + 2 (m_ - mh_)
   Eigen::VectorXd t_, lam_, s_, nu_, dt_, dlam_, ds_, dnu_;
   Eigen::VectorXd rp_, rs_, d_, sd_, rhot_, rhos_, rc1_, rc2_, invLam_, invS_, invZeta_;
   Eigen::VectorXd sign_, beta_, z_, Z_, gathered_, coef_;

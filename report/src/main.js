@@ -127,6 +127,16 @@ function buildPlots(grid, data, controllers) {
     bands: bandsFor(controllers), legendExtras: bandLegend(controllers), hlines: [{ y: 0, color: '#000' }],
   });
   timePlot('speed', 'Speed', 'speed (m/s)', 'speed');
+
+  // The push of the disturbances on each vehicle and what CMPCC's observer made of it.
+  const pushNode = figure('disturbance', 'Disturbance: external acceleration on the vehicle and the CMPCC estimate');
+  grid.append(pushNode);
+  const pushSeries = [];
+  for (const c of controllers) {
+    if (Array.isArray(c.series.push)) pushSeries.push({ label: `${c.label}: push`, color: c.color, x: c.series.time, y: c.series.push, dash: '6 3' });
+    if (Array.isArray(c.series.push_estimate)) pushSeries.push({ label: `${c.label}: estimate`, color: c.color, x: c.series.time, y: c.series.push_estimate });
+  }
+  plots.disturbance = linePlot(pushNode, { xLabel: 'flight time (s)', yLabel: '|acceleration| (m/s²)', cursor: true, vlines: hitLines, series: pushSeries });
   timePlot('solve-time', 'Solve time per planner step', 'solve time (µs)', 'solve_us');
 
   const hist = figure('solve-histogram', 'Solve time histogram');

@@ -22,7 +22,7 @@ const here = dirname(fileURLToPath(import.meta.url));
 const SIZE_BUDGET = 5 * 1024 * 1024;  // bytes, from the issue
 const RENDER_GOAL_MS = 2000;          // the issue's goal, reported
 const RENDER_LIMIT_MS = 5000;         // asserted: generous, the machine may be shared
-const PLOTS = ['spatial', 'time-profile', 'tracking-error', 'clearance', 'speed', 'solve-time', 'solve-histogram'];
+const PLOTS = ['spatial', 'time-profile', 'tracking-error', 'clearance', 'speed', 'disturbance', 'solve-time', 'solve-histogram'];
 const CHROMIUM_FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
   '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 

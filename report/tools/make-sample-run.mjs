@@ -171,12 +171,14 @@ function fly({ laps, rate, boxes, stiffness, damping, progress, disturbed, rando
   const stride = Math.round(1 / (rate * h));
   const series = {
     time: [], x: [], y: [], z: [], qw: [], qx: [], qy: [], qz: [], vx: [], vy: [], vz: [],
-    speed: [], ref_t: [], tracking_error: [], clearance: [], outside: [],
+    speed: [], ref_t: [], tracking_error: [], clearance: [], outside: [], push: [],
   };
   if (solve) {
     series.solve_us = [];
     series.iterations = [];
+    series.push_estimate = [];
   }
+  let estimate = 0;  // a first-order lag (0.1 s) of the push, as an observer's estimate looks
   let e = [0, 0, 0];
   let de = [0, 0, 0];
   let t = 0;
@@ -193,6 +195,7 @@ function fly({ laps, rate, boxes, stiffness, damping, progress, disturbed, rando
       if (p.every((v, a) => v >= FAN.min[a] && v <= FAN.max[a])) force = add(force, scale(FAN.wind, DRAG));
     }
     const dde = sub(scale(force, 1 / MASS), add(scale(e, stiffness), scale(de, damping)));
+    estimate += (norm(force) / MASS - estimate) * (h / 0.1);
     de = add(de, scale(dde, h));
     e = add(e, scale(de, h));
     const v = lastP ? scale(sub(p, lastP), 1 / h) : referenceVelocity(0);
@@ -217,7 +220,9 @@ function fly({ laps, rate, boxes, stiffness, damping, progress, disturbed, rando
       series.tracking_error.push(round(norm(e), 4));
       series.clearance.push(round(c, 4));
       series.outside.push(c < 0 ? 1 : 0);
+      series.push.push(round(norm(force) / MASS, 3));
       if (solve) {
+        series.push_estimate.push(round(estimate, 3));
         const disturbedNow = norm(e) > 0.1;
         const us = Math.exp(Math.log(disturbedNow ? 900 : 520) + 0.25 * random.normal());
         series.solve_us.push(round(us, 1));

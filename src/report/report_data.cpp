@@ -31,12 +31,9 @@ namespace {
 // Field names of a controller's series (docs/report.md). Groups are all-or-none.
 const char* const kRequiredSeries[] = {"time",           "x",         "y",      "z",
                                        "tracking_error", "clearance", "outside"};
-const std::vector<std::vector<const char*>> kOptionalSeriesGroups = {{"qw", "qx", "qy", "qz"},
-                                                                     {"vx", "vy", "vz"},
-                                                                     {"speed"},
-                                                                     {"ref_t"},
-                                                                     {"solve_us"},
-                                                                     {"iterations"}};
+const std::vector<std::vector<const char*>> kOptionalSeriesGroups = {
+    {"qw", "qx", "qy", "qz"}, {"vx", "vy", "vz"}, {"speed"},        {"ref_t"}, {"solve_us"},
+    {"iterations"},           {"push"},           {"push_estimate"}};
 
 std::string groupName(const std::vector<const char*>& group) {
   std::string name;

@@ -54,7 +54,7 @@ nlohmann::json flatPoints(const std::vector<Eigen::Vector3d>& points) {
 }
 
 nlohmann::json seriesJson(const std::vector<sim::FlightTick>& ticks,
-                          const std::vector<sim::PlannerTiming>& timings) {
+                          const std::vector<sim::PlannerTiming>& timings, double vehicle_mass) {
   nlohmann::json series;
   const char* keys[] = {
       "time",      "x",       "y",         "z",  "qw",    "qx",    "qy",
@@ -63,6 +63,8 @@ nlohmann::json seriesJson(const std::vector<sim::FlightTick>& ticks,
   for (const char* key : keys) series[key] = nlohmann::json::array();
   const bool planned = !timings.empty();
   if (planned) series["solve_us"] = nlohmann::json::array();
+  series["push"] = nlohmann::json::array();
+  series["push_estimate"] = nlohmann::json::array();
   std::size_t timing = 0;
   for (const sim::FlightTick& tick : ticks) {
     series["time"].push_back(tick.time);
@@ -82,6 +84,8 @@ nlohmann::json seriesJson(const std::vector<sim::FlightTick>& ticks,
     series["clearance"].push_back(tick.clearance);
     series["outside"].push_back(tick.clearance < 0.0 ? 1 : 0);
     series["iterations"].push_back(tick.iterations);
+    series["push"].push_back(tick.disturbance_force.norm() / vehicle_mass);
+    series["push_estimate"].push_back(tick.disturbance_estimate.norm());
     if (planned) {
       while (timing + 1 < timings.size() && timings[timing + 1].time <= tick.time + 1e-9) {
         ++timing;
@@ -89,7 +93,10 @@ nlohmann::json seriesJson(const std::vector<sim::FlightTick>& ticks,
       series["solve_us"].push_back(timings[timing].solve_us);
     }
   }
-  if (!planned) series.erase("iterations");
+  if (!planned) {
+    series.erase("iterations");
+    series.erase("push_estimate");
+  }
   return series;
 }
 
@@ -265,7 +272,7 @@ nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& r
     const bool is_cmpcc = flight.log.controller == sim::ControllerKind::cmpcc;
     nlohmann::json entry;
     entry["label"] = is_cmpcc ? "CMPCC" : "Tracking baseline";
-    entry["series"] = seriesJson(flight.log.ticks, flight.log.timings);
+    entry["series"] = seriesJson(flight.log.ticks, flight.log.timings, flight.log.vehicle_mass);
     if (is_cmpcc) {
       nlohmann::json plans{{"time", nlohmann::json::array()},
                            {"horizon", nlohmann::json::array()},

@@ -84,6 +84,7 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
   log.controller = settings.controller;
   const double laps = reference.isClosed() ? settings.laps : 1.0;
   log.reference_duration = laps * reference.duration();
+  log.vehicle_mass = settings.simulator.vehicle.mass;
   // Progress is counted from where the controller starts (a closed lap's seam is both 0 and T).
   double progress_origin = reference.startTime();
   bool origin_known = settings.controller == ControllerKind::tracking;

@@ -114,6 +114,8 @@ struct FlightLog {
   double reference_duration = 0.0;  ///< laps x lap time, or the open reference's duration
   ControllerStatistics statistics;  ///< CMPCC only
   double wall_time_s = 0.0;
+  /// Nominal vehicle mass (kg): converts the disturbance forces of the ticks to accelerations.
+  double vehicle_mass = 1.0;
 };
 
 /// Called about once per simulated second with the simulated time (s) and the planned end (s).

@@ -98,6 +98,35 @@ TEST(FlyCommand, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
   run = runCmpcc("fly --scenario no-such-scenario --out '" + out.string() + "'", scratch);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("no-such-scenario"), std::string::npos) << run.err;
+
+  run = runCmpcc("fly --observer-gain 2 --out '" + out.string() + "'", scratch);
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.err.find("--observer-gain"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(FlyCommand, ObserverOffIsThePapersControllerAndLosesTheFan) {
+  // The default scenario's fan with and without the disturbance observer (docs/decisions.md).
+  const auto scratch = scratchDirectory("fly_observer");
+  const auto with = scratch / "with";
+  const auto without = scratch / "without";
+  ASSERT_EQ(runCmpcc("fly --scenario figure-eight-fan --controller cmpcc --no-undisturbed --out '" +
+                         with.string() + "'",
+                     scratch)
+                .exit_code,
+            0);
+  ASSERT_EQ(runCmpcc("fly --scenario figure-eight-fan --controller cmpcc --no-undisturbed "
+                     "--no-observer --out '" +
+                         without.string() + "'",
+                     scratch)
+                .exit_code,
+            0);
+  const auto exits = [](const std::filesystem::path& run) {
+    return nlohmann::json::parse(readFile(run / "summary.json"))["cmpcc"]["corridor_exits"]
+        .get<int>();
+  };
+  EXPECT_EQ(exits(with), 0);
+  EXPECT_GE(exits(without), 1);
 }
 
 TEST(BenchCommand, JsonHasOneRowPerHorizonWithTheDocumentedKeys) {

@@ -696,7 +696,12 @@ class IpmKernel final : public IpmKernelBase {
         }
       }
       if (sd.soft >= 0) {
-        s = std::max({s, floor, floor - r0});
+        // Warm: an unused soft slack (nu ~ z) may start at muw / z, so that nu * s ~ muw like
+        // every other pair (the floor alone gave nu * s = z * floor = 0.1 for z = 1e3, ten
+        // times the mean complementarity of everything else, and slow steps when the pairs
+        // had to catch up). A violated row still gets s = floor - r0.
+        const double sFloor = warm && muw > 0.0 ? std::min(floor, muw / sd.z) : floor;
+        s = std::max({s, sFloor, floor - r0});
         s_(i) = s;
       } else {
         s_(i) = 0.0;

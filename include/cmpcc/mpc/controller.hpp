@@ -1,7 +1,9 @@
 #pragma once
 /// @file
 /// The receding-horizon CMPCC controller: call step() at 1/dt with the current state estimate,
-/// sample the returned plan at controller rate for position, velocity and acceleration commands.
+/// sample the returned plan at controller rate and send the flight controller the sample's
+/// position, velocity and feedforward_acceleration (the planned acceleration minus the estimated
+/// external acceleration, see DisturbanceObserver).
 ///
 /// Every buffer is sized in the constructor (and again only when the reference or the corridor
 /// is replaced); step() does not allocate. step() never returns a plan with NaN: when a solve

@@ -30,12 +30,14 @@ std::vector<OcpQp> problemSet(int N) {
   return set;
 }
 
+/// Arg 1: 1 = the integrator-chain path (default settings), 0 = exploit_structure off.
 void BM_IpmCold(benchmark::State& state) {
   const int N = static_cast<int>(state.range(0));
   const std::vector<OcpQp> set = problemSet(N);
   IpmSolver solver(set[0].dims, IpmSettings::speed());
   IpmSettings cold = IpmSettings::speed();
   cold.warm_start = false;
+  cold.exploit_structure = state.range(1) != 0;
   solver.setSettings(cold);
   OcpQpSolution sol(set[0].dims);
   std::size_t i = 0;
@@ -50,7 +52,7 @@ void BM_IpmCold(benchmark::State& state) {
   state.counters["iterations"] = iterations / solves;
   state.counters["unsolved"] = failures / solves;
 }
-BENCHMARK(BM_IpmCold)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_IpmCold)->ArgsProduct({{10, 20, 40, 80, 160}, {1, 0}})->Unit(benchmark::kMicrosecond);
 
 /// A sequence of related QPs: the reference origin moves by 2 cm per cycle (linear cost of every
 /// stage changes), constraints stay; warm start from the previous solution (not shifted: the

@@ -39,6 +39,11 @@ class List {
  public:
   void reserve(std::size_t capacity) { data_.resize(capacity); }
   void clear() { size_ = 0; }
+  /// Sets the size (within the capacity); the entries are then written through data().
+  void resizeTo(std::size_t size) {
+    assert(size <= data_.size());
+    size_ = size;
+  }
   void push_back(const T& value) {
     assert(size_ < data_.size());
     data_[size_++] = value;
@@ -218,6 +223,11 @@ class IpmKernel final : public IpmKernelBase {
     rowHessR_.resize(stages);
     rowSoft_.resize(stages);
     stageOffset_.assign(stages + 1, 0);
+    int maxColumns = 0;
+    for (std::size_t k = 0; k < stages; ++k) {
+      maxColumns = std::max(maxColumns, dims_.nx[k] + dims_.nu[k]);
+    }
+    colCount_.assign(static_cast<std::size_t>(maxColumns) + 1, 0);
     std::size_t sides = 0;
     for (std::size_t k = 0; k < stages; ++k) {
       const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
@@ -404,14 +414,17 @@ class IpmKernel final : public IpmKernelBase {
       }
       colNz_[k].clear();
       colSpan_[k].clear();
+      // Counting sort by column (stable: rows stay in order within a column).
+      int* count = colCount_.data();
+      std::fill(count, count + nx + nu + 1, 0);
+      for (const Nonzero& n : nz) ++count[n.col + 1];
+      for (int col = 0; col < nx + nu; ++col) count[col + 1] += count[col];
       for (int col = 0; col < nx + nu; ++col) {
-        const int begin = static_cast<int>(colNz_[k].size());
-        for (const Nonzero& n : nz) {
-          if (n.col == col) colNz_[k].push_back(n);
-        }
-        const int end = static_cast<int>(colNz_[k].size());
-        if (end > begin) colSpan_[k].push_back({col, begin, end});
+        if (count[col + 1] > count[col]) colSpan_[k].push_back({col, count[col], count[col + 1]});
       }
+      colNz_[k].resizeTo(nz.size());
+      Nonzero* sorted = colNz_[k].data();
+      for (const Nonzero& n : nz) sorted[count[n.col]++] = n;
       // Products a_j a_l of each row's nonzeros, by target (P, S~ or R~) and column-major
       // position: the barrier Hessian d_row a a' is then one multiply-add per entry.
       rowHessP_[k].clear();
@@ -859,9 +872,22 @@ class IpmKernel final : public IpmKernelBase {
   bool factorise() {
     const int h = mh_, ms = m_ - mh_;
     // Barrier weights: hard d = lam / t; soft zeta = Z + nu / s, d = 1 / (1 / zeta + t / lam).
-    invLam_.head(m_) = lam_.head(m_).cwiseInverse();
-    d_.head(h) = lam_.head(h).cwiseQuotient(t_.head(h));
-    invS_.segment(h, ms) = s_.segment(h, ms).cwiseInverse();
+    // One division per pair (divisions bound this loop): hard 1 / (lam t) gives 1 / lam and
+    // d = lam^2 / (lam t); soft 1 / (lam s) gives 1 / lam and 1 / s.
+    {
+      auto lam = lam_.head(h).array();
+      auto t = t_.head(h).array();
+      auto r = rhot_.head(h).array();  // scratch, overwritten by solveNewton
+      r = (lam * t).inverse();
+      invLam_.head(h).array() = t * r;
+      d_.head(h).array() = lam * lam * r;
+      auto lams = lam_.segment(h, ms).array();
+      auto ss = s_.segment(h, ms).array();
+      auto rs = rhot_.segment(h, ms).array();
+      rs = (lams * ss).inverse();
+      invLam_.segment(h, ms).array() = ss * rs;
+      invS_.segment(h, ms).array() = lams * rs;
+    }
     invZeta_.segment(h, ms) =
         (Z_.segment(h, ms) + nu_.segment(h, ms).cwiseProduct(invS_.segment(h, ms))).cwiseInverse();
     d_.segment(h, ms) =
@@ -1178,6 +1204,7 @@ class IpmKernel final : public IpmKernelBase {
   /// ordered by column in colNz_ with their spans (index = column of [x; u]).
   std::vector<List<Span>> rowSpan_, colSpan_;
   std::vector<List<Nonzero>> colNz_;
+  std::vector<int> colCount_;  ///< counting-sort scratch, max(nx + nu) + 1
   /// Chain path (detected per solve): internal state order, A and B as Chain coefficients.
   bool structured_ = false;
   std::vector<Chain> chain_;

@@ -46,7 +46,6 @@ sim::FanDisturbance crossingFan() {
 // A sideways hit on the leg after the crossing, at t = 11 s: `force` N for 0.1 s.
 sim::ImpulseDisturbance sideHit(double force) {
   sim::ImpulseDisturbance hit;
-  hit.force = Eigen::Vector3d(0.0, 0.0, 0.0);
   hit.start_time = 11.0;
   hit.duration = 0.1;
   const Eigen::Vector3d tangent = lapVelocity(11.0).normalized();

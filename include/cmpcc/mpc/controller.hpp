@@ -131,8 +131,10 @@ class CmpccController {
   void initialize(double time, const StateEstimate& estimate);
   /// The initial state of this step: the estimate, the previous plan's accelerations and
   /// re-timing rates, and t projected near the plan's t.
-  MpcState currentState(double time, const StateEstimate& estimate);
-  void linearize(double time, double reference_time);
+  /// `predicted` is the current plan's state at the step's time.
+  MpcState currentState(const MpcState& predicted, const StateEstimate& estimate);
+  /// `predicted_t`: the current plan's t at the step's time; `reference_time`: this step's t0.
+  void linearize(double time, double predicted_t, double reference_time);
   void buildTubes();
   /// Builds and solves the QP from `initial`; true when the solution is usable.
   bool solve(double time, const MpcState& initial, bool warm);

@@ -144,8 +144,7 @@ void CmpccController::initialize(double time, const StateEstimate& estimate) {
   have_solution_ = false;
 }
 
-MpcState CmpccController::currentState(double time, const StateEstimate& estimate) {
-  const MpcState predicted = plan_.stateAt(time);
+MpcState CmpccController::currentState(const MpcState& predicted, const StateEstimate& estimate) {
   const Trajectory& reference = projector_.trajectory();
   const double predicted_t = predicted(kAxisT);
   const Projection projection = projector_.project(estimate.position, predicted_t);
@@ -165,11 +164,10 @@ MpcState CmpccController::currentState(double time, const StateEstimate& estimat
   return initial;
 }
 
-void CmpccController::linearize(double time, double reference_time) {
+void CmpccController::linearize(double time, double predicted_t, double reference_time) {
   const Trajectory& reference = projector_.trajectory();
   // theta_k is the previous plan's t at this step's stage k (its stage k + 1 when steps come
   // every dt), moved with the projection so the linearisation follows the measured t.
-  const double predicted_t = plan_.stateAt(time)(kAxisT);
   for (int k = 0; k <= settings_.mpc.horizon; ++k) {
     StageLinearization& stage = stages_[static_cast<std::size_t>(k)];
     stage.theta =
@@ -274,14 +272,18 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
   if (!estimate_valid) {
     report_.failure = FailureReason::invalid_estimate;
   } else {
-    if (initialized_ && plan_observable_) {
-      report_.disturbance_updated = observer_.update(estimate.velocity, plan_.sample(time).velocity,
-                                                     time - plan_.startTime());
-    }
+    const bool observable = initialized_ && plan_observable_;
     if (!initialized_) initialize(time, estimate);
-    const MpcState initial = currentState(time, estimate);
+    const MpcState predicted = plan_.stateAt(time);
+    if (observable) {
+      const Eigen::Vector3d predicted_velocity(predicted(kAxisX + 1), predicted(kAxisY + 1),
+                                               predicted(kAxisZ + 1));
+      report_.disturbance_updated =
+          observer_.update(estimate.velocity, predicted_velocity, time - plan_.startTime());
+    }
+    const MpcState initial = currentState(predicted, estimate);
     report_.reference_time = initial(kAxisT);
-    linearize(time, initial(kAxisT));
+    linearize(time, predicted(kAxisT), initial(kAxisT));
     buildTubes();
     solved = solve(time, initial, true);
   }
@@ -300,9 +302,10 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
       ++statistics_.resets;
       const FailureReason first_failure = report_.failure;
       initialize(time, estimate);
-      const MpcState initial = currentState(time, estimate);
+      const MpcState predicted = plan_.stateAt(time);
+      const MpcState initial = currentState(predicted, estimate);
       report_.reference_time = initial(kAxisT);
-      linearize(time, initial(kAxisT));
+      linearize(time, predicted(kAxisT), initial(kAxisT));
       buildTubes();
       if (solve(time, initial, false)) {
         plan_observable_ = true;

@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "cmpcc/scenario/builtin_scenarios.hpp"
+#include "cmpcc/scenario/scenario_flight.hpp"
 #include "cmpcc/sim/flight_run.hpp"
 
 namespace {
@@ -12,11 +13,8 @@ using cmpcc::sim::ControllerKind;
 
 void flyMinute(benchmark::State& state, ControllerKind kind) {
   const cmpcc::scenario::Scenario scenario = cmpcc::scenario::builtinScenario("figure-eight");
-  cmpcc::sim::FlightSettings settings;
-  settings.controller = kind;
+  cmpcc::sim::FlightSettings settings = cmpcc::scenario::flightSettings(scenario, kind);
   settings.duration = 60.0;
-  settings.simulator.disturbances = scenario.disturbances;
-  settings.cmpcc.mpc.jerk_limit.setConstant(scenario.jerk_limit);
   double simulated = 0.0;
   for (auto _ : state) {
     const cmpcc::sim::FlightLog log =

@@ -23,6 +23,7 @@
 #include "cmpcc/run/run_output.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "cmpcc/scenario/scenario_file.hpp"
+#include "cmpcc/scenario/scenario_flight.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
 #include "cmpcc/sim/flight_run.hpp"
 #include "commands.hpp"
@@ -197,15 +198,14 @@ int fly(const FlyOptions& options) {
   scenario::Scenario scenario = loadInputs(options);
   applyDisturbanceOptions(options, scenario.disturbances);
 
-  sim::FlightSettings settings;
-  settings.laps = options.laps > 0.0 ? options.laps : scenario.laps;
+  sim::FlightSettings settings = scenario::flightSettings(scenario);
+  if (options.laps > 0.0) settings.laps = options.laps;
   settings.duration = options.duration;
   settings.apply_solve_latency = options.solve_latency;
   if (options.rho >= 0.0) settings.cmpcc.mpc.progress_weight = options.rho;
   if (options.horizon > 0) settings.cmpcc.mpc.horizon = options.horizon;
   if (options.progress_rate_max > 0.0)
     settings.cmpcc.mpc.progress_rate_max = options.progress_rate_max;
-  if (scenario.jerk_limit > 0.0) settings.cmpcc.mpc.jerk_limit.setConstant(scenario.jerk_limit);
   if (options.jerk_limit > 0.0) settings.cmpcc.mpc.jerk_limit.setConstant(options.jerk_limit);
   if (options.observer_gain > 0.0) settings.cmpcc.disturbance_observer.gain = options.observer_gain;
   if (options.no_observer) settings.cmpcc.disturbance_observer.enabled = false;
@@ -213,7 +213,6 @@ int fly(const FlyOptions& options) {
     settings.cmpcc.mpc.tube_slack_weight = options.tube_slack_weight;
   if (options.hard_tube) settings.cmpcc.mpc.soft_tube = false;
   if (options.no_tube) settings.cmpcc.mpc.tube_constraints = false;
-  settings.simulator.disturbances = scenario.disturbances;
   settings.validate();
 
   std::vector<sim::ControllerKind> kinds;

@@ -8,20 +8,12 @@
 #include <cmath>
 
 #include "cmpcc/scenario/builtin_scenarios.hpp"
+#include "cmpcc/scenario/scenario_flight.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
 #include "cmpcc/sim/flight_run.hpp"
 
 namespace cmpcc::sim {
 namespace {
-
-FlightSettings settingsFor(const scenario::Scenario& scenario, ControllerKind kind) {
-  FlightSettings settings;
-  settings.controller = kind;
-  settings.laps = scenario.laps;
-  settings.simulator.disturbances = scenario.disturbances;
-  if (scenario.jerk_limit > 0.0) settings.cmpcc.mpc.jerk_limit.setConstant(scenario.jerk_limit);
-  return settings;
-}
 
 FlightLog fly(const scenario::Scenario& scenario, const FlightSettings& settings) {
   return runFlight(scenario.reference, scenario.corridor, settings);
@@ -37,8 +29,8 @@ double maxError(const FlightLog& log, double from, double to) {
 
 TEST(DisturbanceRejection, FanPushesTheBaselineOutOfTheCorridorButNotCmpcc) {
   const scenario::Scenario fan = scenario::builtinScenario("figure-eight-fan");
-  const FlightLog cmpcc = fly(fan, settingsFor(fan, ControllerKind::cmpcc));
-  const FlightLog tracking = fly(fan, settingsFor(fan, ControllerKind::tracking));
+  const FlightLog cmpcc = fly(fan, scenario::flightSettings(fan, ControllerKind::cmpcc));
+  const FlightLog tracking = fly(fan, scenario::flightSettings(fan, ControllerKind::tracking));
   const FlightMetrics with = computeMetrics(cmpcc);
   const FlightMetrics baseline = computeMetrics(tracking);
   // The fan blows 16 m/s across the first leg: about 10 N of drag, 1 g sideways. The baseline's
@@ -75,7 +67,7 @@ TEST(DisturbanceRejection, WithoutTheObserverTheFanPushesCmpccOutToo) {
   // The paper's controller (no disturbance estimate, re-based on the measured state every step)
   // has no integral action: the documented reason for the observer (docs/decisions.md).
   const scenario::Scenario fan = scenario::builtinScenario("figure-eight-fan");
-  FlightSettings settings = settingsFor(fan, ControllerKind::cmpcc);
+  FlightSettings settings = scenario::flightSettings(fan, ControllerKind::cmpcc);
   settings.cmpcc.disturbance_observer.enabled = false;
   const FlightMetrics metrics = computeMetrics(fly(fan, settings));
   EXPECT_GE(metrics.corridor_exits, 1);
@@ -86,7 +78,7 @@ TEST(DisturbanceRejection, AfterAHitCmpccStaysInsideRejoinsAndLags) {
   ASSERT_EQ(hit.disturbances.impulses.size(), 1u);
   const ImpulseDisturbance& impulse = hit.disturbances.impulses.front();
   const double hit_time = impulse.start_time;
-  const FlightLog log = fly(hit, settingsFor(hit, ControllerKind::cmpcc));
+  const FlightLog log = fly(hit, scenario::flightSettings(hit, ControllerKind::cmpcc));
   const FlightMetrics metrics = computeMetrics(log);
 
   // 3 N s sideways: thrown at least half a metre off the reference...
@@ -129,7 +121,7 @@ TEST(DisturbanceRejection, ThrownOutOfANarrowCorridorCmpccComesBackAndSettles) {
   const scenario::Scenario hit = scenario::builtinScenario("figure-eight-hit");
   calm.disturbances = hit.disturbances;
   const double hit_time = hit.disturbances.impulses.front().start_time;
-  const FlightLog log = fly(calm, settingsFor(calm, ControllerKind::cmpcc));
+  const FlightLog log = fly(calm, scenario::flightSettings(calm, ControllerKind::cmpcc));
   const FlightMetrics metrics = computeMetrics(log);
   EXPECT_TRUE(metrics.reached_end);
   EXPECT_EQ(metrics.corridor_exits, 1);
@@ -150,7 +142,7 @@ TEST(DisturbanceRejection, NoisyDelayedOdometryDoesNotUnsettleTheEstimate) {
   // (g / T) s sqrt(2 / (2 - g)) = 0.58 m/s^2 for s = 5 cm/s: the norm of three such has the mean
   // 1.6 x 0.58 = 0.92 and exceeds 4.5 x 0.58 = 2.6 with probability ~1e-4 per step.
   const scenario::Scenario calm = scenario::builtinScenario("figure-eight-calm");
-  FlightSettings settings = settingsFor(calm, ControllerKind::cmpcc);
+  FlightSettings settings = scenario::flightSettings(calm, ControllerKind::cmpcc);
   settings.simulator.odometry.position_noise_std = 0.01;
   settings.simulator.odometry.velocity_noise_std = 0.05;
   settings.simulator.odometry.delay = 0.01;
@@ -175,9 +167,9 @@ TEST(DisturbanceRejection, DefaultScenarioBaselineExitsCmpccDoesNot) {
   const scenario::Scenario scenario =
       scenario::builtinScenario(scenario::builtinScenarioNames()[0]);
   const FlightMetrics with =
-      computeMetrics(fly(scenario, settingsFor(scenario, ControllerKind::cmpcc)));
+      computeMetrics(fly(scenario, scenario::flightSettings(scenario, ControllerKind::cmpcc)));
   const FlightMetrics baseline =
-      computeMetrics(fly(scenario, settingsFor(scenario, ControllerKind::tracking)));
+      computeMetrics(fly(scenario, scenario::flightSettings(scenario, ControllerKind::tracking)));
   EXPECT_GE(baseline.corridor_exits, 1);
   EXPECT_EQ(with.corridor_exits, 0);
   EXPECT_TRUE(with.completed);

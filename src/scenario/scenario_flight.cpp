@@ -1,0 +1,14 @@
+#include "cmpcc/scenario/scenario_flight.hpp"
+
+namespace cmpcc::scenario {
+
+sim::FlightSettings flightSettings(const Scenario& scenario, sim::ControllerKind controller) {
+  sim::FlightSettings settings;
+  settings.controller = controller;
+  settings.laps = scenario.laps;
+  settings.simulator.disturbances = scenario.disturbances;
+  if (scenario.jerk_limit > 0.0) settings.cmpcc.mpc.jerk_limit.setConstant(scenario.jerk_limit);
+  return settings;
+}
+
+}  // namespace cmpcc::scenario

@@ -1,0 +1,50 @@
+#pragma once
+/// @file
+/// The global planner as one call: world + taught path -> corridor + minimum-jerk reference
+/// (the paper's Teach-Repeat-Replan front end). Math only, no I/O.
+
+#include <string>
+
+#include "cmpcc/geometry/corridor.hpp"
+#include "cmpcc/planning/world.hpp"
+#include "cmpcc/trajectory/trajectory.hpp"
+
+namespace cmpcc::planning {
+
+enum class CorridorKind {
+  box,        ///< axis-aligned boxes grown face by face around path segments (the authors')
+  polyhedron  ///< general convex polyhedra: separating half-spaces around a seed segment
+};
+
+struct PlannerSettings {
+  /// Obstacles are inflated by this radius (m): the vehicle's size plus a margin.
+  double vehicle_radius = 0.2;
+  CorridorKind corridor_kind = CorridorKind::box;
+  /// Largest half size a grown polyhedron may reach around its seed (m).
+  double max_half_size = 3.0;
+  /// Consecutive polyhedra overlap by a ball of at least this radius (m).
+  double min_overlap = 0.1;
+  /// Limits of the reference (per axis, m/s and m/s^2).
+  double max_speed = 4.0;
+  double max_acceleration = 5.0;
+  /// Discretisation step of the reference optimisation (s).
+  double dt = 0.02;
+  /// Optimise a separate time profile along the path (piecewise-constant d2s/dt2), as the
+  /// authors' planner does; false keeps the optimiser's own timing.
+  bool separate_time_profile = false;
+
+  /// Throws std::invalid_argument naming the first bad field and its value.
+  void validate() const;
+};
+
+struct PlannedTrack {
+  Corridor corridor;
+  Trajectory reference;
+};
+
+/// Throws std::invalid_argument (or a planner-specific exception derived from it) with a message
+/// saying what failed: a waypoint inside an obstacle, a segment the corridor cannot cover, an
+/// infeasible reference.
+PlannedTrack planTrack(const World& world, const TaughtPath& path, const PlannerSettings& settings);
+
+}  // namespace cmpcc::planning

@@ -47,6 +47,7 @@ struct FlyOptions {
   double observer_gain = -1.0;
   double tube_slack_weight = -1.0;
   bool no_observer = false;
+  bool no_lag_compensation = false;
   bool hard_tube = false;
   bool no_tube = false;
   bool solve_latency = false;
@@ -209,6 +210,7 @@ int fly(const FlyOptions& options) {
   if (options.jerk_limit > 0.0) settings.cmpcc.mpc.jerk_limit.setConstant(options.jerk_limit);
   if (options.observer_gain > 0.0) settings.cmpcc.disturbance_observer.gain = options.observer_gain;
   if (options.no_observer) settings.cmpcc.disturbance_observer.enabled = false;
+  if (options.no_lag_compensation) settings.cmpcc.acceleration_lag.setZero();
   if (options.tube_slack_weight > 0.0)
     settings.cmpcc.mpc.tube_slack_weight = options.tube_slack_weight;
   if (options.hard_tube) settings.cmpcc.mpc.soft_tube = false;
@@ -302,6 +304,9 @@ void addFlyCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1e-6, 1.0));
   command->add_flag("--no-observer", options->no_observer,
                     "no disturbance estimate: feed-forward the planned acceleration (the paper)");
+  command->add_flag("--no-lag-compensation", options->no_lag_compensation,
+                    "command the planned acceleration without leading it by the vehicle's "
+                    "inner-loop lag (the paper)");
   command
       ->add_option("--tube-slack-weight", options->tube_slack_weight,
                    "penalty per metre of tube violation per stage (default 100)")

@@ -1,5 +1,7 @@
 #include "cmpcc/scenario/scenario_flight.hpp"
 
+#include "cmpcc/sim/acceleration_lag.hpp"
+
 namespace cmpcc::scenario {
 
 sim::FlightSettings flightSettings(const Scenario& scenario, sim::ControllerKind controller) {
@@ -7,6 +9,7 @@ sim::FlightSettings flightSettings(const Scenario& scenario, sim::ControllerKind
   settings.controller = controller;
   settings.laps = scenario.laps;
   settings.simulator.disturbances = scenario.disturbances;
+  settings.cmpcc.acceleration_lag = sim::accelerationLag(settings.simulator);
   if (scenario.jerk_limit > 0.0) settings.cmpcc.mpc.jerk_limit.setConstant(scenario.jerk_limit);
   return settings;
 }

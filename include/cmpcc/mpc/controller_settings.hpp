@@ -19,6 +19,12 @@ struct ControllerSettings {
   /// External-acceleration estimate compensated in the feed-forward (on by default; off is the
   /// paper's controller, see docs/decisions.md).
   DisturbanceObserverSettings disturbance_observer;
+  /// Lag (s, per axis x, y, z) from the commanded acceleration to the vehicle's, as a first-order
+  /// delay of the flight controller's inner loops (attitude for x and y, thrust for z). The
+  /// command's feed-forward leads the plan by it, a_ff = a + lag * j - d, so the vehicle's
+  /// acceleration follows the planned one (docs/decisions.md, "Inner-loop lag"). 0 (default) is
+  /// the paper's command; `sim::accelerationLag` derives it for the simulated vehicle. [0, 0.5].
+  Eigen::Vector3d acceleration_lag = Eigen::Vector3d::Zero();
   /// After this many failed solves in a row the controller resets and re-initialises
   /// (the authors' release: more than 3). >= 1.
   int max_consecutive_failures = 3;

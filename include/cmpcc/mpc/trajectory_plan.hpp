@@ -22,8 +22,9 @@ struct PlanSample {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
   Eigen::Vector3d jerk = Eigen::Vector3d::Zero();
-  /// The acceleration to command: the planned acceleration minus the estimated external
-  /// acceleration of the plan (see DisturbanceObserver). Equal to `acceleration` without one.
+  /// The acceleration to command: the planned acceleration, led by the inner-loop lag times the
+  /// planned jerk, minus the estimated external acceleration of the plan (see
+  /// DisturbanceObserver). Equal to `acceleration` without either.
   Eigen::Vector3d feedforward_acceleration = Eigen::Vector3d::Zero();
   /// Re-timing t, its rate vt and acceleration at (reference time, unwrapped).
   double reference_time = 0.0;
@@ -49,6 +50,11 @@ class TrajectoryPlan {
     disturbance_ = acceleration;
   }
 
+  /// Per-axis lag (s) of the vehicle's acceleration behind the command; the feed-forward of
+  /// every sample leads the plan by it (ControllerSettings::acceleration_lag).
+  const Eigen::Vector3d& accelerationLag() const { return acceleration_lag_; }
+  void setAccelerationLag(const Eigen::Vector3d& lag) { acceleration_lag_ = lag; }
+
   /// Stage k = 0..N (state 0 is the initial state of the solve).
   MpcState& state(int k) { return states_[k]; }
   const MpcState& state(int k) const { return states_[k]; }
@@ -69,6 +75,7 @@ class TrajectoryPlan {
   double start_time_ = 0.0;
   double dt_ = 0.05;
   Eigen::Vector3d disturbance_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration_lag_ = Eigen::Vector3d::Zero();
   std::vector<MpcState> states_;
   std::vector<MpcInput> inputs_;
 };

@@ -91,6 +91,8 @@ CmpccController::CmpccController(const Trajectory& reference, const Corridor& co
       plan_(settings.mpc.horizon, settings.mpc.dt),
       candidate_(settings.mpc.horizon, settings.mpc.dt) {
   settings_.tube.wrapWindow = reference.isClosed();
+  plan_.setAccelerationLag(settings_.acceleration_lag);
+  candidate_.setAccelerationLag(settings_.acceleration_lag);
 }
 
 void CmpccController::reset() {

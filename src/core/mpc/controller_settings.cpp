@@ -11,6 +11,13 @@ void ControllerSettings::validate() const {
   projection.validate();
   tube.validate();
   disturbance_observer.validate();
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!(acceleration_lag(axis) >= 0.0 && acceleration_lag(axis) <= 0.5)) {
+      throw std::invalid_argument("ControllerSettings.acceleration_lag[" + std::to_string(axis) +
+                                  "] = " + std::to_string(acceleration_lag(axis)) +
+                                  ": must be in [0, 0.5] s");
+    }
+  }
   if (max_consecutive_failures < 1) {
     throw std::invalid_argument("ControllerSettings.max_consecutive_failures = " +
                                 std::to_string(max_consecutive_failures) + ": must be >= 1");

@@ -49,7 +49,8 @@ PlanSample TrajectoryPlan::sample(double time) const {
     sample.acceleration(axis) = state(3 * axis + 2);
     sample.jerk(axis) = (elapsed >= 0.0 && stage < horizon()) ? inputs_[stage](axis) : 0.0;
   }
-  sample.feedforward_acceleration = sample.acceleration - disturbance_;
+  sample.feedforward_acceleration =
+      sample.acceleration + acceleration_lag_.cwiseProduct(sample.jerk) - disturbance_;
   sample.reference_time = state(kAxisT);
   sample.progress_rate = state(kAxisT + 1);
   sample.progress_acceleration = state(kAxisT + 2);

@@ -48,6 +48,8 @@ struct FlyOptions {
   double tube_slack_weight = -1.0;
   bool no_observer = false;
   bool no_lag_compensation = false;
+  double progress_rate_weight = -1.0;
+  double tube_margin = -1.0;
   bool hard_tube = false;
   bool no_tube = false;
   bool solve_latency = false;
@@ -211,6 +213,9 @@ int fly(const FlyOptions& options) {
   if (options.observer_gain > 0.0) settings.cmpcc.disturbance_observer.gain = options.observer_gain;
   if (options.no_observer) settings.cmpcc.disturbance_observer.enabled = false;
   if (options.no_lag_compensation) settings.cmpcc.acceleration_lag.setZero();
+  if (options.progress_rate_weight >= 0.0)
+    settings.cmpcc.mpc.progress_rate_weight = options.progress_rate_weight;
+  if (options.tube_margin >= 0.0) settings.cmpcc.mpc.tube_margin = options.tube_margin;
   if (options.tube_slack_weight > 0.0)
     settings.cmpcc.mpc.tube_slack_weight = options.tube_slack_weight;
   if (options.hard_tube) settings.cmpcc.mpc.soft_tube = false;
@@ -304,6 +309,15 @@ void addFlyCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1e-6, 1.0));
   command->add_flag("--no-observer", options->no_observer,
                     "no disturbance estimate: feed-forward the planned acceleration (the paper)");
+  command
+      ->add_option("--progress-rate-weight", options->progress_rate_weight,
+                   "weight of (vt - 1)^2 per stage: keep the reference's clock (default 0.1; 0: "
+                   "the paper's linear progress term alone)")
+      ->check(CLI::NonNegativeNumber);
+  command
+      ->add_option("--tube-margin", options->tube_margin,
+                   "safety margin the plan keeps inside the corridor (m, default 0.05)")
+      ->check(CLI::Range(0.0, 1.0));
   command->add_flag("--no-lag-compensation", options->no_lag_compensation,
                     "command the planned acceleration without leading it by the vehicle's "
                     "inner-loop lag (the paper)");

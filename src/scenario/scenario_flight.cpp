@@ -10,7 +10,8 @@ sim::FlightSettings flightSettings(const Scenario& scenario, sim::ControllerKind
   settings.laps = scenario.laps;
   settings.simulator.disturbances = scenario.disturbances;
   settings.cmpcc.acceleration_lag = sim::accelerationLag(settings.simulator);
-  if (scenario.jerk_limit > 0.0) settings.cmpcc.mpc.jerk_limit.setConstant(scenario.jerk_limit);
+  settings.cmpcc.mpc.jerk_limit.setConstant(scenario.jerk_limit > 0.0 ? scenario.jerk_limit
+                                                                      : kSimulatedVehicleJerkLimit);
   return settings;
 }
 

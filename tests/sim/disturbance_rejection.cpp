@@ -90,8 +90,11 @@ TEST(DisturbanceRejection, AfterAHitCmpccStaysInsideRejoinsAndLags) {
   EXPECT_LT(maxError(log, hit_time + 2.0, hit_time + 6.0), 0.1);
   EXPECT_EQ(metrics.fallbacks, 0);
 
-  // The re-timing: before the hit t runs with the clock; afterwards it lags behind it (the
-  // paper's time profile): progress slowed while the drone was off the path.
+  // The re-timing: before the hit t runs with the clock; while the drone is off the path progress
+  // slows (the paper's time profile: vt dips, measured 0.926), and the progress-rate term
+  // w (vt - 1)^2 (docs/decisions.md, "Progress") brings the clock back once it has rejoined:
+  // measured lag 0.0007 s three seconds after the hit (it was 0.1-0.2 s with the linear term
+  // alone, which never recovers lost time).
   const auto lagAt = [&](double time) {
     for (const FlightTick& tick : log.ticks) {
       if (tick.time >= time)
@@ -102,14 +105,14 @@ TEST(DisturbanceRejection, AfterAHitCmpccStaysInsideRejoinsAndLags) {
   const double lag_before = lagAt(hit_time - 0.1);
   const double lag_after = lagAt(hit_time + 3.0);
   EXPECT_LT(std::abs(lag_before), 0.05);
-  EXPECT_GT(lag_after, lag_before + 0.1);
+  EXPECT_LT(std::abs(lag_after), 0.05);
   double slowest = 1.0;
   for (const FlightTick& tick : log.ticks) {
     if (tick.time > hit_time && tick.time < hit_time + 2.0) {
       slowest = std::min(slowest, tick.progress_rate);
     }
   }
-  EXPECT_LT(slowest, 0.9);
+  EXPECT_LT(slowest, 0.95);
 }
 
 TEST(DisturbanceRejection, ThrownOutOfANarrowCorridorCmpccComesBackAndSettles) {

@@ -8,9 +8,11 @@
 /// docs/decisions.md). Stage k = 1..N carries
 ///   - the linearised contouring cost |pos_k - g_k tau_k - c_k|^2 - rho vt_k, with
 ///     g_k = p'(theta_k) and c_k = p(theta_k) - g_k (theta_k - t0), in the solver's 1/2 z'Hz form;
-///   - box bounds on v, a (x, y, z) and tau, vt, at; at k = N the velocity bound is tightened to
-///     |p'_mu(theta_N)| (the terminal velocity constraint);
-///   - the polygon tube C_k pos_k <= b_k, softened by L1 slacks unless the tube is hard.
+///   - the progress-rate term w (vt_k - 1)^2;
+///   - box bounds on v, a (x, y, z) and vt, at (tau only with MpcSettings::bound_time);
+///   - the polygon tube C_k pos_k <= b_k - margin, softened by L1 slacks unless the tube is hard;
+///   - at k = N, three rows |v_mu,N| <= |p'_mu(theta_N)| (the terminal velocity constraint) with
+///     L1 slacks, after the tube rows.
 /// Stage k = 0..N-1 carries the jerk regularisation and jerk bounds.
 
 #include <Eigen/Core>
@@ -20,6 +22,7 @@
 #include "cmpcc/mpc/mpc_settings.hpp"
 #include "cmpcc/mpc/trajectory_plan.hpp"
 #include "cmpcc/qp/ocp_qp.hpp"
+#include "cmpcc/qp/ocp_qp_solution.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
 namespace cmpcc {
@@ -55,6 +58,10 @@ class ContouringProblem {
                    const std::vector<Eigen::VectorXd>& inputs, TrajectoryPlan& plan) const;
 
   double initialReferenceTime() const { return t0_; }
+
+  /// Largest slack of the tube rows in `solution` (m): how far outside its tube the plan goes.
+  /// The terminal velocity rows' slacks are not counted.
+  double maxTubeSlack(const OcpQpSolution& solution) const;
 
   /// Box-bounded state components: v, a of x, y, z, then tau, vt, at.
   static constexpr int kBoundedStates = 9;

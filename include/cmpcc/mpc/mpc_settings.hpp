@@ -14,6 +14,10 @@ struct MpcSettings {
   int horizon = 20;
   /// rho: weight of progress -rho * vt per stage (the authors' qVTheta). Larger = faster, looser.
   double progress_weight = 0.005;
+  /// Weight of (vt - 1)^2 per stage: the re-timing keeps the reference's clock unless the
+  /// contouring error outweighs it (not in the paper; docs/decisions.md, "Progress"). 0 = the
+  /// paper's linear term alone.
+  double progress_rate_weight = 0.1;
   /// Weight of each squared jerk (x, y, z, t) per stage: keeps the QP strictly convex in u.
   double jerk_weight = 1e-4;
 
@@ -28,8 +32,11 @@ struct MpcSettings {
   double progress_acceleration_limit = 20.0;
   double progress_jerk_limit = 15.0;
   /// Lower bound of t relative to the reference start (s); for an open reference t is also bounded
-  /// above by its end. A closed reference wraps, so t has no upper bound there.
+  /// above by its end. A closed reference wraps, so t has no upper bound there. Only used with
+  /// `bound_time`: by default t is free and an open reference holds its end points beyond its
+  /// ends (a hard bound on t can make the QP infeasible at the end of a track).
   double time_lower_margin = -0.1;
+  bool bound_time = false;
 
   /// Polygon tube constraints on/off (the authors' corridorConstrains).
   bool tube_constraints = true;
@@ -39,9 +46,15 @@ struct MpcSettings {
   /// Linear penalty per metre of tube violation per stage. Must exceed the largest tube multiplier
   /// of the hard problem for the penalty to be exact; see docs/decisions.md for the choice.
   double tube_slack_weight = 100.0;
-  /// Terminal velocity bound |v_mu,N| <= |p'_mu(theta_N)| (+ margin, m/s).
+  /// Safety margin (m): the tube keeps the plan this far inside the corridor's slice; where the
+  /// slice is narrower than twice the margin the plan takes its middle. Default 0.05 m: a few
+  /// times the vehicle's undisturbed tracking error at 4 m/s (docs/decisions.md, "Tube margin").
+  double tube_margin = 0.05;
+  /// Terminal velocity bound |v_mu,N| <= |p'_mu(theta_N)| (+ margin, m/s), as rows with L1
+  /// slacks of `terminal_velocity_slack_weight` per m/s (exact: met whenever it can be).
   bool terminal_velocity_constraint = true;
   double terminal_velocity_margin = 0.0;
+  double terminal_velocity_slack_weight = 100.0;
 
   /// Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;

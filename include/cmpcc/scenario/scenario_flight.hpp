@@ -8,6 +8,11 @@
 
 namespace cmpcc::scenario {
 
+/// Jerk bound (m/s^3) of x, y, z for a scenario that states none (files given as --reference
+/// --corridor): what the simulated vehicle follows (docs/decisions.md); the authors' 8 stays
+/// available as `cmpcc fly --jerk-limit 8`.
+inline constexpr double kSimulatedVehicleJerkLimit = 30.0;
+
 sim::FlightSettings flightSettings(const Scenario& scenario,
                                    sim::ControllerKind controller = sim::ControllerKind::cmpcc);
 

@@ -15,15 +15,38 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr int kPositionIndex[3] = {kAxisX, kAxisY, kAxisZ};
 constexpr int kBoundedStateIndex[ContouringProblem::kBoundedStates] = {1, 2, 4, 5, 7, 8, 9, 10, 11};
 
+// Rows of stage k: the tube's (if any), then at k = N the three terminal velocity rows.
+int tubeRowsOf(const MpcSettings& settings, int tube_rows) {
+  return settings.tube_constraints ? tube_rows : 0;
+}
+
+int terminalRows(const MpcSettings& settings, int k) {
+  return k == settings.horizon && settings.terminal_velocity_constraint ? 3 : 0;
+}
+
 OcpQpDims makeDims(const MpcSettings& settings, int tube_rows) {
   OcpQpDims dims(settings.horizon, 12, 4);
   for (int k = 0; k < settings.horizon; ++k) dims.nbu[k] = 4;
+  const int rows = tubeRowsOf(settings, tube_rows);
   for (int k = 1; k <= settings.horizon; ++k) {
     dims.nbx[k] = ContouringProblem::kBoundedStates;
-    dims.ng[k] = settings.tube_constraints ? tube_rows : 0;
-    dims.ns[k] = settings.tube_constraints && settings.soft_tube ? tube_rows : 0;
+    dims.ng[k] = rows + terminalRows(settings, k);
+    dims.ns[k] = (settings.soft_tube ? rows : 0) + terminalRows(settings, k);
   }
   return dims;
+}
+
+// Largest margin (m) the slice can keep on every side: the requested one, or, where the slice is
+// narrower, the distance from its vertex centroid to its nearest edge (the centroid is inside a
+// convex polygon, so the shrunk polygon still holds it: the plan takes the middle).
+double effectiveMargin(const PolygonTube& tube, double margin) {
+  if (margin <= 0.0 || tube.vertexCount() == 0) return 0.0;
+  const Eigen::Vector3d centroid = tube.vertices.colwise().mean().transpose();
+  double room = margin;
+  for (int row = 0; row < tube.rowCount(); ++row) {
+    room = std::min(room, tube.b(row) - tube.C.row(row).dot(centroid));
+  }
+  return std::max(room, 0.0);
 }
 
 int validatedRows(const MpcSettings& settings, int tube_rows) {
@@ -74,11 +97,20 @@ ContouringProblem::ContouringProblem(const MpcSettings& settings, int tube_rows)
       qp_.lg[k].setConstant(-kInfinity);
       qp_.ug[k].setConstant(kInfinity);
     }
-    if (qp_.dims.ns[k] > 0) {
-      for (int row = 0; row < qp_.dims.ns[k]; ++row) qp_.idxs[k][row] = row;
-      qp_.zs[k].setConstant(settings_.tube_slack_weight);
-      qp_.Zs[k].setZero();
+    const int rows = tubeRowsOf(settings_, tube_rows_);
+    const int terminal = terminalRows(settings_, k);
+    const int soft_tube_rows = settings_.soft_tube ? rows : 0;
+    for (int row = 0; row < soft_tube_rows; ++row) {
+      qp_.idxs[k][row] = row;
+      qp_.zs[k](row) = settings_.tube_slack_weight;
     }
+    for (int i = 0; i < terminal; ++i) {
+      // Row rows + i bounds the velocity of axis i (set in update()).
+      qp_.C[k](rows + i, kPositionIndex[i] + 1) = 1.0;
+      qp_.idxs[k][soft_tube_rows + i] = rows + i;
+      qp_.zs[k](soft_tube_rows + i) = settings_.terminal_velocity_slack_weight;
+    }
+    if (qp_.dims.ns[k] > 0) qp_.Zs[k].setZero();
   }
 }
 
@@ -90,8 +122,10 @@ void ContouringProblem::update(const MpcState& initial,
   t0_ = initial(kAxisT);
   qp_.x0 = initial;
   qp_.x0(kAxisT) = 0.0;
-  const double relative_lower = std::isfinite(time_lower) ? time_lower - t0_ : -kInfinity;
-  const double relative_upper = std::isfinite(time_upper) ? time_upper - t0_ : kInfinity;
+  const bool bounded = settings_.bound_time;
+  const double relative_lower =
+      bounded && std::isfinite(time_lower) ? time_lower - t0_ : -kInfinity;
+  const double relative_upper = bounded && std::isfinite(time_upper) ? time_upper - t0_ : kInfinity;
 
   for (int k = 1; k <= horizon; ++k) {
     const StageLinearization& stage = stages[k];
@@ -111,26 +145,29 @@ void ContouringProblem::update(const MpcState& initial,
     }
     hessian(kAxisT, kAxisT) = 2.0 * g.squaredNorm();
     gradient(kAxisT) = 2.0 * g.dot(c);
-    gradient(kAxisT + 1) = -settings_.progress_weight;
+    // -rho vt + w (vt - 1)^2 = 1/2 (2 w) vt^2 - (rho + 2 w) vt + const.
+    const double rate_weight = settings_.progress_rate_weight;
+    hessian(kAxisT + 1, kAxisT + 1) = 2.0 * rate_weight;
+    gradient(kAxisT + 1) = -settings_.progress_weight - 2.0 * rate_weight;
 
     qp_.lbx[k](6) = relative_lower;
     qp_.ubx[k](6) = relative_upper;
-    if (k == horizon && settings_.terminal_velocity_constraint) {
-      for (int axis = 0; axis < 3; ++axis) {
-        const double limit = std::min(settings_.velocity_limit(axis),
-                                      std::abs(g(axis)) + settings_.terminal_velocity_margin);
-        qp_.lbx[k](2 * axis) = -limit;
-        qp_.ubx[k](2 * axis) = limit;
-      }
+    const int tube_rows = tubeRowsOf(settings_, tube_rows_);
+    for (int i = 0; i < terminalRows(settings_, k); ++i) {
+      const double limit = std::min(settings_.velocity_limit(i),
+                                    std::abs(g(i)) + settings_.terminal_velocity_margin);
+      qp_.lg[k](tube_rows + i) = -limit;
+      qp_.ug[k](tube_rows + i) = limit;
     }
 
-    if (qp_.dims.ng[k] == 0) continue;
+    if (tube_rows == 0) continue;
     const PolygonTube& tube = tubes[k];
     const int rows = tube.hasRows() ? std::min(tube.rowCount(), tube_rows_) : 0;
+    const double margin = rows > 0 ? effectiveMargin(tube, settings_.tube_margin) : 0.0;
     for (int row = 0; row < tube_rows_; ++row) {
       if (row < rows) {
         for (int i = 0; i < 3; ++i) qp_.C[k](row, kPositionIndex[i]) = tube.C(row, i);
-        qp_.ug[k](row) = tube.b(row);
+        qp_.ug[k](row) = tube.b(row) - margin;
       } else {
         for (int i = 0; i < 3; ++i) qp_.C[k](row, kPositionIndex[i]) = 0.0;
         qp_.ug[k](row) = kInfinity;
@@ -148,6 +185,17 @@ void ContouringProblem::extractPlan(const std::vector<Eigen::VectorXd>& states,
     plan.state(k)(kAxisT) += t0_;
   }
   for (int k = 0; k < horizon; ++k) plan.input(k) = inputs[k];
+}
+
+double ContouringProblem::maxTubeSlack(const OcpQpSolution& solution) const {
+  if (!settings_.tube_constraints || !settings_.soft_tube) return 0.0;
+  double worst = 0.0;
+  for (int k = 1; k <= settings_.horizon; ++k) {
+    for (int row = 0; row < tube_rows_; ++row) {
+      worst = std::max({worst, solution.sl[k](row), solution.su[k](row)});
+    }
+  }
+  return worst;
 }
 
 }  // namespace cmpcc

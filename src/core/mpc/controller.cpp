@@ -244,7 +244,7 @@ bool CmpccController::solve(double time, const MpcState& initial, bool warm) {
   problem_.extractPlan(solution_.x, solution_.u, candidate_);
   candidate_.setStartTime(time);
   std::swap(plan_, candidate_);
-  report_.max_tube_slack = solution_.maxSlack();
+  report_.max_tube_slack = problem_.maxTubeSlack(solution_);
   have_solution_ = true;
   return true;
 }

@@ -28,6 +28,12 @@ void MpcSettings::validate() const {
   require(horizon >= 5 && horizon <= 400, "horizon", horizon, "in [5, 400]");
   require(std::isfinite(progress_weight) && progress_weight >= 0.0, "progress_weight",
           progress_weight, "finite and >= 0");
+  require(std::isfinite(progress_rate_weight) && progress_rate_weight >= 0.0,
+          "progress_rate_weight", progress_rate_weight, "finite and >= 0");
+  require(std::isfinite(tube_margin) && tube_margin >= 0.0 && tube_margin <= 1.0, "tube_margin",
+          tube_margin, "in [0, 1] m");
+  require(std::isfinite(terminal_velocity_slack_weight) && terminal_velocity_slack_weight > 0.0,
+          "terminal_velocity_slack_weight", terminal_velocity_slack_weight, "finite and > 0");
   require(std::isfinite(jerk_weight) && jerk_weight > 0.0, "jerk_weight", jerk_weight,
           "finite and > 0");
   requirePositive(velocity_limit, "velocity_limit");

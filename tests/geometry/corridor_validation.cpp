@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "cmpcc/geometry/corridor_builder.hpp"
+#include "cmpcc/geometry/union_clearance.hpp"
 #include "geometry/test_shapes.hpp"
 #include "geometry/test_trajectories.hpp"
 
@@ -111,18 +112,35 @@ TEST_F(CircleCorridor, MinimumClearanceMatchesDenseSampling) {
   const Corridor corridor = cmpcc::corridorAroundPath(points(), shape_, true);
   const auto result = validateCorridor(corridor, lap_);
   double brute = std::numeric_limits<double>::infinity();
-  const double step = 1e-4;
+  double single = std::numeric_limits<double>::infinity();
+  const double step = 1e-3;
   for (double t = 0.0; t < kPeriod; t += step) {
+    brute = std::min(brute, cmpcc::unionClearance(corridor, lap_.position(t)).clearance);
     double best = -std::numeric_limits<double>::infinity();
     for (const auto& p : corridor.polyhedra())
       best = std::max(best, -p.signedDistance(lap_.position(t)));
-    brute = std::min(brute, best);
+    single = std::min(single, best);
   }
   // The reported value is attained at a real time, so it cannot be below the true minimum;
-  // dense sampling overestimates the true minimum by at most speed * step / 2 (~1.2e-4 m).
+  // dense sampling overestimates the true minimum by at most speed * step / 2 (~1.2e-3 m: the
+  // clearance is 1-Lipschitz in the position).
   const double speed = 3.0 * 2.0 * M_PI / kPeriod;
   EXPECT_LE(result.min_clearance, brute + 1e-12);
   EXPECT_GE(result.min_clearance, brute - speed * step / 2.0);
+  // The union's clearance is never below the best single box's.
+  EXPECT_GE(result.min_clearance, single - speed * step / 2.0);
+  EXPECT_TRUE(result.clearance_exact);
+  // The minima are sorted, times normalised into the lap.
+  ASSERT_FALSE(result.clearance_minima.empty());
+  EXPECT_EQ(result.clearance_minima.front().clearance, result.min_clearance);
+  for (std::size_t k = 0; k < result.clearance_minima.size(); ++k) {
+    EXPECT_GE(result.clearance_minima[k].time, 0.0);
+    EXPECT_LT(result.clearance_minima[k].time, kPeriod);
+    if (k > 0) {
+      EXPECT_LE(result.clearance_minima[k - 1].clearance, result.clearance_minima[k].clearance);
+    }
+  }
+  EXPECT_EQ(result.clearance_profile.size(), 800u);  // 8 s at 0.01 s, the seam once
 }
 
 TEST_F(CircleCorridor, MissingBoxAcrossTheSeamLeavesAWrappedGap) {
@@ -172,9 +190,71 @@ TEST_F(CircleCorridor, AnOpenLineOutsideEveryBoxIsOneGap) {
   EXPECT_TRUE(result.coverage[0].empty());
 }
 
+TEST(CorridorValidation, ALineAlongASharedFaceIsDeepInside) {
+  // Two boxes meeting face to face at x = 5; the line crosses the shared face at t = 5.
+  const Corridor corridor({box({-1, -1, -1}, {5, 1, 1}), box({5, -1, -1}, {11, 1, 1})});
+  const auto result = validateCorridor(corridor, straightLine());
+  EXPECT_TRUE(result.covered());
+  // The union is [-1, 11] x [-1, 1]^2: clearance 1 (the y and z faces) all along, where the
+  // best single box gives 0 at the shared face. Exact up to rounding.
+  EXPECT_NEAR(result.min_clearance, 1.0, 1e-12);
+  for (const auto& point : result.clearance_profile) EXPECT_NEAR(point.clearance, 1.0, 1e-12);
+  EXPECT_TRUE(result.below_margin.empty());
+}
+
+// The wide box [-1, 4] x [-1, 1]^2 hands over to a box whose floor is 3 cm under the line.
+Corridor narrowing() {
+  return Corridor({box({-1, -1, -1}, {4, 1, 1}), box({3, -1, -0.03}, {11, 1, 1})});
+}
+
+TEST(CorridorValidation, StretchCloserThanTheMarginStartsAtTheNotch) {
+  CorridorValidationSettings settings;
+  settings.clearance_margin = 0.05;
+  const auto result = validateCorridor(narrowing(), straightLine(), settings);
+  EXPECT_TRUE(result.covered());
+  // Before x = 4 the nearest boundary is the notch's edge (x = 4, z = -0.03):
+  // sqrt((4 - t)^2 + 0.03^2), below 0.05 for t > 4 - 0.04; from x = 4 on the floor, 0.03.
+  ASSERT_EQ(result.below_margin.size(), 1u);
+  const auto& stretch = result.below_margin[0];
+  // Bisection to 1e-9 s; the clearance changes at 0.8 m/s there: 1e-9 s is all the error.
+  EXPECT_NEAR(stretch.interval.begin, 3.96, 2e-9);
+  EXPECT_DOUBLE_EQ(stretch.interval.end, 10.0);  // to the end of the open reference
+  EXPECT_NEAR(stretch.minimum.clearance, 0.03, 1e-12);
+  EXPECT_GE(stretch.minimum.time, 4.0 - 1e-9);
+  EXPECT_EQ(stretch.minimum.polyhedron, 1u);
+  EXPECT_EQ(stretch.minimum.face, 5);  // box(): row 5 is -z
+  EXPECT_NEAR(result.min_clearance, 0.03, 1e-12);
+  EXPECT_EQ(result.min_clearance_polyhedron, 1u);
+
+  // A margin under the floor's 3 cm: nothing to report.
+  settings.clearance_margin = 0.02;
+  EXPECT_TRUE(validateCorridor(narrowing(), straightLine(), settings).below_margin.empty());
+  settings.clearance_margin = 0.0;
+  EXPECT_TRUE(validateCorridor(narrowing(), straightLine(), settings).below_margin.empty());
+}
+
+TEST(CorridorValidation, AGapIsAStretchBelowEveryMargin) {
+  const Corridor corridor({box({-1, -1, -1}, {4, 1, 1}), box({4.5, -1, -1}, {11, 1, 1})});
+  CorridorValidationSettings settings;
+  settings.clearance_margin = 0.0;
+  const auto result = validateCorridor(corridor, straightLine(), settings);
+  ASSERT_EQ(result.below_margin.size(), 1u);
+  // Outside means clearance < 0: the stretch is the gap (within the 1e-6 m tolerance, at which
+  // the clearance is 0, and the 1e-9 s bisection).
+  EXPECT_NEAR(result.below_margin[0].interval.begin, 4.0, 2e-6);
+  EXPECT_NEAR(result.below_margin[0].interval.end, 4.5, 2e-6);
+  EXPECT_NEAR(result.below_margin[0].minimum.clearance, -0.25, 1e-9);
+  EXPECT_NEAR(result.below_margin[0].minimum.time, 4.25, 1e-6);
+}
+
 TEST(CorridorValidation, RejectsBadSettingsAndEmptyCorridor) {
   CorridorValidationSettings settings;
   settings.sample_step = 0.0;
+  EXPECT_THROW(settings.validate(), std::invalid_argument);
+  settings = CorridorValidationSettings{};
+  settings.clearance_margin = -0.01;
+  EXPECT_THROW(settings.validate(), std::invalid_argument);
+  settings.clearance_margin = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(settings.validate(), std::invalid_argument);
   EXPECT_THROW(validateCorridor(Corridor{}, straightLine()), std::invalid_argument);
 }

@@ -1,7 +1,9 @@
 #pragma once
 /// @file
 /// Does a corridor contain a reference trajectory? Coverage intervals per polyhedron, gaps,
-/// consecutive polyhedra that do not overlap, and the smallest clearance to the boundary.
+/// consecutive polyhedra that do not overlap, and the clearance profile: the distance from the
+/// reference to the boundary of the union of the polyhedra (geometry/union_clearance.hpp), its
+/// local minima and the stretches closer to the boundary than a margin.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -24,8 +26,14 @@ struct CorridorValidationSettings {
   double sample_step = 0.01;
   /// s. Bisection stops when the in/out bracket is this short. Default 1e-9.
   double time_tolerance = 1e-9;
+  /// m. Stretches of the reference whose clearance is below this are reported
+  /// (CorridorValidation::below_margin). Meant to be the controller's tube safety margin: a
+  /// vehicle that tracks the reference with that error must still fit. Default 0.05; 0 reports
+  /// only the stretches outside the corridor.
+  double clearance_margin = 0.05;
 
-  /// Throws std::invalid_argument unless all three are positive and finite.
+  /// Throws std::invalid_argument unless tolerance, sample_step and time_tolerance are positive
+  /// and finite and clearance_margin is finite and non-negative.
   void validate() const;
 };
 
@@ -48,6 +56,23 @@ struct PolyhedronPair {
   double intersection_radius = 0.0;
 };
 
+/// The clearance of the reference at one time (UnionClearance at p(t)).
+struct ClearancePoint {
+  double time = 0.0;       ///< s; for a closed reference in [startTime, endTime)
+  double clearance = 0.0;  ///< m; negative outside the corridor
+  /// Inside: the polyhedron whose face is nearest (UnionClearance::polyhedron); outside: the
+  /// nearest polyhedron.
+  std::size_t polyhedron = 0;
+  Eigen::Index face = -1;  ///< that polyhedron's face, -1 when none
+  bool exact = true;       ///< false: clearance is a lower bound (UnionClearance::exact)
+};
+
+/// A stretch of reference time during which the clearance is below the margin.
+struct ClearanceStretch {
+  TimeInterval interval;   ///< same conventions as coverage intervals
+  ClearancePoint minimum;  ///< the smallest clearance found inside the stretch
+};
+
 struct CorridorValidation {
   /// coverage[i]: the times during which the reference is inside polyhedron i, ascending.
   /// Interval ends are the last (first) inside time, within time_tolerance of the crossing.
@@ -55,12 +80,28 @@ struct CorridorValidation {
   /// Times inside no polyhedron, ascending (same conventions).
   std::vector<TimeInterval> gaps;
   std::vector<PolyhedronPair> non_overlapping;
-  /// m. min over reference time of (max over polyhedra of the distance from p(t) to that
-  /// polyhedron's boundary); negative when some p(t) lies outside every polyhedron.
+  /// The clearance at every sample time (uniform, at most sample_step apart; for a closed
+  /// reference the seam is sampled once), ascending in time.
+  std::vector<ClearancePoint> clearance_profile;
+  /// The local minima of the profile, each refined by golden-section search between its
+  /// neighbouring samples, ascending by clearance (the first is the minimum). At most
+  /// kMaxClearanceMinima; at least one.
+  std::vector<ClearancePoint> clearance_minima;
+  /// How many local minima the profile has (clearance_minima keeps the smallest of them).
+  std::size_t clearance_minima_found = 0;
+  /// The stretches below clearance_margin, ascending in time.
+  std::vector<ClearanceStretch> below_margin;
+  /// m. The smallest clearance found: clearance_minima.front(); negative when some p(t) lies
+  /// outside every polyhedron (minus its distance to the nearest polyhedron).
   double min_clearance = std::numeric_limits<double>::infinity();
   double min_clearance_time = 0.0;  ///< s, where min_clearance occurs
-  /// The polyhedron giving the clearance at min_clearance_time.
+  /// The polyhedron whose face is nearest at min_clearance_time (outside: the nearest one).
   std::size_t min_clearance_polyhedron = 0;
+  /// False when some clearance is only a lower bound (UnionClearance::exact).
+  bool clearance_exact = true;
+
+  /// Local minima kept (the smallest ones).
+  static constexpr std::size_t kMaxClearanceMinima = 64;
 
   /// True iff the reference is inside the corridor at every time (no gaps).
   bool covered() const { return gaps.empty(); }

@@ -7,12 +7,19 @@
 
 #include "cmpcc/geometry/chebyshev_center.hpp"
 #include "cmpcc/geometry/polyhedron_distance.hpp"
+#include "cmpcc/geometry/union_clearance.hpp"
 
 namespace cmpcc {
 
 void CorridorValidationSettings::validate() const {
   const bool ok = std::isfinite(tolerance) && tolerance > 0.0 && std::isfinite(sample_step) &&
                   sample_step > 0.0 && std::isfinite(time_tolerance) && time_tolerance > 0.0;
+  if (!(std::isfinite(clearance_margin) && clearance_margin >= 0.0)) {
+    std::ostringstream message;
+    message << "CorridorValidationSettings: clearance_margin must be finite and non-negative (got "
+            << clearance_margin << ")";
+    throw std::invalid_argument(message.str());
+  }
   if (!ok) {
     std::ostringstream message;
     message << "CorridorValidationSettings: tolerance, sample_step and time_tolerance must be "
@@ -59,7 +66,7 @@ class Validator {
             {i, j, ball.status == LpStatus::optimal ? ball.radius : -1.0});
       }
     }
-    findMinimumClearance(result);
+    clearanceProfile(result);
     return result;
   }
 
@@ -73,14 +80,19 @@ class Validator {
   bool inside(const Polyhedron& polyhedron, double t) const {
     return polyhedron.contains(positionAt(t), settings_.tolerance);
   }
-  // Bisects between an inside and an outside time; returns the inside end of the bracket.
-  double crossing(const Polyhedron& polyhedron, double t_in, double t_out) const {
+  // Bisects between a time where `holds` and one where it does not; returns the end where it
+  // holds.
+  template <typename Predicate>
+  double crossing(const Predicate& holds, double t_in, double t_out) const {
     while (std::abs(t_out - t_in) > settings_.time_tolerance) {
       const double middle = 0.5 * (t_in + t_out);
       if (middle == t_in || middle == t_out) break;
-      (inside(polyhedron, middle) ? t_in : t_out) = middle;
+      (holds(middle) ? t_in : t_out) = middle;
     }
     return t_in;
+  }
+  double crossing(const Polyhedron& polyhedron, double t_in, double t_out) const {
+    return crossing([&](double t) { return inside(polyhedron, t); }, t_in, t_out);
   }
 
   std::vector<TimeInterval> coverageOf(const Polyhedron& polyhedron) const {
@@ -172,76 +184,170 @@ class Validator {
     return kept;
   }
 
-  // max over polyhedra of the distance to the boundary, and which polyhedron gives it.
-  double clearanceAt(const Eigen::Vector3d& position, std::size_t& best) const {
-    double clearance = -std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < corridor_.size(); ++i) {
-      const double distance = distanceToBoundary(corridor_.polyhedron(i), position);
-      if (distance > clearance) {
-        clearance = distance;
-        best = i;
-      }
-    }
-    return clearance;
+  ClearancePoint clearanceAt(double t) const {
+    const UnionClearance clearance = unionClearance(corridor_, positionAt(t), clearance_settings_);
+    ClearancePoint point;
+    point.time = closed_ ? reference_.normalizeTime(t) : t;
+    point.clearance = clearance.clearance;
+    point.polyhedron = clearance.polyhedron;
+    point.face = clearance.face;
+    point.exact = clearance.exact;
+    return point;
   }
 
-  void findMinimumClearance(CorridorValidation& result) const {
-    long worst = 0;
-    for (long k = 0; k < sample_count_; ++k) {
-      std::size_t which = 0;
-      const double clearance = clearanceAt(positions_[static_cast<std::size_t>(k)], which);
-      if (clearance < result.min_clearance) {
-        result.min_clearance = clearance;
-        result.min_clearance_time = sampleTime(k);
-        result.min_clearance_polyhedron = which;
-        worst = k;
-      }
-    }
-    // Golden-section refinement between the neighbouring samples: the clearance is piecewise
-    // smooth, and at the sampling step locally unimodal.
-    double lo = sampleTime(worst - 1);
-    double hi = sampleTime(worst + 1);
-    if (!closed_) {
-      lo = std::max(lo, reference_.startTime());
-      hi = std::min(hi, reference_.endTime());
-    }
+  // Golden-section search for the smallest clearance in [lo, hi] (unwrapped times): the
+  // clearance is continuous (1-Lipschitz in p) and, at the sampling step, locally unimodal.
+  ClearancePoint refineMinimum(double lo, double hi, const ClearancePoint& sample) const {
     const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
-    auto f = [&](double t) {
-      std::size_t which = 0;
-      return clearanceAt(positionAt(t), which);
-    };
     double a = hi - ratio * (hi - lo);
     double b = lo + ratio * (hi - lo);
-    double fa = f(a);
-    double fb = f(b);
+    ClearancePoint fa = clearanceAt(a);
+    ClearancePoint fb = clearanceAt(b);
     while (hi - lo > settings_.time_tolerance) {
-      if (fa < fb) {
+      if (fa.clearance < fb.clearance) {
         hi = b;
         b = a;
         fb = fa;
         a = hi - ratio * (hi - lo);
-        fa = f(a);
+        fa = clearanceAt(a);
       } else {
         lo = a;
         a = b;
         fa = fb;
         b = lo + ratio * (hi - lo);
-        fb = f(b);
+        fb = clearanceAt(b);
       }
     }
-    const double t = 0.5 * (lo + hi);
-    std::size_t which = 0;
-    const double clearance = clearanceAt(positionAt(t), which);
-    if (clearance < result.min_clearance) {
-      result.min_clearance = clearance;
-      result.min_clearance_time = closed_ ? reference_.normalizeTime(t) : t;
-      result.min_clearance_polyhedron = which;
+    const ClearancePoint middle = clearanceAt(0.5 * (lo + hi));
+    return middle.clearance < sample.clearance ? middle : sample;
+  }
+
+  void clearanceProfile(CorridorValidation& result) const {
+    const long n = sample_count_;
+    auto& profile = result.clearance_profile;
+    profile.reserve(static_cast<std::size_t>(n));
+    for (long k = 0; k < n; ++k) profile.push_back(clearanceAt(sampleTime(k)));
+    auto value = [&](long k) {
+      return profile[static_cast<std::size_t>(((k % n) + n) % n)].clearance;
+    };
+    // Local minima of the samples: no larger than the previous sample, smaller than the next
+    // (a plateau counts once, at its end); the ends of an open reference count one-sided.
+    std::vector<long> minima;
+    for (long k = 0; k < n; ++k) {
+      const bool before = (!closed_ && k == 0) || value(k) <= value(k - 1);
+      const bool after = (!closed_ && k == n - 1) || value(k) < value(k + 1);
+      if (before && after && n > 1) minima.push_back(k);
     }
+    if (minima.empty()) {
+      long smallest = 0;
+      for (long k = 1; k < n; ++k) {
+        if (value(k) < value(smallest)) smallest = k;
+      }
+      minima.push_back(smallest);
+    }
+    std::stable_sort(minima.begin(), minima.end(),
+                     [&](long a, long b) { return value(a) < value(b); });
+    result.clearance_minima_found = minima.size();
+    if (minima.size() > CorridorValidation::kMaxClearanceMinima) {
+      minima.resize(CorridorValidation::kMaxClearanceMinima);
+    }
+    for (long k : minima) {
+      double lo = sampleTime(k - 1);
+      double hi = sampleTime(k + 1);
+      if (!closed_) {
+        lo = std::max(lo, reference_.startTime());
+        hi = std::min(hi, reference_.endTime());
+      }
+      result.clearance_minima.push_back(
+          refineMinimum(lo, hi, profile[static_cast<std::size_t>(k)]));
+    }
+    std::stable_sort(
+        result.clearance_minima.begin(), result.clearance_minima.end(),
+        [](const ClearancePoint& a, const ClearancePoint& b) { return a.clearance < b.clearance; });
+    const ClearancePoint& minimum = result.clearance_minima.front();
+    result.min_clearance = minimum.clearance;
+    result.min_clearance_time = minimum.time;
+    result.min_clearance_polyhedron = minimum.polyhedron;
+    for (const ClearancePoint& point : profile) result.clearance_exact &= point.exact;
+    for (const ClearancePoint& point : result.clearance_minima) {
+      result.clearance_exact &= point.exact;
+    }
+    result.below_margin = stretchesBelowMargin(result);
+  }
+
+  // Stretches with clearance < margin, located like coverage intervals (by bisection between
+  // samples; ends are the last (first) time below the margin).
+  std::vector<ClearanceStretch> stretchesBelowMargin(const CorridorValidation& result) const {
+    const double margin = settings_.clearance_margin;
+    const long n = sample_count_;
+    const auto& profile = result.clearance_profile;
+    auto below = [&](long k) {
+      return profile[static_cast<std::size_t>(((k % n) + n) % n)].clearance < margin;
+    };
+    auto holds = [&](double t) { return clearanceAt(t).clearance < margin; };
+    long above_sample = -1;
+    for (long k = 0; k < n && above_sample < 0; ++k) {
+      if (!below(k)) above_sample = k;
+    }
+    std::vector<TimeInterval> intervals;
+    if (above_sample < 0) {
+      intervals.push_back({reference_.startTime(), reference_.endTime()});
+    } else {
+      const long first = closed_ ? above_sample + 1 : 0;
+      const long last = closed_ ? above_sample + n - 1 : n - 1;
+      for (long k = first; k <= last; ++k) {
+        if (!below(k) || (k > first && below(k - 1))) continue;
+        long end = k;
+        while (end < last && below(end + 1)) ++end;
+        TimeInterval interval;
+        interval.begin = (!closed_ && k == 0) ? reference_.startTime()
+                                              : crossing(holds, sampleTime(k), sampleTime(k - 1));
+        interval.end = (!closed_ && end == n - 1)
+                           ? reference_.endTime()
+                           : crossing(holds, sampleTime(end), sampleTime(end + 1));
+        if (closed_ && interval.begin >= reference_.endTime()) {
+          interval.begin -= reference_.duration();
+          interval.end -= reference_.duration();
+        }
+        intervals.push_back(interval);
+        k = end;
+      }
+      std::sort(intervals.begin(), intervals.end(),
+                [](const TimeInterval& a, const TimeInterval& b) { return a.begin < b.begin; });
+    }
+    // Each stretch's minimum: the smallest refined minimum inside it, else its smallest sample.
+    auto within = [&](const TimeInterval& interval, double t) {
+      const double lap = reference_.duration();
+      return (t >= interval.begin && t <= interval.end) ||
+             (closed_ && t + lap >= interval.begin && t + lap <= interval.end);
+    };
+    std::vector<ClearanceStretch> stretches;
+    for (const TimeInterval& interval : intervals) {
+      ClearanceStretch stretch;
+      stretch.interval = interval;
+      stretch.minimum.clearance = std::numeric_limits<double>::infinity();
+      for (const ClearancePoint& point : result.clearance_minima) {
+        if (within(interval, point.time) && point.clearance < stretch.minimum.clearance) {
+          stretch.minimum = point;
+        }
+      }
+      if (!std::isfinite(stretch.minimum.clearance)) {
+        for (const ClearancePoint& point : profile) {
+          if (within(interval, point.time) && point.clearance < stretch.minimum.clearance) {
+            stretch.minimum = point;
+          }
+        }
+      }
+      if (!std::isfinite(stretch.minimum.clearance)) stretch.minimum = clearanceAt(interval.begin);
+      stretches.push_back(stretch);
+    }
+    return stretches;
   }
 
   const Corridor& corridor_;
   const Trajectory& reference_;
   const CorridorValidationSettings& settings_;
+  UnionClearanceSettings clearance_settings_{settings_.tolerance};
   bool closed_ = false;
   long intervals_ = 1;
   long sample_count_ = 1;

@@ -139,6 +139,23 @@ function buildPlots(grid, data, controllers) {
   plots.disturbance = linePlot(pushNode, { xLabel: 'flight time (s)', yLabel: '|acceleration| (m/s²)', cursor: true, vlines: hitLines, series: pushSeries });
   timePlot('solve-time', 'Solve time per planner step', 'solve time (µs)', 'solve_us');
 
+  // When the tube acts: per planner step, the stages whose tube has a binding row (a row at its
+  // bound or a slack in use), shaded where it is above 0.
+  const tubed = controllers.filter((c) => Array.isArray(c.series.tube_binding));
+  if (tubed.length) {
+    const activeBands = [];
+    let most = 1;
+    for (const c of tubed) {
+      for (const v of c.series.tube_binding) if (v > most) most = v;
+      const active = c.series.tube_binding.map((v) => v > 0);
+      for (const [x0, x1] of flagIntervals(c.series.time, active)) activeBands.push({ x0, x1, color: COLORS.tube });
+    }
+    timePlot('tube-active', 'Tube active: stages with a binding tube row, per planner step', 'binding stages', 'tube_binding', {
+      bands: activeBands, yRange: [0, most * 1.06],
+      legendExtras: tubed.map((c) => ({ label: `tube active (${c.label})`, color: COLORS.tube, band: true })),
+    });
+  }
+
   const hist = figure('solve-histogram', 'Solve time histogram');
   grid.append(hist);
   const solving = controllers.filter((c) => Array.isArray(c.series.solve_us));

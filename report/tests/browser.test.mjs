@@ -22,7 +22,7 @@ const here = dirname(fileURLToPath(import.meta.url));
 const SIZE_BUDGET = 5 * 1024 * 1024;  // bytes, from the issue
 const RENDER_GOAL_MS = 2000;          // the issue's goal, reported
 const RENDER_LIMIT_MS = 5000;         // asserted: generous, the machine may be shared
-const PLOTS = ['spatial', 'time-profile', 'tracking-error', 'clearance', 'speed', 'disturbance', 'solve-time', 'solve-histogram'];
+const PLOTS = ['spatial', 'time-profile', 'tracking-error', 'clearance', 'speed', 'disturbance', 'solve-time', 'tube-active', 'solve-histogram'];
 const CHROMIUM_FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
   '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 
@@ -268,6 +268,21 @@ async function main() {
         const bands = plots.find((p) => p.id === id).bands;
         assert(bands === exits, `plot '${id}' marks ${bands} exits, summary.json has ${exits}`);
       }
+      // The tube-active plot shades every stretch of planner steps with a binding tube row.
+      const tubeStretches = await tab.evaluate(() => {
+        const { data } = JSON.parse(document.getElementById('cmpcc-report-data').textContent);
+        let count = 0;
+        for (const c of Object.values(data.controllers)) {
+          const binding = c.series.tube_binding;
+          if (!Array.isArray(binding)) continue;
+          for (let i = 0; i < binding.length; ++i) if (binding[i] > 0 && !(binding[i - 1] > 0)) ++count;
+        }
+        return count;
+      });
+      const tubeBands = plots.find((p) => p.id === 'tube-active').bands;
+      assert(tubeBands === tubeStretches, `plot 'tube-active' marks ${tubeBands} stretches, the data has ${tubeStretches}`);
+      // The sample's drone comes within 0.4 m of the wall, where its tube binds.
+      if (options.source !== 'fly') assert(tubeStretches > 0, 'the sample should have binding tube stretches');
       for (const id of PLOTS) await tab.locator(`#plot-${id}`).screenshot({ path: join(options.out, `plot-${id}.png`) });
     });
 

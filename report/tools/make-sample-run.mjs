@@ -177,6 +177,7 @@ function fly({ laps, rate, boxes, stiffness, damping, progress, disturbed, rando
     series.solve_us = [];
     series.iterations = [];
     series.push_estimate = [];
+    series.tube_binding = [];
   }
   let estimate = 0;  // a first-order lag (0.1 s) of the push, as an observer's estimate looks
   let e = [0, 0, 0];
@@ -227,6 +228,8 @@ function fly({ laps, rate, boxes, stiffness, damping, progress, disturbed, rando
         const us = Math.exp(Math.log(disturbedNow ? 900 : 520) + 0.25 * random.normal());
         series.solve_us.push(round(us, 1));
         series.iterations.push(Math.max(2, Math.round((disturbedNow ? 9 : 5) + 1.5 * random.normal())));
+        // The tube binds where the drone comes within 0.4 m of the wall: more stages, closer.
+        series.tube_binding.push(c < 0.4 ? Math.min(20, Math.ceil(20 * (0.4 - c) / 0.1)) : 0);
       }
       lastV = v;
     }

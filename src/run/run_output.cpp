@@ -62,7 +62,10 @@ nlohmann::json seriesJson(const std::vector<sim::FlightTick>& ticks,
       "clearance", "outside", "iterations"};
   for (const char* key : keys) series[key] = nlohmann::json::array();
   const bool planned = !timings.empty();
-  if (planned) series["solve_us"] = nlohmann::json::array();
+  if (planned) {
+    series["solve_us"] = nlohmann::json::array();
+    series["tube_binding"] = nlohmann::json::array();
+  }
   series["push"] = nlohmann::json::array();
   series["push_estimate"] = nlohmann::json::array();
   std::size_t timing = 0;
@@ -91,6 +94,7 @@ nlohmann::json seriesJson(const std::vector<sim::FlightTick>& ticks,
         ++timing;
       }
       series["solve_us"].push_back(timings[timing].solve_us);
+      series["tube_binding"].push_back(tick.binding_tube_stages);
     }
   }
   if (!planned) {
@@ -105,7 +109,8 @@ nlohmann::json seriesJson(const std::vector<sim::FlightTick>& ticks,
 void writeFlightLog(std::ostream& out, const sim::FlightLog& log) {
   out << "time,x,y,z,vx,vy,vz,qw,qx,qy,qz,cmd_x,cmd_y,cmd_z,cmd_vx,cmd_vy,cmd_vz,cmd_ax,cmd_ay,"
          "cmd_az,reference_t,progress_rate,closest_t,tracking_error,clearance,polyhedron,"
-         "solve_status,plan_source,iterations,tube_slack,disturbance_fx,disturbance_fy,"
+         "solve_status,plan_source,iterations,tube_slack,binding_tube_stages,disturbance_fx,"
+         "disturbance_fy,"
          "disturbance_fz,wind_x,wind_y,wind_z,disturbance_estimate_x,disturbance_estimate_y,"
          "disturbance_estimate_z\n";
   for (const sim::FlightTick& tick : log.ticks) {
@@ -136,6 +141,7 @@ void writeFlightLog(std::ostream& out, const sim::FlightLog& log) {
     row += ',' + std::to_string(tick.polyhedron) + ',' + std::to_string(tick.solve_status) + ',' +
            std::to_string(tick.plan_source) + ',' + std::to_string(tick.iterations);
     add(tick.tube_slack);
+    row += ',' + std::to_string(tick.binding_tube_stages);
     addVector(tick.disturbance_force);
     addVector(tick.wind);
     addVector(tick.disturbance_estimate);

@@ -139,6 +139,7 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
       last_planner_info.plan_source = static_cast<int>(report.source);
       last_planner_info.iterations = report.solver.iterations;
       last_planner_info.tube_slack = report.max_tube_slack;
+      last_planner_info.binding_tube_stages = report.binding_tube_stages;
       last_planner_info.disturbance_estimate = report.disturbance_estimate;
       log.timings.push_back(
           {time, report.solver.solve_time_us, report.step_time_us, report.solver.iterations});

@@ -68,6 +68,9 @@ struct StepReport {
   double max_tube_slack = 0.0;
   /// Stages whose tube had no rows (the reference point outside every polyhedron).
   int stages_without_tube = 0;
+  /// Stages k = 1..N whose tube is active at the solution: a row within 1e-4 m of its bound,
+  /// or a slack above 1e-4 m. 0 when this step's solve failed (the plan is not from it).
+  int binding_tube_stages = 0;
   /// Polyhedron of the stage-1 tube (-1 when none).
   int polyhedron = -1;
   int consecutive_failures = 0;

@@ -75,11 +75,12 @@ struct FlightTick {
   double clearance = 0.0;
   int polyhedron = -1;
   /// Latest planner step: solver status (as int of IpmStatus; -1 for the baseline), plan source,
-  /// iterations, tube slack.
+  /// iterations, tube slack, stages with a binding tube row (StepReport::binding_tube_stages).
   int solve_status = -1;
   int plan_source = -1;
   int iterations = 0;
   double tube_slack = 0.0;
+  int binding_tube_stages = 0;
   Eigen::Vector3d disturbance_force = Eigen::Vector3d::Zero();
   Eigen::Vector3d wind = Eigen::Vector3d::Zero();
   /// CMPCC: the latest step's estimate of the external acceleration (m/s^2, see

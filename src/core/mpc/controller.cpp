@@ -37,6 +37,31 @@ bool acceptable(const IpmInfo& info, const IpmSettings& settings, double factor)
          info.res_complementarity <= factor * settings.tol_complementarity;
 }
 
+// m. A tube row within this of its bound at the solution is binding (well above the solver's
+// tolerances, well below any tracking error that matters).
+constexpr double kBindingTolerance = 1e-4;
+
+// Stages k = 1..N with a binding tube row at the solution: a general row within `tolerance` of a
+// finite bound, or a soft slack above it (the problem's general rows are its tube rows).
+// Allocation-free.
+int bindingTubeStages(const OcpQp& qp, const OcpQpSolution& solution, double tolerance) {
+  int stages = 0;
+  for (std::size_t k = 1; k < qp.C.size(); ++k) {
+    bool binding = false;
+    for (Eigen::Index row = 0; row < qp.C[k].rows() && !binding; ++row) {
+      double value = 0.0;
+      for (Eigen::Index i = 0; i < qp.C[k].cols(); ++i) value += qp.C[k](row, i) * solution.x[k](i);
+      for (Eigen::Index i = 0; i < qp.D[k].cols(); ++i) value += qp.D[k](row, i) * solution.u[k](i);
+      binding = value >= qp.ug[k](row) - tolerance || value <= qp.lg[k](row) + tolerance;
+    }
+    for (Eigen::Index j = 0; j < solution.su[k].size() && !binding; ++j) {
+      binding = solution.su[k](j) > tolerance || solution.sl[k](j) > tolerance;
+    }
+    stages += binding ? 1 : 0;
+  }
+  return stages;
+}
+
 bool solutionFinite(const OcpQpSolution& solution) {
   for (const Eigen::VectorXd& x : solution.x) {
     if (!x.allFinite()) return false;
@@ -243,6 +268,7 @@ bool CmpccController::solve(double time, const MpcState& initial, bool warm) {
   candidate_.setStartTime(time);
   std::swap(plan_, candidate_);
   report_.max_tube_slack = solution_.maxSlack();
+  report_.binding_tube_stages = bindingTubeStages(problem_.qp(), solution_, kBindingTolerance);
   have_solution_ = true;
   return true;
 }

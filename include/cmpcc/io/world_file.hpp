@@ -1,0 +1,29 @@
+#pragma once
+/// @file
+/// World files for the global planner: a YAML world (bounds, boxes, vertical cylinders, point
+/// clouds referenced by path) and ASCII point clouds (PCD, PLY, XYZ text). See docs/formats.md,
+/// "World (cmpcc YAML)" and "Point clouds".
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "cmpcc/planning/world.hpp"
+
+namespace cmpcc::io {
+
+/// Loads a `format: cmpcc-world` file. Point cloud paths are relative to the world file's
+/// folder (absolute paths are kept); their points are appended to World::points in the order
+/// of the files. Throws LoadError naming the file, the field (with its line) and the value on
+/// unreadable or invalid input, the world file's field when a point cloud cannot be opened, and
+/// the point cloud file for errors inside it. Nothing is returned on error.
+planning::World loadWorld(const std::string& path);
+
+/// Loads an ASCII point cloud, the format chosen by the extension (any case): `.pcd` (PCL's
+/// PCD, `DATA ascii`), `.ply` (`format ascii 1.0`, the `vertex` element's x, y, z) or `.xyz` /
+/// `.txt` (one point per line). In PCD and PLY a point whose x, y or z is NaN is skipped (their
+/// "no return" marker); NaN in XYZ text and infinite values anywhere are errors. Throws
+/// LoadError as loadWorld().
+std::vector<Eigen::Vector3d> loadPointCloud(const std::string& path);
+
+}  // namespace cmpcc::io

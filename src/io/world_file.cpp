@@ -1,0 +1,517 @@
+#include "cmpcc/io/world_file.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "cmpcc/io/load_error.hpp"
+#include "corridor_yaml.hpp"
+
+namespace cmpcc::io {
+
+namespace {
+
+using detail::locate;
+using detail::readNumber;
+using detail::requireChild;
+using detail::requireMap;
+using detail::requireSequence;
+
+std::string indexed(const std::string& field, std::size_t index) {
+  return field + "[" + std::to_string(index) + "]";
+}
+
+std::string formatNumber(double value) {
+  std::ostringstream text;
+  text.precision(17);
+  text << value;
+  return text.str();
+}
+
+// Every key of the mapping `node` (at `field`) must be one of `allowed`.
+void checkKeys(const std::string& path, const YAML::Node& node, const std::string& field,
+               const std::set<std::string>& allowed) {
+  for (const auto& entry : node) {
+    const std::string key = entry.first.Scalar();
+    if (allowed.count(key) == 0) {
+      throw LoadError(path, locate(entry.first, field.empty() ? key : field + "." + key),
+                      "unknown field", key);
+    }
+  }
+}
+
+// A sequence of exactly `count` finite numbers.
+Eigen::VectorXd readNumbers(const std::string& path, const YAML::Node& node,
+                            const std::string& field, int count, const char* shape) {
+  requireSequence(path, node, field);
+  if (static_cast<int>(node.size()) != count) {
+    throw LoadError(path, locate(node, field),
+                    "expected " + std::to_string(count) + " numbers " + shape + ", got " +
+                        std::to_string(node.size()));
+  }
+  Eigen::VectorXd values(count);
+  for (int i = 0; i < count; ++i) {
+    values(i) = readNumber(path, node[static_cast<std::size_t>(i)],
+                           indexed(field, static_cast<std::size_t>(i)));
+  }
+  return values;
+}
+
+double readPositive(const std::string& path, const YAML::Node& node, const std::string& field) {
+  const double value = readNumber(path, node, field);
+  if (!(value > 0.0)) throw LoadError(path, locate(node, field), "must be positive", node.Scalar());
+  return value;
+}
+
+planning::OrientedBox readBox(const std::string& path, const YAML::Node& node,
+                              const std::string& field) {
+  requireMap(path, node, field);
+  checkKeys(path, node, field, {"center", "size", "yaw", "rotation"});
+  planning::OrientedBox box;
+  box.center = readNumbers(path, requireChild(path, node, field, "center"), field + ".center", 3,
+                           "[x, y, z]");
+  const YAML::Node size = requireChild(path, node, field, "size");
+  readNumbers(path, size, field + ".size", 3, "[sx, sy, sz]");
+  for (std::size_t i = 0; i < 3; ++i) {
+    box.half_extent(static_cast<Eigen::Index>(i)) =
+        0.5 * readPositive(path, size[i], indexed(field + ".size", i));
+  }
+  const YAML::Node yaw = node["yaw"];
+  const YAML::Node rotation = node["rotation"];
+  if (yaw.IsDefined() && rotation.IsDefined()) {
+    throw LoadError(path, locate(rotation, field + ".rotation"),
+                    "give either yaw or rotation, not both");
+  }
+  if (yaw.IsDefined()) {
+    const double angle = readNumber(path, yaw, field + ".yaw");
+    box.rotation = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  }
+  if (rotation.IsDefined()) {
+    const Eigen::VectorXd q =
+        readNumbers(path, rotation, field + ".rotation", 4, "[w, x, y, z] (a unit quaternion)");
+    const double norm = q.norm();
+    // Hand-written quaternions carry 4-5 digits: accept them and normalise.
+    if (std::abs(norm - 1.0) > 1e-3) {
+      throw LoadError(path, locate(rotation, field + ".rotation"),
+                      "not a unit quaternion [w, x, y, z] (norm " + formatNumber(norm) + ")",
+                      formatNumber(q(0)) + ", " + formatNumber(q(1)) + ", " + formatNumber(q(2)) +
+                          ", " + formatNumber(q(3)));
+    }
+    box.rotation = Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized().toRotationMatrix();
+  }
+  return box;
+}
+
+planning::Cylinder readCylinder(const std::string& path, const YAML::Node& node,
+                                const std::string& field, const planning::World& world) {
+  requireMap(path, node, field);
+  checkKeys(path, node, field, {"center", "radius", "z"});
+  planning::Cylinder cylinder;
+  cylinder.center =
+      readNumbers(path, requireChild(path, node, field, "center"), field + ".center", 2, "[x, y]");
+  cylinder.radius =
+      readPositive(path, requireChild(path, node, field, "radius"), field + ".radius");
+  cylinder.z_min = world.bounds_min.z();
+  cylinder.z_max = world.bounds_max.z();
+  if (const YAML::Node z = node["z"]; z.IsDefined()) {
+    const Eigen::VectorXd range = readNumbers(path, z, field + ".z", 2, "[z_min, z_max]");
+    if (!(range(0) < range(1))) {
+      throw LoadError(path, locate(z, field + ".z"), "z_min must be below z_max",
+                      formatNumber(range(0)) + ", " + formatNumber(range(1)));
+    }
+    cylinder.z_min = range(0);
+    cylinder.z_max = range(1);
+  }
+  return cylinder;
+}
+
+// ---- point clouds ------------------------------------------------------------------------
+
+std::string lowerCase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+std::vector<std::string> splitFields(const std::string& line, bool commas) {
+  std::vector<std::string> fields;
+  std::string field;
+  for (char c : line) {
+    if (std::isspace(static_cast<unsigned char>(c)) || (commas && c == ',')) {
+      if (!field.empty()) fields.push_back(field);
+      field.clear();
+    } else {
+      field += c;
+    }
+  }
+  if (!field.empty()) fields.push_back(field);
+  return fields;
+}
+
+class LineReader {
+ public:
+  explicit LineReader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+    if (!in_) throw LoadError(path, "", "cannot open the file");
+  }
+  // Next line without its line end; false at the end of the file.
+  bool next(std::string& line) {
+    if (!std::getline(in_, line)) return false;
+    ++number_;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return true;
+  }
+  std::string where() const { return "line " + std::to_string(number_); }
+  std::string where(const std::string& column) const { return where() + ", column " + column; }
+  int number() const { return number_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::ifstream in_;
+  int number_ = 0;
+};
+
+bool blank(const std::string& line) { return line.find_first_not_of(" \t") == std::string::npos; }
+
+// A coordinate: a finite number, or NaN when `nan_skips` (then `skip` is set).
+double readCoordinate(const LineReader& reader, const std::string& text, const std::string& column,
+                      bool nan_skips, bool& skip) {
+  errno = 0;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size()) {
+    throw LoadError(reader.path(), reader.where(column), "not a number", text);
+  }
+  if (std::isnan(value) && nan_skips) {
+    skip = true;
+    return 0.0;
+  }
+  if (!std::isfinite(value)) {
+    throw LoadError(reader.path(), reader.where(column), "not a finite number", text);
+  }
+  return value;
+}
+
+long readCount(const LineReader& reader, const std::string& text, const std::string& what) {
+  char* end = nullptr;
+  errno = 0;
+  const long value = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || end != text.c_str() + text.size() || errno != 0 || value < 0) {
+    throw LoadError(reader.path(), reader.where(), what + ": expected a non-negative integer",
+                    text);
+  }
+  return value;
+}
+
+std::vector<Eigen::Vector3d> loadXyz(const std::string& path) {
+  LineReader reader(path);
+  std::vector<Eigen::Vector3d> points;
+  std::string line;
+  static const char* kColumns[] = {"x", "y", "z"};
+  while (reader.next(line)) {
+    const auto start = line.find_first_not_of(" \t");
+    if (start == std::string::npos || line[start] == '#') continue;
+    const std::vector<std::string> fields = splitFields(line, true);
+    if (fields.size() < 3) {
+      throw LoadError(path, reader.where(),
+                      "expected x y z (3 numbers or more), got " + std::to_string(fields.size()),
+                      line);
+    }
+    Eigen::Vector3d point;
+    bool skip = false;
+    for (int i = 0; i < 3; ++i) {
+      point(i) =
+          readCoordinate(reader, fields[static_cast<std::size_t>(i)], kColumns[i], false, skip);
+    }
+    points.push_back(point);
+  }
+  if (reader.number() == 0) throw LoadError(path, "", "the file is empty");
+  return points;
+}
+
+std::vector<Eigen::Vector3d> loadPcd(const std::string& path) {
+  LineReader reader(path);
+  std::string line;
+  std::vector<std::string> fields;
+  std::vector<long> counts;
+  long points_declared = -1;
+  long width = -1;
+  long height = 1;
+  bool data = false;
+  int fields_line = 0;
+  while (!data && reader.next(line)) {
+    const auto start = line.find_first_not_of(" \t");
+    if (start == std::string::npos || line[start] == '#') continue;
+    const std::vector<std::string> tokens = splitFields(line, false);
+    const std::string key = tokens[0];
+    const std::vector<std::string> values(tokens.begin() + 1, tokens.end());
+    if (key == "VERSION" || key == "SIZE" || key == "TYPE" || key == "VIEWPOINT") {
+      continue;
+    } else if (key == "FIELDS") {
+      fields = values;
+      fields_line = reader.number();
+    } else if (key == "COUNT") {
+      counts.clear();
+      for (const std::string& value : values) counts.push_back(readCount(reader, value, "COUNT"));
+    } else if (key == "WIDTH" && values.size() == 1) {
+      width = readCount(reader, values[0], "WIDTH");
+    } else if (key == "HEIGHT" && values.size() == 1) {
+      height = readCount(reader, values[0], "HEIGHT");
+    } else if (key == "POINTS" && values.size() == 1) {
+      points_declared = readCount(reader, values[0], "POINTS");
+    } else if (key == "DATA") {
+      if (values.size() != 1 || values[0] != "ascii") {
+        throw LoadError(path, reader.where(), "only 'DATA ascii' PCD files are supported",
+                        line.substr(start));
+      }
+      data = true;
+    } else {
+      throw LoadError(path, reader.where(), "not a PCD header line", line.substr(start));
+    }
+  }
+  if (reader.number() == 0) throw LoadError(path, "", "the file is empty");
+  if (!data) throw LoadError(path, "header", "no 'DATA ascii' line: not a PCD file");
+  if (fields.empty()) throw LoadError(path, "header", "no FIELDS line");
+  if (counts.empty()) counts.assign(fields.size(), 1);
+  if (counts.size() != fields.size()) {
+    throw LoadError(path, "header",
+                    "COUNT has " + std::to_string(counts.size()) + " entries, FIELDS " +
+                        std::to_string(fields.size()));
+  }
+  // Column of x, y, z among the values of a row.
+  long columns = 0;
+  long column_of[3] = {-1, -1, -1};
+  static const char* kAxes[] = {"x", "y", "z"};
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    for (int axis = 0; axis < 3; ++axis) {
+      if (fields[f] == kAxes[axis]) column_of[axis] = columns;
+    }
+    columns += counts[f];
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    if (column_of[axis] < 0) {
+      std::string list;
+      for (const std::string& field : fields) list += (list.empty() ? "" : " ") + field;
+      throw LoadError(path, "line " + std::to_string(fields_line),
+                      std::string("FIELDS has no '") + kAxes[axis] + "'", list);
+    }
+  }
+  const long expected = points_declared >= 0 ? points_declared : width * height;
+  if (expected < 0) throw LoadError(path, "header", "neither POINTS nor WIDTH given");
+  std::vector<Eigen::Vector3d> points;
+  long rows = 0;
+  while (reader.next(line)) {
+    if (blank(line)) continue;
+    const std::vector<std::string> values = splitFields(line, false);
+    if (rows == expected) {
+      throw LoadError(path, reader.where(),
+                      "more rows than the header's " + std::to_string(expected) + " points", line);
+    }
+    if (static_cast<long>(values.size()) != columns) {
+      throw LoadError(path, reader.where(),
+                      "ragged row: " + std::to_string(values.size()) + " values, the header has " +
+                          std::to_string(columns),
+                      line);
+    }
+    ++rows;
+    Eigen::Vector3d point;
+    bool skip = false;
+    for (int axis = 0; axis < 3; ++axis) {
+      point(axis) = readCoordinate(reader, values[static_cast<std::size_t>(column_of[axis])],
+                                   kAxes[axis], true, skip);
+    }
+    if (!skip) points.push_back(point);
+  }
+  if (rows != expected) {
+    throw LoadError(path, "data",
+                    "the header says " + std::to_string(expected) + " points, the file has " +
+                        std::to_string(rows),
+                    std::to_string(rows));
+  }
+  return points;
+}
+
+std::vector<Eigen::Vector3d> loadPly(const std::string& path) {
+  LineReader reader(path);
+  std::string line;
+  if (!reader.next(line)) throw LoadError(path, "", "the file is empty");
+  if (line != "ply") throw LoadError(path, reader.where(), "not a PLY file (expected 'ply')", line);
+  struct Element {
+    std::string name;
+    long count = 0;
+    std::vector<std::string> properties;
+    bool has_list = false;
+    int line = 0;
+  };
+  std::vector<Element> elements;
+  bool ascii = false;
+  bool header_done = false;
+  while (!header_done && reader.next(line)) {
+    const std::vector<std::string> tokens = splitFields(line, false);
+    if (tokens.empty()) continue;
+    const std::string& key = tokens[0];
+    if (key == "comment" || key == "obj_info") continue;
+    if (key == "format") {
+      if (tokens.size() != 3 || tokens[1] != "ascii") {
+        throw LoadError(path, reader.where(), "only 'format ascii 1.0' PLY files are supported",
+                        line);
+      }
+      ascii = true;
+    } else if (key == "element" && tokens.size() == 3) {
+      elements.push_back(
+          {tokens[1], readCount(reader, tokens[2], "element count"), {}, false, reader.number()});
+    } else if (key == "property" && !elements.empty() && tokens.size() >= 3) {
+      if (tokens[1] == "list") {
+        elements.back().has_list = true;
+      }
+      elements.back().properties.push_back(tokens.back());
+    } else if (key == "end_header") {
+      header_done = true;
+    } else {
+      throw LoadError(path, reader.where(), "not a PLY header line", line);
+    }
+  }
+  if (!header_done) throw LoadError(path, "header", "no 'end_header' line");
+  if (!ascii) throw LoadError(path, "header", "no 'format ascii 1.0' line");
+  const auto vertex = std::find_if(elements.begin(), elements.end(),
+                                   [](const Element& e) { return e.name == "vertex"; });
+  if (vertex == elements.end()) throw LoadError(path, "header", "no 'element vertex'");
+  if (vertex->has_list) {
+    throw LoadError(path, "line " + std::to_string(vertex->line),
+                    "list properties in the vertex element are not supported");
+  }
+  static const char* kAxes[] = {"x", "y", "z"};
+  std::size_t column_of[3] = {0, 0, 0};
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto found = std::find(vertex->properties.begin(), vertex->properties.end(), kAxes[axis]);
+    if (found == vertex->properties.end()) {
+      throw LoadError(path, "line " + std::to_string(vertex->line),
+                      std::string("element vertex has no property '") + kAxes[axis] + "'");
+    }
+    column_of[axis] = static_cast<std::size_t>(found - vertex->properties.begin());
+  }
+  // Rows of the elements before the vertex element, then the vertex rows.
+  long skip_rows = 0;
+  for (auto e = elements.begin(); e != vertex; ++e) skip_rows += e->count;
+  std::vector<Eigen::Vector3d> points;
+  long rows = 0;
+  while (rows < vertex->count && reader.next(line)) {
+    if (blank(line)) continue;
+    if (skip_rows > 0) {
+      --skip_rows;
+      continue;
+    }
+    const std::vector<std::string> values = splitFields(line, false);
+    if (values.size() != vertex->properties.size()) {
+      throw LoadError(path, reader.where(),
+                      "ragged vertex row: " + std::to_string(values.size()) +
+                          " values, the header has " + std::to_string(vertex->properties.size()),
+                      line);
+    }
+    ++rows;
+    Eigen::Vector3d point;
+    bool skip = false;
+    for (int axis = 0; axis < 3; ++axis) {
+      point(axis) = readCoordinate(reader, values[column_of[axis]], kAxes[axis], true, skip);
+    }
+    if (!skip) points.push_back(point);
+  }
+  if (rows != vertex->count) {
+    throw LoadError(path, "data",
+                    "element vertex says " + std::to_string(vertex->count) +
+                        " rows, the file has " + std::to_string(rows),
+                    std::to_string(rows));
+  }
+  return points;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> loadPointCloud(const std::string& path) {
+  const std::string extension = lowerCase(std::filesystem::path(path).extension().string());
+  if (extension == ".pcd") return loadPcd(path);
+  if (extension == ".ply") return loadPly(path);
+  if (extension == ".xyz" || extension == ".txt") return loadXyz(path);
+  throw LoadError(path, "",
+                  "unknown point cloud format (the extension must be .pcd, .ply, .xyz or .txt)",
+                  extension);
+}
+
+planning::World loadWorld(const std::string& path) {
+  const YAML::Node root = detail::readYamlDocument(path);
+  checkKeys(path, root, "",
+            {"format", "version", "description", "bounds", "boxes", "cylinders", "point_clouds"});
+  const YAML::Node format = requireChild(path, root, "", "format");
+  if (!format.IsScalar() || format.Scalar() != "cmpcc-world") {
+    throw LoadError(path, locate(format, "format"), "not a world file (expected 'cmpcc-world')",
+                    format.IsScalar() ? format.Scalar() : std::string("not a scalar"));
+  }
+  const YAML::Node version = requireChild(path, root, "", "version");
+  if (!version.IsScalar() || version.Scalar() != "1") {
+    throw LoadError(path, locate(version, "version"), "unsupported version (this reader knows 1)",
+                    version.IsScalar() ? version.Scalar() : std::string("not a scalar"));
+  }
+
+  planning::World world;
+  const YAML::Node bounds = requireChild(path, root, "", "bounds");
+  requireMap(path, bounds, "bounds");
+  checkKeys(path, bounds, "bounds", {"min", "max"});
+  world.bounds_min =
+      readNumbers(path, requireChild(path, bounds, "bounds", "min"), "bounds.min", 3, "[x, y, z]");
+  const YAML::Node max = requireChild(path, bounds, "bounds", "max");
+  world.bounds_max = readNumbers(path, max, "bounds.max", 3, "[x, y, z]");
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    const auto i = static_cast<Eigen::Index>(axis);
+    if (!(world.bounds_max(i) > world.bounds_min(i))) {
+      throw LoadError(path, locate(max[axis], indexed("bounds.max", axis)),
+                      "must be greater than bounds.min[" + std::to_string(axis) + "] (" +
+                          formatNumber(world.bounds_min(i)) + ")",
+                      max[axis].Scalar());
+    }
+  }
+
+  if (const YAML::Node boxes = root["boxes"]; boxes.IsDefined() && !boxes.IsNull()) {
+    requireSequence(path, boxes, "boxes");
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      world.boxes.push_back(readBox(path, boxes[i], indexed("boxes", i)));
+    }
+  }
+  if (const YAML::Node cylinders = root["cylinders"];
+      cylinders.IsDefined() && !cylinders.IsNull()) {
+    requireSequence(path, cylinders, "cylinders");
+    for (std::size_t i = 0; i < cylinders.size(); ++i) {
+      world.cylinders.push_back(readCylinder(path, cylinders[i], indexed("cylinders", i), world));
+    }
+  }
+  if (const YAML::Node clouds = root["point_clouds"]; clouds.IsDefined() && !clouds.IsNull()) {
+    requireSequence(path, clouds, "point_clouds");
+    const std::filesystem::path base = std::filesystem::path(path).parent_path();
+    for (std::size_t i = 0; i < clouds.size(); ++i) {
+      const std::string field = indexed("point_clouds", i);
+      requireMap(path, clouds[i], field);
+      checkKeys(path, clouds[i], field, {"file"});
+      const YAML::Node file = requireChild(path, clouds[i], field, "file");
+      if (!file.IsScalar() || file.Scalar().empty()) {
+        throw LoadError(path, locate(file, field + ".file"), "expected a file name",
+                        file.IsScalar() ? file.Scalar() : std::string("not a scalar"));
+      }
+      const std::filesystem::path written(file.Scalar());
+      const std::string resolved = (written.is_absolute() ? written : base / written).string();
+      if (!std::ifstream(resolved, std::ios::binary)) {
+        throw LoadError(path, locate(file, field + ".file"),
+                        "cannot open the point cloud file " + resolved, file.Scalar());
+      }
+      const std::vector<Eigen::Vector3d> points = loadPointCloud(resolved);
+      world.points.insert(world.points.end(), points.begin(), points.end());
+    }
+  }
+  return world;
+}
+
+}  // namespace cmpcc::io

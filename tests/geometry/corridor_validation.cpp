@@ -233,6 +233,40 @@ TEST(CorridorValidation, StretchCloserThanTheMarginStartsAtTheNotch) {
   EXPECT_TRUE(validateCorridor(narrowing(), straightLine(), settings).below_margin.empty());
 }
 
+TEST(CorridorValidation, AMinimumBetweenSamplesIsRefinedAndItsStretchBisected) {
+  // p(t) = (t, 0, 0.99 - 0.05 (t - t*)^2) in the box [-1, 11] x [-1, 1]^2: the clearance is the
+  // distance to the ceiling, 0.01 + 0.05 (t - t*)^2, smallest at t* = 5.00371 (between samples).
+  const double t_star = 5.00371;
+  cmpcc::PolynomialSegment segment;
+  segment.duration = 10.0;
+  segment.coefficients = Eigen::Matrix<double, 3, 3>::Zero();
+  segment.coefficients(0, 1) = 1.0;
+  segment.coefficients(2, 0) = 0.99 - 0.05 * t_star * t_star;
+  segment.coefficients(2, 1) = 0.1 * t_star;
+  segment.coefficients(2, 2) = -0.05;
+  const Trajectory arc(0.0, {segment});
+  const auto result = validateCorridor(Corridor({box({-1, -1, -1}, {11, 1, 1})}), arc);
+  // The golden-section search ends within 1e-9 s; there 0.05 (1e-9)^2 is far below rounding.
+  EXPECT_NEAR(result.min_clearance, 0.01, 1e-12);
+  // Near t* the clearance is flat: rounding (1e-16 m) hides |t - t*| up to about 5e-8 s.
+  EXPECT_NEAR(result.min_clearance_time, t_star, 1e-7);
+  // Below the 0.05 m margin where 0.05 (t - t*)^2 < 0.04: |t - t*| < sqrt(0.8). The ends are
+  // bisected to 1e-9 s (the clearance moves at 0.089 m/s there).
+  ASSERT_EQ(result.below_margin.size(), 1u);
+  EXPECT_NEAR(result.below_margin[0].interval.begin, t_star - std::sqrt(0.8), 2e-9);
+  EXPECT_NEAR(result.below_margin[0].interval.end, t_star + std::sqrt(0.8), 2e-9);
+  EXPECT_NEAR(result.below_margin[0].minimum.time, t_star, 1e-7);
+  EXPECT_EQ(result.below_margin[0].minimum.face, 4);  // box(): row 4 is +z
+  // The other two minima are the ends of the open reference, nearest the floor z = -1 there:
+  // 1 + z(t) = 1.99 - 0.05 (t - t*)^2.
+  ASSERT_EQ(result.clearance_minima_found, 3u);
+  EXPECT_DOUBLE_EQ(result.clearance_minima[1].time, 0.0);
+  EXPECT_NEAR(result.clearance_minima[1].clearance, 1.99 - 0.05 * t_star * t_star, 1e-12);
+  EXPECT_DOUBLE_EQ(result.clearance_minima[2].time, 10.0);
+  EXPECT_NEAR(result.clearance_minima[2].clearance, 1.99 - 0.05 * (10.0 - t_star) * (10.0 - t_star),
+              1e-12);
+}
+
 TEST(CorridorValidation, AGapIsAStretchBelowEveryMargin) {
   const Corridor corridor({box({-1, -1, -1}, {4, 1, 1}), box({4.5, -1, -1}, {11, 1, 1})});
   CorridorValidationSettings settings;

@@ -238,11 +238,12 @@ class Validator {
       const bool after = (!closed_ && k == n - 1) || value(k) < value(k + 1);
       if (before && after && n > 1) minima.push_back(k);
     }
-    if (minima.empty()) {
-      long smallest = 0;
-      for (long k = 1; k < n; ++k) {
-        if (value(k) < value(smallest)) smallest = k;
-      }
+    // The smallest sample always counts (a plateau at the minimum has no strict minimum).
+    long smallest = 0;
+    for (long k = 1; k < n; ++k) {
+      if (value(k) < value(smallest)) smallest = k;
+    }
+    if (std::find(minima.begin(), minima.end(), smallest) == minima.end()) {
       minima.push_back(smallest);
     }
     std::stable_sort(minima.begin(), minima.end(),

@@ -136,6 +136,16 @@ TEST(WorldFile, LoadsBoundsBoxesCylindersAndPointClouds) {
   EXPECT_EQ(w.points[5], Eigen::Vector3d(13, 14, 15));
 }
 
+TEST(WorldFile, TheShippedExampleLoads) {
+  const auto w = loadWorld(std::string(CMPCC_SOURCE_DIR) + "/examples/world_hall.yaml");
+  EXPECT_EQ(w.boxes.size(), 3u);
+  EXPECT_EQ(w.cylinders.size(), 2u);
+  EXPECT_EQ(w.cylinders[1].z_max, 2.2);
+  ASSERT_EQ(w.points.size(), 81u);  // the shelf: 9 x 9 points on x = 6.5
+  for (const Eigen::Vector3d& point : w.points) EXPECT_EQ(point.x(), 6.5);
+  EXPECT_EQ(w.points.back(), Eigen::Vector3d(6.5, -2, 2));
+}
+
 TEST(WorldFile, AWorldNeedsOnlyItsBounds) {
   const std::string world = write(
       "w.yaml", "format: cmpcc-world\nversion: 1\nbounds: {min: [0, 0, 0], max: [1, 1, 1]}\n");

@@ -45,7 +45,8 @@ struct UnionClearance {
 
 /// Clearance of `point` in the union of `corridor`'s polyhedra. Deterministic. Exact (to
 /// rounding) in every case the search limits allow (up to 8 polyhedra within reach of the
-/// point; always true for a chain corridor); a lower bound otherwise.
+/// point: a chain corridor has 2-4 unless its polyhedra are much smaller than the clearance);
+/// a lower bound, flagged by `exact`, otherwise.
 /// Throws std::invalid_argument on an empty corridor or invalid settings.
 UnionClearance unionClearance(const Corridor& corridor, const Eigen::Vector3d& point,
                               const UnionClearanceSettings& settings = {});

@@ -181,6 +181,31 @@ TEST_F(CircleCorridor, MissingBoxAcrossTheSeamLeavesAWrappedGap) {
   }
 }
 
+TEST(CorridorValidation, AStretchAcrossTheSeamOfAClosedLapEndsAfterTheLap) {
+  // The circle of radius 3 at z = 1 (one lap in 8 s, angle 0 at t = 0) in a box whose +x wall is
+  // 2 cm beyond the circle's point (3, 0, 1): the clearance 3.02 - x(t) is below 5 cm where
+  // cos(w t) > 0.99, |t| < acos(0.99) / w, around the seam.
+  const double period = 8.0;
+  const double w = 2.0 * M_PI / period;
+  // 48 quintic Hermite pieces: |fit - circle| <= h^6 / (64 * 720) * r w^6 = 3.3e-10 m (h = 1/6).
+  const Trajectory lap = cmpcc::test::circleLap(3.0, 1.0, period, 48);
+  const auto result = validateCorridor(Corridor({box({-4, -4, 0}, {3.02, 4, 2})}), lap);
+  EXPECT_TRUE(result.covered());
+  // At t = 0, a knot of the fit, p is the circle's point exactly.
+  EXPECT_NEAR(result.min_clearance, 0.02, 1e-9);
+  const double wrapped = std::min(result.min_clearance_time, period - result.min_clearance_time);
+  // Near t = 0 the clearance is 0.02 + 1.5 w^2 t^2: rounding of x (4e-16 m) hides |t| below
+  // sqrt(4e-16 / (1.5 w^2)) = 2e-8 s, and the fit error vanishes at the knot to third order.
+  EXPECT_LT(wrapped, 1e-6);
+  ASSERT_EQ(result.below_margin.size(), 1u);
+  const auto& stretch = result.below_margin[0];
+  const double half = std::acos(0.99) / w;
+  // Ends: bisection (1e-9 s) plus the fit error over dx/dt = 3 w sin(w half) = 0.33 m/s (1e-9 s).
+  EXPECT_NEAR(stretch.interval.begin, period - half, 3e-9);
+  EXPECT_NEAR(stretch.interval.end, period + half, 3e-9);
+  EXPECT_NEAR(stretch.minimum.clearance, 0.02, 1e-9);
+}
+
 TEST_F(CircleCorridor, AnOpenLineOutsideEveryBoxIsOneGap) {
   const Corridor corridor({box({100, 100, 100}, {101, 101, 101})});
   const auto result = validateCorridor(corridor, straightLine());

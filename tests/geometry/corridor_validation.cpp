@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "cmpcc/geometry/corridor_builder.hpp"
+#include "cmpcc/geometry/union_clearance.hpp"
 #include "geometry/test_shapes.hpp"
 #include "geometry/test_trajectories.hpp"
 
@@ -111,18 +112,35 @@ TEST_F(CircleCorridor, MinimumClearanceMatchesDenseSampling) {
   const Corridor corridor = cmpcc::corridorAroundPath(points(), shape_, true);
   const auto result = validateCorridor(corridor, lap_);
   double brute = std::numeric_limits<double>::infinity();
-  const double step = 1e-4;
+  double single = std::numeric_limits<double>::infinity();
+  const double step = 1e-3;
   for (double t = 0.0; t < kPeriod; t += step) {
+    brute = std::min(brute, cmpcc::unionClearance(corridor, lap_.position(t)).clearance);
     double best = -std::numeric_limits<double>::infinity();
     for (const auto& p : corridor.polyhedra())
       best = std::max(best, -p.signedDistance(lap_.position(t)));
-    brute = std::min(brute, best);
+    single = std::min(single, best);
   }
   // The reported value is attained at a real time, so it cannot be below the true minimum;
-  // dense sampling overestimates the true minimum by at most speed * step / 2 (~1.2e-4 m).
+  // dense sampling overestimates the true minimum by at most speed * step / 2 (~1.2e-3 m: the
+  // clearance is 1-Lipschitz in the position).
   const double speed = 3.0 * 2.0 * M_PI / kPeriod;
   EXPECT_LE(result.min_clearance, brute + 1e-12);
   EXPECT_GE(result.min_clearance, brute - speed * step / 2.0);
+  // The union's clearance is never below the best single box's.
+  EXPECT_GE(result.min_clearance, single - speed * step / 2.0);
+  EXPECT_TRUE(result.clearance_exact);
+  // The minima are sorted, times normalised into the lap.
+  ASSERT_FALSE(result.clearance_minima.empty());
+  EXPECT_EQ(result.clearance_minima.front().clearance, result.min_clearance);
+  for (std::size_t k = 0; k < result.clearance_minima.size(); ++k) {
+    EXPECT_GE(result.clearance_minima[k].time, 0.0);
+    EXPECT_LT(result.clearance_minima[k].time, kPeriod);
+    if (k > 0) {
+      EXPECT_LE(result.clearance_minima[k - 1].clearance, result.clearance_minima[k].clearance);
+    }
+  }
+  EXPECT_EQ(result.clearance_profile.size(), 800u);  // 8 s at 0.01 s, the seam once
 }
 
 TEST_F(CircleCorridor, MissingBoxAcrossTheSeamLeavesAWrappedGap) {
@@ -163,6 +181,31 @@ TEST_F(CircleCorridor, MissingBoxAcrossTheSeamLeavesAWrappedGap) {
   }
 }
 
+TEST(CorridorValidation, AStretchAcrossTheSeamOfAClosedLapEndsAfterTheLap) {
+  // The circle of radius 3 at z = 1 (one lap in 8 s, angle 0 at t = 0) in a box whose +x wall is
+  // 2 cm beyond the circle's point (3, 0, 1): the clearance 3.02 - x(t) is below 5 cm where
+  // cos(w t) > 0.99, |t| < acos(0.99) / w, around the seam.
+  const double period = 8.0;
+  const double w = 2.0 * M_PI / period;
+  // 48 quintic Hermite pieces: |fit - circle| <= h^6 / (64 * 720) * r w^6 = 3.3e-10 m (h = 1/6).
+  const Trajectory lap = cmpcc::test::circleLap(3.0, 1.0, period, 48);
+  const auto result = validateCorridor(Corridor({box({-4, -4, 0}, {3.02, 4, 2})}), lap);
+  EXPECT_TRUE(result.covered());
+  // At t = 0, a knot of the fit, p is the circle's point exactly.
+  EXPECT_NEAR(result.min_clearance, 0.02, 1e-9);
+  const double wrapped = std::min(result.min_clearance_time, period - result.min_clearance_time);
+  // Near t = 0 the clearance is 0.02 + 1.5 w^2 t^2: rounding of x (4e-16 m) hides |t| below
+  // sqrt(4e-16 / (1.5 w^2)) = 2e-8 s, and the fit error vanishes at the knot to third order.
+  EXPECT_LT(wrapped, 1e-6);
+  ASSERT_EQ(result.below_margin.size(), 1u);
+  const auto& stretch = result.below_margin[0];
+  const double half = std::acos(0.99) / w;
+  // Ends: bisection (1e-9 s) plus the fit error over dx/dt = 3 w sin(w half) = 0.33 m/s (1e-9 s).
+  EXPECT_NEAR(stretch.interval.begin, period - half, 3e-9);
+  EXPECT_NEAR(stretch.interval.end, period + half, 3e-9);
+  EXPECT_NEAR(stretch.minimum.clearance, 0.02, 1e-9);
+}
+
 TEST_F(CircleCorridor, AnOpenLineOutsideEveryBoxIsOneGap) {
   const Corridor corridor({box({100, 100, 100}, {101, 101, 101})});
   const auto result = validateCorridor(corridor, straightLine());
@@ -172,9 +215,105 @@ TEST_F(CircleCorridor, AnOpenLineOutsideEveryBoxIsOneGap) {
   EXPECT_TRUE(result.coverage[0].empty());
 }
 
+TEST(CorridorValidation, ALineAlongASharedFaceIsDeepInside) {
+  // Two boxes meeting face to face at x = 5; the line crosses the shared face at t = 5.
+  const Corridor corridor({box({-1, -1, -1}, {5, 1, 1}), box({5, -1, -1}, {11, 1, 1})});
+  const auto result = validateCorridor(corridor, straightLine());
+  EXPECT_TRUE(result.covered());
+  // The union is [-1, 11] x [-1, 1]^2: clearance 1 (the y and z faces) all along, where the
+  // best single box gives 0 at the shared face. Exact up to rounding.
+  EXPECT_NEAR(result.min_clearance, 1.0, 1e-12);
+  for (const auto& point : result.clearance_profile) EXPECT_NEAR(point.clearance, 1.0, 1e-12);
+  EXPECT_TRUE(result.below_margin.empty());
+}
+
+// The wide box [-1, 4] x [-1, 1]^2 hands over to a box whose floor is 3 cm under the line.
+Corridor narrowing() {
+  return Corridor({box({-1, -1, -1}, {4, 1, 1}), box({3, -1, -0.03}, {11, 1, 1})});
+}
+
+TEST(CorridorValidation, StretchCloserThanTheMarginStartsAtTheNotch) {
+  CorridorValidationSettings settings;
+  settings.clearance_margin = 0.05;
+  const auto result = validateCorridor(narrowing(), straightLine(), settings);
+  EXPECT_TRUE(result.covered());
+  // Before x = 4 the nearest boundary is the notch's edge (x = 4, z = -0.03):
+  // sqrt((4 - t)^2 + 0.03^2), below 0.05 for t > 4 - 0.04; from x = 4 on the floor, 0.03.
+  ASSERT_EQ(result.below_margin.size(), 1u);
+  const auto& stretch = result.below_margin[0];
+  // Bisection to 1e-9 s; the clearance changes at 0.8 m/s there: 1e-9 s is all the error.
+  EXPECT_NEAR(stretch.interval.begin, 3.96, 2e-9);
+  EXPECT_DOUBLE_EQ(stretch.interval.end, 10.0);  // to the end of the open reference
+  EXPECT_NEAR(stretch.minimum.clearance, 0.03, 1e-12);
+  EXPECT_GE(stretch.minimum.time, 4.0 - 1e-9);
+  EXPECT_EQ(stretch.minimum.polyhedron, 1u);
+  EXPECT_EQ(stretch.minimum.face, 5);  // box(): row 5 is -z
+  EXPECT_NEAR(result.min_clearance, 0.03, 1e-12);
+  EXPECT_EQ(result.min_clearance_polyhedron, 1u);
+
+  // A margin under the floor's 3 cm: nothing to report.
+  settings.clearance_margin = 0.02;
+  EXPECT_TRUE(validateCorridor(narrowing(), straightLine(), settings).below_margin.empty());
+  settings.clearance_margin = 0.0;
+  EXPECT_TRUE(validateCorridor(narrowing(), straightLine(), settings).below_margin.empty());
+}
+
+TEST(CorridorValidation, AMinimumBetweenSamplesIsRefinedAndItsStretchBisected) {
+  // p(t) = (t, 0, 0.99 - 0.05 (t - t*)^2) in the box [-1, 11] x [-1, 1]^2: the clearance is the
+  // distance to the ceiling, 0.01 + 0.05 (t - t*)^2, smallest at t* = 5.00371 (between samples).
+  const double t_star = 5.00371;
+  cmpcc::PolynomialSegment segment;
+  segment.duration = 10.0;
+  segment.coefficients = Eigen::Matrix<double, 3, 3>::Zero();
+  segment.coefficients(0, 1) = 1.0;
+  segment.coefficients(2, 0) = 0.99 - 0.05 * t_star * t_star;
+  segment.coefficients(2, 1) = 0.1 * t_star;
+  segment.coefficients(2, 2) = -0.05;
+  const Trajectory arc(0.0, {segment});
+  const auto result = validateCorridor(Corridor({box({-1, -1, -1}, {11, 1, 1})}), arc);
+  // The golden-section search ends within 1e-9 s; there 0.05 (1e-9)^2 is far below rounding.
+  EXPECT_NEAR(result.min_clearance, 0.01, 1e-12);
+  // Near t* the clearance is flat: rounding (1e-16 m) hides |t - t*| up to about 5e-8 s.
+  EXPECT_NEAR(result.min_clearance_time, t_star, 1e-7);
+  // Below the 0.05 m margin where 0.05 (t - t*)^2 < 0.04: |t - t*| < sqrt(0.8). The ends are
+  // bisected to 1e-9 s (the clearance moves at 0.089 m/s there).
+  ASSERT_EQ(result.below_margin.size(), 1u);
+  EXPECT_NEAR(result.below_margin[0].interval.begin, t_star - std::sqrt(0.8), 2e-9);
+  EXPECT_NEAR(result.below_margin[0].interval.end, t_star + std::sqrt(0.8), 2e-9);
+  EXPECT_NEAR(result.below_margin[0].minimum.time, t_star, 1e-7);
+  EXPECT_EQ(result.below_margin[0].minimum.face, 4);  // box(): row 4 is +z
+  // The other two minima are the ends of the open reference, nearest the floor z = -1 there:
+  // 1 + z(t) = 1.99 - 0.05 (t - t*)^2.
+  ASSERT_EQ(result.clearance_minima_found, 3u);
+  EXPECT_DOUBLE_EQ(result.clearance_minima[1].time, 0.0);
+  EXPECT_NEAR(result.clearance_minima[1].clearance, 1.99 - 0.05 * t_star * t_star, 1e-12);
+  EXPECT_DOUBLE_EQ(result.clearance_minima[2].time, 10.0);
+  EXPECT_NEAR(result.clearance_minima[2].clearance, 1.99 - 0.05 * (10.0 - t_star) * (10.0 - t_star),
+              1e-12);
+}
+
+TEST(CorridorValidation, AGapIsAStretchBelowEveryMargin) {
+  const Corridor corridor({box({-1, -1, -1}, {4, 1, 1}), box({4.5, -1, -1}, {11, 1, 1})});
+  CorridorValidationSettings settings;
+  settings.clearance_margin = 0.0;
+  const auto result = validateCorridor(corridor, straightLine(), settings);
+  ASSERT_EQ(result.below_margin.size(), 1u);
+  // Outside means clearance < 0: the stretch is the gap (within the 1e-6 m tolerance, at which
+  // the clearance is 0, and the 1e-9 s bisection).
+  EXPECT_NEAR(result.below_margin[0].interval.begin, 4.0, 2e-6);
+  EXPECT_NEAR(result.below_margin[0].interval.end, 4.5, 2e-6);
+  EXPECT_NEAR(result.below_margin[0].minimum.clearance, -0.25, 1e-9);
+  EXPECT_NEAR(result.below_margin[0].minimum.time, 4.25, 1e-6);
+}
+
 TEST(CorridorValidation, RejectsBadSettingsAndEmptyCorridor) {
   CorridorValidationSettings settings;
   settings.sample_step = 0.0;
+  EXPECT_THROW(settings.validate(), std::invalid_argument);
+  settings = CorridorValidationSettings{};
+  settings.clearance_margin = -0.01;
+  EXPECT_THROW(settings.validate(), std::invalid_argument);
+  settings.clearance_margin = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(settings.validate(), std::invalid_argument);
   EXPECT_THROW(validateCorridor(Corridor{}, straightLine()), std::invalid_argument);
 }

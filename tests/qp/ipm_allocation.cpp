@@ -1,40 +1,35 @@
-// solve() must not touch the heap once the workspace exists: global operator new/delete are
-// replaced by counting versions in this test executable.
+// solve() must not touch the heap once the workspace exists. support/allocation_counter.hpp
+// counts operator new and, on glibc without sanitizers, malloc itself: Eigen's dynamic-size
+// temporaries allocate through malloc, so counting operator new alone does not see them.
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <Eigen/Core>
+#include <vector>
 
 #include "cmpcc/qp/ipm_solver.hpp"
 #include "qp_test_utils.hpp"
-
-// GCC flags malloc/free inside replacement operators as mismatched once they are inlined into
-// std::allocator; the pairing is correct here (every replaced new uses malloc).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "support/allocation_counter.hpp"
 
 namespace cmpcc {
 namespace {
+
+TEST(IpmAllocation, TheCounterSeesVectorsAndEigenBuffers) {
+  long before = test::allocationCount();
+  {
+    std::vector<double> values(100, 1.0);
+    ASSERT_EQ(values.size(), 100u);
+  }
+  EXPECT_GE(test::allocationCount() - before, 1);
+  if (!test::countsMalloc()) GTEST_SKIP() << "malloc is not interposed here (sanitizer build)";
+  // The kind of temporary the dynamic-size kernel must not create: a matrix-vector product.
+  const Eigen::MatrixXd matrix = Eigen::MatrixXd::Identity(12, 12);
+  const Eigen::VectorXd vector = Eigen::VectorXd::Ones(12);
+  before = test::allocationCount();
+  const double quadratic = vector.dot(matrix * vector);
+  EXPECT_GE(test::allocationCount() - before, 1);
+  EXPECT_DOUBLE_EQ(quadratic, 12.0);
+}
 
 /// `must_solve`: the guesses here come from other problems, so only cold starts are required
 /// to converge; every run must be allocation-free whatever its status.
@@ -42,7 +37,7 @@ void expectNoAllocation(const std::vector<OcpQp>& problems, IpmSettings settings
   IpmSolver solver(problems[0].dims, settings);
   OcpQpSolution sol(problems[0].dims);
   solver.solve(problems[0], sol);  // warm-up
-  const long before = g_allocations.load();
+  const long before = test::allocationCount();
   int solved = 0;
   for (int round = 0; round < 3; ++round) {
     for (const OcpQp& qp : problems) {
@@ -50,7 +45,7 @@ void expectNoAllocation(const std::vector<OcpQp>& problems, IpmSettings settings
       solved += solver.solve(qp, sol).status == IpmStatus::solved ? 1 : 0;
     }
   }
-  const long after = g_allocations.load();
+  const long after = test::allocationCount();
   EXPECT_EQ(after - before, 0);
   if (must_solve) {
     EXPECT_EQ(solved, 3 * static_cast<int>(problems.size()));

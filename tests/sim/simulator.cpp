@@ -2,26 +2,14 @@
 // the applied disturbances, and the effect of odometry delay on the loop.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
-#include <new>
 #include <stdexcept>
+#include <vector>
 
 #include "cmpcc/sim/simulator.hpp"
-
-namespace {
-bool g_counting = false;
-long g_allocations = 0;
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "support/allocation_counter.hpp"
 
 namespace {
 
@@ -98,19 +86,33 @@ TEST(Simulator, SameSeedsGiveIdenticalBits) {
   EXPECT_FALSE(sameBits(a, flyCircle(other_noise, 3000)));
 }
 
+TEST(Simulator, TheAllocationCounterSeesVectorsAndEigenBuffers) {
+  long before = cmpcc::test::allocationCount();
+  {
+    std::vector<double> values(100, 1.0);
+    ASSERT_EQ(values.size(), 100u);
+  }
+  EXPECT_GE(cmpcc::test::allocationCount() - before, 1);
+  if (!cmpcc::test::countsMalloc()) GTEST_SKIP() << "malloc is not interposed (sanitizer build)";
+  before = cmpcc::test::allocationCount();
+  {
+    const Eigen::VectorXd values = Eigen::VectorXd::Ones(30);
+    ASSERT_DOUBLE_EQ(values.sum(), 30.0);
+  }
+  EXPECT_GE(cmpcc::test::allocationCount() - before, 1);
+}
+
 TEST(Simulator, NoHeapAllocationPerStep) {
   Simulator sim(busySettings(), Eigen::Vector3d(0.0, 0.0, 1.0));
   PositionCommand command;
   command.position = Eigen::Vector3d(1.0, 0.5, 1.5);
-  g_allocations = 0;
-  g_counting = true;
+  const long before = cmpcc::test::allocationCount();
   for (int i = 0; i < 2000; ++i) {
     command.yaw = 1e-3 * i;
     sim.setCommand(command);
     sim.step();
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations, 0);
+  EXPECT_EQ(cmpcc::test::allocationCount() - before, 0);
   EXPECT_GT(sim.odometryCount(), 700u);
 }
 

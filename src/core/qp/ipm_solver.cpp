@@ -831,12 +831,28 @@ class IpmKernel final : public IpmKernelBase {
     info.res_complementarity = mu_;
   }
 
-  double objective() const {
+  /// 1/2 x'Qx + q'x + u'Sx + 1/2 u'Ru + r'u + the soft terms at the current iterate. On the
+  /// dynamic-size kernel a product expression such as x.dot(Q * x) evaluates into a heap
+  /// temporary, so the products go through gx_, gu_ (preallocated scratch of solveNewton, free
+  /// here); the fixed-size kernel's temporaries live on the stack.
+  double objective() {
     double f = 0.0;
     for (int k = 0; k <= N_; ++k) {
-      f += 0.5 * x_[k].dot(Q_[k] * x_[k]) + q_[k].dot(x_[k]);
-      if (dims_.nu[k] > 0) {
-        f += u_[k].dot(S_[k] * x_[k]) + 0.5 * u_[k].dot(R_[k] * u_[k]) + r_[k].dot(u_[k]);
+      if constexpr (NX == Eigen::Dynamic || NU == Eigen::Dynamic) {
+        auto& Qx = gx_[k];
+        Qx.noalias() = Q_[k].lazyProduct(x_[k]);
+        f += 0.5 * x_[k].dot(Qx) + q_[k].dot(x_[k]);
+        if (dims_.nu[k] > 0) {
+          auto& Mu = gu_[k];
+          Mu.noalias() = S_[k].lazyProduct(x_[k]);
+          Mu.noalias() += 0.5 * R_[k].lazyProduct(u_[k]);
+          f += u_[k].dot(Mu) + r_[k].dot(u_[k]);
+        }
+      } else {
+        f += 0.5 * x_[k].dot(Q_[k] * x_[k]) + q_[k].dot(x_[k]);
+        if (dims_.nu[k] > 0) {
+          f += u_[k].dot(S_[k] * x_[k]) + 0.5 * u_[k].dot(R_[k] * u_[k]) + r_[k].dot(u_[k]);
+        }
       }
     }
     for (int i = mh_; i < m_; ++i) f += z_(i) * s_(i) + 0.5 * Z_(i) * s_(i) * s_(i);

@@ -109,6 +109,7 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
   TrajectoryPlan pending;
   double pending_ready = 0.0;
   bool has_pending = false;
+  bool has_active = false;
   if (settings.controller == ControllerKind::cmpcc) {
     controller = std::make_unique<CmpccController>(reference, corridor, settings.cmpcc);
     active = TrajectoryPlan(settings.cmpcc.mpc.horizon, settings.cmpcc.mpc.dt);
@@ -161,9 +162,12 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
       }
       ++planner_count;
     }
-    if (has_pending && time >= pending_ready) {
+    // The first plan is flown at once: before it there is no plan to keep flying (the empty
+    // one would command the origin), and at its start it is the measured state.
+    if (has_pending && (time >= pending_ready || !has_active)) {
       std::swap(active, pending);
       has_pending = false;
+      has_active = true;
     }
 
     if (step % command_steps == 0) {

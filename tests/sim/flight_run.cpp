@@ -4,8 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
+#include "support/measured.hpp"
 
 namespace cmpcc::sim {
 namespace {
@@ -23,7 +27,10 @@ TEST(FlightRun, UndisturbedCmpccFliesTheLapAccuratelyAndOnTime) {
   const FlightLog log = fly(ControllerKind::cmpcc);
   const FlightMetrics metrics = computeMetrics(log);
   EXPECT_TRUE(metrics.completed);
-  EXPECT_LE(metrics.rms_tracking_error_m, 0.05);
+  // Bounds ~3x the measured values (0.37 mm rms, 1.29 mm max; re-measure: run this executable,
+  // it prints them). A 5 cm command offset or a 100x jerk weight (tests/mutation) fails them.
+  CMPCC_EXPECT_MEASURED_LT("cmpcc rms tracking error (m)", metrics.rms_tracking_error_m, 1.2e-3);
+  CMPCC_EXPECT_MEASURED_LT("cmpcc max tracking error (m)", metrics.max_tracking_error_m, 4e-3);
   EXPECT_EQ(metrics.corridor_exits, 0);
   EXPECT_GT(metrics.min_clearance_m, 0.0);
   // With vt <= 1 CMPCC cannot be early; rho trades a little progress for accuracy.
@@ -40,7 +47,9 @@ TEST(FlightRun, UndisturbedBaselineTracksTheLapOnItsClock) {
   const FlightMetrics metrics = computeMetrics(fly(ControllerKind::tracking));
   EXPECT_TRUE(metrics.completed);
   EXPECT_NEAR(metrics.flight_time_s, 20.0, 0.011);
-  EXPECT_LE(metrics.rms_tracking_error_m, 0.05);
+  // ~3x the measured 0.80 mm rms and 1.42 mm max.
+  CMPCC_EXPECT_MEASURED_LT("tracking rms tracking error (m)", metrics.rms_tracking_error_m, 2.5e-3);
+  CMPCC_EXPECT_MEASURED_LT("tracking max tracking error (m)", metrics.max_tracking_error_m, 4.5e-3);
   EXPECT_EQ(metrics.planner_steps, 0);
 }
 
@@ -53,12 +62,98 @@ TEST(FlightRun, ExitsAreCountedAndTimedOutside) {
   EXPECT_FALSE(metrics.completed);
   EXPECT_GE(metrics.corridor_exits, 1);
   EXPECT_LT(metrics.min_clearance_m, 0.0);
-  double outside = 0.0;
-  for (std::size_t i = 1; i < log.ticks.size(); ++i) {
-    if (log.ticks[i].clearance < 0.0) outside += log.ticks[i].time - log.ticks[i - 1].time;
+  // Independently of the log's clearance column and of flight_metrics.cpp: a position is outside
+  // when no box of the corridor contains it (the largest -signedDistance over them is < 0); the
+  // ticks come at 100 Hz, so the time outside is 10 ms per outside tick after the first.
+  const Corridor corridor = scenario::builtinScenario("figure-eight-calm").corridor;
+  int outside_ticks = 0;
+  int exits = 0;
+  bool was_outside = false;
+  for (std::size_t i = 0; i < log.ticks.size(); ++i) {
+    double deepest = -1e300;
+    for (const Polyhedron& box : corridor.polyhedra()) {
+      deepest = std::max(deepest, -box.signedDistance(log.ticks[i].position));
+    }
+    const bool outside = deepest < 0.0;
+    if (outside && i > 0) ++outside_ticks;
+    if (outside && !was_outside) ++exits;
+    was_outside = outside;
   }
-  EXPECT_NEAR(metrics.time_outside_s, outside, 1e-12);
-  EXPECT_GT(metrics.time_outside_s, 0.0);
+  EXPECT_EQ(metrics.corridor_exits, exits);
+  EXPECT_NEAR(metrics.time_outside_s, 0.01 * outside_ticks, 1e-9);
+  EXPECT_GT(outside_ticks, 0);
+}
+
+TEST(FlightRun, MetricsOfAHandMadeLog) {
+  // Eight ticks 10 ms apart: errors 0..0.7 cm, two excursions (ticks 2-4 and 6).
+  FlightLog log;
+  log.reached_end = true;
+  log.flight_time = 0.07;
+  log.reference_duration = 0.07;
+  const double clearance[8] = {0.2, 0.1, -0.05, -0.3, -0.01, 0.05, -0.02, 0.4};
+  for (int i = 0; i < 8; ++i) {
+    FlightTick tick;
+    tick.time = 0.01 * i;
+    tick.closest_time = 0.01 * i;
+    tick.tracking_error = 0.001 * i;
+    tick.clearance = clearance[i];
+    tick.velocity = Eigen::Vector3d(0.0, 0.5 * i, 0.0);  // 0.5 m/s per 10 ms: 50 m/s^2
+    log.ticks.push_back(tick);
+  }
+  const FlightMetrics metrics = computeMetrics(log);
+  EXPECT_EQ(metrics.corridor_exits, 2);
+  EXPECT_NEAR(metrics.time_outside_s, 0.04, 1e-12);  // ticks 2, 3, 4, 6
+  EXPECT_DOUBLE_EQ(metrics.min_clearance_m, -0.3);
+  EXPECT_DOUBLE_EQ(metrics.max_tracking_error_m, 0.007);
+  // sqrt(sum i^2 / 8) mm = sqrt(140 / 8) mm.
+  EXPECT_NEAR(metrics.rms_tracking_error_m, 1e-3 * std::sqrt(140.0 / 8.0), 1e-15);
+  EXPECT_NEAR(metrics.max_speed_mps, 3.5, 1e-15);
+  EXPECT_NEAR(metrics.max_acceleration_mps2, 50.0, 1e-9);
+  EXPECT_NEAR(metrics.final_time_lag_s, 0.0, 1e-15);
+}
+
+TEST(FlightRun, SolveLatencyKeepsThePreviousPlanUntilTheStepTimeHasPassed) {
+  // Every plan kept (plan_snapshot_every = 1): plan k starts at t_k = 0.05 k, and its stage 1 is
+  // at t_k + 0.05 = t_{k+1}. The command tick at t_k comes from plan k (its initial state)
+  // without the latency and from plan k-1 (its stage 1, the state it predicted for t_k) with it.
+  const scenario::Scenario calm = scenario::builtinScenario("figure-eight-calm");
+  FlightSettings settings;
+  settings.duration = 1.0;
+  settings.plan_snapshot_every = 1;
+  for (const bool latency : {false, true}) {
+    settings.apply_solve_latency = latency;
+    const FlightLog log = runFlight(calm.reference, calm.corridor, settings);
+    ASSERT_GE(log.plans.size(), 20u);
+    double from_new = 0.0, from_old = 0.0;
+    ASSERT_EQ(log.timings.size(), log.plans.size());
+    std::size_t compared = 0;
+    for (std::size_t k = 1; k < log.plans.size(); ++k) {
+      // A step that took a whole planner period (a stalled machine) was not ready by t_k.
+      if (latency && log.timings[k - 1].step_us >= 0.9e6 * 0.05) continue;
+      ++compared;
+      const FlightTick& tick = log.ticks[5 * k];
+      ASSERT_NEAR(tick.time, log.plans[k].time, 1e-9);
+      from_new = std::max(from_new, (tick.command_position - log.plans[k].positions[0]).norm());
+      from_old = std::max(from_old, (tick.command_position - log.plans[k - 1].positions[1]).norm());
+    }
+    // The QP keeps the dynamics to its equality tolerance: a stage-1 state and the plan sampled
+    // there agree to well under 1e-6 m. The new plan starts at the measured state, the old one's
+    // prediction of it is off by the tracking error (~1e-4 m).
+    EXPECT_GE(compared, 15u);
+    if (latency) {
+      EXPECT_LT(from_old, 1e-6);
+      EXPECT_GT(from_new, 1e-5);
+    } else {
+      EXPECT_EQ(from_new, 0.0);
+      EXPECT_GT(from_old, 1e-5);
+    }
+    // Before the first plan there is no previous one: the first command is the first plan's.
+    EXPECT_LT(
+        (log.ticks.front().command_position - calm.reference.position(calm.reference.startTime()))
+            .norm(),
+        1e-9)
+        << (latency ? "with" : "without") << " latency";
+  }
 }
 
 TEST(FlightRun, SameSeedSameFlightDifferentSeedDifferentGusts) {

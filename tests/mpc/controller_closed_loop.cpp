@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "cmpcc/mpc/controller.hpp"
+#include "support/measured.hpp"
 #include "test_track.hpp"
 
 namespace cmpcc {
@@ -26,6 +29,7 @@ TEST(ControllerClosedLoop, PerfectTrackingFliesTwoLapsInsideTheCorridorAtFullPro
   double progress_rate_sum = 0.0;
   int second_lap_steps = 0;
   double max_distance = 0.0;
+  double squared_distance_sum = 0.0;
   const int steps = static_cast<int>(2.0 * test::kLapTime / dt);
   for (int step = 0; step < steps; ++step) {
     const TrajectoryPlan& plan = controller.step(time, estimate);
@@ -40,6 +44,7 @@ TEST(ControllerClosedLoop, PerfectTrackingFliesTwoLapsInsideTheCorridorAtFullPro
       progress_rate_sum += plan.sample(time).progress_rate;
       ++second_lap_steps;
       max_distance = std::max(max_distance, report.contouring_distance);
+      squared_distance_sum += report.contouring_distance * report.contouring_distance;
     }
     time += dt;
     estimate = estimateFrom(plan, time);
@@ -50,7 +55,11 @@ TEST(ControllerClosedLoop, PerfectTrackingFliesTwoLapsInsideTheCorridorAtFullPro
   EXPECT_GT(min_clearance, 0.0);
   // vt <= 1 is the only brake on progress once the lap is under way: its mean is near 1.
   EXPECT_GT(progress_rate_sum / second_lap_steps, 0.95);
-  EXPECT_LT(max_distance, 0.1);
+  // ~3x the measured 0.56 mm max and 0.36 mm rms (re-measure: run this executable, it prints
+  // them); a 100x jerk weight moves the max to ~19 mm (tests/mutation).
+  CMPCC_EXPECT_MEASURED_LT("second-lap max contouring distance (m)", max_distance, 1.7e-3);
+  CMPCC_EXPECT_MEASURED_LT("second-lap rms contouring distance (m)",
+                           std::sqrt(squared_distance_sum / second_lap_steps), 1.1e-3);
   // It completed (almost) two laps of reference time in two laps of flight time.
   EXPECT_GT(controller.lastStep().reference_time, 2.0 * test::kLapTime - 1.0);
   EXPECT_EQ(controller.statistics().fallbacks, 0);

@@ -11,6 +11,7 @@
 #include "cmpcc/scenario/scenario_flight.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
 #include "cmpcc/sim/flight_run.hpp"
+#include "support/measured.hpp"
 
 namespace cmpcc::sim {
 namespace {
@@ -42,13 +43,26 @@ TEST(DisturbanceRejection, FanPushesTheBaselineOutOfTheCorridorButNotCmpcc) {
   // 0.12 m here) is well above the vehicle's few-millimetre step-to-step motion.
   EXPECT_TRUE(with.completed);
   EXPECT_EQ(with.corridor_exits, 0);
-  EXPECT_GT(with.min_clearance_m, 0.05);
-  EXPECT_LT(with.max_tracking_error_m, 0.75 * baseline.max_tracking_error_m);
+  // Measured (re-measure: run this executable, it prints them): 0.124 m clearance (bound: 40 %
+  // of it), max error 0.65 of the baseline's (bound 0.75: the claim is "clearly less"), rms
+  // 0.061 m (bound ~3x).
+  CMPCC_EXPECT_MEASURED_GT("fan cmpcc min clearance (m)", with.min_clearance_m, 0.05);
+  CMPCC_EXPECT_MEASURED_LT("fan cmpcc max tracking error / baseline's",
+                           with.max_tracking_error_m / baseline.max_tracking_error_m, 0.75);
+  CMPCC_EXPECT_MEASURED_LT("fan cmpcc rms tracking error (m)", with.rms_tracking_error_m, 0.2);
   EXPECT_EQ(with.fallbacks, 0);
 
-  // Half a second into the fan the estimate matches the drag the fan adds (force / mass) to
-  // within 15 %: what is left is the inner loop's lag, which the estimate also absorbs.
+  // Half a second into the fan the estimate has converged to the drag the fan adds (force /
+  // mass): the step change of ~11.5 m/s^2 decays by (1 - 0.5)^10 = 0.1 % in the ten 50 ms
+  // observer updates, and the fan's force changes by less than 1 m/s^3 there, so the estimate's
+  // 50-100 ms staleness accounts for under 1 %. What is left is a steady offset of ~1.6 m/s^2
+  // (measured: worst 14.4 %, mean 9.9 % of the truth), the part of the commanded acceleration
+  // the flight controller does not realise under a 1 g side load, which the estimate absorbs
+  // and the truth does not contain. Bounds: worst 25 % and mean 15 %, room for that offset to
+  // move with the formulation; an observer at a fifth of its gain (0.9^10 = 35 % left) fails.
   int checked = 0;
+  double worst_relative = 0.0;
+  double mean_relative = 0.0;
   for (std::size_t i = 0; i + 1 < cmpcc.ticks.size(); ++i) {
     const FlightTick& tick = cmpcc.ticks[i];
     bool in_fan_half_a_second = tick.disturbance_force.norm() > 5.0;
@@ -57,10 +71,16 @@ TEST(DisturbanceRejection, FanPushesTheBaselineOutOfTheCorridorButNotCmpcc) {
     }
     if (!in_fan_half_a_second || i < 50) continue;
     const Eigen::Vector3d truth = tick.disturbance_force / QuadrotorParams().mass;
-    EXPECT_LT((tick.disturbance_estimate - truth).norm(), 0.15 * truth.norm()) << "t " << tick.time;
+    const double relative = (tick.disturbance_estimate - truth).norm() / truth.norm();
+    worst_relative = std::max(worst_relative, relative);
+    EXPECT_LT(relative, 0.25) << "t " << tick.time;
+    mean_relative += relative;
     ++checked;
   }
+  cmpcc::test::printMeasured("fan worst relative estimate error", worst_relative, "<", 0.25);
   EXPECT_GT(checked, 20);
+  CMPCC_EXPECT_MEASURED_LT("fan mean relative estimate error", mean_relative / std::max(checked, 1),
+                           0.15);
 }
 
 TEST(DisturbanceRejection, WithoutTheObserverTheFanPushesCmpccOutToo) {
@@ -87,7 +107,10 @@ TEST(DisturbanceRejection, AfterAHitCmpccStaysInsideRejoinsAndLags) {
   EXPECT_EQ(metrics.corridor_exits, 0);
   EXPECT_GT(metrics.min_clearance_m, 0.0);
   EXPECT_TRUE(metrics.completed);
-  EXPECT_LT(maxError(log, hit_time + 2.0, hit_time + 6.0), 0.1);
+  // Rejoined: ~3x the measured 3.5 mm from 2 s after the hit on, and 1.3 mm before it.
+  CMPCC_EXPECT_MEASURED_LT("hit: max error 2-6 s after (m)",
+                           maxError(log, hit_time + 2.0, hit_time + 6.0), 0.011);
+  CMPCC_EXPECT_MEASURED_LT("hit: max error before (m)", maxError(log, 0.0, hit_time), 4e-3);
   EXPECT_EQ(metrics.fallbacks, 0);
 
   // The re-timing: before the hit t runs with the clock; afterwards it lags behind it (the
@@ -131,8 +154,12 @@ TEST(DisturbanceRejection, ThrownOutOfANarrowCorridorCmpccComesBackAndSettles) {
     if (tick.clearance < 0.0) last_outside = tick.time;
   }
   EXPECT_LT(last_outside, hit_time + 1.0);
-  EXPECT_LT(maxError(log, hit_time + 3.0, hit_time + 6.0), 0.1);
-  EXPECT_LT(metrics.final_time_lag_s, 1.0);
+  // Measured: 0.88 mm 3-6 s after the hit (bound ~3x), 0.22 s outside and a final lag of
+  // 0.45 s (bounds ~2x: the lead's tube margin moves the excursion).
+  CMPCC_EXPECT_MEASURED_LT("narrow hit: max error 3-6 s after (m)",
+                           maxError(log, hit_time + 3.0, hit_time + 6.0), 2.7e-3);
+  CMPCC_EXPECT_MEASURED_LT("narrow hit: time outside (s)", metrics.time_outside_s, 0.5);
+  CMPCC_EXPECT_MEASURED_LT("narrow hit: final time lag (s)", metrics.final_time_lag_s, 1.0);
   EXPECT_EQ(metrics.fallbacks, 0);
 }
 
@@ -150,7 +177,10 @@ TEST(DisturbanceRejection, NoisyDelayedOdometryDoesNotUnsettleTheEstimate) {
   const FlightMetrics metrics = computeMetrics(log);
   EXPECT_TRUE(metrics.completed);
   EXPECT_EQ(metrics.corridor_exits, 0);
-  EXPECT_LE(metrics.rms_tracking_error_m, 0.05);
+  // With 1 cm position noise: measured 11.5 mm rms and 31.6 mm max; rms bound 2x (it is a mean
+  // over 2000 ticks and moves little), max bound ~2x.
+  CMPCC_EXPECT_MEASURED_LT("noisy rms tracking error (m)", metrics.rms_tracking_error_m, 0.025);
+  CMPCC_EXPECT_MEASURED_LT("noisy max tracking error (m)", metrics.max_tracking_error_m, 0.065);
   EXPECT_EQ(metrics.fallbacks, 0);
   double largest = 0.0;
   double mean_norm = 0.0;
@@ -159,8 +189,8 @@ TEST(DisturbanceRejection, NoisyDelayedOdometryDoesNotUnsettleTheEstimate) {
     mean_norm += tick.disturbance_estimate.norm() / static_cast<double>(log.ticks.size());
   }
   const double sigma = (0.5 / 0.05) * 0.05 * std::sqrt(2.0 / 1.5);
-  EXPECT_LT(largest, 4.5 * sigma) << "mean " << mean_norm;
-  EXPECT_LT(mean_norm, 1.25 * 1.6 * sigma);
+  CMPCC_EXPECT_MEASURED_LT("noisy largest estimate (m/s^2)", largest, 4.5 * sigma);
+  CMPCC_EXPECT_MEASURED_LT("noisy mean estimate norm (m/s^2)", mean_norm, 1.25 * 1.6 * sigma);
 }
 
 TEST(DisturbanceRejection, DefaultScenarioBaselineExitsCmpccDoesNot) {

@@ -8,6 +8,7 @@
 
 #include "cli/cli_test_support.hpp"
 #include "cmpcc/io/qp_export.hpp"
+#include "support/measured.hpp"
 
 namespace cmpcc {
 namespace {
@@ -39,7 +40,12 @@ TEST(FlyCommand, WritesSummaryLogsAndReportWithTheDocumentedKeys) {
     EXPECT_TRUE(metrics["solve_us"].contains("max"));
     // 3 s undisturbed on the example lap: no exit, and the flight is the requested 3 s.
     EXPECT_EQ(metrics["corridor_exits"].get<int>(), 0) << controller;
-    EXPECT_LT(metrics["rms_tracking_error_m"].get<double>(), 0.05) << controller;
+    // 3 s of the calm lap, measured: cmpcc 0.54 mm rms / 1.30 mm max, tracking 0.87 / 1.29 mm;
+    // bounds ~3x the larger (re-measure: `build/tests/test_cli_fly_command`, it prints them).
+    CMPCC_EXPECT_MEASURED_LT(std::string(controller) + " rms tracking error (m)",
+                             metrics["rms_tracking_error_m"].get<double>(), 2.7e-3);
+    CMPCC_EXPECT_MEASURED_LT(std::string(controller) + " max tracking error (m)",
+                             metrics["max_tracking_error_m"].get<double>(), 4e-3);
   }
   EXPECT_TRUE(std::filesystem::exists(out / "log_cmpcc.csv"));
   EXPECT_TRUE(std::filesystem::exists(out / "log_tracking.csv"));
@@ -68,16 +74,36 @@ TEST(FlyCommand, SameInputsAndSeedGiveIdenticalLogs) {
 }
 
 TEST(FlyCommand, ReferenceAndCorridorFilesFlyUndisturbed) {
+  // CMPCC and the baseline fly a whole lap of the example files (the authors' corridor format):
+  // no disturbance, no exit, on the reference.
   const auto scratch = scratchDirectory("fly_files");
   const auto out = scratch / "run";
-  const test::CommandRun run =
-      runCmpcc("fly --reference '" + kExamples + "lap_reference.csv' --corridor '" + kExamples +
-                   "lap_corridor_authors.yaml' --controller tracking --duration 2 --out '" +
-                   out.string() + "'",
-               scratch);
+  const test::CommandRun run = runCmpcc(
+      "fly --reference '" + kExamples + "lap_reference.csv' --corridor '" + kExamples +
+          "lap_corridor_authors.yaml' --controller both --laps 1 --out '" + out.string() + "'",
+      scratch);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json data = nlohmann::json::parse(readFile(out / "report_data.json"));
   EXPECT_TRUE(data["disturbances"].empty());
+  const nlohmann::json summary = nlohmann::json::parse(readFile(out / "summary.json"));
+  for (const char* controller : {"cmpcc", "tracking"}) {
+    ASSERT_TRUE(summary.contains(controller)) << controller;
+    const nlohmann::json& metrics = summary[controller];
+    EXPECT_TRUE(metrics["completed"].get<bool>()) << controller;
+    EXPECT_EQ(metrics["corridor_exits"].get<int>(), 0) << controller;
+    EXPECT_EQ(metrics["fallbacks"].get<int>(), 0) << controller;
+    EXPECT_NEAR(metrics["reference_duration_s"].get<double>(), 20.0, 1e-9) << controller;
+    // Measured: cmpcc 0.37 mm rms / 1.31 mm max, tracking 0.80 / 1.42 mm; bounds ~3x of the
+    // larger (the default jerk bound of file-based flights may change: re-measure by running
+    // `build/tests/test_cli_fly_command`, it prints them).
+    CMPCC_EXPECT_MEASURED_LT(std::string(controller) + " rms tracking error (m)",
+                             metrics["rms_tracking_error_m"].get<double>(), 2.5e-3);
+    CMPCC_EXPECT_MEASURED_LT(std::string(controller) + " max tracking error (m)",
+                             metrics["max_tracking_error_m"].get<double>(), 4.5e-3);
+  }
+  // CMPCC planned every 50 ms of the lap.
+  CMPCC_EXPECT_MEASURED_GT("cmpcc planner steps", summary["cmpcc"]["planner_steps"].get<double>(),
+                           0.95 * 20.0 / 0.05);
 }
 
 TEST(FlyCommand, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
@@ -98,11 +124,40 @@ TEST(FlyCommand, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
   run = runCmpcc("fly --scenario no-such-scenario --out '" + out.string() + "'", scratch);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("no-such-scenario"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_TRUE(run.out.empty()) << run.out;
 
   run = runCmpcc("fly --observer-gain 2 --out '" + out.string() + "'", scratch);
-  EXPECT_NE(run.exit_code, 0);
+  EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("--observer-gain"), std::string::npos) << run.err;
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(FlyCommand, SolveLatencyDelaysEachPlanByItsMeasuredTime) {
+  // With --solve-latency a plan is used only once its measured step time has passed: the command
+  // of the tick at a planner step still comes from the previous plan, so the flight differs from
+  // the one without; it still flies inside the corridor on the reference.
+  const auto scratch = scratchDirectory("fly_latency");
+  std::string logs[2];
+  for (int i = 0; i < 2; ++i) {
+    const auto out = scratch / (i == 0 ? "plain" : "latency");
+    const test::CommandRun run =
+        runCmpcc(std::string("fly --scenario figure-eight-calm --controller cmpcc --duration 3 ") +
+                     (i == 1 ? "--solve-latency " : "") + "--out '" + out.string() + "'",
+                 scratch);
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    logs[i] = readFile(out / "log_cmpcc.csv");
+    const nlohmann::json metrics = nlohmann::json::parse(readFile(out / "summary.json"))["cmpcc"];
+    EXPECT_EQ(metrics["corridor_exits"].get<int>(), 0);
+    EXPECT_EQ(metrics["fallbacks"].get<int>(), 0);
+    // Measured 0.54 mm either way (a ~0.1 ms latency); bound ~3x.
+    CMPCC_EXPECT_MEASURED_LT(std::string(i == 1 ? "latency" : "plain") + " rms tracking error (m)",
+                             metrics["rms_tracking_error_m"].get<double>(), 1.7e-3);
+  }
+  ASSERT_FALSE(logs[0].empty());
+  EXPECT_NE(logs[0], logs[1]) << "--solve-latency had no effect on the flight";
+  // The same rows, header and 301 ticks.
+  EXPECT_EQ(std::count(logs[1].begin(), logs[1].end(), '\n'), 302);
 }
 
 TEST(FlyCommand, ObserverOffIsThePapersControllerAndLosesTheFan) {

@@ -39,17 +39,31 @@ TEST(TrajectoryPlan, SampleAtStageTimesReturnsThePredictedStates) {
 
 TEST(TrajectoryPlan, SampleBetweenStagesIsTheExactCubicUnderConstantJerk) {
   const TrajectoryPlan plan = randomPlan(10, 0.05, 2);
-  // Integrate stage 4 finely with the jerk held: a closed-form check of position and velocity.
+  // Stage 4 in closed form with its jerk held: position, velocity and acceleration of every
+  // axis (x, y, z and the re-timing t), from the stage state alone.
   const int stage = 4;
-  const double offset = 0.0123;
+  const double s = 0.0123;
   const MpcState start = plan.state(stage);
-  const double jerk = plan.input(stage)(0);
-  const double expected_position = start(0) + start(1) * offset + 0.5 * start(2) * offset * offset +
-                                   jerk * offset * offset * offset / 6.0;
-  const PlanSample sample = plan.sample(plan.startTime() + stage * 0.05 + offset);
-  EXPECT_NEAR(sample.position.x(), expected_position, 1e-13);
-  EXPECT_NEAR(sample.acceleration.x(), start(2) + jerk * offset, 1e-13);
-  EXPECT_DOUBLE_EQ(sample.jerk.x(), jerk);
+  const PlanSample sample = plan.sample(plan.startTime() + stage * 0.05 + s);
+  const MpcState state = plan.stateAt(plan.startTime() + stage * 0.05 + s);
+  for (int axis = 0; axis < 4; ++axis) {
+    const double p = start(3 * axis), v = start(3 * axis + 1), a = start(3 * axis + 2);
+    const double j = plan.input(stage)(axis);
+    const double position = p + v * s + 0.5 * a * s * s + j * s * s * s / 6.0;
+    const double velocity = v + a * s + 0.5 * j * s * s;
+    const double acceleration = a + j * s;
+    EXPECT_NEAR(state(3 * axis), position, 1e-13) << "axis " << axis;
+    EXPECT_NEAR(state(3 * axis + 1), velocity, 1e-13) << "axis " << axis;
+    EXPECT_NEAR(state(3 * axis + 2), acceleration, 1e-13) << "axis " << axis;
+    if (axis < 3) {
+      EXPECT_NEAR(sample.position(axis), position, 1e-13);
+      EXPECT_NEAR(sample.velocity(axis), velocity, 1e-13);
+      EXPECT_NEAR(sample.acceleration(axis), acceleration, 1e-13);
+      EXPECT_DOUBLE_EQ(sample.jerk(axis), j);
+    }
+  }
+  EXPECT_NEAR(sample.reference_time, state(kAxisT), 1e-15);
+  EXPECT_NEAR(sample.progress_rate, state(kAxisT + 1), 1e-15);
 }
 
 TEST(TrajectoryPlan, MotionIsContinuousAcrossStageBoundaries) {
@@ -60,6 +74,14 @@ TEST(TrajectoryPlan, MotionIsContinuousAcrossStageBoundaries) {
     const MpcState after = plan.stateAt(boundary + 1e-9);
     // Over 2e-9 s the state moves by at most (|v| + |a| + |j|) * 2e-9 with values below ~10.
     EXPECT_LT((before - after).cwiseAbs().maxCoeff(), 1e-7) << "boundary " << k;
+    // Position, velocity and acceleration of every axis, one by one (a velocity jump of the
+    // sampled command is what the inner loop would feel).
+    const PlanSample left = plan.sample(boundary - 1e-9);
+    const PlanSample right = plan.sample(boundary + 1e-9);
+    EXPECT_LT((left.position - right.position).cwiseAbs().maxCoeff(), 1e-7) << "boundary " << k;
+    EXPECT_LT((left.velocity - right.velocity).cwiseAbs().maxCoeff(), 1e-7) << "boundary " << k;
+    EXPECT_LT((left.acceleration - right.acceleration).cwiseAbs().maxCoeff(), 1e-7)
+        << "boundary " << k;
   }
 }
 

@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.20)
 project(cmpcc_downstream LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
 find_package(cmpcc REQUIRED)
 add_executable(downstream main.cpp)
-target_link_libraries(downstream PRIVATE cmpcc::cmpcc)
+target_link_libraries(downstream PRIVATE cmpcc::cmpcc cmpcc::io)

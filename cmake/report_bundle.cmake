@@ -20,6 +20,24 @@ endif()
 if(NOT EXISTS ${PROJECT_SOURCE_DIR}/report/dist/report.js)
   message(STATUS "report bundle not built (report/dist missing): `cmpcc report` will ask for scripts/setup.sh")
 endif()
+# What the tests expect of this build (tests/report/report_bundle.cpp asserts it): ON, the bundle
+# is embedded and equal to report/dist byte for byte; OFF, the build has none and says how to get
+# one. AUTO: ON exactly when report/dist/report.js exists now, at configure time (scripts/setup.sh
+# builds it before configuring); re-configure after building or removing it.
+set(CMPCC_REPORT_BUNDLE AUTO CACHE STRING "Report bundle expected in this build: AUTO, ON or OFF")
+set_property(CACHE CMPCC_REPORT_BUNDLE PROPERTY STRINGS AUTO ON OFF)
+if(CMPCC_REPORT_BUNDLE STREQUAL "AUTO")
+  if(EXISTS ${PROJECT_SOURCE_DIR}/report/dist/report.js)
+    set(CMPCC_REPORT_BUNDLE_EXPECTED 1)
+  else()
+    set(CMPCC_REPORT_BUNDLE_EXPECTED 0)
+  endif()
+elseif(CMPCC_REPORT_BUNDLE)
+  set(CMPCC_REPORT_BUNDLE_EXPECTED 1)
+else()
+  set(CMPCC_REPORT_BUNDLE_EXPECTED 0)
+endif()
+message(STATUS "report bundle expected in this build: ${CMPCC_REPORT_BUNDLE_EXPECTED} (CMPCC_REPORT_BUNDLE=${CMPCC_REPORT_BUNDLE})")
 add_custom_target(cmpcc_report_bundle
   COMMAND ${CMAKE_COMMAND} ${cmpcc_report_bundle_args}
   BYPRODUCTS ${CMPCC_REPORT_BUNDLE_CPP}

@@ -18,7 +18,8 @@ foreach(layer ${CMPCC_TEST_LAYERS})
       nlohmann_json::nlohmann_json yaml-cpp ${ALGLIB_LIB} GTest::gtest GTest::gtest_main)
     target_compile_definitions(${target} PRIVATE
       CMPCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CMPCC_BINARY_DIR="${PROJECT_BINARY_DIR}"
-      CMPCC_EXECUTABLE="$<TARGET_FILE:cmpcc_cli>")
+      CMPCC_EXECUTABLE="$<TARGET_FILE:cmpcc_cli>"
+      CMPCC_REPORT_BUNDLE_EXPECTED=${CMPCC_REPORT_BUNDLE_EXPECTED})
     add_dependencies(${target} cmpcc_cli)
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
   endforeach()

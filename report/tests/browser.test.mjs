@@ -2,8 +2,11 @@
 // The report in a real browser: headless Chromium from Debian (/usr/bin/chromium) driven by
 // playwright-core. Generates a 60 s sample run, writes its report with `cmpcc report`, opens it
 // from disk and checks what the issue asks: no console errors, a 3D canvas with content, a slider
-// that moves the drone, data in every plot, a metrics table equal to summary.json, the size
-// budget and the render time. Screenshots go to the --out folder.
+// that moves the drone, data in every plot, a metrics table equal to summary.json and the size
+// budget. Expectations come from the run folder's raw rows (log_cmpcc.csv, or report_data.json
+// of the sample) and a hand-written list of the metrics, not from the page's own code. Times
+// (render, playback) are printed, not asserted: the machine is shared; waits poll with deadlines.
+// Screenshots go to the --out folder.
 //
 // Usage: node browser.test.mjs --cmpcc PATH/TO/cmpcc --out ARTIFACT_DIR [--chromium /usr/bin/chromium]
 
@@ -16,12 +19,10 @@ import { isDeepStrictEqual } from 'node:util';
 
 import { chromium } from 'playwright-core';
 
-import { flatten, poseAt } from '../src/data.js';
-
 const here = dirname(fileURLToPath(import.meta.url));
 const SIZE_BUDGET = 5 * 1024 * 1024;  // bytes, from the issue
-const RENDER_GOAL_MS = 2000;          // the issue's goal, reported
-const RENDER_LIMIT_MS = 5000;         // asserted: generous, the machine may be shared
+const RENDER_GOAL_MS = 2000;          // the issue's goal, reported (not asserted)
+const DEADLINE_MS = 20000;            // polling deadline of every wait: a hang, not a slow machine
 const PLOTS = ['spatial', 'time-profile', 'tracking-error', 'clearance', 'speed', 'disturbance', 'solve-time', 'solve-histogram'];
 const CHROMIUM_FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
   '--disable-background-networking', '--disable-component-update', '--disable-sync'];
@@ -51,6 +52,85 @@ async function check(name, body) {
 }
 function assert(condition, message) {
   if (!condition) throw new Error(message);
+}
+
+// Polls `probe` (async, returns a truthy value when done) until it succeeds or the deadline
+// passes; returns { value, ms } with the time it took, for printing.
+async function pollUntil(probe, what, deadlineMs = DEADLINE_MS) {
+  const started = Date.now();
+  for (;;) {
+    const value = await probe();
+    if (value) return { value, ms: Date.now() - started };
+    if (Date.now() - started > deadlineMs) throw new Error(`${what}: not within ${deadlineMs} ms`);
+    await new Promise((done) => setTimeout(done, 20));
+  }
+}
+
+// The metrics summary.json has, written out by hand from docs/run-output.md (cmpcc fly) and
+// report/tools/make-sample-run.mjs (the sample): the table must show exactly these, per controller.
+const PERCENTILE_KEYS = ['median', 'p90', 'p99', 'max'];
+const FLY_METRICS = ['completed', 'reached_end', 'flight_time_s', 'reference_duration_s',
+  'rms_tracking_error_m', 'max_tracking_error_m', 'final_time_lag_s', 'max_time_lag_s',
+  'min_clearance_m', 'corridor_exits', 'time_outside_s', 'max_speed_mps', 'max_acceleration_mps2',
+  ...PERCENTILE_KEYS.map((k) => `solve_us.${k}`), ...PERCENTILE_KEYS.map((k) => `step_us.${k}`),
+  'mean_iterations', 'planner_steps', 'fallbacks', 'resets', 'stops', 'max_tube_slack_m',
+  'wall_time_s', 'real_time_factor'];
+const SAMPLE_METRICS = ['completed', 'flight_time_s', 'reference_duration_s', 'rms_tracking_error_m',
+  'max_tracking_error_m', 'min_clearance_m', 'corridor_exits', 'time_outside_s', 'solve_us.median',
+  'solve_us.p99', 'solve_us.max', 'fallbacks', 'mean_speed_mps'];
+function expectedMetricKeys(source, controller) {
+  if (source === 'fly') return FLY_METRICS;
+  return controller === 'cmpcc' ? [...SAMPLE_METRICS, 'iterations.median', 'iterations.max'] : SAMPLE_METRICS;
+}
+function valueAtPath(object, path) {
+  let value = object;
+  for (const part of path.split('.')) value = value === undefined ? undefined : value[part];
+  return value;
+}
+
+// The CMPCC vehicle positions as the run folder has them, before the report shrinks them:
+// log_cmpcc.csv of a `cmpcc fly` run, else the sample's report_data.json series.
+function rawRows(run) {
+  let csv = null;
+  try {
+    csv = readFileSync(join(run, 'log_cmpcc.csv'), 'utf8');
+  } catch {
+    const series = JSON.parse(readFileSync(join(run, 'report_data.json'), 'utf8')).controllers.cmpcc.series;
+    return { time: series.time, x: series.x, y: series.y, z: series.z };
+  }
+  const lines = csv.trim().split('\n');
+  const header = lines[0].split(',');
+  const column = (name) => header.indexOf(name);
+  const [it, ix, iy, iz] = ['time', 'x', 'y', 'z'].map(column);
+  assert(it >= 0 && ix >= 0 && iy >= 0 && iz >= 0, `log_cmpcc.csv header ${lines[0]}`);
+  const rows = { time: [], x: [], y: [], z: [] };
+  for (const line of lines.slice(1)) {
+    const cells = line.split(',').map(Number);
+    rows.time.push(cells[it]);
+    rows.x.push(cells[ix]);
+    rows.y.push(cells[iy]);
+    rows.z.push(cells[iz]);
+  }
+  return rows;
+}
+// Largest acceleration (second differences) of the raw rows within 5 rows of t.
+function localAcceleration(rows, t) {
+  let j = 0;
+  while (j + 2 < rows.time.length && rows.time[j + 1] <= t) ++j;
+  let largest = 0;
+  for (let i = Math.max(1, j - 5); i <= Math.min(rows.time.length - 2, j + 5); ++i) {
+    const h = 0.5 * (rows.time[i + 1] - rows.time[i - 1]);
+    const a = Math.hypot(...['x', 'y', 'z'].map((k) => rows[k][i + 1] - 2 * rows[k][i] + rows[k][i - 1])) / (h * h);
+    largest = Math.max(largest, a);
+  }
+  return largest;
+}
+// Linear interpolation between the two raw rows around t (a plain scan).
+function rawPositionAt(rows, t) {
+  let i = 0;
+  while (i + 2 < rows.time.length && rows.time[i + 1] <= t) ++i;
+  const s = Math.min(1, Math.max(0, (t - rows.time[i]) / (rows.time[i + 1] - rows.time[i])));
+  return ['x', 'y', 'z'].map((k) => rows[k][i] + (rows[k][i + 1] - rows[k][i]) * s);
 }
 
 async function launch(options, extraFlags = []) {
@@ -118,12 +198,6 @@ async function canvasStats(page) {
   });
 }
 
-function embeddedData(html) {
-  const open = '<script type="application/json" id="cmpcc-report-data">';
-  const start = html.indexOf(open) + open.length;
-  return JSON.parse(html.slice(start, html.indexOf('</script>', start)));
-}
-
 let options = null;
 async function main() {
   options = parseArgs(process.argv.slice(2));
@@ -147,8 +221,7 @@ async function main() {
     statSync(reportPath);
   });
   if (!reportPath) return;
-  const html = readFileSync(reportPath, 'utf8');
-  const page = embeddedData(html);
+  const rows = rawRows(run);
 
   await check(`a 60 s flight's report is under 5 MB`, () => {
     const size = statSync(reportPath).size;
@@ -164,12 +237,10 @@ async function main() {
     await check('page renders without console errors, exceptions or network requests', () => {
       assert(state.ready && !state.error, `not ready: ${state.error}`);
       assert(problems.length === 0, problems.join('\n'));
-    });
-    await check(`renders in under ${RENDER_LIMIT_MS} ms (goal ${RENDER_GOAL_MS} ms)`, () => {
+      // Reported, not asserted (a shared machine): the goal is the issue's 2 s.
       console.log(`    render: ${state.renderMs.toFixed(0)} ms from navigation start to ready (build ${state.buildMs.toFixed(0)} ms: ` +
         `plots ${state.timings.plotsMs.toFixed(0)}, scene ${state.timings.sceneMs.toFixed(0)}, first frame ${state.timings.firstFrameMs.toFixed(0)}); ` +
-        `wall clock ${wallMs} ms; goal ${state.renderMs < RENDER_GOAL_MS ? 'met' : 'MISSED'}`);
-      assert(state.renderMs < RENDER_LIMIT_MS, `${state.renderMs} ms`);
+        `wall clock ${wallMs} ms; goal ${RENDER_GOAL_MS} ms ${state.renderMs < RENDER_GOAL_MS ? 'met' : 'MISSED'}`);
     });
     await tab.screenshot({ path: join(options.out, 'report-full.png'), fullPage: true });
 
@@ -191,37 +262,58 @@ async function main() {
       await tab.locator('#time-slider').scrollIntoViewIfNeeded();
       const box = await tab.locator('#time-slider').boundingBox();
       await tab.mouse.click(box.x + 0.4 * box.width, box.y + box.height / 2);
-      const after = await tab.evaluate(() => ({ p: cmpccReport.dronePosition('cmpcc'), s: cmpccReport.droneScreen('cmpcc'), t: cmpccReport.time, label: document.getElementById('time-label').textContent }));
+      const { value: after } = await pollUntil(async () => {
+        const now = await tab.evaluate(() => ({ p: cmpccReport.dronePosition('cmpcc'), s: cmpccReport.droneScreen('cmpcc'), t: cmpccReport.time, label: document.getElementById('time-label').textContent }));
+        return now.t !== before.t ? now : null;
+      }, 'the slider click to change the time');
       const end = state.end;
       assert(Math.abs(after.t - 0.4 * end) < 0.05 * end, `slider time ${after.t}, expected about ${0.4 * end}`);
       assert(after.label === `${after.t.toFixed(2)} s`, `time label '${after.label}'`);
       const moved = Math.hypot(after.p[0] - before.p[0], after.p[1] - before.p[1], after.p[2] - before.p[2]);
       assert(moved > 0.5, `drone moved ${moved} m`);
-      // Where the flown data says the drone is at that time.
-      const expected = poseAt(page.data.controllers.cmpcc.series, after.t).position;
+      // Where the raw rows of the run say the drone is at that time. The page draws the data
+      // strided to at most 3000 samples (every 2nd row of a 60 s, 100 Hz log: h = 20 ms) and
+      // rounded to 6 significant digits: linear interpolation over h differs from the rows' by at
+      // most a h^2 / 8 (a: the largest acceleration of the rows around t), the rounding by
+      // 5e-6 |p| per axis. Bound: twice their sum (~0.3 mm in smooth flight; a sample from the
+      // wrong 10 ms row at 2 m/s is 20 mm off).
+      const expected = rawPositionAt(rows, after.t);
       const error = Math.hypot(...after.p.map((v, a) => v - expected[a]));
-      assert(error < 1e-3, `drone at ${after.p}, data says ${expected}`);
+      const bound = 2 * (localAcceleration(rows, after.t) * 0.02 * 0.02 / 8 + 5e-6 * Math.sqrt(3) * Math.hypot(...expected));
+      assert(error < bound, `drone at ${after.p}, the run's rows say ${expected} (${(1000 * error).toFixed(3)} mm off, bound ${(1000 * bound).toFixed(3)} mm)`);
+      // And exactly at a raw row's time, away from the slider's rounding.
+      const row = Math.floor(0.7 * rows.time.length);
+      const atRow = await tab.evaluate((t) => { cmpccReport.setTime(t); return cmpccReport.dronePosition('cmpcc'); }, rows.time[row]);
+      const rowError = Math.hypot(atRow[0] - rows.x[row], atRow[1] - rows.y[row], atRow[2] - rows.z[row]);
+      const rowBound = 2 * 5e-6 * Math.sqrt(3) * Math.hypot(rows.x[row], rows.y[row], rows.z[row]);
+      assert(rowError < rowBound, `at t = ${rows.time[row]} the drone is at ${atRow}, row ${row} says ${[rows.x[row], rows.y[row], rows.z[row]]}`);
+      await tab.evaluate((t) => cmpccReport.setTime(t), after.t);
       const screen = Math.hypot(after.s[0] - before.s[0], after.s[1] - before.s[1]);
       assert(screen > 10, `drone moved ${screen} px on screen`);
-      const pixelsAfter = await canvasStats(tab);
-      assert(pixelsAfter.hash !== pixelsBefore.hash, 'the canvas did not change');
-      const cursorAfter = await tab.locator('#plot-tracking-error .cursor').getAttribute('x1');
-      assert(cursorAfter !== cursorBefore, 'the plot cursor did not move');
-      console.log(`    t ${before.t.toFixed(2)} -> ${after.t.toFixed(2)} s: drone moved ${moved.toFixed(2)} m, ${screen.toFixed(0)} px`);
+      await pollUntil(async () => (await canvasStats(tab)).hash !== pixelsBefore.hash, 'the canvas to change');
+      await pollUntil(async () => (await tab.locator('#plot-tracking-error .cursor').getAttribute('x1')) !== cursorBefore,
+        'the plot cursor to move');
+      console.log(`    t ${before.t.toFixed(2)} -> ${after.t.toFixed(2)} s: drone moved ${moved.toFixed(2)} m, ${screen.toFixed(0)} px; ` +
+        `${(1000 * error).toFixed(3)} mm from the run's rows there (bound ${(1000 * bound).toFixed(3)} mm), ` +
+        `${(1000 * rowError).toFixed(4)} mm at row ${row} (bound ${(1000 * rowBound).toFixed(4)} mm)`);
     });
     await viewer.screenshot({ path: join(options.out, 'scene-t40pct.png') });
 
     await check('play advances time and pause stops it', async () => {
       await tab.evaluate(() => cmpccReport.setTime(8));
       await tab.click('#play-button');
-      await tab.waitForTimeout(600);
+      const played = await pollUntil(() => tab.evaluate(() => cmpccReport.time > 8.1), 'playback to pass t = 8.1 s');
       await tab.click('#play-button');
       const paused = await tab.evaluate(() => cmpccReport.time);
-      await tab.waitForTimeout(300);
-      const later = await tab.evaluate(() => cmpccReport.time);
-      assert(paused > 8.1, `time ${paused} after playing 0.6 s`);
+      // Paused: twenty animation frames later the time has not moved.
+      const later = await tab.evaluate(() => new Promise((done) => {
+        let frames = 0;
+        const next = () => (++frames >= 20 ? done(cmpccReport.time) : requestAnimationFrame(next));
+        requestAnimationFrame(next);
+      }));
       assert(later === paused, `time went on after pause: ${paused} -> ${later}`);
       assert((await tab.textContent('#play-button')) === 'Play', 'button does not read Play');
+      console.log(`    playback passed 8.1 s after ${played.ms} ms of wall time; paused at ${paused.toFixed(3)} s`);
     });
     await tab.evaluate(() => cmpccReport.setTime(8.3));  // just after the hit, plan and tubes in view
     await viewer.screenshot({ path: join(options.out, 'scene-after-hit.png') });
@@ -235,11 +327,9 @@ async function main() {
       await tab.mouse.move(box.x + box.width / 2 + 120, box.y + box.height / 2 + 30, { steps: 5 });
       await tab.mouse.up();
       const orbited = await canvasStats(tab);
-      await tab.mouse.wheel(0, -400);
-      await tab.waitForTimeout(100);
-      const zoomed = await canvasStats(tab);
       assert(orbited.hash !== before.hash, 'dragging did not orbit');
-      assert(zoomed.hash !== orbited.hash, 'the wheel did not zoom');
+      await tab.mouse.wheel(0, -400);
+      await pollUntil(async () => (await canvasStats(tab)).hash !== orbited.hash, 'the wheel to zoom');
     });
 
     await check('every plot has data', async () => {
@@ -277,15 +367,21 @@ async function main() {
       })));
       const columns = await tab.evaluate(() => [...document.querySelectorAll('#metrics-table thead th[data-controller]')].map((th) => th.dataset.controller));
       assert(isDeepStrictEqual(columns, Object.keys(summary)), `columns ${columns}`);
+      // Expected: the hand-written key list, each value read from summary.json by its path.
       const expected = new Map();
-      for (const [name, metrics] of Object.entries(summary)) {
-        for (const [key, value] of flatten(metrics)) expected.set(`${name} ${key}`, value);
+      for (const name of Object.keys(summary)) {
+        for (const key of expectedMetricKeys(options.source, name)) {
+          const value = valueAtPath(summary[name], key);
+          assert(value !== undefined && value !== null && typeof value !== 'object',
+            `summary.json has no scalar ${name}.${key}: the key list or the summary is wrong`);
+          expected.set(`${name} ${key}`, value);
+        }
       }
       let compared = 0;
       for (const cell of cells) {
         const id = `${cell.controller} ${cell.key}`;
         if (!expected.has(id)) {
-          assert(cell.text === '', `cell ${id} shows '${cell.text}' but summary.json has no such metric`);
+          assert(cell.text === '', `cell ${id} shows '${cell.text}', which is not a metric of the list`);
           continue;
         }
         const value = expected.get(id);

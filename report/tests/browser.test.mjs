@@ -281,11 +281,14 @@ async function main() {
       const error = Math.hypot(...after.p.map((v, a) => v - expected[a]));
       const bound = 2 * (localAcceleration(rows, after.t) * 0.02 * 0.02 / 8 + 5e-6 * Math.sqrt(3) * Math.hypot(...expected));
       assert(error < bound, `drone at ${after.p}, the run's rows say ${expected} (${(1000 * error).toFixed(3)} mm off, bound ${(1000 * bound).toFixed(3)} mm)`);
-      // And exactly at a raw row's time, away from the slider's rounding.
+      // And exactly at a raw row's time, away from the slider's rounding. The row need not be
+      // one of the strided samples (the writer also keeps the samples around exits and extremes,
+      // which shifts the stride), so the same interpolation term applies.
       const row = Math.floor(0.7 * rows.time.length);
       const atRow = await tab.evaluate((t) => { cmpccReport.setTime(t); return cmpccReport.dronePosition('cmpcc'); }, rows.time[row]);
       const rowError = Math.hypot(atRow[0] - rows.x[row], atRow[1] - rows.y[row], atRow[2] - rows.z[row]);
-      const rowBound = 2 * 5e-6 * Math.sqrt(3) * Math.hypot(rows.x[row], rows.y[row], rows.z[row]);
+      const rowBound = 2 * (localAcceleration(rows, rows.time[row]) * 0.02 * 0.02 / 8 +
+        5e-6 * Math.sqrt(3) * Math.hypot(rows.x[row], rows.y[row], rows.z[row]));
       assert(rowError < rowBound, `at t = ${rows.time[row]} the drone is at ${atRow}, row ${row} says ${[rows.x[row], rows.y[row], rows.z[row]]}`);
       await tab.evaluate((t) => cmpccReport.setTime(t), after.t);
       const screen = Math.hypot(after.s[0] - before.s[0], after.s[1] - before.s[1]);

@@ -36,6 +36,11 @@ MpcSettings smallSettings() {
   settings.tube_slack_weight = 40.0;
   settings.terminal_velocity_constraint = true;
   settings.terminal_velocity_margin = 0.25;
+  settings.terminal_velocity_slack_weight = 60.0;
+  settings.progress_rate_weight = 0.7;
+  // The hand-made tubes below have no vertices, so the margin does not apply to them; its own
+  // test builds slices with vertices.
+  settings.tube_margin = 0.05;
   return settings;
 }
 
@@ -86,8 +91,9 @@ TEST(ContouringProblem, DimsDynamicsAndJerkTermsAreTheTripleIntegrator) {
     EXPECT_EQ(qp.dims.nu[k], k < kHorizon ? 4 : 0);
     EXPECT_EQ(qp.dims.nbu[k], k < kHorizon ? 4 : 0);
     EXPECT_EQ(qp.dims.nbx[k], k == 0 ? 0 : 9);
-    EXPECT_EQ(qp.dims.ng[k], k == 0 ? 0 : 4);
-    EXPECT_EQ(qp.dims.ns[k], k == 0 ? 0 : 4);
+    // Four tube rows per stage, and at k = N the three terminal velocity rows after them.
+    EXPECT_EQ(qp.dims.ng[k], k == 0 ? 0 : 4 + (k == kHorizon ? 3 : 0));
+    EXPECT_EQ(qp.dims.ns[k], k == 0 ? 0 : 4 + (k == kHorizon ? 3 : 0));
   }
   // Per axis, dt = 0.1: A = [[1, 0.1, 0.005], [0, 1, 0.1], [0, 0, 1]], B = [1/6000, 0.005, 0.1].
   Eigen::Matrix3d a;
@@ -140,9 +146,11 @@ TEST(ContouringProblem, StageCostIsTheLinearisedContouringErrorMinusProgress) {
     }
     EXPECT_NEAR(qp.Q[k](9, 9), 2.0 * g.squaredNorm(), 1e-14);
     EXPECT_NEAR(qp.q[k](9), 2.0 * g.dot(c), 1e-13);
-    EXPECT_DOUBLE_EQ(qp.q[k](10), -0.3);  // -rho vt
-    // Nothing else: the velocities, accelerations and at are free of cost. 7 nonzeros in Q.
-    EXPECT_EQ((qp.Q[k].array() != 0.0).count(), 3 + 6 + 1) << "stage " << k;
+    // -rho vt + w (vt - 1)^2 = 1/2 (2 w) vt^2 - (rho + 2 w) vt + w, rho 0.3, w 0.7.
+    EXPECT_DOUBLE_EQ(qp.Q[k](10, 10), 1.4);
+    EXPECT_DOUBLE_EQ(qp.q[k](10), -0.3 - 1.4);
+    // Nothing else: the velocities, accelerations and at are free of cost.
+    EXPECT_EQ((qp.Q[k].array() != 0.0).count(), 3 + 6 + 1 + 1) << "stage " << k;
     EXPECT_TRUE(qp.Q[k].isApprox(qp.Q[k].transpose(), 0.0));
     // As a function: 1/2 z'Qz + q'z equals, up to the constant |c|^2, the squared distance from
     // the position to the linearised reference point p(theta) + g (t0 + tau - theta), minus
@@ -152,15 +160,18 @@ TEST(ContouringProblem, StageCostIsTheLinearisedContouringErrorMinusProgress) {
       for (int i = 0; i < 12; ++i) z(i) = uniform(generator);
       const Eigen::Vector3d pos(z(0), z(3), z(6));
       const Eigen::Vector3d linearised = stage.position + g * (kT0 + z(9) - stage.theta);
-      const double expected = (pos - linearised).squaredNorm() - 0.3 * z(10);
-      const double built_cost = 0.5 * z.dot(qp.Q[k] * z) + qp.q[k].dot(z) + c.squaredNorm();
+      const double expected =
+          (pos - linearised).squaredNorm() - 0.3 * z(10) + 0.7 * (z(10) - 1.0) * (z(10) - 1.0);
+      const double built_cost = 0.5 * z.dot(qp.Q[k] * z) + qp.q[k].dot(z) + c.squaredNorm() + 0.7;
       EXPECT_NEAR(built_cost, expected, 1e-11) << "stage " << k;
     }
   }
 }
 
 TEST(ContouringProblem, BoxBoundsInTheDocumentedOrderWithTheTerminalVelocityBound) {
-  ContouringProblem problem(smallSettings(), 4);
+  MpcSettings bounded = smallSettings();
+  bounded.bound_time = true;
+  ContouringProblem problem(bounded, 4);
   const Built built = inputs(-1);
   problem.update(built.initial, built.stages, built.tubes, kT0 - 0.1, kT0 + 7.0);
   const OcpQp& qp = problem.qp();
@@ -170,21 +181,67 @@ TEST(ContouringProblem, BoxBoundsInTheDocumentedOrderWithTheTerminalVelocityBoun
     Eigen::VectorXd lower(9), upper(9);
     lower << -1.0, -4.0, -2.0, -5.0, -3.0, -6.0, -0.1, -0.2, -3.0;
     upper << 1.0, 4.0, 2.0, 5.0, 3.0, 6.0, 7.0, 1.5, 3.0;
-    if (k == kHorizon) {
-      // |v_i| <= min(limit_i, |g_i(theta_N)| + margin), g = (0.8, -0.5, 0.5), margin 0.25:
-      // x 1.0 (limit), y 0.75, z 0.75.
-      lower.head<6>() << -1.0, -4.0, -0.75, -5.0, -0.75, -6.0;
-      upper.head<6>() << 1.0, 4.0, 0.75, 5.0, 0.75, 6.0;
-    }
     EXPECT_LT((qp.lbx[k] - lower).cwiseAbs().maxCoeff(), 1e-12) << "stage " << k;
     EXPECT_LT((qp.ubx[k] - upper).cwiseAbs().maxCoeff(), 1e-12) << "stage " << k;
   }
-  // No time bounds: tau is free.
+  // The terminal velocity bound is three soft rows after the tube's at k = N:
+  // |v_i| <= min(limit_i, |g_i(theta_N)| + margin), g = (0.8, -0.5, 0.5), margin 0.25:
+  // x 1.0 (limit), y 0.75, z 0.75, each with the L1 weight 60.
+  const Eigen::Vector3d limit(1.0, 0.75, 0.75);
+  const int velocity[3] = {1, 4, 7};
+  for (int i = 0; i < 3; ++i) {
+    Eigen::VectorXd row = Eigen::VectorXd::Zero(12);
+    row(velocity[i]) = 1.0;
+    EXPECT_EQ(Eigen::VectorXd(qp.C[kHorizon].row(4 + i).transpose()), row) << i;
+    EXPECT_NEAR(qp.lg[kHorizon](4 + i), -limit(i), 1e-12);
+    EXPECT_NEAR(qp.ug[kHorizon](4 + i), limit(i), 1e-12);
+    EXPECT_EQ(qp.idxs[kHorizon][4 + i], 4 + i);
+    EXPECT_EQ(qp.zs[kHorizon](4 + i), 60.0);
+  }
+  // No time bounds given: tau is free.
   problem.update(built.initial, built.stages, built.tubes, -kInf, kInf);
   for (int k = 1; k <= kHorizon; ++k) {
     EXPECT_EQ(problem.qp().lbx[k](6), -kInf);
     EXPECT_EQ(problem.qp().ubx[k](6), kInf);
   }
+  // By default (bound_time off) the given bounds are not used either: an open reference holds
+  // its end point beyond its end.
+  ContouringProblem unbounded(smallSettings(), 4);
+  unbounded.update(built.initial, built.stages, built.tubes, kT0 - 0.1, kT0 + 7.0);
+  for (int k = 1; k <= kHorizon; ++k) {
+    EXPECT_EQ(unbounded.qp().lbx[k](6), -kInf);
+    EXPECT_EQ(unbounded.qp().ubx[k](6), kInf);
+  }
+}
+
+// A rectangle slice |x| <= 1, |y| <= half_height in the plane z = 0, with its vertices.
+PolygonTube rectangleTube(double half_height) {
+  PolygonTube tube;
+  tube.status = TubeStatus::kOk;
+  tube.C.resize(4, 3);
+  tube.b.resize(4);
+  tube.C << 1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0;
+  tube.b << 1.0, 1.0, half_height, half_height;
+  tube.vertices.resize(4, 3);
+  tube.vertices << 1.0, half_height, 0.0, -1.0, half_height, 0.0, -1.0, -half_height, 0.0, 1.0,
+      -half_height, 0.0;
+  return tube;
+}
+
+TEST(ContouringProblem, TubeRowsKeepTheMarginAndTheMiddleOfANarrowSlice) {
+  ContouringProblem problem(smallSettings(), 4);
+  Built built = inputs(-1);
+  for (int k = 1; k <= kHorizon; ++k) built.tubes[k] = rectangleTube(k == 2 ? 0.02 : 0.5);
+  problem.update(built.initial, built.stages, built.tubes, -kInf, kInf);
+  const OcpQp& qp = problem.qp();
+  // Wide slice: every row moves in by the 0.05 m margin.
+  EXPECT_DOUBLE_EQ(qp.ug[1](0), 0.95);
+  EXPECT_DOUBLE_EQ(qp.ug[1](2), 0.45);
+  // 4 cm tall slice: the margin is limited to the 2 cm from its centroid to the nearest edge, so
+  // the plan is held on the middle line y = 0.
+  EXPECT_DOUBLE_EQ(qp.ug[2](0), 0.98);
+  EXPECT_DOUBLE_EQ(qp.ug[2](2), 0.0);
+  EXPECT_DOUBLE_EQ(qp.ug[2](3), 0.0);
 }
 
 TEST(ContouringProblem, TubeRowsOnThePositionsPaddedWithInactiveRowsAndSoftened) {
@@ -208,9 +265,11 @@ TEST(ContouringProblem, TubeRowsOnThePositionsPaddedWithInactiveRowsAndSoftened)
       EXPECT_EQ(qp.lg[k](row), -kInf);
       EXPECT_EQ(qp.ug[k](row), used ? expected.b(row) : kInf) << k << " " << row;
     }
-    // Every row soft with the L1 weight only.
-    EXPECT_EQ(qp.idxs[k], (std::vector<int>{0, 1, 2, 3}));
-    EXPECT_EQ(qp.zs[k], Eigen::Vector4d::Constant(40.0));
+    // Every tube row soft with the L1 weight only.
+    for (int row = 0; row < 4; ++row) {
+      EXPECT_EQ(qp.idxs[k][row], row);
+      EXPECT_EQ(qp.zs[k](row), 40.0);
+    }
     EXPECT_TRUE(qp.Zs[k].isZero(0.0));
   }
   // A tube with more rows than the capacity keeps the first `capacity` rows.
@@ -231,11 +290,13 @@ TEST(ContouringProblem, HardOrNoTubeChangesOnlyTheRows) {
   hard_problem.update(built.initial, built.stages, built.tubes, -kInf, kInf);
   free_problem.update(built.initial, built.stages, built.tubes, -kInf, kInf);
   for (int k = 1; k <= kHorizon; ++k) {
-    EXPECT_EQ(hard_problem.qp().dims.ng[k], 4);
-    EXPECT_EQ(hard_problem.qp().dims.ns[k], 0);
+    // The terminal velocity rows (3 at k = N) stay soft whatever the tube.
+    const int terminal = k == kHorizon ? 3 : 0;
+    EXPECT_EQ(hard_problem.qp().dims.ng[k], 4 + terminal);
+    EXPECT_EQ(hard_problem.qp().dims.ns[k], terminal);
     EXPECT_EQ(hard_problem.qp().ug[k](0), threeRowTube(k).b(0));
-    EXPECT_EQ(free_problem.qp().dims.ng[k], 0);
-    EXPECT_EQ(free_problem.qp().dims.ns[k], 0);
+    EXPECT_EQ(free_problem.qp().dims.ng[k], terminal);
+    EXPECT_EQ(free_problem.qp().dims.ns[k], terminal);
     EXPECT_EQ(hard_problem.qp().Q[k], free_problem.qp().Q[k]);
     EXPECT_EQ(hard_problem.qp().ubx[k], free_problem.qp().ubx[k]);
   }

@@ -158,5 +158,31 @@ TEST(HitRecovery, WithoutTheLagCompensationTheVehicleSwingsFromWallToWall) {
   EXPECT_GT(maxErrorAfter(uncompensated.log, 14.0), 0.3);
 }
 
+// Gusts of 8 m/s (per axis, 0.5 s correlation: peaks near 25 m/s, a storm for a 1 kg vehicle),
+// ten seeds, both controllers on the same draws: the floor is CMPCC completing at least
+// as many laps as the baseline (measured 5 and 4 of 10).
+TEST(HitRecovery, UnderStrongGustsCmpccCompletesAtLeastAsOftenAsTheBaseline) {
+  int cmpcc_completed = 0;
+  int baseline_completed = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    scenario::Scenario calm = scenario::builtinScenario("figure-eight-calm");
+    GustDisturbance gust;
+    gust.intensity = 8.0;
+    calm.disturbances.gusts.push_back(gust);
+    calm.disturbances.seed = seed;
+    for (const ControllerKind kind : {ControllerKind::cmpcc, ControllerKind::tracking}) {
+      const FlightSettings settings = scenario::flightSettings(calm, kind);
+      const FlightMetrics metrics =
+          computeMetrics(runFlight(calm.reference, calm.corridor, settings));
+      (kind == ControllerKind::cmpcc ? cmpcc_completed : baseline_completed) +=
+          metrics.completed ? 1 : 0;
+    }
+  }
+  std::printf("completed under 8 m/s gusts: cmpcc %d / 10, baseline %d / 10\n", cmpcc_completed,
+              baseline_completed);
+  EXPECT_GE(cmpcc_completed, baseline_completed);
+  EXPECT_GE(cmpcc_completed, 1);
+}
+
 }  // namespace
 }  // namespace cmpcc::sim

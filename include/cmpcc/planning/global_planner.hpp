@@ -19,18 +19,21 @@ enum class CorridorKind {
 struct PlannerSettings {
   /// Obstacles are inflated by this radius (m): the vehicle's size plus a margin.
   double vehicle_radius = 0.2;
+  /// box: implemented. polyhedron: not yet (planTrack throws).
   CorridorKind corridor_kind = CorridorKind::box;
   /// Largest half size a grown polyhedron may reach around its seed (m).
   double max_half_size = 3.0;
   /// Consecutive polyhedra overlap by a ball of at least this radius (m).
   double min_overlap = 0.1;
-  /// Limits of the reference (per axis, m/s and m/s^2).
+  /// Limits of the reference (m/s and m/s^2): hard bounds per axis on the continuous reference;
+  /// the time refinement brings the peak speed |v| (or the acceleration) near its limit.
   double max_speed = 4.0;
   double max_acceleration = 5.0;
   /// Discretisation step of the reference optimisation (s).
   double dt = 0.02;
   /// Optimise a separate time profile along the path (piecewise-constant d2s/dt2), as the
-  /// authors' planner does; false keeps the optimiser's own timing.
+  /// authors' planner does; false keeps the optimiser's own timing. (Not implemented yet:
+  /// planTrack throws when true.)
   bool separate_time_profile = false;
 
   /// Throws std::invalid_argument naming the first bad field and its value.

@@ -1,0 +1,92 @@
+#include "cmpcc/planning/global_planner.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "cmpcc/planning/obstacle_inflation.hpp"
+#include "cmpcc/planning/path_corridor.hpp"
+#include "cmpcc/planning/reference_optimizer.hpp"
+#include "cmpcc/planning/taught_polyline.hpp"
+
+namespace cmpcc::planning {
+namespace {
+
+template <class T>
+[[noreturn]] void badSetting(const char* field, T value, const char* requirement) {
+  std::ostringstream message;
+  message << "PlannerSettings." << field << " = " << value << ": " << requirement;
+  throw std::invalid_argument(message.str());
+}
+
+void checkPositive(const char* field, double value) {
+  if (!(value > 0.0) || !std::isfinite(value))
+    badSetting(field, value, "must be positive and finite");
+}
+
+}  // namespace
+
+void PlannerSettings::validate() const {
+  if (!(vehicle_radius >= 0.0) || !std::isfinite(vehicle_radius)) {
+    badSetting("vehicle_radius", vehicle_radius, "must be finite and >= 0");
+  }
+  if (corridor_kind != CorridorKind::box && corridor_kind != CorridorKind::polyhedron) {
+    badSetting("corridor_kind", static_cast<int>(corridor_kind), "is not a CorridorKind");
+  }
+  checkPositive("max_half_size", max_half_size);
+  checkPositive("min_overlap", min_overlap);
+  if (min_overlap >= max_half_size)
+    badSetting("min_overlap", min_overlap, "must be below max_half_size");
+  checkPositive("max_speed", max_speed);
+  checkPositive("max_acceleration", max_acceleration);
+  checkPositive("dt", dt);
+  if (dt > 0.1) badSetting("dt", dt, "must be at most 0.1 s (the corridor margins grow with dt^2)");
+  if (0.25 * max_acceleration * dt >= max_speed) {
+    badSetting(
+        "dt", dt,
+        "too long for max_speed and max_acceleration (max_acceleration dt / 4 >= max_speed)");
+  }
+}
+
+PlannedTrack planTrack(const World& world, const TaughtPath& path,
+                       const PlannerSettings& settings) {
+  settings.validate();
+  if (settings.separate_time_profile) {
+    throw std::invalid_argument(
+        "PlannerSettings.separate_time_profile = true: not implemented yet");
+  }
+  const InflatedObstacles obstacles(world, settings.vehicle_radius);
+  // Name the waypoint itself (by its index in the input) before the polyline drops repeats.
+  for (std::size_t i = 0; i < path.waypoints.size(); ++i) {
+    const Eigen::Vector3d& waypoint = path.waypoints[i];
+    if (!waypoint.allFinite())
+      throw std::invalid_argument("path.waypoints[" + std::to_string(i) + "] is not finite");
+    std::ostringstream where;
+    where << "path.waypoints[" << i << "] = (" << waypoint.x() << ", " << waypoint.y() << ", "
+          << waypoint.z() << ")";
+    if (!obstacles.freeBounds().contains(waypoint)) {
+      throw std::invalid_argument(where.str() +
+                                  " is outside the world bounds shrunk by vehicle_radius = " +
+                                  std::to_string(settings.vehicle_radius) + " m");
+    }
+    if (!obstacles.isPointFree(waypoint)) {
+      throw std::invalid_argument(
+          where.str() + " is inside " + obstacles.nearestObstacle(waypoint) +
+          " inflated by vehicle_radius = " + std::to_string(settings.vehicle_radius) + " m");
+    }
+  }
+  const TaughtPolyline polyline(path);
+  PathCorridorSettings corridor_settings;
+  corridor_settings.kind = settings.corridor_kind;
+  corridor_settings.max_half_size = settings.max_half_size;
+  corridor_settings.min_overlap = settings.min_overlap;
+  const PathCorridor corridor = buildPathCorridor(obstacles, polyline, corridor_settings);
+  ReferenceSettings reference_settings;
+  reference_settings.max_speed = settings.max_speed;
+  reference_settings.max_acceleration = settings.max_acceleration;
+  reference_settings.dt = settings.dt;
+  Trajectory reference = optimizeReference(corridor, polyline, reference_settings);
+  return {corridor.corridor, std::move(reference)};
+}
+
+}  // namespace cmpcc::planning

@@ -1,0 +1,179 @@
+#!/usr/bin/env bash
+# Mutation checks (issue 14): each mutation deliberately breaks one mechanism in a scratch copy of
+# the source tree, rebuilds only the test executables that guard it and asserts that every one of
+# the listed tests FAILS; the unmutated copy must pass the same tests first. The working tree and
+# its build/ are never touched.
+#
+# Usage: tests/mutation/run_mutations.sh [--short] [--only NAME[,NAME...]] [--list] [--jobs N]
+#   --short   the CI form: heap-temporary and jerk-weight-100x only (a few minutes, see below)
+#   --only    just these mutations
+#   --list    print the mutations and the tests that must fail, then exit
+# Environment: CMPCC_MUTATION_DIR (default build-mutation/ in the repository: the scratch copy in
+# src/ and its Release build in build/; kept between runs, so a second run builds incrementally).
+#
+# Needs report/dist (scripts/setup.sh builds it): the CLI test of command-offset-5cm writes a report.
+#
+# Exit status: 0 when every mutation was caught, 1 when one survived (or the unmutated copy failed
+# a guarding test), 2 on a usage error or when a mutation no longer applies (its pattern is gone:
+# update the mutation with the code).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+work="${CMPCC_MUTATION_DIR:-$root/build-mutation}"
+src="$work/src"
+build="$work/build"
+jobs=2
+short=0
+only=""
+list=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --short) short=1 ;;
+    --only) only="$2"; shift ;;
+    --list) list=1 ;;
+    --jobs) jobs="$2"; shift ;;
+    -h | --help) sed -n '2,17p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    *) echo "run_mutations: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+# ---- the mutations ---------------------------------------------------------------------------
+# name | file | sed expression (must change the file) | tests that must fail, as
+# executable:gtest_filter, space-separated. The sed expressions keep the code compiling.
+mutations=(
+  # The solver's dynamic-size path evaluates x'Qx through an Eigen temporary again (the bug of
+  # issue 14 item 1): the allocation test must see it.
+  "heap-temporary|src/core/qp/ipm_solver.cpp|s/f += 0\.5 \* x_\[k\]\.dot(Qx)/f += 0.5 * x_[k].dot(Q_[k] * x_[k])/|test_qp_ipm_allocation:IpmAllocation.DynamicKernelSolvesWithoutHeap"
+  # 100 times the jerk weight: the closed-loop contouring error grows from ~0.5 mm to ~2 cm.
+  "jerk-weight-100x|src/core/mpc/contouring_problem.cpp|s/qp_\.R\[k\] = 2\.0 \* settings_\.jerk_weight/qp_.R[k] = 200.0 * settings_.jerk_weight/|test_mpc_controller_closed_loop:ControllerClosedLoop.* test_sim_flight_run:FlightRun.UndisturbedCmpccFliesTheLapAccuratelyAndOnTime test_mpc_contouring_problem:ContouringProblem.DimsDynamicsAndJerkTermsAreTheTripleIntegrator"
+  # The position command CMPCC sends to the flight controller is 5 cm off the plan (x). The
+  # closed loop (the plan starts at the measured state, the observer absorbs the pull) keeps the
+  # rms near 2 mm; the start transient (~15 mm) fails the max-error bounds.
+  "command-offset-5cm|src/sim/flight_run.cpp|0,/command\.position = sample\.position;/s//command.position = sample.position + Eigen::Vector3d(0.05, 0.0, 0.0);/|test_sim_flight_run:FlightRun.UndisturbedCmpccFliesTheLapAccuratelyAndOnTime test_sim_disturbance_rejection:DisturbanceRejection.AfterAHitCmpccStaysInsideRejoinsAndLags test_cli_fly_command:FlyCommand.ReferenceAndCorridorFilesFlyUndisturbed"
+  # Tube rows dropped: every row's bound is +inf, so the QP has no tube. Caught by the QP unit
+  # test; hook for the flights that need the tube (issue 14 item 2): add their
+  # executable:filter entries here.
+  "tube-rows-dropped|src/core/mpc/contouring_problem.cpp|s/qp_\.ug\[k\](row) = tube\.b(row);/qp_.ug[k](row) = kInfinity;/|test_mpc_contouring_problem:ContouringProblem.TubeRowsOnThePositionsPaddedWithInactiveRowsAndSoftened"
+)
+short_set="heap-temporary,jerk-weight-100x"
+
+selected=()
+for entry in "${mutations[@]}"; do
+  name="${entry%%|*}"
+  if [ -n "$only" ]; then
+    [[ ",$only," == *",$name,"* ]] || continue
+  elif [ "$short" -eq 1 ]; then
+    [[ ",$short_set," == *",$name,"* ]] || continue
+  fi
+  selected+=("$entry")
+done
+if [ ${#selected[@]} -eq 0 ]; then
+  echo "run_mutations: no mutation selected (--only '$only')" >&2
+  exit 2
+fi
+if [ "$list" -eq 1 ]; then
+  for entry in "${selected[@]}"; do
+    IFS='|' read -r name file expression tests <<<"$entry"
+    echo "$name ($file): must fail: $tests"
+  done
+  exit 0
+fi
+
+started=$(date +%s)
+log() { echo "[mutation $(($(date +%s) - started))s] $*"; }
+
+# ---- scratch copy: the working tree's files (tracked and untracked, not ignored) -------------
+# Only files that differ are copied (with a fresh mtime), so the scratch build stays incremental.
+log "syncing $root -> $src"
+mkdir -p "$src" "$build"
+(cd "$root" && git ls-files -z --cached --others --exclude-standard) |
+  while IFS= read -r -d '' file; do
+    [ -f "$root/$file" ] || continue
+    if ! cmp -s "$root/$file" "$src/$file"; then
+      mkdir -p "$(dirname "$src/$file")"
+      cp "$root/$file" "$src/$file"
+    fi
+  done
+
+# The report bundle is built by npm (ignored by git): `cmpcc fly` needs it for report.html.
+if [ -d "$root/report/dist" ]; then
+  mkdir -p "$src/report/dist"
+  for file in "$root"/report/dist/*; do
+    cmp -s "$file" "$src/report/dist/$(basename "$file")" || cp "$file" "$src/report/dist/"
+  done
+fi
+
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  log "configuring $build"
+  cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMPCC_BUILD_BENCHMARKS=OFF >"$work/configure.log"
+fi
+
+targets_of() {
+  local tests="$1" t out=()
+  for t in $tests; do out+=("${t%%:*}"); done
+  printf '%s\n' "${out[@]}" | sort -u | tr '\n' ' '
+}
+
+build_targets() {
+  # shellcheck disable=SC2086
+  cmake --build "$build" -j "$jobs" --target $1 >"$work/build.log" 2>&1 || {
+    tail -30 "$work/build.log"
+    return 1
+  }
+}
+
+# Runs one executable:filter; returns the test's exit status.
+run_test() {
+  local executable="${1%%:*}" filter="${1#*:}"
+  timeout 600 "$build/tests/$executable" --gtest_filter="$filter" --gtest_brief=1 \
+    >"$work/test.log" 2>&1
+}
+
+survived=0
+for entry in "${selected[@]}"; do
+  IFS='|' read -r name file expression tests <<<"$entry"
+  targets="$(targets_of "$tests")"
+  log "$name: building the unmutated $targets"
+  build_targets "$targets" || { log "$name: the unmutated copy does not build"; exit 1; }
+  for test in $tests; do
+    if ! run_test "$test"; then
+      tail -20 "$work/test.log"
+      log "$name: $test fails WITHOUT the mutation: fix the tree first"
+      exit 1
+    fi
+  done
+
+  cp "$src/$file" "$work/original"
+  sed -i -e "$expression" "$src/$file"
+  if cmp -s "$src/$file" "$work/original"; then
+    cp "$work/original" "$src/$file"
+    log "$name: the mutation no longer applies to $file (pattern not found): update it"
+    exit 2
+  fi
+  log "$name: mutated $file; building $targets"
+  if ! build_targets "$targets"; then
+    cp "$work/original" "$src/$file"
+    log "$name: the mutated copy does not build: fix the mutation"
+    exit 2
+  fi
+  for test in $tests; do
+    if run_test "$test"; then
+      log "$name: SURVIVED: $test passes with the mutation"
+      survived=$((survived + 1))
+    else
+      failed="$(grep -E '^\[  FAILED  \] [A-Za-z]' "$work/test.log" | sed -e 's/^\[  FAILED  \] //' -e 's/ (.*//' | sort -u | tr '\n' ' ')"
+      log "$name: caught by $test (failed: ${failed:-exit status, no gtest failure line})"
+      # The measured values the failing tests print (support/measured.hpp).
+      grep -F '[ measured ]' "$work/test.log" | sed 's/^/    /' || true
+    fi
+  done
+  # A new mtime, so that the next build recompiles the restored file.
+  cp "$work/original" "$src/$file"
+  touch "$src/$file"
+done
+
+if [ "$survived" -gt 0 ]; then
+  log "$survived mutation check(s) survived"
+  exit 1
+fi
+log "all ${#selected[@]} mutation(s) caught"

@@ -51,9 +51,11 @@ mutations=(
   # rms near 2 mm; the start transient (~15 mm) fails the max-error bounds.
   "command-offset-5cm|src/sim/flight_run.cpp|0,/command\.position = sample\.position;/s//command.position = sample.position + Eigen::Vector3d(0.05, 0.0, 0.0);/|test_sim_flight_run:FlightRun.UndisturbedCmpccFliesTheLapAccuratelyAndOnTime test_sim_disturbance_rejection:DisturbanceRejection.AfterAHitCmpccStaysInsideRejoinsAndLags test_cli_fly_command:FlyCommand.ReferenceAndCorridorFilesFlyUndisturbed"
   # Tube rows dropped: every row's bound is +inf, so the QP has no tube. Caught by the QP unit
-  # test; hook for the flights that need the tube (issue 14 item 2): add their
-  # executable:filter entries here.
-  "tube-rows-dropped|src/core/mpc/contouring_problem.cpp|s/qp_\.ug\[k\](row) = tube\.b(row);/qp_.ug[k](row) = kInfinity;/|test_mpc_contouring_problem:ContouringProblem.TubeRowsOnThePositionsPaddedWithInactiveRowsAndSoftened"
+  # test and by the flights where the tube decides (the downdraft over a skimmed floor).
+  "tube-rows-dropped|src/core/mpc/contouring_problem.cpp|s/qp_\.ug\[k\](row) = tube\.b(row) - margin;/qp_.ug[k](row) = kInfinity;/|test_mpc_contouring_problem:ContouringProblem.TubeRowsOnThePositionsPaddedWithInactiveRowsAndSoftened test_sim_tube_binding:TubeBinding.UnderADowndraftTheTubeKeepsCmpccInsideAndWithoutItItLeaves"
+  # The command's lead by the inner-loop lag dropped (the paper's command): a hit that throws
+  # the vehicle out of the corridor starts a wall-to-wall swing.
+  "lag-lead-dropped|src/core/mpc/trajectory_plan.cpp|s/sample\.acceleration + acceleration_lag_\.cwiseProduct(sample\.jerk) - disturbance_;/sample.acceleration - disturbance_;/|test_sim_hit_recovery:HitRecovery.ThrownOutCmpccComesBackOnceAndSettles"
 )
 short_set="heap-temporary,jerk-weight-100x"
 

@@ -159,3 +159,134 @@ inline AxisBox asAxisBox(const Polyhedron& polyhedron) {
 }
 
 }  // namespace cmpcc::planning::test
+
+#include "cmpcc/geometry/polyhedron_vertices.hpp"
+
+namespace cmpcc::planning::test {
+
+/// Distance from a point to a bounded convex polyhedron (0 inside), from its face polygons: the
+/// nearest point of the boundary lies on a face; on a face it is the projection when that falls
+/// inside the polygon, else on one of its edges.
+inline double pointPolyhedronDistance(const Eigen::Vector3d& point, const Polyhedron& polyhedron,
+                                      const std::vector<FacePolygon>& faces) {
+  if (polyhedron.contains(point)) return 0.0;
+  double best = 1e300;
+  for (const FacePolygon& face : faces) {
+    const Eigen::Vector3d normal = polyhedron.normal(face.face);
+    const Eigen::Vector3d projected =
+        point - (normal.dot(point) - polyhedron.offset(face.face)) * normal;
+    bool inside = true;
+    const std::size_t n = face.vertices.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d& a = face.vertices[i];
+      const Eigen::Vector3d& b = face.vertices[(i + 1) % n];
+      inside = inside && (b - a).cross(projected - a).dot(normal) >= -1e-12;
+    }
+    if (inside) best = std::min(best, (point - projected).norm());
+    for (std::size_t i = 0; i < n; ++i) {
+      best = std::min(best, std::sqrt(segmentSegmentSquared(point, point, face.vertices[i],
+                                                            face.vertices[(i + 1) % n])));
+    }
+  }
+  return best;
+}
+
+/// Distance between a bounded convex polyhedron and an oriented box, by features (both ways
+/// vertex-to-body, edge-edge pairs); 0 when a vertex of one is inside the other or an edge of
+/// one crosses a face of the other (checked by the edge-edge and vertex terms reaching zero is
+/// not enough, so an intersection is tested with the box's SAT axes plus the face normals).
+inline double polyhedronOrientedBoxDistance(const Polyhedron& polyhedron,
+                                            const std::vector<FacePolygon>& faces,
+                                            const std::vector<Eigen::Vector3d>& vertices,
+                                            const OrientedBox& box) {
+  const BoxFeatures b = boxFeatures(box.center, box.rotation, box.half_extent);
+  // Separating axes of two convex polytopes: the face normals of each and the edge cross
+  // products; no separating axis -> they intersect.
+  std::vector<Eigen::Vector3d> axes;
+  for (const FacePolygon& face : faces) axes.push_back(polyhedron.normal(face.face));
+  for (int i = 0; i < 3; ++i) axes.push_back(box.rotation.col(i));
+  std::vector<Eigen::Vector3d> edge_directions;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> edges;
+  for (const FacePolygon& face : faces) {
+    for (std::size_t i = 0; i < face.vertices.size(); ++i) {
+      edges.emplace_back(face.vertices[i], face.vertices[(i + 1) % face.vertices.size()]);
+    }
+  }
+  for (const auto& edge : edges) {
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d cross = (edge.second - edge.first).cross(box.rotation.col(i));
+      if (cross.norm() > 1e-9) axes.push_back(cross.normalized());
+    }
+  }
+  bool separated = false;
+  for (const Eigen::Vector3d& axis : axes) {
+    double min_a = 1e300, max_a = -1e300, min_b = 1e300, max_b = -1e300;
+    for (const Eigen::Vector3d& v : vertices) {
+      min_a = std::min(min_a, axis.dot(v));
+      max_a = std::max(max_a, axis.dot(v));
+    }
+    for (const Eigen::Vector3d& c : b.corners) {
+      min_b = std::min(min_b, axis.dot(c));
+      max_b = std::max(max_b, axis.dot(c));
+    }
+    if (max_a < min_b || max_b < min_a) {
+      separated = true;
+      break;
+    }
+  }
+  if (!separated) return 0.0;
+  double best = 1e300;
+  for (const Eigen::Vector3d& v : vertices) {
+    best = std::min(best, pointOrientedBoxDistance(v, box.center, box.rotation, box.half_extent));
+  }
+  for (const Eigen::Vector3d& c : b.corners)
+    best = std::min(best, pointPolyhedronDistance(c, polyhedron, faces));
+  for (const auto& edge : edges) {
+    for (const auto& [k, l] : b.edges) {
+      best = std::min(best, std::sqrt(segmentSegmentSquared(
+                                edge.first, edge.second, b.corners[static_cast<std::size_t>(k)],
+                                b.corners[static_cast<std::size_t>(l)])));
+    }
+  }
+  return best;
+}
+
+/// A lower bound on the distance between a polyhedron and a vertical cylinder from a dense
+/// sampling of the cylinder's surface (rings every `step` in height and along each ring): every
+/// point of the cylinder's side is within `step` of a sample, so the distance to the side is >=
+/// min over samples - step. The end discs are not sampled: in the random worlds every cylinder
+/// runs from the floor to the ceiling or higher, so its discs lie outside the free bounds.
+/// Capped at 1 m.
+inline double polyhedronCylinderDistanceLowerBound(const Polyhedron& polyhedron,
+                                                   const std::vector<FacePolygon>& faces,
+                                                   const Cylinder& cylinder, double step) {
+  double best = 1e300;
+  // Only the part of the cylinder within `reach` in height of the polyhedron can be nearer
+  // than `reach`; the rest is at least that far.
+  double z_low = 1e300, z_high = -1e300;
+  for (const FacePolygon& face : faces) {
+    for (const Eigen::Vector3d& v : face.vertices) {
+      z_low = std::min(z_low, v.z());
+      z_high = std::max(z_high, v.z());
+    }
+  }
+  const double reach = 1.0;
+  const double bottom = std::max(cylinder.z_min, z_low - reach),
+               top = std::min(cylinder.z_max, z_high + reach);
+  if (bottom > top) return reach;
+  const int rings = std::max(2, static_cast<int>(std::ceil((top - bottom) / step)) + 1);
+  const int around =
+      std::max(8, static_cast<int>(std::ceil(2.0 * 3.14159265358979 * cylinder.radius / step)));
+  for (int i = 0; i < rings; ++i) {
+    const double z = bottom + (top - bottom) * i / (rings - 1);
+    for (int j = 0; j < around; ++j) {
+      const double angle = 2.0 * 3.14159265358979 * j / around;
+      const Eigen::Vector3d p(cylinder.center.x() + cylinder.radius * std::cos(angle),
+                              cylinder.center.y() + cylinder.radius * std::sin(angle), z);
+      best = std::min(best, pointPolyhedronDistance(p, polyhedron, faces));
+    }
+  }
+  return best - step;
+}
+
+}  // namespace cmpcc::planning::test

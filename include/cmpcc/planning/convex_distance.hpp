@@ -49,6 +49,9 @@ struct PointShape {
 struct DistanceBounds {
   double lower = 0.0;
   double upper = 0.0;
+  /// The point of A - B nearest the origin found (|closest| = upper): a - b for the nearest pair
+  /// found. Exact at termination for polytopes.
+  Eigen::Vector3d closest = Eigen::Vector3d::Zero();
   int iterations = 0;
 };
 

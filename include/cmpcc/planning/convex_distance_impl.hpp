@@ -83,6 +83,7 @@ DistanceBounds convexDistance(const ShapeA& a, const ShapeB& b, double threshold
   bounds.lower = 0.0;
   for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
     bounds.iterations = iteration + 1;
+    bounds.closest = v;
     const double v_norm = v.norm();
     if (v_norm <= 1e-14) {  // the origin is in the Minkowski difference: the sets meet
       bounds.upper = 0.0;
@@ -101,6 +102,7 @@ DistanceBounds convexDistance(const ShapeA& a, const ShapeB& b, double threshold
     simplex[count++] = w;
     v = detail::closestPointOfSimplex(simplex, count);
     bounds.upper = std::min(bounds.upper, v.norm());
+    bounds.closest = v;
     if (decide && bounds.upper < threshold) return bounds;
   }
   return bounds;

@@ -19,7 +19,6 @@ enum class CorridorKind {
 struct PlannerSettings {
   /// Obstacles are inflated by this radius (m): the vehicle's size plus a margin.
   double vehicle_radius = 0.2;
-  /// box: implemented. polyhedron: not yet (planTrack throws).
   CorridorKind corridor_kind = CorridorKind::box;
   /// Largest half size a grown polyhedron may reach around its seed (m).
   double max_half_size = 3.0;

@@ -50,6 +50,11 @@ class InflatedObstacles {
   double radius() const { return radius_; }
   /// The world box shrunk by the radius on every side.
   const AxisBox& freeBounds() const { return free_bounds_; }
+  /// The world's points in a grid (for region queries).
+  const PointGrid& pointGrid() const { return grid_; }
+  /// Bounding boxes of world.boxes[i] and world.cylinders[i] grown by the radius.
+  const AxisBox& boxReach(std::size_t i) const { return box_reach_[i]; }
+  const AxisBox& cylinderReach(std::size_t i) const { return cylinder_reach_[i]; }
 
   /// The point is in the free bounds and at least `radius` from every obstacle.
   bool isPointFree(const Eigen::Vector3d& point) const;

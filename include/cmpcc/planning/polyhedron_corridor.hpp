@@ -21,8 +21,15 @@ struct PolyhedronGrowthSettings {
   void validate() const;
 };
 
-/// A free polyhedron containing the free `seed` box (and so the seed points, which it holds).
-/// Throws std::invalid_argument when the seed is not free.
+/// A free polyhedron containing the free `seed` box (and so the seed points inside it), IRIS
+/// style: round 0 takes an ellipsoid around the seed, long along the seed points; each round
+/// adds, nearest obstacle first (in the ellipsoid's metric), the half-space tangent to that
+/// obstacle's nearest point in the metric, pulled back by the radius (plus 1e-6 m), skipping
+/// obstacles some half-space already keeps out; a half-space that would cut the seed is replaced
+/// by the one through the seed's and the obstacle's nearest pair. The next round's ellipsoid is
+/// centred at the polyhedron's Chebyshev centre, that radius across and as long as fits along
+/// the seed. Bounded by the free bounds and the cube of max_half_size around the seed centre;
+/// redundant faces removed. Throws std::invalid_argument when the seed is not free.
 Polyhedron growPolyhedron(const InflatedObstacles& obstacles, const AxisBox& seed,
                           const std::vector<Eigen::Vector3d>& seed_points,
                           const PolyhedronGrowthSettings& settings);

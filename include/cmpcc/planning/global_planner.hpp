@@ -3,9 +3,11 @@
 /// The global planner as one call: world + taught path -> corridor + minimum-jerk reference
 /// (the paper's Teach-Repeat-Replan front end). Math only, no I/O.
 
+#include <optional>
 #include <string>
 
 #include "cmpcc/geometry/corridor.hpp"
+#include "cmpcc/planning/time_profile.hpp"
 #include "cmpcc/planning/world.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
@@ -30,9 +32,9 @@ struct PlannerSettings {
   double max_acceleration = 5.0;
   /// Discretisation step of the reference optimisation (s).
   double dt = 0.02;
-  /// Optimise a separate time profile along the path (piecewise-constant d2s/dt2), as the
-  /// authors' planner does; false keeps the optimiser's own timing. (Not implemented yet:
-  /// planTrack throws when true.)
+  /// Also optimise a separate time profile along the reference's path (piecewise-constant
+  /// d2s/dt2, time_profile.hpp), as the authors' planner hands over; returned in
+  /// PlannedTrack::time_profile. The reference itself keeps the optimiser's own (C2) timing.
   bool separate_time_profile = false;
 
   /// Throws std::invalid_argument naming the first bad field and its value.
@@ -42,6 +44,8 @@ struct PlannerSettings {
 struct PlannedTrack {
   Corridor corridor;
   Trajectory reference;
+  /// With PlannerSettings::separate_time_profile: the time profile along `reference`'s path.
+  std::optional<TimeProfile> time_profile;
 };
 
 /// Throws std::invalid_argument (or a planner-specific exception derived from it) with a message

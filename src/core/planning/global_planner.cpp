@@ -51,10 +51,6 @@ void PlannerSettings::validate() const {
 PlannedTrack planTrack(const World& world, const TaughtPath& path,
                        const PlannerSettings& settings) {
   settings.validate();
-  if (settings.separate_time_profile) {
-    throw std::invalid_argument(
-        "PlannerSettings.separate_time_profile = true: not implemented yet");
-  }
   const InflatedObstacles obstacles(world, settings.vehicle_radius);
   // Name the waypoint itself (by its index in the input) before the polyline drops repeats.
   for (std::size_t i = 0; i < path.waypoints.size(); ++i) {
@@ -86,7 +82,14 @@ PlannedTrack planTrack(const World& world, const TaughtPath& path,
   reference_settings.max_acceleration = settings.max_acceleration;
   reference_settings.dt = settings.dt;
   Trajectory reference = optimizeReference(corridor, polyline, reference_settings);
-  return {corridor.corridor, std::move(reference)};
+  std::optional<TimeProfile> profile;
+  if (settings.separate_time_profile) {
+    TimeProfileSettings profile_settings;
+    profile_settings.max_speed = settings.max_speed;
+    profile_settings.max_acceleration = settings.max_acceleration;
+    profile = optimizeTimeProfile(reference, profile_settings);
+  }
+  return {corridor.corridor, std::move(reference), std::move(profile)};
 }
 
 }  // namespace cmpcc::planning

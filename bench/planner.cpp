@@ -87,6 +87,28 @@ BENCHMARK(BM_BoxCorridorPointCloud)
     ->Args({80, 100000})
     ->Unit(benchmark::kMillisecond);
 
+/// The same with general polyhedra (CorridorKind::polyhedron). Args: hall length, points.
+void BM_PolyhedronCorridorPointCloud(benchmark::State& state) {
+  const Hall hall =
+      scannedHall(static_cast<double>(state.range(0)), static_cast<std::size_t>(state.range(1)));
+  const TaughtPolyline path(hall.path);
+  PathCorridorSettings settings;
+  settings.kind = CorridorKind::polyhedron;
+  std::size_t polyhedra = 0;
+  for (auto _ : state) {
+    const InflatedObstacles obstacles(hall.world, 0.2);
+    const PathCorridor corridor = buildPathCorridor(obstacles, path, settings);
+    polyhedra = corridor.corridor.size();
+    benchmark::DoNotOptimize(polyhedra);
+  }
+  state.counters["polyhedra"] = static_cast<double>(polyhedra);
+  state.counters["path_m"] = path.length();
+}
+BENCHMARK(BM_PolyhedronCorridorPointCloud)
+    ->Args({80, 100000})
+    ->Args({80, 25000})
+    ->Unit(benchmark::kMillisecond);
+
 /// The point grid alone (part of the above).
 void BM_InflationGrid(benchmark::State& state) {
   const Hall hall = scannedHall(40.0, static_cast<std::size_t>(state.range(0)));

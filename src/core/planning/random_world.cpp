@@ -126,6 +126,20 @@ class WorldBuilder {
     }
   }
 
+  /// Ducts and lamps hanging from the ceiling (long thin boxes, some turned about z).
+  void addHanging(int candidates) {
+    for (int i = 0; i < candidates; ++i) {
+      OrientedBox box;
+      box.half_extent = {random_.uniform(0.5, 2.5), random_.uniform(0.15, 0.35),
+                         random_.uniform(0.15, 0.5)};
+      box.center = {random_.uniform(world.bounds_min.x() + 0.5, world.bounds_max.x() - 0.5),
+                    random_.uniform(world.bounds_min.y() + 0.5, world.bounds_max.y() - 0.5),
+                    world.bounds_max.z() - box.half_extent.z()};
+      if (random_.uniform(0.0, 1.0) < 0.5) box.rotation = yaw(random_.uniform(0.0, kPi));
+      tryAdd(box);
+    }
+  }
+
   /// A scanned object: points on the surface of a box (a map's point cloud of, say, a sofa).
   void addScannedObject(int points) {
     for (int attempt = 0; attempt < 20; ++attempt) {
@@ -179,7 +193,7 @@ RandomWorld forest(SplitMix64& random, double radius) {
     path.waypoints.emplace_back(x, random.uniform(-4.5, 4.5), random.uniform(1.0, 2.5));
   }
   builder.setPath(path);
-  builder.addPillars(140, 4.0);
+  builder.addPillars(400, 4.0);
   return {builder.world, path};
 }
 
@@ -208,7 +222,8 @@ RandomWorld room(SplitMix64& random, double radius) {
     if (length >= 30.0 && length <= 55.0) break;
   }
   builder.setPath(path);
-  builder.addClutter(60);
+  builder.addClutter(200);
+  builder.addHanging(60);
   builder.addScannedObject(2000);
   return {builder.world, path};
 }
@@ -245,7 +260,7 @@ RandomWorld window(SplitMix64& random, double radius) {
   slab(window_y + half_width, y_max, z_min, z_max);
   slab(window_y - half_width, window_y + half_width, z_min, window_z - half_height);
   slab(window_y - half_width, window_y + half_width, window_z + half_height, z_max);
-  builder.addPillars(50, 3.5);
+  builder.addPillars(200, 3.5);
   return {builder.world, path};
 }
 
@@ -266,8 +281,8 @@ RandomWorld lap(SplitMix64& random, double radius) {
   }
   builder.setPath(path);
   // The lap runs around a central block of clutter, with pillars inside and out.
-  builder.addClutter(40);
-  builder.addPillars(60, 3.5);
+  builder.addClutter(120);
+  builder.addPillars(200, 3.5);
   return {builder.world, path};
 }
 

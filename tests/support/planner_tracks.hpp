@@ -6,6 +6,7 @@
 //   track.reference, track.corridor, track.world
 
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>

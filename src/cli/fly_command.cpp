@@ -49,6 +49,7 @@ struct FlyOptions {
   bool no_observer = false;
   bool no_lag_compensation = false;
   double progress_rate_weight = -1.0;
+  double clock_weight = -1.0;
   double tube_margin = -1.0;
   bool hard_tube = false;
   bool no_tube = false;
@@ -216,6 +217,7 @@ int fly(const FlyOptions& options) {
   if (options.progress_rate_weight >= 0.0)
     settings.cmpcc.mpc.progress_rate_weight = options.progress_rate_weight;
   if (options.tube_margin >= 0.0) settings.cmpcc.mpc.tube_margin = options.tube_margin;
+  if (options.clock_weight >= 0.0) settings.cmpcc.mpc.clock_weight = options.clock_weight;
   if (options.tube_slack_weight > 0.0)
     settings.cmpcc.mpc.tube_slack_weight = options.tube_slack_weight;
   if (options.hard_tube) settings.cmpcc.mpc.soft_tube = false;
@@ -297,7 +299,7 @@ void addFlyCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(5, 400));
   command
       ->add_option("--vt-max", options->progress_rate_max,
-                   "upper bound of the progress rate vt (default 1)")
+                   "upper bound of the progress rate vt (default 1.1; the authors' 1)")
       ->check(CLI::PositiveNumber);
   command
       ->add_option("--jerk-limit", options->jerk_limit,
@@ -313,6 +315,11 @@ void addFlyCommand(CLI::App& app, int& exit_code) {
       ->add_option("--progress-rate-weight", options->progress_rate_weight,
                    "weight of (vt - 1)^2 per stage: keep the reference's clock (default 0.1; 0: "
                    "the paper's linear progress term alone)")
+      ->check(CLI::NonNegativeNumber);
+  command
+      ->add_option("--clock-weight", options->clock_weight,
+                   "weight of (t - reference clock)^2 per stage: make up a lag (default 0.5; 0: "
+                   "off)")
       ->check(CLI::NonNegativeNumber);
   command
       ->add_option("--tube-margin", options->tube_margin,

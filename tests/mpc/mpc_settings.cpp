@@ -7,13 +7,18 @@
 namespace cmpcc {
 namespace {
 
-TEST(MpcSettings, DefaultsAreTheAuthorsShippedValuesAndValid) {
+TEST(MpcSettings, DefaultsAreTheAuthorsShippedValuesOrDocumentedOnesAndValid) {
   const MpcSettings settings;
   EXPECT_NO_THROW(settings.validate());
   EXPECT_EQ(settings.horizon, 20);
   EXPECT_DOUBLE_EQ(settings.dt, 0.05);
   EXPECT_DOUBLE_EQ(settings.progress_weight, 0.005);
-  EXPECT_DOUBLE_EQ(settings.progress_rate_max, 1.0);
+  // Ours, not the authors' 1: room to make up a lag towards the reference's clock
+  // (docs/decisions.md, "Progress").
+  EXPECT_DOUBLE_EQ(settings.progress_rate_max, 1.1);
+  EXPECT_DOUBLE_EQ(settings.clock_weight, 0.5);
+  EXPECT_DOUBLE_EQ(settings.progress_rate_weight, 0.1);
+  EXPECT_DOUBLE_EQ(settings.tube_margin, 0.05);
   EXPECT_DOUBLE_EQ(settings.progress_rate_min, -0.1);
   EXPECT_DOUBLE_EQ(settings.jerk_limit.x(), 8.0);
   EXPECT_DOUBLE_EQ(settings.progress_jerk_limit, 15.0);

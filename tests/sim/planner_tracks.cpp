@@ -172,5 +172,38 @@ TEST(PlannerTracks, AfterA5NsHitCmpccComesBackOnceAndSettles) {
   EXPECT_LE(cmpcc_total, baseline_total);
 }
 
+// The same open tracks re-timed by a separate time profile (the authors' planner's hand-over:
+// d2s/dt2 piecewise constant, so the acceleration jumps at every grid cell: jerk impulses), per-
+// axis limits 3 m/s and 3 m/s^2 (peaks near 4 m/s and 5 m/s^2 along diagonals). Undisturbed:
+// inside, no fallback, on time.
+TEST(PlannerTracks, RetimedByASeparateTimeProfileStillInsideOnTime) {
+  int flown = 0;
+  for (std::size_t i = 0; i < 12; ++i) {
+    const test::PlannerTrack& track = test::plannerTrack(i);
+    if (track.reference.isClosed()) continue;
+    SCOPED_TRACE(track.name());
+    scenario::Scenario scenario = scenarioOf(track);
+    scenario.reference = test::retimedReference(track, 3.0, 3.0);
+    const Flight cmpcc = fly(scenario, ControllerKind::cmpcc);
+    const Flight baseline = fly(scenario, ControllerKind::tracking);
+    const FlightMetrics& m = cmpcc.metrics;
+    std::printf(
+        "%-15s re-timed: duration %6.2f s, cmpcc %6.2f s (%+.1f %%), max %.3f m, min "
+        "clearance %.4f m, exits %d, fallbacks %ld | baseline min clearance %.4f m, exits "
+        "%d\n",
+        track.name().c_str(), m.reference_duration_s, m.flight_time_s,
+        100.0 * (m.flight_time_s / m.reference_duration_s - 1.0), m.max_tracking_error_m,
+        m.min_clearance_m, m.corridor_exits, m.fallbacks, baseline.metrics.min_clearance_m,
+        baseline.metrics.corridor_exits);
+    EXPECT_TRUE(m.completed);
+    EXPECT_EQ(m.corridor_exits, 0);
+    EXPECT_EQ(m.fallbacks, 0);
+    EXPECT_EQ(m.resets, 0);
+    EXPECT_NEAR(m.flight_time_s, m.reference_duration_s, 0.02 * m.reference_duration_s);
+    ++flown;
+  }
+  EXPECT_EQ(flown, 9);
+}
+
 }  // namespace
 }  // namespace cmpcc::sim

@@ -16,6 +16,7 @@
 /// Stage k = 0..N-1 carries the jerk regularisation and jerk bounds.
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "cmpcc/geometry/polygon_tube.hpp"
@@ -50,8 +51,11 @@ class ContouringProblem {
   /// set to 0 inside the QP); `stages[k]` for k = 1..N the linearisation; `tubes[k]` for
   /// k = 1..N the tube of stage k (a tube without rows leaves the stage unconstrained);
   /// `time_lower` / `time_upper` bound absolute t (infinite for none). No allocation.
+  /// `clock_time`: the reference clock at stage 0 (absolute reference time; stage k's is
+  /// clock_time + k dt) for MpcSettings::clock_weight, or NaN (default) for no clock term.
   void update(const MpcState& initial, const std::vector<StageLinearization>& stages,
-              const std::vector<PolygonTube>& tubes, double time_lower, double time_upper);
+              const std::vector<PolygonTube>& tubes, double time_lower, double time_upper,
+              double clock_time = std::numeric_limits<double>::quiet_NaN());
 
   /// Copies a QP solution into `plan`, adding t0 back to the re-timing states.
   void extractPlan(const std::vector<Eigen::VectorXd>& states,

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "cmpcc/geometry/corridor.hpp"
@@ -165,6 +166,9 @@ class CmpccController {
   bool plan_observable_ = false;
   /// t0 of the solution held in solution_ (its re-timing is relative to it).
   double solution_reference_time_ = 0.0;
+  // Reference time minus controller time at the first step (the reference's clock); NaN until
+  // then and after reset(). Kept through the re-initialisation after repeated failures.
+  double clock_offset_ = std::numeric_limits<double>::quiet_NaN();
   StepReport report_;
   ControllerStatistics statistics_;
 };

@@ -18,6 +18,12 @@ struct MpcSettings {
   /// contouring error outweighs it (not in the paper; docs/decisions.md, "Progress"). 0 = the
   /// paper's linear term alone.
   double progress_rate_weight = 0.1;
+  /// Weight of (t_k - clock_k)^2 per stage (1/s^2): the re-timing is drawn back to the
+  /// reference's clock (the reference time the vehicle would be at had it never been delayed:
+  /// its time at the controller's first step plus the time flown since). With
+  /// progress_rate_max > 1 a lag is made up afterwards (docs/decisions.md, "Progress"). 0 = off
+  /// (with progress_rate_max = 1 and progress_rate_weight = 0: the paper's cost).
+  double clock_weight = 0.5;
   /// Weight of each squared jerk (x, y, z, t) per stage: keeps the QP strictly convex in u.
   double jerk_weight = 1e-4;
 
@@ -28,7 +34,8 @@ struct MpcSettings {
 
   /// Bounds on the re-timing variable: vt = dt/dtau (dimensionless), at (1/s), jt (1/s^2).
   double progress_rate_min = -0.1;
-  double progress_rate_max = 1.0;
+  /// vt <= 1.1 (the authors': 1): room to make up a lag towards the reference's clock.
+  double progress_rate_max = 1.1;
   double progress_acceleration_limit = 20.0;
   double progress_jerk_limit = 15.0;
   /// Lower bound of t relative to the reference start (s); for an open reference t is also bounded

@@ -117,7 +117,7 @@ ContouringProblem::ContouringProblem(const MpcSettings& settings, int tube_rows)
 void ContouringProblem::update(const MpcState& initial,
                                const std::vector<StageLinearization>& stages,
                                const std::vector<PolygonTube>& tubes, double time_lower,
-                               double time_upper) {
+                               double time_upper, double clock_time) {
   const int horizon = settings_.horizon;
   t0_ = initial(kAxisT);
   qp_.x0 = initial;
@@ -149,6 +149,12 @@ void ContouringProblem::update(const MpcState& initial,
     const double rate_weight = settings_.progress_rate_weight;
     hessian(kAxisT + 1, kAxisT + 1) = 2.0 * rate_weight;
     gradient(kAxisT + 1) = -settings_.progress_weight - 2.0 * rate_weight;
+    if (settings_.clock_weight > 0.0 && std::isfinite(clock_time)) {
+      // w (tau + t0 - clock_k)^2 = 1/2 (2 w) tau^2 + 2 w (t0 - clock_k) tau + const.
+      const double clock = clock_time + settings_.dt * k;
+      hessian(kAxisT, kAxisT) += 2.0 * settings_.clock_weight;
+      gradient(kAxisT) += 2.0 * settings_.clock_weight * (t0_ - clock);
+    }
 
     qp_.lbx[k](6) = relative_lower;
     qp_.ubx[k](6) = relative_upper;

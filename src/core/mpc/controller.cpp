@@ -127,6 +127,7 @@ CmpccController::CmpccController(const Trajectory& reference, const Corridor& co
 
 void CmpccController::reset() {
   initialized_ = false;
+  clock_offset_ = std::numeric_limits<double>::quiet_NaN();
   have_solution_ = false;
   plan_observable_ = false;
   observer_.reset();
@@ -163,6 +164,7 @@ void CmpccController::initialize(double time, const StateEstimate& estimate) {
   }
   initial(kAxisT) = projection.t;
   initial(kAxisT + 1) = progress_rate;
+  if (!std::isfinite(clock_offset_)) clock_offset_ = projection.t - time;
   // Until a first solve the plan holds the estimate and assumes nominal progress, which is where
   // the first linearisation looks ahead.
   const double nominal_rate = std::max(progress_rate, 0.5 * settings_.mpc.progress_rate_max);
@@ -234,7 +236,7 @@ void CmpccController::buildTubes() {
 }
 
 bool CmpccController::solve(double time, const MpcState& initial, bool warm) {
-  problem_.update(initial, stages_, tubes_, timeLower(), timeUpper());
+  problem_.update(initial, stages_, tubes_, timeLower(), timeUpper(), time + clock_offset_);
   IpmSettings solver_settings = settings_.solver;
   const bool warm_start = warm && have_solution_ && solver_settings.warm_start;
   if (warm_start) {
@@ -385,6 +387,7 @@ void CmpccController::replaceReference(const Trajectory& reference) {
     offset -= reference.duration() * std::round(offset / reference.duration());
   }
   for (int k = 0; k <= plan_.horizon(); ++k) plan_.state(k)(kAxisT) += offset;
+  clock_offset_ += offset;
 }
 
 void CmpccController::replaceCorridor(const Corridor& corridor) {

@@ -30,6 +30,8 @@ void MpcSettings::validate() const {
           progress_weight, "finite and >= 0");
   require(std::isfinite(progress_rate_weight) && progress_rate_weight >= 0.0,
           "progress_rate_weight", progress_rate_weight, "finite and >= 0");
+  require(std::isfinite(clock_weight) && clock_weight >= 0.0, "clock_weight", clock_weight,
+          "finite and >= 0");
   require(std::isfinite(tube_margin) && tube_margin >= 0.0 && tube_margin <= 1.0, "tube_margin",
           tube_margin, "in [0, 1] m");
   require(std::isfinite(terminal_velocity_slack_weight) && terminal_velocity_slack_weight > 0.0,

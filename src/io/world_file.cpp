@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -443,57 +444,65 @@ std::vector<Eigen::Vector3d> loadPointCloud(const std::string& path) {
                   extension);
 }
 
-planning::World loadWorld(const std::string& path) {
-  const YAML::Node root = detail::readYamlDocument(path);
-  checkKeys(path, root, "",
-            {"format", "version", "description", "bounds", "boxes", "cylinders", "point_clouds"});
-  const YAML::Node format = requireChild(path, root, "", "format");
-  if (!format.IsScalar() || format.Scalar() != "cmpcc-world") {
-    throw LoadError(path, locate(format, "format"), "not a world file (expected 'cmpcc-world')",
-                    format.IsScalar() ? format.Scalar() : std::string("not a scalar"));
-  }
-  const YAML::Node version = requireChild(path, root, "", "version");
-  if (!version.IsScalar() || version.Scalar() != "1") {
-    throw LoadError(path, locate(version, "version"), "unsupported version (this reader knows 1)",
-                    version.IsScalar() ? version.Scalar() : std::string("not a scalar"));
-  }
+namespace {
 
+std::string at(const std::string& prefix, const std::string& field) {
+  return prefix.empty() ? field : prefix + "." + field;
+}
+
+// The body of a world (bounds, boxes, cylinders, points, point clouds) from the mapping `root`
+// of `path`; fields are named `prefix.field` (prefix empty: a world file), point cloud files are
+// relative to `path`'s folder.
+planning::World readWorld(const std::string& path, const YAML::Node& root,
+                          const std::string& prefix, std::set<std::string> allowed) {
+  allowed.insert({"description", "bounds", "boxes", "cylinders", "points", "point_clouds"});
+  checkKeys(path, root, prefix, allowed);
   planning::World world;
-  const YAML::Node bounds = requireChild(path, root, "", "bounds");
-  requireMap(path, bounds, "bounds");
-  checkKeys(path, bounds, "bounds", {"min", "max"});
-  world.bounds_min =
-      readNumbers(path, requireChild(path, bounds, "bounds", "min"), "bounds.min", 3, "[x, y, z]");
-  const YAML::Node max = requireChild(path, bounds, "bounds", "max");
-  world.bounds_max = readNumbers(path, max, "bounds.max", 3, "[x, y, z]");
+  const std::string bounds_field = at(prefix, "bounds");
+  const YAML::Node bounds = requireChild(path, root, prefix, "bounds");
+  requireMap(path, bounds, bounds_field);
+  checkKeys(path, bounds, bounds_field, {"min", "max"});
+  world.bounds_min = readNumbers(path, requireChild(path, bounds, bounds_field, "min"),
+                                 bounds_field + ".min", 3, "[x, y, z]");
+  const YAML::Node max = requireChild(path, bounds, bounds_field, "max");
+  world.bounds_max = readNumbers(path, max, bounds_field + ".max", 3, "[x, y, z]");
   for (std::size_t axis = 0; axis < 3; ++axis) {
     const auto i = static_cast<Eigen::Index>(axis);
     if (!(world.bounds_max(i) > world.bounds_min(i))) {
-      throw LoadError(path, locate(max[axis], indexed("bounds.max", axis)),
-                      "must be greater than bounds.min[" + std::to_string(axis) + "] (" +
-                          formatNumber(world.bounds_min(i)) + ")",
+      throw LoadError(path, locate(max[axis], indexed(bounds_field + ".max", axis)),
+                      "must be greater than " + bounds_field + ".min[" + std::to_string(axis) +
+                          "] (" + formatNumber(world.bounds_min(i)) + ")",
                       max[axis].Scalar());
     }
   }
 
   if (const YAML::Node boxes = root["boxes"]; boxes.IsDefined() && !boxes.IsNull()) {
-    requireSequence(path, boxes, "boxes");
+    requireSequence(path, boxes, at(prefix, "boxes"));
     for (std::size_t i = 0; i < boxes.size(); ++i) {
-      world.boxes.push_back(readBox(path, boxes[i], indexed("boxes", i)));
+      world.boxes.push_back(readBox(path, boxes[i], indexed(at(prefix, "boxes"), i)));
     }
   }
   if (const YAML::Node cylinders = root["cylinders"];
       cylinders.IsDefined() && !cylinders.IsNull()) {
-    requireSequence(path, cylinders, "cylinders");
+    requireSequence(path, cylinders, at(prefix, "cylinders"));
     for (std::size_t i = 0; i < cylinders.size(); ++i) {
-      world.cylinders.push_back(readCylinder(path, cylinders[i], indexed("cylinders", i), world));
+      world.cylinders.push_back(
+          readCylinder(path, cylinders[i], indexed(at(prefix, "cylinders"), i), world));
+    }
+  }
+  if (const YAML::Node points = root["points"]; points.IsDefined() && !points.IsNull()) {
+    requireSequence(path, points, at(prefix, "points"));
+    world.points.reserve(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      world.points.push_back(
+          readNumbers(path, points[i], indexed(at(prefix, "points"), i), 3, "[x, y, z]"));
     }
   }
   if (const YAML::Node clouds = root["point_clouds"]; clouds.IsDefined() && !clouds.IsNull()) {
-    requireSequence(path, clouds, "point_clouds");
+    requireSequence(path, clouds, at(prefix, "point_clouds"));
     const std::filesystem::path base = std::filesystem::path(path).parent_path();
     for (std::size_t i = 0; i < clouds.size(); ++i) {
-      const std::string field = indexed("point_clouds", i);
+      const std::string field = indexed(at(prefix, "point_clouds"), i);
       requireMap(path, clouds[i], field);
       checkKeys(path, clouds[i], field, {"file"});
       const YAML::Node file = requireChild(path, clouds[i], field, "file");
@@ -512,6 +521,107 @@ planning::World loadWorld(const std::string& path) {
     }
   }
   return world;
+}
+
+// Shortest text that reads back as the same double; no "-0".
+std::string exactNumber(double value) {
+  if (value == 0.0) return "0";
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string numberList(std::initializer_list<double> values) {
+  std::string text = "[";
+  for (const double value : values) {
+    if (text.size() > 1) text += ", ";
+    text += exactNumber(value);
+  }
+  return text + "]";
+}
+
+}  // namespace
+
+planning::World loadWorld(const std::string& path) {
+  const YAML::Node root = detail::readYamlDocument(path);
+  checkKeys(path, root, "",
+            {"format", "version", "description", "bounds", "boxes", "cylinders", "points",
+             "point_clouds"});
+  const YAML::Node format = requireChild(path, root, "", "format");
+  if (!format.IsScalar() || format.Scalar() != "cmpcc-world") {
+    throw LoadError(path, locate(format, "format"), "not a world file (expected 'cmpcc-world')",
+                    format.IsScalar() ? format.Scalar() : std::string("not a scalar"));
+  }
+  const YAML::Node version = requireChild(path, root, "", "version");
+  if (!version.IsScalar() || version.Scalar() != "1") {
+    throw LoadError(path, locate(version, "version"), "unsupported version (this reader knows 1)",
+                    version.IsScalar() ? version.Scalar() : std::string("not a scalar"));
+  }
+  return readWorld(path, root, "", {"format", "version"});
+}
+
+planning::World loadInlineWorld(const std::string& path, const std::string& key) {
+  const YAML::Node root = detail::readYamlDocument(path);
+  const YAML::Node world = requireChild(path, root, "", key);
+  requireMap(path, world, key);
+  return readWorld(path, world, key, {});
+}
+
+std::string worldYaml(const planning::World& world, const std::string& indent) {
+  std::string out;
+  const auto line = [&](const std::string& text) { out += indent + text + "\n"; };
+  const Eigen::Vector3d& lo = world.bounds_min;
+  const Eigen::Vector3d& hi = world.bounds_max;
+  line("bounds: {min: " + numberList({lo.x(), lo.y(), lo.z()}) +
+       ", max: " + numberList({hi.x(), hi.y(), hi.z()}) + "}");
+  if (!world.boxes.empty()) {
+    line("boxes:");
+    for (const planning::OrientedBox& box : world.boxes) {
+      const Eigen::Vector3d size = 2.0 * box.half_extent;
+      std::string entry =
+          "  - {center: " + numberList({box.center.x(), box.center.y(), box.center.z()}) +
+          ", size: " + numberList({size.x(), size.y(), size.z()});
+      const Eigen::Matrix3d& r = box.rotation;
+      if (r != Eigen::Matrix3d::Identity()) {
+        // A turn about z is written as its yaw; any other orientation as a unit quaternion.
+        const bool about_z =
+            r(2, 2) == 1.0 && r(0, 2) == 0.0 && r(1, 2) == 0.0 && r(2, 0) == 0.0 && r(2, 1) == 0.0;
+        if (about_z) {
+          entry += ", yaw: " + exactNumber(std::atan2(r(1, 0), r(0, 0)));
+        } else {
+          const Eigen::Quaterniond q(r);
+          entry += ", rotation: " + numberList({q.w(), q.x(), q.y(), q.z()});
+        }
+      }
+      line(entry + "}");
+    }
+  }
+  if (!world.cylinders.empty()) {
+    line("cylinders:");
+    for (const planning::Cylinder& cylinder : world.cylinders) {
+      line("  - {center: " + numberList({cylinder.center.x(), cylinder.center.y()}) +
+           ", radius: " + exactNumber(cylinder.radius) +
+           ", z: " + numberList({cylinder.z_min, cylinder.z_max}) + "}");
+    }
+  }
+  if (!world.points.empty()) {
+    line("points:");
+    for (const Eigen::Vector3d& point : world.points) {
+      line("  - " + numberList({point.x(), point.y(), point.z()}));
+    }
+  }
+  return out;
+}
+
+void saveWorld(const std::string& path, const planning::World& world,
+               const std::string& description) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  out << "format: cmpcc-world\nversion: 1\n";
+  if (!description.empty()) out << "description: " << YAML::Node(description) << "\n";
+  out << worldYaml(world, "");
+  out.flush();
+  if (!out) throw std::runtime_error(path + ": write failed");
 }
 
 }  // namespace cmpcc::io

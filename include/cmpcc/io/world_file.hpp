@@ -19,6 +19,23 @@ namespace cmpcc::io {
 /// the point cloud file for errors inside it. Nothing is returned on error.
 planning::World loadWorld(const std::string& path);
 
+/// Loads a world written inline in another YAML file: the mapping under the top-level key `key`
+/// of `path` (a scenario's `world:`), with the fields of a world file except `format` and
+/// `version`. Errors name `path` and the field as `key.boxes[2].size[0]`; point cloud files are
+/// relative to `path`'s folder. Throws LoadError as loadWorld().
+planning::World loadInlineWorld(const std::string& path, const std::string& key);
+
+/// The fields of `world` (bounds, boxes, cylinders, inline points) as block YAML, every line
+/// prefixed by `indent`; no `format` / `version`. Numbers in their shortest exact form, so the
+/// text reads back to the same values (a box turned about z is written as its yaw, which reads
+/// back within an ulp of the rotation; other rotations as quaternions).
+std::string worldYaml(const planning::World& world, const std::string& indent = {});
+
+/// A world file (`format: cmpcc-world`) with worldYaml()'s fields. Throws std::runtime_error
+/// naming the path when it cannot be written.
+void saveWorld(const std::string& path, const planning::World& world,
+               const std::string& description = {});
+
 /// Loads an ASCII point cloud, the format chosen by the extension (any case): `.pcd` (PCL's
 /// PCD, `DATA ascii`), `.ply` (`format ascii 1.0`, the `vertex` element's x, y, z) or `.xyz` /
 /// `.txt` (one point per line). In PCD and PLY a point whose x, y or z is NaN is skipped (their

@@ -2,9 +2,12 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <stdexcept>
 
 #include "cmpcc/geometry/corridor_builder.hpp"
+#include "cmpcc/planning/random_world.hpp"
 #include "cmpcc/trajectory/interpolation.hpp"
 
 namespace cmpcc::scenario {
@@ -54,6 +57,84 @@ sim::ImpulseDisturbance sideHit(double force) {
   return hit;
 }
 
+// ---- planner-made scenarios ------------------------------------------------------------------
+
+// Seeds of the random worlds behind the planner-made built-in scenarios (planning::randomWorld):
+// fixed, so a name always means the same world and track.
+constexpr std::uint64_t kRoomSeed = 1;
+constexpr std::uint64_t kForestSeed = 1;
+constexpr std::uint64_t kWindowSeed = 1;
+
+Scenario plannedScenario(const std::string& name, const std::string& description,
+                         const planning::World& world, const planning::TaughtPath& path,
+                         const planning::PlannerSettings& settings,
+                         std::optional<planning::PlannedTrack> track = std::nullopt) {
+  if (!track) track = planning::planTrack(world, path, settings);
+  Scenario scenario{name, description, std::move(track->reference), std::move(track->corridor),
+                    {},   1.0};
+  scenario.jerk_limit = kBuiltinJerkLimit;
+  scenario.world = world;
+  scenario.path = path;
+  scenario.planner = settings;
+  return scenario;
+}
+
+Scenario randomWorldScenario(const std::string& name, const std::string& description,
+                             std::uint64_t seed, planning::WorldKind kind) {
+  const planning::PlannerSettings settings;
+  std::optional<planning::PlannedTrack> track;
+  const planning::RandomWorld random =
+      planning::randomWorld(seed, kind, settings.vehicle_radius, &track);
+  return plannedScenario(name, description, random.world, random.path, settings, std::move(track));
+}
+
+// The figure-eight taught as an open path, rest to rest: 16 waypoints of the lap curve 1.25 s
+// of lap time apart (the last 1.5 m short of the start), in a room with a pillar in each loop.
+Scenario openFigureEight() {
+  planning::World world;
+  world.bounds_min = Eigen::Vector3d(-6.0, -4.0, 0.0);
+  world.bounds_max = Eigen::Vector3d(6.0, 4.0, 3.0);
+  for (const double x : {-2.4, 2.4}) {
+    planning::Cylinder pillar;
+    pillar.center = Eigen::Vector2d(x, 0.0);
+    pillar.radius = 0.3;
+    pillar.z_min = world.bounds_min.z();
+    pillar.z_max = world.bounds_max.z();
+    world.cylinders.push_back(pillar);
+  }
+  planning::TaughtPath path;
+  for (int i = 0; i < 16; ++i) path.waypoints.push_back(lapPosition(1.25 * i));
+  return plannedScenario("figure-eight-open",
+                         "the figure-eight taught as an open path, planned rest to rest around "
+                         "two pillars",
+                         world, path, planning::PlannerSettings{});
+}
+
+// A fan and a hit along a planned track: the fan's box (1.6 m x 1.6 m x 2 m) around the
+// reference at 40 % of its duration, blowing across it at `wind` m/s; a `force` N side hit for
+// 0.1 s at 65 %.
+void addFanAndHit(Scenario& scenario, double wind, double force) {
+  const Trajectory& reference = scenario.reference;
+  const auto lateral = [&](double t) {
+    const Eigen::Vector3d v = reference.velocity(t);
+    const Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(v);
+    return side.norm() > 1e-9 ? Eigen::Vector3d(side.normalized()) : Eigen::Vector3d::UnitX();
+  };
+  const double t_fan = reference.startTime() + 0.4 * reference.duration();
+  sim::FanDisturbance fan;
+  fan.region.shape = sim::RegionShape::box;
+  const Eigen::Vector3d centre = reference.position(t_fan);
+  fan.region.box_min = centre - Eigen::Vector3d(0.8, 0.8, 1.0);
+  fan.region.box_max = centre + Eigen::Vector3d(0.8, 0.8, 1.0);
+  fan.wind = wind * lateral(t_fan);
+  scenario.disturbances.fans.push_back(fan);
+  sim::ImpulseDisturbance hit;
+  hit.start_time = 0.65 * reference.duration();
+  hit.duration = 0.1;
+  hit.force = force * lateral(reference.startTime() + hit.start_time);
+  scenario.disturbances.impulses.push_back(hit);
+}
+
 }  // namespace
 
 Trajectory figureEightReference(int segments) {
@@ -94,10 +175,37 @@ Corridor figureEightCorridor(double half_width) {
 }
 
 std::vector<std::string> builtinScenarioNames() {
-  return {"figure-eight", "figure-eight-calm", "figure-eight-fan", "figure-eight-hit"};
+  return {"figure-eight",
+          "figure-eight-calm",
+          "figure-eight-fan",
+          "figure-eight-hit",
+          "room",
+          "room-calm",
+          "forest",
+          "window",
+          "figure-eight-open"};
 }
 
 Scenario builtinScenario(const std::string& name) {
+  if (name == "room" || name == "room-calm") {
+    Scenario room = randomWorldScenario(
+        name, "a planner-made track through a cluttered room (random room, seed 1)", kRoomSeed,
+        planning::WorldKind::room);
+    if (name == "room") {
+      room.description += ", a fan across the track and a hit";
+      addFanAndHit(room, 12.0, 12.0);
+    }
+    return room;
+  }
+  if (name == "forest") {
+    return randomWorldScenario(name, "a planner-made track through a forest of pillars",
+                               kForestSeed, planning::WorldKind::forest);
+  }
+  if (name == "window") {
+    return randomWorldScenario(name, "a planner-made track through a narrow window in a wall",
+                               kWindowSeed, planning::WorldKind::window);
+  }
+  if (name == "figure-eight-open") return openFigureEight();
   Scenario scenario{name, "", figureEightReference(), figureEightCorridor(), {}, 1.0};
   scenario.jerk_limit = kBuiltinJerkLimit;
   if (name == "figure-eight") {

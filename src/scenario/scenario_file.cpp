@@ -2,15 +2,21 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "cmpcc/io/corridor_file.hpp"
 #include "cmpcc/io/load_error.hpp"
 #include "cmpcc/io/trajectory_file.hpp"
+#include "cmpcc/io/world_file.hpp"
+#include "cmpcc/planning/global_planner.hpp"
 
 namespace cmpcc::scenario {
 namespace {
@@ -24,6 +30,34 @@ class Reader {
   [[noreturn]] void fail(const std::string& field, const std::string& message,
                          const std::string& value = {}) const {
     throw LoadError(file_, field, message, value);
+  }
+
+  /// As fail(), with the node's line ("line 7, planner.dt").
+  [[noreturn]] void failAt(const YAML::Node& node, const std::string& field,
+                           const std::string& message, const std::string& value = {}) const {
+    const YAML::Mark mark = node.Mark();
+    const std::string where =
+        mark.line >= 0 ? "line " + std::to_string(mark.line + 1) + ", " + field : field;
+    throw LoadError(file_, where, message, value);
+  }
+
+  bool boolean(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) failAt(node, field, "expected true or false", text(node));
+    const std::string& value = node.Scalar();
+    if (value == "true") return true;
+    if (value == "false") return false;
+    failAt(node, field, "expected true or false", value);
+  }
+
+  /// Every key of the mapping `node` must be one of `allowed` (a misspelt field is an error).
+  void checkKeys(const YAML::Node& node, const std::string& prefix,
+                 const std::vector<std::string>& allowed) const {
+    for (const auto& entry : node) {
+      const std::string key = entry.first.Scalar();
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        failAt(entry.first, prefix.empty() ? key : prefix + "." + key, "unknown field", key);
+      }
+    }
   }
 
   static std::string text(const YAML::Node& node) {
@@ -171,6 +205,75 @@ sim::DisturbanceSpec readDisturbances(const Reader& reader, const YAML::Node& no
   return spec;
 }
 
+planning::TaughtPath readPath(const Reader& reader, const YAML::Node& node) {
+  if (!node.IsDefined() || node.IsNull()) reader.fail("path", "missing (a world needs a path)");
+  reader.requireMap(node, "path");
+  reader.checkKeys(node, "path", {"waypoints", "closed"});
+  planning::TaughtPath path;
+  const YAML::Node waypoints = node["waypoints"];
+  if (!waypoints.IsDefined() || waypoints.IsNull()) reader.fail("path.waypoints", "missing");
+  if (!waypoints.IsSequence()) {
+    reader.failAt(waypoints, "path.waypoints", "expected a list of [x, y, z]",
+                  Reader::text(waypoints));
+  }
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    path.waypoints.push_back(
+        reader.vector(waypoints[i], "path.waypoints[" + std::to_string(i) + "]"));
+  }
+  if (path.waypoints.size() < 2) {
+    reader.failAt(waypoints, "path.waypoints", "needs at least 2 waypoints",
+                  std::to_string(path.waypoints.size()));
+  }
+  if (node["closed"].IsDefined()) path.closed = reader.boolean(node["closed"], "path.closed");
+  return path;
+}
+
+planning::PlannerSettings readPlanner(const Reader& reader, const YAML::Node& node) {
+  planning::PlannerSettings settings;
+  if (!node.IsDefined() || node.IsNull()) return settings;
+  reader.requireMap(node, "planner");
+  reader.checkKeys(node, "planner",
+                   {"vehicle_radius", "corridor", "max_half_size", "min_overlap", "max_speed",
+                    "max_acceleration", "dt", "time_profile"});
+  const auto positive = [&](const char* key, double& value) {
+    if (!node[key].IsDefined()) return;
+    const std::string field = std::string("planner.") + key;
+    value = reader.number(node[key], field);
+    if (!(value > 0.0)) reader.failAt(node[key], field, "must be > 0", node[key].Scalar());
+  };
+  if (node["vehicle_radius"].IsDefined()) {
+    settings.vehicle_radius = reader.number(node["vehicle_radius"], "planner.vehicle_radius");
+    if (!(settings.vehicle_radius >= 0.0)) {
+      reader.failAt(node["vehicle_radius"], "planner.vehicle_radius", "must be >= 0",
+                    node["vehicle_radius"].Scalar());
+    }
+  }
+  if (node["corridor"].IsDefined()) {
+    const std::string kind = reader.string(node["corridor"], "planner.corridor");
+    if (kind == "box") {
+      settings.corridor_kind = planning::CorridorKind::box;
+    } else if (kind == "polyhedron") {
+      settings.corridor_kind = planning::CorridorKind::polyhedron;
+    } else {
+      reader.failAt(node["corridor"], "planner.corridor", "expected box or polyhedron", kind);
+    }
+  }
+  positive("max_half_size", settings.max_half_size);
+  positive("min_overlap", settings.min_overlap);
+  positive("max_speed", settings.max_speed);
+  positive("max_acceleration", settings.max_acceleration);
+  positive("dt", settings.dt);
+  if (node["time_profile"].IsDefined()) {
+    settings.separate_time_profile = reader.boolean(node["time_profile"], "planner.time_profile");
+  }
+  try {
+    settings.validate();
+  } catch (const std::invalid_argument& error) {
+    reader.fail("planner", error.what());
+  }
+  return settings;
+}
+
 }  // namespace
 
 Scenario loadScenario(const std::string& path) {
@@ -193,31 +296,138 @@ Scenario loadScenario(const std::string& path) {
   const double version = reader.number(root["version"], "version");
   if (version != 1.0) reader.fail("version", "only version 1 is known", root["version"].Scalar());
 
+  reader.checkKeys(root, "",
+                   {"format", "version", "name", "description", "reference", "corridor", "world",
+                    "path", "planner", "laps", "jerk_limit", "disturbances"});
+
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   const auto resolve = [&](const std::string& field) {
     const std::filesystem::path file(reader.string(root[field], field));
     return (file.is_absolute() ? file : base / file).string();
   };
-  Trajectory reference = io::loadTrajectory(resolve("reference"));
-  Corridor corridor = io::loadCorridor(resolve("corridor"));
-  Scenario scenario{root["name"].IsDefined() ? reader.string(root["name"], "name")
-                                             : std::filesystem::path(path).stem().string(),
-                    root["description"].IsDefined()
-                        ? reader.string(root["description"], "description")
-                        : std::string(),
-                    std::move(reference),
-                    std::move(corridor),
-                    readDisturbances(reader, root["disturbances"]),
-                    reader.number(root, "laps", "laps", 1.0)};
-  if (!(scenario.laps > 0.0)) {
-    reader.fail("laps", "must be > 0", std::to_string(scenario.laps));
+  const std::string name = root["name"].IsDefined() ? reader.string(root["name"], "name")
+                                                    : std::filesystem::path(path).stem().string();
+  const std::string description =
+      root["description"].IsDefined() ? reader.string(root["description"], "description") : "";
+  const bool has_files = root["reference"].IsDefined() || root["corridor"].IsDefined();
+  const bool has_world = root["world"].IsDefined() || root["path"].IsDefined();
+  if (has_files && has_world) {
+    reader.fail("world", "give either reference + corridor or world + path, not both");
   }
-  scenario.jerk_limit = reader.number(root, "jerk_limit", "jerk_limit", 0.0);
-  if (!(std::isfinite(scenario.jerk_limit) && scenario.jerk_limit >= 0.0)) {
+  std::optional<Trajectory> reference;
+  Corridor corridor;
+  std::optional<planning::World> world;
+  std::optional<planning::TaughtPath> taught;
+  std::optional<planning::PlannerSettings> planner;
+  if (has_world) {
+    const YAML::Node node = root["world"];
+    if (!node.IsDefined() || node.IsNull()) reader.fail("world", "missing (a path needs a world)");
+    // A file name, or the world's fields inline.
+    if (node.IsMap()) {
+      world = io::loadInlineWorld(path, "world");
+    } else {
+      const std::string file = resolve("world");
+      if (!std::ifstream(file, std::ios::binary)) {
+        reader.failAt(node, "world", "cannot open the world file " + file, node.Scalar());
+      }
+      world = io::loadWorld(file);
+    }
+    taught = readPath(reader, root["path"]);
+    planner = readPlanner(reader, root["planner"]);
+  } else {
+    if (root["planner"].IsDefined()) {
+      reader.fail("planner", "planner settings need a world and a path");
+    }
+    if (!root["reference"].IsDefined()) {
+      reader.fail("reference", "missing: give reference + corridor files, or world + path");
+    }
+    reference = io::loadTrajectory(resolve("reference"));
+    corridor = io::loadCorridor(resolve("corridor"));
+  }
+  sim::DisturbanceSpec disturbances = readDisturbances(reader, root["disturbances"]);
+  const double laps = reader.number(root, "laps", "laps", 1.0);
+  if (!(laps > 0.0)) reader.fail("laps", "must be > 0", std::to_string(laps));
+  const double jerk_limit = reader.number(root, "jerk_limit", "jerk_limit", 0.0);
+  if (!(std::isfinite(jerk_limit) && jerk_limit >= 0.0)) {
     reader.fail("jerk_limit", "must be a finite number >= 0 (0: the default)",
                 root["jerk_limit"].Scalar());
   }
+  if (world) {
+    // Planned last, once everything else has been read: a bad field is reported before a
+    // planning run, and the planner's message says what failed.
+    try {
+      planning::PlannedTrack track = planning::planTrack(*world, *taught, *planner);
+      reference = std::move(track.reference);
+      corridor = std::move(track.corridor);
+    } catch (const std::exception& error) {
+      throw LoadError(path, "world + path", std::string("planning failed: ") + error.what());
+    }
+  }
+  Scenario scenario{name,         description, std::move(*reference), std::move(corridor),
+                    disturbances, laps};
+  scenario.jerk_limit = jerk_limit;
+  scenario.world = std::move(world);
+  scenario.path = std::move(taught);
+  scenario.planner = planner;
   return scenario;
+}
+
+namespace {
+
+std::string exactNumber(double value) {
+  if (value == 0.0) return "0";
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string quoted(const std::string& text) {
+  YAML::Emitter out;
+  out << YAML::DoubleQuoted << text;
+  return out.c_str();
+}
+
+}  // namespace
+
+std::string worldScenarioYaml(const std::string& name, const std::string& description,
+                              const planning::World& world, const planning::TaughtPath& path,
+                              const planning::PlannerSettings& planner) {
+  std::string out = "format: cmpcc-scenario\nversion: 1\n";
+  out += "name: " + quoted(name) + "\n";
+  if (!description.empty()) out += "description: " + quoted(description) + "\n";
+  out += "planner:\n";
+  out += "  vehicle_radius: " + exactNumber(planner.vehicle_radius) + "\n";
+  out += std::string("  corridor: ") +
+         (planner.corridor_kind == planning::CorridorKind::box ? "box" : "polyhedron") + "\n";
+  out += "  max_half_size: " + exactNumber(planner.max_half_size) + "\n";
+  out += "  min_overlap: " + exactNumber(planner.min_overlap) + "\n";
+  out += "  max_speed: " + exactNumber(planner.max_speed) + "\n";
+  out += "  max_acceleration: " + exactNumber(planner.max_acceleration) + "\n";
+  out += "  dt: " + exactNumber(planner.dt) + "\n";
+  out +=
+      std::string("  time_profile: ") + (planner.separate_time_profile ? "true" : "false") + "\n";
+  out += "path:\n";
+  out += std::string("  closed: ") + (path.closed ? "true" : "false") + "\n";
+  out += "  waypoints:\n";
+  for (const Eigen::Vector3d& p : path.waypoints) {
+    out += "    - [" + exactNumber(p.x()) + ", " + exactNumber(p.y()) + ", " + exactNumber(p.z()) +
+           "]\n";
+  }
+  out += "world:\n" + io::worldYaml(world, "  ");
+  return out;
+}
+
+std::string randomScenarioYaml(std::uint64_t seed, planning::WorldKind kind) {
+  const planning::PlannerSettings planner;
+  const planning::RandomWorld random = planning::randomWorld(seed, kind, planner.vehicle_radius);
+  const std::string kind_name = planning::toString(kind);
+  const std::string name = "random-" + kind_name + "-" + std::to_string(seed);
+  return "# written by: cmpcc scenario random --seed " + std::to_string(seed) + " --kind " +
+         kind_name + "\n" +
+         worldScenarioYaml(name,
+                           "random " + kind_name + " world, seed " + std::to_string(seed) +
+                               " (planning::randomWorld)",
+                           random.world, random.path, planner);
 }
 
 }  // namespace cmpcc::scenario

@@ -105,12 +105,16 @@ TEST(ScenarioFile, JerkLimitIsOptionalAndChecked) {
 }
 
 TEST(BuiltinScenarios, NamesResolveAndUnknownNamesAreListed) {
-  for (const std::string& name : builtinScenarioNames()) {
+  // The hand-made laps (the planner-made ones: tests/scenario/world_scenario.cpp).
+  for (const std::string name :
+       {"figure-eight", "figure-eight-calm", "figure-eight-fan", "figure-eight-hit"}) {
     const Scenario scenario = builtinScenario(name);
     EXPECT_EQ(scenario.name, name);
     EXPECT_EQ(scenario.corridor.size(), 40u);
     EXPECT_DOUBLE_EQ(scenario.jerk_limit, 30.0);
+    EXPECT_FALSE(scenario.world);
   }
+  EXPECT_EQ(builtinScenarioNames().front(), "figure-eight");  // the default
   EXPECT_THROW(figureEightCorridor(0.1), std::invalid_argument);
   EXPECT_THROW(figureEightCorridor(2.0), std::invalid_argument);
   EXPECT_TRUE(builtinScenario("figure-eight-calm").disturbances.fans.empty());

@@ -29,7 +29,16 @@ std::vector<std::string> builtinScenarioNames();
 ///   - "figure-eight": the lap with a fan blowing across the track and a hit (the default);
 ///   - "figure-eight-calm": the same lap undisturbed;
 ///   - "figure-eight-fan": only the fan;
-///   - "figure-eight-hit": only the hit.
+///   - "figure-eight-hit": only the hit;
+/// and the planner-made ones (Scenario::world, path and planner set; planned on every call,
+/// about a second each):
+///   - "room": a cluttered room (planning::randomWorld seed 1, kind room) with a fan across the
+///     track at 40 % of its duration and a 1.2 N s side hit at 65 %;
+///   - "room-calm": the same track undisturbed;
+///   - "forest": pillars (randomWorld seed 1, kind forest), undisturbed;
+///   - "window": a wall with a narrow window (randomWorld seed 1, kind window), undisturbed;
+///   - "figure-eight-open": the figure-eight lap taught as an open path (16 waypoints) around
+///     two pillars, planned rest to rest, undisturbed.
 Scenario builtinScenario(const std::string& name);
 
 }  // namespace cmpcc::scenario

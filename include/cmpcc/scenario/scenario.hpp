@@ -1,11 +1,15 @@
 #pragma once
 /// @file
 /// A scenario: what a flight needs besides the controller settings: a reference, a corridor,
-/// the disturbances, and how long to fly.
+/// the disturbances, and how long to fly. A scenario made by the global planner also keeps the
+/// world, the taught path and the planner settings its reference and corridor came from.
 
+#include <optional>
 #include <string>
 
 #include "cmpcc/geometry/corridor.hpp"
+#include "cmpcc/planning/global_planner.hpp"
+#include "cmpcc/planning/world.hpp"
 #include "cmpcc/sim/disturbance.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
@@ -23,6 +27,12 @@ struct Scenario {
   /// authors' 8). The built-in disturbed scenarios use 30: the simulated vehicle turns its thrust
   /// that fast, and recovering a velocity error dv takes 2 sqrt(dv / j) (docs/decisions.md).
   double jerk_limit = 0.0;
+  /// Set for a scenario planned from a world and a taught path (scenario files with `world:`,
+  /// the planner-made built-in scenarios): what `reference` and `corridor` were planned from,
+  /// for the report's obstacles. Unset for a reference + corridor scenario.
+  std::optional<planning::World> world = std::nullopt;
+  std::optional<planning::TaughtPath> path = std::nullopt;
+  std::optional<planning::PlannerSettings> planner = std::nullopt;
 };
 
 }  // namespace cmpcc::scenario

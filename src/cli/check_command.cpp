@@ -12,6 +12,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,7 @@ constexpr std::size_t kPrintedMinima = 10;
 struct CheckOptions {
   std::string reference;
   std::string corridor;
+  std::string scenario;
   CorridorValidationSettings settings;
   // m, the controller's tube safety margin (MpcSettings::tube_margin) unless given.
   std::string margin;
@@ -96,6 +98,7 @@ nlohmann::json toJson(const TimeInterval& interval) {
 std::string jsonReport(const CheckOptions& options, const Trajectory& reference,
                        const Corridor& corridor, const CorridorValidation& result) {
   nlohmann::json out;
+  if (!options.scenario.empty()) out["scenario"] = options.scenario;
   out["reference"] = {{"file", options.reference},
                       {"closed", reference.isClosed()},
                       {"start_time", reference.startTime()},
@@ -143,14 +146,25 @@ std::string jsonReport(const CheckOptions& options, const Trajectory& reference,
 
 // The whole report, built before anything is printed so that an error leaves stdout empty.
 std::string checkReport(const CheckOptions& options, bool& passed) {
-  const Trajectory reference = io::loadTrajectory(options.reference);
+  // A scenario's reference and corridor (planned when it has a world), or the two files.
+  const bool from_scenario = !options.scenario.empty();
+  std::optional<scenario::Scenario> scenario;
+  if (from_scenario) scenario = loadScenarioArgument(options.scenario);
+  const Trajectory reference =
+      from_scenario ? scenario->reference : io::loadTrajectory(options.reference);
   io::CorridorLoadReport load_report;
-  const Corridor corridor = io::loadCorridor(options.corridor, {}, &load_report);
+  const Corridor corridor =
+      from_scenario ? scenario->corridor : io::loadCorridor(options.corridor, {}, &load_report);
   const CorridorValidation result = validateCorridor(corridor, reference, options.settings);
   passed = result.covered() && !belowRequired(options, result);
   if (options.json) return jsonReport(options, reference, corridor, result);
 
   std::ostringstream out;
+  if (from_scenario) {
+    out << "scenario: " << options.scenario << " (" << scenario->name;
+    if (scenario->world) out << ", planned from its world and path";
+    out << ")\n";
+  }
   out << "reference: " << options.reference << " (" << (reference.isClosed() ? "closed" : "open")
       << ", t in [" << formatTime(reference.startTime()) << ", " << formatTime(reference.endTime())
       << "] s, " << reference.segmentCount() << " segments)\n";
@@ -160,12 +174,17 @@ std::string checkReport(const CheckOptions& options, bool& passed) {
     duplicates += cleanup.duplicate_faces.size();
     redundant += cleanup.redundant_faces.size();
   }
-  out << "corridor: " << options.corridor << " ("
-      << (load_report.format == io::CorridorFormat::authors_yaml ? "authors' corridor.yaml"
-                                                                 : "cmpcc-corridor")
-      << ", " << corridor.size() << " polyhedra, up to " << corridor.maxFaceCount()
-      << " faces; removed " << duplicates << " duplicated and " << redundant
-      << " redundant faces)\n";
+  if (from_scenario) {
+    out << "corridor: " << options.corridor << " (" << corridor.size() << " polyhedra, up to "
+        << corridor.maxFaceCount() << " faces)\n";
+  } else {
+    out << "corridor: " << options.corridor << " ("
+        << (load_report.format == io::CorridorFormat::authors_yaml ? "authors' corridor.yaml"
+                                                                   : "cmpcc-corridor")
+        << ", " << corridor.size() << " polyhedra, up to " << corridor.maxFaceCount()
+        << " faces; removed " << duplicates << " duplicated and " << redundant
+        << " redundant faces)\n";
+  }
   out << "sampling: step " << options.settings.sample_step << " s, tolerance "
       << options.settings.tolerance << " m, crossings to " << options.settings.time_tolerance
       << " s\n";
@@ -234,12 +253,13 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
       "check",
       "check that a corridor contains a reference trajectory and how close it comes to the "
       "boundary (exit 0: covered, 1: not covered or below --min-clearance, 2: invalid input)");
-  command->add_option("--reference", options->reference, "reference trajectory (.yaml or .csv)")
-      ->required();
-  command
-      ->add_option("--corridor", options->corridor,
-                   "corridor (cmpcc-corridor YAML or the authors' corridor.yaml)")
-      ->required();
+  command->add_option("--reference", options->reference, "reference trajectory (.yaml or .csv)");
+  command->add_option("--corridor", options->corridor,
+                      "corridor (cmpcc-corridor YAML or the authors' corridor.yaml)");
+  command->add_option("--scenario", options->scenario,
+                      "instead of --reference and --corridor: a scenario file (a world + path "
+                      "scenario is planned first) or a built-in name (" +
+                          builtinScenarioList() + ")");
   command->add_option("--step", options->settings.sample_step, "sampling step of the reference, s")
       ->capture_default_str();
   command
@@ -257,6 +277,19 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
   command->add_flag("--json", options->json, "print the result as JSON");
   command->callback([options, min_clearance, &exit_code] {
     try {
+      if (options->scenario.empty()) {
+        if (options->reference.empty() || options->corridor.empty()) {
+          throw std::invalid_argument(
+              "--reference and --corridor are required unless --scenario is given (missing: " +
+              std::string(options->reference.empty() ? "--reference" : "--corridor") + ")");
+        }
+      } else {
+        if (!options->reference.empty() || !options->corridor.empty()) {
+          throw std::invalid_argument("--scenario cannot be combined with --reference/--corridor");
+        }
+        options->reference = "(the reference of scenario " + options->scenario + ")";
+        options->corridor = "(the corridor of scenario " + options->scenario + ")";
+      }
       options->settings.clearance_margin = options->margin.empty()
                                                ? MpcSettings().tube_margin
                                                : parseDistance("--margin", options->margin);

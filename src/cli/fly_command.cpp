@@ -86,11 +86,7 @@ scenario::Scenario loadInputs(const FlyOptions& options) {
     if (!options.reference.empty() || !options.corridor.empty()) {
       throw std::invalid_argument("--scenario cannot be combined with --reference/--corridor");
     }
-    const std::vector<std::string> names = scenario::builtinScenarioNames();
-    for (const std::string& name : names) {
-      if (name == options.scenario) return scenario::builtinScenario(name);
-    }
-    return scenario::loadScenario(options.scenario);
+    return loadScenarioArgument(options.scenario);
   }
   if (options.reference.empty() != options.corridor.empty()) {
     throw std::invalid_argument("--reference and --corridor go together");
@@ -281,8 +277,8 @@ void addFlyCommand(CLI::App& app, int& exit_code) {
   command->add_option("--corridor", options->corridor,
                       "corridor file (cmpcc YAML or the authors' corridor.yaml)");
   command->add_option("--scenario", options->scenario,
-                      "a built-in scenario name (figure-eight, figure-eight-calm, "
-                      "figure-eight-fan, figure-eight-hit) or a scenario file");
+                      "a built-in scenario name (" + builtinScenarioList() +
+                          ") or a scenario file (a world + path scenario is planned first)");
   command->add_option("--controller", options->controller, "cmpcc, tracking or both")
       ->check(CLI::IsMember({"cmpcc", "tracking", "both"}));
   command->add_option("--duration", options->duration, "fly exactly this long (s)")

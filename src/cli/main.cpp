@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   cmpcc::cli::addExportQpCommand(app, exit_code);
   cmpcc::cli::addReportCommand(app, exit_code);
   cmpcc::cli::addCheckCommand(app, exit_code);
+  cmpcc::cli::addPlanCommand(app, exit_code);
+  cmpcc::cli::addScenarioCommand(app, exit_code);
   app.add_subcommand("version", "print the version")->callback([] {
     std::cout << "cmpcc 0.1.0\n";
   });

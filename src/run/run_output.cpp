@@ -1,5 +1,6 @@
 #include "cmpcc/run/run_output.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -7,7 +8,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
+
 #include "cmpcc/geometry/polyhedron_vertices.hpp"
+#include "cmpcc/io/corridor_file.hpp"
+#include "cmpcc/io/trajectory_yaml.hpp"
 #include "cmpcc/report/report_writer.hpp"
 
 namespace cmpcc::run {
@@ -104,7 +109,35 @@ nlohmann::json seriesJson(const std::vector<sim::FlightTick>& ticks,
   return series;
 }
 
+nlohmann::json vectorJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
 }  // namespace
+
+nlohmann::json worldJson(const planning::World& world) {
+  nlohmann::json out;
+  out["bounds"] = {{"min", vectorJson(world.bounds_min)}, {"max", vectorJson(world.bounds_max)}};
+  nlohmann::json boxes = nlohmann::json::array();
+  for (const planning::OrientedBox& box : world.boxes) {
+    const Eigen::Quaterniond q(box.rotation);
+    boxes.push_back({{"center", vectorJson(box.center)},
+                     {"half_extent", vectorJson(box.half_extent)},
+                     {"rotation", {q.w(), q.x(), q.y(), q.z()}}});
+  }
+  out["boxes"] = boxes;
+  nlohmann::json cylinders = nlohmann::json::array();
+  for (const planning::Cylinder& cylinder : world.cylinders) {
+    cylinders.push_back({{"center", {cylinder.center.x(), cylinder.center.y()}},
+                         {"radius", cylinder.radius},
+                         {"z", {cylinder.z_min, cylinder.z_max}}});
+  }
+  out["cylinders"] = cylinders;
+  out["points"] = flatPoints(world.points);
+  return out;
+}
+
+nlohmann::json taughtPathJson(const planning::TaughtPath& path) {
+  return {{"waypoints", flatPoints(path.waypoints)}, {"closed", path.closed}};
+}
 
 void writeFlightLog(std::ostream& out, const sim::FlightLog& log) {
   out << "time,x,y,z,vx,vy,vz,qw,qx,qy,qz,cmd_x,cmd_y,cmd_z,cmd_vx,cmd_vy,cmd_vz,cmd_ax,cmd_ay,"
@@ -214,6 +247,8 @@ nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& r
     corridor.push_back(faces);
   }
   data["corridor"] = corridor;
+  if (scenario.world) data["world"] = worldJson(*scenario.world);
+  if (scenario.path) data["taught_path"] = taughtPathJson(*scenario.path);
 
   nlohmann::json disturbances = nlohmann::json::object();
   const sim::DisturbanceSpec& spec = scenario.disturbances;
@@ -329,6 +364,66 @@ std::string writeRunDirectory(const std::string& directory, const scenario::Scen
   }
   writeAtomically(root / "summary.json", summary.dump(2) + "\n");
   writeAtomically(root / "report_data.json", reportData(scenario, result).dump() + "\n");
+  return report::writeReport(root.string());
+}
+
+nlohmann::json planSummary(const scenario::Scenario& scenario, double planning_time_s) {
+  const Trajectory& reference = scenario.reference;
+  // Sampled every millisecond, as the planner's own checks are.
+  const double step = 1e-3;
+  const int samples = std::max(1, static_cast<int>(std::ceil(reference.duration() / step)));
+  double length = 0.0;
+  double max_speed = 0.0;
+  double max_acceleration = 0.0;
+  Eigen::Vector3d previous = reference.position(reference.startTime());
+  for (int i = 0; i <= samples; ++i) {
+    const double t = reference.startTime() + reference.duration() * i / samples;
+    const Eigen::Vector3d p = reference.position(t);
+    length += (p - previous).norm();
+    previous = p;
+    max_speed = std::max(max_speed, reference.velocity(t).norm());
+    max_acceleration = std::max(max_acceleration, reference.acceleration(t).norm());
+  }
+  nlohmann::json plan;
+  plan["polyhedra"] = scenario.corridor.size();
+  if (scenario.path) {
+    plan["waypoints"] = scenario.path->waypoints.size();
+    plan["closed"] = scenario.path->closed;
+  }
+  plan["reference_duration_s"] = reference.duration();
+  plan["reference_length_m"] = length;
+  plan["max_speed_mps"] = max_speed;
+  plan["max_acceleration_mps2"] = max_acceleration;
+  if (scenario.planner) {
+    plan["vehicle_radius_m"] = scenario.planner->vehicle_radius;
+    plan["max_speed_limit_mps"] = scenario.planner->max_speed;
+    plan["max_acceleration_limit_mps2"] = scenario.planner->max_acceleration;
+  }
+  if (scenario.world) {
+    plan["boxes"] = scenario.world->boxes.size();
+    plan["cylinders"] = scenario.world->cylinders.size();
+    plan["points"] = scenario.world->points.size();
+  }
+  plan["planning_time_s"] = planning_time_s;
+  return plan;
+}
+
+std::string writePlanDirectory(const std::string& directory, const scenario::Scenario& scenario,
+                               const nlohmann::json& plan) {
+  const std::filesystem::path root(directory);
+  std::filesystem::create_directories(root);
+  std::ostringstream corridor;
+  io::writeCorridor(corridor, scenario.corridor,
+                    "planned for scenario " + scenario.name + " by cmpcc plan");
+  writeAtomically(root / "corridor.yaml", corridor.str());
+  std::ostringstream reference;
+  io::saveTrajectoryYaml(reference, scenario.reference);
+  writeAtomically(root / "reference.yaml", reference.str());
+  nlohmann::json data = reportData(scenario, RunResult{});
+  data["plan"] = plan;
+  writeAtomically(root / "plan.json", plan.dump(2) + "\n");
+  writeAtomically(root / "summary.json", "{}\n");
+  writeAtomically(root / "report_data.json", data.dump() + "\n");
   return report::writeReport(root.string());
 }
 

@@ -38,10 +38,29 @@ nlohmann::json metricsToJson(const sim::FlightMetrics& metrics);
 /// report_data.json (format cmpcc-report-data, version 1; docs/report.md).
 nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& result);
 
+/// report_data.json's `world` section: bounds, boxes (centre, half extents, rotation as a unit
+/// quaternion [w, x, y, z]), cylinders, and every point flat (the report writer decimates them).
+nlohmann::json worldJson(const planning::World& world);
+/// report_data.json's `taught_path`: flat waypoints and whether the path is closed.
+nlohmann::json taughtPathJson(const planning::TaughtPath& path);
+
 /// Writes every file into `directory` (created if missing). Each file is written to a temporary
 /// name and renamed, so an error leaves no partial file. Returns the report's path.
 /// Throws std::runtime_error naming the file on I/O failure.
 std::string writeRunDirectory(const std::string& directory, const scenario::Scenario& scenario,
                               const RunResult& result);
+
+/// What `cmpcc plan` reports about a planned scenario (plan.json; report_data.json's `plan`):
+/// polyhedra, waypoints, reference duration (s) and length (m), its peak speed (m/s) and
+/// acceleration (m/s^2) sampled every 1 ms, the planner's limits, the world's obstacle counts,
+/// and `planning_time_s` (wall clock, as measured by the caller).
+nlohmann::json planSummary(const scenario::Scenario& scenario, double planning_time_s);
+
+/// `cmpcc plan`'s files in `directory` (created if missing): corridor.yaml (cmpcc-corridor),
+/// reference.yaml (cmpcc-trajectory), plan.json (`plan`), summary.json (`{}`: no flights),
+/// report_data.json (no controllers; the world, the taught path and `plan`) and report.html.
+/// Each file is written to a temporary name and renamed. Returns the report's path.
+std::string writePlanDirectory(const std::string& directory, const scenario::Scenario& scenario,
+                               const nlohmann::json& plan);
 
 }  // namespace cmpcc::run

@@ -1,0 +1,95 @@
+// `cmpcc scenario random --seed S [--kind forest|room|window|lap] --out FILE`: writes a random
+// world + path scenario file (planning::randomWorld, the world inline) that `cmpcc plan`, `fly`
+// and `check --scenario` accept. The same seed and kind give the same bytes.
+
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "cmpcc/planning/random_world.hpp"
+#include "cmpcc/scenario/scenario_file.hpp"
+#include "commands.hpp"
+
+namespace cmpcc::cli {
+namespace {
+
+struct RandomOptions {
+  std::string seed;
+  std::string kind = "room";
+  std::string out;
+};
+
+std::uint64_t parseSeed(const std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long value = std::strtoull(text.c_str(), &end, 10);
+  if (text.empty() || text[0] == '-' || text[0] == '+' || end != text.c_str() + text.size() ||
+      errno != 0) {
+    throw std::invalid_argument("--seed: expected a non-negative integer below 2^64 (value: '" +
+                                text + "')");
+  }
+  return value;
+}
+
+int writeRandom(const RandomOptions& options) {
+  const std::uint64_t seed = parseSeed(options.seed);
+  planning::WorldKind kind;
+  try {
+    kind = planning::parseWorldKind(options.kind);
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument("--kind: expected forest, room, window or lap (value: '" +
+                                options.kind + "')");
+  }
+  const std::string text = scenario::randomScenarioYaml(seed, kind);
+  // Written to a temporary name and renamed: a failed write leaves no partial file.
+  const std::filesystem::path target(options.out);
+  const std::filesystem::path temporary = target.string() + ".partial";
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    if (!out) throw std::runtime_error(options.out + ": cannot open for writing");
+    out << text;
+    out.flush();
+    if (!out) {
+      out.close();
+      std::filesystem::remove(temporary);
+      throw std::runtime_error(options.out + ": write failed");
+    }
+  }
+  std::filesystem::rename(temporary, target);
+  std::cout << "wrote " << options.out << " (random " << options.kind << " world, seed " << seed
+            << ")\n";
+  return 0;
+}
+
+}  // namespace
+
+void addScenarioCommand(CLI::App& app, int& exit_code) {
+  CLI::App* command = app.add_subcommand("scenario", "make scenario files");
+  command->require_subcommand(1);
+  auto options = std::make_shared<RandomOptions>();
+  CLI::App* random = command->add_subcommand(
+      "random",
+      "write a random world + path scenario file (exit 0: written, 2: invalid input, nothing "
+      "written); the same seed and kind give the same bytes");
+  random->add_option("--seed", options->seed, "seed, a non-negative integer")->required();
+  random->add_option("--kind", options->kind, "forest, room, window or lap (default room)");
+  random->add_option("--out", options->out, "the scenario file to write")->required();
+  random->callback([options, &exit_code] {
+    try {
+      exit_code = writeRandom(*options);
+    } catch (const std::exception& error) {
+      std::cerr << "cmpcc scenario random: error: " << error.what() << "\n";
+      exit_code = 2;
+    }
+  });
+}
+
+}  // namespace cmpcc::cli

@@ -11,6 +11,9 @@ export const COLORS = {
   horizon: '#7a1010',
   impulse: '#ff7f0e',
   fan: '#17becf',
+  obstacle: '#8a6d4f',
+  cloud: '#5a4632',
+  taught: '#e6a100',
 };
 const EXTRA_COLORS = ['#8c564b', '#bcbd22', '#7f7f7f', '#e377c2'];
 
@@ -101,11 +104,71 @@ export function flatten(object, prefix = '', out = []) {
   return out;
 }
 
-/** The text a metrics cell shows: numbers exactly as JSON has them (shortest round-trip form). */
+/** The text of a value as JSON has it (shortest round-trip form); strings as they are. */
 export function formatValue(value) {
   if (value === undefined) return '';
   if (typeof value === 'string') return value;
   return JSON.stringify(value);
+}
+
+/**
+ * Decimals a metric is shown with, from the unit its dotted key names (docs/report.md): times
+ * (`_s`) to 0.01 s, distances (`_m`) to 1 mm, speeds (`_mps`) and accelerations (`_mps2`) to
+ * 0.01, microseconds (`_us`, also of a parent key such as `solve_us.median`) to 0.1 µs; any
+ * other non-integer number to 2 decimals. Integers are shown whole.
+ */
+export function metricDecimals(key) {
+  const parts = key.split('.');
+  const last = parts[parts.length - 1];
+  if (/_s$/.test(last)) return 2;
+  if (/_m$/.test(last)) return 3;
+  if (/_mps2?$/.test(last)) return 2;
+  if (parts.some((part) => /_us$/.test(part))) return 1;
+  return 2;
+}
+
+/** The text a metrics cell shows: numbers rounded to what they mean (metricDecimals). */
+export function formatMetric(key, value) {
+  if (typeof value !== 'number') return formatValue(value);
+  if (Number.isInteger(value)) return String(value);
+  const text = value.toFixed(metricDecimals(key));
+  return Number(text) === 0 ? text.replace('-', '') : text;  // no "-0.00"
+}
+
+/** The outline (x, y) of a box seen from above: its 8 corners' hull. */
+export function boxFootprint(box) {
+  return convexHull(boxCorners(box).map((c) => [c[0], c[1]]));
+}
+
+/** The 8 corners of a world box {center, half_extent, rotation: [w, x, y, z]}. */
+export function boxCorners(box) {
+  const [w, x, y, z] = box.rotation || [1, 0, 0, 0];
+  // Rotation matrix of the unit quaternion (columns: the box axes in the world frame).
+  const r = [
+    [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+    [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+    [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+  ];
+  const corners = [];
+  for (const sx of [-1, 1]) {
+    for (const sy of [-1, 1]) {
+      for (const sz of [-1, 1]) {
+        const local = [sx * box.half_extent[0], sy * box.half_extent[1], sz * box.half_extent[2]];
+        corners.push([0, 1, 2].map((a) => box.center[a] + r[a][0] * local[0] + r[a][1] * local[1] + r[a][2] * local[2]));
+      }
+    }
+  }
+  return corners;
+}
+
+/** A circle of `segments` points around a cylinder's axis, seen from above. */
+export function cylinderFootprint(cylinder, segments = 32) {
+  const points = [];
+  for (let k = 0; k < segments; ++k) {
+    const a = (2 * Math.PI * k) / segments;
+    points.push([cylinder.center[0] + cylinder.radius * Math.cos(a), cylinder.center[1] + cylinder.radius * Math.sin(a)]);
+  }
+  return points;
 }
 
 /** Intervals [t0, t1] where flag is 1, from a sampled 0/1 series. */

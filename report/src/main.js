@@ -2,8 +2,8 @@
 // the plots and the time slider, and exposes `window.cmpccReport` for the browser tests.
 
 import {
-  COLORS, controllerEntries, convexHull, endTime, fanFootprint, flagIntervals, flatten, formatValue,
-  readEmbeddedData,
+  COLORS, boxFootprint, controllerEntries, convexHull, cylinderFootprint, endTime, fanFootprint,
+  flagIntervals, flatten, formatMetric, formatValue, readEmbeddedData,
 } from './data.js';
 import { histogram, linePlot } from './plots.js';
 import { createScene } from './scene.js';
@@ -37,7 +37,10 @@ function metricsTable(summary) {
     for (const name of controllers) {
       const has = values[name].has(key);
       const value = values[name].get(key);
-      const cell = h('td', { 'data-controller': name, 'data-key': key }, has ? formatValue(value) : '');
+      // Shown rounded to what the number means; the exact value stays in data-value and the tooltip.
+      const attributes = { 'data-controller': name, 'data-key': key };
+      if (has) Object.assign(attributes, { 'data-value': formatValue(value), title: formatValue(value) });
+      const cell = h('td', attributes, has ? formatMetric(key, value) : '');
       if (typeof value === 'number') cell.className = 'number';
       if (value === false && key === 'completed') cell.className = 'bad';
       row.append(cell);
@@ -45,6 +48,17 @@ function metricsTable(summary) {
     body.append(row);
   }
   return h('table', { id: 'metrics-table', class: 'metrics' }, h('thead', {}, head), body);
+}
+
+// The planner's numbers (report_data.json's `plan`), one row each, rounded like the metrics.
+function planTable(plan) {
+  const body = h('tbody');
+  for (const [key, value] of Object.entries(plan)) {
+    const cell = h('td', { 'data-key': key, 'data-value': formatValue(value), title: formatValue(value) }, formatMetric(key, value));
+    if (typeof value === 'number') cell.className = 'number';
+    body.append(h('tr', { 'data-key': key }, h('th', { scope: 'row' }, key), cell));
+  }
+  return h('table', { id: 'plan-table', class: 'metrics' }, h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'plan'), h('th', { scope: 'col' }, 'value'))), body);
 }
 
 function figure(id, title, note = '') {
@@ -80,9 +94,15 @@ function buildPlots(grid, data, controllers) {
     })),
     fill: COLORS.corridor, opacity: 0.12,
   }));
+  const corridorPolygons = polygons.length;
   for (const fan of (data.disturbances && data.disturbances.fans) || []) {
     polygons.push({ points: fanFootprint(fan), fill: COLORS.fan, stroke: COLORS.fan, opacity: 0.15 });
   }
+  const fanPolygons = polygons.length - corridorPolygons;
+  const world = data.world || {};
+  for (const box of world.boxes || []) polygons.push({ points: boxFootprint(box), fill: COLORS.obstacle, stroke: COLORS.obstacle, opacity: 0.35 });
+  for (const cylinder of world.cylinders || []) polygons.push({ points: cylinderFootprint(cylinder), fill: COLORS.obstacle, stroke: COLORS.obstacle, opacity: 0.35 });
+  const obstaclePolygons = polygons.length - corridorPolygons - fanPolygons;
   const markers = impulses.map((hit) => {
     const n = Math.hypot(hit.force[0], hit.force[1]) || 1;
     return { x: hit.point[0], y: hit.point[1], dx: (0.8 * hit.force[0]) / n, dy: (0.8 * hit.force[1]) / n, color: COLORS.impulse, label: `hit ${hit.t} s` };
@@ -95,9 +115,12 @@ function buildPlots(grid, data, controllers) {
     ],
     legendExtras: [
       { label: 'corridor', color: COLORS.corridor, band: true },
-      ...(polygons.length > (data.corridor || []).length ? [{ label: 'fan region', color: COLORS.fan, band: true }] : []),
+      ...(fanPolygons ? [{ label: 'fan region', color: COLORS.fan, band: true }] : []),
+      ...(obstaclePolygons ? [{ label: 'obstacles', color: COLORS.obstacle, band: true }] : []),
     ],
   });
+  // A plan without flights (`cmpcc plan`): nothing moves, so no time plots.
+  if (!controllers.length) return plots;
 
   // Time profile: the reference time t the drone is at, against flight time.
   const timeProfile = figure('time-profile', 'Time profile (reference time t against flight time)');
@@ -179,6 +202,8 @@ function legendFor(controllers, data) {
     ...controllers.map((c) => [`${c.label} (flown, drone)`, c.color]),
     ['corridor', COLORS.corridor],
   ];
+  if (data.world) items.push(['obstacles (boxes, cylinders, point cloud)', COLORS.obstacle]);
+  if (data.taught_path) items.push(['taught path (dashed, waypoints)', COLORS.taught]);
   if (controllers.some((c) => c.plans)) items.push(['planned horizon', COLORS.horizon], ['polygon tubes', COLORS.tube]);
   const d = data.disturbances || {};
   if ((d.impulses || []).length) items.push(['hit (point, force direction)', COLORS.impulse]);
@@ -195,7 +220,14 @@ function legendFor(controllers, data) {
   for (const hit of d.impulses || []) {
     notes.push(`hit at ${hit.t} s for ${hit.duration} s, force (${hit.force.join(', ')}) N`);
   }
+  if (data.world && data.world.points_total > (data.world.points || []).length / 3) {
+    notes.push(`point cloud: ${(data.world.points || []).length / 3} of ${data.world.points_total} points shown`);
+  }
   for (const note of notes) list.append(h('li', { class: 'note' }, note));
+  if (data.world) {
+    const toggle = h('input', { type: 'checkbox', id: 'show-obstacles', checked: '' });
+    list.append(h('li', { class: 'note' }, h('label', {}, toggle, ' show obstacles')));
+  }
   return list;
 }
 
@@ -208,12 +240,16 @@ function main() {
   const end = endTime(controllers);
 
   document.title = data.title || 'cmpcc flight report';
-  const subtitle = [embedded.source && embedded.source.run_dir ? `run: ${embedded.source.run_dir}` : '', `flight ${end.toFixed(2)} s`]
+  const subtitle = [embedded.source && embedded.source.run_dir ? `run: ${embedded.source.run_dir}` : '',
+    controllers.length ? `flight ${end.toFixed(2)} s` : 'plan only (no flight)']
     .filter(Boolean).join(' · ');
   root.append(h('header', {}, h('h1', {}, data.title || 'cmpcc flight report'), h('div', { class: 'subtitle' }, subtitle)));
 
-  const metrics = h('section', { id: 'metrics' }, h('h2', {}, 'Metrics'), metricsTable(embedded.summary));
-  root.append(metrics);
+  const planOnly = controllers.length === 0;
+  if (data.plan) root.append(h('section', { id: 'plan' }, h('h2', {}, 'Plan'), planTable(data.plan)));
+  if (!planOnly) {
+    root.append(h('section', { id: 'metrics' }, h('h2', {}, 'Metrics'), metricsTable(embedded.summary)));
+  }
 
   const viewer = h('div', { class: 'viewer', id: 'viewer' });
   const slider = h('input', { type: 'range', id: 'time-slider', min: '0', max: String(end), step: 'any', value: '0', 'aria-label': 'flight time' });
@@ -223,7 +259,9 @@ function main() {
   const label = h('span', { id: 'time-label', class: 'time-label' }, '0.00 s');
   const bar = h('div', { class: 'timebar' }, play, slider, label, speed);
   const hint = h('div', { class: 'hint' }, 'Drag to orbit, right-drag or shift-drag to pan, wheel to zoom.');
-  root.append(h('section', { id: 'view' }, h('h2', {}, '3D view'), h('div', { class: 'scene-row' }, viewer, legendFor(controllers, data)), bar, hint));
+  const legend = legendFor(controllers, data);
+  if (planOnly) bar.hidden = true;
+  root.append(h('section', { id: 'view' }, h('h2', {}, '3D view'), h('div', { class: 'scene-row' }, viewer, legend), bar, hint));
 
   const grid = h('div', { class: 'plot-grid' });
   root.append(h('section', { id: 'plots' }, h('h2', {}, 'Plots'), grid));
@@ -234,6 +272,9 @@ function main() {
   const sceneStart = performance.now();
   const scene = createScene(viewer, data, controllers, api.timings);
   api.webgl = scene !== null;
+  api.world = scene ? scene.world : null;
+  const toggle = legend.querySelector('#show-obstacles');
+  if (toggle && scene) toggle.addEventListener('change', () => scene.setWorldVisible(toggle.checked));
   api.timings.sceneMs = performance.now() - sceneStart;
 
   function setTime(t) {

@@ -3,7 +3,7 @@
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { COLORS, lowerIndex, poseAt, unitVector, perpendicularBasis } from './data.js';
+import { COLORS, boxCorners, lowerIndex, poseAt, unitVector, perpendicularBasis } from './data.js';
 
 // One WebGL2 context (three.js needs WebGL2), made here rather than by three.js so that a browser
 // without it gets a message instead of an error in the console.
@@ -66,6 +66,88 @@ function corridorObjects(corridor) {
   const lines = new THREE.BufferGeometry();
   lines.setAttribute('position', new THREE.Float32BufferAttribute(edges, 3));
   group.add(new THREE.LineSegments(lines, new THREE.LineBasicMaterial({ color: COLORS.corridor, transparent: true, opacity: 0.35 })));
+  return group;
+}
+
+// The world's obstacles (docs/report.md, `world`): all boxes and cylinders in one opaque-ish
+// mesh with one set of edges, the point cloud as one Points object, the world bounds as a
+// wire box. Returns the group and what it drew (for the tests).
+function worldObjects(world) {
+  const triangles = [];
+  const edges = [];
+  // Box faces as corner indices of boxCorners (index = 4 sx + 2 sy + sz, s in {0, 1}).
+  const faces = [[0, 1, 3, 2], [4, 6, 7, 5], [0, 4, 5, 1], [2, 3, 7, 6], [0, 2, 6, 4], [1, 5, 7, 3]];
+  const push = (list, ...points) => { for (const p of points) list.push(p[0], p[1], p[2]); };
+  for (const box of world.boxes || []) {
+    const c = boxCorners(box);
+    for (const [a, b, d, e] of faces) {
+      push(triangles, c[a], c[b], c[d], c[a], c[d], c[e]);
+      push(edges, c[a], c[b], c[b], c[d], c[d], c[e], c[e], c[a]);
+    }
+  }
+  const segments = 24;
+  for (const cylinder of world.cylinders || []) {
+    const [x, y] = cylinder.center;
+    const [z0, z1] = cylinder.z;
+    const ring = (z) => Array.from({ length: segments }, (_, k) => {
+      const a = (2 * Math.PI * k) / segments;
+      return [x + cylinder.radius * Math.cos(a), y + cylinder.radius * Math.sin(a), z];
+    });
+    const bottom = ring(z0);
+    const top = ring(z1);
+    for (let k = 0; k < segments; ++k) {
+      const j = (k + 1) % segments;
+      push(triangles, bottom[k], bottom[j], top[j], bottom[k], top[j], top[k]);
+      push(triangles, [x, y, z1], top[k], top[j], [x, y, z0], bottom[j], bottom[k]);
+      push(edges, bottom[k], bottom[j], top[k], top[j]);
+    }
+  }
+  const group = new THREE.Group();
+  if (triangles.length) {
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.Float32BufferAttribute(triangles, 3));
+    group.add(new THREE.Mesh(geometry, new THREE.MeshBasicMaterial({
+      color: COLORS.obstacle, transparent: true, opacity: 0.45, side: THREE.DoubleSide, depthWrite: false,
+    })));
+    const lines = new THREE.BufferGeometry();
+    lines.setAttribute('position', new THREE.Float32BufferAttribute(edges, 3));
+    group.add(new THREE.LineSegments(lines, new THREE.LineBasicMaterial({ color: COLORS.obstacle })));
+  }
+  const cloud = world.points || [];
+  if (cloud.length >= 3) {
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.Float32BufferAttribute(cloud, 3));
+    group.add(new THREE.Points(geometry, new THREE.PointsMaterial({ color: COLORS.cloud, size: 3, sizeAttenuation: false })));
+  }
+  if (world.bounds) {
+    const { min, max } = world.bounds;
+    const geometry = new THREE.BoxGeometry(max[0] - min[0], max[1] - min[1], max[2] - min[2]);
+    const box = new THREE.LineSegments(new THREE.EdgesGeometry(geometry), new THREE.LineBasicMaterial({ color: 0xb0b0b0 }));
+    box.position.set((min[0] + max[0]) / 2, (min[1] + max[1]) / 2, (min[2] + max[2]) / 2);
+    group.add(box);
+  }
+  return {
+    group,
+    drawn: {
+      boxes: (world.boxes || []).length,
+      cylinders: (world.cylinders || []).length,
+      points: Math.floor(cloud.length / 3),
+      triangles: triangles.length / 9,
+    },
+  };
+}
+
+// The taught path: a line through the waypoints (closed when the path is) and a dot on each.
+function taughtPathObjects(path) {
+  const w = path.waypoints;
+  const loop = path.closed ? [...w, w[0], w[1], w[2]] : w;
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.Float32BufferAttribute(loop, 3));
+  const group = new THREE.Group();
+  group.add(new THREE.Line(geometry, new THREE.LineDashedMaterial({ color: COLORS.taught, dashSize: 0.3, gapSize: 0.2 })).computeLineDistances());
+  const dots = new THREE.BufferGeometry();
+  dots.setAttribute('position', new THREE.Float32BufferAttribute(w, 3));
+  group.add(new THREE.Points(dots, new THREE.PointsMaterial({ color: COLORS.taught, size: 7, sizeAttenuation: false })));
   return group;
 }
 
@@ -218,6 +300,9 @@ export function createScene(container, data, controllers, timings = {}) {
   const ref = data.reference;
   scene.add(lineFrom(ref.x, ref.y, ref.z, new THREE.LineBasicMaterial({ color: COLORS.reference })));
   if (data.corridor && data.corridor.length) scene.add(corridorObjects(data.corridor));
+  const world = data.world ? worldObjects(data.world) : null;
+  if (world) scene.add(world.group);
+  if (data.taught_path) scene.add(taughtPathObjects(data.taught_path));
 
   const bounds = new THREE.Box3().setFromObject(scene);
   for (const c of controllers) {
@@ -333,6 +418,14 @@ export function createScene(container, data, controllers, timings = {}) {
     canvas,
     setTime,
     render,
+    /** What the world layer drew: {boxes, cylinders, points, triangles}, or null without a world. */
+    world: world ? world.drawn : null,
+    /** Shows or hides the obstacles (the legend's checkbox); renders. */
+    setWorldVisible(visible) {
+      if (!world) return;
+      world.group.visible = visible;
+      render();
+    },
     dronePosition(name) {
       const f = flights.find((g) => g.c.name === name);
       return f ? f.drone.position.toArray() : null;

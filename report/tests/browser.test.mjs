@@ -78,6 +78,22 @@ const FLY_METRICS = ['completed', 'reached_end', 'flight_time_s', 'reference_dur
 const SAMPLE_METRICS = ['completed', 'flight_time_s', 'reference_duration_s', 'rms_tracking_error_m',
   'max_tracking_error_m', 'min_clearance_m', 'corridor_exits', 'time_outside_s', 'solve_us.median',
   'solve_us.p99', 'solve_us.max', 'fallbacks', 'mean_speed_mps'];
+// Decimals each metric is shown with (docs/report.md: times 0.01 s, distances 1 mm, speeds and
+// accelerations 0.01, microseconds 0.1 us, other non-integers 2 decimals), written out per key.
+const DECIMALS = {
+  flight_time_s: 2, reference_duration_s: 2, final_time_lag_s: 2, max_time_lag_s: 2, time_outside_s: 2,
+  wall_time_s: 2, rms_tracking_error_m: 3, max_tracking_error_m: 3, min_clearance_m: 3,
+  max_tube_slack_m: 3, max_speed_mps: 2, mean_speed_mps: 2, max_acceleration_mps2: 2,
+  mean_iterations: 2, real_time_factor: 2, 'iterations.median': 2, 'iterations.max': 2,
+  ...Object.fromEntries(PERCENTILE_KEYS.flatMap((k) => [[`solve_us.${k}`, 1], [`step_us.${k}`, 1]])),
+};
+function expectedText(key, value) {
+  if (typeof value !== 'number') return typeof value === 'string' ? value : JSON.stringify(value);
+  if (Number.isInteger(value)) return String(value);
+  assert(key in DECIMALS, `no decimals written down for the non-integer metric ${key}`);
+  const text = value.toFixed(DECIMALS[key]);
+  return Number(text) === 0 ? text.replace('-', '') : text;
+}
 function expectedMetricKeys(source, controller) {
   if (source === 'fly') return FLY_METRICS;
   return controller === 'cmpcc' ? [...SAMPLE_METRICS, 'iterations.median', 'iterations.max'] : SAMPLE_METRICS;
@@ -381,7 +397,7 @@ async function main() {
 
     await check('metrics table equals summary.json', async () => {
       const cells = await tab.evaluate(() => [...document.querySelectorAll('#metrics-table td')].map((td) => ({
-        controller: td.dataset.controller, key: td.dataset.key, text: td.textContent,
+        controller: td.dataset.controller, key: td.dataset.key, text: td.textContent, exact: td.dataset.value,
       })));
       const columns = await tab.evaluate(() => [...document.querySelectorAll('#metrics-table thead th[data-controller]')].map((th) => th.dataset.controller));
       assert(isDeepStrictEqual(columns, Object.keys(summary)), `columns ${columns}`);
@@ -403,13 +419,15 @@ async function main() {
           continue;
         }
         const value = expected.get(id);
-        const shown = typeof value === 'string' ? cell.text : JSON.parse(cell.text);
-        assert(isDeepStrictEqual(shown, value), `${id}: table shows '${cell.text}', summary.json has ${JSON.stringify(value)}`);
+        // The exact value is kept (data-value, the tooltip); the text is rounded to its unit.
+        const exact = typeof value === 'string' ? cell.exact : JSON.parse(cell.exact);
+        assert(isDeepStrictEqual(exact, value), `${id}: data-value '${cell.exact}', summary.json has ${JSON.stringify(value)}`);
+        assert(cell.text === expectedText(cell.key, value), `${id}: table shows '${cell.text}', expected '${expectedText(cell.key, value)}' for ${JSON.stringify(value)}`);
         expected.delete(id);
         ++compared;
       }
       assert(expected.size === 0, `not in the table: ${[...expected.keys()].join(', ')}`);
-      console.log(`    ${compared} cells equal summary.json`);
+      console.log(`    ${compared} cells equal summary.json (exact in data-value, rounded in the text)`);
     });
     await tab.close();
   } finally {
@@ -432,6 +450,69 @@ async function main() {
     });
   } finally {
     await plain.close();
+  }
+
+  await checkPlanReport();
+}
+
+// A plan without flights: `cmpcc scenario random` (a room: boxes and a scanned point cloud) and
+// `cmpcc plan`; the 3D view must draw the world's obstacles.
+async function checkPlanReport() {
+  const dir = join(options.out, 'plan-room-3');
+  rmSync(dir, { recursive: true, force: true });
+  mkdirSync(dir, { recursive: true });
+  const scenario = join(dir, 'scenario.yaml');
+  execFileSync(options.cmpcc, ['scenario', 'random', '--seed', '3', '--kind', 'room', '--out', scenario], { stdio: 'inherit' });
+  execFileSync(options.cmpcc, ['plan', '--scenario', scenario, '--out', join(dir, 'plan')], { stdio: 'inherit' });
+  const data = JSON.parse(readFileSync(join(dir, 'plan', 'report_data.json'), 'utf8'));
+  const plan = JSON.parse(readFileSync(join(dir, 'plan', 'plan.json'), 'utf8'));
+  const url = pathToFileURL(join(dir, 'plan', 'report.html')).href;
+  const browser = await launch(options);
+  try {
+    const { page: tab, problems, state } = await openReport(browser.context, url);
+    await check('plan report: the world\'s obstacles are drawn', async () => {
+      assert(state.ready && !state.error && state.webgl, `ready ${state.ready}, error ${state.error}, webgl ${state.webgl}`);
+      assert(problems.length === 0, problems.join('\n'));
+      const drawn = await tab.evaluate(() => window.cmpccReport.world);
+      const points = data.world.points.length / 3;
+      assert(data.world.boxes.length > 0 && points > 0, 'the random room should have boxes and a point cloud');
+      assert(drawn.boxes === data.world.boxes.length, `drew ${drawn.boxes} boxes of ${data.world.boxes.length}`);
+      assert(drawn.cylinders === data.world.cylinders.length, `drew ${drawn.cylinders} cylinders of ${data.world.cylinders.length}`);
+      // Points within the report's budget (docs/report.md: 20000): all of a 2000-point scan.
+      assert(drawn.points === Math.min(points, 20000), `drew ${drawn.points} points of ${points}`);
+      // 12 triangles per box, 4 per cylinder segment (24 segments: side and both caps).
+      assert(drawn.triangles === 12 * drawn.boxes + 96 * drawn.cylinders, `${drawn.triangles} triangles`);
+      // The obstacles are on screen: unticking "show obstacles" changes the picture, ticking it
+      // again restores it.
+      const shown = await canvasStats(tab);
+      await tab.locator('#show-obstacles').uncheck();
+      const hidden = await canvasStats(tab);
+      assert(hidden.hash !== shown.hash, 'hiding the obstacles did not change the canvas');
+      assert(hidden.fraction < shown.fraction, `painted ${hidden.fraction} without obstacles, ${shown.fraction} with`);
+      await tab.locator('#show-obstacles').check();
+      assert((await canvasStats(tab)).hash === shown.hash, 'showing the obstacles again differs');
+      console.log(`    ${drawn.boxes} boxes, ${drawn.cylinders} cylinders, ${drawn.points} points; painted ${(100 * shown.fraction).toFixed(1)}% with, ${(100 * hidden.fraction).toFixed(1)}% without`);
+      await tab.locator('#viewer').screenshot({ path: join(options.out, 'plan-scene.png') });
+    });
+    await check('plan report: the plan table, no flight parts', async () => {
+      const cells = await tab.evaluate(() => [...document.querySelectorAll('#plan-table td')].map((td) => ({ key: td.dataset.key, text: td.textContent, exact: td.dataset.value })));
+      assert(isDeepStrictEqual(cells.map((c) => c.key), Object.keys(plan)), `plan keys ${cells.map((c) => c.key)}`);
+      for (const cell of cells) {
+        const value = plan[cell.key];
+        // The page's data is rounded to 6 significant digits (docs/report.md).
+        const exact = JSON.parse(cell.exact);
+        if (typeof value === 'number') assert(Math.abs(exact - value) <= 5e-6 * Math.abs(value), `${cell.key}: ${exact} vs ${value}`);
+        else assert(exact === value, `${cell.key}: ${exact} vs ${value}`);
+      }
+      const duration = cells.find((c) => c.key === 'reference_duration_s');
+      assert(duration.text === plan.reference_duration_s.toFixed(2), `duration shown as '${duration.text}'`);
+      assert((await tab.locator('#metrics-table').count()) === 0, 'a plan has no metrics table');
+      assert(await tab.locator('.timebar').isHidden(), 'the time bar is shown');
+      assert((await tab.locator('figure.plot').count()) === 1, 'a plan shows the spatial profile only');
+      await tab.screenshot({ path: join(options.out, 'plan-report-full.png'), fullPage: true });
+    });
+  } finally {
+    await browser.close();
   }
 }
 

@@ -20,6 +20,8 @@ void ReportLimits::validate() const {
     throw std::invalid_argument("ReportLimits.max_reference_samples must be >= 2");
   if (max_plan_numbers == 0)
     throw std::invalid_argument("ReportLimits.max_plan_numbers must be > 0");
+  if (max_world_points == 0)
+    throw std::invalid_argument("ReportLimits.max_world_points must be > 0");
   if (significant_digits < 1 || significant_digits > 17) {
     throw std::invalid_argument("ReportLimits.significant_digits must be in 1..17 (value: " +
                                 std::to_string(significant_digits) + ")");
@@ -231,6 +233,59 @@ void checkDisturbances(const Checker& c, const json& d) {
   }
 }
 
+void checkWorld(const Checker& c, const json& world) {
+  const std::string path = "world";
+  c.object(world, path);
+  const json& bounds = c.object(c.member(world, path, "bounds"), "world.bounds");
+  c.vec3(c.member(bounds, "world.bounds", "min"), "world.bounds.min");
+  c.vec3(c.member(bounds, "world.bounds", "max"), "world.bounds.max");
+  for (int a = 0; a < 3; ++a) {
+    if (!(bounds["min"][a].get<double>() < bounds["max"][a].get<double>()))
+      c.fail("world.bounds.max", "must exceed min on every axis", &bounds["max"]);
+  }
+  if (const json* boxes = c.optional(world, "boxes")) {
+    if (!boxes->is_array()) c.fail("world.boxes", "expected an array", boxes);
+    for (std::size_t i = 0; i < boxes->size(); ++i) {
+      const std::string at = index("world.boxes", i);
+      const json& box = c.object((*boxes)[i], at);
+      c.vec3(c.member(box, at, "center"), dot(at, "center"));
+      c.vec3(c.member(box, at, "half_extent"), dot(at, "half_extent"));
+      for (int a = 0; a < 3; ++a) {
+        if (!(box["half_extent"][a].get<double>() > 0.0))
+          c.fail(dot(at, "half_extent"), "must be positive", &box["half_extent"]);
+      }
+      if (const json* rotation = c.optional(box, "rotation")) {
+        if (!rotation->is_array() || rotation->size() != 4)
+          c.fail(dot(at, "rotation"), "expected a quaternion [w, x, y, z]", rotation);
+        c.numbers(*rotation, dot(at, "rotation"));
+      }
+    }
+  }
+  if (const json* cylinders = c.optional(world, "cylinders")) {
+    if (!cylinders->is_array()) c.fail("world.cylinders", "expected an array", cylinders);
+    for (std::size_t i = 0; i < cylinders->size(); ++i) {
+      const std::string at = index("world.cylinders", i);
+      const json& cylinder = c.object((*cylinders)[i], at);
+      const json& center = c.member(cylinder, at, "center");
+      if (!center.is_array() || center.size() != 2)
+        c.fail(dot(at, "center"), "expected [x, y]", &center);
+      c.numbers(center, dot(at, "center"));
+      if (!(c.number(c.member(cylinder, at, "radius"), dot(at, "radius")) > 0.0))
+        c.fail(dot(at, "radius"), "must be positive", &cylinder["radius"]);
+      const json& z = c.member(cylinder, at, "z");
+      if (!z.is_array() || z.size() != 2) c.fail(dot(at, "z"), "expected [z_min, z_max]", &z);
+      c.numbers(z, dot(at, "z"));
+      if (!(z[0].get<double>() < z[1].get<double>()))
+        c.fail(dot(at, "z"), "z_min must be below z_max", &z);
+    }
+  }
+  if (const json* points = c.optional(world, "points")) c.vertices(*points, "world.points", 0);
+  if (const json* total = c.optional(world, "points_total")) {
+    if (!total->is_number_integer() || total->get<long long>() < 0)
+      c.fail("world.points_total", "expected a non-negative integer", total);
+  }
+}
+
 // Indices 0, s, 2s, ... and the last; plus every index in `keep`. Sorted, unique.
 std::vector<std::size_t> strided(std::size_t n, std::size_t max_count,
                                  std::vector<std::size_t> keep = {}) {
@@ -343,9 +398,25 @@ void validateReportData(const json& data, const std::string& file) {
   }
 
   if (const json* d = c.optional(data, "disturbances")) checkDisturbances(c, *d);
+  if (const json* world = c.optional(data, "world")) checkWorld(c, *world);
+  if (const json* taught = c.optional(data, "taught_path")) {
+    c.object(*taught, "taught_path");
+    c.vertices(c.member(*taught, "taught_path", "waypoints"), "taught_path.waypoints", 2);
+    const json& closed = c.member(*taught, "taught_path", "closed");
+    if (!closed.is_boolean()) c.fail("taught_path.closed", "expected true or false", &closed);
+  }
+  if (const json* plan = c.optional(data, "plan")) {
+    c.object(*plan, "plan");
+    for (const auto& [key, value] : plan->items()) {
+      if (value.is_structured()) c.fail(dot("plan", key), "expected a scalar", &value);
+    }
+  }
 
+  // No controllers: a plan without flights (`cmpcc plan`), which must then say so with `plan`.
   const json& controllers = c.object(c.member(data, "", "controllers"), "controllers");
-  if (controllers.empty()) c.fail("controllers", "expected at least one controller");
+  if (controllers.empty() && !data.contains("plan")) {
+    c.fail("controllers", "expected at least one controller (or a plan: `plan`)");
+  }
   for (const auto& [name, controller] : controllers.items()) {
     const std::string at = dot("controllers", name);
     c.object(controller, at);
@@ -367,7 +438,6 @@ void validateReportData(const json& data, const std::string& file) {
 void validateSummary(const json& summary, const std::string& file) {
   const Checker c(file);
   c.object(summary, "");
-  if (summary.empty()) c.fail("", "expected at least one controller");
   for (const auto& [name, metrics] : summary.items()) {
     c.object(metrics, name);
     const json& completed = c.member(metrics, name, "completed");
@@ -408,6 +478,20 @@ json shrinkReportData(const json& data, const ReportLimits& limits) {
         strided(calm["time"].size(), limits.max_series_samples);
     out["undisturbed"]["time"] = pick(calm["time"], indices);
     out["undisturbed"]["ref_t"] = pick(calm["ref_t"], indices);
+  }
+  if (data.contains("world") && data["world"].contains("points")) {
+    // Every k-th point: a scan's points come in scan order, so a stride thins it evenly.
+    const json& points = data["world"]["points"];
+    const std::size_t n = points.size() / 3;
+    out["world"]["points_total"] = n;
+    if (n > limits.max_world_points) {
+      const std::size_t stride = (n + limits.max_world_points - 1) / limits.max_world_points;
+      json kept = json::array();
+      for (std::size_t i = 0; i < n; i += stride) {
+        for (std::size_t k = 0; k < 3; ++k) kept.push_back(points[3 * i + k]);
+      }
+      out["world"]["points"] = kept;
+    }
   }
   roundAll(out, limits.significant_digits);
   return out;

@@ -20,6 +20,9 @@ struct ReportLimits {
   std::size_t max_reference_samples = 2000;
   /// Numbers kept over all plans (horizon and tube coordinates); whole plans are strided.
   std::size_t max_plan_numbers = 150000;
+  /// Points of the world's point cloud kept (every k-th point); `world.points_total` tells the
+  /// page how many there were.
+  std::size_t max_world_points = 20000;
   /// Significant decimal digits every floating-point number is rounded to (1..17). 6 digits is
   /// 0.1 mm at 100 m and 0.1 ms at 100 s, below anything a plot or the 3D view can show.
   int significant_digits = 6;

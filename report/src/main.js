@@ -260,7 +260,7 @@ function main() {
   const bar = h('div', { class: 'timebar' }, play, slider, label, speed);
   const hint = h('div', { class: 'hint' }, 'Drag to orbit, right-drag or shift-drag to pan, wheel to zoom.');
   const legend = legendFor(controllers, data);
-  if (planOnly) bar.hidden = true;
+  if (planOnly) bar.style.display = 'none';
   root.append(h('section', { id: 'view' }, h('h2', {}, '3D view'), h('div', { class: 'scene-row' }, viewer, legend), bar, hint));
 
   const grid = h('div', { class: 'plot-grid' });

@@ -452,17 +452,19 @@ async function main() {
     await plain.close();
   }
 
-  await checkPlanReport();
+  // A room (boxes and a scanned point cloud) and a lap (boxes and pillars).
+  await checkPlanReport('room');
+  await checkPlanReport('lap');
 }
 
-// A plan without flights: `cmpcc scenario random` (a room: boxes and a scanned point cloud) and
-// `cmpcc plan`; the 3D view must draw the world's obstacles.
-async function checkPlanReport() {
-  const dir = join(options.out, 'plan-room-3');
+// A plan without flights: `cmpcc scenario random --kind KIND` and `cmpcc plan`; the 3D view
+// must draw the world's obstacles.
+async function checkPlanReport(kind) {
+  const dir = join(options.out, `plan-${kind}-3`);
   rmSync(dir, { recursive: true, force: true });
   mkdirSync(dir, { recursive: true });
   const scenario = join(dir, 'scenario.yaml');
-  execFileSync(options.cmpcc, ['scenario', 'random', '--seed', '3', '--kind', 'room', '--out', scenario], { stdio: 'inherit' });
+  execFileSync(options.cmpcc, ['scenario', 'random', '--seed', '3', '--kind', kind, '--out', scenario], { stdio: 'inherit' });
   execFileSync(options.cmpcc, ['plan', '--scenario', scenario, '--out', join(dir, 'plan')], { stdio: 'inherit' });
   const data = JSON.parse(readFileSync(join(dir, 'plan', 'report_data.json'), 'utf8'));
   const plan = JSON.parse(readFileSync(join(dir, 'plan', 'plan.json'), 'utf8'));
@@ -470,15 +472,16 @@ async function checkPlanReport() {
   const browser = await launch(options);
   try {
     const { page: tab, problems, state } = await openReport(browser.context, url);
-    await check('plan report: the world\'s obstacles are drawn', async () => {
+    await check(`plan report (${kind}): the world's obstacles are drawn`, async () => {
       assert(state.ready && !state.error && state.webgl, `ready ${state.ready}, error ${state.error}, webgl ${state.webgl}`);
       assert(problems.length === 0, problems.join('\n'));
       const drawn = await tab.evaluate(() => window.cmpccReport.world);
       const points = data.world.points.length / 3;
-      assert(data.world.boxes.length > 0 && points > 0, 'the random room should have boxes and a point cloud');
+      if (kind === 'room') assert(data.world.boxes.length > 0 && points > 0, 'the random room should have boxes and a point cloud');
+      if (kind === 'lap') assert(data.world.boxes.length > 0 && data.world.cylinders.length > 0, 'the random lap should have boxes and pillars');
       assert(drawn.boxes === data.world.boxes.length, `drew ${drawn.boxes} boxes of ${data.world.boxes.length}`);
       assert(drawn.cylinders === data.world.cylinders.length, `drew ${drawn.cylinders} cylinders of ${data.world.cylinders.length}`);
-      // Points within the report's budget (docs/report.md: 20000): all of a 2000-point scan.
+      // Points within the report's budget (docs/report.md: 20000): all of a room's 2000-point scan.
       assert(drawn.points === Math.min(points, 20000), `drew ${drawn.points} points of ${points}`);
       // 12 triangles per box, 4 per cylinder segment (24 segments: side and both caps).
       assert(drawn.triangles === 12 * drawn.boxes + 96 * drawn.cylinders, `${drawn.triangles} triangles`);
@@ -492,9 +495,9 @@ async function checkPlanReport() {
       await tab.locator('#show-obstacles').check();
       assert((await canvasStats(tab)).hash === shown.hash, 'showing the obstacles again differs');
       console.log(`    ${drawn.boxes} boxes, ${drawn.cylinders} cylinders, ${drawn.points} points; painted ${(100 * shown.fraction).toFixed(1)}% with, ${(100 * hidden.fraction).toFixed(1)}% without`);
-      await tab.locator('#viewer').screenshot({ path: join(options.out, 'plan-scene.png') });
+      await tab.locator('#viewer').screenshot({ path: join(options.out, `plan-${kind}-scene.png`) });
     });
-    await check('plan report: the plan table, no flight parts', async () => {
+    await check(`plan report (${kind}): the plan table, no flight parts`, async () => {
       const cells = await tab.evaluate(() => [...document.querySelectorAll('#plan-table td')].map((td) => ({ key: td.dataset.key, text: td.textContent, exact: td.dataset.value })));
       assert(isDeepStrictEqual(cells.map((c) => c.key), Object.keys(plan)), `plan keys ${cells.map((c) => c.key)}`);
       for (const cell of cells) {
@@ -509,7 +512,7 @@ async function checkPlanReport() {
       assert((await tab.locator('#metrics-table').count()) === 0, 'a plan has no metrics table');
       assert(await tab.locator('.timebar').isHidden(), 'the time bar is shown');
       assert((await tab.locator('figure.plot').count()) === 1, 'a plan shows the spatial profile only');
-      await tab.screenshot({ path: join(options.out, 'plan-report-full.png'), fullPage: true });
+      await tab.screenshot({ path: join(options.out, `plan-${kind}-report-full.png`), fullPage: true });
     });
   } finally {
     await browser.close();

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "cmpcc/geometry/corridor_builder.hpp"
+#include "cmpcc/geometry/corridor_validation.hpp"
 #include "cmpcc/planning/random_world.hpp"
 #include "cmpcc/trajectory/interpolation.hpp"
 
@@ -61,7 +62,7 @@ sim::ImpulseDisturbance sideHit(double force) {
 
 // Seeds of the random worlds behind the planner-made built-in scenarios (planning::randomWorld):
 // fixed, so a name always means the same world and track.
-constexpr std::uint64_t kRoomSeed = 1;
+constexpr std::uint64_t kRoomSeed = 6;
 constexpr std::uint64_t kForestSeed = 1;
 constexpr std::uint64_t kWindowSeed = 1;
 
@@ -110,28 +111,51 @@ Scenario openFigureEight() {
                          world, path, planning::PlannerSettings{});
 }
 
-// A fan and a hit along a planned track: the fan's box (1.6 m x 1.6 m x 2 m) around the
-// reference at 40 % of its duration, blowing across it at `wind` m/s; a `force` N side hit for
-// 0.1 s at 65 %.
+// A fan and a hit where a planned track is tightest: the fan's box (1.6 m x 1.6 m x 2 m) around
+// the reference where its clearance to the corridor boundary is smallest (a corner the
+// reference cuts to the wall), blowing `wind` m/s horizontally towards that nearest wall; a
+// `force` N hit for 0.1 s towards the nearest wall at the next smallest local minimum of the
+// clearance at least 2 s away (and 1 s after the start). The hit's time is flight time, which
+// the tracks keep within about 1 % of the reference's clock.
 void addFanAndHit(Scenario& scenario, double wind, double force) {
   const Trajectory& reference = scenario.reference;
-  const auto lateral = [&](double t) {
-    const Eigen::Vector3d v = reference.velocity(t);
-    const Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(v);
-    return side.norm() > 1e-9 ? Eigen::Vector3d(side.normalized()) : Eigen::Vector3d::UnitX();
+  const CorridorValidation validation = validateCorridor(scenario.corridor, reference);
+  const auto wallward = [&](const ClearancePoint& point) {
+    const Eigen::Vector3d normal =
+        scenario.corridor.polyhedron(point.polyhedron).normals().row(point.face).transpose();
+    const Eigen::Vector3d horizontal(normal.x(), normal.y(), 0.0);
+    return horizontal.norm() > 1e-9 ? Eigen::Vector3d(horizontal.normalized())
+                                    : Eigen::Vector3d::UnitX();
   };
-  const double t_fan = reference.startTime() + 0.4 * reference.duration();
+  // The minima come sorted by clearance, smallest first.
+  const std::vector<ClearancePoint>& minima = validation.clearance_minima;
+  const ClearancePoint* tightest = nullptr;
+  const ClearancePoint* next = nullptr;
+  for (const ClearancePoint& point : minima) {
+    if (point.face < 0) continue;
+    if (!tightest) {
+      tightest = &point;
+    } else if (std::abs(point.time - tightest->time) > 2.0 &&
+               point.time > reference.startTime() + 1.0) {
+      next = &point;
+      break;
+    }
+  }
+  if (!tightest || !next) {
+    throw std::logic_error("builtin scenario " + scenario.name +
+                           ": no two clearance minima to place the fan and the hit");
+  }
   sim::FanDisturbance fan;
   fan.region.shape = sim::RegionShape::box;
-  const Eigen::Vector3d centre = reference.position(t_fan);
+  const Eigen::Vector3d centre = reference.position(tightest->time);
   fan.region.box_min = centre - Eigen::Vector3d(0.8, 0.8, 1.0);
   fan.region.box_max = centre + Eigen::Vector3d(0.8, 0.8, 1.0);
-  fan.wind = wind * lateral(t_fan);
+  fan.wind = wind * wallward(*tightest);
   scenario.disturbances.fans.push_back(fan);
   sim::ImpulseDisturbance hit;
-  hit.start_time = 0.65 * reference.duration();
+  hit.start_time = next->time - reference.startTime();
   hit.duration = 0.1;
-  hit.force = force * lateral(reference.startTime() + hit.start_time);
+  hit.force = force * wallward(*next);
   scenario.disturbances.impulses.push_back(hit);
 }
 
@@ -189,10 +213,10 @@ std::vector<std::string> builtinScenarioNames() {
 Scenario builtinScenario(const std::string& name) {
   if (name == "room" || name == "room-calm") {
     Scenario room = randomWorldScenario(
-        name, "a planner-made track through a cluttered room (random room, seed 1)", kRoomSeed,
+        name, "a planner-made track through a cluttered room (random room, seed 6)", kRoomSeed,
         planning::WorldKind::room);
     if (name == "room") {
-      room.description += ", a fan across the track and a hit";
+      room.description += ", a fan and a hit towards the walls where the track is tightest";
       addFanAndHit(room, 12.0, 12.0);
     }
     return room;

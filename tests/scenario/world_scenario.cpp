@@ -13,6 +13,10 @@
 #include "cmpcc/planning/random_world.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "cmpcc/scenario/scenario_file.hpp"
+#include "cmpcc/scenario/scenario_flight.hpp"
+#include "cmpcc/sim/flight_metrics.hpp"
+#include "cmpcc/sim/flight_run.hpp"
+#include "support/measured.hpp"
 
 namespace cmpcc::scenario {
 namespace {
@@ -204,6 +208,25 @@ TEST(BuiltinScenarios, PlannerMadeScenariosKeepTheirWorldAndAreCovered) {
   // The same name, the same track.
   EXPECT_EQ(builtinScenario("forest").reference.duration(),
             builtinScenario("forest").reference.duration());
+}
+
+TEST(BuiltinScenarios, RoomFanAndHitPushTheBaselineOutButNotCmpcc) {
+  const Scenario room = builtinScenario("room");
+  const auto fly = [&](sim::ControllerKind kind) {
+    return sim::computeMetrics(
+        sim::runFlight(room.reference, room.corridor, flightSettings(room, kind)));
+  };
+  const sim::FlightMetrics cmpcc = fly(sim::ControllerKind::cmpcc);
+  const sim::FlightMetrics baseline = fly(sim::ControllerKind::tracking);
+  // The default-to-be: a planner track at >= 3.5 m/s.
+  CMPCC_EXPECT_MEASURED_GT("room peak speed (m/s)", cmpcc.max_speed_mps, 3.5);
+  // The fan blows at the tightest corner towards the wall: the baseline leaves (measured: 1
+  // exit, -0.092 m), CMPCC keeps inside (measured 0.039 m; bound: a quarter of it, above the
+  // few-millimetre step-to-step motion).
+  EXPECT_GE(baseline.corridor_exits, 1);
+  EXPECT_TRUE(cmpcc.completed);
+  EXPECT_EQ(cmpcc.corridor_exits, 0);
+  CMPCC_EXPECT_MEASURED_GT("room cmpcc min clearance (m)", cmpcc.min_clearance_m, 0.01);
 }
 
 }  // namespace

@@ -452,9 +452,11 @@ async function main() {
     await plain.close();
   }
 
-  // A room (boxes and a scanned point cloud) and a lap (boxes and pillars).
-  await checkPlanReport('room');
-  await checkPlanReport('lap');
+  // A room (boxes and a scanned point cloud) and a lap (boxes and pillars); once, with the sample.
+  if (options.source !== 'fly') {
+    await checkPlanReport('room');
+    await checkPlanReport('lap');
+  }
 }
 
 // A plan without flights: `cmpcc scenario random --kind KIND` and `cmpcc plan`; the 3D view

@@ -144,9 +144,18 @@ TEST(WorldScenario, PlanningFailuresNameTheScenarioFile) {
   // The first waypoint inside the box.
   expectError(kWorld + "path: {waypoints: [[4, 1, 1], [9, 2, 1.2]]}\n",
               "world + path: planning failed", "path.waypoints[0]");
-  // The corridor kind not implemented by the planner yet is a clear error too.
-  expectError(kWorld + kPath + "planner: {time_profile: true}\n", "planning failed",
-              "separate_time_profile");
+  // A taught segment straight through the box.
+  expectError(kWorld + "path: {waypoints: [[3, 1.5, 1.5], [5, 1.5, 1.5]]}\n",
+              "world + path: planning failed", "passes through world.boxes[0]");
+}
+
+TEST(WorldScenario, PolyhedronCorridorsAndTheTimeProfilePlan) {
+  const Scenario scenario = loadScenario(writeFile(
+      "poly.yaml",
+      kHeader + kWorld + kPath + "planner: {corridor: polyhedron, time_profile: true}\n"));
+  EXPECT_EQ(scenario.planner->corridor_kind, planning::CorridorKind::polyhedron);
+  EXPECT_TRUE(scenario.planner->separate_time_profile);
+  EXPECT_TRUE(validateCorridor(scenario.corridor, scenario.reference).covered());
 }
 
 TEST(WorldScenario, TheWriterRoundTripsARandomWorld) {
@@ -220,9 +229,9 @@ TEST(BuiltinScenarios, RoomFanAndHitPushTheBaselineOutButNotCmpcc) {
   const sim::FlightMetrics baseline = fly(sim::ControllerKind::tracking);
   // The default-to-be: a planner track at >= 3.5 m/s.
   CMPCC_EXPECT_MEASURED_GT("room peak speed (m/s)", cmpcc.max_speed_mps, 3.5);
-  // The fan blows at the tightest corner towards the wall: the baseline leaves (measured: 1
-  // exit, -0.092 m), CMPCC keeps inside (measured 0.039 m; bound: a quarter of it, above the
-  // few-millimetre step-to-step motion).
+  // The fan blows at the tightest corner towards the wall: the baseline leaves (measured: 2
+  // exits, -0.091 m), CMPCC keeps inside (measured 0.026 m; bound 0.01 m: over a third of it,
+  // above the few-millimetre step-to-step motion).
   EXPECT_GE(baseline.corridor_exits, 1);
   EXPECT_TRUE(cmpcc.completed);
   EXPECT_EQ(cmpcc.corridor_exits, 0);

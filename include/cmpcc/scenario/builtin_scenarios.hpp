@@ -35,7 +35,7 @@ std::vector<std::string> builtinScenarioNames();
 ///   - "room": a cluttered room (planning::randomWorld seed 6, kind room; peak speed 3.8 m/s)
 ///     with a 12 m/s fan where the reference comes closest to the corridor boundary, blowing
 ///     towards that wall, and a 1.2 N s hit towards the wall at the next tight spot (measured:
-///     the tracking baseline leaves the corridor, CMPCC keeps 3.9 cm);
+///     the tracking baseline leaves the corridor, CMPCC keeps 2.6 cm);
 ///   - "room-calm": the same track undisturbed;
 ///   - "forest": pillars (randomWorld seed 1, kind forest), undisturbed;
 ///   - "window": a wall with a narrow window (randomWorld seed 1, kind window), undisturbed;

@@ -107,7 +107,7 @@ function worldObjects(world) {
     const geometry = new THREE.BufferGeometry();
     geometry.setAttribute('position', new THREE.Float32BufferAttribute(triangles, 3));
     group.add(new THREE.Mesh(geometry, new THREE.MeshBasicMaterial({
-      color: COLORS.obstacle, transparent: true, opacity: 0.45, side: THREE.DoubleSide, depthWrite: false,
+      color: COLORS.obstacle, transparent: true, opacity: 0.3, side: THREE.DoubleSide, depthWrite: false,
     })));
     const lines = new THREE.BufferGeometry();
     lines.setAttribute('position', new THREE.Float32BufferAttribute(edges, 3));

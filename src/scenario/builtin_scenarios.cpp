@@ -2,9 +2,13 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <stdexcept>
 
 #include "cmpcc/geometry/corridor_builder.hpp"
+#include "cmpcc/geometry/corridor_validation.hpp"
+#include "cmpcc/planning/random_world.hpp"
 #include "cmpcc/trajectory/interpolation.hpp"
 
 namespace cmpcc::scenario {
@@ -54,6 +58,107 @@ sim::ImpulseDisturbance sideHit(double force) {
   return hit;
 }
 
+// ---- planner-made scenarios ------------------------------------------------------------------
+
+// Seeds of the random worlds behind the planner-made built-in scenarios (planning::randomWorld):
+// fixed, so a name always means the same world and track.
+constexpr std::uint64_t kRoomSeed = 6;
+constexpr std::uint64_t kForestSeed = 1;
+constexpr std::uint64_t kWindowSeed = 1;
+
+Scenario plannedScenario(const std::string& name, const std::string& description,
+                         const planning::World& world, const planning::TaughtPath& path,
+                         const planning::PlannerSettings& settings,
+                         std::optional<planning::PlannedTrack> track = std::nullopt) {
+  if (!track) track = planning::planTrack(world, path, settings);
+  Scenario scenario{name, description, std::move(track->reference), std::move(track->corridor),
+                    {},   1.0};
+  scenario.jerk_limit = kBuiltinJerkLimit;
+  scenario.world = world;
+  scenario.path = path;
+  scenario.planner = settings;
+  return scenario;
+}
+
+Scenario randomWorldScenario(const std::string& name, const std::string& description,
+                             std::uint64_t seed, planning::WorldKind kind) {
+  const planning::PlannerSettings settings;
+  std::optional<planning::PlannedTrack> track;
+  const planning::RandomWorld random =
+      planning::randomWorld(seed, kind, settings.vehicle_radius, &track);
+  return plannedScenario(name, description, random.world, random.path, settings, std::move(track));
+}
+
+// The figure-eight taught as an open path, rest to rest: 16 waypoints of the lap curve 1.25 s
+// of lap time apart (the last 1.5 m short of the start), in a room with a pillar in each loop.
+Scenario openFigureEight() {
+  planning::World world;
+  world.bounds_min = Eigen::Vector3d(-6.0, -4.0, 0.0);
+  world.bounds_max = Eigen::Vector3d(6.0, 4.0, 3.0);
+  for (const double x : {-2.4, 2.4}) {
+    planning::Cylinder pillar;
+    pillar.center = Eigen::Vector2d(x, 0.0);
+    pillar.radius = 0.3;
+    pillar.z_min = world.bounds_min.z();
+    pillar.z_max = world.bounds_max.z();
+    world.cylinders.push_back(pillar);
+  }
+  planning::TaughtPath path;
+  for (int i = 0; i < 16; ++i) path.waypoints.push_back(lapPosition(1.25 * i));
+  return plannedScenario("figure-eight-open",
+                         "the figure-eight taught as an open path, planned rest to rest around "
+                         "two pillars",
+                         world, path, planning::PlannerSettings{});
+}
+
+// A fan and a hit where a planned track is tightest: the fan's box (1.6 m x 1.6 m x 2 m) around
+// the reference where its clearance to the corridor boundary is smallest (a corner the
+// reference cuts to the wall), blowing `wind` m/s horizontally towards that nearest wall; a
+// `force` N hit for 0.1 s towards the nearest wall at the next smallest local minimum of the
+// clearance at least 2 s away (and 1 s after the start). The hit's time is flight time, which
+// the tracks keep within about 1 % of the reference's clock.
+void addFanAndHit(Scenario& scenario, double wind, double force) {
+  const Trajectory& reference = scenario.reference;
+  const CorridorValidation validation = validateCorridor(scenario.corridor, reference);
+  const auto wallward = [&](const ClearancePoint& point) {
+    const Eigen::Vector3d normal =
+        scenario.corridor.polyhedron(point.polyhedron).normals().row(point.face).transpose();
+    const Eigen::Vector3d horizontal(normal.x(), normal.y(), 0.0);
+    return horizontal.norm() > 1e-9 ? Eigen::Vector3d(horizontal.normalized())
+                                    : Eigen::Vector3d::UnitX();
+  };
+  // The minima come sorted by clearance, smallest first.
+  const std::vector<ClearancePoint>& minima = validation.clearance_minima;
+  const ClearancePoint* tightest = nullptr;
+  const ClearancePoint* next = nullptr;
+  for (const ClearancePoint& point : minima) {
+    if (point.face < 0) continue;
+    if (!tightest) {
+      tightest = &point;
+    } else if (std::abs(point.time - tightest->time) > 2.0 &&
+               point.time > reference.startTime() + 1.0) {
+      next = &point;
+      break;
+    }
+  }
+  if (!tightest || !next) {
+    throw std::logic_error("builtin scenario " + scenario.name +
+                           ": no two clearance minima to place the fan and the hit");
+  }
+  sim::FanDisturbance fan;
+  fan.region.shape = sim::RegionShape::box;
+  const Eigen::Vector3d centre = reference.position(tightest->time);
+  fan.region.box_min = centre - Eigen::Vector3d(0.8, 0.8, 1.0);
+  fan.region.box_max = centre + Eigen::Vector3d(0.8, 0.8, 1.0);
+  fan.wind = wind * wallward(*tightest);
+  scenario.disturbances.fans.push_back(fan);
+  sim::ImpulseDisturbance hit;
+  hit.start_time = next->time - reference.startTime();
+  hit.duration = 0.1;
+  hit.force = force * wallward(*next);
+  scenario.disturbances.impulses.push_back(hit);
+}
+
 }  // namespace
 
 Trajectory figureEightReference(int segments) {
@@ -94,10 +199,37 @@ Corridor figureEightCorridor(double half_width) {
 }
 
 std::vector<std::string> builtinScenarioNames() {
-  return {"figure-eight", "figure-eight-calm", "figure-eight-fan", "figure-eight-hit"};
+  return {"figure-eight",
+          "figure-eight-calm",
+          "figure-eight-fan",
+          "figure-eight-hit",
+          "room",
+          "room-calm",
+          "forest",
+          "window",
+          "figure-eight-open"};
 }
 
 Scenario builtinScenario(const std::string& name) {
+  if (name == "room" || name == "room-calm") {
+    Scenario room = randomWorldScenario(
+        name, "a planner-made track through a cluttered room (random room, seed 6)", kRoomSeed,
+        planning::WorldKind::room);
+    if (name == "room") {
+      room.description += ", a fan and a hit towards the walls where the track is tightest";
+      addFanAndHit(room, 12.0, 12.0);
+    }
+    return room;
+  }
+  if (name == "forest") {
+    return randomWorldScenario(name, "a planner-made track through a forest of pillars",
+                               kForestSeed, planning::WorldKind::forest);
+  }
+  if (name == "window") {
+    return randomWorldScenario(name, "a planner-made track through a narrow window in a wall",
+                               kWindowSeed, planning::WorldKind::window);
+  }
+  if (name == "figure-eight-open") return openFigureEight();
   Scenario scenario{name, "", figureEightReference(), figureEightCorridor(), {}, 1.0};
   scenario.jerk_limit = kBuiltinJerkLimit;
   if (name == "figure-eight") {

@@ -61,7 +61,8 @@ TEST(PlannerTracks, UndisturbedCmpccFliesEveryTrackInsideOnTimeAndToRest) {
     EXPECT_EQ(m.corridor_exits, 0);
     EXPECT_EQ(m.fallbacks, 0);
     EXPECT_EQ(m.resets, 0);
-    // The issue's floor: within 2 % of the reference's duration (measured +0.2 .. +1.1 %).
+    // The issue's floor: within 2 % of the reference's duration (measured -1.5 .. 0.0 %: an open
+    // flight completes within 0.25 m of the end point).
     EXPECT_NEAR(m.flight_time_s, m.reference_duration_s, 0.02 * m.reference_duration_s);
     EXPECT_LT(m.max_tracking_error_m, 0.1);
   }
@@ -129,13 +130,13 @@ TEST(PlannerTracks, DisturbedCmpccNeverLeavesMoreOftenThanTheBaseline) {
   }
   std::printf("exits over the disturbed flights: cmpcc %d, baseline %d\n", cmpcc_total,
               baseline_total);
-  // Measured: 0 against 7.
+  // Measured: 0 against 9.
   EXPECT_LE(2 * cmpcc_total, baseline_total);
 }
 
 // The largest hit of the issue, 5 N s across the track a third of the way (thrown 1.0-1.4 m
 // off), on the first 12 tracks: back inside within 1 s, one excursion at most, under 10 cm from
-// 3 s after the hit on, and no more exits in all than the baseline (measured: 3 against 5).
+// 3 s after the hit on, and no more exits in all than the baseline (measured: 6 against 10).
 TEST(PlannerTracks, AfterA5NsHitCmpccComesBackOnceAndSettles) {
   int cmpcc_total = 0;
   int baseline_total = 0;

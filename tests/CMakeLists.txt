@@ -20,6 +20,9 @@ foreach(layer ${CMPCC_TEST_LAYERS})
       CMPCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CMPCC_BINARY_DIR="${PROJECT_BINARY_DIR}"
       CMPCC_EXECUTABLE="$<TARGET_FILE:cmpcc_cli>"
       CMPCC_REPORT_BUNDLE_EXPECTED=${CMPCC_REPORT_BUNDLE_EXPECTED})
+    if(CMPCC_SANITIZE)
+      target_compile_definitions(${target} PRIVATE CMPCC_SANITIZED_BUILD=1)
+    endif()
     add_dependencies(${target} cmpcc_cli)
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
   endforeach()

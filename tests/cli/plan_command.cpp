@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/build_kind.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -175,7 +177,9 @@ TEST(CheckCommand, ScenarioOptionChecksThePlannedTrack) {
 // kind so that ctest runs the kinds in parallel.
 void roundTrip(const std::string& kind) {
   const auto dir = scratch();
-  for (int seed = 1; seed <= 5; ++seed) {
+  // 5 seeds per kind, 1 under the sanitizers (support/build_kind.hpp).
+  const int seeds = static_cast<int>(::cmpcc::test::repetitions(5, 1));
+  for (int seed = 1; seed <= seeds; ++seed) {
     SCOPED_TRACE(kind + " seed " + std::to_string(seed));
     const auto file = dir / ("s" + std::to_string(seed) + ".yaml");
     const auto plan = dir / ("plan" + std::to_string(seed));

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/build_kind.hpp"
+
 #include "cmpcc/geometry/corridor_validation.hpp"
 #include "cmpcc/planning/taught_polyline.hpp"
 #include "support/planner_tracks.hpp"
@@ -11,7 +13,8 @@
 namespace cmpcc::planning {
 namespace {
 
-constexpr std::size_t kTracks = 80;  // 20 seeds x 4 kinds
+// 20 seeds x 4 kinds (2 x 4 under the sanitizers, support/build_kind.hpp).
+constexpr std::size_t kTracks = ::cmpcc::test::repetitions(80, 8);
 
 /// p, p', p'' of a piece at local time s.
 Eigen::Matrix3d derivatives(const PolynomialSegment& piece, double s) {

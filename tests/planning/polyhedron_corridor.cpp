@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
+#include "support/build_kind.hpp"
+
 #include <Eigen/Geometry>
 
 #include "cmpcc/geometry/chebyshev_center.hpp"
@@ -61,7 +65,12 @@ void expectFreePolyhedra(const World& world, const Corridor& corridor, double ra
 TEST(PolyhedronCorridor, RandomWorldsFreeCoveredAndPlanned) {
   PlannerSettings settings;
   settings.corridor_kind = CorridorKind::polyhedron;
-  for (WorldKind kind : {WorldKind::forest, WorldKind::room, WorldKind::window, WorldKind::lap}) {
+  // Under the sanitizers (support/build_kind.hpp) the forest and the lap only.
+  const std::vector<WorldKind> kinds =
+      ::cmpcc::test::kSanitizedBuild ? std::vector<WorldKind>{WorldKind::forest, WorldKind::lap}
+                                     : std::vector<WorldKind>{WorldKind::forest, WorldKind::room,
+                                                              WorldKind::window, WorldKind::lap};
+  for (WorldKind kind : kinds) {
     for (std::uint64_t seed = 1; seed <= 1; ++seed) {
       const std::string name = std::string(toString(kind)) + " seed " + std::to_string(seed);
       const RandomWorld random = randomWorld(seed, kind);

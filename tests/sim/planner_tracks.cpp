@@ -13,12 +13,14 @@
 #include "cmpcc/scenario/scenario_flight.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
 #include "cmpcc/sim/flight_run.hpp"
+#include "support/build_kind.hpp"
 #include "support/planner_tracks.hpp"
 
 namespace cmpcc::sim {
 namespace {
 
-constexpr std::size_t kTracks = 20;
+// 20 tracks, 4 under the sanitizers (support/build_kind.hpp); likewise below.
+constexpr std::size_t kTracks = test::repetitions(20, 4);
 
 scenario::Scenario scenarioOf(const test::PlannerTrack& track) {
   return scenario::Scenario{track.name(), "", track.reference, track.corridor, {}, 1.0, 0.0};
@@ -96,7 +98,7 @@ TEST(PlannerTracks, AnOpenTrackEndsAtRestAtItsEndPoint) {
 TEST(PlannerTracks, DisturbedCmpccNeverLeavesMoreOftenThanTheBaseline) {
   int cmpcc_total = 0;
   int baseline_total = 0;
-  for (std::size_t i = 0; i < kTracks / 2; ++i) {
+  for (std::size_t i = 0; i < test::repetitions(10, 2); ++i) {
     const test::PlannerTrack& track = test::plannerTrack(i);
     const double t_hit = track.reference.startTime() + track.reference.duration() / 3.0;
     const Eigen::Vector3d tangent = track.reference.velocity(t_hit).normalized();
@@ -140,7 +142,7 @@ TEST(PlannerTracks, DisturbedCmpccNeverLeavesMoreOftenThanTheBaseline) {
 TEST(PlannerTracks, AfterA5NsHitCmpccComesBackOnceAndSettles) {
   int cmpcc_total = 0;
   int baseline_total = 0;
-  for (std::size_t i = 0; i < 12; ++i) {
+  for (std::size_t i = 0; i < test::repetitions(12, 2); ++i) {
     const test::PlannerTrack& track = test::plannerTrack(i);
     SCOPED_TRACE(track.name());
     const double t_hit = track.reference.startTime() + track.reference.duration() / 3.0;
@@ -179,7 +181,11 @@ TEST(PlannerTracks, AfterA5NsHitCmpccComesBackOnceAndSettles) {
 // inside, no fallback, on time.
 TEST(PlannerTracks, RetimedByASeparateTimeProfileStillInsideOnTime) {
   int flown = 0;
-  for (std::size_t i = 0; i < 12; ++i) {
+  const std::size_t tracks = test::repetitions(12, 4);
+  int open = 0;
+  for (std::size_t i = 0; i < tracks; ++i)
+    open += test::plannerTrack(i).reference.isClosed() ? 0 : 1;
+  for (std::size_t i = 0; i < tracks; ++i) {
     const test::PlannerTrack& track = test::plannerTrack(i);
     if (track.reference.isClosed()) continue;
     SCOPED_TRACE(track.name());
@@ -203,7 +209,8 @@ TEST(PlannerTracks, RetimedByASeparateTimeProfileStillInsideOnTime) {
     EXPECT_NEAR(m.flight_time_s, m.reference_duration_s, 0.02 * m.reference_duration_s);
     ++flown;
   }
-  EXPECT_EQ(flown, 9);
+  EXPECT_EQ(flown, open);
+  EXPECT_GT(flown, 0);
 }
 
 }  // namespace

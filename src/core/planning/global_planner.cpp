@@ -81,15 +81,15 @@ PlannedTrack planTrack(const World& world, const TaughtPath& path,
   reference_settings.max_speed = settings.max_speed;
   reference_settings.max_acceleration = settings.max_acceleration;
   reference_settings.dt = settings.dt;
-  Trajectory reference = optimizeReference(corridor, polyline, reference_settings);
-  std::optional<TimeProfile> profile;
+  PlannedTrack planned{corridor.corridor, optimizeReference(corridor, polyline, reference_settings),
+                       std::nullopt};
   if (settings.separate_time_profile) {
     TimeProfileSettings profile_settings;
     profile_settings.max_speed = settings.max_speed;
     profile_settings.max_acceleration = settings.max_acceleration;
-    profile = optimizeTimeProfile(reference, profile_settings);
+    planned.time_profile = optimizeTimeProfile(planned.reference, profile_settings);
   }
-  return {corridor.corridor, std::move(reference), std::move(profile)};
+  return planned;
 }
 
 }  // namespace cmpcc::planning

@@ -66,6 +66,11 @@ class ContouringProblem {
   /// Largest slack of the tube rows in `solution` (m): how far outside its tube the plan goes.
   /// The terminal velocity rows' slacks are not counted.
   double maxTubeSlack(const OcpQpSolution& solution) const;
+  /// Stages k = 1..N whose tube is active in `solution`: a tube row within `tolerance` (m) of its
+  /// bound (the margin included), or a tube slack above it. The terminal velocity rows do not
+  /// count. 1e-4 m: well above the solver's tolerances, well below any tracking error that
+  /// matters.
+  int bindingTubeStages(const OcpQpSolution& solution, double tolerance = 1e-4) const;
 
   /// Box-bounded state components: v, a of x, y, z, then tau, vt, at.
   static constexpr int kBoundedStates = 9;

@@ -204,4 +204,25 @@ double ContouringProblem::maxTubeSlack(const OcpQpSolution& solution) const {
   return worst;
 }
 
+int ContouringProblem::bindingTubeStages(const OcpQpSolution& solution, double tolerance) const {
+  const int rows = tubeRowsOf(settings_, tube_rows_);
+  const int soft_rows = settings_.soft_tube ? rows : 0;
+  int stages = 0;
+  for (int k = 1; k <= settings_.horizon; ++k) {
+    bool binding = false;
+    // Tube rows act on the positions only and come first in the stage.
+    for (int row = 0; row < rows && !binding; ++row) {
+      double value = 0.0;
+      for (int i = 0; i < 3; ++i)
+        value += qp_.C[k](row, kPositionIndex[i]) * solution.x[k](kPositionIndex[i]);
+      binding = value >= qp_.ug[k](row) - tolerance;
+    }
+    for (int row = 0; row < soft_rows && !binding; ++row) {
+      binding = solution.su[k](row) > tolerance || solution.sl[k](row) > tolerance;
+    }
+    stages += binding ? 1 : 0;
+  }
+  return stages;
+}
+
 }  // namespace cmpcc

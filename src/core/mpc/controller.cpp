@@ -37,36 +37,9 @@ bool acceptable(const IpmInfo& info, const IpmSettings& settings, double factor)
          info.res_complementarity <= factor * settings.tol_complementarity;
 }
 
-// m. A tube row within this of its bound at the solution is binding (well above the solver's
-// tolerances, well below any tracking error that matters).
-constexpr double kBindingTolerance = 1e-4;
-
 // Stages k = 1..N with a binding tube row at the solution: a general row within `tolerance` of a
 // finite bound, or a soft slack above it (the problem's general rows are its tube rows).
 // Allocation-free.
-// Tube rows come first in each stage (ContouringProblem), then the terminal velocity rows, which
-// are not the tube's: only the first `tube_rows` rows and `soft_tube_rows` slacks count.
-int bindingTubeStages(const OcpQp& qp, const OcpQpSolution& solution, double tolerance,
-                      int tube_rows, int soft_tube_rows) {
-  int stages = 0;
-  for (std::size_t k = 1; k < qp.C.size(); ++k) {
-    bool binding = false;
-    const Eigen::Index rows = std::min<Eigen::Index>(qp.C[k].rows(), tube_rows);
-    for (Eigen::Index row = 0; row < rows && !binding; ++row) {
-      double value = 0.0;
-      for (Eigen::Index i = 0; i < qp.C[k].cols(); ++i) value += qp.C[k](row, i) * solution.x[k](i);
-      for (Eigen::Index i = 0; i < qp.D[k].cols(); ++i) value += qp.D[k](row, i) * solution.u[k](i);
-      binding = value >= qp.ug[k](row) - tolerance || value <= qp.lg[k](row) + tolerance;
-    }
-    const Eigen::Index slacks = std::min<Eigen::Index>(solution.su[k].size(), soft_tube_rows);
-    for (Eigen::Index j = 0; j < slacks && !binding; ++j) {
-      binding = solution.su[k](j) > tolerance || solution.sl[k](j) > tolerance;
-    }
-    stages += binding ? 1 : 0;
-  }
-  return stages;
-}
-
 bool solutionFinite(const OcpQpSolution& solution) {
   for (const Eigen::VectorXd& x : solution.x) {
     if (!x.allFinite()) return false;
@@ -277,10 +250,7 @@ bool CmpccController::solve(double time, const MpcState& initial, bool warm) {
   candidate_.setStartTime(time);
   std::swap(plan_, candidate_);
   report_.max_tube_slack = problem_.maxTubeSlack(solution_);
-  const int tube_rows = settings_.mpc.tube_constraints ? problem_.tubeRowCapacity() : 0;
-  report_.binding_tube_stages =
-      bindingTubeStages(problem_.qp(), solution_, kBindingTolerance, tube_rows,
-                        settings_.mpc.soft_tube ? tube_rows : 0);
+  report_.binding_tube_stages = problem_.bindingTubeStages(solution_);
   have_solution_ = true;
   return true;
 }

@@ -97,34 +97,44 @@ class Validator {
 
   std::vector<TimeInterval> coverageOf(const Polyhedron& polyhedron) const {
     std::vector<bool> in(static_cast<std::size_t>(sample_count_));
-    long outside_sample = -1;
     for (long k = 0; k < sample_count_; ++k) {
       in[static_cast<std::size_t>(k)] =
           polyhedron.contains(positions_[static_cast<std::size_t>(k)], settings_.tolerance);
-      if (!in[static_cast<std::size_t>(k)] && outside_sample < 0) outside_sample = k;
+    }
+    return intervalsWhere(
+        [&](long k) { return static_cast<bool>(in[static_cast<std::size_t>(k)]); },
+        [&](double t) { return inside(polyhedron, t); });
+  }
+
+  // The time intervals where a property holds, from its value at every sample (`at_sample(k)`,
+  // k in [0, sample_count_)) and at any time (`holds(t)`): runs of samples where it holds, their
+  // ends bisected between samples. A closed lap is walked once round from just after a sample
+  // where it fails, in unwrapped time; intervals come sorted by their start.
+  template <typename AtSample, typename Holds>
+  std::vector<TimeInterval> intervalsWhere(AtSample at_sample, Holds holds) const {
+    const long n = sample_count_;
+    long failing_sample = -1;
+    for (long k = 0; k < n && failing_sample < 0; ++k) {
+      if (!at_sample(k)) failing_sample = k;
     }
     std::vector<TimeInterval> intervals;
-    if (outside_sample < 0) {
+    if (failing_sample < 0) {
       intervals.push_back({reference_.startTime(), reference_.endTime()});
       return intervals;
     }
-    auto at = [&](long k) {
-      return in[static_cast<std::size_t>(((k % sample_count_) + sample_count_) % sample_count_)];
-    };
-    // Closed: walk once round the lap starting just after an outside sample, in unwrapped time.
-    const long first = closed_ ? outside_sample + 1 : 0;
-    const long last = closed_ ? outside_sample + sample_count_ - 1 : sample_count_ - 1;
+    auto at = [&](long k) { return at_sample(((k % n) + n) % n); };
+    const long first = closed_ ? failing_sample + 1 : 0;
+    const long last = closed_ ? failing_sample + n - 1 : n - 1;
     for (long k = first; k <= last; ++k) {
       if (!at(k) || (k > first && at(k - 1))) continue;
       long end = k;
       while (end < last && at(end + 1)) ++end;
       TimeInterval interval;
-      interval.begin = (!closed_ && k == 0)
-                           ? reference_.startTime()
-                           : crossing(polyhedron, sampleTime(k), sampleTime(k - 1));
-      interval.end = (!closed_ && end == sample_count_ - 1)
+      interval.begin = (!closed_ && k == 0) ? reference_.startTime()
+                                            : crossing(holds, sampleTime(k), sampleTime(k - 1));
+      interval.end = (!closed_ && end == n - 1)
                          ? reference_.endTime()
-                         : crossing(polyhedron, sampleTime(end), sampleTime(end + 1));
+                         : crossing(holds, sampleTime(end), sampleTime(end + 1));
       if (closed_ && interval.begin >= reference_.endTime()) {
         interval.begin -= reference_.duration();
         interval.end -= reference_.duration();
@@ -280,42 +290,10 @@ class Validator {
   // samples; ends are the last (first) time below the margin).
   std::vector<ClearanceStretch> stretchesBelowMargin(const CorridorValidation& result) const {
     const double margin = settings_.clearance_margin;
-    const long n = sample_count_;
     const auto& profile = result.clearance_profile;
-    auto below = [&](long k) {
-      return profile[static_cast<std::size_t>(((k % n) + n) % n)].clearance < margin;
-    };
+    auto below = [&](long k) { return profile[static_cast<std::size_t>(k)].clearance < margin; };
     auto holds = [&](double t) { return clearanceAt(t).clearance < margin; };
-    long above_sample = -1;
-    for (long k = 0; k < n && above_sample < 0; ++k) {
-      if (!below(k)) above_sample = k;
-    }
-    std::vector<TimeInterval> intervals;
-    if (above_sample < 0) {
-      intervals.push_back({reference_.startTime(), reference_.endTime()});
-    } else {
-      const long first = closed_ ? above_sample + 1 : 0;
-      const long last = closed_ ? above_sample + n - 1 : n - 1;
-      for (long k = first; k <= last; ++k) {
-        if (!below(k) || (k > first && below(k - 1))) continue;
-        long end = k;
-        while (end < last && below(end + 1)) ++end;
-        TimeInterval interval;
-        interval.begin = (!closed_ && k == 0) ? reference_.startTime()
-                                              : crossing(holds, sampleTime(k), sampleTime(k - 1));
-        interval.end = (!closed_ && end == n - 1)
-                           ? reference_.endTime()
-                           : crossing(holds, sampleTime(end), sampleTime(end + 1));
-        if (closed_ && interval.begin >= reference_.endTime()) {
-          interval.begin -= reference_.duration();
-          interval.end -= reference_.duration();
-        }
-        intervals.push_back(interval);
-        k = end;
-      }
-      std::sort(intervals.begin(), intervals.end(),
-                [](const TimeInterval& a, const TimeInterval& b) { return a.begin < b.begin; });
-    }
+    const std::vector<TimeInterval> intervals = intervalsWhere(below, holds);
     // Each stretch's minimum: the smallest refined minimum inside it, else its smallest sample.
     auto within = [&](const TimeInterval& interval, double t) {
       const double lap = reference_.duration();

@@ -218,12 +218,13 @@ let options = null;
 async function main() {
   options = parseArgs(process.argv.slice(2));
   mkdirSync(options.out, { recursive: true });
-  // --source fly: a real 60 s flight of the default scenario (three laps) by `cmpcc fly`;
+  // --source fly: a real 60 s flight of the figure-eight (three laps) by `cmpcc fly`, then the
+  // README's main job (`cmpcc fly`, the default scenario);
   // --source sample: the synthetic run of tools/make-sample-run.mjs.
   const run = join(options.out, options.source === 'fly' ? 'fly-run-60s' : 'sample-run-60s');
   rmSync(run, { recursive: true, force: true });
   if (options.source === 'fly') {
-    execFileSync(options.cmpcc, ['fly', '--laps', '3', '--out', run], { stdio: 'inherit' });
+    execFileSync(options.cmpcc, ['fly', '--scenario', 'figure-eight', '--laps', '3', '--out', run], { stdio: 'inherit' });
   } else {
     execFileSync(process.execPath, [join(here, '..', 'tools', 'make-sample-run.mjs'), run, '--laps', '3'], { stdio: 'inherit' });
   }
@@ -369,7 +370,7 @@ async function main() {
       const labels = (id) => plots.find((p) => p.id === id).series.map((s) => s.label);
       assert(isDeepStrictEqual(labels('spatial'), ['reference', 'CMPCC', 'Tracking baseline']), `spatial: ${labels('spatial')}`);
       assert(isDeepStrictEqual(labels('time-profile'), ['reference', 'CMPCC', 'CMPCC without disturbance']), `time profile: ${labels('time-profile')}`);
-      // The baseline leaves the corridor in the sample and in the default scenario (its fan):
+      // The baseline leaves the corridor in the sample and on the figure-eight (its fan):
       // every controller's exits are marked.
       assert(summary.tracking.corridor_exits > 0, 'the baseline should leave the corridor');
       const exits = Object.values(summary).reduce((n, m) => n + m.corridor_exits, 0);
@@ -456,6 +457,38 @@ async function main() {
   if (options.source !== 'fly') {
     await checkPlanReport('room');
     await checkPlanReport('lap');
+  } else {
+    await checkDefaultFlight();
+  }
+}
+
+// The README's main job: `cmpcc fly` without arguments flies the default scenario, a
+// planner-made room with a fan and a hit. Its report draws the room; the baseline leaves the
+// corridor (each exit marked in the clearance plot) and CMPCC does not.
+async function checkDefaultFlight() {
+  const run = join(options.out, 'default-fly');
+  rmSync(run, { recursive: true, force: true });
+  execFileSync(options.cmpcc, ['fly', '--out', run], { stdio: 'inherit' });
+  const summary = JSON.parse(readFileSync(join(run, 'summary.json'), 'utf8'));
+  const data = JSON.parse(readFileSync(join(run, 'report_data.json'), 'utf8'));
+  const browser = await launch(options);
+  try {
+    const { page: tab, problems, state } = await openReport(browser.context, pathToFileURL(join(run, 'report.html')).href);
+    await check('default flight (room): its world is drawn, the baseline leaves, CMPCC does not', async () => {
+      assert(state.ready && !state.error && state.webgl, `ready ${state.ready}, error ${state.error}, webgl ${state.webgl}`);
+      assert(problems.length === 0, problems.join('\n'));
+      assert(data.world && data.world.boxes.length > 0, 'the default scenario should have a world with boxes');
+      const drawn = await tab.evaluate(() => window.cmpccReport.world);
+      assert(drawn.boxes === data.world.boxes.length, `drew ${drawn.boxes} boxes of ${data.world.boxes.length}`);
+      assert(summary.cmpcc.corridor_exits === 0, `CMPCC left the corridor ${summary.cmpcc.corridor_exits} times`);
+      assert(summary.tracking.corridor_exits > 0, 'the baseline should leave the corridor');
+      const bands = await tab.evaluate(() => document.querySelectorAll('#plot-clearance rect.band').length);
+      assert(bands === summary.tracking.corridor_exits, `the clearance plot marks ${bands} exits, summary.json has ${summary.tracking.corridor_exits}`);
+      console.log(`    ${drawn.boxes} boxes, ${drawn.points} points; exits: CMPCC ${summary.cmpcc.corridor_exits}, baseline ${summary.tracking.corridor_exits}`);
+      await tab.screenshot({ path: join(options.out, 'default-fly-report-full.png'), fullPage: true });
+    });
+  } finally {
+    await browser.close();
   }
 }
 

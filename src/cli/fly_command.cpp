@@ -279,7 +279,8 @@ void addFlyCommand(CLI::App& app, int& exit_code) {
   command->add_option("--corridor", options->corridor,
                       "corridor file (cmpcc YAML or the authors' corridor.yaml)");
   command->add_option("--scenario", options->scenario,
-                      "a built-in scenario name (" + builtinScenarioList() +
+                      "a built-in scenario name (" + builtinScenarioList() + "; default " +
+                          scenario::builtinScenarioNames().front() +
                           ") or a scenario file (a world + path scenario is planned first)");
   command->add_option("--controller", options->controller, "cmpcc, tracking or both")
       ->check(CLI::IsMember({"cmpcc", "tracking", "both"}));

@@ -66,6 +66,12 @@ constexpr std::uint64_t kRoomSeed = 6;
 constexpr std::uint64_t kForestSeed = 1;
 constexpr std::uint64_t kWindowSeed = 1;
 
+// The default scenario's disturbances (docs/decisions.md, "The default scenario"): strong enough
+// that the tracking baseline leaves the corridor at both places, and with room to spare for
+// CMPCC, whose clearance stays at its undisturbed value up to a 12 m/s fan and a 1 N s hit.
+constexpr double kRoomFanWind = 9.0;   // m/s
+constexpr double kRoomHitForce = 9.0;  // N, for 0.1 s
+
 Scenario plannedScenario(const std::string& name, const std::string& description,
                          const planning::World& world, const planning::TaughtPath& path,
                          const planning::PlannerSettings& settings,
@@ -199,12 +205,12 @@ Corridor figureEightCorridor(double half_width) {
 }
 
 std::vector<std::string> builtinScenarioNames() {
-  return {"figure-eight",
+  return {"room",
+          "room-calm",
+          "figure-eight",
           "figure-eight-calm",
           "figure-eight-fan",
           "figure-eight-hit",
-          "room",
-          "room-calm",
           "forest",
           "window",
           "figure-eight-open"};
@@ -216,8 +222,9 @@ Scenario builtinScenario(const std::string& name) {
         name, "a planner-made track through a cluttered room (random room, seed 6)", kRoomSeed,
         planning::WorldKind::room);
     if (name == "room") {
-      room.description += ", a fan and a hit towards the walls where the track is tightest";
-      addFanAndHit(room, 12.0, 12.0);
+      room.description +=
+          ", a 9 m/s fan and a 0.9 N s hit towards the walls where the track is tightest";
+      addFanAndHit(room, kRoomFanWind, kRoomHitForce);
     }
     return room;
   }

@@ -114,7 +114,7 @@ TEST(BuiltinScenarios, NamesResolveAndUnknownNamesAreListed) {
     EXPECT_DOUBLE_EQ(scenario.jerk_limit, 30.0);
     EXPECT_FALSE(scenario.world);
   }
-  EXPECT_EQ(builtinScenarioNames().front(), "figure-eight");  // the default
+  EXPECT_EQ(builtinScenarioNames().front(), "room");  // the default
   EXPECT_THROW(figureEightCorridor(0.1), std::invalid_argument);
   EXPECT_THROW(figureEightCorridor(2.0), std::invalid_argument);
   EXPECT_TRUE(builtinScenario("figure-eight-calm").disturbances.fans.empty());

@@ -6,7 +6,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cmpcc/geometry/corridor_validation.hpp"
 #include "cmpcc/io/load_error.hpp"
@@ -219,25 +222,49 @@ TEST(BuiltinScenarios, PlannerMadeScenariosKeepTheirWorldAndAreCovered) {
             builtinScenario("forest").reference.duration());
 }
 
-TEST(BuiltinScenarios, RoomFanAndHitPushTheBaselineOutButNotCmpcc) {
+TEST(BuiltinScenarios, TheDefaultRoomPushesTheBaselineOutAndTheTubeKeepsCmpccIn) {
   const Scenario room = builtinScenario("room");
-  const auto fly = [&](sim::ControllerKind kind) {
-    return sim::computeMetrics(
-        sim::runFlight(room.reference, room.corridor, flightSettings(room, kind)));
+  ASSERT_EQ(builtinScenarioNames().front(), "room");
+  const auto fly = [&](sim::ControllerKind kind,
+                       const std::function<void(sim::FlightSettings&)>& change = {}) {
+    sim::FlightSettings settings = flightSettings(room, kind);
+    if (change) change(settings);
+    return sim::computeMetrics(sim::runFlight(room.reference, room.corridor, settings));
   };
   const sim::FlightMetrics cmpcc = fly(sim::ControllerKind::cmpcc);
   const sim::FlightMetrics baseline = fly(sim::ControllerKind::tracking);
-  // The default-to-be: a planner track at >= 3.5 m/s.
   CMPCC_EXPECT_MEASURED_GT("room peak speed (m/s)", cmpcc.max_speed_mps, 3.5);
-  // The fan blows at the tightest corner towards the wall: the baseline leaves (measured: 2
-  // exits, -0.091 m), CMPCC keeps inside (measured 0.006 m with the default clock weight 0.5;
-  // the margin left at that corner swings with the tuning: 0.014 m at clock weight 0.1, an exit
-  // by 4 mm at 0 and by 23 mm at 0.2, so this scenario sits at the edge and only "inside" is
-  // asserted).
+  // The fan at the tightest corner and the hit at the next one push the baseline out (measured:
+  // 2 exits, -0.053 m); CMPCC keeps its undisturbed clearance (measured 0.035 m: the 0.05 m tube
+  // margin less 9 mm of tube slack). Bounds: half the measured margins.
   EXPECT_GE(baseline.corridor_exits, 1);
+  CMPCC_EXPECT_MEASURED_LT("room baseline min clearance (m)", baseline.min_clearance_m, -0.026);
   EXPECT_TRUE(cmpcc.completed);
   EXPECT_EQ(cmpcc.corridor_exits, 0);
-  CMPCC_EXPECT_MEASURED_GT("room cmpcc min clearance (m)", cmpcc.min_clearance_m, 0.0);
+  CMPCC_EXPECT_MEASURED_GT("room cmpcc min clearance (m)", cmpcc.min_clearance_m, 0.017);
+  // The tube decides: without it CMPCC leaves too (measured: 3 exits, -0.039 m).
+  const sim::FlightMetrics no_tube = fly(sim::ControllerKind::cmpcc, [](sim::FlightSettings& s) {
+    s.cmpcc.mpc.tube_constraints = false;
+  });
+  EXPECT_GE(no_tube.corridor_exits, 1);
+  // Not balanced on an edge of the tuning: CMPCC stays inside with the clock term off or four
+  // times stronger, a smaller tube margin and light gusts (measured minima 0.002, 0.030, 0.019,
+  // 0.022 m).
+  const std::vector<std::pair<std::string, std::function<void(sim::FlightSettings&)>>> variants{
+      {"clock weight 0", [](sim::FlightSettings& s) { s.cmpcc.mpc.clock_weight = 0.0; }},
+      {"clock weight 2", [](sim::FlightSettings& s) { s.cmpcc.mpc.clock_weight = 2.0; }},
+      {"tube margin 0.03", [](sim::FlightSettings& s) { s.cmpcc.mpc.tube_margin = 0.03; }},
+      {"gusts 0.5 m/s",
+       [](sim::FlightSettings& s) {
+         s.simulator.disturbances.gusts.push_back({0.5, 0.5});
+         s.simulator.disturbances.seed = 3;
+       }},
+  };
+  for (const auto& [label, change] : variants) {
+    const sim::FlightMetrics variant = fly(sim::ControllerKind::cmpcc, change);
+    EXPECT_EQ(variant.corridor_exits, 0) << label;
+    EXPECT_TRUE(variant.completed) << label;
+  }
 }
 
 }  // namespace

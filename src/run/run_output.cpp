@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -367,6 +368,17 @@ std::string writeRunDirectory(const std::string& directory, const scenario::Scen
   return report::writeReport(root.string());
 }
 
+std::string timeProfileCsv(const planning::TimeProfile& profile) {
+  std::ostringstream out;
+  out << std::setprecision(17);
+  out << "time_s,parameter_s,rate,d2s_dt2\n";
+  for (std::size_t k = 0; k < profile.time.size(); ++k) {
+    out << profile.time[k] << ',' << profile.parameter[k] << ',' << profile.rate[k] << ','
+        << (k < profile.acceleration.size() ? profile.acceleration[k] : 0.0) << '\n';
+  }
+  return out.str();
+}
+
 nlohmann::json planSummary(const scenario::Scenario& scenario, double planning_time_s) {
   const Trajectory& reference = scenario.reference;
   // Sampled every millisecond, as the planner's own checks are.
@@ -404,6 +416,8 @@ nlohmann::json planSummary(const scenario::Scenario& scenario, double planning_t
     plan["cylinders"] = scenario.world->cylinders.size();
     plan["points"] = scenario.world->points.size();
   }
+  plan["time_profile"] = scenario.time_profile.has_value();
+  if (scenario.path_reference) plan["path_duration_s"] = scenario.path_reference->duration();
   plan["planning_time_s"] = planning_time_s;
   return plan;
 }
@@ -419,6 +433,12 @@ std::string writePlanDirectory(const std::string& directory, const scenario::Sce
   std::ostringstream reference;
   io::saveTrajectoryYaml(reference, scenario.reference);
   writeAtomically(root / "reference.yaml", reference.str());
+  if (scenario.path_reference && scenario.time_profile) {
+    std::ostringstream path;
+    io::saveTrajectoryYaml(path, *scenario.path_reference);
+    writeAtomically(root / "path_reference.yaml", path.str());
+    writeAtomically(root / "time_profile.csv", timeProfileCsv(*scenario.time_profile));
+  }
   nlohmann::json data = reportData(scenario, RunResult{});
   data["plan"] = plan;
   writeAtomically(root / "plan.json", plan.dump(2) + "\n");

@@ -77,8 +77,7 @@ Scenario plannedScenario(const std::string& name, const std::string& description
                          const planning::PlannerSettings& settings,
                          std::optional<planning::PlannedTrack> track = std::nullopt) {
   if (!track) track = planning::planTrack(world, path, settings);
-  Scenario scenario{name, description, std::move(track->reference), std::move(track->corridor),
-                    {},   1.0};
+  Scenario scenario = plannedTrackScenario(name, description, std::move(*track));
   scenario.jerk_limit = kBuiltinJerkLimit;
   scenario.world = world;
   scenario.path = path;

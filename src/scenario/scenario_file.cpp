@@ -355,13 +355,20 @@ Scenario loadScenario(const std::string& path) {
   if (world) {
     // Planned last, once everything else has been read: a bad field is reported before a
     // planning run, and the planner's message says what failed.
+    std::optional<planning::PlannedTrack> track;
     try {
-      planning::PlannedTrack track = planning::planTrack(*world, *taught, *planner);
-      reference = std::move(track.reference);
-      corridor = std::move(track.corridor);
+      track = planning::planTrack(*world, *taught, *planner);
     } catch (const std::exception& error) {
       throw LoadError(path, "world + path", std::string("planning failed: ") + error.what());
     }
+    Scenario scenario = plannedTrackScenario(name, description, std::move(*track));
+    scenario.disturbances = disturbances;
+    scenario.laps = laps;
+    scenario.jerk_limit = jerk_limit;
+    scenario.world = std::move(world);
+    scenario.path = std::move(taught);
+    scenario.planner = planner;
+    return scenario;
   }
   Scenario scenario{name,         description, std::move(*reference), std::move(corridor),
                     disturbances, laps};

@@ -5,6 +5,7 @@
 
 #include "support/build_kind.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -91,6 +92,9 @@ TEST(PlanCommand, WritesCorridorReferencePlanAndReport) {
                            "report_data.json", "report.html"}) {
     EXPECT_TRUE(std::filesystem::exists(out / name)) << name;
   }
+  // No time profile: only the planner's reference.
+  EXPECT_FALSE(std::filesystem::exists(out / "time_profile.csv"));
+  EXPECT_FALSE(std::filesystem::exists(out / "path_reference.yaml"));
   // The written files are the planned track: the same as planning the scenario here.
   const cmpcc::scenario::Scenario planned =
       cmpcc::scenario::loadScenario(std::string(CMPCC_SOURCE_DIR) + "/examples/hall_scenario.yaml");
@@ -118,6 +122,46 @@ TEST(PlanCommand, WritesCorridorReferencePlanAndReport) {
   // `cmpcc report` re-creates the plan's report.
   const CommandRun report = runCmpcc("report " + quote(out), dir);
   EXPECT_EQ(report.exit_code, 0) << report.err;
+}
+
+TEST(PlanCommand, WithATimeProfileWritesThePathTheProfileAndTheRetimedReference) {
+  const auto dir = scratch();
+  std::string text = cmpcc::scenario::randomScenarioYaml(4, cmpcc::planning::WorldKind::window);
+  const std::size_t at = text.find("time_profile: false");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, std::string("time_profile: false").size(), "time_profile: true");
+  writeText(dir / "s.yaml", text);
+  const auto out = dir / "plan";
+  const CommandRun run =
+      runCmpcc("plan --scenario " + quote(dir / "s.yaml") + " --out " + quote(out), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const cmpcc::scenario::Scenario planned =
+      cmpcc::scenario::loadScenario((dir / "s.yaml").string());
+  ASSERT_TRUE(planned.time_profile && planned.path_reference);
+  // reference.yaml is what `fly` flies: the path re-timed by the profile.
+  const cmpcc::Trajectory reference = cmpcc::io::loadTrajectory((out / "reference.yaml").string());
+  EXPECT_EQ(reference.duration(), planned.reference.duration());
+  EXPECT_NEAR(reference.duration(), planned.time_profile->duration(), 1e-9);
+  const cmpcc::Trajectory path = cmpcc::io::loadTrajectory((out / "path_reference.yaml").string());
+  EXPECT_EQ(path.duration(), planned.path_reference->duration());
+  EXPECT_NE(path.duration(), reference.duration());
+  // time_profile.csv: a header and one row per node, in the profile's numbers to 17 digits.
+  std::ifstream csv(out / "time_profile.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "time_s,parameter_s,rate,d2s_dt2");
+  std::size_t rows = 0;
+  double last_time = 0.0, last_parameter = 0.0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    std::sscanf(line.c_str(), "%lf,%lf", &last_time, &last_parameter);
+  }
+  EXPECT_EQ(rows, planned.time_profile->time.size());
+  EXPECT_EQ(last_time, planned.time_profile->time.back());
+  EXPECT_EQ(last_parameter, planned.time_profile->parameter.back());
+  const nlohmann::json plan = nlohmann::json::parse(readFile(out / "plan.json"));
+  EXPECT_TRUE(plan["time_profile"].get<bool>());
+  EXPECT_EQ(plan["path_duration_s"].get<double>(), path.duration());
 }
 
 TEST(PlanCommand, BadInputExits2AndWritesNothing) {

@@ -159,6 +159,18 @@ TEST(WorldScenario, PolyhedronCorridorsAndTheTimeProfilePlan) {
   EXPECT_EQ(scenario.planner->corridor_kind, planning::CorridorKind::polyhedron);
   EXPECT_TRUE(scenario.planner->separate_time_profile);
   EXPECT_TRUE(validateCorridor(scenario.corridor, scenario.reference).covered());
+  // The scenario flies the path re-timed by the profile (planning::retimedReference), rest to
+  // rest on the same path, and keeps both parts.
+  ASSERT_TRUE(scenario.time_profile && scenario.path_reference);
+  EXPECT_NEAR(scenario.reference.duration(), scenario.time_profile->duration(), 1e-9);
+  EXPECT_NE(scenario.reference.duration(), scenario.path_reference->duration());
+  EXPECT_LT((scenario.reference.position(scenario.reference.endTime()) -
+             scenario.path_reference->position(scenario.path_reference->endTime()))
+                .norm(),
+            1e-12);
+  EXPECT_LT(scenario.reference.velocity(scenario.reference.endTime()).norm(), 1e-9);
+  const Scenario plain = loadScenario(writeFile("plain.yaml", kHeader + kWorld + kPath));
+  EXPECT_FALSE(plain.time_profile || plain.path_reference);
 }
 
 TEST(WorldScenario, TheWriterRoundTripsARandomWorld) {

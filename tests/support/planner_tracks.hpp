@@ -15,8 +15,8 @@
 
 #include "cmpcc/planning/global_planner.hpp"
 #include "cmpcc/planning/random_world.hpp"
+#include "cmpcc/planning/retimed_reference.hpp"
 #include "cmpcc/planning/time_profile.hpp"
-#include "cmpcc/trajectory/interpolation.hpp"
 
 namespace cmpcc::test {
 
@@ -51,29 +51,15 @@ inline const PlannerTrack& plannerTrack(std::size_t index) {
 }
 
 /// The track's path re-timed by a separate time profile (planning::optimizeTimeProfile: piecewise-
-/// constant d2s/dt2, per-axis limits), as the authors' planner hands over: p(t) = r(s(t)) sampled
-/// every `step` s with its exact velocity and acceleration and fitted by quintic Hermite pieces,
-/// so the acceleration jumps of the profile become jerk impulses within one piece. Open tracks.
+/// constant d2s/dt2, per-axis limits), as the authors' planner hands over
+/// (planning::retimedReference).
 inline Trajectory retimedReference(const PlannerTrack& track, double max_speed_per_axis,
-                                   double max_acceleration_per_axis, double step = 0.01) {
+                                   double max_acceleration_per_axis) {
   planning::TimeProfileSettings settings;
   settings.max_speed = max_speed_per_axis;
   settings.max_acceleration = max_acceleration_per_axis;
-  const planning::TimeProfile profile = planning::optimizeTimeProfile(track.reference, settings);
-  TrajectorySamples samples;
-  const int count = static_cast<int>(std::ceil(profile.duration() / step));
-  for (int i = 0; i <= count; ++i) {
-    const double t = std::min(profile.time.front() + i * step, profile.time.back());
-    double s = 0.0, rate = 0.0, acceleration = 0.0;
-    profile.evaluate(t, s, rate, acceleration);
-    const TrajectorySample r = track.reference.evaluate(s);
-    samples.times.push_back(t);
-    samples.positions.push_back(r.position);
-    samples.velocities.push_back(r.velocity * rate);
-    samples.accelerations.push_back(r.acceleration * rate * rate + r.velocity * acceleration);
-    if (t >= profile.time.back()) break;
-  }
-  return fitSamples(samples, TrajectoryTopology::open);
+  return planning::retimedReference(track.reference,
+                                    planning::optimizeTimeProfile(track.reference, settings));
 }
 
 }  // namespace cmpcc::test

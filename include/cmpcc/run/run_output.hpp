@@ -53,13 +53,22 @@ std::string writeRunDirectory(const std::string& directory, const scenario::Scen
 /// What `cmpcc plan` reports about a planned scenario (plan.json; report_data.json's `plan`):
 /// polyhedra, waypoints, reference duration (s) and length (m), its peak speed (m/s) and
 /// acceleration (m/s^2) sampled every 1 ms, the planner's limits, the world's obstacle counts,
-/// and `planning_time_s` (wall clock, as measured by the caller).
+/// `time_profile` (whether the reference is the path re-timed by a separate time profile) and
+/// then `path_duration_s` (the path's own duration), and `planning_time_s` (wall clock, as
+/// measured by the caller).
 nlohmann::json planSummary(const scenario::Scenario& scenario, double planning_time_s);
 
+/// time_profile.csv: one row per node k of the profile: time t_k (s), path parameter s_k (s of
+/// the path's own time), ds/dt at the node, and the d2s/dt2 (1/s) held from t_k to t_k+1 (0 on
+/// the last node, which no cell follows).
+std::string timeProfileCsv(const planning::TimeProfile& profile);
+
 /// `cmpcc plan`'s files in `directory` (created if missing): corridor.yaml (cmpcc-corridor),
-/// reference.yaml (cmpcc-trajectory), plan.json (`plan`), summary.json (`{}`: no flights),
-/// report_data.json (no controllers; the world, the taught path and `plan`) and report.html.
-/// Each file is written to a temporary name and renamed. Returns the report's path.
+/// reference.yaml (cmpcc-trajectory; what `fly` flies), with a time profile also
+/// path_reference.yaml (the planner's C2 path in its own time) and time_profile.csv, plan.json
+/// (`plan`), summary.json (`{}`: no flights), report_data.json (no controllers; the world, the
+/// taught path and `plan`) and report.html. Each file is written to a temporary name and renamed.
+/// Returns the report's path.
 std::string writePlanDirectory(const std::string& directory, const scenario::Scenario& scenario,
                                const nlohmann::json& plan);
 

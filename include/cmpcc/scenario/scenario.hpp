@@ -33,6 +33,18 @@ struct Scenario {
   std::optional<planning::World> world = std::nullopt;
   std::optional<planning::TaughtPath> path = std::nullopt;
   std::optional<planning::PlannerSettings> planner = std::nullopt;
+  /// Set when the planner also made a separate time profile (PlannerSettings::
+  /// separate_time_profile): `reference` is then the path re-timed by it
+  /// (planning::retimedReference), as a planner handing over a path and a time profile gives it,
+  /// and these are the two parts: the planner's C2 path in its own time and the profile.
+  std::optional<Trajectory> path_reference = std::nullopt;
+  std::optional<planning::TimeProfile> time_profile = std::nullopt;
 };
+
+/// An undisturbed one-lap scenario flying `track`: its corridor, and the path re-timed by its
+/// time profile when it has one (both parts kept in path_reference and time_profile), its
+/// reference otherwise. The caller adds the world, the path and the planner settings.
+Scenario plannedTrackScenario(std::string name, std::string description,
+                              planning::PlannedTrack track);
 
 }  // namespace cmpcc::scenario

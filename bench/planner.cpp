@@ -137,7 +137,8 @@ void planRandom(benchmark::State& state, WorldKind kind) {
 void BM_PlanTrackRoom(benchmark::State& state) { planRandom(state, WorldKind::room); }
 void BM_PlanTrackForest(benchmark::State& state) { planRandom(state, WorldKind::forest); }
 void BM_PlanTrackLap(benchmark::State& state) { planRandom(state, WorldKind::lap); }
-BENCHMARK(BM_PlanTrackRoom)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+// Seed 6 is the default scenario `room` (src/scenario/builtin_scenarios.cpp, kRoomSeed).
+BENCHMARK(BM_PlanTrackRoom)->Arg(6)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlanTrackForest)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlanTrackLap)->Arg(1)->Unit(benchmark::kMillisecond);
 

@@ -12,6 +12,9 @@ endif()
 option(CMPCC_BUILD_TESTS "Build the tests" ON)
 option(CMPCC_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(CMPCC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Eigen and the standard library parsed once per library (and GoogleTest once for all tests)
+# instead of once per file: about a quarter of each file's compile time.
+option(CMPCC_PRECOMPILED_HEADERS "Precompile the third-party headers" ON)
 
 add_compile_options(-Wall -Wextra)
 if(CMPCC_SANITIZE)
@@ -42,6 +45,12 @@ target_include_directories(cmpcc_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(cmpcc_core PUBLIC Eigen3::Eigen)
+# PRIVATE: the precompiled header is a build detail, never part of what the package exports.
+set(CMPCC_LIBRARY_PCH_HEADERS <Eigen/Core> <Eigen/Dense> <Eigen/Geometry> <algorithm> <cmath>
+  <limits> <memory> <optional> <sstream> <stdexcept> <string> <vector>)
+if(CMPCC_PRECOMPILED_HEADERS)
+  target_precompile_headers(cmpcc_core PRIVATE ${CMPCC_LIBRARY_PCH_HEADERS})
+endif()
 
 # A layer library from the sources under src/<folder>; an interface library while it has none.
 function(cmpcc_add_layer target folder)
@@ -49,6 +58,9 @@ function(cmpcc_add_layer target folder)
   if(sources)
     add_library(${target} ${sources})
     target_link_libraries(${target} PUBLIC cmpcc_core ${ARGN})
+    if(CMPCC_PRECOMPILED_HEADERS)
+      target_precompile_headers(${target} REUSE_FROM cmpcc_core)
+    endif()
   else()
     add_library(${target} INTERFACE)
     target_link_libraries(${target} INTERFACE cmpcc_core)

@@ -86,15 +86,52 @@ set_target_properties(cmpcc_cli PROPERTIES OUTPUT_NAME cmpcc RUNTIME_OUTPUT_DIRE
 target_link_libraries(cmpcc_cli PRIVATE cmpcc_core cmpcc_io cmpcc_sim cmpcc_scenario cmpcc_report cmpcc_run CLI11::CLI11
   nlohmann_json::nlohmann_json)
 
-# Installed CMake package: find_package(cmpcc) gives cmpcc::cmpcc (core) and cmpcc::io (loaders).
+# Which layer (target) each folder of include/cmpcc and src belongs to, and which layers each
+# target links: written for the layering test (cmake/check_layers.cmake), which fails when a
+# file includes a header of a layer its target does not link.
+set(CMPCC_LAYER_FOLDERS trajectory=cmpcc_core geometry=cmpcc_core qp=cmpcc_core mpc=cmpcc_core
+  planning=cmpcc_core core=cmpcc_core io=cmpcc_io sim=cmpcc_sim scenario=cmpcc_scenario
+  report=cmpcc_report run=cmpcc_run cli=cmpcc_cli)
+set(CMPCC_LAYER_TARGETS cmpcc_core cmpcc_io cmpcc_sim cmpcc_scenario cmpcc_report cmpcc_run cmpcc_cli)
+function(cmpcc_layer_links target out)
+  set(found "")
+  get_target_property(direct ${target} LINK_LIBRARIES)
+  get_target_property(interface ${target} INTERFACE_LINK_LIBRARIES)
+  foreach(library ${direct} ${interface})
+    if(library IN_LIST CMPCC_LAYER_TARGETS AND NOT library STREQUAL target)
+      cmpcc_layer_links(${library} indirect)
+      list(APPEND found ${library} ${indirect})
+    endif()
+  endforeach()
+  list(REMOVE_DUPLICATES found)
+  set(${out} "${found}" PARENT_SCOPE)
+endfunction()
+set(CMPCC_LAYER_TABLE "")
+foreach(entry ${CMPCC_LAYER_FOLDERS})
+  string(REPLACE "=" ";" pair ${entry})
+  list(GET pair 0 folder)
+  list(GET pair 1 target)
+  string(APPEND CMPCC_LAYER_TABLE "set(CMPCC_OWNER_${folder} ${target})\n")
+endforeach()
+foreach(target ${CMPCC_LAYER_TARGETS})
+  cmpcc_layer_links(${target} links)
+  string(APPEND CMPCC_LAYER_TABLE "set(CMPCC_LINKS_${target} \"${links}\")\n")
+endforeach()
+file(WRITE ${PROJECT_BINARY_DIR}/cmpcc_layers.cmake "${CMPCC_LAYER_TABLE}")
+
+# Installed CMake package: find_package(cmpcc) gives cmpcc::cmpcc (core), cmpcc::io (file
+# formats) and cmpcc::sim (the simulator, for users who fly in their own loop), with exactly
+# their headers; scenario, report and run are the command line's layers and stay inside.
 include(CMakePackageConfigHelpers)
-install(TARGETS cmpcc_core cmpcc_io EXPORT cmpccTargets
+add_library(cmpcc::sim ALIAS cmpcc_sim)
+set_target_properties(cmpcc_sim PROPERTIES EXPORT_NAME sim)
+install(TARGETS cmpcc_core cmpcc_io cmpcc_sim EXPORT cmpccTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS cmpcc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/cmpcc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-  PATTERN "sim" EXCLUDE PATTERN "report" EXCLUDE)
+  PATTERN "scenario" EXCLUDE PATTERN "report" EXCLUDE PATTERN "run" EXCLUDE)
 install(EXPORT cmpccTargets NAMESPACE cmpcc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cmpcc)
 configure_package_config_file(cmake/cmpccConfig.cmake.in
   ${PROJECT_BINARY_DIR}/cmpccConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cmpcc)

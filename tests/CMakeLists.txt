@@ -38,6 +38,12 @@ foreach(layer ${CMPCC_TEST_LAYERS})
   endforeach()
 endforeach()
 
+# Every file includes only its own layer's headers and those of the layers its target links.
+add_test(NAME layering_includes
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DLAYER_TABLE=${PROJECT_BINARY_DIR}/cmpcc_layers.cmake -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(layering_includes PROPERTIES LABELS layering)
+
 # The installed package works for a downstream project: install into a scratch prefix, then
 # configure and build tests/install/downstream against it with find_package(cmpcc).
 if(NOT CMPCC_SANITIZE)

@@ -10,6 +10,7 @@
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
 #include "support/measured.hpp"
+#include "trajectory/test_curves.hpp"
 
 namespace cmpcc::sim {
 namespace {
@@ -51,6 +52,29 @@ TEST(FlightRun, UndisturbedBaselineTracksTheLapOnItsClock) {
   CMPCC_EXPECT_MEASURED_LT("tracking rms tracking error (m)", metrics.rms_tracking_error_m, 2.5e-3);
   CMPCC_EXPECT_MEASURED_LT("tracking max tracking error (m)", metrics.max_tracking_error_m, 4.5e-3);
   EXPECT_EQ(metrics.planner_steps, 0);
+}
+
+// From rest on a sampled path that first backs up by 6 mm: the start is a false minimum of the
+// distance right behind the moving vehicle, and before the projection crossed such ridges
+// forward (ProjectionSettings::ridge_tolerance) the re-timing stayed at t = 0 for the whole flight.
+TEST(FlightRun, FromRestOnAPathThatFirstBacksUpCmpccStillSetsOff) {
+  const Trajectory path = test::backingStartTrajectory();
+  Polyhedron::Normals normals(6, 3);
+  normals << 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1;
+  Eigen::VectorXd offsets(6);
+  offsets << 5.0, 1.0, 1.0, 1.0, 2.0, 0.0;
+  const Corridor box({Polyhedron(normals, offsets)});
+  FlightSettings settings;
+  settings.flying_start = false;
+  const FlightLog log = runFlight(path, box, settings);
+  EXPECT_TRUE(log.completed);
+  // Measured 3.80 s for the 4 s track (done within 0.25 m of the end); a stuck start times out
+  // after 2 x 4 + 5 s.
+  CMPCC_EXPECT_MEASURED_LT("backing start flight time (s)", log.flight_time, 4.5);
+  settings.cmpcc.projection.ridge_tolerance = 0.0;
+  const FlightLog stuck = runFlight(path, box, settings);
+  EXPECT_FALSE(stuck.reached_end);
+  EXPECT_LT(stuck.ticks.back().position.x(), 0.2);
 }
 
 TEST(FlightRun, ExitsAreCountedAndTimedOutside) {

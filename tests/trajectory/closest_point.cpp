@@ -64,6 +64,8 @@ TEST(ProjectionSettings, DefaultsAreValidAndEachFieldIsChecked) {
   expectInvalid([](ProjectionSettings& s) { s.window_half_width = NAN; });
   expectInvalid([](ProjectionSettings& s) { s.window_samples = 2; });
   expectInvalid([](ProjectionSettings& s) { s.time_tolerance = -1e-9; });
+  expectInvalid([](ProjectionSettings& s) { s.ridge_tolerance = -0.01; });
+  expectInvalid([](ProjectionSettings& s) { s.ridge_tolerance = INFINITY; });
   expectInvalid([](ProjectionSettings& s) { s.max_refinement_iterations = 0; });
   expectInvalid([](ProjectionSettings& s) { s.lost_distance = 0.0; });
   expectInvalid([](ProjectionSettings& s) { s.global_acceptance_ratio = 1.5; });
@@ -76,6 +78,34 @@ TEST(ProjectionSettings, DefaultsAreValidAndEachFieldIsChecked) {
 
 // Off-track positions on the normal plane at t: t is a critical point of the distance and, for
 // offsets below the radius of curvature (> 2.5 m on this lap), its local minimum.
+// A vehicle that has moved a few centimetres off the start of such a path is ahead of the start,
+// yet the start is a local minimum of the distance (the path first moves away from it): the
+// forward ridge crossing finds its foot; without it the projection stays at t = 0, and so does
+// the controller's progress (found flying from rest on this path).
+TEST(ClosestPoint, AFalseMinimumBehindTheVehicleIsCrossedForward) {
+  const Trajectory path = test::backingStartTrajectory();
+  ASSERT_LT(path.velocity(0.0).x(), -0.05);
+  ASSERT_LT(path.position(0.12).x(), -0.004);
+  ProjectionSettings off;
+  off.ridge_tolerance = 0.0;
+  const ClosestPointProjector without(path, off);
+  const ClosestPointProjector with(path);
+  // Feet within the window (t <= 0.5 s: x <= 0.064 m).
+  for (const double x : {0.01, 0.03, 0.055}) {
+    const Eigen::Vector3d position(x, 0.0, 1.0);
+    const BruteForce truth = bruteForce(path, position, 1e-5);
+    const Projection found = with.project(position, 0.0);
+    // On the path (distance 0): Newton to 1e-9 s; the brute force's step bounds its t.
+    EXPECT_NEAR(found.t, truth.t, 2e-5) << x;
+    EXPECT_LT(found.distance, 1e-6) << x;
+    EXPECT_EQ(without.project(position, 0.0).t, 0.0) << x;
+  }
+  // A ridge higher than the tolerance is not crossed: 3 cm behind the start the backing-up
+  // stretch is the nearest, and a point 5 cm to the side of t = 0 keeps t = 0 as before.
+  const Projection side = with.project(Eigen::Vector3d(0.0, 0.05, 1.0), 0.0);
+  EXPECT_NEAR(side.t, 0.0, 1e-9);
+}
+
 TEST(ClosestPoint, PointsOffTheLapProjectToTheirFoot) {
   const Trajectory lap = test::figureEightTrajectory();
   const ClosestPointProjector projector(lap);

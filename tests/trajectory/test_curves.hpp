@@ -61,6 +61,20 @@ inline Trajectory figureEightTrajectory(int pieces = 80) {
 /// Two parallel legs 0.3 m apart joined by a half-circle U-turn (radius 0.15 m), at 1 m/s:
 /// leg A from (0, 0, 1) to (2, 0, 1) for t in [0, 2], the U-turn around (2, 0.15, 1) for
 /// t in [2, 2 + 0.15 pi], leg B back to (0, 0.3, 1). Open.
+/// 4 m along x in 4 s, rest to rest, as a cubic spline through 9 samples of the minimum-jerk
+/// motion (a user's sampled trajectory): the not-a-knot spline starts at -0.096 m/s, so the path
+/// first backs up by 6 mm (to x = -0.006 m at t = 0.12 s) and is back at x = 0 at t = 0.25 s.
+inline Trajectory backingStartTrajectory() {
+  TrajectorySamples samples;
+  for (int i = 0; i <= 8; ++i) {
+    const double t = 0.5 * i;
+    const double s = t / 4.0;
+    samples.times.push_back(t);
+    samples.positions.emplace_back(4.0 * s * s * s * (10.0 - 15.0 * s + 6.0 * s * s), 0.0, 1.0);
+  }
+  return fitSamples(samples, TrajectoryTopology::open);
+}
+
 struct Hairpin {
   static constexpr double kPi = 3.14159265358979323846;
   static constexpr double kLeg = 2.0;

@@ -23,6 +23,13 @@ struct ProjectionSettings {
   /// than any turn of a flyable reference, so every local minimum of the distance has a sample
   /// in its basin.
   int window_samples = 41;
+  /// Forward ridge crossing (m, >= 0; 0 disables): after the descent, the walk goes on towards
+  /// larger t over a rise of the distance of at most this much when the distance then drops
+  /// below the minimum found. A reference that starts by moving a few millimetres backwards
+  /// (a spline through rest-to-rest samples often does) has a false minimum at its start right
+  /// behind a vehicle that has begun to move, and progress would stop there for good. 0.02 m is
+  /// far below the ridge between two branches of a track that a corridor separates.
+  double ridge_tolerance = 0.02;
   /// Refinement stops when a Newton or bisection step moves t by less than this (s).
   double time_tolerance = 1e-9;
   /// Cap on refinement iterations (each is one trajectory evaluation).
@@ -62,10 +69,11 @@ struct Projection {
 ///
 /// project(): samples the window [t_prev - w, t_prev + w] (clamped to an open trajectory, wrapped
 /// across the seam of a closed one) by descending from the sample nearest t_prev to the local
-/// minimum of the distance whose basin holds t_prev, then refines it by safeguarded Newton on
-/// d/dt |p(t) - x|^2 = 0. Following the basin of t_prev, rather than taking the smallest distance
-/// in the window, is what keeps the projection on the current branch where another branch passes
-/// closer than the window's half-width (hairpins, self-crossings).
+/// minimum of the distance whose basin holds t_prev (crossing forward over ridges lower than
+/// ridge_tolerance), then refines it by safeguarded Newton on d/dt |p(t) - x|^2 = 0. Following
+/// the basin of t_prev, rather than taking the smallest distance in the window, is what keeps the
+/// projection on the current branch where another branch passes closer than the window's
+/// half-width (hairpins, self-crossings).
 class ClosestPointProjector {
  public:
   /// Throws std::invalid_argument when settings.validate() does.

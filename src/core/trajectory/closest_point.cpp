@@ -26,6 +26,8 @@ void ProjectionSettings::validate() const {
   require(std::isfinite(window_half_width) && window_half_width > 0.0, "window_half_width",
           "positive and finite", window_half_width);
   require(window_samples >= 3, "window_samples", ">= 3", window_samples);
+  require(std::isfinite(ridge_tolerance) && ridge_tolerance >= 0.0, "ridge_tolerance",
+          "finite and >= 0", ridge_tolerance);
   require(std::isfinite(time_tolerance) && time_tolerance > 0.0, "time_tolerance",
           "positive and finite", time_tolerance);
   require(max_refinement_iterations >= 1, "max_refinement_iterations", ">= 1",
@@ -165,6 +167,21 @@ Projection ClosestPointProjector::projectWindow(const Eigen::Vector3d& position,
       if (!(ahead < f)) break;
       f = ahead;
       index += direction;
+    }
+  }
+  if (settings_.ridge_tolerance > 0.0) {
+    // On towards larger t while the distance stays within ridge_tolerance of the minimum so
+    // far; a lower sample becomes the minimum.
+    double minimum_distance = std::sqrt(f);
+    for (int ahead = index + 1; ahead <= last; ++ahead) {
+      const double f_ahead = squaredDistance(position, sampleTime(ahead));
+      if (f_ahead < f) {
+        index = ahead;
+        f = f_ahead;
+        minimum_distance = std::sqrt(f);
+      } else if (std::sqrt(f_ahead) > minimum_distance + settings_.ridge_tolerance) {
+        break;
+      }
     }
   }
   const double bracket_lower = sampleTime(std::max(index - 1, 0));

@@ -5,6 +5,19 @@ execute_process(COMMAND ${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${SCRA
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "install failed: ${rc}")
 endif()
+# Every installed header includes only installed headers.
+file(GLOB_RECURSE headers RELATIVE ${SCRATCH_DIR}/prefix/include ${SCRATCH_DIR}/prefix/include/cmpcc/*.hpp)
+foreach(header ${headers})
+  file(STRINGS ${SCRATCH_DIR}/prefix/include/${header} includes REGEX "^#include \"cmpcc/")
+  foreach(line ${includes})
+    string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" included "${line}")
+    if(NOT EXISTS ${SCRATCH_DIR}/prefix/include/${included})
+      message(FATAL_ERROR "installed ${header} includes ${included}, which is not installed")
+    endif()
+  endforeach()
+endforeach()
+list(LENGTH headers installed)
+message(STATUS "${installed} installed headers include only installed headers")
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/install/downstream
   -B ${SCRATCH_DIR}/build -DCMAKE_PREFIX_PATH=${SCRATCH_DIR}/prefix -DCMAKE_BUILD_TYPE=Release
   RESULT_VARIABLE rc)

@@ -30,7 +30,7 @@ find_package(CLI11 REQUIRED)
 
 # Layers, innermost first. Each layer's sources are globbed from its own folder so that adding a
 # file never needs an edit here; a layer may depend only on the layers listed before it.
-#   core   (src/core, include/cmpcc/{common,trajectory,geometry,qp,mpc}): math only, no I/O
+#   core   (src/core, include/cmpcc/{trajectory,geometry,qp,mpc,planning}): math only, no I/O
 #   io     (src/io, include/cmpcc/io): file formats, depends on core
 #   sim    (src/sim, include/cmpcc/sim): quadrotor simulator and flight runs, depends on core
 #   scenario (src/scenario, include/cmpcc/scenario): scenarios, depends on io and sim
@@ -83,6 +83,7 @@ target_include_directories(cmpcc_run PRIVATE ${ALGLIB_INCLUDE_DIRS})
 file(GLOB_RECURSE CMPCC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(cmpcc_cli ${CMPCC_CLI_SOURCES})
 set_target_properties(cmpcc_cli PROPERTIES OUTPUT_NAME cmpcc RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_compile_definitions(cmpcc_cli PRIVATE CMPCC_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cmpcc_cli PRIVATE cmpcc_core cmpcc_io cmpcc_sim cmpcc_scenario cmpcc_report cmpcc_run CLI11::CLI11
   nlohmann_json::nlohmann_json)
 

@@ -18,7 +18,7 @@ foreach(layer ${CMPCC_TEST_LAYERS})
       nlohmann_json::nlohmann_json yaml-cpp ${ALGLIB_LIB} GTest::gtest GTest::gtest_main)
     target_compile_definitions(${target} PRIVATE
       CMPCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CMPCC_BINARY_DIR="${PROJECT_BINARY_DIR}"
-      CMPCC_EXECUTABLE="$<TARGET_FILE:cmpcc_cli>"
+      CMPCC_EXECUTABLE="$<TARGET_FILE:cmpcc_cli>" CMPCC_PROJECT_VERSION="${PROJECT_VERSION}"
       CMPCC_REPORT_BUNDLE_EXPECTED=${CMPCC_REPORT_BUNDLE_EXPECTED})
     if(CMPCC_SANITIZE)
       target_compile_definitions(${target} PRIVATE CMPCC_SANITIZED_BUILD=1)

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   cmpcc::cli::addPlanCommand(app, exit_code);
   cmpcc::cli::addScenarioCommand(app, exit_code);
   app.add_subcommand("version", "print the version")->callback([] {
-    std::cout << "cmpcc 0.1.0\n";
+    std::cout << "cmpcc " << CMPCC_VERSION << "\n";
   });
   try {
     app.parse(argc, argv);

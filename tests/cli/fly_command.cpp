@@ -184,6 +184,13 @@ TEST(FlyCommand, ObserverOffIsThePapersControllerAndLosesTheFan) {
   EXPECT_GE(exits(without), 1);
 }
 
+TEST(VersionCommand, PrintsTheProjectVersion) {
+  const auto scratch = scratchDirectory("version");
+  const test::CommandRun run = runCmpcc("version", scratch);
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_EQ(run.out, std::string("cmpcc ") + CMPCC_PROJECT_VERSION + "\n");
+}
+
 TEST(BenchCommand, JsonHasOneRowPerHorizonWithTheDocumentedKeys) {
   const auto scratch = scratchDirectory("bench_json");
   const test::CommandRun run =

@@ -55,12 +55,7 @@ int main() {
   const cmpcc::sim::FlightLog log = cmpcc::sim::runFlight(track, room, settings);
   const bool flown = log.completed && !log.ticks.empty() &&
                      (log.ticks.back().position - Eigen::Vector3d(4.0, 0.0, 1.0)).norm() < 0.3;
-  std::cout << "sim: " << log.ticks.size() << " ticks, completed " << log.completed << ", at "
-            << log.ticks.back().position.transpose() << ", reference time "
-            << log.ticks.back().reference_time << ", min clearance " << [&] {
-                 double m = 1e9;
-                 for (const auto& tick : log.ticks) m = std::min(m, tick.clearance);
-                 return m;
-               }() << "\n";
+  std::cout << "sim: " << log.ticks.size() << " ticks, completed " << log.completed << ", ends at "
+            << log.ticks.back().position.transpose() << "\n";
   return flown ? 0 : 1;
 }

@@ -14,6 +14,7 @@
 #include "cmpcc/io/corridor_file.hpp"
 #include "cmpcc/io/trajectory_yaml.hpp"
 #include "cmpcc/report/report_writer.hpp"
+#include "cmpcc/run/atomic_file.hpp"
 
 namespace cmpcc::run {
 namespace {
@@ -30,18 +31,6 @@ std::string number(double value) {
     if (parsed == value) return shorter;
   }
   return buffer;
-}
-
-void writeAtomically(const std::filesystem::path& path, const std::string& content) {
-  const std::filesystem::path temporary = path.string() + ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary);
-    if (!out) throw std::runtime_error(temporary.string() + ": cannot open for writing");
-    out << content;
-    out.flush();
-    if (!out) throw std::runtime_error(temporary.string() + ": write failed");
-  }
-  std::filesystem::rename(temporary, path);
 }
 
 nlohmann::json percentilesJson(const sim::Percentiles& p) {
@@ -302,9 +291,11 @@ nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& r
     disturbances["gusts"] = {{"intensity_mps", spec.gusts.front().intensity},
                              {"correlation_time_s", spec.gusts.front().correlation_time}};
   }
-  if (spec.mismatch.mass_factor != 1.0 || spec.mismatch.drag_factor != 1.0) {
+  if (spec.mismatch.mass_factor != 1.0 || spec.mismatch.drag_factor != 1.0 ||
+      spec.mismatch.motor_factor != 1.0) {
     disturbances["mismatch"] = {{"mass_factor", spec.mismatch.mass_factor},
-                                {"drag_factor", spec.mismatch.drag_factor}};
+                                {"drag_factor", spec.mismatch.drag_factor},
+                                {"motor_factor", spec.mismatch.motor_factor}};
   }
   data["disturbances"] = disturbances;
 
@@ -354,16 +345,16 @@ std::string writeRunDirectory(const std::string& directory, const scenario::Scen
     const std::string name = sim::toString(flight.log.controller);
     std::ostringstream log;
     writeFlightLog(log, flight.log);
-    writeAtomically(root / ("log_" + name + ".csv"), log.str());
+    writeFileAtomically(root / ("log_" + name + ".csv"), log.str());
     if (!flight.log.timings.empty()) {
       std::ostringstream timing;
       writeTimingLog(timing, flight.log);
-      writeAtomically(root / ("timing_" + name + ".csv"), timing.str());
+      writeFileAtomically(root / ("timing_" + name + ".csv"), timing.str());
     }
     summary[name] = metricsToJson(flight.metrics);
   }
-  writeAtomically(root / "summary.json", summary.dump(2) + "\n");
-  writeAtomically(root / "report_data.json", reportData(scenario, result).dump() + "\n");
+  writeFileAtomically(root / "summary.json", summary.dump(2) + "\n");
+  writeFileAtomically(root / "report_data.json", reportData(scenario, result).dump() + "\n");
   return report::writeReport(root.string());
 }
 
@@ -415,15 +406,15 @@ std::string writePlanDirectory(const std::string& directory, const scenario::Sce
   std::ostringstream corridor;
   io::writeCorridor(corridor, scenario.corridor,
                     "planned for scenario " + scenario.name + " by cmpcc plan");
-  writeAtomically(root / "corridor.yaml", corridor.str());
+  writeFileAtomically(root / "corridor.yaml", corridor.str());
   std::ostringstream reference;
   io::saveTrajectoryYaml(reference, scenario.reference);
-  writeAtomically(root / "reference.yaml", reference.str());
+  writeFileAtomically(root / "reference.yaml", reference.str());
   nlohmann::json data = reportData(scenario, RunResult{});
   data["plan"] = plan;
-  writeAtomically(root / "plan.json", plan.dump(2) + "\n");
-  writeAtomically(root / "summary.json", "{}\n");
-  writeAtomically(root / "report_data.json", data.dump() + "\n");
+  writeFileAtomically(root / "plan.json", plan.dump(2) + "\n");
+  writeFileAtomically(root / "summary.json", "{}\n");
+  writeFileAtomically(root / "report_data.json", data.dump() + "\n");
   return report::writeReport(root.string());
 }
 

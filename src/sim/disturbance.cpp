@@ -94,6 +94,9 @@ void DisturbanceSpec::validate() const {
   if (!std::isfinite(mismatch.drag_factor) || mismatch.drag_factor < 0.0) {
     fail("mismatch.drag_factor", "must be finite and >= 0", mismatch.drag_factor);
   }
+  if (!std::isfinite(mismatch.motor_factor) || mismatch.motor_factor <= 0.0) {
+    fail("mismatch.motor_factor", "must be finite and > 0", mismatch.motor_factor);
+  }
 }
 
 QuadrotorParams applyMismatch(const QuadrotorParams& nominal, const ModelMismatch& mismatch) {
@@ -103,6 +106,7 @@ QuadrotorParams applyMismatch(const QuadrotorParams& nominal, const ModelMismatc
   QuadrotorParams truth = nominal;
   truth.mass *= mismatch.mass_factor;
   truth.drag_coefficient *= mismatch.drag_factor;
+  truth.thrust_coefficient *= mismatch.motor_factor;
   return truth;
 }
 

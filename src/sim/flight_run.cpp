@@ -66,6 +66,10 @@ void FlightSettings::validate() const {
   require(std::isfinite(duration) && duration >= 0.0, "duration", duration, ">= 0");
   require(std::isfinite(timeout_factor) && timeout_factor >= 1.0, "timeout_factor", timeout_factor,
           ">= 1");
+  for (int axis = 0; axis < 3; ++axis) {
+    require(std::isfinite(initial_position_offset[axis]), "initial_position_offset",
+            initial_position_offset[axis], "finite");
+  }
   require(plan_snapshot_every >= 0, "plan_snapshot_every", plan_snapshot_every, ">= 0");
   stepsPer(1.0 / command_rate, simulator.dt, "command_rate");
   stepsPer(cmpcc.mpc.dt, simulator.dt, "cmpcc.mpc.dt");
@@ -97,7 +101,7 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
 
   const TrajectorySample start = reference.evaluate(reference.startTime());
   QuadrotorState initial;
-  initial.position = start.position;
+  initial.position = start.position + settings.initial_position_offset;
   initial.velocity = settings.flying_start ? start.velocity : Eigen::Vector3d::Zero();
   initial.motor_rpm.setConstant(
       applyMismatch(settings.simulator.vehicle, settings.simulator.disturbances.mismatch)

@@ -113,6 +113,16 @@ TEST(Mismatch, ScalesTrueMassAndDrag) {
   EXPECT_THROW(applyMismatch(nominal, {1.0, -0.1}), std::invalid_argument);
 }
 
+TEST(Mismatch, MotorFactorScalesThrustCoefficientOnly) {
+  QuadrotorParams nominal;
+  const QuadrotorParams truth = applyMismatch(nominal, {1.0, 1.0, 0.95});
+  EXPECT_DOUBLE_EQ(truth.thrust_coefficient, 0.95 * nominal.thrust_coefficient);
+  EXPECT_EQ(truth.moment_coefficient, nominal.moment_coefficient);
+  // A weaker motor needs sqrt(1 / 0.95) times the nominal hover speed.
+  EXPECT_NEAR(truth.hoverRpm() / nominal.hoverRpm(), std::sqrt(1.0 / 0.95), 1e-12);
+  EXPECT_THROW(applyMismatch(nominal, {1.0, 1.0, 0.0}), std::invalid_argument);
+}
+
 Region box() {
   Region region;
   region.shape = RegionShape::box;

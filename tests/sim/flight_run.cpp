@@ -172,6 +172,25 @@ TEST(FlightRun, SameSeedSameFlightDifferentSeedDifferentGusts) {
   EXPECT_NE(first.ticks.back().position, other.ticks.back().position);
 }
 
+TEST(FlightRun, InitialPositionOffsetMovesTheStartOnly) {
+  const scenario::Scenario calm = scenario::builtinScenario("figure-eight-calm");
+  FlightSettings settings;
+  settings.controller = ControllerKind::tracking;
+  settings.duration = 0.05;
+  const FlightLog on_track = runFlight(calm.reference, calm.corridor, settings);
+  settings.initial_position_offset = Eigen::Vector3d(0.03, -0.04, 0.05);
+  const FlightLog offset = runFlight(calm.reference, calm.corridor, settings);
+  // The first tick is the initial state; the command (the reference) is the same.
+  EXPECT_LT((offset.ticks.front().position - on_track.ticks.front().position -
+             settings.initial_position_offset)
+                .norm(),
+            1e-12);
+  EXPECT_EQ(offset.ticks.front().velocity, on_track.ticks.front().velocity);
+  EXPECT_EQ(offset.ticks.front().command_position, on_track.ticks.front().command_position);
+  settings.initial_position_offset.x() = std::nan("");
+  EXPECT_THROW(runFlight(calm.reference, calm.corridor, settings), std::invalid_argument);
+}
+
 TEST(FlightRun, PercentilesUseNearestRank) {
   std::vector<double> samples;
   for (int i = 100; i >= 1; --i) samples.push_back(i);

@@ -62,6 +62,9 @@ struct GustDisturbance {
 struct ModelMismatch {
   double mass_factor = 1.0;  ///< true mass = factor * nominal mass (inertia unchanged)
   double drag_factor = 1.0;  ///< true drag coefficient = factor * nominal (may be 0)
+  /// True thrust coefficient kf = factor * nominal (a weaker or stronger motor and propeller, e.g.
+  /// battery sag); the moment coefficient km is left nominal.
+  double motor_factor = 1.0;
 };
 
 /// Everything that disturbs a flight; all parts add up.
@@ -78,7 +81,7 @@ struct DisturbanceSpec {
 };
 
 /// The true vehicle: `nominal` with the mismatch applied. Throws std::invalid_argument when the
-/// factors are not finite, mass_factor <= 0 or drag_factor < 0.
+/// factors are not finite, mass_factor <= 0, drag_factor < 0 or motor_factor <= 0.
 QuadrotorParams applyMismatch(const QuadrotorParams& nominal, const ModelMismatch& mismatch);
 
 /// Evaluates a DisturbanceSpec over a flight. Time-varying parts (impulses, gusts) are held

@@ -48,6 +48,9 @@ struct FlightSettings {
   /// paper's experiments) instead of at rest. A reference that starts at speed cannot be flown
   /// on time from rest with vt <= 1.
   bool flying_start = true;
+  /// Added to the reference's start position to give the vehicle's initial position (m, world):
+  /// a start that is not exactly on the track. The initial velocity is not changed.
+  Eigen::Vector3d initial_position_offset = Eigen::Vector3d::Zero();
   /// Keep one plan (states and tubes) every this many planner steps for the report (0: none).
   int plan_snapshot_every = 10;
 

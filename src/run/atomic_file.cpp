@@ -1,0 +1,26 @@
+#include "cmpcc/run/atomic_file.hpp"
+
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace cmpcc::run {
+
+void writeFileAtomically(const std::filesystem::path& path, const std::string& content) {
+  const std::filesystem::path temporary = path.string() + ".partial";
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    if (!out) throw std::runtime_error(temporary.string() + ": cannot open for writing");
+    out << content;
+    out.flush();
+    if (!out) throw std::runtime_error(temporary.string() + ": write failed");
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) {
+    throw std::runtime_error(path.string() + ": cannot rename from " + temporary.string() + ": " +
+                             error.message());
+  }
+}
+
+}  // namespace cmpcc::run

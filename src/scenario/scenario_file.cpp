@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "cmpcc/io/corridor_file.hpp"
@@ -196,6 +197,8 @@ sim::DisturbanceSpec readDisturbances(const Reader& reader, const YAML::Node& no
         reader.number(mismatch, "mass_factor", "disturbances.mismatch.mass_factor", 1.0);
     spec.mismatch.drag_factor =
         reader.number(mismatch, "drag_factor", "disturbances.mismatch.drag_factor", 1.0);
+    spec.mismatch.motor_factor =
+        reader.number(mismatch, "motor_factor", "disturbances.mismatch.motor_factor", 1.0);
   }
   try {
     spec.validate();
@@ -203,6 +206,78 @@ sim::DisturbanceSpec readDisturbances(const Reader& reader, const YAML::Node& no
     reader.fail("disturbances", error.what());
   }
   return spec;
+}
+
+DirectionDistribution readDirection(const Reader& reader, const YAML::Node& node,
+                                    const std::string& field) {
+  const std::string value = reader.string(node, field);
+  if (value == "horizontal") return DirectionDistribution::horizontal;
+  if (value == "sphere") return DirectionDistribution::sphere;
+  reader.failAt(node, field, "expected horizontal or sphere", value);
+}
+
+// A range is [min, max], one number (fixed) or `off`.
+DrawRange readRange(const Reader& reader, const YAML::Node& node, const std::string& field) {
+  DrawRange range;
+  if (node.IsScalar() && node.Scalar() == "off") {
+    range.enabled = false;
+    return range;
+  }
+  if (node.IsScalar()) {
+    range.min = range.max = reader.number(node, field);
+    return range;
+  }
+  if (!node.IsSequence() || node.size() != 2) {
+    reader.failAt(node, field, "expected [min, max], a number or off", Reader::text(node));
+  }
+  range.min = reader.number(node[0], field + "[0]");
+  range.max = reader.number(node[1], field + "[1]");
+  return range;
+}
+
+MonteCarloSettings readMonteCarlo(const Reader& reader, const YAML::Node& node) {
+  MonteCarloSettings settings;
+  if (!node.IsDefined() || node.IsNull()) return settings;
+  reader.requireMap(node, "montecarlo");
+  const std::vector<std::pair<const char*, DrawRange*>> ranges = {
+      {"hit_impulse", &settings.hit_impulse},       {"hit_time", &settings.hit_time},
+      {"wind_speed", &settings.wind_speed},         {"gust_intensity", &settings.gust_intensity},
+      {"position_noise", &settings.position_noise}, {"velocity_noise", &settings.velocity_noise},
+      {"odometry_delay", &settings.odometry_delay}, {"mass_factor", &settings.mass_factor},
+      {"drag_factor", &settings.drag_factor},       {"motor_factor", &settings.motor_factor},
+      {"start_offset", &settings.start_offset}};
+  std::vector<std::string> allowed = {"hit_duration", "hit_direction", "wind_direction",
+                                      "gust_correlation_time", "scenario_disturbances"};
+  for (const auto& entry : ranges) allowed.emplace_back(entry.first);
+  reader.checkKeys(node, "montecarlo", allowed);
+  for (const auto& [key, range] : ranges) {
+    if (node[key].IsDefined()) {
+      *range = readRange(reader, node[key], std::string("montecarlo.") + key);
+    }
+  }
+  settings.hit_duration =
+      reader.number(node, "hit_duration", "montecarlo.hit_duration", settings.hit_duration);
+  settings.gust_correlation_time =
+      reader.number(node, "gust_correlation_time", "montecarlo.gust_correlation_time",
+                    settings.gust_correlation_time);
+  if (node["hit_direction"].IsDefined()) {
+    settings.hit_direction =
+        readDirection(reader, node["hit_direction"], "montecarlo.hit_direction");
+  }
+  if (node["wind_direction"].IsDefined()) {
+    settings.wind_direction =
+        readDirection(reader, node["wind_direction"], "montecarlo.wind_direction");
+  }
+  if (node["scenario_disturbances"].IsDefined()) {
+    settings.keep_scenario_disturbances =
+        reader.boolean(node["scenario_disturbances"], "montecarlo.scenario_disturbances");
+  }
+  try {
+    settings.validate();
+  } catch (const std::invalid_argument& error) {
+    reader.fail("montecarlo", error.what());
+  }
+  return settings;
 }
 
 planning::TaughtPath readPath(const Reader& reader, const YAML::Node& node) {
@@ -298,7 +373,7 @@ Scenario loadScenario(const std::string& path) {
 
   reader.checkKeys(root, "",
                    {"format", "version", "name", "description", "reference", "corridor", "world",
-                    "path", "planner", "laps", "jerk_limit", "disturbances"});
+                    "path", "planner", "laps", "jerk_limit", "disturbances", "montecarlo"});
 
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   const auto resolve = [&](const std::string& field) {
@@ -345,6 +420,7 @@ Scenario loadScenario(const std::string& path) {
     corridor = io::loadCorridor(resolve("corridor"));
   }
   sim::DisturbanceSpec disturbances = readDisturbances(reader, root["disturbances"]);
+  const MonteCarloSettings montecarlo = readMonteCarlo(reader, root["montecarlo"]);
   const double laps = reader.number(root, "laps", "laps", 1.0);
   if (!(laps > 0.0)) reader.fail("laps", "must be > 0", std::to_string(laps));
   const double jerk_limit = reader.number(root, "jerk_limit", "jerk_limit", 0.0);
@@ -369,6 +445,7 @@ Scenario loadScenario(const std::string& path) {
   scenario.world = std::move(world);
   scenario.path = std::move(taught);
   scenario.planner = planner;
+  scenario.montecarlo = montecarlo;
   return scenario;
 }
 

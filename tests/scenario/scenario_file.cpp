@@ -104,6 +104,41 @@ TEST(ScenarioFile, JerkLimitIsOptionalAndChecked) {
   expectError("jerk_limit: .inf\n", "jerk_limit", ".inf");
 }
 
+TEST(ScenarioFile, MonteCarloRangesAreRangesNumbersOrOff) {
+  const Scenario defaults = loadScenario(writeScenario("defaults.yaml", ""));
+  EXPECT_DOUBLE_EQ(defaults.montecarlo.hit_impulse.max, MonteCarloSettings{}.hit_impulse.max);
+  EXPECT_TRUE(defaults.montecarlo.keep_scenario_disturbances);
+  const Scenario scenario = loadScenario(
+      writeScenario("montecarlo.yaml",
+                    "montecarlo:\n  hit_impulse: [0.5, 2]\n  wind_speed: 3\n  gust_intensity: off\n"
+                    "  hit_direction: sphere\n  hit_duration: 0.05\n  motor_factor: [0.9, 1]\n"
+                    "  scenario_disturbances: false\n"));
+  const MonteCarloSettings& m = scenario.montecarlo;
+  EXPECT_TRUE(m.hit_impulse.enabled);
+  EXPECT_DOUBLE_EQ(m.hit_impulse.min, 0.5);
+  EXPECT_DOUBLE_EQ(m.hit_impulse.max, 2.0);
+  EXPECT_DOUBLE_EQ(m.wind_speed.min, 3.0);
+  EXPECT_DOUBLE_EQ(m.wind_speed.max, 3.0);
+  EXPECT_FALSE(m.gust_intensity.enabled);
+  EXPECT_EQ(m.hit_direction, DirectionDistribution::sphere);
+  EXPECT_DOUBLE_EQ(m.hit_duration, 0.05);
+  EXPECT_DOUBLE_EQ(m.motor_factor.min, 0.9);
+  EXPECT_FALSE(m.keep_scenario_disturbances);
+  // Untouched ranges keep their defaults.
+  EXPECT_DOUBLE_EQ(m.start_offset.max, MonteCarloSettings{}.start_offset.max);
+}
+
+TEST(ScenarioFile, BadMonteCarloRangesNameTheField) {
+  expectError("montecarlo:\n  wind_speed: [3, 1]\n", "wind_speed.max", "1");
+  expectError("montecarlo:\n  hit_impulse: [-1, 1]\n", "hit_impulse.min", "-1");
+  expectError("montecarlo:\n  mass_factor: [0, 1]\n", "mass_factor.min", "0");
+  expectError("montecarlo:\n  hit_time: [0, 1.5]\n", "hit_time.max", "1.5");
+  expectError("montecarlo:\n  wind_sped: 3\n", "montecarlo.wind_sped", "wind_sped");
+  expectError("montecarlo:\n  hit_direction: up\n", "montecarlo.hit_direction", "up");
+  expectError("montecarlo:\n  start_offset: [0, 1, 2]\n", "montecarlo.start_offset",
+              "expected [min, max]");
+}
+
 TEST(BuiltinScenarios, NamesResolveAndUnknownNamesAreListed) {
   // The hand-made laps (the planner-made ones: tests/scenario/world_scenario.cpp).
   for (const std::string name :

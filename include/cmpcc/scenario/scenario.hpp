@@ -10,6 +10,7 @@
 #include "cmpcc/geometry/corridor.hpp"
 #include "cmpcc/planning/global_planner.hpp"
 #include "cmpcc/planning/world.hpp"
+#include "cmpcc/scenario/monte_carlo_settings.hpp"
 #include "cmpcc/sim/disturbance.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
@@ -33,6 +34,8 @@ struct Scenario {
   std::optional<planning::World> world = std::nullopt;
   std::optional<planning::TaughtPath> path = std::nullopt;
   std::optional<planning::PlannerSettings> planner = std::nullopt;
+  /// The ranges `cmpcc montecarlo` draws from (the file's `montecarlo:` section, else defaults).
+  MonteCarloSettings montecarlo = MonteCarloSettings{};
 };
 
 }  // namespace cmpcc::scenario

@@ -22,4 +22,6 @@ void addReportCommand(CLI::App& app, int& exit_code);
 void addFlyCommand(CLI::App& app, int& exit_code);
 void addBenchCommand(CLI::App& app, int& exit_code);
 void addExportQpCommand(CLI::App& app, int& exit_code);
+void addMonteCarloCommand(CLI::App& app, int& exit_code);
+void addMergeCommand(CLI::App& app, int& exit_code);
 }  // namespace cmpcc::cli

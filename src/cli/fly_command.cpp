@@ -20,6 +20,7 @@
 #include "cmpcc/io/corridor_file.hpp"
 #include "cmpcc/io/load_error.hpp"
 #include "cmpcc/io/trajectory_file.hpp"
+#include "cmpcc/run/monte_carlo.hpp"
 #include "cmpcc/run/run_output.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "cmpcc/scenario/scenario_file.hpp"
@@ -60,6 +61,10 @@ struct FlyOptions {
   double gust = -1.0;
   bool no_disturbance = false;
   bool no_undisturbed = false;
+  std::int64_t montecarlo_run = -1;
+  std::uint64_t montecarlo_seed = 1;
+  std::uint64_t montecarlo_runs = 0;
+  std::string montecarlo_sweep;
 };
 
 std::vector<double> parseNumbers(const std::string& text, std::size_t count, const char* option) {
@@ -194,6 +199,34 @@ void printTable(const run::RunResult& result) {
       [&](const sim::FlightMetrics& m) { return fixed(m.real_time_factor, 1); });
 }
 
+// Run I of a `cmpcc montecarlo` study: the same draw on the same settings, so the same flight.
+void applyMonteCarloRun(const FlyOptions& options, const scenario::Scenario& scenario,
+                        sim::FlightSettings& settings) {
+  if (!options.reference.empty()) {
+    throw std::invalid_argument("--montecarlo-run needs --scenario (the study's scenario)");
+  }
+  run::StudySpec spec;
+  spec.seed = options.montecarlo_seed;
+  const auto index = static_cast<std::uint64_t>(options.montecarlo_run);
+  if (!options.montecarlo_sweep.empty()) {
+    if (options.montecarlo_runs == 0) {
+      throw std::invalid_argument(
+          "--montecarlo-sweep needs --montecarlo-runs R (the study's --runs)");
+    }
+    spec.sweep = run::parseSweep(options.montecarlo_sweep);
+    spec.runs = options.montecarlo_runs;
+  } else {
+    spec.runs = options.montecarlo_runs > 0 ? options.montecarlo_runs : index + 1;
+  }
+  spec.ranges = scenario.montecarlo;
+  spec.validate();
+  const run::MonteCarloDraw draw =
+      run::studyDraw(spec, index, run::nominalFlightDuration(scenario.reference, settings));
+  run::applyDraw(draw, spec.ranges, settings);
+  std::cout << "montecarlo run " << index << " (seed " << spec.seed
+            << "): " << run::drawJson(draw).dump() << "\n";
+}
+
 int fly(const FlyOptions& options) {
   scenario::Scenario scenario = loadInputs(options);
   applyDisturbanceOptions(options, scenario.disturbances);
@@ -218,6 +251,7 @@ int fly(const FlyOptions& options) {
     settings.cmpcc.mpc.tube_slack_weight = options.tube_slack_weight;
   if (options.hard_tube) settings.cmpcc.mpc.soft_tube = false;
   if (options.no_tube) settings.cmpcc.mpc.tube_constraints = false;
+  if (options.montecarlo_run >= 0) applyMonteCarloRun(options, scenario, settings);
   settings.validate();
 
   std::vector<sim::ControllerKind> kinds;
@@ -341,6 +375,18 @@ void addFlyCommand(CLI::App& app, int& exit_code) {
                     "drop the scenario's disturbances (options given here still apply)");
   command->add_flag("--no-undisturbed", options->no_undisturbed,
                     "skip the undisturbed CMPCC flight for the report's time profile");
+  command
+      ->add_option("--montecarlo-run", options->montecarlo_run,
+                   "fly run I of a cmpcc montecarlo study (its draw on top of the scenario)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--montecarlo-seed", options->montecarlo_seed,
+                      "the study's --seed (default 1)");
+  command
+      ->add_option("--montecarlo-runs", options->montecarlo_runs,
+                   "the study's --runs (needed with --montecarlo-sweep)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--montecarlo-sweep", options->montecarlo_sweep,
+                      "the study's --sweep NAME:MIN:MAX:STEPS");
   command->callback([options, &exit_code] {
     try {
       exit_code = fly(*options);

@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   cmpcc::cli::addCheckCommand(app, exit_code);
   cmpcc::cli::addPlanCommand(app, exit_code);
   cmpcc::cli::addScenarioCommand(app, exit_code);
+  cmpcc::cli::addMonteCarloCommand(app, exit_code);
+  cmpcc::cli::addMergeCommand(app, exit_code);
   app.add_subcommand("version", "print the version")->callback([] {
     std::cout << "cmpcc 0.1.0\n";
   });

@@ -56,6 +56,18 @@ mutations=(
   # The command's lead by the inner-loop lag dropped (the paper's command): a hit that throws
   # the vehicle out of the corridor starts a wall-to-wall swing.
   "lag-lead-dropped|src/core/mpc/trajectory_plan.cpp|s/sample\.acceleration + acceleration_lag_\.cwiseProduct(sample\.jerk) - disturbance_;/sample.acceleration - disturbance_;/|test_sim_hit_recovery:HitRecovery.ThrownOutCmpccComesBackOnceAndSettles"
+  # Monte Carlo: every run gets the same draw (the run index no longer seeds it).
+  "mc-draw-ignores-index|src/run/monte_carlo_draw.cpp|s/sim::deriveSeed(seed, draw_index)/sim::deriveSeed(seed, 0)/|test_run_monte_carlo:MonteCarloDraw.SameSeedAndIndexSameDrawOtherIndexOrSeedAnother test_run_monte_carlo:MonteCarloStudy.OneOrTwoThreadsGiveTheSameBytes"
+  # Wilson interval without its centre shift (the Wald-like centre p).
+  "mc-wilson-centre|src/run/study_statistics.cpp|s/const double centre = p + z2 \/ (2\.0 \* n);/const double centre = p;/|test_run_monte_carlo:StudyStatistics.WilsonIntervalMatchesHandComputedValues"
+  # The sweep's 95 % point skips a failing step instead of stopping there.
+  "mc-sweep-skips-failure|src/run/study_statistics.cpp|s/if (measure < rate) break;/if (measure < rate) continue;/|test_run_monte_carlo:StudyStatistics.LargestPassingValueStopsAtTheFirstFailingStep test_run_monte_carlo:StudyStatistics.SummaryOfASyntheticSweepTable"
+  # Workers ignore the cancellation flag.
+  "mc-cancel-ignored|src/run/monte_carlo.cpp|s/while (!failed\.load() \&\& !(options\.cancel \&\& options\.cancel->load()))/while (!failed.load())/|test_run_monte_carlo:MonteCarloStudy.CancellingKeepsTheFinishedRunsAsAPartialResult"
+  # Shards overlap: each runs every index from its own on.
+  "mc-shard-stride|src/run/monte_carlo.cpp|s/i < totalRuns(); i += shard\.count/i < totalRuns(); ++i/|test_run_monte_carlo:MonteCarloCommand.MergedShardsEqualTheUnshardedStudyByteForByte test_run_monte_carlo:MonteCarloStudy.SpecAndArgumentsAreChecked"
+  # The study flies 10 ms longer than its replay by `cmpcc fly`.
+  "mc-study-settings-drift|src/run/monte_carlo.cpp|s/settings\.duration = spec\.duration;/settings.duration = spec.duration + 0.01;/|test_run_monte_carlo:MonteCarloCommand.FlyReplaysOneRunOfTheStudyBitForBit"
 )
 short_set="heap-temporary,jerk-weight-100x"
 

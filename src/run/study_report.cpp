@@ -338,6 +338,12 @@ std::string studyReportHtml(const nlohmann::json& summary, const std::vector<nlo
   html += "<h2>Summary</h2>\n" + summaryTable(summary, timing);
   if (!summary.at("sweep").is_null()) html += sweepSection(summary["sweep"]);
   html += "<h2>Success rate by drawn magnitude</h2>\n";
+  if (!study.at("sweep").is_null()) {
+    html += "<p>In a sweep every step repeats the same " +
+            std::to_string(study.at("runs").get<std::uint64_t>()) +
+            " draws of these quantities (common random numbers): a bin's n counts each draw once "
+            "per step.</p>\n";
+  }
   const std::string charts = binnedCharts(study, runs);
   html += charts.empty() ? "<p>No range varies.</p>\n" : charts;
   html += "<h2>Worst runs of CMPCC (smallest clearance)</h2>\n" + worstRuns(runs, "cmpcc");

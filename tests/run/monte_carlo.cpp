@@ -201,13 +201,13 @@ nlohmann::json syntheticMetrics(bool completed, double clearance) {
 }
 
 TEST(StudyStatistics, SummaryOfASyntheticSweepTable) {
-  // hit:0:3:4 with 20 runs per step; CMPCC succeeds 20, 20, 19, 12 times, the baseline 20, 17,
-  // 10, 2 times.
+  // hit:0:4:5 with 20 runs per step; CMPCC succeeds 20, 20, 19, 12, 20 times, the baseline 20,
+  // 17, 10, 2, 20 times: the last step passes again, which must not count.
   StudyResult result;
   result.spec = shortStudy(20);
-  result.spec.sweep = parseSweep("hit:0:3:4");
-  const int cmpcc_successes[] = {20, 20, 19, 12};
-  const int tracking_successes[] = {20, 17, 10, 2};
+  result.spec.sweep = parseSweep("hit:0:4:5");
+  const int cmpcc_successes[] = {20, 20, 19, 12, 20};
+  const int tracking_successes[] = {20, 17, 10, 2, 20};
   for (std::uint64_t i = 0; i < result.spec.totalRuns(); ++i) {
     const int step = static_cast<int>(i / 20);
     const int j = static_cast<int>(i % 20);
@@ -224,14 +224,15 @@ TEST(StudyStatistics, SummaryOfASyntheticSweepTable) {
   EXPECT_EQ(sweep["steps"][3]["cmpcc"]["successes"], 12);
   EXPECT_EQ(sweep["steps"][1]["value"], 1.0);
   const nlohmann::json& cmpcc = summary["controllers"]["cmpcc"];
-  EXPECT_EQ(cmpcc["successes"], 71);
-  EXPECT_EQ(cmpcc["runs"], 80);
-  const Interval interval = wilsonInterval(71, 80);
+  EXPECT_EQ(cmpcc["successes"], 91);
+  EXPECT_EQ(cmpcc["runs"], 100);
+  const Interval interval = wilsonInterval(91, 100);
   EXPECT_EQ(cmpcc["wilson_95"][0], interval.low);
-  // Clearances -0.05 .. 0.14 in 0.01 steps, four of each: the lowest is the minimum, the nearest
-  // rank p1 of 80 samples is the lowest too, p10 the 8th lowest (-0.04).
+  // Clearances -0.05 .. 0.14 in 0.01 steps, five of each: the nearest-rank p1 of 100 samples is
+  // the lowest, p10 the 10th lowest (-0.04).
   EXPECT_NEAR(cmpcc["min_clearance_m"]["min"].get<double>(), -0.05, 1e-12);
   EXPECT_NEAR(cmpcc["min_clearance_m"]["p10"].get<double>(), -0.04, 1e-12);
+  EXPECT_NEAR(cmpcc["min_clearance_m"]["p1"].get<double>(), -0.05, 1e-12);
   EXPECT_EQ(cmpcc["corridor_exits"]["runs"], 9);
   EXPECT_EQ(summary["complete"], true);
 }
@@ -341,7 +342,12 @@ TEST(MonteCarloCommand, MergedShardsEqualTheUnshardedStudyByteForByte) {
   ASSERT_EQ(merge.exit_code, 0) << merge.err;
   EXPECT_EQ(readFile(dir / "merged" / "runs.jsonl"), readFile(dir / "whole" / "runs.jsonl"));
   EXPECT_EQ(readFile(dir / "merged" / "summary.json"), readFile(dir / "whole" / "summary.json"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "merged" / "report.html"));
+  const std::string report = readFile(dir / "merged" / "report.html");
+  EXPECT_NE(report.find("<svg"), std::string::npos);
+  EXPECT_NE(
+      report.find("cmpcc fly --scenario figure-eight-calm --montecarlo-seed 3 --montecarlo-run "),
+      std::string::npos);
+  EXPECT_EQ(report.find("<script"), std::string::npos);
 
   // Bad merges: a shard twice, a shard missing, shards of different studies.
   const auto twice =

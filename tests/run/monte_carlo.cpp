@@ -1,6 +1,6 @@
 // Monte Carlo studies: draws, statistics, the threaded runner, shards and merge, replay by
-// `cmpcc fly`, and the command line's checks. Flights are 0.2 laps (4 s) of the calm
-// figure-eight so the whole file stays fast.
+// `cmpcc fly`, and the command line's checks. Flights are 0.2 laps (4 s; 0.1 laps under the
+// sanitizers) of the calm figure-eight so the whole file stays fast.
 
 #include "cmpcc/run/monte_carlo.hpp"
 
@@ -27,7 +27,8 @@ using test::readFile;
 using test::runCmpcc;
 using test::scratchDirectory;
 
-constexpr double kShortLaps = 0.2;
+constexpr double kShortLaps = test::kSanitizedBuild ? 0.1 : 0.2;
+const std::string kShortLapsText = test::kSanitizedBuild ? "0.1" : "0.2";
 
 const scenario::Scenario& calmLap() {
   static const scenario::Scenario lap = scenario::builtinScenario("figure-eight-calm");
@@ -103,7 +104,7 @@ TEST(MonteCarloDraw, EachQuantityHasItsOwnStream) {
 TEST(MonteCarloDraw, MagnitudesAreUniformAndSphereDirectionsUnbiased) {
   MonteCarloSettings ranges;
   ranges.hit_direction = scenario::DirectionDistribution::sphere;
-  const int n = 4000;
+  const int n = static_cast<int>(test::repetitions(4000, 1000));
   double hit_sum = 0.0;
   Eigen::Vector3d direction_sum = Eigen::Vector3d::Zero();
   for (int i = 0; i < n; ++i) {
@@ -313,8 +314,8 @@ TEST(MonteCarloStudy, SpecAndArgumentsAreChecked) {
 
 // ---- the command line ---------------------------------------------------------------------------
 
-const std::string kStudyArguments =
-    "montecarlo --scenario figure-eight-calm --laps 0.2 --seed 3 --runs 4 --jobs 2";
+const std::string kStudyArguments = "montecarlo --scenario figure-eight-calm --laps " +
+                                    kShortLapsText + " --seed 3 --runs 4 --jobs 2";
 
 nlohmann::json withoutWallClock(nlohmann::json metrics) {
   for (const char* key : {"solve_us", "step_us", "wall_time_s", "real_time_factor"}) {
@@ -360,10 +361,10 @@ TEST(MonteCarloCommand, MergedShardsEqualTheUnshardedStudyByteForByte) {
       "merge --out '" + (dir / "bad").string() + "' '" + (dir / "shard0").string() + "'", dir);
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("2 of 4 runs are missing (1, 3)"), std::string::npos) << missing.err;
-  const auto other = runCmpcc(
-      "montecarlo --scenario figure-eight-calm --laps 0.2 --seed 4 --runs 4 --shard 1/2 --out '" +
-          (dir / "other").string() + "'",
-      dir);
+  const auto other =
+      runCmpcc("montecarlo --scenario figure-eight-calm --laps " + kShortLapsText +
+                   " --seed 4 --runs 4 --shard 1/2 --out '" + (dir / "other").string() + "'",
+               dir);
   ASSERT_EQ(other.exit_code, 0) << other.err;
   const auto mismatched =
       runCmpcc("merge --out '" + (dir / "bad").string() + "' '" + (dir / "shard0").string() +
@@ -383,8 +384,8 @@ TEST(MonteCarloCommand, FlyReplaysOneRunOfTheStudyBitForBit) {
   const auto dir = scratchDirectory("montecarlo_replay");
   const std::string sweep = " --sweep wind:1:3:2 --runs 2";
   const auto study =
-      runCmpcc("montecarlo --scenario figure-eight-calm --laps 0.2 --seed 3 --jobs 2" + sweep +
-                   " --out '" + (dir / "study").string() + "'",
+      runCmpcc("montecarlo --scenario figure-eight-calm --laps " + kShortLapsText +
+                   " --seed 3 --jobs 2" + sweep + " --out '" + (dir / "study").string() + "'",
                dir);
   ASSERT_EQ(study.exit_code, 0) << study.err;
   const std::vector<std::string> runs = lines(readFile(dir / "study" / "runs.jsonl"));
@@ -410,7 +411,7 @@ TEST(MonteCarloCommand, FlyReplaysOneRunOfTheStudyBitForBit) {
 TEST(MonteCarloCommand, BadArgumentsExitWithTwoAndWriteNothing) {
   const auto dir = scratchDirectory("montecarlo_arguments");
   const std::string out = " --out '" + (dir / "out").string() + "'";
-  const std::string base = "montecarlo --scenario figure-eight-calm --laps 0.2";
+  const std::string base = "montecarlo --scenario figure-eight-calm --laps " + kShortLapsText;
   const struct {
     std::string arguments;
     std::string message;

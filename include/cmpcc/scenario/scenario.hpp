@@ -10,6 +10,7 @@
 #include "cmpcc/geometry/corridor.hpp"
 #include "cmpcc/planning/global_planner.hpp"
 #include "cmpcc/planning/world.hpp"
+#include "cmpcc/scenario/monte_carlo_settings.hpp"
 #include "cmpcc/sim/disturbance.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
@@ -39,6 +40,8 @@ struct Scenario {
   /// and these are the two parts: the planner's C2 path in its own time and the profile.
   std::optional<Trajectory> path_reference = std::nullopt;
   std::optional<planning::TimeProfile> time_profile = std::nullopt;
+  /// The ranges `cmpcc montecarlo` draws from (the file's `montecarlo:` section, else defaults).
+  MonteCarloSettings montecarlo = MonteCarloSettings{};
 };
 
 /// An undisturbed one-lap scenario flying `track`: its corridor, and the path re-timed by its

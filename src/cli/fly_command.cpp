@@ -54,6 +54,8 @@ struct FlyOptions {
   bool hard_tube = false;
   bool no_tube = false;
   bool solve_latency = false;
+  double injected_latency = 0.0;
+  std::vector<std::string> odometry_faults;
   std::string out;
   std::string wind;
   std::string hit;
@@ -188,6 +190,45 @@ void printTable(const run::RunResult& result) {
   row("mean iterations", [&](const sim::FlightMetrics& m) { return fixed(m.mean_iterations, 2); });
   row("fallbacks", [](const sim::FlightMetrics& m) { return std::to_string(m.fallbacks); });
   row("resets", [](const sim::FlightMetrics& m) { return std::to_string(m.resets); });
+  row("stops", [](const sim::FlightMetrics& m) { return std::to_string(m.stops); });
+  row("failed solves", [](const sim::FlightMetrics& m) { return std::to_string(m.failed_solves); });
+  row("rejected estimates",
+      [](const sim::FlightMetrics& m) { return std::to_string(m.rejected_estimates); });
+  bool any_faults = false;
+  bool any_minutes = false;
+  for (const sim::FlightMetrics* m : metrics) {
+    any_faults = any_faults || m->faulted_odometry_steps > 0 || m->skipped_planner_steps > 0;
+    any_minutes = any_minutes || m->has_minutes;
+  }
+  if (any_faults) {
+    row("faulted odometry steps",
+        [](const sim::FlightMetrics& m) { return std::to_string(m.faulted_odometry_steps); });
+    row("skipped planner steps",
+        [](const sim::FlightMetrics& m) { return std::to_string(m.skipped_planner_steps); });
+  }
+  if (any_minutes) {
+    // A long flight: is the last minute solved as the first one was?
+    row("1st min solve med (us)",
+        [&](const sim::FlightMetrics& m) { return fixed(m.first_minute_solve_us.median, 1); });
+    row("last min solve med (us)",
+        [&](const sim::FlightMetrics& m) { return fixed(m.last_minute_solve_us.median, 1); });
+    row("1st min solve p99 (us)",
+        [&](const sim::FlightMetrics& m) { return fixed(m.first_minute_solve_us.p99, 1); });
+    row("last min solve p99 (us)",
+        [&](const sim::FlightMetrics& m) { return fixed(m.last_minute_solve_us.p99, 1); });
+    row("1st min solve max (us)",
+        [&](const sim::FlightMetrics& m) { return fixed(m.first_minute_solve_us.max, 1); });
+    row("last min solve max (us)",
+        [&](const sim::FlightMetrics& m) { return fixed(m.last_minute_solve_us.max, 1); });
+    row("1st min mean iterations",
+        [&](const sim::FlightMetrics& m) { return fixed(m.first_minute_mean_iterations, 2); });
+    row("last min mean iterations",
+        [&](const sim::FlightMetrics& m) { return fixed(m.last_minute_mean_iterations, 2); });
+    row("1st min p99 iterations",
+        [&](const sim::FlightMetrics& m) { return fixed(m.first_minute_iterations.p99, 0); });
+    row("last min p99 iterations",
+        [&](const sim::FlightMetrics& m) { return fixed(m.last_minute_iterations.p99, 0); });
+  }
   row("max tube slack (m)",
       [&](const sim::FlightMetrics& m) { return fixed(m.max_tube_slack_m, 4); });
   row("real-time factor",
@@ -202,6 +243,20 @@ int fly(const FlyOptions& options) {
   if (options.laps > 0.0) settings.laps = options.laps;
   settings.duration = options.duration;
   settings.apply_solve_latency = options.solve_latency;
+  settings.faults.solve_latency = options.injected_latency;
+  for (const std::string& text : options.odometry_faults) {
+    const std::size_t comma = text.find(',');
+    if (comma == std::string::npos) {
+      throw std::invalid_argument("--odometry-fault: expected kind,start,duration, got '" + text +
+                                  "'");
+    }
+    const std::vector<double> times = parseNumbers(text.substr(comma + 1), 2, "--odometry-fault");
+    sim::OdometryFault fault;
+    fault.kind = sim::odometryFaultKindFrom(text.substr(0, comma));
+    fault.start_time = times[0];
+    fault.duration = times[1];
+    settings.faults.odometry.push_back(fault);
+  }
   if (options.rho >= 0.0) settings.cmpcc.mpc.progress_weight = options.rho;
   if (options.horizon > 0) settings.cmpcc.mpc.horizon = options.horizon;
   if (options.progress_rate_max > 0.0)
@@ -332,6 +387,16 @@ void addFlyCommand(CLI::App& app, int& exit_code) {
   command->add_flag("--no-tube", options->no_tube, "no tube constraints at all");
   command->add_flag("--solve-latency", options->solve_latency,
                     "a plan is usable only after its measured solve time (not reproducible)");
+  command
+      ->add_option("--injected-latency", options->injected_latency,
+                   "every plan is usable this long (s) after its step, reproducibly; the planner "
+                   "skips the steps that fall due meanwhile")
+      ->check(CLI::NonNegativeNumber);
+  command
+      ->add_option("--odometry-fault", options->odometry_faults,
+                   "what the planner receives from the odometry, kind,start,duration (kind "
+                   "nan, inf, dropout or frozen; s; duration 0: one planner step); repeatable")
+      ->take_all();
   command->add_option("--out", options->out, "output folder (default: a new one under runs/)");
   command->add_option("--wind", options->wind, "constant wind vx,vy,vz (m/s)");
   command->add_option("--hit", options->hit, "an impulse t,fx,fy,fz,duration (s, N, s)");

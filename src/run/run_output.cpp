@@ -145,7 +145,7 @@ void writeFlightLog(std::ostream& out, const sim::FlightLog& log) {
          "solve_status,plan_source,iterations,tube_slack,binding_tube_stages,disturbance_fx,"
          "disturbance_fy,"
          "disturbance_fz,wind_x,wind_y,wind_z,disturbance_estimate_x,disturbance_estimate_y,"
-         "disturbance_estimate_z\n";
+         "disturbance_estimate_z,failure\n";
   for (const sim::FlightTick& tick : log.ticks) {
     std::string row = number(tick.time);
     const auto add = [&row](double value) {
@@ -178,6 +178,7 @@ void writeFlightLog(std::ostream& out, const sim::FlightLog& log) {
     addVector(tick.disturbance_force);
     addVector(tick.wind);
     addVector(tick.disturbance_estimate);
+    row += ',' + std::to_string(tick.failure);
     out << row << '\n';
   }
 }
@@ -191,29 +192,47 @@ void writeTimingLog(std::ostream& out, const sim::FlightLog& log) {
 }
 
 nlohmann::json metricsToJson(const sim::FlightMetrics& m) {
-  return {{"completed", m.completed},
-          {"reached_end", m.reached_end},
-          {"flight_time_s", m.flight_time_s},
-          {"reference_duration_s", m.reference_duration_s},
-          {"rms_tracking_error_m", m.rms_tracking_error_m},
-          {"max_tracking_error_m", m.max_tracking_error_m},
-          {"final_time_lag_s", m.final_time_lag_s},
-          {"max_time_lag_s", m.max_time_lag_s},
-          {"min_clearance_m", m.min_clearance_m},
-          {"corridor_exits", m.corridor_exits},
-          {"time_outside_s", m.time_outside_s},
-          {"max_speed_mps", m.max_speed_mps},
-          {"max_acceleration_mps2", m.max_acceleration_mps2},
-          {"solve_us", percentilesJson(m.solve_us)},
-          {"step_us", percentilesJson(m.step_us)},
-          {"mean_iterations", m.mean_iterations},
-          {"planner_steps", m.planner_steps},
-          {"fallbacks", m.fallbacks},
-          {"resets", m.resets},
-          {"stops", m.stops},
-          {"max_tube_slack_m", m.max_tube_slack_m},
-          {"wall_time_s", m.wall_time_s},
-          {"real_time_factor", m.real_time_factor}};
+  nlohmann::json json = {{"completed", m.completed},
+                         {"reached_end", m.reached_end},
+                         {"flight_time_s", m.flight_time_s},
+                         {"reference_duration_s", m.reference_duration_s},
+                         {"rms_tracking_error_m", m.rms_tracking_error_m},
+                         {"max_tracking_error_m", m.max_tracking_error_m},
+                         {"final_time_lag_s", m.final_time_lag_s},
+                         {"max_time_lag_s", m.max_time_lag_s},
+                         {"min_clearance_m", m.min_clearance_m},
+                         {"corridor_exits", m.corridor_exits},
+                         {"time_outside_s", m.time_outside_s},
+                         {"max_speed_mps", m.max_speed_mps},
+                         {"max_acceleration_mps2", m.max_acceleration_mps2},
+                         {"solve_us", percentilesJson(m.solve_us)},
+                         {"step_us", percentilesJson(m.step_us)},
+                         {"mean_iterations", m.mean_iterations},
+                         {"planner_steps", m.planner_steps},
+                         {"fallbacks", m.fallbacks},
+                         {"resets", m.resets},
+                         {"stops", m.stops},
+                         {"failed_solves", m.failed_solves},
+                         {"cold_retries", m.cold_retries},
+                         {"rejected_estimates", m.rejected_estimates},
+                         {"faulted_odometry_steps", m.faulted_odometry_steps},
+                         {"skipped_planner_steps", m.skipped_planner_steps},
+                         {"max_tube_slack_m", m.max_tube_slack_m},
+                         {"wall_time_s", m.wall_time_s},
+                         {"real_time_factor", m.real_time_factor}};
+  if (m.has_minutes) {
+    const auto minute = [](const sim::Percentiles& solve, const sim::Percentiles& iterations,
+                           double mean_iterations) {
+      return nlohmann::json{{"solve_us", percentilesJson(solve)},
+                            {"iterations", percentilesJson(iterations)},
+                            {"mean_iterations", mean_iterations}};
+    };
+    json["first_minute"] =
+        minute(m.first_minute_solve_us, m.first_minute_iterations, m.first_minute_mean_iterations);
+    json["last_minute"] =
+        minute(m.last_minute_solve_us, m.last_minute_iterations, m.last_minute_mean_iterations);
+  }
+  return json;
 }
 
 nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& result) {

@@ -138,6 +138,43 @@ sim::Region readRegion(const Reader& reader, const YAML::Node& node, const std::
   return region;
 }
 
+sim::FlightFaults readFaults(const Reader& reader, const YAML::Node& node) {
+  sim::FlightFaults faults;
+  if (!node.IsDefined() || node.IsNull()) return faults;
+  reader.requireMap(node, "faults");
+  reader.checkKeys(node, "faults", {"odometry", "solve_latency"});
+  const YAML::Node odometry = node["odometry"];
+  if (odometry.IsDefined() && !odometry.IsNull() && !odometry.IsSequence()) {
+    reader.fail("faults.odometry", "expected a list", Reader::text(odometry));
+  }
+  for (std::size_t i = 0; odometry.IsDefined() && i < odometry.size(); ++i) {
+    const std::string field = "faults.odometry[" + std::to_string(i) + "]";
+    reader.requireMap(odometry[i], field);
+    reader.checkKeys(odometry[i], field, {"kind", "start", "duration"});
+    sim::OdometryFault fault;
+    const std::string kind = reader.string(odometry[i]["kind"], field + ".kind");
+    try {
+      fault.kind = sim::odometryFaultKindFrom(kind);
+    } catch (const std::invalid_argument&) {
+      reader.fail(field + ".kind", "must be nan, inf, dropout or frozen", kind);
+    }
+    fault.start_time = reader.number(odometry[i]["start"], field + ".start");
+    fault.duration = reader.number(odometry[i], "duration", field + ".duration", 0.0);
+    if (fault.start_time < 0.0) {
+      reader.fail(field + ".start", "must be >= 0 s", std::to_string(fault.start_time));
+    }
+    if (fault.duration < 0.0) {
+      reader.fail(field + ".duration", "must be >= 0 s", std::to_string(fault.duration));
+    }
+    faults.odometry.push_back(fault);
+  }
+  faults.solve_latency = reader.number(node, "solve_latency", "faults.solve_latency", 0.0);
+  if (faults.solve_latency < 0.0) {
+    reader.fail("faults.solve_latency", "must be >= 0 s", std::to_string(faults.solve_latency));
+  }
+  return faults;
+}
+
 sim::DisturbanceSpec readDisturbances(const Reader& reader, const YAML::Node& node) {
   sim::DisturbanceSpec spec;
   if (!node.IsDefined() || node.IsNull()) return spec;
@@ -298,7 +335,7 @@ Scenario loadScenario(const std::string& path) {
 
   reader.checkKeys(root, "",
                    {"format", "version", "name", "description", "reference", "corridor", "world",
-                    "path", "planner", "laps", "jerk_limit", "disturbances"});
+                    "path", "planner", "laps", "jerk_limit", "disturbances", "faults"});
 
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   const auto resolve = [&](const std::string& field) {
@@ -345,6 +382,7 @@ Scenario loadScenario(const std::string& path) {
     corridor = io::loadCorridor(resolve("corridor"));
   }
   sim::DisturbanceSpec disturbances = readDisturbances(reader, root["disturbances"]);
+  sim::FlightFaults faults = readFaults(reader, root["faults"]);
   const double laps = reader.number(root, "laps", "laps", 1.0);
   if (!(laps > 0.0)) reader.fail("laps", "must be > 0", std::to_string(laps));
   const double jerk_limit = reader.number(root, "jerk_limit", "jerk_limit", 0.0);
@@ -366,6 +404,7 @@ Scenario loadScenario(const std::string& path) {
   Scenario scenario{name,         description, std::move(*reference), std::move(corridor),
                     disturbances, laps};
   scenario.jerk_limit = jerk_limit;
+  scenario.faults = std::move(faults);
   scenario.world = std::move(world);
   scenario.path = std::move(taught);
   scenario.planner = planner;

@@ -9,6 +9,7 @@ sim::FlightSettings flightSettings(const Scenario& scenario, sim::ControllerKind
   settings.controller = controller;
   settings.laps = scenario.laps;
   settings.simulator.disturbances = scenario.disturbances;
+  settings.faults = scenario.faults;
   settings.cmpcc.acceleration_lag = sim::accelerationLag(settings.simulator);
   settings.cmpcc.mpc.jerk_limit.setConstant(scenario.jerk_limit > 0.0 ? scenario.jerk_limit
                                                                       : kSimulatedVehicleJerkLimit);

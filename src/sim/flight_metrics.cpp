@@ -76,6 +76,38 @@ FlightMetrics computeMetrics(const FlightLog& log) {
   metrics.fallbacks = static_cast<long>(log.statistics.fallbacks);
   metrics.resets = static_cast<long>(log.statistics.resets);
   metrics.stops = static_cast<long>(log.statistics.stops);
+  metrics.failed_solves = static_cast<long>(log.statistics.failed_solves);
+  metrics.cold_retries = static_cast<long>(log.statistics.cold_retries);
+  metrics.rejected_estimates = static_cast<long>(log.statistics.rejected_estimates);
+  metrics.faulted_odometry_steps = log.faulted_odometry_steps;
+  metrics.skipped_planner_steps = log.skipped_planner_steps;
+  const double minute = 60.0;
+  if (!log.timings.empty() && log.timings.back().time - log.timings.front().time >= 2.0 * minute) {
+    metrics.has_minutes = true;
+    const double first_end = log.timings.front().time + minute;
+    const double last_start = log.timings.back().time - minute;
+    std::vector<double> first_solve, last_solve, first_iterations, last_iterations;
+    for (const PlannerTiming& timing : log.timings) {
+      if (timing.time < first_end) {
+        first_solve.push_back(timing.solve_us);
+        first_iterations.push_back(timing.iterations);
+      } else if (timing.time > last_start) {
+        last_solve.push_back(timing.solve_us);
+        last_iterations.push_back(timing.iterations);
+      }
+    }
+    const auto mean = [](const std::vector<double>& values) {
+      double sum = 0.0;
+      for (const double value : values) sum += value;
+      return values.empty() ? 0.0 : sum / static_cast<double>(values.size());
+    };
+    metrics.first_minute_mean_iterations = mean(first_iterations);
+    metrics.last_minute_mean_iterations = mean(last_iterations);
+    metrics.first_minute_solve_us = percentiles(std::move(first_solve));
+    metrics.last_minute_solve_us = percentiles(std::move(last_solve));
+    metrics.first_minute_iterations = percentiles(std::move(first_iterations));
+    metrics.last_minute_iterations = percentiles(std::move(last_iterations));
+  }
   const double simulated = log.ticks.empty() ? 0.0 : log.ticks.back().time;
   metrics.real_time_factor = log.wall_time_s > 0.0 ? simulated / log.wall_time_s : 0.0;
   return metrics;

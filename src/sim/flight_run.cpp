@@ -46,6 +46,46 @@ int stepsPer(double period, double dt, const char* field) {
   return static_cast<int>(rounded);
 }
 
+bool faultActive(const OdometryFault& fault, double time, double planner_period) {
+  const double length = fault.duration > 0.0 ? fault.duration : planner_period;
+  return time >= fault.start_time && time < fault.start_time + length;
+}
+
+// The sample the planner receives at `time`: the odometry's newest, changed by the faults active
+// then. `previous` is what the planner received at its previous step (a dropout keeps it, a
+// frozen estimator repeats its values). Returns true when a fault changed the sample.
+bool faultedSample(const std::vector<OdometryFault>& faults, double time, double planner_period,
+                   const OdometrySample& previous, OdometrySample& sample) {
+  bool faulted = false;
+  for (const OdometryFault& fault : faults) {
+    if (!faultActive(fault, time, planner_period)) continue;
+    faulted = true;
+    switch (fault.kind) {
+      case OdometryFaultKind::nan:
+      case OdometryFaultKind::inf: {
+        const double value = fault.kind == OdometryFaultKind::nan
+                                 ? std::numeric_limits<double>::quiet_NaN()
+                                 : std::numeric_limits<double>::infinity();
+        sample.position.setConstant(value);
+        sample.velocity.setConstant(value);
+        sample.attitude.coeffs().setConstant(value);
+        sample.angular_velocity.setConstant(value);
+        break;
+      }
+      case OdometryFaultKind::dropout:
+        sample = previous;
+        break;
+      case OdometryFaultKind::frozen: {
+        const double stamp = sample.stamp;
+        sample = previous;
+        sample.stamp = stamp;
+        break;
+      }
+    }
+  }
+  return faulted;
+}
+
 }  // namespace
 
 const char* toString(ControllerKind kind) {
@@ -69,6 +109,21 @@ void FlightSettings::validate() const {
   require(plan_snapshot_every >= 0, "plan_snapshot_every", plan_snapshot_every, ">= 0");
   stepsPer(1.0 / command_rate, simulator.dt, "command_rate");
   stepsPer(cmpcc.mpc.dt, simulator.dt, "cmpcc.mpc.dt");
+  if (!start_offset.allFinite()) {
+    throw std::invalid_argument("FlightSettings.start_offset: must be finite");
+  }
+  faults.validate();
+  const double plan_length = cmpcc.mpc.horizon * cmpcc.mpc.dt;
+  if (faults.solve_latency >= plan_length) {
+    throw std::invalid_argument(
+        "FlightSettings.faults.solve_latency = " + std::to_string(faults.solve_latency) +
+        ": must be shorter than a plan (horizon x dt = " + std::to_string(plan_length) + " s)");
+  }
+  if ((!faults.corridor_swaps.empty() || !faults.reference_swaps.empty()) && duration <= 0.0) {
+    throw std::invalid_argument(
+        "FlightSettings.faults: a corridor or reference swap needs duration > 0 (the end of the "
+        "flight is not defined by the first reference)");
+  }
 }
 
 FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
@@ -97,12 +152,16 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
 
   const TrajectorySample start = reference.evaluate(reference.startTime());
   QuadrotorState initial;
-  initial.position = start.position;
+  initial.position = start.position + settings.start_offset;
   initial.velocity = settings.flying_start ? start.velocity : Eigen::Vector3d::Zero();
   initial.motor_rpm.setConstant(
       applyMismatch(settings.simulator.vehicle, settings.simulator.disturbances.mismatch)
           .hoverRpm());
   Simulator simulator(settings.simulator, initial);
+  const Trajectory* flown_reference = &reference;
+  const Corridor* flown_corridor = &corridor;
+  std::vector<bool> corridor_swapped(settings.faults.corridor_swaps.size(), false);
+  std::vector<bool> reference_swapped(settings.faults.reference_swaps.size(), false);
   ClosestPointProjector path(reference, settings.cmpcc.projection);
   std::unique_ptr<CmpccController> controller;
   TrajectoryPlan active;
@@ -119,17 +178,45 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
   double closest_time = reference.startTime();
   FlightTick last_planner_info;
   long planner_count = 0;
+  OdometrySample planner_odometry = simulator.odometry();
   const long progress_steps = std::lround(1.0 / sim_dt);
   for (long step = 0; step <= total_steps; ++step) {
     const double time = step * sim_dt;
     if (progress && step % progress_steps == 0) progress(time, end_time);
-    if (controller && step % planner_steps == 0) {
-      const OdometrySample& odometry = simulator.odometry();
-      const StateEstimate estimate{odometry.position, odometry.velocity};
+    for (std::size_t i = 0; i < corridor_swapped.size(); ++i) {
+      const CorridorSwap& swap = settings.faults.corridor_swaps[i];
+      if (corridor_swapped[i] || time < swap.time) continue;
+      corridor_swapped[i] = true;
+      flown_corridor = &swap.corridor;
+      if (controller) controller->replaceCorridor(swap.corridor);
+    }
+    for (std::size_t i = 0; i < reference_swapped.size(); ++i) {
+      const ReferenceSwap& swap = settings.faults.reference_swaps[i];
+      if (reference_swapped[i] || time < swap.time) continue;
+      reference_swapped[i] = true;
+      flown_reference = &swap.reference;
+      if (controller) controller->replaceReference(swap.reference);
+      path = ClosestPointProjector(swap.reference, settings.cmpcc.projection);
+      closest_time = path.projectGlobal(simulator.state().position).t;
+    }
+    if (controller && step % planner_steps == 0 && has_pending) {
+      // The planner is still busy with the previous (slow) solve: this step does not start.
+      ++log.skipped_planner_steps;
+    } else if (controller && step % planner_steps == 0) {
+      OdometrySample odometry = simulator.odometry();
+      if (faultedSample(settings.faults.odometry, time, settings.cmpcc.mpc.dt, planner_odometry,
+                        odometry)) {
+        ++log.faulted_odometry_steps;
+      }
+      planner_odometry = odometry;
+      const StateEstimate estimate{odometry.position, odometry.velocity, odometry.stamp};
       pending = controller->step(time, estimate);
       const StepReport& report = controller->lastStep();
-      pending_ready = settings.apply_solve_latency ? time + 1e-6 * report.step_time_us : time;
-      has_pending = true;
+      pending_ready = time + settings.faults.solve_latency +
+                      (settings.apply_solve_latency ? 1e-6 * report.step_time_us : 0.0);
+      // A controller that has used no estimate yet has no plan to fly: the vehicle keeps the
+      // simulator's initial hold command.
+      has_pending = controller->initialized();
       last_planner_info.reference_time = report.reference_time;
       if (!origin_known) {
         progress_origin = report.reference_time;
@@ -138,6 +225,7 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
       last_planner_info.polyhedron = report.polyhedron;
       last_planner_info.solve_status = static_cast<int>(report.solver.status);
       last_planner_info.plan_source = static_cast<int>(report.source);
+      last_planner_info.failure = static_cast<int>(report.failure);
       last_planner_info.iterations = report.solver.iterations;
       last_planner_info.tube_slack = report.max_tube_slack;
       last_planner_info.binding_tube_stages = report.binding_tube_stages;
@@ -172,23 +260,24 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
     }
 
     if (step % command_steps == 0) {
-      PositionCommand command;
+      PositionCommand command = simulator.command();
       double reference_time = 0.0;
       double progress_rate = 1.0;
-      if (controller) {
+      if (controller && has_active) {
         const PlanSample sample = active.sample(time);
         command.position = sample.position;
         command.velocity = sample.velocity;
         command.acceleration = sample.feedforward_acceleration;
         reference_time = sample.reference_time;
         progress_rate = sample.progress_rate;
-      } else {
-        reference_time = reference.startTime() + time;
-        const TrajectorySample sample = reference.evaluate(reference.normalizeTime(reference_time));
+      } else if (!controller) {
+        const Trajectory& flown = *flown_reference;
+        reference_time = flown.startTime() + time;
+        const TrajectorySample sample = flown.evaluate(flown.normalizeTime(reference_time));
         command.position = sample.position;
         command.velocity = sample.velocity;
         command.acceleration = sample.acceleration;
-        if (!reference.isClosed() && reference_time > reference.endTime()) {
+        if (!flown.isClosed() && reference_time > flown.endTime()) {
           command.velocity.setZero();
           command.acceleration.setZero();
         }
@@ -197,7 +286,7 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
 
       const QuadrotorState& state = simulator.state();
       const Projection projection = path.project(state.position, closest_time);
-      closest_time = unwrapNear(reference, projection.t, closest_time);
+      closest_time = unwrapNear(*flown_reference, projection.t, closest_time);
       FlightTick tick = last_planner_info;
       tick.time = time;
       tick.position = state.position;
@@ -210,7 +299,7 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
       tick.progress_rate = progress_rate;
       tick.closest_time = closest_time;
       tick.tracking_error = projection.distance;
-      tick.clearance = corridorClearance(corridor, state.position, tick.polyhedron);
+      tick.clearance = corridorClearance(*flown_corridor, state.position, tick.polyhedron);
       if (controller) tick.polyhedron = last_planner_info.polyhedron;
       tick.disturbance_force = simulator.lastStep().disturbance_force;
       tick.wind = simulator.lastStep().wind;

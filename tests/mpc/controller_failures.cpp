@@ -80,6 +80,41 @@ TEST(ControllerFailures, NonFiniteEstimateKeepsThePreviousPlanAndSaysWhy) {
   EXPECT_EQ(loop.controller.statistics().fallbacks, fallbacks_before + 1);
 }
 
+TEST(ControllerFailures, StaleAndFrozenStampedEstimatesAreNotUsed) {
+  Loop loop;
+  for (int i = 0; i < 20; ++i) loop.step();
+  const double dt = loop.controller.settings().mpc.dt;
+  StateEstimate stamped = loop.estimate;
+  stamped.stamp = loop.time;
+  loop.controller.step(loop.time, stamped);
+  EXPECT_EQ(loop.controller.lastStep().source, PlanSource::solved);
+  const auto rejected = [&](const StateEstimate& estimate) {
+    loop.time += dt;
+    loop.controller.step(loop.time, estimate);
+    return loop.controller.lastStep().failure;
+  };
+  // The same sample again (a dropout: no new measurement).
+  EXPECT_EQ(rejected(stamped), FailureReason::stale_estimate);
+  EXPECT_EQ(loop.controller.lastStep().source, PlanSource::previous_plan);
+  // A new sample, but measured 0.149 s before its step: older than max_estimate_age (0.1 s).
+  StateEstimate old = stamped;
+  old.stamp = stamped.stamp + 1e-3;
+  old.position.x() += 1e-3;
+  loop.time += dt;
+  EXPECT_EQ(rejected(old), FailureReason::stale_estimate);
+  // A fresh stamp on the same position while the velocity says the vehicle moved: frozen.
+  StateEstimate frozen = stamped;
+  frozen.stamp = loop.time + dt;
+  EXPECT_EQ(rejected(frozen), FailureReason::frozen_estimate);
+  EXPECT_EQ(loop.controller.statistics().rejected_estimates, 3);
+  EXPECT_TRUE(loop.controller.plan().isFinite());
+  // A fresh, moving sample is used again.
+  const PlanSample now = loop.controller.plan().sample(loop.time + dt);
+  StateEstimate fresh{now.position, now.velocity, loop.time + dt};
+  EXPECT_EQ(rejected(fresh), FailureReason::none);
+  EXPECT_EQ(loop.controller.lastStep().source, PlanSource::solved);
+}
+
 TEST(ControllerFailures, HardTubeFarOutsideTheCorridorFallsBackThenStopsWithoutNaN) {
   ControllerSettings settings;
   settings.mpc.soft_tube = false;

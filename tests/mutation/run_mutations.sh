@@ -56,6 +56,15 @@ mutations=(
   # The command's lead by the inner-loop lag dropped (the paper's command): a hit that throws
   # the vehicle out of the corridor starts a wall-to-wall swing.
   "lag-lead-dropped|src/core/mpc/trajectory_plan.cpp|s/sample\.acceleration + acceleration_lag_\.cwiseProduct(sample\.jerk) - disturbance_;/sample.acceleration - disturbance_;/|test_sim_hit_recovery:HitRecovery.ThrownOutCmpccComesBackOnceAndSettles"
+  # Faults (tests/sim/flight_faults.cpp): NaN estimates let into the solver; the not-newer stamp
+  # check dropped (a dropout is planned from the old sample); the frozen-position check dropped;
+  # the stop point re-held at the vehicle's position on every failing step; a pending plan
+  # replaced by the next step's when the solve latency exceeds the step.
+  "nan-estimate-used|src/core/mpc/controller.cpp|s/    return FailureReason::invalid_estimate;/    return FailureReason::none;/|test_sim_flight_faults:FlightFaults.NanAndInfOdometryIsRejectedCountedAndFlownThrough"
+  "stale-estimate-used|src/core/mpc/controller.cpp|s/if (estimate.stamp <= last_estimate_.stamp) return/if (false) return/|test_sim_flight_faults:FlightFaults.AnOdometryDropoutIsFlownOnThePreviousPlan"
+  "frozen-estimate-used|src/core/mpc/controller.cpp|s/if (estimate.position == last_estimate_.position \&\&/if (false \&\& estimate.position == last_estimate_.position \&\&/|test_sim_flight_faults:FlightFaults.FrozenOdometryIsRejectedAndFlownThrough"
+  "stop-point-drifts|src/core/mpc/controller.cpp|s/stopped [^ ]* !estimate_valid ? plan_/!estimate_valid ? plan_/|test_sim_flight_faults:FlightFaults.AnIterationCapOfOneFallsBackToThePreviousPlanThenStopsInside"
+  "busy-planner-overwrites|src/sim/flight_run.cpp|s/step % planner_steps == 0 \&\& has_pending)/step % planner_steps == 0 \&\& false)/|test_sim_flight_faults:FlightFaults.ASolveLongerThanTheStepSkipsStepsAndKeepsFlyingReproducibly"
 )
 short_set="heap-temporary,jerk-weight-100x"
 

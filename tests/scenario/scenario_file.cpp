@@ -82,6 +82,25 @@ TEST(ScenarioFile, BadFieldsNameFileFieldAndValue) {
               "disturbances.gusts[0].intensity", "nan");
 }
 
+TEST(ScenarioFile, FaultsParseAndBadOnesNameTheField) {
+  const Scenario scenario = loadScenario(
+      writeScenario("faults.yaml",
+                    "faults:\n  odometry:\n    - {kind: dropout, start: 4, duration: 0.2}\n"
+                    "    - {kind: nan, start: 2}\n  solve_latency: 0.07\n"));
+  ASSERT_EQ(scenario.faults.odometry.size(), 2u);
+  EXPECT_EQ(scenario.faults.odometry[0].kind, sim::OdometryFaultKind::dropout);
+  EXPECT_DOUBLE_EQ(scenario.faults.odometry[0].start_time, 4.0);
+  EXPECT_DOUBLE_EQ(scenario.faults.odometry[0].duration, 0.2);
+  EXPECT_EQ(scenario.faults.odometry[1].kind, sim::OdometryFaultKind::nan);
+  EXPECT_DOUBLE_EQ(scenario.faults.odometry[1].duration, 0.0);
+  EXPECT_DOUBLE_EQ(scenario.faults.solve_latency, 0.07);
+  expectError("faults:\n  odometry:\n    - {kind: nans, start: 1}\n", "faults.odometry[0].kind",
+              "nans");
+  expectError("faults:\n  odometry:\n    - {kind: nan, start: -1}\n", "faults.odometry[0].start",
+              "-1");
+  expectError("faults:\n  latency: 0.1\n", "faults.latency", "latency");
+}
+
 TEST(ScenarioFile, MissingFileAndWrongFormatAreErrors) {
   EXPECT_THROW(loadScenario(kExamples + "no-such-scenario.yaml"), io::LoadError);
   const auto dir = std::filesystem::path(CMPCC_BINARY_DIR) / "test-scratch" / "scenario_file" /

@@ -9,7 +9,9 @@
 /// is replaced); step() does not allocate. step() never returns a plan with NaN: when a solve
 /// fails it keeps the previous plan (time-stamped, so sampling it later is the shift in time),
 /// after `max_consecutive_failures` failures in a row it re-initialises, and when even that
-/// fails it commands a stop at the current position. Every fallback is counted and reported.
+/// fails it commands a stop at the current position, and holds that stop point while solves keep
+/// failing. An estimate that is not finite, not new or frozen is not used: the step keeps the
+/// previous plan as for a failed solve. Every fallback is counted and reported.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -34,6 +36,11 @@ namespace cmpcc {
 struct StateEstimate {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  /// When the state was measured (s, the clock of CmpccController::step's `time`). With a stamp
+  /// the controller rejects an estimate that is not new or too old (stale) or that repeats the
+  /// last position under a new stamp although the vehicle moves (frozen); NaN: unknown, the
+  /// estimate is used as it is (ControllerSettings::max_estimate_age).
+  double stamp = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Where the plan of a step came from.
@@ -51,6 +58,12 @@ enum class FailureReason {
   solver_status,     ///< the solver reported a failure status (see StepReport::solver.status)
   non_finite,        ///< the solution contains NaN or Inf
   invalid_estimate,  ///< the state estimate contains NaN or Inf: it was not used
+  /// The estimate is no newer than the last one used, or older than max_estimate_age: no new
+  /// measurement arrived (an odometry dropout). It was not used.
+  stale_estimate,
+  /// The position is bit for bit the last one used although its velocity says the vehicle moved
+  /// (a stuck estimator repeating its output). It was not used.
+  frozen_estimate,
 };
 const char* toString(FailureReason reason);
 
@@ -86,7 +99,10 @@ struct StepReport {
 /// Counts over the controller's life.
 struct ControllerStatistics {
   std::int64_t steps = 0;
+  /// Solves whose result was not used (a rejected estimate is not solved and not counted here).
   std::int64_t failed_solves = 0;
+  /// Estimates not used: NaN or Inf, stale, frozen (StepReport::failure says which).
+  std::int64_t rejected_estimates = 0;
   std::int64_t fallbacks = 0;  ///< steps that did not use their own solve
   std::int64_t resets = 0;
   std::int64_t stops = 0;
@@ -129,6 +145,8 @@ class CmpccController {
   const ControllerSettings& settings() const { return settings_; }
   const Trajectory& reference() const { return projector_.trajectory(); }
   const Corridor& corridor() const { return corridor_; }
+  /// False until a step has used an estimate (and after reset()): until then the returned plan
+  /// is not made from any measurement and must not be flown.
   bool initialized() const { return initialized_; }
 
  private:
@@ -143,6 +161,8 @@ class CmpccController {
   /// Builds and solves the QP from `initial`; true when the solution is usable.
   bool solve(double time, const MpcState& initial, bool warm);
   void holdPosition(double time, const Eigen::Vector3d& position);
+  /// FailureReason::none when `estimate` may be used at `time`, else why not.
+  FailureReason checkEstimate(double time, const StateEstimate& estimate) const;
   double timeLower() const;
   double timeUpper() const;
 
@@ -169,6 +189,8 @@ class CmpccController {
   // Reference time minus controller time at the first step (the reference's clock); NaN until
   // then and after reset(). Kept through the re-initialisation after repeated failures.
   double clock_offset_ = std::numeric_limits<double>::quiet_NaN();
+  /// The last estimate a step used (for the stale and frozen checks).
+  StateEstimate last_estimate_;
   StepReport report_;
   ControllerStatistics statistics_;
 };

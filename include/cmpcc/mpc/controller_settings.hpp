@@ -31,6 +31,10 @@ struct ControllerSettings {
   /// A solve that stops at the iteration cap is still used when its residuals are within this
   /// factor of the tolerances: a slightly inexact plan is safer than an old one. >= 1.
   double inexact_acceptance_factor = 100.0;
+  /// An estimate whose stamp is older than this (s) at its step is not used (the plan would start
+  /// where the vehicle was, not where it is: at 2 m/s, 0.1 s is 0.2 m). Two planner periods by
+  /// default, far above the odometry's sampling and delay (400 Hz, 0 ms in the simulator). > 0.
+  double max_estimate_age = 0.1;
 
   /// Validates every part; throws std::invalid_argument naming the field.
   void validate() const;

@@ -11,6 +11,7 @@
 #include "cmpcc/planning/global_planner.hpp"
 #include "cmpcc/planning/world.hpp"
 #include "cmpcc/sim/disturbance.hpp"
+#include "cmpcc/sim/flight_faults.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
 namespace cmpcc::scenario {
@@ -27,6 +28,8 @@ struct Scenario {
   /// authors' 8). The built-in disturbed scenarios use 30: the simulated vehicle turns its thrust
   /// that fast, and recovering a velocity error dv takes 2 sqrt(dv / j) (docs/decisions.md).
   double jerk_limit = 0.0;
+  /// Injected faults (scenario files: odometry faults and the solve latency; docs/formats.md).
+  sim::FlightFaults faults = {};
   /// Set for a scenario planned from a world and a taught path (scenario files with `world:`,
   /// the planner-made built-in scenarios): what `reference` and `corridor` were planned from,
   /// for the report's obstacles. Unset for a reference + corridor scenario.

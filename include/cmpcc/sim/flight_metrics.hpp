@@ -41,6 +41,20 @@ struct FlightMetrics {
   long fallbacks = 0;
   long resets = 0;
   long stops = 0;
+  long failed_solves = 0;           ///< solves not used (ControllerStatistics::failed_solves)
+  long cold_retries = 0;            ///< warm solves repeated from cold in the same step
+  long rejected_estimates = 0;      ///< estimates not used: NaN/Inf, stale, frozen
+  long faulted_odometry_steps = 0;  ///< planner steps given a faulted sample (FlightFaults)
+  long skipped_planner_steps = 0;   ///< planner steps skipped while a plan was pending
+  /// Flights of at least 2 minutes: the planner steps of the first and of the last minute, to
+  /// show that solving does not degrade over a long flight. Empty (has_minutes false) otherwise.
+  bool has_minutes = false;
+  Percentiles first_minute_solve_us;
+  Percentiles last_minute_solve_us;
+  Percentiles first_minute_iterations;
+  Percentiles last_minute_iterations;
+  double first_minute_mean_iterations = 0.0;
+  double last_minute_mean_iterations = 0.0;
   double max_tube_slack_m = 0.0;
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;  ///< simulated time / wall time

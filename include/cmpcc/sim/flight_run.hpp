@@ -17,6 +17,7 @@
 #include "cmpcc/geometry/corridor.hpp"
 #include "cmpcc/mpc/controller.hpp"
 #include "cmpcc/mpc/controller_settings.hpp"
+#include "cmpcc/sim/flight_faults.hpp"
 #include "cmpcc/sim/simulator.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
@@ -48,8 +49,15 @@ struct FlightSettings {
   /// paper's experiments) instead of at rest. A reference that starts at speed cannot be flown
   /// on time from rest with vt <= 1.
   bool flying_start = true;
+  /// Added to the start position (m, world): a start away from the reference, e.g. outside the
+  /// corridor. Zero by default.
+  Eigen::Vector3d start_offset = Eigen::Vector3d::Zero();
   /// Keep one plan (states and tubes) every this many planner steps for the report (0: none).
   int plan_snapshot_every = 10;
+  /// Injected faults (none by default); a flight with a swap needs `duration` > 0 (its end is
+  /// not defined by the first reference), and solve_latency must be shorter than a plan
+  /// (horizon x dt).
+  FlightFaults faults;
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
@@ -78,6 +86,9 @@ struct FlightTick {
   /// iterations, tube slack, stages with a binding tube row (StepReport::binding_tube_stages).
   int solve_status = -1;
   int plan_source = -1;
+  /// Why the latest planner step did not use its own solve (FailureReason as int; 0 none, -1 for
+  /// the baseline).
+  int failure = -1;
   int iterations = 0;
   double tube_slack = 0.0;
   int binding_tube_stages = 0;
@@ -117,6 +128,10 @@ struct FlightLog {
   double wall_time_s = 0.0;
   /// Nominal vehicle mass (kg): converts the disturbance forces of the ticks to accelerations.
   double vehicle_mass = 1.0;
+  /// Planner steps that received a faulted odometry sample (FlightFaults::odometry).
+  long faulted_odometry_steps = 0;
+  /// Planner steps skipped because the previous plan was still pending (FlightFaults).
+  long skipped_planner_steps = 0;
 };
 
 /// Called about once per simulated second with the simulated time (s) and the planned end (s).

@@ -13,6 +13,10 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Below this speed (m/s) a reference tangent gives no direction for the tube.
 constexpr double kTangentFloor = 1e-9;
+// A vehicle whose velocity moved it farther than this (m) since the last estimate cannot still be
+// at the same position bit for bit: far above the double spacing of positions below 1e6 m
+// (2.3e-10 m), far below any motion that matters.
+constexpr double kFrozenMotion = 1e-9;
 
 int tubeCapacity(const Corridor& corridor) {
   if (corridor.empty()) {
@@ -76,6 +80,10 @@ const char* toString(FailureReason reason) {
       return "the QP solution is not finite";
     case FailureReason::invalid_estimate:
       return "the state estimate is not finite";
+    case FailureReason::stale_estimate:
+      return "the state estimate is not new (no measurement since the last step, or too old)";
+    case FailureReason::frozen_estimate:
+      return "the state estimate repeats the last position although the vehicle moves";
   }
   return "unknown";
 }
@@ -100,6 +108,7 @@ CmpccController::CmpccController(const Trajectory& reference, const Corridor& co
 
 void CmpccController::reset() {
   initialized_ = false;
+  last_estimate_ = StateEstimate{};
   clock_offset_ = std::numeric_limits<double>::quiet_NaN();
   have_solution_ = false;
   plan_observable_ = false;
@@ -267,19 +276,41 @@ void CmpccController::holdPosition(double time, const Eigen::Vector3d& position)
   for (int k = 0; k < plan_.horizon(); ++k) plan_.input(k).setZero();
 }
 
+FailureReason CmpccController::checkEstimate(double time, const StateEstimate& estimate) const {
+  if (!estimate.position.allFinite() || !estimate.velocity.allFinite() || !std::isfinite(time) ||
+      std::isinf(estimate.stamp)) {
+    return FailureReason::invalid_estimate;
+  }
+  // Without a stamp nothing says whether the estimate is new: it is used as it is.
+  if (std::isnan(estimate.stamp)) return FailureReason::none;
+  if (time - estimate.stamp > settings_.max_estimate_age) return FailureReason::stale_estimate;
+  if (std::isnan(last_estimate_.stamp)) return FailureReason::none;
+  if (estimate.stamp <= last_estimate_.stamp) return FailureReason::stale_estimate;
+  // A new stamp on the same position: the vehicle moved by its velocity meanwhile, the
+  // estimator's output did not.
+  if (estimate.position == last_estimate_.position &&
+      last_estimate_.velocity.norm() * (estimate.stamp - last_estimate_.stamp) > kFrozenMotion) {
+    return FailureReason::frozen_estimate;
+  }
+  return FailureReason::none;
+}
+
 const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& estimate) {
   const auto started = std::chrono::steady_clock::now();
   ++statistics_.steps;
   const int consecutive_failures = report_.consecutive_failures;
+  const PlanSource previous_source = report_.source;
   report_ = StepReport{};
   report_.consecutive_failures = consecutive_failures;
 
-  const bool estimate_valid =
-      estimate.position.allFinite() && estimate.velocity.allFinite() && std::isfinite(time);
+  const FailureReason estimate_failure = checkEstimate(time, estimate);
+  const bool estimate_valid = estimate_failure == FailureReason::none;
   bool solved = false;
   if (!estimate_valid) {
-    report_.failure = FailureReason::invalid_estimate;
+    report_.failure = estimate_failure;
+    ++statistics_.rejected_estimates;
   } else {
+    last_estimate_ = estimate;
     const bool observable = initialized_ && plan_observable_;
     if (!initialized_) initialize(time, estimate);
     const MpcState predicted = plan_.stateAt(time);
@@ -301,8 +332,15 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
     report_.source = PlanSource::solved;
     report_.consecutive_failures = 0;
   } else {
-    ++statistics_.failed_solves;
+    if (estimate_valid) ++statistics_.failed_solves;
     ++statistics_.fallbacks;
+    // Once stopped, keep the stop point: holding wherever the vehicle is at each failing step
+    // would let it drift on at the speed it had.
+    // (The report before the first step says stop too: only a counted stop is one.)
+    const bool stopped =
+        previous_source == PlanSource::stop && statistics_.stops > 0 && initialized_;
+    const Eigen::Vector3d stop_point =
+        stopped || !estimate_valid ? plan_.sample(time).position : estimate.position;
     ++report_.consecutive_failures;
     report_.source = PlanSource::previous_plan;
     if (estimate_valid && report_.consecutive_failures > settings_.max_consecutive_failures) {
@@ -321,14 +359,14 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
         report_.consecutive_failures = 0;
       } else {
         ++statistics_.stops;
-        holdPosition(time, estimate.position);
+        holdPosition(time, stop_point);
         report_.source = PlanSource::stop;
       }
       if (report_.failure == FailureReason::none) report_.failure = first_failure;
-    } else if (!initialized_ || time > plan_.endTime()) {
+    } else if (stopped || !initialized_ || time > plan_.endTime()) {
       // Nothing left of the previous plan to follow.
       ++statistics_.stops;
-      holdPosition(time, estimate_valid ? estimate.position : plan_.sample(time).position);
+      holdPosition(time, stop_point);
       report_.source = PlanSource::stop;
     }
   }

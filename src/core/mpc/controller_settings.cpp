@@ -1,5 +1,6 @@
 #include "cmpcc/mpc/controller_settings.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +26,10 @@ void ControllerSettings::validate() const {
   if (!(inexact_acceptance_factor >= 1.0)) {
     throw std::invalid_argument("ControllerSettings.inexact_acceptance_factor = " +
                                 std::to_string(inexact_acceptance_factor) + ": must be >= 1");
+  }
+  if (!(max_estimate_age > 0.0) || !std::isfinite(max_estimate_age)) {
+    throw std::invalid_argument("ControllerSettings.max_estimate_age = " +
+                                std::to_string(max_estimate_age) + ": must be finite and > 0 s");
   }
 }
 

@@ -64,6 +64,8 @@ mutations=(
   "stale-estimate-used|src/core/mpc/controller.cpp|s/if (estimate.stamp <= last_estimate_.stamp) return/if (false) return/|test_sim_flight_faults:FlightFaults.AnOdometryDropoutIsFlownOnThePreviousPlan"
   "frozen-estimate-used|src/core/mpc/controller.cpp|s/if (estimate.position == last_estimate_.position \&\&/if (false \&\& estimate.position == last_estimate_.position \&\&/|test_sim_flight_faults:FlightFaults.FrozenOdometryIsRejectedAndFlownThrough"
   "stop-point-drifts|src/core/mpc/controller.cpp|s/stopped [^ ]* !estimate_valid ? plan_/!estimate_valid ? plan_/|test_sim_flight_faults:FlightFaults.AnIterationCapOfOneFallsBackToThePreviousPlanThenStopsInside"
+  # 64 bytes leaked per planner step: the long flight's allocation count and resident memory.
+  "leak-per-step|src/sim/flight_run.cpp|s/      pending = controller->step(time, estimate);/      pending = controller->step(time, estimate);\n      { static char* volatile leak = nullptr; leak = new char[64]; }/|test_sim_long_flight:LongFlight.ThirtyMinutesOfGustyLapsKeepMemoryAndSolverEffortFlat"
   "busy-planner-overwrites|src/sim/flight_run.cpp|s/step % planner_steps == 0 \&\& has_pending)/step % planner_steps == 0 \&\& false)/|test_sim_flight_faults:FlightFaults.ASolveLongerThanTheStepSkipsStepsAndKeepsFlyingReproducibly"
 )
 short_set="heap-temporary,jerk-weight-100x"

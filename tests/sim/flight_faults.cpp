@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <vector>
@@ -78,6 +79,19 @@ double maxErrorBetween(const FlightLog& log, double from, double to) {
   return worst;
 }
 
+// Largest distance from the vehicle to its position command: a plan started from an old or
+// frozen position commands the vehicle back to where it was (along the path too, which the
+// tracking error does not see).
+double maxCommandOffsetBetween(const FlightLog& log, double from, double to) {
+  double worst = 0.0;
+  for (const FlightTick& tick : log.ticks) {
+    if (tick.time >= from && tick.time <= to) {
+      worst = std::max(worst, (tick.command_position - tick.position).norm());
+    }
+  }
+  return worst;
+}
+
 // First tick time from which the vehicle stays inside the corridor to the end (-1: never).
 double insideFrom(const FlightLog& log) {
   double from = -1.0;
@@ -107,6 +121,12 @@ const Flight& cleanFlight() {
   return flight;
 }
 
+// While a fault lasts the previous plan is flown without new measurements: the vehicle drifts
+// from its command (0.13 mm after 0.2 s, 0.62 mm after 0.5 s measured; 7 um in the undisturbed
+// lap, whose every plan starts at the measured state). 2 mm is three times the largest; a plan
+// started from a sample 50 ms old would command the vehicle 65-90 mm back along the lap.
+constexpr double kFaultCommandOffset = 2e-3;
+
 TEST(FlightFaults, TheUndisturbedLapIsTheBaselineOfTheRecoveryBounds) {
   const Flight& clean = cleanFlight();
   EXPECT_EQ(countNonFiniteCommands(clean.log), 0);
@@ -114,6 +134,8 @@ TEST(FlightFaults, TheUndisturbedLapIsTheBaselineOfTheRecoveryBounds) {
   EXPECT_EQ(clean.metrics.rejected_estimates, 0);
   CMPCC_EXPECT_MEASURED_LT("undisturbed max tracking error (m)",
                            maxErrorBetween(clean.log, 1.0, 8.0), 4e-3);
+  CMPCC_EXPECT_MEASURED_LT("undisturbed max command offset (m)",
+                           maxCommandOffsetBetween(clean.log, 1.0, 8.0), 2e-5);
 }
 
 // 1. Every solve stops at the first iteration, far from the tolerances: nothing is ever solved.
@@ -179,6 +201,8 @@ TEST(FlightFaults, NanAndInfOdometryIsRejectedCountedAndFlownThrough) {
   EXPECT_EQ(ticksWithFailure(log, FailureReason::invalid_estimate), 12 * 5);
   CMPCC_EXPECT_MEASURED_GT("nan/inf: min clearance (m)", flight.metrics.min_clearance_m,
                            cleanFlight().metrics.min_clearance_m - 5e-3);
+  CMPCC_EXPECT_MEASURED_LT("nan/inf: max command offset during the burst (m)",
+                           maxCommandOffsetBetween(log, 4.0, 4.6), kFaultCommandOffset);
   CMPCC_EXPECT_MEASURED_LT("nan/inf: max error during the burst (m)",
                            maxErrorBetween(log, 4.0, 4.6), kSettledError);
   CMPCC_EXPECT_MEASURED_LT("nan/inf: max error from 1 s after (m)", maxErrorBetween(log, 5.5, 8.0),
@@ -199,6 +223,8 @@ TEST(FlightFaults, AnOdometryDropoutIsFlownOnThePreviousPlan) {
   EXPECT_EQ(log.statistics.stops, 0);
   CMPCC_EXPECT_MEASURED_GT("dropout: min clearance (m)", flight.metrics.min_clearance_m,
                            cleanFlight().metrics.min_clearance_m - 5e-3);
+  CMPCC_EXPECT_MEASURED_LT("dropout: max command offset during it (m)",
+                           maxCommandOffsetBetween(log, 4.0, 4.3), kFaultCommandOffset);
   CMPCC_EXPECT_MEASURED_LT("dropout: max error during it (m)", maxErrorBetween(log, 4.0, 4.3),
                            kSettledError);
   CMPCC_EXPECT_MEASURED_LT("dropout: max error from 1 s after (m)", maxErrorBetween(log, 5.2, 8.0),
@@ -218,6 +244,8 @@ TEST(FlightFaults, FrozenOdometryIsRejectedAndFlownThrough) {
   EXPECT_EQ(ticksWithFailure(log, FailureReason::frozen_estimate), 6 * 5);
   CMPCC_EXPECT_MEASURED_GT("frozen: min clearance (m)", flight.metrics.min_clearance_m,
                            cleanFlight().metrics.min_clearance_m - 5e-3);
+  CMPCC_EXPECT_MEASURED_LT("frozen: max command offset during it (m)",
+                           maxCommandOffsetBetween(log, 4.0, 4.4), kFaultCommandOffset);
   CMPCC_EXPECT_MEASURED_LT("frozen: max error during it (m)", maxErrorBetween(log, 4.0, 4.4),
                            kSettledError);
   CMPCC_EXPECT_MEASURED_LT("frozen: max error from 1 s after (m)", maxErrorBetween(log, 5.3, 8.0),

@@ -37,8 +37,8 @@ double residentBytes() {
 }
 
 TEST(LongFlight, ThirtyMinutesOfGustyLapsKeepMemoryAndSolverEffortFlat) {
-  // Sanitizer builds (about 10x slower) fly 4 minutes: enough for the first and last minute.
-  const double duration = test::kSanitizedBuild ? 240.0 : 1800.0;
+  // Sanitizer builds (about 10x slower) fly 2.5 minutes: a first and a last minute apart.
+  const double duration = test::kSanitizedBuild ? 150.0 : 1800.0;
   scenario::Scenario scenario = scenario::builtinScenario("figure-eight-calm");
   GustDisturbance gust;
   gust.intensity = 1.5;
@@ -82,21 +82,25 @@ TEST(LongFlight, ThirtyMinutesOfGustyLapsKeepMemoryAndSolverEffortFlat) {
   EXPECT_EQ(end_allocations - start_allocations, 0);
 
   // The log's reserved vectors become resident as their rows are written: 100 ticks and 20
-  // timings per simulated second. What remains beyond them is any other growth; 256 KiB would be
-  // a leak of 8 bytes per planner step over the 29 minutes (34,800 steps) and is 64 pages, far
-  // above the page rounding at the two vectors' ends.
+  // timings per simulated second; the test subtracts those bytes. What remains is the page
+  // rounding at the two vectors' ends (at most 2 x 4 KiB; 1.5 KiB measured) and any other growth:
+  // 32 KiB is four times the rounding, and a leak of a single byte per planner step over the
+  // 29 minutes (34,800 steps) would exceed it.
   const double log_bytes =
       (end_time - start_time) * (100.0 * sizeof(FlightTick) + 20.0 * sizeof(PlannerTiming));
   const double growth = end_rss - start_rss;
   std::printf("rss %.1f MiB -> %.1f MiB, the log's rows %.1f MiB of it\n", start_rss / 1048576.0,
               end_rss / 1048576.0, log_bytes / 1048576.0);
   if (!test::kSanitizedBuild) {  // the sanitizers' shadow memory and quarantine grow by design
-    CMPCC_EXPECT_MEASURED_LT("long flight: rss growth beyond the log (bytes)",
-                             std::abs(growth - log_bytes), 256.0 * 1024.0);
+    CMPCC_EXPECT_MEASURED_LT("long flight: rss growth beyond the log (bytes)", growth - log_bytes,
+                             32.0 * 1024.0);
   }
 
   // Iterations: the same in the last minute as in the first (the gusts are stationary and the
-  // laps repeat; the re-timing t grows to 1800 s without changing the problem).
+  // laps repeat; the re-timing t grows to 1800 s without changing the problem). Measured: mean
+  // 3.01 and 3.02, p99 5 and 5. A minute's mean over 1200 steps of about 1 iteration spread
+  // varies by about 0.03, a difference of two by 0.04: 0.15 is almost four of those. The p99
+  // is an integer: at most one iteration apart.
   ASSERT_TRUE(metrics.has_minutes);
   std::printf(
       "first minute: mean %.3f, p99 %.0f iterations, solve median %.1f us p99 %.1f us max %.1f "
@@ -109,10 +113,10 @@ TEST(LongFlight, ThirtyMinutesOfGustyLapsKeepMemoryAndSolverEffortFlat) {
       metrics.last_minute_solve_us.p99, metrics.last_minute_solve_us.max);
   CMPCC_EXPECT_MEASURED_LT(
       "long flight: |mean iterations last - first minute|",
-      std::abs(metrics.last_minute_mean_iterations - metrics.first_minute_mean_iterations), 0.5);
+      std::abs(metrics.last_minute_mean_iterations - metrics.first_minute_mean_iterations), 0.15);
   CMPCC_EXPECT_MEASURED_LT(
       "long flight: |p99 iterations last - first minute|",
-      std::abs(metrics.last_minute_iterations.p99 - metrics.first_minute_iterations.p99), 2.5);
+      std::abs(metrics.last_minute_iterations.p99 - metrics.first_minute_iterations.p99), 1.5);
 }
 
 }  // namespace

@@ -252,7 +252,11 @@ int fly(const FlyOptions& options) {
     }
     const std::vector<double> times = parseNumbers(text.substr(comma + 1), 2, "--odometry-fault");
     sim::OdometryFault fault;
-    fault.kind = sim::odometryFaultKindFrom(text.substr(0, comma));
+    try {
+      fault.kind = sim::odometryFaultKindFrom(text.substr(0, comma));
+    } catch (const std::invalid_argument& error) {
+      throw std::invalid_argument(std::string("--odometry-fault: ") + error.what());
+    }
     fault.start_time = times[0];
     fault.duration = times[1];
     settings.faults.odometry.push_back(fault);

@@ -160,6 +160,38 @@ TEST(FlyCommand, SolveLatencyDelaysEachPlanByItsMeasuredTime) {
   EXPECT_EQ(std::count(logs[1].begin(), logs[1].end(), '\n'), 302);
 }
 
+TEST(FlyCommand, InjectedFaultsAreFlownAndReportedInTheSummaryAndTheLog) {
+  // A NaN sample at the planner step of 1.05 s, a 0.2 s dropout from 2.01 s (steps 2.05 to 2.20)
+  // and a 70 ms solve latency (every other step skipped): 1 + 4 estimates rejected.
+  const auto scratch = scratchDirectory("fly_faults");
+  const auto out = scratch / "run";
+  const test::CommandRun run = runCmpcc(
+      "fly --scenario figure-eight-calm --controller cmpcc --duration 3 --no-undisturbed "
+      "--odometry-fault nan,1.01,0 --odometry-fault dropout,2.01,0.2 --injected-latency 0.07 "
+      "--out '" +
+          out.string() + "'",
+      scratch);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("rejected estimates"), std::string::npos) << run.out;
+  const nlohmann::json metrics = nlohmann::json::parse(readFile(out / "summary.json"))["cmpcc"];
+  EXPECT_EQ(metrics["corridor_exits"].get<int>(), 0);
+  // With every other step skipped the dropout's window holds steps 2.05 and 2.15 only.
+  EXPECT_EQ(metrics["faulted_odometry_steps"].get<int>(), 3);
+  EXPECT_EQ(metrics["rejected_estimates"].get<int>(), 3);
+  EXPECT_EQ(metrics["failed_solves"].get<int>(), 0);
+  EXPECT_NEAR(metrics["skipped_planner_steps"].get<double>(), 30.0, 1.0);
+  const std::string log = readFile(out / "log_cmpcc.csv");
+  EXPECT_NE(log.substr(0, log.find('\n')).find(",failure"), std::string::npos);
+
+  const test::CommandRun bad = runCmpcc(
+      "fly --scenario figure-eight-calm --odometry-fault spike,1,0 --out '" + out.string() + "2'",
+      scratch);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--odometry-fault"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("spike"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(out.string() + "2"));
+}
+
 TEST(FlyCommand, ObserverOffIsThePapersControllerAndLosesTheFan) {
   // The default scenario's fan with and without the disturbance observer (docs/decisions.md).
   const auto scratch = scratchDirectory("fly_observer");

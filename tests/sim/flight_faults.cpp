@@ -209,6 +209,24 @@ TEST(FlightFaults, NanAndInfOdometryIsRejectedCountedAndFlownThrough) {
                            kSettledError);
 }
 
+// Before any estimate is used the controller has no plan: a NaN first sample leaves the vehicle
+// on the simulator's initial hold command at the start (the uninitialised plan is at the origin).
+TEST(FlightFaults, ANanFirstSampleKeepsTheInitialHoldCommand) {
+  FaultFlight setup(2.0);
+  setup.settings.faults.odometry = {{OdometryFaultKind::nan, 0.0, 0.0}};
+  const Flight flight = setup.fly();
+  const FlightLog& log = flight.log;
+  EXPECT_EQ(countNonFiniteCommands(log), 0);
+  EXPECT_EQ(log.statistics.rejected_estimates, 1);
+  const Eigen::Vector3d start = setup.scenario.reference.position(0.0);
+  EXPECT_LT((log.ticks.front().command_position - start).norm(), 1e-12);
+  EXPECT_LT((log.ticks[4].command_position - start).norm(), 1e-12);
+  EXPECT_GT(flight.metrics.min_clearance_m, 0.0);
+  // The controller says it had nothing to fly (a stop); the flight did not fly that plan.
+  EXPECT_EQ(flight.metrics.stops, 1);
+  EXPECT_EQ(log.ticks.front().plan_source, static_cast<int>(PlanSource::stop));
+}
+
 // 3. 200 ms without a new sample: the planner's newest keeps its old stamp, so the controller
 // rejects it as stale and flies on its previous plan, then resumes.
 TEST(FlightFaults, AnOdometryDropoutIsFlownOnThePreviousPlan) {

@@ -139,6 +139,43 @@ sim::Region readRegion(const Reader& reader, const YAML::Node& node, const std::
   return region;
 }
 
+sim::FlightFaults readFaults(const Reader& reader, const YAML::Node& node) {
+  sim::FlightFaults faults;
+  if (!node.IsDefined() || node.IsNull()) return faults;
+  reader.requireMap(node, "faults");
+  reader.checkKeys(node, "faults", {"odometry", "solve_latency"});
+  const YAML::Node odometry = node["odometry"];
+  if (odometry.IsDefined() && !odometry.IsNull() && !odometry.IsSequence()) {
+    reader.fail("faults.odometry", "expected a list", Reader::text(odometry));
+  }
+  for (std::size_t i = 0; odometry.IsDefined() && i < odometry.size(); ++i) {
+    const std::string field = "faults.odometry[" + std::to_string(i) + "]";
+    reader.requireMap(odometry[i], field);
+    reader.checkKeys(odometry[i], field, {"kind", "start", "duration"});
+    sim::OdometryFault fault;
+    const std::string kind = reader.string(odometry[i]["kind"], field + ".kind");
+    try {
+      fault.kind = sim::odometryFaultKindFrom(kind);
+    } catch (const std::invalid_argument&) {
+      reader.fail(field + ".kind", "must be nan, inf, dropout or frozen", kind);
+    }
+    fault.start_time = reader.number(odometry[i]["start"], field + ".start");
+    fault.duration = reader.number(odometry[i], "duration", field + ".duration", 0.0);
+    if (fault.start_time < 0.0) {
+      reader.fail(field + ".start", "must be >= 0 s", std::to_string(fault.start_time));
+    }
+    if (fault.duration < 0.0) {
+      reader.fail(field + ".duration", "must be >= 0 s", std::to_string(fault.duration));
+    }
+    faults.odometry.push_back(fault);
+  }
+  faults.solve_latency = reader.number(node, "solve_latency", "faults.solve_latency", 0.0);
+  if (faults.solve_latency < 0.0) {
+    reader.fail("faults.solve_latency", "must be >= 0 s", std::to_string(faults.solve_latency));
+  }
+  return faults;
+}
+
 sim::DisturbanceSpec readDisturbances(const Reader& reader, const YAML::Node& node) {
   sim::DisturbanceSpec spec;
   if (!node.IsDefined() || node.IsNull()) return spec;
@@ -371,9 +408,10 @@ Scenario loadScenario(const std::string& path) {
   const double version = reader.number(root["version"], "version");
   if (version != 1.0) reader.fail("version", "only version 1 is known", root["version"].Scalar());
 
-  reader.checkKeys(root, "",
-                   {"format", "version", "name", "description", "reference", "corridor", "world",
-                    "path", "planner", "laps", "jerk_limit", "disturbances", "montecarlo"});
+  reader.checkKeys(
+      root, "",
+      {"format", "version", "name", "description", "reference", "corridor", "world", "path",
+       "planner", "laps", "jerk_limit", "disturbances", "montecarlo", "faults"});
 
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   const auto resolve = [&](const std::string& field) {
@@ -421,6 +459,7 @@ Scenario loadScenario(const std::string& path) {
   }
   sim::DisturbanceSpec disturbances = readDisturbances(reader, root["disturbances"]);
   const MonteCarloSettings montecarlo = readMonteCarlo(reader, root["montecarlo"]);
+  sim::FlightFaults faults = readFaults(reader, root["faults"]);
   const double laps = reader.number(root, "laps", "laps", 1.0);
   if (!(laps > 0.0)) reader.fail("laps", "must be > 0", std::to_string(laps));
   const double jerk_limit = reader.number(root, "jerk_limit", "jerk_limit", 0.0);
@@ -446,6 +485,7 @@ Scenario loadScenario(const std::string& path) {
   scenario.disturbances = disturbances;
   scenario.laps = laps;
   scenario.jerk_limit = jerk_limit;
+  scenario.faults = std::move(faults);
   scenario.world = std::move(world);
   scenario.path = std::move(taught);
   scenario.planner = planner;

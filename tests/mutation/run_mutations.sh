@@ -68,6 +68,17 @@ mutations=(
   "mc-shard-stride|src/run/monte_carlo.cpp|s/i < totalRuns(); i += shard\.count/i < totalRuns(); ++i/|test_run_monte_carlo:MonteCarloCommand.MergedShardsEqualTheUnshardedStudyByteForByte test_run_monte_carlo:MonteCarloStudy.SpecAndArgumentsAreChecked"
   # The study flies 10 ms longer than its replay by `cmpcc fly`.
   "mc-study-settings-drift|src/run/monte_carlo.cpp|s/settings\.duration = spec\.duration;/settings.duration = spec.duration + 0.01;/|test_run_monte_carlo:MonteCarloCommand.FlyReplaysOneRunOfTheStudyBitForBit"
+  # Faults (tests/sim/flight_faults.cpp): NaN estimates let into the solver; the not-newer stamp
+  # check dropped (a dropout is planned from the old sample); the frozen-position check dropped;
+  # the stop point re-held at the vehicle's position on every failing step; a pending plan
+  # replaced by the next step's when the solve latency exceeds the step.
+  "nan-estimate-used|src/core/mpc/controller.cpp|s/    return FailureReason::invalid_estimate;/    return FailureReason::none;/|test_sim_flight_faults:FlightFaults.NanAndInfOdometryIsRejectedCountedAndFlownThrough"
+  "stale-estimate-used|src/core/mpc/controller.cpp|s/if (estimate.stamp <= last_estimate_.stamp) return/if (false) return/|test_sim_flight_faults:FlightFaults.AnOdometryDropoutIsFlownOnThePreviousPlan"
+  "frozen-estimate-used|src/core/mpc/controller.cpp|s/if (estimate.position == last_estimate_.position \&\&/if (false \&\& estimate.position == last_estimate_.position \&\&/|test_sim_flight_faults:FlightFaults.FrozenOdometryIsRejectedAndFlownThrough"
+  "stop-point-drifts|src/core/mpc/controller.cpp|s/stopped [^ ]* !estimate_valid ? plan_/!estimate_valid ? plan_/|test_sim_flight_faults:FlightFaults.AnIterationCapOfOneFallsBackToThePreviousPlanThenStopsInside"
+  # 64 bytes leaked per planner step: the long flight's allocation count and resident memory.
+  "leak-per-step|src/sim/flight_run.cpp|s/      pending = controller->step(time, estimate);/      pending = controller->step(time, estimate);\n      { static char* volatile leak = nullptr; leak = new char[64]; }/|test_sim_long_flight:LongFlight.ThirtyMinutesOfGustyLapsKeepMemoryAndSolverEffortFlat"
+  "busy-planner-overwrites|src/sim/flight_run.cpp|s/step % planner_steps == 0 \&\& has_pending)/step % planner_steps == 0 \&\& false)/|test_sim_flight_faults:FlightFaults.ASolveLongerThanTheStepSkipsStepsAndKeepsFlyingReproducibly"
 )
 short_set="heap-temporary,jerk-weight-100x"
 

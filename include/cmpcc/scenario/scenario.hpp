@@ -12,6 +12,7 @@
 #include "cmpcc/planning/world.hpp"
 #include "cmpcc/scenario/monte_carlo_settings.hpp"
 #include "cmpcc/sim/disturbance.hpp"
+#include "cmpcc/sim/flight_faults.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
 namespace cmpcc::scenario {
@@ -28,6 +29,8 @@ struct Scenario {
   /// authors' 8). The built-in disturbed scenarios use 30: the simulated vehicle turns its thrust
   /// that fast, and recovering a velocity error dv takes 2 sqrt(dv / j) (docs/decisions.md).
   double jerk_limit = 0.0;
+  /// Injected faults (scenario files: odometry faults and the solve latency; docs/formats.md).
+  sim::FlightFaults faults = {};
   /// Set for a scenario planned from a world and a taught path (scenario files with `world:`,
   /// the planner-made built-in scenarios): what `reference` and `corridor` were planned from,
   /// for the report's obstacles. Unset for a reference + corridor scenario.

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "cmpcc/io/load_error.hpp"
+#include "cmpcc/io/text_file.hpp"
 #include "corridor_yaml.hpp"
 
 namespace cmpcc::io {
@@ -63,6 +64,38 @@ Corridor loadCmpccCorridor(const std::string& path, const YAML::Node& root,
 
 }  // namespace detail
 
+Corridor parseCorridor(const std::string& text, const std::string& path,
+                       const CleanupSettings& cleanup, CorridorLoadReport* report) {
+  try {
+    cleanup.validate();
+  } catch (const std::invalid_argument& error) {
+    throw LoadError(path, "", error.what());
+  }
+  if (report != nullptr) *report = CorridorLoadReport{};
+  const YAML::Node root = detail::parseYamlDocument(text, path);
+  try {
+    if (root["polyhedrons"].IsDefined()) {
+      return detail::loadAuthorsCorridor(path, root, cleanup, report);
+    }
+    const YAML::Node format = root["format"];
+    if (format.IsDefined()) {
+      if (format.IsScalar() && format.Scalar() == "cmpcc-corridor") {
+        return detail::loadCmpccCorridor(path, root, cleanup, report);
+      }
+      throw LoadError(path, detail::locate(format, "format"),
+                      "not a corridor format this reader knows (expected 'cmpcc-corridor')",
+                      format.IsScalar() ? format.Scalar() : std::string("not a scalar"));
+    }
+  } catch (const YAML::Exception& error) {
+    // Structural surprises yaml-cpp reports itself (e.g. a key that is a mapping).
+    throw LoadError(path, "line " + std::to_string(error.mark.line + 1),
+                    "unexpected structure: " + error.msg);
+  }
+  throw LoadError(path, "top level",
+                  "unknown corridor format: expected the key 'polyhedrons' (authors' "
+                  "corridor.yaml) or 'format: cmpcc-corridor'");
+}
+
 Corridor loadCorridor(const std::string& path, const CleanupSettings& cleanup,
                       CorridorLoadReport* report) {
   try {
@@ -70,23 +103,7 @@ Corridor loadCorridor(const std::string& path, const CleanupSettings& cleanup,
   } catch (const std::invalid_argument& error) {
     throw LoadError(path, "", error.what());
   }
-  if (report != nullptr) *report = CorridorLoadReport{};
-  const YAML::Node root = detail::readYamlDocument(path);
-  if (root["polyhedrons"].IsDefined()) {
-    return detail::loadAuthorsCorridor(path, root, cleanup, report);
-  }
-  const YAML::Node format = root["format"];
-  if (format.IsDefined()) {
-    if (format.IsScalar() && format.Scalar() == "cmpcc-corridor") {
-      return detail::loadCmpccCorridor(path, root, cleanup, report);
-    }
-    throw LoadError(path, detail::locate(format, "format"),
-                    "not a corridor format this reader knows (expected 'cmpcc-corridor')",
-                    format.IsScalar() ? format.Scalar() : std::string("not a scalar"));
-  }
-  throw LoadError(path, "top level",
-                  "unknown corridor format: expected the key 'polyhedrons' (authors' "
-                  "corridor.yaml) or 'format: cmpcc-corridor'");
+  return parseCorridor(readTextFile(path), path, cleanup, report);
 }
 
 namespace {

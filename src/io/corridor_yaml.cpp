@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "cmpcc/io/load_error.hpp"
+#include "cmpcc/io/text_file.hpp"
 
 namespace cmpcc::io::detail {
 
@@ -52,11 +53,10 @@ std::string locate(const YAML::Node& node, const std::string& field) {
 }
 
 YAML::Node readYamlDocument(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LoadError(path, "", "cannot open the file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  return parseYamlDocument(readTextFile(path), path);
+}
+
+YAML::Node parseYamlDocument(const std::string& text, const std::string& path) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
     throw LoadError(path, "", "the file is empty");
   }

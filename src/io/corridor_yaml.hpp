@@ -16,7 +16,10 @@ namespace cmpcc::io::detail {
 /// "line 17, polyhedrons[3].normals[2].x" (the line is 1-based; left out when unknown).
 std::string locate(const YAML::Node& node, const std::string& field);
 
-/// Reads the whole file; throws LoadError when it cannot be opened, is empty or is not YAML.
+/// Parses `text` (of `source_name`) as one YAML mapping; throws LoadError when it is empty, not
+/// YAML or not a mapping, or when yaml-cpp gives up (e.g. nesting too deep).
+YAML::Node parseYamlDocument(const std::string& text, const std::string& source_name);
+/// parseYamlDocument() on the whole file (readTextFile).
 YAML::Node readYamlDocument(const std::string& path);
 
 /// The child `key` of the mapping `parent` (at `field`); throws LoadError when missing.

@@ -8,6 +8,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cmpcc/io/load_error.hpp"
+#include "cmpcc/io/text_file.hpp"
+
 namespace cmpcc::io {
 namespace {
 
@@ -19,22 +22,27 @@ void writeNumber(std::ostream& out, double v) {
   }
 }
 
-/// Line-oriented reader that names the file and line in every error.
+/// Line-oriented reader of text in memory that names the source and line in every error.
 class Reader {
  public:
-  explicit Reader(const std::string& path) : path_(path), in_(path) {
-    if (!in_) throw std::runtime_error("qp file " + path + ": cannot open");
+  Reader(const std::string& text, const std::string& source) : source_(source), in_(text) {
+    for (const char c : text) lines_left_ += c == '\n' ? 1 : 0;
+    if (!text.empty() && text.back() != '\n') ++lines_left_;
   }
   std::istringstream next(const std::string& what) {
     std::string line;
     while (std::getline(in_, line)) {
       ++line_;
+      --lines_left_;
       if (!line.empty() && line[0] != '#') return std::istringstream(line);
     }
     fail("unexpected end of file, expected " + what);
   }
-  [[noreturn]] void fail(const std::string& msg) const {
-    throw std::runtime_error("qp file " + path_ + ", line " + std::to_string(line_) + ": " + msg);
+  /// Lines not read yet: every entry takes one, so a size beyond them is a corrupt header (and
+  /// must not be allocated).
+  long linesLeft() const { return lines_left_; }
+  [[noreturn]] void fail(const std::string& msg, const std::string& value = {}) const {
+    throw LoadError(source_, "line " + std::to_string(line_), msg, value);
   }
   double number(std::istringstream& s, const std::string& what) {
     std::string token;
@@ -48,28 +56,30 @@ class Reader {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != token.size() || !std::isfinite(v)) fail("bad " + what + " '" + token + "'");
+    if (used != token.size() || !std::isfinite(v)) fail("bad " + what + " '" + token + "'", token);
     return v;
   }
   int integer(std::istringstream& s, const std::string& what, int lo, int hi) {
     const double v = number(s, what);
     if (v != std::floor(v) || v < lo || v > hi) {
-      fail(what + " " + std::to_string(v) + " outside [" + std::to_string(lo) + ", " +
-           std::to_string(hi) + "]");
+      std::ostringstream value;
+      value << std::setprecision(17) << v;
+      fail(what + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", value.str());
     }
     return static_cast<int>(v);
   }
   void expectKeyword(std::istringstream& s, const std::string& keyword) {
     std::string token;
     if (!(s >> token) || token != keyword) {
-      fail("expected '" + keyword + "', found '" + token + "'");
+      fail("expected '" + keyword + "', found '" + token + "'", token);
     }
   }
 
  private:
-  std::string path_;
-  std::ifstream in_;
+  std::string source_;
+  std::istringstream in_;
   int line_ = 0;
+  long lines_left_ = 0;
 };
 
 }  // namespace
@@ -105,8 +115,10 @@ void writeQp(const std::string& path, const ExportedQp& data) {
   if (!file) throw std::runtime_error("qp file " + path + ": write failed");
 }
 
-ExportedQp readQp(const std::string& path) {
-  Reader r(path);
+ExportedQp readQp(const std::string& path) { return parseQp(readTextFile(path), path); }
+
+ExportedQp parseQp(const std::string& text, const std::string& source_name) {
+  Reader r(text, source_name);
   ExportedQp data;
   StandardFormQp& qp = data.qp;
   {
@@ -126,6 +138,13 @@ ExportedQp readQp(const std::string& path) {
     nnzP = r.integer(s, "nnz_P", 0, big);
     r.expectKeyword(s, "nnz_A");
     nnzA = r.integer(s, "nnz_A", 0, big);
+    // P, q, A, bounds, x* and the objective line, one line each.
+    const long needed = 2L * qp.n + qp.m + nnzP + nnzA + 2;
+    if (needed > r.linesLeft()) {
+      r.fail("the sizes need " + std::to_string(needed) + " more lines, the file has " +
+                 std::to_string(r.linesLeft()),
+             s.str());
+    }
   }
   {
     auto s = r.next("constant");

@@ -2,13 +2,12 @@
 // Text helpers shared by the trajectory loaders and writers (private to cmpcc_io).
 
 #include <charconv>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
 
 #include "cmpcc/io/load_error.hpp"
+#include "cmpcc/io/text_file.hpp"
 
 namespace cmpcc::io::trajectory_text {
 
@@ -52,14 +51,7 @@ inline std::string formatNumber(double value) {
   return std::string(buffer, result.ptr);
 }
 
-/// The whole file, or a LoadError naming it when it cannot be read.
-inline std::string readFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw LoadError(path, "", "cannot open file");
-  std::ostringstream text;
-  text << file.rdbuf();
-  if (file.bad()) throw LoadError(path, "", "read error");
-  return text.str();
-}
+/// The whole file, or a LoadError naming it when it cannot be read (readTextFile).
+inline std::string readFile(const std::string& path) { return readTextFile(path); }
 
 }  // namespace cmpcc::io::trajectory_text

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "cmpcc/io/load_error.hpp"
+#include "cmpcc/io/text_file.hpp"
 #include "corridor_yaml.hpp"
 
 namespace cmpcc::io {
@@ -157,9 +158,7 @@ std::vector<std::string> splitFields(const std::string& line, bool commas) {
 
 class LineReader {
  public:
-  explicit LineReader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
-    if (!in_) throw LoadError(path, "", "cannot open the file");
-  }
+  LineReader(const std::string& text, const std::string& path) : path_(path), in_(text) {}
   // Next line without its line end; false at the end of the file.
   bool next(std::string& line) {
     if (!std::getline(in_, line)) return false;
@@ -174,7 +173,7 @@ class LineReader {
 
  private:
   std::string path_;
-  std::ifstream in_;
+  std::istringstream in_;
   int number_ = 0;
 };
 
@@ -210,8 +209,8 @@ long readCount(const LineReader& reader, const std::string& text, const std::str
   return value;
 }
 
-std::vector<Eigen::Vector3d> loadXyz(const std::string& path) {
-  LineReader reader(path);
+std::vector<Eigen::Vector3d> loadXyz(const std::string& text, const std::string& path) {
+  LineReader reader(text, path);
   std::vector<Eigen::Vector3d> points;
   std::string line;
   static const char* kColumns[] = {"x", "y", "z"};
@@ -236,8 +235,8 @@ std::vector<Eigen::Vector3d> loadXyz(const std::string& path) {
   return points;
 }
 
-std::vector<Eigen::Vector3d> loadPcd(const std::string& path) {
-  LineReader reader(path);
+std::vector<Eigen::Vector3d> loadPcd(const std::string& text, const std::string& path) {
+  LineReader reader(text, path);
   std::string line;
   std::vector<std::string> fields;
   std::vector<long> counts;
@@ -338,8 +337,8 @@ std::vector<Eigen::Vector3d> loadPcd(const std::string& path) {
   return points;
 }
 
-std::vector<Eigen::Vector3d> loadPly(const std::string& path) {
-  LineReader reader(path);
+std::vector<Eigen::Vector3d> loadPly(const std::string& text, const std::string& path) {
+  LineReader reader(text, path);
   std::string line;
   if (!reader.next(line)) throw LoadError(path, "", "the file is empty");
   if (line != "ply") throw LoadError(path, reader.where(), "not a PLY file (expected 'ply')", line);
@@ -434,14 +433,24 @@ std::vector<Eigen::Vector3d> loadPly(const std::string& path) {
 
 }  // namespace
 
-std::vector<Eigen::Vector3d> loadPointCloud(const std::string& path) {
-  const std::string extension = lowerCase(std::filesystem::path(path).extension().string());
-  if (extension == ".pcd") return loadPcd(path);
-  if (extension == ".ply") return loadPly(path);
-  if (extension == ".xyz" || extension == ".txt") return loadXyz(path);
-  throw LoadError(path, "",
+std::vector<Eigen::Vector3d> parsePointCloud(const std::string& text,
+                                             const std::string& source_name) {
+  const std::string extension = lowerCase(std::filesystem::path(source_name).extension().string());
+  if (extension == ".pcd") return loadPcd(text, source_name);
+  if (extension == ".ply") return loadPly(text, source_name);
+  if (extension == ".xyz" || extension == ".txt") return loadXyz(text, source_name);
+  throw LoadError(source_name, "",
                   "unknown point cloud format (the extension must be .pcd, .ply, .xyz or .txt)",
                   extension);
+}
+
+std::vector<Eigen::Vector3d> loadPointCloud(const std::string& path) {
+  // The format first: a file of an unknown kind is not read at all.
+  const std::string extension = lowerCase(std::filesystem::path(path).extension().string());
+  if (extension != ".pcd" && extension != ".ply" && extension != ".xyz" && extension != ".txt") {
+    return parsePointCloud({}, path);
+  }
+  return parsePointCloud(readTextFile(path), path);
 }
 
 namespace {
@@ -453,8 +462,9 @@ std::string at(const std::string& prefix, const std::string& field) {
 // The body of a world (bounds, boxes, cylinders, points, point clouds) from the mapping `root`
 // of `path`; fields are named `prefix.field` (prefix empty: a world file), point cloud files are
 // relative to `path`'s folder.
-planning::World readWorld(const std::string& path, const YAML::Node& root,
-                          const std::string& prefix, std::set<std::string> allowed) {
+planning::World readWorld(const std::string& path, const std::filesystem::path& base,
+                          const YAML::Node& root, const std::string& prefix,
+                          std::set<std::string> allowed) {
   allowed.insert({"description", "bounds", "boxes", "cylinders", "points", "point_clouds"});
   checkKeys(path, root, prefix, allowed);
   planning::World world;
@@ -500,7 +510,6 @@ planning::World readWorld(const std::string& path, const YAML::Node& root,
   }
   if (const YAML::Node clouds = root["point_clouds"]; clouds.IsDefined() && !clouds.IsNull()) {
     requireSequence(path, clouds, at(prefix, "point_clouds"));
-    const std::filesystem::path base = std::filesystem::path(path).parent_path();
     for (std::size_t i = 0; i < clouds.size(); ++i) {
       const std::string field = indexed(at(prefix, "point_clouds"), i);
       requireMap(path, clouds[i], field);
@@ -540,31 +549,60 @@ std::string numberList(std::initializer_list<double> values) {
   return text + "]";
 }
 
+// yaml-cpp's own exceptions while walking the tree (e.g. a key that is a mapping) as LoadError.
+template <class Read>
+planning::World readTree(const std::string& path, Read read) {
+  try {
+    return read();
+  } catch (const YAML::Exception& error) {
+    throw LoadError(path, "line " + std::to_string(error.mark.line + 1),
+                    "unexpected structure: " + error.msg);
+  }
+}
+
+std::filesystem::path folderOf(const std::string& path) {
+  return std::filesystem::path(path).parent_path();
+}
+
 }  // namespace
 
+planning::World parseWorld(const std::string& text, const std::string& path,
+                           const std::string& base_directory) {
+  const YAML::Node root = detail::parseYamlDocument(text, path);
+  return readTree(path, [&] {
+    checkKeys(path, root, "",
+              {"format", "version", "description", "bounds", "boxes", "cylinders", "points",
+               "point_clouds"});
+    const YAML::Node format = requireChild(path, root, "", "format");
+    if (!format.IsScalar() || format.Scalar() != "cmpcc-world") {
+      throw LoadError(path, locate(format, "format"), "not a world file (expected 'cmpcc-world')",
+                      format.IsScalar() ? format.Scalar() : std::string("not a scalar"));
+    }
+    const YAML::Node version = requireChild(path, root, "", "version");
+    if (!version.IsScalar() || version.Scalar() != "1") {
+      throw LoadError(path, locate(version, "version"), "unsupported version (this reader knows 1)",
+                      version.IsScalar() ? version.Scalar() : std::string("not a scalar"));
+    }
+    return readWorld(path, base_directory, root, "", {"format", "version"});
+  });
+}
+
 planning::World loadWorld(const std::string& path) {
-  const YAML::Node root = detail::readYamlDocument(path);
-  checkKeys(path, root, "",
-            {"format", "version", "description", "bounds", "boxes", "cylinders", "points",
-             "point_clouds"});
-  const YAML::Node format = requireChild(path, root, "", "format");
-  if (!format.IsScalar() || format.Scalar() != "cmpcc-world") {
-    throw LoadError(path, locate(format, "format"), "not a world file (expected 'cmpcc-world')",
-                    format.IsScalar() ? format.Scalar() : std::string("not a scalar"));
-  }
-  const YAML::Node version = requireChild(path, root, "", "version");
-  if (!version.IsScalar() || version.Scalar() != "1") {
-    throw LoadError(path, locate(version, "version"), "unsupported version (this reader knows 1)",
-                    version.IsScalar() ? version.Scalar() : std::string("not a scalar"));
-  }
-  return readWorld(path, root, "", {"format", "version"});
+  return parseWorld(readTextFile(path), path, folderOf(path).string());
+}
+
+planning::World parseInlineWorld(const std::string& text, const std::string& path,
+                                 const std::string& key, const std::string& base_directory) {
+  const YAML::Node root = detail::parseYamlDocument(text, path);
+  return readTree(path, [&] {
+    const YAML::Node world = requireChild(path, root, "", key);
+    requireMap(path, world, key);
+    return readWorld(path, base_directory, world, key, {});
+  });
 }
 
 planning::World loadInlineWorld(const std::string& path, const std::string& key) {
-  const YAML::Node root = detail::readYamlDocument(path);
-  const YAML::Node world = requireChild(path, root, "", key);
-  requireMap(path, world, key);
-  return readWorld(path, world, key, {});
+  return parseInlineWorld(readTextFile(path), path, key, folderOf(path).string());
 }
 
 std::string worldYaml(const planning::World& world, const std::string& indent) {

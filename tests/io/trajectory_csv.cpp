@@ -213,7 +213,8 @@ TEST_F(TrajectoryCsv, BadFilesGiveOneClearError) {
   }
   EXPECT_NO_THROW(io::loadTrajectoryCsv(write("good.csv", good)));
   const std::string missing = path("missing.csv");
-  expectLoadError([&] { io::loadTrajectoryCsv(missing); }, missing, "", "cannot open file", "");
+  expectLoadError([&] { io::loadTrajectoryCsv(missing); }, missing, "",
+                  "cannot open the file (no such file)", "");
 }
 
 }  // namespace

@@ -1,8 +1,13 @@
 #include "cmpcc/io/trajectory_file.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <string>
 
 #include "cmpcc/io/load_error.hpp"
+#include "cmpcc/io/text_file.hpp"
 #include "io/trajectory_error_check.hpp"
 #include "io/trajectory_test_files.hpp"
 
@@ -46,7 +51,35 @@ TEST_F(TrajectoryFile, UnknownExtensionsAndMissingFilesAreClearErrors) {
   expectLoadError([&] { io::loadTrajectory(dotted_dir); }, dotted_dir, "",
                   "unknown trajectory file type", "no extension");
   const std::string missing = path("missing.yml");
-  expectLoadError([&] { io::loadTrajectory(missing); }, missing, "", "cannot open file", "");
+  expectLoadError([&] { io::loadTrajectory(missing); }, missing, "",
+                  "cannot open the file (no such file)", "");
+}
+
+// io::readTextFile, which every loader reads through: what is not a readable text file is an
+// error naming it before any format looks at it.
+TEST_F(TrajectoryFile, FoldersFifosAndBinaryFilesAreRejectedBeforeParsing) {
+  const std::string folder = path("folder.yaml");
+  std::filesystem::create_directories(folder);
+  expectLoadError([&] { io::loadTrajectory(folder); }, folder, "",
+                  "cannot open the file (it is a directory)", "");
+  // A FIFO would block the reader forever.
+  const std::string fifo = path("fifo.csv");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expectLoadError([&] { io::loadTrajectory(fifo); }, fifo, "",
+                  "cannot open the file (not a regular file)", "");
+  // The NUL at byte 9 (1-based), after a valid header line.
+  const std::string binary = write("binary.csv", std::string("t,x,y,z\n\0\x01\xff", 11));
+  expectLoadError([&] { io::loadTrajectory(binary); }, binary, "byte 9",
+                  "binary data (a NUL byte): expected a text file", "");
+  EXPECT_EQ(io::readTextFile(write("text.csv", kCsv)), kCsv);
+}
+
+TEST(LoadError, ShowsTheValuePrintableAndShort) {
+  const io::LoadError control("f", "line 1", "bad", std::string("a\x01\xfe\n", 4));
+  EXPECT_STREQ(control.what(), "f: line 1: bad (value: 'a\\x01\\xfe\\x0a')");
+  EXPECT_EQ(control.value(), std::string("a\x01\xfe\n", 4));  // kept as it was
+  const io::LoadError long_value("f", "", "bad", std::string(100, 'x'));
+  EXPECT_EQ(std::string(long_value.what()), "f: bad (value: '" + std::string(80, 'x') + "...')");
 }
 
 }  // namespace

@@ -130,7 +130,8 @@ TEST_F(TrajectoryYaml, BadFilesGiveOneClearError) {
     expectLoadError([&] { io::loadTrajectoryYaml(file); }, file, c.location, c.message, c.value);
   }
   const std::string missing = path("missing.yaml");
-  expectLoadError([&] { io::loadTrajectoryYaml(missing); }, missing, "", "cannot open file", "");
+  expectLoadError([&] { io::loadTrajectoryYaml(missing); }, missing, "",
+                  "cannot open the file (no such file)", "");
 }
 
 }  // namespace

@@ -206,7 +206,7 @@ TEST(WorldFile, BadWorldsNameTheFileTheFieldAndTheValue) {
     EXPECT_EQ(errorOf([&] { loadWorld(path); }), path + ": " + c.error) << c.body;
   }
   EXPECT_EQ(errorOf([&] { loadWorld((folder() / "none.yaml").string()); }),
-            (folder() / "none.yaml").string() + ": cannot open the file");
+            (folder() / "none.yaml").string() + ": cannot open the file (no such file)");
 }
 
 TEST(WorldFile, PointCloudErrorsNameTheWorldOrTheCloudFile) {

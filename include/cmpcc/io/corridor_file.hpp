@@ -31,6 +31,10 @@ struct CorridorLoadReport {
 Corridor loadCorridor(const std::string& path, const CleanupSettings& cleanup = {},
                       CorridorLoadReport* report = nullptr);
 
+/// Same as loadCorridor on text in memory; `source_name` stands for the file in errors.
+Corridor parseCorridor(const std::string& text, const std::string& source_name,
+                       const CleanupSettings& cleanup = {}, CorridorLoadReport* report = nullptr);
+
 /// Writes the corridor in the project's format (`format: cmpcc-corridor`, version 1) with
 /// round-trip precision (17 significant digits), so that loading it back gives the same
 /// polyhedra bit for bit.

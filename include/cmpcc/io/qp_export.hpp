@@ -19,8 +19,12 @@ struct ExportedQp {
 /// Throws std::runtime_error naming the file when it cannot be written.
 void writeQp(const std::string& path, const ExportedQp& data);
 
-/// Reads a file written by writeQp. Throws std::runtime_error naming the file, the line and the
-/// offending value on any malformed or inconsistent content.
+/// Reads a file written by writeQp. Throws LoadError naming the file, the line and the
+/// offending value on an unreadable file or any malformed or inconsistent content (including
+/// sizes the file has no room for).
 ExportedQp readQp(const std::string& path);
+
+/// Same as readQp on text in memory; `source_name` stands for the file in errors.
+ExportedQp parseQp(const std::string& text, const std::string& source_name);
 
 }  // namespace cmpcc::io

@@ -19,11 +19,20 @@ namespace cmpcc::io {
 /// the point cloud file for errors inside it. Nothing is returned on error.
 planning::World loadWorld(const std::string& path);
 
+/// Same as loadWorld on text in memory; `source_name` stands for the file in errors and point
+/// cloud paths are relative to `base_directory` (empty: the working directory).
+planning::World parseWorld(const std::string& text, const std::string& source_name,
+                           const std::string& base_directory);
+
 /// Loads a world written inline in another YAML file: the mapping under the top-level key `key`
 /// of `path` (a scenario's `world:`), with the fields of a world file except `format` and
 /// `version`. Errors name `path` and the field as `key.boxes[2].size[0]`; point cloud files are
 /// relative to `path`'s folder. Throws LoadError as loadWorld().
 planning::World loadInlineWorld(const std::string& path, const std::string& key);
+
+/// Same as loadInlineWorld on text in memory (see parseWorld).
+planning::World parseInlineWorld(const std::string& text, const std::string& source_name,
+                                 const std::string& key, const std::string& base_directory);
 
 /// The fields of `world` (bounds, boxes, cylinders, inline points) as block YAML, every line
 /// prefixed by `indent`; no `format` / `version`. Numbers in their shortest exact form, so the
@@ -42,5 +51,10 @@ void saveWorld(const std::string& path, const planning::World& world,
 /// "no return" marker); NaN in XYZ text and infinite values anywhere are errors. Throws
 /// LoadError as loadWorld().
 std::vector<Eigen::Vector3d> loadPointCloud(const std::string& path);
+
+/// Same as loadPointCloud on text in memory; the format is chosen by `source_name`'s extension
+/// and `source_name` stands for the file in errors.
+std::vector<Eigen::Vector3d> parsePointCloud(const std::string& text,
+                                             const std::string& source_name);
 
 }  // namespace cmpcc::io

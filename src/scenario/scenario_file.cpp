@@ -16,7 +16,6 @@
 #include "cmpcc/io/load_error.hpp"
 #include "cmpcc/io/trajectory_file.hpp"
 #include "cmpcc/io/world_file.hpp"
-#include "cmpcc/planning/global_planner.hpp"
 
 namespace cmpcc::scenario {
 namespace {
@@ -274,15 +273,12 @@ planning::PlannerSettings readPlanner(const Reader& reader, const YAML::Node& no
   return settings;
 }
 
-}  // namespace
-
-Scenario loadScenario(const std::string& path) {
+ScenarioFileContents readScenario(const std::string& text, const std::string& path,
+                                  const std::string& base_directory) {
   const Reader reader(path);
-  std::ifstream stream(path);
-  if (!stream) throw LoadError(path, "", "cannot open file");
   YAML::Node root;
   try {
-    root = YAML::Load(stream);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& error) {
     throw LoadError(path, "line " + std::to_string(error.mark.line + 1), "not valid YAML",
                     error.msg);
@@ -300,40 +296,36 @@ Scenario loadScenario(const std::string& path) {
                    {"format", "version", "name", "description", "reference", "corridor", "world",
                     "path", "planner", "laps", "jerk_limit", "disturbances"});
 
-  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  const std::filesystem::path base(base_directory);
   const auto resolve = [&](const std::string& field) {
     const std::filesystem::path file(reader.string(root[field], field));
     return (file.is_absolute() ? file : base / file).string();
   };
-  const std::string name = root["name"].IsDefined() ? reader.string(root["name"], "name")
-                                                    : std::filesystem::path(path).stem().string();
-  const std::string description =
+  ScenarioFileContents contents;
+  contents.name = root["name"].IsDefined() ? reader.string(root["name"], "name")
+                                           : std::filesystem::path(path).stem().string();
+  contents.description =
       root["description"].IsDefined() ? reader.string(root["description"], "description") : "";
   const bool has_files = root["reference"].IsDefined() || root["corridor"].IsDefined();
   const bool has_world = root["world"].IsDefined() || root["path"].IsDefined();
   if (has_files && has_world) {
     reader.fail("world", "give either reference + corridor or world + path, not both");
   }
-  std::optional<Trajectory> reference;
-  Corridor corridor;
-  std::optional<planning::World> world;
-  std::optional<planning::TaughtPath> taught;
-  std::optional<planning::PlannerSettings> planner;
   if (has_world) {
     const YAML::Node node = root["world"];
     if (!node.IsDefined() || node.IsNull()) reader.fail("world", "missing (a path needs a world)");
     // A file name, or the world's fields inline.
     if (node.IsMap()) {
-      world = io::loadInlineWorld(path, "world");
+      contents.world = io::parseInlineWorld(text, path, "world", base_directory);
     } else {
       const std::string file = resolve("world");
       if (!std::ifstream(file, std::ios::binary)) {
         reader.failAt(node, "world", "cannot open the world file " + file, node.Scalar());
       }
-      world = io::loadWorld(file);
+      contents.world = io::loadWorld(file);
     }
-    taught = readPath(reader, root["path"]);
-    planner = readPlanner(reader, root["planner"]);
+    contents.path = readPath(reader, root["path"]);
+    contents.planner = readPlanner(reader, root["planner"]);
   } else {
     if (root["planner"].IsDefined()) {
       reader.fail("planner", "planner settings need a world and a path");
@@ -341,35 +333,31 @@ Scenario loadScenario(const std::string& path) {
     if (!root["reference"].IsDefined()) {
       reader.fail("reference", "missing: give reference + corridor files, or world + path");
     }
-    reference = io::loadTrajectory(resolve("reference"));
-    corridor = io::loadCorridor(resolve("corridor"));
+    contents.reference = io::loadTrajectory(resolve("reference"));
+    contents.corridor = io::loadCorridor(resolve("corridor"));
   }
-  sim::DisturbanceSpec disturbances = readDisturbances(reader, root["disturbances"]);
-  const double laps = reader.number(root, "laps", "laps", 1.0);
-  if (!(laps > 0.0)) reader.fail("laps", "must be > 0", std::to_string(laps));
-  const double jerk_limit = reader.number(root, "jerk_limit", "jerk_limit", 0.0);
-  if (!(std::isfinite(jerk_limit) && jerk_limit >= 0.0)) {
+  contents.disturbances = readDisturbances(reader, root["disturbances"]);
+  contents.laps = reader.number(root, "laps", "laps", 1.0);
+  if (!(contents.laps > 0.0)) reader.fail("laps", "must be > 0", std::to_string(contents.laps));
+  contents.jerk_limit = reader.number(root, "jerk_limit", "jerk_limit", 0.0);
+  if (!(std::isfinite(contents.jerk_limit) && contents.jerk_limit >= 0.0)) {
     reader.fail("jerk_limit", "must be a finite number >= 0 (0: the default)",
                 root["jerk_limit"].Scalar());
   }
-  if (world) {
-    // Planned last, once everything else has been read: a bad field is reported before a
-    // planning run, and the planner's message says what failed.
-    try {
-      planning::PlannedTrack track = planning::planTrack(*world, *taught, *planner);
-      reference = std::move(track.reference);
-      corridor = std::move(track.corridor);
-    } catch (const std::exception& error) {
-      throw LoadError(path, "world + path", std::string("planning failed: ") + error.what());
-    }
+  return contents;
+}
+
+}  // namespace
+
+ScenarioFileContents parseScenarioFile(const std::string& text, const std::string& path,
+                                       const std::string& base_directory) {
+  try {
+    return readScenario(text, path, base_directory);
+  } catch (const YAML::Exception& error) {
+    // Structural surprises yaml-cpp reports itself (e.g. a key that is a mapping).
+    throw LoadError(path, "line " + std::to_string(error.mark.line + 1),
+                    "unexpected structure: " + error.msg);
   }
-  Scenario scenario{name,         description, std::move(*reference), std::move(corridor),
-                    disturbances, laps};
-  scenario.jerk_limit = jerk_limit;
-  scenario.world = std::move(world);
-  scenario.path = std::move(taught);
-  scenario.planner = planner;
-  return scenario;
 }
 
 namespace {
@@ -415,19 +403,6 @@ std::string worldScenarioYaml(const std::string& name, const std::string& descri
   }
   out += "world:\n" + io::worldYaml(world, "  ");
   return out;
-}
-
-std::string randomScenarioYaml(std::uint64_t seed, planning::WorldKind kind) {
-  const planning::PlannerSettings planner;
-  const planning::RandomWorld random = planning::randomWorld(seed, kind, planner.vehicle_radius);
-  const std::string kind_name = planning::toString(kind);
-  const std::string name = "random-" + kind_name + "-" + std::to_string(seed);
-  return "# written by: cmpcc scenario random --seed " + std::to_string(seed) + " --kind " +
-         kind_name + "\n" +
-         worldScenarioYaml(name,
-                           "random " + kind_name + " world, seed " + std::to_string(seed) +
-                               " (planning::randomWorld)",
-                           random.world, random.path, planner);
 }
 
 }  // namespace cmpcc::scenario

@@ -4,6 +4,7 @@
 /// file (paths relative to the scenario file), the disturbances and the laps.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "cmpcc/planning/random_world.hpp"
@@ -18,6 +19,31 @@ namespace cmpcc::scenario {
 /// (planning::planTrack); a planner failure is a LoadError naming the file ("world + path:
 /// planning failed: ...").
 Scenario loadScenario(const std::string& path);
+
+/// A scenario file read and checked but not planned: `reference` and `corridor` are set for a
+/// reference + corridor scenario, `world`, `path` and `planner` for a world + path one.
+struct ScenarioFileContents {
+  std::string name;
+  std::string description;
+  std::optional<Trajectory> reference;
+  Corridor corridor;
+  sim::DisturbanceSpec disturbances;
+  double laps = 1.0;
+  double jerk_limit = 0.0;
+  std::optional<planning::World> world;
+  std::optional<planning::TaughtPath> path;
+  std::optional<planning::PlannerSettings> planner;
+};
+
+/// The reading half of loadScenario on text in memory: `source_name` stands for the file in
+/// errors (and gives the default name), referenced files are relative to `base_directory`.
+/// Throws LoadError as loadScenario; does not plan.
+ScenarioFileContents parseScenarioFile(const std::string& text, const std::string& source_name,
+                                       const std::string& base_directory);
+
+/// The planning half of loadScenario: a world + path is planned (planning::planTrack; a failure
+/// is a LoadError naming `source_name`), a reference + corridor taken as they are.
+Scenario planScenarioFile(ScenarioFileContents contents, const std::string& source_name);
 
 /// The text of a world + path scenario file (docs/formats.md) for `world`, `path` and
 /// `planner`, the world inline, every number in its shortest exact form. Deterministic: the same

@@ -1,0 +1,61 @@
+// Loading a scenario file: reading it (scenario_file.cpp) and planning a world + path scenario.
+// Kept apart from the reader so that the reader links without the planner (fuzz/).
+
+#include <exception>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "cmpcc/io/load_error.hpp"
+#include "cmpcc/io/text_file.hpp"
+#include "cmpcc/planning/global_planner.hpp"
+#include "cmpcc/scenario/scenario_file.hpp"
+
+namespace cmpcc::scenario {
+
+Scenario planScenarioFile(ScenarioFileContents contents, const std::string& source_name) {
+  std::optional<Trajectory> reference = std::move(contents.reference);
+  Corridor corridor = std::move(contents.corridor);
+  if (contents.world) {
+    // Planned last, once everything else has been read: a bad field is reported before a
+    // planning run, and the planner's message says what failed.
+    try {
+      planning::PlannedTrack track =
+          planning::planTrack(*contents.world, *contents.path, *contents.planner);
+      reference = std::move(track.reference);
+      corridor = std::move(track.corridor);
+    } catch (const std::exception& error) {
+      throw io::LoadError(source_name, "world + path",
+                          std::string("planning failed: ") + error.what());
+    }
+  }
+  Scenario scenario{std::move(contents.name), std::move(contents.description),
+                    std::move(*reference),    std::move(corridor),
+                    contents.disturbances,    contents.laps};
+  scenario.jerk_limit = contents.jerk_limit;
+  scenario.world = std::move(contents.world);
+  scenario.path = std::move(contents.path);
+  scenario.planner = contents.planner;
+  return scenario;
+}
+
+Scenario loadScenario(const std::string& path) {
+  const std::string base = std::filesystem::path(path).parent_path().string();
+  return planScenarioFile(parseScenarioFile(io::readTextFile(path), path, base), path);
+}
+
+std::string randomScenarioYaml(std::uint64_t seed, planning::WorldKind kind) {
+  const planning::PlannerSettings planner;
+  const planning::RandomWorld random = planning::randomWorld(seed, kind, planner.vehicle_radius);
+  const std::string kind_name = planning::toString(kind);
+  const std::string name = "random-" + kind_name + "-" + std::to_string(seed);
+  return "# written by: cmpcc scenario random --seed " + std::to_string(seed) + " --kind " +
+         kind_name + "\n" +
+         worldScenarioYaml(name,
+                           "random " + kind_name + " world, seed " + std::to_string(seed) +
+                               " (planning::randomWorld)",
+                           random.world, random.path, planner);
+}
+
+}  // namespace cmpcc::scenario

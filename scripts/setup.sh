@@ -7,7 +7,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 
 packages=(build-essential cmake git pkg-config libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev
-  libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libalglib-dev chromium)
+  libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libalglib-dev chromium
+  clang libclang-rt-14-dev)  # clang and its libFuzzer runtime: scripts/fuzz.sh
 # Node.js and npm: the machine's own when present (a NodeSource nodejs already bundles npm and
 # conflicts with Debian's npm package), Debian's otherwise.
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then

@@ -12,9 +12,11 @@
 
 #include "cmpcc/io/corridor_file.hpp"
 #include "cmpcc/io/trajectory_file.hpp"
+#include "cmpcc/mpc/mpc_settings.hpp"
 #include "cmpcc/run/step_benchmark.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 
 namespace cmpcc::cli {
 namespace {
@@ -92,13 +94,13 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
   command->add_option("--corridor", options->corridor, "corridor file");
   command->add_option("--horizons", options->horizons, "horizons N to time")
       ->delimiter(',')
-      ->check(CLI::Range(5, 400));
+      ->check(validatedBy<MpcSettings, int>([](MpcSettings& s, int v) { s.horizon = v; }));
   command->add_option("--steps", options->steps, "planner steps per horizon")
-      ->check(CLI::Range(40, 100000));
+      ->check(numberIn(40, 100000));
   command
       ->add_option("--alglib-samples", options->alglib_samples,
                    "QPs per horizon also solved by ALGLIB (0: none)")
-      ->check(CLI::Range(0, 1000));
+      ->check(numberIn(0, 1000));
   command->add_flag("--json", options->json, "print the table as JSON");
   command->callback([options, &exit_code] {
     try {

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -22,6 +23,7 @@
 #include "cmpcc/io/trajectory_file.hpp"
 #include "cmpcc/mpc/mpc_settings.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 
 namespace cmpcc::cli {
 
@@ -36,25 +38,11 @@ struct CheckOptions {
   std::string scenario;
   CorridorValidationSettings settings;
   // m, the controller's tube safety margin (MpcSettings::tube_margin) unless given.
-  std::string margin;
-  std::string min_clearance;
+  double margin = MpcSettings().tube_margin;
   bool json = false;
   bool has_min_clearance = false;
   double min_clearance_value = 0.0;
 };
-
-// A distance option: a finite number >= 0 (m), or an error naming the flag and the value.
-double parseDistance(const std::string& flag, const std::string& text) {
-  errno = 0;
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  const bool parsed = !text.empty() && end == text.c_str() + text.size() && errno == 0;
-  if (!parsed || !std::isfinite(value) || value < 0.0) {
-    throw std::invalid_argument(flag + ": expected a finite distance >= 0 in m (value: '" + text +
-                                "')");
-  }
-  return value;
-}
 
 std::string formatDistance(double value) {
   char text[32];
@@ -247,6 +235,14 @@ std::string checkReport(const CheckOptions& options, bool& passed) {
 
 }  // namespace
 
+namespace {
+
+CLI::Validator validationField(std::function<void(CorridorValidationSettings&, double)> assign) {
+  return validatedBy<CorridorValidationSettings, double>(std::move(assign));
+}
+
+}  // namespace
+
 void addCheckCommand(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<CheckOptions>();
   CLI::App* command = app.add_subcommand(
@@ -261,19 +257,27 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
                       "scenario is planned first) or a built-in name (" +
                           builtinScenarioList() + ")");
   command->add_option("--step", options->settings.sample_step, "sampling step of the reference, s")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(validationField([](CorridorValidationSettings& s, double v) { s.sample_step = v; }));
   command
       ->add_option("--tolerance", options->settings.tolerance,
                    "a point this far outside a face still counts as inside, m")
-      ->capture_default_str();
-  command->add_option("--margin", options->margin,
-                      "the controller's tube safety margin, m: every stretch of the reference "
-                      "closer than this to the corridor boundary gets a warning (default: the "
-                      "controller's MpcSettings::tube_margin, 0.05)");
+      ->capture_default_str()
+      ->check(validationField([](CorridorValidationSettings& s, double v) { s.tolerance = v; }));
+  // Both are clearance thresholds: the rule of CorridorValidationSettings::clearance_margin.
+  const auto clearance = [](CorridorValidationSettings& s, double v) { s.clearance_margin = v; };
+  command
+      ->add_option("--margin", options->margin,
+                   "the controller's tube safety margin, m: every stretch of the reference "
+                   "closer than this to the corridor boundary gets a warning (default: the "
+                   "controller's MpcSettings::tube_margin, 0.05)")
+      ->check(validationField(clearance));
   CLI::Option* min_clearance =
-      command->add_option("--min-clearance", options->min_clearance,
-                          "exit 1 when the reference comes closer than this to the corridor "
-                          "boundary, m");
+      command
+          ->add_option("--min-clearance", options->min_clearance_value,
+                       "exit 1 when the reference comes closer than this to the corridor "
+                       "boundary, m")
+          ->check(validationField(clearance));
   command->add_flag("--json", options->json, "print the result as JSON");
   command->callback([options, min_clearance, &exit_code] {
     try {
@@ -290,13 +294,8 @@ void addCheckCommand(CLI::App& app, int& exit_code) {
         options->reference = "(the reference of scenario " + options->scenario + ")";
         options->corridor = "(the corridor of scenario " + options->scenario + ")";
       }
-      options->settings.clearance_margin = options->margin.empty()
-                                               ? MpcSettings().tube_margin
-                                               : parseDistance("--margin", options->margin);
+      options->settings.clearance_margin = options->margin;
       options->has_min_clearance = min_clearance->count() > 0;
-      if (options->has_min_clearance) {
-        options->min_clearance_value = parseDistance("--min-clearance", options->min_clearance);
-      }
       options->settings.validate();
       bool passed = false;
       const std::string report = checkReport(*options, passed);

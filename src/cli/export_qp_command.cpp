@@ -13,8 +13,10 @@
 #include "cmpcc/io/qp_export.hpp"
 #include "cmpcc/io/trajectory_file.hpp"
 #include "cmpcc/qp/standard_form.hpp"
+#include "cmpcc/run/output_directory.hpp"
 #include "cmpcc/run/perfect_tracking.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 
 namespace cmpcc::cli {
 namespace {
@@ -33,25 +35,27 @@ int exportQps(const ExportOptions& options) {
   const Corridor corridor = io::loadCorridor(options.corridor);
   ControllerSettings settings;
   settings.mpc.horizon = options.horizon;
-  const std::filesystem::path directory(options.out);
-  std::filesystem::create_directories(directory);
   int written = 0;
-  run::perfectTrackingLoop(reference, corridor, settings, options.steps,
-                           [&](int step, const CmpccController& controller) {
-                             if (step % options.every != 0) return;
-                             io::ExportedQp exported;
-                             exported.qp = toStandardForm(controller.lastQp());
-                             exported.solution =
-                                 stackSolution(controller.lastQp(), controller.lastSolution());
-                             exported.objective = exported.qp.objective(exported.solution);
-                             char name[32];
-                             std::snprintf(name, sizeof name, "step_%05d.qp", step);
-                             const std::filesystem::path path = directory / name;
-                             const std::filesystem::path partial = path.string() + ".partial";
-                             io::writeQp(partial.string(), exported);
-                             std::filesystem::rename(partial, path);
-                             ++written;
-                           });
+  // Nothing is left behind on an error: a new folder appears only once every QP is written.
+  run::writeDirectory(options.out, [&](const std::filesystem::path& directory) {
+    run::perfectTrackingLoop(reference, corridor, settings, options.steps,
+                             [&](int step, const CmpccController& controller) {
+                               if (step % options.every != 0) return;
+                               io::ExportedQp exported;
+                               exported.qp = toStandardForm(controller.lastQp());
+                               exported.solution =
+                                   stackSolution(controller.lastQp(), controller.lastSolution());
+                               exported.objective = exported.qp.objective(exported.solution);
+                               char name[32];
+                               std::snprintf(name, sizeof name, "step_%05d.qp", step);
+                               const std::filesystem::path path = directory / name;
+                               const std::filesystem::path partial = path.string() + ".partial";
+                               io::writeQp(partial.string(), exported);
+                               std::filesystem::rename(partial, path);
+                               ++written;
+                             });
+  });
+  const std::filesystem::path directory(options.out);
   std::cout << "wrote " << written << " QPs to " << directory.string() << "\n";
   return 0;
 }
@@ -66,10 +70,11 @@ void addExportQpCommand(CLI::App& app, int& exit_code) {
   command->add_option("--corridor", options->corridor, "corridor file")->required();
   command->add_option("--out", options->out, "output folder")->required();
   command->add_option("--every", options->every, "write every K-th step")
-      ->check(CLI::Range(1, 1000000));
+      ->check(numberIn(1, 1000000));
   command->add_option("--steps", options->steps, "planner steps to run")
-      ->check(CLI::Range(1, 1000000));
-  command->add_option("--horizon", options->horizon, "MPC stages N")->check(CLI::Range(5, 400));
+      ->check(numberIn(1, 1000000));
+  command->add_option("--horizon", options->horizon, "MPC stages N")
+      ->check(validatedBy<MpcSettings, int>([](MpcSettings& s, int v) { s.horizon = v; }));
   command->callback([options, &exit_code] {
     try {
       exit_code = exportQps(*options);

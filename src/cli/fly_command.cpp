@@ -10,8 +10,10 @@
 #include <ctime>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -27,6 +29,7 @@
 #include "cmpcc/sim/flight_metrics.hpp"
 #include "cmpcc/sim/flight_run.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 
 namespace cmpcc::cli {
 namespace {
@@ -82,6 +85,43 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t count, con
   return values;
 }
 
+void applyWind(const std::string& text, sim::DisturbanceSpec& spec) {
+  const std::vector<double> v = parseNumbers(text, 3, "--wind");
+  spec.constant_wind = Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+void applyHit(const std::string& text, sim::DisturbanceSpec& spec) {
+  const std::vector<double> v = parseNumbers(text, 5, "--hit");
+  sim::ImpulseDisturbance impulse;
+  impulse.start_time = v[0];
+  impulse.force = Eigen::Vector3d(v[1], v[2], v[3]);
+  impulse.duration = v[4];
+  spec.impulses.push_back(impulse);
+}
+
+// A disturbance option (a list of numbers): parsed by `apply` into an empty DisturbanceSpec and
+// checked by its validate(), so that the ranges are the simulator's.
+CLI::Validator disturbanceOption(
+    std::function<void(const std::string&, sim::DisturbanceSpec&)> apply) {
+  return CLI::Validator(
+      [apply](std::string& text) -> std::string {
+        sim::DisturbanceSpec spec;
+        try {
+          apply(text, spec);
+          spec.validate();
+        } catch (const std::invalid_argument& error) {
+          return "value '" + text + "' rejected: " + error.what();
+        }
+        return {};
+      },
+      "");
+}
+
+template <class Value>
+CLI::Validator mpcField(std::function<void(MpcSettings&, Value)> assign) {
+  return validatedBy<MpcSettings, Value>(std::move(assign));
+}
+
 scenario::Scenario loadInputs(const FlyOptions& options) {
   if (!options.scenario.empty()) {
     if (!options.reference.empty() || !options.corridor.empty()) {
@@ -107,18 +147,8 @@ scenario::Scenario loadInputs(const FlyOptions& options) {
 void applyDisturbanceOptions(const FlyOptions& options, sim::DisturbanceSpec& spec) {
   if (options.no_disturbance) spec = sim::DisturbanceSpec{};
   if (options.seed_given) spec.seed = options.seed;
-  if (!options.wind.empty()) {
-    const std::vector<double> v = parseNumbers(options.wind, 3, "--wind");
-    spec.constant_wind = Eigen::Vector3d(v[0], v[1], v[2]);
-  }
-  if (!options.hit.empty()) {
-    const std::vector<double> v = parseNumbers(options.hit, 5, "--hit");
-    sim::ImpulseDisturbance impulse;
-    impulse.start_time = v[0];
-    impulse.force = Eigen::Vector3d(v[1], v[2], v[3]);
-    impulse.duration = v[4];
-    spec.impulses.push_back(impulse);
-  }
+  if (!options.wind.empty()) applyWind(options.wind, spec);
+  if (!options.hit.empty()) applyHit(options.hit, spec);
   if (options.gust >= 0.0) {
     sim::GustDisturbance gust;
     gust.intensity = options.gust;
@@ -283,60 +313,71 @@ void addFlyCommand(CLI::App& app, int& exit_code) {
                           ") or a scenario file (a world + path scenario is planned first)");
   command->add_option("--controller", options->controller, "cmpcc, tracking or both")
       ->check(CLI::IsMember({"cmpcc", "tracking", "both"}));
-  command->add_option("--duration", options->duration, "fly exactly this long (s)")
-      ->check(CLI::PositiveNumber);
-  command->add_option("--laps", options->laps, "laps of a closed reference")
-      ->check(CLI::PositiveNumber);
+  command->add_option("--duration", options->duration, "fly exactly this long (s, at most 3600)")
+      ->check(validatedBy<sim::FlightSettings, double>(
+          [](sim::FlightSettings& s, double v) { s.duration = v; }));
+  command->add_option("--laps", options->laps, "laps of a closed reference (at most 100)")
+      ->check(validatedBy<sim::FlightSettings, double>(
+          [](sim::FlightSettings& s, double v) { s.laps = v; }));
   command->add_option("--seed", options->seed, "seed of the random disturbances")
+      ->check(numberIn<std::uint64_t>(0, std::numeric_limits<std::uint64_t>::max()))
       ->each([options](const std::string&) { options->seed_given = true; });
   command->add_option("--rho", options->rho, "progress weight (default 0.005)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(mpcField<double>([](MpcSettings& s, double v) { s.progress_weight = v; }));
   command->add_option("--horizon", options->horizon, "MPC stages N (default 20)")
-      ->check(CLI::Range(5, 400));
+      ->check(mpcField<int>([](MpcSettings& s, int v) { s.horizon = v; }));
   command
       ->add_option("--vt-max", options->progress_rate_max,
                    "upper bound of the progress rate vt (default 1.1; the authors' 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(mpcField<double>([](MpcSettings& s, double v) { s.progress_rate_max = v; }));
   command
       ->add_option("--jerk-limit", options->jerk_limit,
                    "jerk bound of x, y, z (m/s^3; default: the scenario's, else 8)")
-      ->check(CLI::PositiveNumber);
+      ->check(mpcField<double>([](MpcSettings& s, double v) { s.jerk_limit.setConstant(v); }));
   command
       ->add_option("--observer-gain", options->observer_gain,
                    "gain of the disturbance observer per step, in (0, 1] (default 0.5)")
-      ->check(CLI::Range(1e-6, 1.0));
+      ->check(validatedBy<DisturbanceObserverSettings, double>(
+          [](DisturbanceObserverSettings& s, double v) { s.gain = v; }));
   command->add_flag("--no-observer", options->no_observer,
                     "no disturbance estimate: feed-forward the planned acceleration (the paper)");
   command
       ->add_option("--progress-rate-weight", options->progress_rate_weight,
                    "weight of (vt - 1)^2 per stage: keep the reference's clock (default 0.1; 0: "
                    "the paper's linear progress term alone)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(mpcField<double>([](MpcSettings& s, double v) { s.progress_rate_weight = v; }));
   command
       ->add_option("--clock-weight", options->clock_weight,
                    "weight of (t - reference clock)^2 per stage: make up a lag (default 0.5; 0: "
                    "off)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(mpcField<double>([](MpcSettings& s, double v) { s.clock_weight = v; }));
   command
       ->add_option("--tube-margin", options->tube_margin,
                    "safety margin the plan keeps inside the corridor (m, default 0.05)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(mpcField<double>([](MpcSettings& s, double v) { s.tube_margin = v; }));
   command->add_flag("--no-lag-compensation", options->no_lag_compensation,
                     "command the planned acceleration without leading it by the vehicle's "
                     "inner-loop lag (the paper)");
   command
       ->add_option("--tube-slack-weight", options->tube_slack_weight,
                    "penalty per metre of tube violation per stage (default 100)")
-      ->check(CLI::PositiveNumber);
+      ->check(mpcField<double>([](MpcSettings& s, double v) { s.tube_slack_weight = v; }));
   command->add_flag("--hard-tube", options->hard_tube, "no slacks on the tube (the paper's QP)");
   command->add_flag("--no-tube", options->no_tube, "no tube constraints at all");
   command->add_flag("--solve-latency", options->solve_latency,
                     "a plan is usable only after its measured solve time (not reproducible)");
   command->add_option("--out", options->out, "output folder (default: a new one under runs/)");
-  command->add_option("--wind", options->wind, "constant wind vx,vy,vz (m/s)");
-  command->add_option("--hit", options->hit, "an impulse t,fx,fy,fz,duration (s, N, s)");
+  command->add_option("--wind", options->wind, "constant wind vx,vy,vz (m/s)")
+      ->check(disturbanceOption(
+          [](const std::string& text, sim::DisturbanceSpec& spec) { applyWind(text, spec); }));
+  command->add_option("--hit", options->hit, "an impulse t,fx,fy,fz,duration (s, N, s)")
+      ->check(disturbanceOption(
+          [](const std::string& text, sim::DisturbanceSpec& spec) { applyHit(text, spec); }));
   command->add_option("--gust", options->gust, "gust intensity (m/s)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(validatedBy<sim::DisturbanceSpec, double>([](sim::DisturbanceSpec& s, double v) {
+        s.gusts.push_back(sim::GustDisturbance{});
+        s.gusts.back().intensity = v;
+      }));
   command->add_flag("--no-disturbance", options->no_disturbance,
                     "drop the scenario's disturbances (options given here still apply)");
   command->add_flag("--no-undisturbed", options->no_undisturbed,

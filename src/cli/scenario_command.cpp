@@ -10,37 +10,28 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 
 #include "cmpcc/planning/random_world.hpp"
 #include "cmpcc/scenario/scenario_file.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 
 namespace cmpcc::cli {
 namespace {
 
 struct RandomOptions {
-  std::string seed;
+  std::uint64_t seed = 0;
   std::string kind = "room";
   std::string out;
 };
 
-std::uint64_t parseSeed(const std::string& text) {
-  errno = 0;
-  char* end = nullptr;
-  const unsigned long long value = std::strtoull(text.c_str(), &end, 10);
-  if (text.empty() || text[0] == '-' || text[0] == '+' || end != text.c_str() + text.size() ||
-      errno != 0) {
-    throw std::invalid_argument("--seed: expected a non-negative integer below 2^64 (value: '" +
-                                text + "')");
-  }
-  return value;
-}
-
 int writeRandom(const RandomOptions& options) {
-  const std::uint64_t seed = parseSeed(options.seed);
+  const std::uint64_t seed = options.seed;
   planning::WorldKind kind;
   try {
     kind = planning::parseWorldKind(options.kind);
@@ -63,7 +54,12 @@ int writeRandom(const RandomOptions& options) {
       throw std::runtime_error(options.out + ": write failed");
     }
   }
-  std::filesystem::rename(temporary, target);
+  std::error_code error;
+  std::filesystem::rename(temporary, target, error);
+  if (error) {
+    std::filesystem::remove(temporary);
+    throw std::runtime_error(options.out + ": cannot write (" + error.message() + ")");
+  }
   std::cout << "wrote " << options.out << " (random " << options.kind << " world, seed " << seed
             << ")\n";
   return 0;
@@ -79,7 +75,9 @@ void addScenarioCommand(CLI::App& app, int& exit_code) {
       "random",
       "write a random world + path scenario file (exit 0: written, 2: invalid input, nothing "
       "written); the same seed and kind give the same bytes");
-  random->add_option("--seed", options->seed, "seed, a non-negative integer")->required();
+  random->add_option("--seed", options->seed, "seed, a non-negative integer")
+      ->required()
+      ->check(numberIn<std::uint64_t>(0, std::numeric_limits<std::uint64_t>::max()));
   random->add_option("--kind", options->kind, "forest, room, window or lap (default room)");
   random->add_option("--out", options->out, "the scenario file to write")->required();
   random->callback([options, &exit_code] {

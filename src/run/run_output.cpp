@@ -14,6 +14,7 @@
 #include "cmpcc/io/corridor_file.hpp"
 #include "cmpcc/io/trajectory_yaml.hpp"
 #include "cmpcc/report/report_writer.hpp"
+#include "cmpcc/run/output_directory.hpp"
 
 namespace cmpcc::run {
 namespace {
@@ -345,10 +346,10 @@ nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& r
   return data;
 }
 
-std::string writeRunDirectory(const std::string& directory, const scenario::Scenario& scenario,
-                              const RunResult& result) {
-  const std::filesystem::path root(directory);
-  std::filesystem::create_directories(root);
+namespace {
+
+void writeRunFiles(const std::filesystem::path& root, const scenario::Scenario& scenario,
+                   const RunResult& result) {
   nlohmann::json summary = nlohmann::json::object();
   for (const FlownController& flight : result.flights) {
     const std::string name = sim::toString(flight.log.controller);
@@ -364,7 +365,18 @@ std::string writeRunDirectory(const std::string& directory, const scenario::Scen
   }
   writeAtomically(root / "summary.json", summary.dump(2) + "\n");
   writeAtomically(root / "report_data.json", reportData(scenario, result).dump() + "\n");
-  return report::writeReport(root.string());
+}
+
+}  // namespace
+
+std::string writeRunDirectory(const std::string& directory, const scenario::Scenario& scenario,
+                              const RunResult& result) {
+  std::string report;
+  writeDirectory(directory, [&](const std::filesystem::path& root) {
+    writeRunFiles(root, scenario, result);
+    report = report::writeReport(root.string());
+  });
+  return (std::filesystem::path(directory) / std::filesystem::path(report).filename()).string();
 }
 
 nlohmann::json planSummary(const scenario::Scenario& scenario, double planning_time_s) {
@@ -408,10 +420,10 @@ nlohmann::json planSummary(const scenario::Scenario& scenario, double planning_t
   return plan;
 }
 
-std::string writePlanDirectory(const std::string& directory, const scenario::Scenario& scenario,
-                               const nlohmann::json& plan) {
-  const std::filesystem::path root(directory);
-  std::filesystem::create_directories(root);
+namespace {
+
+void writePlanFiles(const std::filesystem::path& root, const scenario::Scenario& scenario,
+                    const nlohmann::json& plan) {
   std::ostringstream corridor;
   io::writeCorridor(corridor, scenario.corridor,
                     "planned for scenario " + scenario.name + " by cmpcc plan");
@@ -424,7 +436,18 @@ std::string writePlanDirectory(const std::string& directory, const scenario::Sce
   writeAtomically(root / "plan.json", plan.dump(2) + "\n");
   writeAtomically(root / "summary.json", "{}\n");
   writeAtomically(root / "report_data.json", data.dump() + "\n");
-  return report::writeReport(root.string());
+}
+
+}  // namespace
+
+std::string writePlanDirectory(const std::string& directory, const scenario::Scenario& scenario,
+                               const nlohmann::json& plan) {
+  std::string report;
+  writeDirectory(directory, [&](const std::filesystem::path& root) {
+    writePlanFiles(root, scenario, plan);
+    report = report::writeReport(root.string());
+  });
+  return (std::filesystem::path(directory) / std::filesystem::path(report).filename()).string();
 }
 
 }  // namespace cmpcc::run

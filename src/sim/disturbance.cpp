@@ -22,6 +22,20 @@ void requireFinite(const std::string& field, const Eigen::Vector3d& v) {
   }
 }
 
+// Far beyond anything a quadrotor flies in (a 12-Beaufort hurricane is 33 m/s; the built-in
+// scenarios use up to 16 m/s and 30 N); the bounds keep a typo such as 1e9 from turning the
+// simulation into overflow.
+constexpr double kMaxWind = 100.0;    // m/s, per axis and gust intensity
+constexpr double kMaxForce = 1000.0;  // N, per axis
+
+void requireBounded(const std::string& field, const Eigen::Vector3d& v, double bound,
+                    const char* rule) {
+  requireFinite(field, v);
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(v[i]) > bound) fail(field + "[" + std::to_string(i) + "]", rule, v[i]);
+  }
+}
+
 void validateRegion(const std::string& field, const Region& region) {
   if (region.shape == RegionShape::box) {
     requireFinite(field + ".box_min", region.box_min);
@@ -65,7 +79,7 @@ bool Region::contains(const Eigen::Vector3d& p) const {
 void DisturbanceSpec::validate() const {
   for (std::size_t i = 0; i < impulses.size(); ++i) {
     const std::string field = "impulses[" + std::to_string(i) + "]";
-    requireFinite(field + ".force", impulses[i].force);
+    requireBounded(field + ".force", impulses[i].force, kMaxForce, "must be within +-1000 N");
     if (!std::isfinite(impulses[i].start_time)) {
       fail(field + ".start_time", "must be finite", impulses[i].start_time);
     }
@@ -73,16 +87,17 @@ void DisturbanceSpec::validate() const {
       fail(field + ".duration", "must be finite and >= 0", impulses[i].duration);
     }
   }
-  requireFinite("constant_wind", constant_wind);
+  requireBounded("constant_wind", constant_wind, kMaxWind, "must be within +-100 m/s");
   for (std::size_t i = 0; i < fans.size(); ++i) {
     const std::string field = "fans[" + std::to_string(i) + "]";
     validateRegion(field + ".region", fans[i].region);
-    requireFinite(field + ".wind", fans[i].wind);
+    requireBounded(field + ".wind", fans[i].wind, kMaxWind, "must be within +-100 m/s");
   }
   for (std::size_t i = 0; i < gusts.size(); ++i) {
     const std::string field = "gusts[" + std::to_string(i) + "]";
-    if (!std::isfinite(gusts[i].intensity) || gusts[i].intensity < 0.0) {
-      fail(field + ".intensity", "must be finite and >= 0", gusts[i].intensity);
+    if (!std::isfinite(gusts[i].intensity) || gusts[i].intensity < 0.0 ||
+        gusts[i].intensity > kMaxWind) {
+      fail(field + ".intensity", "must be in [0, 100] m/s", gusts[i].intensity);
     }
     if (!std::isfinite(gusts[i].correlation_time) || gusts[i].correlation_time <= 0.0) {
       fail(field + ".correlation_time", "must be finite and > 0", gusts[i].correlation_time);

@@ -13,6 +13,9 @@
 namespace cmpcc::sim {
 namespace {
 
+constexpr double kMaxLaps = 100.0;
+constexpr double kMaxDuration = 3600.0;  // s
+
 double corridorClearance(const Corridor& corridor, const Eigen::Vector3d& point, int& polyhedron) {
   double best = -std::numeric_limits<double>::infinity();
   polyhedron = -1;
@@ -62,8 +65,11 @@ void FlightSettings::validate() const {
     }
   };
   require(std::isfinite(command_rate) && command_rate > 0.0, "command_rate", command_rate, "> 0");
-  require(std::isfinite(laps) && laps > 0.0, "laps", laps, "> 0");
-  require(std::isfinite(duration) && duration >= 0.0, "duration", duration, ">= 0");
+  // The upper bounds keep the log (one tick per command) within memory: an hour at 100 Hz is
+  // 360000 ticks, far beyond a battery's flight time.
+  require(std::isfinite(laps) && laps > 0.0 && laps <= kMaxLaps, "laps", laps, "in (0, 100]");
+  require(std::isfinite(duration) && duration >= 0.0 && duration <= kMaxDuration, "duration",
+          duration, "in [0, 3600] s");
   require(std::isfinite(timeout_factor) && timeout_factor >= 1.0, "timeout_factor", timeout_factor,
           ">= 1");
   require(plan_snapshot_every >= 0, "plan_snapshot_every", plan_snapshot_every, ">= 0");

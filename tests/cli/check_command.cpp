@@ -263,14 +263,16 @@ TEST(CheckCommand, BadClearanceFlagsGiveExitTwoNamingFlagAndValue) {
     const char* message;
   };
   for (const Case& bad :
-       {Case{"--margin -1", "--margin: expected a finite distance >= 0 in m (value: '-1')"},
-        Case{"--margin abc", "--margin: expected a finite distance >= 0 in m (value: 'abc')"},
-        Case{"--margin nan", "(value: 'nan')"},
-        Case{"--min-clearance inf",
-             "--min-clearance: expected a finite distance >= 0 in m (value: 'inf')"},
+       {Case{"--margin -1",
+             "--margin: value '-1' out of range: CorridorValidationSettings: clearance_margin "
+             "must be finite and non-negative (got -1)"},
+        Case{"--margin abc", "--margin: value 'abc' is not a finite number"},
+        Case{"--margin nan", "--margin: value 'nan' is not a finite number"},
+        Case{"--min-clearance inf", "--min-clearance: value 'inf' is not a finite number"},
         Case{"--min-clearance -0.1",
-             "--min-clearance: expected a finite distance >= 0 in m (value: '-0.1')"},
-        Case{"--min-clearance 0.1x", "(value: '0.1x')"}}) {
+             "--min-clearance: value '-0.1' out of range: CorridorValidationSettings: "
+             "clearance_margin must be finite and non-negative (got -0.1)"},
+        Case{"--min-clearance 0.1x", "--min-clearance: value '0.1x' is not a finite number"}}) {
     const CheckRun run = runCheck(arguments + " " + bad.flags);
     EXPECT_EQ(run.exit_code, 2) << bad.flags << ": " << run.out << run.err;
     EXPECT_EQ(run.out, "") << bad.flags;

@@ -74,6 +74,8 @@ struct DisturbanceSpec {
   std::uint64_t seed = 1;  ///< seeds the gust processes
 
   /// Throws std::invalid_argument naming the entry (e.g. "fans[2].region.radius") and the value.
+  /// Winds (constant, fans; per axis) and gust intensities must be within 100 m/s, impulse
+  /// forces within 1000 N per axis: far beyond flyable, they keep a typo from overflowing.
   void validate() const;
 };
 

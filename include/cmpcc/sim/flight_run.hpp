@@ -34,9 +34,10 @@ struct FlightSettings {
   SimulatorSettings simulator;
   /// Rate of the position command to the flight controller (Hz), a divisor of 1/simulator.dt.
   double command_rate = 100.0;
-  /// Closed reference: laps to fly. Open reference: ignored (the flight ends at the end).
+  /// Closed reference: laps to fly, in (0, 100]. Open reference: ignored (the flight ends at the
+  /// end).
   double laps = 1.0;
-  /// > 0: fly exactly this long (s) instead of until completion.
+  /// > 0: fly exactly this long (s, at most 3600: an hour) instead of until completion.
   double duration = 0.0;
   /// A flight that has not completed by (this factor) x (reference duration) + 5 s is stopped
   /// and reported not completed.

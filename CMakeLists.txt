@@ -12,6 +12,7 @@ endif()
 option(CMPCC_BUILD_TESTS "Build the tests" ON)
 option(CMPCC_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(CMPCC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CMPCC_FUZZ "Build only the libFuzzer targets of the file loaders (clang; fuzz/)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(CMPCC_SANITIZE)
@@ -24,6 +25,11 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+
+if(CMPCC_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 # Layers, innermost first. Each layer's sources are globbed from its own folder so that adding a
 # file never needs an edit here; a layer may depend only on the layers listed before it.

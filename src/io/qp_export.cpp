@@ -38,9 +38,14 @@ class Reader {
     }
     fail("unexpected end of file, expected " + what);
   }
-  /// Lines not read yet: every entry takes one, so a size beyond them is a corrupt header (and
-  /// must not be allocated).
-  long linesLeft() const { return lines_left_; }
+  /// Every entry takes a line: a size beyond the lines not read yet is a corrupt header, and is
+  /// not allocated.
+  void requireLines(int count, const std::string& what) const {
+    if (count > lines_left_) {
+      fail("the file has " + std::to_string(lines_left_) + " more lines, too few for " + what,
+           std::to_string(count));
+    }
+  }
   [[noreturn]] void fail(const std::string& msg, const std::string& value = {}) const {
     throw LoadError(source_, "line " + std::to_string(line_), msg, value);
   }
@@ -138,13 +143,6 @@ ExportedQp parseQp(const std::string& text, const std::string& source_name) {
     nnzP = r.integer(s, "nnz_P", 0, big);
     r.expectKeyword(s, "nnz_A");
     nnzA = r.integer(s, "nnz_A", 0, big);
-    // P, q, A, bounds, x* and the objective line, one line each.
-    const long needed = 2L * qp.n + qp.m + nnzP + nnzA + 2;
-    if (needed > r.linesLeft()) {
-      r.fail("the sizes need " + std::to_string(needed) + " more lines, the file has " +
-                 std::to_string(r.linesLeft()),
-             s.str());
-    }
   }
   {
     auto s = r.next("constant");
@@ -159,6 +157,7 @@ ExportedQp parseQp(const std::string& text, const std::string& source_name) {
     t.value = r.number(s, "P value");
     qp.P.push_back(t);
   }
+  r.requireLines(qp.n, "n q entries");
   qp.q.resize(qp.n);
   for (int i = 0; i < qp.n; ++i) {
     auto s = r.next("q entry");
@@ -172,6 +171,7 @@ ExportedQp parseQp(const std::string& text, const std::string& source_name) {
     t.value = r.number(s, "A value");
     qp.A.push_back(t);
   }
+  r.requireLines(qp.m, "m bounds");
   qp.l.resize(qp.m);
   qp.u.resize(qp.m);
   for (int i = 0; i < qp.m; ++i) {
@@ -180,6 +180,7 @@ ExportedQp parseQp(const std::string& text, const std::string& source_name) {
     qp.u(i) = r.number(s, "upper bound");
     if (qp.l(i) > qp.u(i)) r.fail("lower bound above upper bound in row " + std::to_string(i));
   }
+  r.requireLines(qp.n, "n solution entries");
   data.solution.resize(qp.n);
   for (int i = 0; i < qp.n; ++i) {
     auto s = r.next("solution entry");

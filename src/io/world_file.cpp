@@ -246,9 +246,11 @@ std::vector<Eigen::Vector3d> loadPcd(const std::string& text, const std::string&
   bool data = false;
   int fields_line = 0;
   while (!data && reader.next(line)) {
-    const auto start = line.find_first_not_of(" \t");
-    if (start == std::string::npos || line[start] == '#') continue;
+    // Blank by splitFields' notion of space (any isspace byte, e.g. a vertical tab), not only
+    // spaces and tabs: a line of other white space has no key.
     const std::vector<std::string> tokens = splitFields(line, false);
+    if (tokens.empty() || tokens[0].front() == '#') continue;
+    const auto start = line.find_first_not_of(" \t");
     const std::string key = tokens[0];
     const std::vector<std::string> values(tokens.begin() + 1, tokens.end());
     if (key == "VERSION" || key == "SIZE" || key == "TYPE" || key == "VIEWPOINT") {

@@ -3,8 +3,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -137,17 +139,33 @@ sim::Region readRegion(const Reader& reader, const YAML::Node& node, const std::
   return region;
 }
 
+// A seed: decimal digits, read exactly up to 2^64 - 1; or a number such as 1e3 that is an
+// integer below 2^53 (where a double holds every integer, so the cast is exact and defined).
+std::uint64_t readSeed(const Reader& reader, const YAML::Node& node) {
+  const std::string field = "disturbances.seed";
+  const double seed = reader.number(node, field);
+  const std::string& text = node.Scalar();
+  if (text.find_first_not_of("0123456789") == std::string::npos) {
+    errno = 0;
+    const unsigned long long exact = std::strtoull(text.c_str(), nullptr, 10);
+    if (errno == ERANGE) reader.fail(field, "must be an integer in [0, 2^64)", text);
+    return exact;
+  }
+  constexpr double kExactIntegers = 9007199254740992.0;  // 2^53
+  if (!(seed >= 0.0 && seed < kExactIntegers && seed == std::floor(seed))) {
+    reader.fail(field, "must be a non-negative integer (below 2^53 unless written in digits)",
+                text);
+  }
+  return static_cast<std::uint64_t>(seed);
+}
+
 sim::DisturbanceSpec readDisturbances(const Reader& reader, const YAML::Node& node) {
   sim::DisturbanceSpec spec;
   if (!node.IsDefined() || node.IsNull()) return spec;
   reader.requireMap(node, "disturbances");
-  if (node["seed"].IsDefined()) {
-    const double seed = reader.number(node["seed"], "disturbances.seed");
-    if (seed < 0 || seed != std::floor(seed)) {
-      reader.fail("disturbances.seed", "must be a non-negative integer", node["seed"].Scalar());
-    }
-    spec.seed = static_cast<std::uint64_t>(seed);
-  }
+  reader.checkKeys(node, "disturbances",
+                   {"seed", "constant_wind", "impulses", "fans", "gusts", "mismatch"});
+  if (node["seed"].IsDefined()) spec.seed = readSeed(reader, node["seed"]);
   if (node["constant_wind"].IsDefined()) {
     spec.constant_wind = reader.vector(node["constant_wind"], "disturbances.constant_wind");
   }

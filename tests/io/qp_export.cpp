@@ -6,6 +6,7 @@
 
 #include <fstream>
 
+#include "cmpcc/io/load_error.hpp"
 #include "cmpcc/qp/ipm_solver.hpp"
 #include "qp/qp_test_utils.hpp"
 
@@ -62,6 +63,26 @@ TEST(QpExport, MalformedFilesNameTheLine) {
     EXPECT_NE(msg.find("nope"), std::string::npos) << msg;
   }
   EXPECT_THROW(io::readQp(tempPath("does_not_exist.txt")), std::runtime_error);
+}
+
+TEST(QpExport, SizesBeyondTheFileAreErrorsNotAllocations) {
+  // n = 2^31 - 1 asked for a 16 GB vector before reading a single entry.
+  const std::string huge = "cmpcc_qp 1\nn 2147483647 m 0 nnz_P 0 nnz_A 0\nconstant 0\n";
+  try {
+    io::parseQp(huge, "huge.qp");
+    FAIL() << "accepted";
+  } catch (const io::LoadError& e) {
+    EXPECT_EQ(e.file(), "huge.qp");
+    EXPECT_EQ(e.location(), "line 3");
+    EXPECT_EQ(std::string(e.what()),
+              "huge.qp: line 3: the file has 0 more lines, too few for n q entries (value: "
+              "'2147483647')");
+  }
+  // Exactly enough lines: read (n = 1, m = 0: P 0, q 1, x* 1, objective).
+  const io::ExportedQp one =
+      io::parseQp("cmpcc_qp 1\nn 1 m 0 nnz_P 0 nnz_A 0\nconstant 0\n2\n3\nobjective 0\n", "one.qp");
+  EXPECT_EQ(one.qp.q(0), 2.0);
+  EXPECT_EQ(one.solution(0), 3.0);
 }
 
 }  // namespace

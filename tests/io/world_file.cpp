@@ -283,4 +283,15 @@ TEST(WorldFile, BadPointCloudsNameTheLineAndTheValue) {
   }
 }
 
+// Inputs the fuzz targets found (fuzz/corpus/point_cloud_*): errors or clouds, never a crash.
+TEST(WorldFile, FuzzFindingsInPointCloudsAreHandled) {
+  // A PCD header line of white space other than spaces and tabs (here a vertical tab) read the
+  // first word of an empty line (undefined behaviour); it is a blank line.
+  EXPECT_EQ(errorOf([] { cmpcc::io::parsePointCloud("\v\n", "vt.pcd"); }),
+            "vt.pcd: header: no 'DATA ascii' line: not a PCD file");
+  std::string pcd = kPcd;
+  pcd.insert(pcd.find("FIELDS"), "\v\f\r\n");
+  EXPECT_EQ(cmpcc::io::parsePointCloud(pcd, "vt.pcd").size(), 2u);
+}
+
 }  // namespace

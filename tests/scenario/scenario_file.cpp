@@ -82,6 +82,22 @@ TEST(ScenarioFile, BadFieldsNameFileFieldAndValue) {
               "disturbances.gusts[0].intensity", "nan");
 }
 
+// Found by the scenario fuzz target (fuzz/corpus/scenario/huge_seed.yaml): a seed beyond 2^64
+// was cast from double to std::uint64_t (undefined behaviour); a misspelt disturbance was
+// silently ignored.
+TEST(ScenarioFile, SeedsAreExactIntegersAndDisturbanceKeysAreChecked) {
+  expectError("disturbances:\n  seed: 94444444444444444444444444444444444444\n",
+              "disturbances.seed", "94444444444444444444444444444444444444");
+  expectError("disturbances:\n  seed: 9.4e37\n", "disturbances.seed", "9.4e37");
+  expectError("disturbances:\n  seed: -1\n", "disturbances.seed", "-1");
+  expectError("disturbances:\n  imqulses: []\n", "disturbances.imqulses", "imqulses");
+  EXPECT_EQ(loadScenario(writeScenario("max.yaml", "disturbances:\n  seed: 18446744073709551615\n"))
+                .disturbances.seed,
+            18446744073709551615u);
+  EXPECT_EQ(loadScenario(writeScenario("e.yaml", "disturbances:\n  seed: 1e3\n")).disturbances.seed,
+            1000u);
+}
+
 TEST(ScenarioFile, MissingFileAndWrongFormatAreErrors) {
   EXPECT_THROW(loadScenario(kExamples + "no-such-scenario.yaml"), io::LoadError);
   const auto dir = std::filesystem::path(CMPCC_BINARY_DIR) / "test-scratch" / "scenario_file" /

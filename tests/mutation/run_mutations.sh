@@ -56,6 +56,13 @@ mutations=(
   # The command's lead by the inner-loop lag dropped (the paper's command): a hit that throws
   # the vehicle out of the corridor starts a wall-to-wall swing.
   "lag-lead-dropped|src/core/mpc/trajectory_plan.cpp|s/sample\.acceleration + acceleration_lag_\.cwiseProduct(sample\.jerk) - disturbance_;/sample.acceleration - disturbance_;/|test_sim_hit_recovery:HitRecovery.ThrownOutCmpccComesBackOnceAndSettles"
+  # A numeric option's value no longer goes through its settings' validate(): NaN and
+  # out-of-range values pass the command line (docs/fuzzing.md).
+  "option-check-skipped|src/cli/option_checks.hpp|s/          settings\.validate();/          (void)settings;/|test_cli_bad_input:BadInput.EveryNumericOptionRejectsNanInfinityAndOutOfRange"
+  # A failed write keeps its new output folder.
+  "output-folder-kept|src/run/output_directory.cpp|s/    clean_up();/    (void)clean_up;/|test_cli_bad_input:BadInput.AFailedWriteLeavesNoOutputFolder"
+  # Binary files reach the parsers.
+  "binary-file-read|src/io/text_file.cpp|s/bytes\.find('\\\\0')/std::string::npos/|test_io_trajectory_file:TrajectoryFile.FoldersFifosAndBinaryFilesAreRejectedBeforeParsing"
 )
 short_set="heap-temporary,jerk-weight-100x"
 

@@ -52,10 +52,8 @@ run_target() {
 
 failed=0
 running=0
-pids=()
 for target in "${targets[@]}"; do
   run_target "$target" &
-  pids+=($!)
   running=$((running + 1))
   if [ "$running" -ge "$jobs" ]; then
     wait -n || failed=1

@@ -106,8 +106,9 @@ struct NumericOption {
   std::vector<std::string> out_of_range;
 };
 
-TEST(BadInput, EveryNumericOptionRejectsNanInfinityAndOutOfRange) {
-  const fs::path scratch = scratchDirectory("bad_input_numbers");
+// Every numeric option of `fly` (of_fly) or of the other commands, in one script.
+void checkNumericOptions(bool of_fly) {
+  const fs::path scratch = scratchDirectory(of_fly ? "bad_input_fly_numbers" : "bad_input_numbers");
   const std::string files = "--reference " + kExamples + "lap_reference.yaml --corridor " +
                             kExamples + "lap_corridor.yaml";
   const std::string fly =
@@ -145,6 +146,7 @@ TEST(BadInput, EveryNumericOptionRejectsNanInfinityAndOutOfRange) {
   };
   std::vector<Case> cases;
   for (const NumericOption& option : options) {
+    if ((option.command.rfind("fly", 0) == 0) != of_fly) continue;
     std::vector<std::string> values = option.out_of_range;
     // A list option: a list of three (or five) non-finite numbers.
     const bool list = option.option == "--wind" || option.option == "--hit";
@@ -168,9 +170,9 @@ TEST(BadInput, EveryNumericOptionRejectsNanInfinityAndOutOfRange) {
       cases.push_back({arguments, {option.option, named}, writes ? out : std::string()});
     }
   }
-  // Also the seed of `fly` (an unsigned 64-bit integer, CLI11's own conversion).
+  // Also the seed of `fly`, an unsigned 64-bit integer (strtoull alone takes -1 as 2^64 - 1).
   for (const char* value : {"-1", "nan", "1e3"}) {
-    cases.push_back({fly + " --seed=" + value, {"--seed", value}, {}});
+    if (of_fly) cases.push_back({fly + " --seed=" + value, {"--seed", value}, {}});
   }
   const std::vector<Result> results = runAll(cases, scratch);
   expectRejected(cases, results);
@@ -184,6 +186,14 @@ TEST(BadInput, EveryNumericOptionRejectsNanInfinityAndOutOfRange) {
       EXPECT_NE(results[i].err.find("is not a finite number"), std::string::npos) << results[i].err;
     }
   }
+}
+
+TEST(BadInput, EveryNumericOptionOfFlyRejectsNanInfinityAndOutOfRange) {
+  checkNumericOptions(true);
+}
+
+TEST(BadInput, EveryNumericOptionOfCheckBenchExportQpScenarioRejectsNanInfinityAndOutOfRange) {
+  checkNumericOptions(false);
 }
 
 // Bad files of one kind, made from a valid example `valid` (truncated mid-line).
@@ -215,8 +225,10 @@ BadFiles makeBadFiles(const fs::path& scratch, const std::string& stem, const st
   return files;
 }
 
-TEST(BadInput, EveryFileOptionRejectsMissingEmptyBinaryTruncatedAndFolders) {
-  const fs::path scratch = scratchDirectory("bad_input_files");
+// Every file option of `fly` and `check` (fly_and_check) or of the other commands.
+void checkFileOptions(bool fly_and_check) {
+  const fs::path scratch =
+      scratchDirectory(fly_and_check ? "bad_input_fly_files" : "bad_input_files");
   const std::string reference = kExamples + "lap_reference.yaml";
   const std::string corridor = kExamples + "lap_corridor.yaml";
   const BadFiles references = makeBadFiles(scratch, "reference", reference, ".yaml");
@@ -247,6 +259,8 @@ TEST(BadInput, EveryFileOptionRejectsMissingEmptyBinaryTruncatedAndFolders) {
   };
   std::vector<Case> cases;
   for (const std::string& command : commands) {
+    const bool of_fly_or_check = command.rfind("fly", 0) == 0 || command.rfind("check", 0) == 0;
+    if (of_fly_or_check != fly_and_check) continue;
     const bool reference_option = command.find("--reference {}") != std::string::npos;
     const bool scenario_option = command.find("--scenario {}") != std::string::npos;
     std::vector<const BadFiles*> kinds;
@@ -274,7 +288,7 @@ TEST(BadInput, EveryFileOptionRejectsMissingEmptyBinaryTruncatedAndFolders) {
   // `cmpcc report RUN_DIR`: a missing folder, and run folders whose summary.json is empty,
   // binary, truncated or a folder (a build without the report bundle says so first).
   const fs::path runs = scratch / "runs";
-  if (CMPCC_REPORT_BUNDLE_EXPECTED) {
+  if (CMPCC_REPORT_BUNDLE_EXPECTED && !fly_and_check) {
     cases.push_back({"report " + quoted((runs / "missing").string()), {"missing"}, {}});
     const std::string valid_summary = "{\"cmpcc\": {\"completed\": true}}";
     const std::vector<std::pair<std::string, std::string>> summaries = {
@@ -294,14 +308,23 @@ TEST(BadInput, EveryFileOptionRejectsMissingEmptyBinaryTruncatedAndFolders) {
                      {}});
   }
   // An unknown scenario name that is no file either: the built-in names are listed.
-  cases.push_back({"fly --scenario figure-nine --out " + quoted((scratch / "nine").string()),
-                   {"figure-nine", "figure-eight", "figure-eight-calm", "room"},
-                   (scratch / "nine").string()});
-  cases.push_back({"plan --scenario figure-nine --out " + quoted((scratch / "nine").string()),
-                   {"figure-nine", "figure-eight"},
-                   (scratch / "nine").string()});
+  if (fly_and_check) {
+    cases.push_back({"fly --scenario figure-nine --out " + quoted((scratch / "nine").string()),
+                     {"figure-nine", "figure-eight", "figure-eight-calm", "room"},
+                     (scratch / "nine").string()});
+  } else {
+    cases.push_back({"plan --scenario figure-nine --out " + quoted((scratch / "nine").string()),
+                     {"figure-nine", "figure-eight"},
+                     (scratch / "nine").string()});
+  }
   expectRejected(cases, runAll(cases, scratch));
 }
+
+TEST(BadInput, EveryFileOptionOfFlyAndCheckRejectsMissingEmptyBinaryTruncatedAndFolders) {
+  checkFileOptions(true);
+}
+
+TEST(BadInput, EveryFileOptionOfBenchExportQpPlanReportRejectsBadFiles) { checkFileOptions(false); }
 
 TEST(BadInput, AFailedWriteLeavesNoOutputFolder) {
   const fs::path scratch = scratchDirectory("bad_input_write");

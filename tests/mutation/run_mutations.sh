@@ -58,7 +58,7 @@ mutations=(
   "lag-lead-dropped|src/core/mpc/trajectory_plan.cpp|s/sample\.acceleration + acceleration_lag_\.cwiseProduct(sample\.jerk) - disturbance_;/sample.acceleration - disturbance_;/|test_sim_hit_recovery:HitRecovery.ThrownOutCmpccComesBackOnceAndSettles"
   # A numeric option's value no longer goes through its settings' validate(): NaN and
   # out-of-range values pass the command line (docs/fuzzing.md).
-  "option-check-skipped|src/cli/option_checks.hpp|s/          settings\.validate();/          (void)settings;/|test_cli_bad_input:BadInput.EveryNumericOptionRejectsNanInfinityAndOutOfRange"
+  "option-check-skipped|src/cli/option_checks.hpp|s/          settings\.validate();/          (void)settings;/|test_cli_bad_input:BadInput.EveryNumericOption*"
   # A failed write keeps its new output folder.
   "output-folder-kept|src/run/output_directory.cpp|s/    clean_up();/    (void)clean_up;/|test_cli_bad_input:BadInput.AFailedWriteLeavesNoOutputFolder"
   # Binary files reach the parsers.

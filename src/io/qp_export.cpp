@@ -8,6 +8,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cmpcc/io/load_error.hpp"
+#include "cmpcc/io/text_file.hpp"
+
 namespace cmpcc::io {
 namespace {
 
@@ -19,22 +22,32 @@ void writeNumber(std::ostream& out, double v) {
   }
 }
 
-/// Line-oriented reader that names the file and line in every error.
+/// Line-oriented reader of text in memory that names the source and line in every error.
 class Reader {
  public:
-  explicit Reader(const std::string& path) : path_(path), in_(path) {
-    if (!in_) throw std::runtime_error("qp file " + path + ": cannot open");
+  Reader(const std::string& text, const std::string& source) : source_(source), in_(text) {
+    for (const char c : text) lines_left_ += c == '\n' ? 1 : 0;
+    if (!text.empty() && text.back() != '\n') ++lines_left_;
   }
   std::istringstream next(const std::string& what) {
     std::string line;
     while (std::getline(in_, line)) {
       ++line_;
+      --lines_left_;
       if (!line.empty() && line[0] != '#') return std::istringstream(line);
     }
     fail("unexpected end of file, expected " + what);
   }
-  [[noreturn]] void fail(const std::string& msg) const {
-    throw std::runtime_error("qp file " + path_ + ", line " + std::to_string(line_) + ": " + msg);
+  /// Every entry takes a line: a size beyond the lines not read yet is a corrupt header, and is
+  /// not allocated.
+  void requireLines(int count, const std::string& what) const {
+    if (count > lines_left_) {
+      fail("the file has " + std::to_string(lines_left_) + " more lines, too few for " + what,
+           std::to_string(count));
+    }
+  }
+  [[noreturn]] void fail(const std::string& msg, const std::string& value = {}) const {
+    throw LoadError(source_, "line " + std::to_string(line_), msg, value);
   }
   double number(std::istringstream& s, const std::string& what) {
     std::string token;
@@ -48,28 +61,30 @@ class Reader {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != token.size() || !std::isfinite(v)) fail("bad " + what + " '" + token + "'");
+    if (used != token.size() || !std::isfinite(v)) fail("bad " + what + " '" + token + "'", token);
     return v;
   }
   int integer(std::istringstream& s, const std::string& what, int lo, int hi) {
     const double v = number(s, what);
     if (v != std::floor(v) || v < lo || v > hi) {
-      fail(what + " " + std::to_string(v) + " outside [" + std::to_string(lo) + ", " +
-           std::to_string(hi) + "]");
+      std::ostringstream value;
+      value << std::setprecision(17) << v;
+      fail(what + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", value.str());
     }
     return static_cast<int>(v);
   }
   void expectKeyword(std::istringstream& s, const std::string& keyword) {
     std::string token;
     if (!(s >> token) || token != keyword) {
-      fail("expected '" + keyword + "', found '" + token + "'");
+      fail("expected '" + keyword + "', found '" + token + "'", token);
     }
   }
 
  private:
-  std::string path_;
-  std::ifstream in_;
+  std::string source_;
+  std::istringstream in_;
   int line_ = 0;
+  long lines_left_ = 0;
 };
 
 }  // namespace
@@ -105,8 +120,10 @@ void writeQp(const std::string& path, const ExportedQp& data) {
   if (!file) throw std::runtime_error("qp file " + path + ": write failed");
 }
 
-ExportedQp readQp(const std::string& path) {
-  Reader r(path);
+ExportedQp readQp(const std::string& path) { return parseQp(readTextFile(path), path); }
+
+ExportedQp parseQp(const std::string& text, const std::string& source_name) {
+  Reader r(text, source_name);
   ExportedQp data;
   StandardFormQp& qp = data.qp;
   {
@@ -140,6 +157,7 @@ ExportedQp readQp(const std::string& path) {
     t.value = r.number(s, "P value");
     qp.P.push_back(t);
   }
+  r.requireLines(qp.n, "n q entries");
   qp.q.resize(qp.n);
   for (int i = 0; i < qp.n; ++i) {
     auto s = r.next("q entry");
@@ -153,6 +171,7 @@ ExportedQp readQp(const std::string& path) {
     t.value = r.number(s, "A value");
     qp.A.push_back(t);
   }
+  r.requireLines(qp.m, "m bounds");
   qp.l.resize(qp.m);
   qp.u.resize(qp.m);
   for (int i = 0; i < qp.m; ++i) {
@@ -161,6 +180,7 @@ ExportedQp readQp(const std::string& path) {
     qp.u(i) = r.number(s, "upper bound");
     if (qp.l(i) > qp.u(i)) r.fail("lower bound above upper bound in row " + std::to_string(i));
   }
+  r.requireLines(qp.n, "n solution entries");
   data.solution.resize(qp.n);
   for (int i = 0; i < qp.n; ++i) {
     auto s = r.next("solution entry");

@@ -3,8 +3,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -17,7 +19,6 @@
 #include "cmpcc/io/load_error.hpp"
 #include "cmpcc/io/trajectory_file.hpp"
 #include "cmpcc/io/world_file.hpp"
-#include "cmpcc/planning/global_planner.hpp"
 
 namespace cmpcc::scenario {
 namespace {
@@ -176,17 +177,33 @@ sim::FlightFaults readFaults(const Reader& reader, const YAML::Node& node) {
   return faults;
 }
 
+// A seed: decimal digits, read exactly up to 2^64 - 1; or a number such as 1e3 that is an
+// integer below 2^53 (where a double holds every integer, so the cast is exact and defined).
+std::uint64_t readSeed(const Reader& reader, const YAML::Node& node) {
+  const std::string field = "disturbances.seed";
+  const double seed = reader.number(node, field);
+  const std::string& text = node.Scalar();
+  if (text.find_first_not_of("0123456789") == std::string::npos) {
+    errno = 0;
+    const unsigned long long exact = std::strtoull(text.c_str(), nullptr, 10);
+    if (errno == ERANGE) reader.fail(field, "must be an integer in [0, 2^64)", text);
+    return exact;
+  }
+  constexpr double kExactIntegers = 9007199254740992.0;  // 2^53
+  if (!(seed >= 0.0 && seed < kExactIntegers && seed == std::floor(seed))) {
+    reader.fail(field, "must be a non-negative integer (below 2^53 unless written in digits)",
+                text);
+  }
+  return static_cast<std::uint64_t>(seed);
+}
+
 sim::DisturbanceSpec readDisturbances(const Reader& reader, const YAML::Node& node) {
   sim::DisturbanceSpec spec;
   if (!node.IsDefined() || node.IsNull()) return spec;
   reader.requireMap(node, "disturbances");
-  if (node["seed"].IsDefined()) {
-    const double seed = reader.number(node["seed"], "disturbances.seed");
-    if (seed < 0 || seed != std::floor(seed)) {
-      reader.fail("disturbances.seed", "must be a non-negative integer", node["seed"].Scalar());
-    }
-    spec.seed = static_cast<std::uint64_t>(seed);
-  }
+  reader.checkKeys(node, "disturbances",
+                   {"seed", "constant_wind", "impulses", "fans", "gusts", "mismatch"});
+  if (node["seed"].IsDefined()) spec.seed = readSeed(reader, node["seed"]);
   if (node["constant_wind"].IsDefined()) {
     spec.constant_wind = reader.vector(node["constant_wind"], "disturbances.constant_wind");
   }
@@ -386,15 +403,12 @@ planning::PlannerSettings readPlanner(const Reader& reader, const YAML::Node& no
   return settings;
 }
 
-}  // namespace
-
-Scenario loadScenario(const std::string& path) {
+ScenarioFileContents readScenario(const std::string& text, const std::string& path,
+                                  const std::string& base_directory) {
   const Reader reader(path);
-  std::ifstream stream(path);
-  if (!stream) throw LoadError(path, "", "cannot open file");
   YAML::Node root;
   try {
-    root = YAML::Load(stream);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& error) {
     throw LoadError(path, "line " + std::to_string(error.mark.line + 1), "not valid YAML",
                     error.msg);
@@ -413,40 +427,36 @@ Scenario loadScenario(const std::string& path) {
       {"format", "version", "name", "description", "reference", "corridor", "world", "path",
        "planner", "laps", "jerk_limit", "disturbances", "montecarlo", "faults"});
 
-  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  const std::filesystem::path base(base_directory);
   const auto resolve = [&](const std::string& field) {
     const std::filesystem::path file(reader.string(root[field], field));
     return (file.is_absolute() ? file : base / file).string();
   };
-  const std::string name = root["name"].IsDefined() ? reader.string(root["name"], "name")
-                                                    : std::filesystem::path(path).stem().string();
-  const std::string description =
+  ScenarioFileContents contents;
+  contents.name = root["name"].IsDefined() ? reader.string(root["name"], "name")
+                                           : std::filesystem::path(path).stem().string();
+  contents.description =
       root["description"].IsDefined() ? reader.string(root["description"], "description") : "";
   const bool has_files = root["reference"].IsDefined() || root["corridor"].IsDefined();
   const bool has_world = root["world"].IsDefined() || root["path"].IsDefined();
   if (has_files && has_world) {
     reader.fail("world", "give either reference + corridor or world + path, not both");
   }
-  std::optional<Trajectory> reference;
-  Corridor corridor;
-  std::optional<planning::World> world;
-  std::optional<planning::TaughtPath> taught;
-  std::optional<planning::PlannerSettings> planner;
   if (has_world) {
     const YAML::Node node = root["world"];
     if (!node.IsDefined() || node.IsNull()) reader.fail("world", "missing (a path needs a world)");
     // A file name, or the world's fields inline.
     if (node.IsMap()) {
-      world = io::loadInlineWorld(path, "world");
+      contents.world = io::parseInlineWorld(text, path, "world", base_directory);
     } else {
       const std::string file = resolve("world");
       if (!std::ifstream(file, std::ios::binary)) {
         reader.failAt(node, "world", "cannot open the world file " + file, node.Scalar());
       }
-      world = io::loadWorld(file);
+      contents.world = io::loadWorld(file);
     }
-    taught = readPath(reader, root["path"]);
-    planner = readPlanner(reader, root["planner"]);
+    contents.path = readPath(reader, root["path"]);
+    contents.planner = readPlanner(reader, root["planner"]);
   } else {
     if (root["planner"].IsDefined()) {
       reader.fail("planner", "planner settings need a world and a path");
@@ -454,43 +464,33 @@ Scenario loadScenario(const std::string& path) {
     if (!root["reference"].IsDefined()) {
       reader.fail("reference", "missing: give reference + corridor files, or world + path");
     }
-    reference = io::loadTrajectory(resolve("reference"));
-    corridor = io::loadCorridor(resolve("corridor"));
+    contents.reference = io::loadTrajectory(resolve("reference"));
+    contents.corridor = io::loadCorridor(resolve("corridor"));
   }
-  sim::DisturbanceSpec disturbances = readDisturbances(reader, root["disturbances"]);
-  const MonteCarloSettings montecarlo = readMonteCarlo(reader, root["montecarlo"]);
-  sim::FlightFaults faults = readFaults(reader, root["faults"]);
-  const double laps = reader.number(root, "laps", "laps", 1.0);
-  if (!(laps > 0.0)) reader.fail("laps", "must be > 0", std::to_string(laps));
-  const double jerk_limit = reader.number(root, "jerk_limit", "jerk_limit", 0.0);
-  if (!(std::isfinite(jerk_limit) && jerk_limit >= 0.0)) {
+  contents.disturbances = readDisturbances(reader, root["disturbances"]);
+  contents.montecarlo = readMonteCarlo(reader, root["montecarlo"]);
+  contents.faults = readFaults(reader, root["faults"]);
+  contents.laps = reader.number(root, "laps", "laps", 1.0);
+  if (!(contents.laps > 0.0)) reader.fail("laps", "must be > 0", std::to_string(contents.laps));
+  contents.jerk_limit = reader.number(root, "jerk_limit", "jerk_limit", 0.0);
+  if (!(std::isfinite(contents.jerk_limit) && contents.jerk_limit >= 0.0)) {
     reader.fail("jerk_limit", "must be a finite number >= 0 (0: the default)",
                 root["jerk_limit"].Scalar());
   }
-  std::optional<Scenario> made;
-  if (world) {
-    // Planned last, once everything else has been read: a bad field is reported before a
-    // planning run, and the planner's message says what failed.
-    std::optional<planning::PlannedTrack> track;
-    try {
-      track = planning::planTrack(*world, *taught, *planner);
-    } catch (const std::exception& error) {
-      throw LoadError(path, "world + path", std::string("planning failed: ") + error.what());
-    }
-    made = plannedTrackScenario(name, description, std::move(*track));
-  } else {
-    made = Scenario{name, description, std::move(*reference), std::move(corridor), {}, 1.0};
+  return contents;
+}
+
+}  // namespace
+
+ScenarioFileContents parseScenarioFile(const std::string& text, const std::string& path,
+                                       const std::string& base_directory) {
+  try {
+    return readScenario(text, path, base_directory);
+  } catch (const YAML::Exception& error) {
+    // Structural surprises yaml-cpp reports itself (e.g. a key that is a mapping).
+    throw LoadError(path, "line " + std::to_string(error.mark.line + 1),
+                    "unexpected structure: " + error.msg);
   }
-  Scenario scenario = std::move(*made);
-  scenario.disturbances = disturbances;
-  scenario.laps = laps;
-  scenario.jerk_limit = jerk_limit;
-  scenario.faults = std::move(faults);
-  scenario.world = std::move(world);
-  scenario.path = std::move(taught);
-  scenario.planner = planner;
-  scenario.montecarlo = montecarlo;
-  return scenario;
 }
 
 namespace {
@@ -536,19 +536,6 @@ std::string worldScenarioYaml(const std::string& name, const std::string& descri
   }
   out += "world:\n" + io::worldYaml(world, "  ");
   return out;
-}
-
-std::string randomScenarioYaml(std::uint64_t seed, planning::WorldKind kind) {
-  const planning::PlannerSettings planner;
-  const planning::RandomWorld random = planning::randomWorld(seed, kind, planner.vehicle_radius);
-  const std::string kind_name = planning::toString(kind);
-  const std::string name = "random-" + kind_name + "-" + std::to_string(seed);
-  return "# written by: cmpcc scenario random --seed " + std::to_string(seed) + " --kind " +
-         kind_name + "\n" +
-         worldScenarioYaml(name,
-                           "random " + kind_name + " world, seed " + std::to_string(seed) +
-                               " (planning::randomWorld)",
-                           random.world, random.path, planner);
 }
 
 }  // namespace cmpcc::scenario

@@ -206,7 +206,7 @@ TEST(WorldFile, BadWorldsNameTheFileTheFieldAndTheValue) {
     EXPECT_EQ(errorOf([&] { loadWorld(path); }), path + ": " + c.error) << c.body;
   }
   EXPECT_EQ(errorOf([&] { loadWorld((folder() / "none.yaml").string()); }),
-            (folder() / "none.yaml").string() + ": cannot open the file");
+            (folder() / "none.yaml").string() + ": cannot open the file (no such file)");
 }
 
 TEST(WorldFile, PointCloudErrorsNameTheWorldOrTheCloudFile) {
@@ -281,6 +281,17 @@ TEST(WorldFile, BadPointCloudsNameTheLineAndTheValue) {
     const std::string path = write(c.name, c.text);
     EXPECT_EQ(errorOf([&] { loadPointCloud(path); }), path + ": " + c.error) << c.name;
   }
+}
+
+// Inputs the fuzz targets found (fuzz/corpus/point_cloud_*): errors or clouds, never a crash.
+TEST(WorldFile, FuzzFindingsInPointCloudsAreHandled) {
+  // A PCD header line of white space other than spaces and tabs (here a vertical tab) read the
+  // first word of an empty line (undefined behaviour); it is a blank line.
+  EXPECT_EQ(errorOf([] { cmpcc::io::parsePointCloud("\v\n", "vt.pcd"); }),
+            "vt.pcd: header: no 'DATA ascii' line: not a PCD file");
+  std::string pcd = kPcd;
+  pcd.insert(pcd.find("FIELDS"), "\v\f\r\n");
+  EXPECT_EQ(cmpcc::io::parsePointCloud(pcd, "vt.pcd").size(), 2u);
 }
 
 }  // namespace

@@ -79,6 +79,13 @@ mutations=(
   # 64 bytes leaked per planner step: the long flight's allocation count and resident memory.
   "leak-per-step|src/sim/flight_run.cpp|s/      pending = controller->step(time, estimate);/      pending = controller->step(time, estimate);\n      { static char* volatile leak = nullptr; leak = new char[64]; }/|test_sim_long_flight:LongFlight.ThirtyMinutesOfGustyLapsKeepMemoryAndSolverEffortFlat"
   "busy-planner-overwrites|src/sim/flight_run.cpp|s/step % planner_steps == 0 \&\& has_pending)/step % planner_steps == 0 \&\& false)/|test_sim_flight_faults:FlightFaults.ASolveLongerThanTheStepSkipsStepsAndKeepsFlyingReproducibly"
+  # A numeric option's value no longer goes through its settings' validate(): NaN and
+  # out-of-range values pass the command line (docs/fuzzing.md).
+  "option-check-skipped|src/cli/option_checks.hpp|s/          settings\.validate();/          (void)settings;/|test_cli_bad_input:BadInput.EveryNumericOption*"
+  # A failed write keeps its new output folder.
+  "output-folder-kept|src/run/output_directory.cpp|s/    clean_up();/    (void)clean_up;/|test_cli_bad_input:BadInput.AFailedWriteLeavesNoOutputFolder"
+  # Binary files reach the parsers.
+  "binary-file-read|src/io/text_file.cpp|s/bytes\.find('\\\\0')/std::string::npos/|test_io_trajectory_file:TrajectoryFile.FoldersFifosAndBinaryFilesAreRejectedBeforeParsing"
 )
 short_set="heap-temporary,jerk-weight-100x"
 

@@ -14,6 +14,8 @@ set(src ${PROJECT_SOURCE_DIR}/src)
 add_library(cmpcc_fuzz_loaders STATIC
   ${CMPCC_FUZZ_IO_SOURCES}
   ${src}/scenario/scenario_file.cpp
+  ${src}/scenario/monte_carlo_settings.cpp
+  ${src}/sim/flight_faults.cpp
   ${src}/sim/disturbance.cpp
   ${src}/sim/quadrotor_params.cpp
   ${src}/sim/random.cpp
@@ -29,6 +31,10 @@ target_link_libraries(cmpcc_fuzz_loaders PUBLIC Eigen3::Eigen yaml-cpp)
 target_compile_options(cmpcc_fuzz_loaders PUBLIC ${CMPCC_FUZZ_SANITIZERS}
                                                  -fsanitize=fuzzer-no-link)
 target_link_options(cmpcc_fuzz_loaders PUBLIC ${CMPCC_FUZZ_SANITIZERS})
+if(CMPCC_PRECOMPILED_HEADERS)
+  target_precompile_headers(cmpcc_fuzz_loaders PRIVATE <Eigen/Core> <Eigen/Dense> <Eigen/Geometry>
+    <yaml-cpp/yaml.h> <string> <vector>)
+endif()
 
 # fuzz_<name> from targets/<source>.cpp, with extra compile definitions.
 function(cmpcc_add_fuzz_target name source)

@@ -74,7 +74,8 @@ const FLY_METRICS = ['completed', 'reached_end', 'flight_time_s', 'reference_dur
   'min_clearance_m', 'corridor_exits', 'time_outside_s', 'max_speed_mps', 'max_acceleration_mps2',
   ...PERCENTILE_KEYS.map((k) => `solve_us.${k}`), ...PERCENTILE_KEYS.map((k) => `step_us.${k}`),
   'mean_iterations', 'planner_steps', 'fallbacks', 'resets', 'stops', 'max_tube_slack_m',
-  'wall_time_s', 'real_time_factor'];
+  'failed_solves', 'cold_retries', 'rejected_estimates', 'faulted_odometry_steps',
+  'skipped_planner_steps', 'wall_time_s', 'real_time_factor'];
 const SAMPLE_METRICS = ['completed', 'flight_time_s', 'reference_duration_s', 'rms_tracking_error_m',
   'max_tracking_error_m', 'min_clearance_m', 'corridor_exits', 'time_outside_s', 'solve_us.median',
   'solve_us.p99', 'solve_us.max', 'fallbacks', 'mean_speed_mps'];

@@ -20,7 +20,7 @@ targets=("$@")
 launcher=()
 command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B build-fuzz -DCMPCC_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g" "${launcher[@]}" >/dev/null
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only" "${launcher[@]}" >/dev/null
 build_targets=()
 for target in "${targets[@]}"; do build_targets+=("fuzz_$target"); done
 cmake --build build-fuzz -j "$(nproc 2>/dev/null || echo 2)" --target "${build_targets[@]}"

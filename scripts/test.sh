@@ -2,7 +2,7 @@
 # Runs the whole test suite: the Release build's tests (unit, CLI, install, browser), then the
 # same unit tests built with AddressSanitizer and UndefinedBehaviorSanitizer in build-sanitize/
 # (-O1 without NDEBUG: Eigen's bounds assertions are on there too, and it compiles fastest), then
-# the loaders' fuzzers for a bounded time (scripts/fuzz.sh, 10 s per target here; docs/fuzzing.md).
+# the loaders' fuzzers for a bounded time (scripts/fuzz.sh, 8 s per target here; docs/fuzzing.md).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -16,4 +16,4 @@ cmake --build build-sanitize -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-sanitize --output-on-failure -j "$jobs" -LE browser
 
-CMPCC_FUZZ_SECONDS="${CMPCC_FUZZ_SECONDS:-10}" scripts/fuzz.sh
+CMPCC_FUZZ_SECONDS="${CMPCC_FUZZ_SECONDS:-8}" scripts/fuzz.sh

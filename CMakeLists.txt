@@ -21,6 +21,12 @@ add_compile_options(-Wall -Wextra)
 if(CMPCC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # Eigen forms row views of zero-size matrices (a stage's ng x 0 D at stage N) as null + offset,
+    # never dereferenced; clang's pointer-overflow check flags that, gcc's does not
+    # (docs/decisions.md, "The sanitizer tree is built by clang").
+    add_compile_options(-fno-sanitize=pointer-overflow)
+  endif()
 endif()
 
 include(GNUInstallDirs)

@@ -23,8 +23,6 @@ class IpmKernelBase {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 /// A nonzero of a sparse stage matrix: M(row, col) = value.
 struct Nonzero {
   int row;

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "cmpcc/io/load_error.hpp"
+#include "cmpcc/report/html_escape.hpp"
 
 namespace cmpcc::report {
 
@@ -81,32 +82,6 @@ std::string scriptSafeJson(const Json& value) {
       out += "\\u0026";
     else
       out += ch;
-  }
-  return out;
-}
-
-std::string escapeHtml(const std::string& text) {
-  std::string out;
-  for (const char ch : text) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += ch;
-    }
   }
   return out;
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "cmpcc/report/html_escape.hpp"
 #include "cmpcc/run/monte_carlo_draw.hpp"
 #include "cmpcc/run/study_statistics.hpp"
 
@@ -17,29 +18,6 @@ const char* const kControllers[] = {"cmpcc", "tracking"};
 const char* const kColours[] = {"#1f6fb4", "#e0751c"};
 constexpr int kBins = 5;
 constexpr std::size_t kWorstRuns = 10;
-
-std::string escaped(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string fixed(double value, int digits) {
   char buffer[64];
@@ -74,9 +52,10 @@ std::string rateChart(const std::string& title, const std::string& axis,
   const auto y = [&](double rate) { return top + plot_h * (1.0 - rate); };
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " + fixed(width, 0) +
                     " " + fixed(height, 0) + "\" width=\"" + fixed(width, 0) + "\" height=\"" +
-                    fixed(height, 0) + "\" role=\"img\" aria-label=\"" + escaped(title) + "\">";
-  svg +=
-      "<text x=\"" + fixed(left, 0) + "\" y=\"16\" class=\"title\">" + escaped(title) + "</text>";
+                    fixed(height, 0) + "\" role=\"img\" aria-label=\"" + report::escapeHtml(title) +
+                    "\">";
+  svg += "<text x=\"" + fixed(left, 0) + "\" y=\"16\" class=\"title\">" +
+         report::escapeHtml(title) + "</text>";
   for (int g = 0; g <= 4; ++g) {
     const double rate = g / 4.0;
     svg += "<line x1=\"" + fixed(left, 1) + "\" x2=\"" + fixed(width - right, 1) + "\" y1=\"" +
@@ -108,13 +87,14 @@ std::string rateChart(const std::string& title, const std::string& axis,
              fixed(y(interval.high), 1) + "h8\" class=\"whisker\"/>";
     }
     svg += "<text x=\"" + fixed(centre, 1) + "\" y=\"" + fixed(top + plot_h + 16, 1) +
-           "\" class=\"tick\" text-anchor=\"middle\">" + escaped(categories[c]) + "</text>";
+           "\" class=\"tick\" text-anchor=\"middle\">" + report::escapeHtml(categories[c]) +
+           "</text>";
     svg += "<text x=\"" + fixed(centre, 1) + "\" y=\"" + fixed(top + plot_h + 30, 1) +
            "\" class=\"count\" text-anchor=\"middle\">n=" + std::to_string(tallies[c][0].runs) +
            "</text>";
   }
   svg += "<text x=\"" + fixed(left + plot_w / 2, 1) + "\" y=\"" + fixed(height - 8, 1) +
-         "\" class=\"tick\" text-anchor=\"middle\">" + escaped(axis) + "</text>";
+         "\" class=\"tick\" text-anchor=\"middle\">" + report::escapeHtml(axis) + "</text>";
   svg += "</svg>";
   return svg;
 }
@@ -224,7 +204,7 @@ std::string sweepSection(const nlohmann::json& sweep) {
   std::vector<std::string> labels;
   std::vector<std::array<Tally, 2>> tallies;
   std::string table =
-      "<table><tr><th>" + escaped(axis) +
+      "<table><tr><th>" + report::escapeHtml(axis) +
       "</th><th>CMPCC success (95 % interval)</th><th>baseline success (95 % interval)</th></tr>\n";
   for (const nlohmann::json& step : sweep.at("steps")) {
     const double value = step.at("value").get<double>();
@@ -255,7 +235,7 @@ std::string sweepSection(const nlohmann::json& sweep) {
               "</li>";
   }
   points += "</ul>\n";
-  return "<h2>Sweep of " + escaped(axis) + "</h2>\n" + points + "<figure>" +
+  return "<h2>Sweep of " + report::escapeHtml(axis) + "</h2>\n" + points + "<figure>" +
          rateChart("success rate by " + axis, axis, labels, tallies) + "</figure>\n" + table;
 }
 
@@ -279,12 +259,13 @@ std::string worstRuns(const std::vector<nlohmann::json>& runs, const char* contr
       draw += (draw.empty() ? "" : ", ") + std::string(sweepName(quantity)) + " " +
               number(d.at(jsonKey(quantity)), 3);
     }
-    html +=
-        "<tr><td>" + std::to_string(run->at("index").get<std::uint64_t>()) + "</td><td>" +
-        (m.at("completed").get<bool>() ? "yes" : "<b>no</b>") + "</td><td>" +
-        number(m.at("min_clearance_m"), 3) + "</td><td>" + number(m.at("max_tracking_error_m"), 3) +
-        "</td><td>" + number(m.at("max_time_lag_s"), 2) + "</td><td class=\"draw\">" + draw +
-        "</td><td><code>" + escaped(run->at("replay").get<std::string>()) + "</code></td></tr>\n";
+    html += "<tr><td>" + std::to_string(run->at("index").get<std::uint64_t>()) + "</td><td>" +
+            (m.at("completed").get<bool>() ? "yes" : "<b>no</b>") + "</td><td>" +
+            number(m.at("min_clearance_m"), 3) + "</td><td>" +
+            number(m.at("max_tracking_error_m"), 3) + "</td><td>" +
+            number(m.at("max_time_lag_s"), 2) + "</td><td class=\"draw\">" + draw +
+            "</td><td><code>" + report::escapeHtml(run->at("replay").get<std::string>()) +
+            "</code></td></tr>\n";
   }
   return html + "</table>\n";
 }
@@ -296,7 +277,8 @@ std::string studyReportHtml(const nlohmann::json& summary, const std::vector<nlo
   const nlohmann::json& study = summary.at("study");
   const std::string title = "Monte Carlo study: " + study.at("scenario").get<std::string>();
   std::string html =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + escaped(title) +
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" +
+      report::escapeHtml(title) +
       "</title>\n<style>body{font:14px/1.4 system-ui,sans-serif;margin:24px auto;max-width:1100px;"
       "color:#222;padding:0 12px}table{border-collapse:collapse;margin:8px 0 16px}th,td{border:1px "
       "solid #ccc;padding:3px 8px;text-align:left;vertical-align:top}th{background:#f4f4f4}"
@@ -306,16 +288,16 @@ std::string studyReportHtml(const nlohmann::json& summary, const std::vector<nlo
       "#c00;stroke-dasharray:4 3}svg .whisker{stroke:#222;fill:none}.legend span{display:inline-"
       "block;width:12px;height:12px;margin:0 4px 0 12px;vertical-align:middle}.partial{color:#b00;"
       "font-weight:600}</style></head><body>\n";
-  html += "<h1>" + escaped(title) + "</h1>\n<p>";
+  html += "<h1>" + report::escapeHtml(title) + "</h1>\n<p>";
   const std::uint64_t done = summary.at("runs_done").get<std::uint64_t>();
   const std::uint64_t planned = summary.at("runs_planned").get<std::uint64_t>();
-  html +=
-      "seed " + std::to_string(study.at("seed").get<std::uint64_t>()) + ", " +
-      std::to_string(study.at("runs").get<std::uint64_t>()) + " runs per controller" +
-      (study.at("sweep").is_null()
-           ? std::string()
-           : " and sweep step (" + escaped(study["sweep"].at("text").get<std::string>()) + ")") +
-      "; " + std::to_string(done) + " of " + std::to_string(planned) + " runs done";
+  html += "seed " + std::to_string(study.at("seed").get<std::uint64_t>()) + ", " +
+          std::to_string(study.at("runs").get<std::uint64_t>()) + " runs per controller" +
+          (study.at("sweep").is_null()
+               ? std::string()
+               : " and sweep step (" +
+                     report::escapeHtml(study["sweep"].at("text").get<std::string>()) + ")") +
+          "; " + std::to_string(done) + " of " + std::to_string(planned) + " runs done";
   const nlohmann::json& shard = study.at("shard");
   if (shard.at("count").get<std::uint64_t>() > 1) {
     html += " (shard " + std::to_string(shard.at("index").get<std::uint64_t>()) + "/" +
@@ -325,7 +307,7 @@ std::string studyReportHtml(const nlohmann::json& summary, const std::vector<nlo
   if (!summary.at("complete").get<bool>()) {
     html += "<span class=\"partial\">Partial result: the study was interrupted.</span> ";
   }
-  html += "Success: " + escaped(summary.at("success").get<std::string>()) + ". ";
+  html += "Success: " + report::escapeHtml(summary.at("success").get<std::string>()) + ". ";
   html += "Wall time " + number(timing.at("wall_time_s"), 1) + " s" +
           (timing.at("merged_shards").get<unsigned>() > 0
                ? " (summed over shards)"

@@ -32,10 +32,7 @@ double corridorClearance(const Corridor& corridor, const Eigen::Vector3d& point,
 // Keeps a projected (wrapped) time continuous with the previous unwrapped one on a closed lap.
 double unwrapNear(const Trajectory& reference, double wrapped, double previous_unwrapped) {
   if (!reference.isClosed()) return wrapped;
-  const double lap = reference.duration();
-  double difference = wrapped - reference.normalizeTime(previous_unwrapped);
-  difference -= lap * std::round(difference / lap);
-  return previous_unwrapped + difference;
+  return previous_unwrapped + reference.lapOffset(wrapped, previous_unwrapped);
 }
 
 int stepsPer(double period, double dt, const char* field) {

@@ -302,6 +302,30 @@ TEST(ContouringProblem, HardOrNoTubeChangesOnlyTheRows) {
   }
 }
 
+// A solution of one update warm-starts the next: one stage on, and its tau, relative to the
+// earlier t0, made relative to the new one, so the absolute re-timing is kept.
+TEST(ContouringProblem, AWarmStartMovesTheReTimingToTheNewReferenceTime) {
+  ContouringProblem problem(smallSettings(), 4);
+  Built built = inputs(-1);
+  problem.update(built.initial, built.stages, built.tubes, -kInf, kInf);
+  OcpQpSolution solution(problem.qp().dims);
+  for (int k = 0; k <= kHorizon; ++k) {
+    solution.x[k].setConstant(0.5 * k);
+    solution.x[k](kAxisT) = 0.1 * k;
+  }
+  constexpr double kLater = 0.3;
+  built.initial(kAxisT) += kLater;
+  problem.update(built.initial, built.stages, built.tubes, -kInf, kInf);
+  problem.shiftWarmStart(solution);
+  for (int k = 0; k < kHorizon; ++k) {
+    EXPECT_EQ(solution.x[k](kAxisX), 0.5 * (k + 1)) << k;
+    // 0.1 (k + 1) relative to kT0 is 0.1 (k + 1) - 0.3 relative to kT0 + 0.3. The new t0 is
+    // rounded to the spacing of kT0, and the offset and the shift round once each: 4 ulp of kT0.
+    const double tolerance = 4.0 * std::numeric_limits<double>::epsilon() * (std::abs(kT0) + 1.0);
+    EXPECT_NEAR(solution.x[k](kAxisT), 0.1 * (k + 1) - kLater, tolerance) << k;
+  }
+}
+
 TEST(ContouringProblem, InitialStateEntersWithTauZeroAndPlansGetT0Back) {
   ContouringProblem problem(smallSettings(), 4);
   const Built built = inputs(-1);

@@ -144,6 +144,55 @@ TEST(ControllerFailures, HardTubeFarOutsideTheCorridorFallsBackThenStopsWithoutN
   EXPECT_GE(loop.controller.statistics().resets, 1);
 }
 
+// The phases of ControllerPhase and the transitions its documentation lists, one by one.
+TEST(ControllerFailures, PhasesFollowTheDocumentedTransitions) {
+  ControllerSettings settings;
+  settings.mpc.soft_tube = false;
+  Loop loop(settings);
+  CmpccController& controller = loop.controller;
+  EXPECT_EQ(controller.phase(), ControllerPhase::waiting_for_estimate);
+  EXPECT_FALSE(controller.initialized());
+  // A rejected estimate while waiting: a stop at the plan's start, still waiting.
+  StateEstimate broken = loop.estimate;
+  broken.position.x() = kNaN;
+  controller.step(loop.time, broken);
+  EXPECT_EQ(controller.lastStep().source, PlanSource::stop);
+  EXPECT_EQ(controller.phase(), ControllerPhase::waiting_for_estimate);
+  for (int i = 0; i < 10; ++i) loop.step();
+  EXPECT_EQ(controller.phase(), ControllerPhase::solved);
+  EXPECT_EQ(controller.lastStep().consecutive_failures, 0);
+  // Far outside the hard tube: three failures follow the previous plan, the fourth
+  // re-initialises, fails too and stops; later failures stay stopped on the same point.
+  StateEstimate thrown = loop.estimate;
+  thrown.position += Eigen::Vector3d(0.0, 0.0, 3.0);
+  thrown.velocity += Eigen::Vector3d(0.0, 0.0, 6.0);
+  const double dt = settings.mpc.dt;
+  for (int failure = 1; failure <= settings.max_consecutive_failures; ++failure) {
+    controller.step(loop.time, thrown);
+    loop.time += dt;
+    EXPECT_EQ(controller.phase(), ControllerPhase::following_previous_plan) << failure;
+    EXPECT_EQ(controller.lastStep().consecutive_failures, failure);
+  }
+  controller.step(loop.time, thrown);
+  loop.time += dt;
+  EXPECT_EQ(controller.lastStep().source, PlanSource::stop);
+  EXPECT_EQ(controller.phase(), ControllerPhase::stopped);
+  const Eigen::Vector3d stop_point = controller.plan().sample(loop.time).position;
+  EXPECT_LT((stop_point - thrown.position).norm(), 1e-12);
+  StateEstimate drifted = thrown;
+  drifted.position.x() += 0.5;
+  controller.step(loop.time, drifted);
+  EXPECT_EQ(controller.phase(), ControllerPhase::stopped);
+  EXPECT_LT((controller.plan().sample(loop.time).position - stop_point).norm(), 1e-12);
+  // Back on the track: a used solve leaves the stop.
+  loop.time += dt;
+  controller.step(loop.time, {loop.reference.position(loop.time), Eigen::Vector3d::Zero()});
+  EXPECT_EQ(controller.phase(), ControllerPhase::solved);
+  controller.reset();
+  EXPECT_EQ(controller.phase(), ControllerPhase::waiting_for_estimate);
+  EXPECT_FALSE(controller.initialized());
+}
+
 TEST(ControllerFailures, SoftTubeKeepsSolvingOutsideTheCorridorAndReportsTheSlack) {
   Loop loop;
   for (int i = 0; i < 10; ++i) loop.step();

@@ -61,7 +61,13 @@ class ContouringProblem {
   void extractPlan(const std::vector<Eigen::VectorXd>& states,
                    const std::vector<Eigen::VectorXd>& inputs, TrajectoryPlan& plan) const;
 
+  /// t0 of the latest update(): the reference time the QP's tau is relative to.
   double initialReferenceTime() const { return t0_; }
+
+  /// Turns `solution`, the solution of the update() before the latest one, into a warm start of
+  /// the latest: one stage on (OcpQpSolution::shift) and its tau moved from that update's t0 to
+  /// the latest one's. No allocation.
+  void shiftWarmStart(OcpQpSolution& solution) const;
 
   /// Largest slack of the tube rows in `solution` (m): how far outside its tube the plan goes.
   /// The terminal velocity rows' slacks are not counted.
@@ -72,13 +78,29 @@ class ContouringProblem {
   /// matters.
   int bindingTubeStages(const OcpQpSolution& solution, double tolerance = 1e-4) const;
 
-  /// Box-bounded state components: v, a of x, y, z, then tau, vt, at.
-  static constexpr int kBoundedStates = 9;
+  /// Position of each box-bounded state in a stage's lbx / ubx (k = 1..N): v, a of x, y, z, then
+  /// tau, vt, at. kBoundedStateIndex maps them to state indices.
+  enum BoundedState : int {
+    kBoundVelocityX,
+    kBoundAccelerationX,
+    kBoundVelocityY,
+    kBoundAccelerationY,
+    kBoundVelocityZ,
+    kBoundAccelerationZ,
+    kBoundTau,
+    kBoundProgressRate,
+    kBoundProgressAcceleration,
+    kBoundedStates,
+  };
+  static constexpr int kBoundedStateIndex[kBoundedStates] = {kAxisX + 1, kAxisX + 2, kAxisY + 1,
+                                                             kAxisY + 2, kAxisZ + 1, kAxisZ + 2,
+                                                             kAxisT,     kAxisT + 1, kAxisT + 2};
 
  private:
   MpcSettings settings_;
   int tube_rows_;
   double t0_ = 0.0;
+  double previous_t0_ = 0.0;  ///< t0 of the update() before the latest (for shiftWarmStart)
   OcpQp qp_;
 };
 

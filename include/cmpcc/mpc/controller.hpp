@@ -67,7 +67,28 @@ enum class FailureReason {
 };
 const char* toString(FailureReason reason);
 
-/// Report of the latest step.
+/// Where the controller stands between two steps; it decides how the next step starts and what
+/// a failure falls back to. Transitions, all in step() unless said otherwise:
+/// - waiting_for_estimate -> solved | following_previous_plan: the first usable estimate
+///   initialises the plan and solves (a failed first solve flies the initialised plan);
+/// - any initialised phase -> solved: a solve is used (the re-initialised one included);
+/// - solved | following_previous_plan -> following_previous_plan: a solve fails or the estimate
+///   is rejected, and the previous plan still covers the step;
+/// - any initialised phase -> stopped: after max_consecutive_failures failures in a row the
+///   re-initialised solve fails too, or the previous plan has run out;
+/// - stopped -> stopped: a failure while stopped keeps the stop point;
+/// - any -> waiting_for_estimate: reset().
+/// A rejected estimate while waiting_for_estimate holds a stop at the plan's start and stays
+/// waiting: nothing has been measured yet.
+enum class ControllerPhase {
+  waiting_for_estimate,     ///< no estimate used yet: the plan is not made from a measurement
+  solved,                   ///< the plan is the latest step's own solve from a measured state
+  following_previous_plan,  ///< the latest step could not solve: an older plan, continued
+  stopped,                  ///< nothing usable: the plan holds a stop point
+};
+const char* toString(ControllerPhase phase);
+
+/// Report of the latest step: output only (the controller keeps its memory elsewhere).
 struct StepReport {
   PlanSource source = PlanSource::stop;
   FailureReason failure = FailureReason::none;
@@ -87,6 +108,7 @@ struct StepReport {
   int binding_tube_stages = 0;
   /// Polyhedron of the stage-1 tube (-1 when none).
   int polyhedron = -1;
+  /// Failures in a row up to and including this step (0 when this step's solve was used).
   int consecutive_failures = 0;
   /// External acceleration estimated at this step (m/s^2); the plan's feed-forward subtracts it.
   Eigen::Vector3d disturbance_estimate = Eigen::Vector3d::Zero();
@@ -147,19 +169,47 @@ class CmpccController {
   const Corridor& corridor() const { return corridor_; }
   /// False until a step has used an estimate (and after reset()): until then the returned plan
   /// is not made from any measurement and must not be flown.
-  bool initialized() const { return initialized_; }
+  bool initialized() const { return phase_ != ControllerPhase::waiting_for_estimate; }
+  ControllerPhase phase() const { return phase_; }
 
  private:
+  /// What one attempt to plan from a measured state gives (StepReport's fields of the attempt).
+  struct PlanAttempt {
+    bool used = false;  ///< the solve is acceptable and finite: plan_ now holds it
+    FailureReason failure = FailureReason::none;
+    IpmInfo solver;
+    double reference_time = 0.0;
+    double contouring_distance = 0.0;
+    int stages_without_tube = 0;
+    int polyhedron = -1;
+    double max_tube_slack = 0.0;
+    int binding_tube_stages = 0;
+  };
+  struct TubeSummary {
+    int stages_without_tube = 0;
+    int polyhedron = -1;
+  };
+  struct SolveOutcome {
+    IpmInfo solver;
+    FailureReason failure = FailureReason::none;
+  };
+
+  /// The step's pipeline from a usable estimate: current state (projection), linearisation,
+  /// tubes, QP build, solve (warm-started when `warm` and a solution is held), and on success
+  /// the new plan. Used by the normal step and by the re-initialisation alike.
+  PlanAttempt planStep(double time, const StateEstimate& estimate, bool warm);
+  /// Fills plan_ from the estimate alone: zero accelerations, t projected globally, nominal
+  /// progress ahead.
   void initialize(double time, const StateEstimate& estimate);
-  /// The initial state of this step: the estimate, the previous plan's accelerations and
-  /// re-timing rates, and t projected near the plan's t.
-  /// `predicted` is the current plan's state at the step's time.
-  MpcState currentState(const MpcState& predicted, const StateEstimate& estimate);
+  /// The initial state of this step: the estimate, the `predicted` plan's accelerations and
+  /// re-timing rates, and t projected near the plan's t; also the distance to the reference.
+  MpcState currentState(const MpcState& predicted, const StateEstimate& estimate,
+                        double& contouring_distance) const;
   /// `predicted_t`: the current plan's t at the step's time; `reference_time`: this step's t0.
   void linearize(double time, double predicted_t, double reference_time);
-  void buildTubes();
-  /// Builds and solves the QP from `initial`; true when the solution is usable.
-  bool solve(double time, const MpcState& initial, bool warm);
+  TubeSummary buildTubes();
+  /// Builds and solves the QP from `initial`; on success plan_ holds the new plan.
+  SolveOutcome solve(double time, const MpcState& initial, bool warm);
   void holdPosition(double time, const Eigen::Vector3d& position);
   /// FailureReason::none when `estimate` may be used at `time`, else why not.
   FailureReason checkEstimate(double time, const StateEstimate& estimate) const;
@@ -179,13 +229,12 @@ class CmpccController {
   TrajectoryPlan plan_;
   TrajectoryPlan candidate_;
 
-  bool initialized_ = false;
-  bool have_solution_ = false;
-  /// plan_ was solved by the previous step from a measured state: its prediction error at this
-  /// step measures the disturbance.
-  bool plan_observable_ = false;
-  /// t0 of the solution held in solution_ (its re-timing is relative to it).
-  double solution_reference_time_ = 0.0;
+  ControllerPhase phase_ = ControllerPhase::waiting_for_estimate;
+  /// solution_ is the used solution of problem_'s latest update() and may warm-start the next
+  /// one. Independent of the phase: a rejected estimate does not touch it, a new reference or a
+  /// re-sized QP invalidates it while the plan stays.
+  bool warm_start_available_ = false;
+  int consecutive_failures_ = 0;
   // Reference time minus controller time at the first step (the reference's clock); NaN until
   // then and after reset(). Kept through the re-initialisation after repeated failures.
   double clock_offset_ = std::numeric_limits<double>::quiet_NaN();

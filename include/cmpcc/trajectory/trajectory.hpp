@@ -48,6 +48,9 @@ class Trajectory {
   /// Maps any t into [start, end]: modulo the lap for closed (result in [start, end)), clamped
   /// for open. A NaN stays NaN.
   double normalizeTime(double t) const;
+  /// t - normalizeTime(from), on a closed trajectory moved by whole laps to the nearest: `from`
+  /// plus this is the unwrapped time (continuous over laps) of a wrapped time t near `from`.
+  double lapOffset(double t, double from) const;
 
   Eigen::Vector3d position(double t) const;
   Eigen::Vector3d velocity(double t) const;

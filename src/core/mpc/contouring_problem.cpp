@@ -13,7 +13,6 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr int kPositionIndex[3] = {kAxisX, kAxisY, kAxisZ};
-constexpr int kBoundedStateIndex[ContouringProblem::kBoundedStates] = {1, 2, 4, 5, 7, 8, 9, 10, 11};
 
 // Rows of stage k: the tube's (if any), then at k = N the three terminal velocity rows.
 int tubeRowsOf(const MpcSettings& settings, int tube_rows) {
@@ -83,15 +82,17 @@ ContouringProblem::ContouringProblem(const MpcSettings& settings, int tube_rows)
   for (int k = 1; k <= horizon; ++k) {
     for (int i = 0; i < kBoundedStates; ++i) qp_.idxbx[k][i] = kBoundedStateIndex[i];
     for (int axis = 0; axis < 3; ++axis) {
-      qp_.lbx[k](2 * axis) = -settings_.velocity_limit(axis);
-      qp_.ubx[k](2 * axis) = settings_.velocity_limit(axis);
-      qp_.lbx[k](2 * axis + 1) = -settings_.acceleration_limit(axis);
-      qp_.ubx[k](2 * axis + 1) = settings_.acceleration_limit(axis);
+      const int velocity = kBoundVelocityX + 2 * axis;
+      const int acceleration = kBoundAccelerationX + 2 * axis;
+      qp_.lbx[k](velocity) = -settings_.velocity_limit(axis);
+      qp_.ubx[k](velocity) = settings_.velocity_limit(axis);
+      qp_.lbx[k](acceleration) = -settings_.acceleration_limit(axis);
+      qp_.ubx[k](acceleration) = settings_.acceleration_limit(axis);
     }
-    qp_.lbx[k](7) = settings_.progress_rate_min;
-    qp_.ubx[k](7) = settings_.progress_rate_max;
-    qp_.lbx[k](8) = -settings_.progress_acceleration_limit;
-    qp_.ubx[k](8) = settings_.progress_acceleration_limit;
+    qp_.lbx[k](kBoundProgressRate) = settings_.progress_rate_min;
+    qp_.ubx[k](kBoundProgressRate) = settings_.progress_rate_max;
+    qp_.lbx[k](kBoundProgressAcceleration) = -settings_.progress_acceleration_limit;
+    qp_.ubx[k](kBoundProgressAcceleration) = settings_.progress_acceleration_limit;
     if (qp_.dims.ng[k] > 0) {
       qp_.C[k].setZero();
       qp_.lg[k].setConstant(-kInfinity);
@@ -119,6 +120,7 @@ void ContouringProblem::update(const MpcState& initial,
                                const std::vector<PolygonTube>& tubes, double time_lower,
                                double time_upper, double clock_time) {
   const int horizon = settings_.horizon;
+  previous_t0_ = t0_;
   t0_ = initial(kAxisT);
   qp_.x0 = initial;
   qp_.x0(kAxisT) = 0.0;
@@ -156,8 +158,8 @@ void ContouringProblem::update(const MpcState& initial,
       gradient(kAxisT) += 2.0 * settings_.clock_weight * (t0_ - clock);
     }
 
-    qp_.lbx[k](6) = relative_lower;
-    qp_.ubx[k](6) = relative_upper;
+    qp_.lbx[k](kBoundTau) = relative_lower;
+    qp_.ubx[k](kBoundTau) = relative_upper;
     const int tube_rows = tubeRowsOf(settings_, tube_rows_);
     for (int i = 0; i < terminalRows(settings_, k); ++i) {
       const double limit = std::min(settings_.velocity_limit(i),
@@ -191,6 +193,12 @@ void ContouringProblem::extractPlan(const std::vector<Eigen::VectorXd>& states,
     plan.state(k)(kAxisT) += t0_;
   }
   for (int k = 0; k < horizon; ++k) plan.input(k) = inputs[k];
+}
+
+void ContouringProblem::shiftWarmStart(OcpQpSolution& solution) const {
+  solution.shift();
+  const double offset = t0_ - previous_t0_;
+  for (Eigen::VectorXd& x : solution.x) x(kAxisT) -= offset;
 }
 
 double ContouringProblem::maxTubeSlack(const OcpQpSolution& solution) const {

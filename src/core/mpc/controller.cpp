@@ -41,19 +41,6 @@ bool acceptable(const IpmInfo& info, const IpmSettings& settings, double factor)
          info.res_complementarity <= factor * settings.tol_complementarity;
 }
 
-// Stages k = 1..N with a binding tube row at the solution: a general row within `tolerance` of a
-// finite bound, or a soft slack above it (the problem's general rows are its tube rows).
-// Allocation-free.
-bool solutionFinite(const OcpQpSolution& solution) {
-  for (const Eigen::VectorXd& x : solution.x) {
-    if (!x.allFinite()) return false;
-  }
-  for (const Eigen::VectorXd& u : solution.u) {
-    if (!u.allFinite()) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 const char* toString(PlanSource source) {
@@ -66,6 +53,20 @@ const char* toString(PlanSource source) {
       return "re-initialised after repeated failures";
     case PlanSource::stop:
       return "stop: holding position";
+  }
+  return "unknown";
+}
+
+const char* toString(ControllerPhase phase) {
+  switch (phase) {
+    case ControllerPhase::waiting_for_estimate:
+      return "waiting for an estimate";
+    case ControllerPhase::solved:
+      return "solved";
+    case ControllerPhase::following_previous_plan:
+      return "following the previous plan";
+    case ControllerPhase::stopped:
+      return "stopped";
   }
   return "unknown";
 }
@@ -107,11 +108,10 @@ CmpccController::CmpccController(const Trajectory& reference, const Corridor& co
 }
 
 void CmpccController::reset() {
-  initialized_ = false;
+  phase_ = ControllerPhase::waiting_for_estimate;
   last_estimate_ = StateEstimate{};
   clock_offset_ = std::numeric_limits<double>::quiet_NaN();
-  have_solution_ = false;
-  plan_observable_ = false;
+  warm_start_available_ = false;
   observer_.reset();
 }
 
@@ -156,27 +156,21 @@ void CmpccController::initialize(double time, const StateEstimate& estimate) {
     plan_.state(k)(kAxisT + 1) = nominal_rate;
   }
   for (int k = 0; k < plan_.horizon(); ++k) plan_.input(k).setZero();
-  initialized_ = true;
-  have_solution_ = false;
+  warm_start_available_ = false;
 }
 
-MpcState CmpccController::currentState(const MpcState& predicted, const StateEstimate& estimate) {
-  const Trajectory& reference = projector_.trajectory();
+MpcState CmpccController::currentState(const MpcState& predicted, const StateEstimate& estimate,
+                                       double& contouring_distance) const {
   const double predicted_t = predicted(kAxisT);
   const Projection projection = projector_.project(estimate.position, predicted_t);
-  // Keep t unwrapped (continuous over laps): move from the predicted t by the wrapped difference.
-  double difference = projection.t - reference.normalizeTime(predicted_t);
-  if (reference.isClosed()) {
-    const double lap = reference.duration();
-    difference -= lap * std::round(difference / lap);
-  }
   MpcState initial = predicted;
   for (int axis = 0; axis < 3; ++axis) {
     initial(3 * axis) = estimate.position(axis);
     initial(3 * axis + 1) = estimate.velocity(axis);
   }
-  initial(kAxisT) = predicted_t + difference;
-  report_.contouring_distance = projection.distance;
+  // t stays unwrapped (continuous over laps).
+  initial(kAxisT) = predicted_t + projector_.trajectory().lapOffset(projection.t, predicted_t);
+  contouring_distance = projection.distance;
   return initial;
 }
 
@@ -195,9 +189,9 @@ void CmpccController::linearize(double time, double predicted_t, double referenc
   }
 }
 
-void CmpccController::buildTubes() {
+CmpccController::TubeSummary CmpccController::buildTubes() {
   const int horizon = settings_.mpc.horizon;
-  report_.stages_without_tube = 0;
+  TubeSummary summary;
   // A stage whose tangent vanishes (the reference at rest) borrows the nearest usable direction.
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
   for (int k = horizon; k >= 1; --k) {
@@ -211,57 +205,74 @@ void CmpccController::buildTubes() {
     if (stage.tangent.norm() > kTangentFloor) direction = stage.tangent;
     PolygonTube& tube = tubes_[static_cast<std::size_t>(k)];
     buildTube(corridor_, stage.position, direction, tube, settings_.tube, hint);
-    if (!tube.hasRows()) ++report_.stages_without_tube;
+    if (!tube.hasRows()) ++summary.stages_without_tube;
     if (tube.polyhedron >= 0) hint = tube.polyhedron;
   }
-  report_.polyhedron = tubes_[1].polyhedron;
+  summary.polyhedron = tubes_[1].polyhedron;
+  return summary;
 }
 
-bool CmpccController::solve(double time, const MpcState& initial, bool warm) {
+CmpccController::SolveOutcome CmpccController::solve(double time, const MpcState& initial,
+                                                     bool warm) {
   problem_.update(initial, stages_, tubes_, timeLower(), timeUpper(), time + clock_offset_);
   IpmSettings solver_settings = settings_.solver;
-  const bool warm_start = warm && have_solution_ && solver_settings.warm_start;
+  const bool warm_start = warm && warm_start_available_ && solver_settings.warm_start;
   if (warm_start) {
-    solution_.shift();
-    // The shifted re-timing is relative to the previous t0: express it relative to the new one.
-    const double offset = initial(kAxisT) - solution_reference_time_;
-    for (Eigen::VectorXd& x : solution_.x) x(kAxisT) -= offset;
+    problem_.shiftWarmStart(solution_);
   } else {
     solver_settings.warm_start = false;
   }
-  solution_.x[0] = problem_.qp().x0;
-  report_.solver = solveOcpQp(problem_.qp(), solver_settings, workspace_, solution_);
-  statistics_.iterations += report_.solver.iterations;
-  if (warm_start &&
-      !acceptable(report_.solver, solver_settings, settings_.inexact_acceptance_factor)) {
+  SolveOutcome outcome;
+  outcome.solver = solveOcpQp(problem_.qp(), solver_settings, workspace_, solution_);
+  statistics_.iterations += outcome.solver.iterations;
+  bool usable = acceptable(outcome.solver, solver_settings, settings_.inexact_acceptance_factor);
+  if (warm_start && !usable) {
     // A disturbance can move the optimum far from the shifted guess: retry once from cold.
-    const double warm_time_us = report_.solver.solve_time_us;
-    const int warm_iterations = report_.solver.iterations;
+    const double warm_time_us = outcome.solver.solve_time_us;
+    const int warm_iterations = outcome.solver.iterations;
     solver_settings.warm_start = false;
-    report_.solver = solveOcpQp(problem_.qp(), solver_settings, workspace_, solution_);
-    report_.solver.solve_time_us += warm_time_us;
-    report_.solver.iterations += warm_iterations;
-    statistics_.iterations += report_.solver.iterations - warm_iterations;
+    outcome.solver = solveOcpQp(problem_.qp(), solver_settings, workspace_, solution_);
+    statistics_.iterations += outcome.solver.iterations;
+    outcome.solver.solve_time_us += warm_time_us;
+    outcome.solver.iterations += warm_iterations;
     ++statistics_.cold_retries;
+    usable = acceptable(outcome.solver, solver_settings, settings_.inexact_acceptance_factor);
   }
-  solution_reference_time_ = initial(kAxisT);
-  if (!acceptable(report_.solver, solver_settings, settings_.inexact_acceptance_factor)) {
-    report_.failure = FailureReason::solver_status;
-    have_solution_ = false;
-    return false;
-  }
-  if (!solutionFinite(solution_)) {
-    report_.failure = FailureReason::non_finite;
-    have_solution_ = false;
-    return false;
+  warm_start_available_ = false;
+  if (!usable) {
+    outcome.failure = FailureReason::solver_status;
+    return outcome;
   }
   problem_.extractPlan(solution_.x, solution_.u, candidate_);
+  if (!candidate_.isFinite()) {
+    outcome.failure = FailureReason::non_finite;
+    return outcome;
+  }
   candidate_.setStartTime(time);
   std::swap(plan_, candidate_);
-  report_.max_tube_slack = problem_.maxTubeSlack(solution_);
-  report_.binding_tube_stages = problem_.bindingTubeStages(solution_);
-  have_solution_ = true;
-  return true;
+  warm_start_available_ = true;
+  return outcome;
+}
+
+CmpccController::PlanAttempt CmpccController::planStep(double time, const StateEstimate& estimate,
+                                                       bool warm) {
+  PlanAttempt attempt;
+  const MpcState predicted = plan_.stateAt(time);
+  const MpcState initial = currentState(predicted, estimate, attempt.contouring_distance);
+  attempt.reference_time = initial(kAxisT);
+  linearize(time, predicted(kAxisT), initial(kAxisT));
+  const TubeSummary tubes = buildTubes();
+  attempt.stages_without_tube = tubes.stages_without_tube;
+  attempt.polyhedron = tubes.polyhedron;
+  const SolveOutcome outcome = solve(time, initial, warm);
+  attempt.solver = outcome.solver;
+  attempt.failure = outcome.failure;
+  attempt.used = outcome.failure == FailureReason::none;
+  if (attempt.used) {
+    attempt.max_tube_slack = problem_.maxTubeSlack(solution_);
+    attempt.binding_tube_stages = problem_.bindingTubeStages(solution_);
+  }
+  return attempt;
 }
 
 void CmpccController::holdPosition(double time, const Eigen::Vector3d& position) {
@@ -298,82 +309,88 @@ FailureReason CmpccController::checkEstimate(double time, const StateEstimate& e
 const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& estimate) {
   const auto started = std::chrono::steady_clock::now();
   ++statistics_.steps;
-  const int consecutive_failures = report_.consecutive_failures;
-  const PlanSource previous_source = report_.source;
-  report_ = StepReport{};
-  report_.consecutive_failures = consecutive_failures;
+  StepReport report;
 
   const FailureReason estimate_failure = checkEstimate(time, estimate);
   const bool estimate_valid = estimate_failure == FailureReason::none;
-  bool solved = false;
+  PlanAttempt attempt;
   if (!estimate_valid) {
-    report_.failure = estimate_failure;
+    attempt.failure = estimate_failure;
     ++statistics_.rejected_estimates;
   } else {
     last_estimate_ = estimate;
-    const bool observable = initialized_ && plan_observable_;
-    if (!initialized_) initialize(time, estimate);
-    const MpcState predicted = plan_.stateAt(time);
-    if (observable) {
+    if (phase_ == ControllerPhase::solved) {
+      // The plan was solved from the previous measured state: where the vehicle's velocity
+      // departs from its prediction measures the disturbance.
+      const MpcState predicted = plan_.stateAt(time);
       const Eigen::Vector3d predicted_velocity(predicted(kAxisX + 1), predicted(kAxisY + 1),
                                                predicted(kAxisZ + 1));
-      report_.disturbance_updated =
+      report.disturbance_updated =
           observer_.update(estimate.velocity, predicted_velocity, time - plan_.startTime());
     }
-    const MpcState initial = currentState(predicted, estimate);
-    report_.reference_time = initial(kAxisT);
-    linearize(time, predicted(kAxisT), initial(kAxisT));
-    buildTubes();
-    solved = solve(time, initial, true);
+    if (phase_ == ControllerPhase::waiting_for_estimate) {
+      initialize(time, estimate);
+      phase_ = ControllerPhase::following_previous_plan;
+    }
+    attempt = planStep(time, estimate, true);
   }
 
-  plan_observable_ = solved;
-  if (solved) {
-    report_.source = PlanSource::solved;
-    report_.consecutive_failures = 0;
+  if (attempt.used) {
+    report.source = PlanSource::solved;
+    phase_ = ControllerPhase::solved;
+    consecutive_failures_ = 0;
   } else {
     if (estimate_valid) ++statistics_.failed_solves;
     ++statistics_.fallbacks;
+    ++consecutive_failures_;
     // Once stopped, keep the stop point: holding wherever the vehicle is at each failing step
     // would let it drift on at the speed it had.
-    // (The report before the first step says stop too: only a counted stop is one.)
-    const bool stopped =
-        previous_source == PlanSource::stop && statistics_.stops > 0 && initialized_;
+    const bool stopped = phase_ == ControllerPhase::stopped;
     const Eigen::Vector3d stop_point =
         stopped || !estimate_valid ? plan_.sample(time).position : estimate.position;
-    ++report_.consecutive_failures;
-    report_.source = PlanSource::previous_plan;
-    if (estimate_valid && report_.consecutive_failures > settings_.max_consecutive_failures) {
+    report.source = PlanSource::previous_plan;
+    if (estimate_valid && consecutive_failures_ > settings_.max_consecutive_failures) {
       // Re-initialise from the estimate alone: zero accelerations, t re-projected, cold start.
       ++statistics_.resets;
-      const FailureReason first_failure = report_.failure;
+      const FailureReason first_failure = attempt.failure;
       initialize(time, estimate);
-      const MpcState predicted = plan_.stateAt(time);
-      const MpcState initial = currentState(predicted, estimate);
-      report_.reference_time = initial(kAxisT);
-      linearize(time, predicted(kAxisT), initial(kAxisT));
-      buildTubes();
-      if (solve(time, initial, false)) {
-        plan_observable_ = true;
-        report_.source = PlanSource::reinitialized;
-        report_.consecutive_failures = 0;
+      attempt = planStep(time, estimate, false);
+      if (attempt.used) {
+        report.source = PlanSource::reinitialized;
+        phase_ = ControllerPhase::solved;
+        consecutive_failures_ = 0;
       } else {
         ++statistics_.stops;
         holdPosition(time, stop_point);
-        report_.source = PlanSource::stop;
+        report.source = PlanSource::stop;
+        phase_ = ControllerPhase::stopped;
       }
-      if (report_.failure == FailureReason::none) report_.failure = first_failure;
-    } else if (stopped || !initialized_ || time > plan_.endTime()) {
+      if (attempt.failure == FailureReason::none) attempt.failure = first_failure;
+    } else if (stopped || phase_ == ControllerPhase::waiting_for_estimate ||
+               time > plan_.endTime()) {
       // Nothing left of the previous plan to follow.
       ++statistics_.stops;
       holdPosition(time, stop_point);
-      report_.source = PlanSource::stop;
+      report.source = PlanSource::stop;
+      if (phase_ != ControllerPhase::waiting_for_estimate) phase_ = ControllerPhase::stopped;
+    } else {
+      phase_ = ControllerPhase::following_previous_plan;
     }
   }
+  report.failure = attempt.failure;
+  report.solver = attempt.solver;
+  report.reference_time = attempt.reference_time;
+  report.contouring_distance = attempt.contouring_distance;
+  report.max_tube_slack = attempt.max_tube_slack;
+  report.stages_without_tube = attempt.stages_without_tube;
+  report.binding_tube_stages = attempt.binding_tube_stages;
+  report.polyhedron = attempt.polyhedron;
+  report.consecutive_failures = consecutive_failures_;
   plan_.setDisturbanceAcceleration(observer_.estimate());
-  report_.disturbance_estimate = observer_.estimate();
-  report_.step_time_us =
+  report.disturbance_estimate = observer_.estimate();
+  report.step_time_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
+  report_ = report;
   return plan_;
 }
 
@@ -381,8 +398,8 @@ void CmpccController::replaceReference(const Trajectory& reference) {
   projector_ = ClosestPointProjector(reference, settings_.projection);
   settings_.tube.wrapWindow = reference.isClosed();
   for (PolygonTube& tube : tubes_) tube.polyhedron = -1;
-  have_solution_ = false;
-  if (!initialized_) return;
+  warm_start_available_ = false;
+  if (phase_ == ControllerPhase::waiting_for_estimate) return;
   // Re-project the plan's start onto the new reference (near its old t, which a replan of the
   // same track keeps close) and move the plan's re-timing by the difference: progress and its
   // rate carry over, so t does not jump.
@@ -390,10 +407,7 @@ void CmpccController::replaceReference(const Trajectory& reference) {
   const double old_t = start(kAxisT);
   const Projection projection =
       projector_.project(Eigen::Vector3d(start(kAxisX), start(kAxisY), start(kAxisZ)), old_t);
-  double offset = projection.t - reference.normalizeTime(old_t);
-  if (reference.isClosed()) {
-    offset -= reference.duration() * std::round(offset / reference.duration());
-  }
+  const double offset = reference.lapOffset(projection.t, old_t);
   for (int k = 0; k <= plan_.horizon(); ++k) plan_.state(k)(kAxisT) += offset;
   clock_offset_ += offset;
 }
@@ -405,7 +419,7 @@ void CmpccController::replaceCorridor(const Corridor& corridor) {
     problem_ = ContouringProblem(settings_.mpc, capacity);
     workspace_ = IpmWorkspace(problem_.qp().dims);
     solution_ = OcpQpSolution(problem_.qp().dims);
-    have_solution_ = false;
+    warm_start_available_ = false;
   }
   for (PolygonTube& tube : tubes_) tube.polyhedron = -1;
 }

@@ -110,6 +110,15 @@ double Trajectory::normalizeTime(double t) const {
   return start_time_ + offset;
 }
 
+double Trajectory::lapOffset(double t, double from) const {
+  double offset = t - normalizeTime(from);
+  if (topology_ == TrajectoryTopology::closed) {
+    const double lap = end_time_ - start_time_;
+    offset -= lap * std::round(offset / lap);
+  }
+  return offset;
+}
+
 std::size_t Trajectory::segmentIndex(double t) const {
   const double u = normalizeTime(t);
   // Interior breakpoints only: a time on breakpoint k starts piece k, the end time stays in the

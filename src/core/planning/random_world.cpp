@@ -14,6 +14,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 /// splitmix64 (Steele, Lea, Flood 2014): tiny, fast, and the same sequence on every platform.
+/// Every draw below is a statement or an element of a braced list, both evaluated in order: the
+/// arguments of one call are evaluated in an unspecified order (gcc took them last to first,
+/// clang first to last), which made the worlds depend on the compiler. Where a call once drew
+/// several arguments, they are now drawn last to first, as the worlds were first made.
 class SplitMix64 {
  public:
   explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
@@ -153,8 +157,10 @@ class WorldBuilder {
       if (pathGap(box) < 0.4) continue;
       for (int i = 0; i < points; ++i) {
         // A random point of the surface: pick a face (by area), then a point on it.
-        Eigen::Vector3d local(random_.uniform(-1.0, 1.0), random_.uniform(-1.0, 1.0),
-                              random_.uniform(-1.0, 1.0));
+        const double local_z = random_.uniform(-1.0, 1.0);
+        const double local_y = random_.uniform(-1.0, 1.0);
+        const double local_x = random_.uniform(-1.0, 1.0);
+        Eigen::Vector3d local(local_x, local_y, local_z);
         const int axis = random_.integer(0, 2);
         local(axis) = random_.uniform(0.0, 1.0) < 0.5 ? -1.0 : 1.0;
         world.points.push_back(box.center + box.rotation * local.cwiseProduct(box.half_extent));
@@ -190,7 +196,9 @@ RandomWorld forest(SplitMix64& random, double radius) {
   for (int i = 0; i < waypoints; ++i) {
     const double x = 2.0 + 36.0 * i / (waypoints - 1) +
                      (i == 0 || i == waypoints - 1 ? 0.0 : random.uniform(-1.0, 1.0));
-    path.waypoints.emplace_back(x, random.uniform(-4.5, 4.5), random.uniform(1.0, 2.5));
+    const double z = random.uniform(1.0, 2.5);
+    const double y = random.uniform(-4.5, 4.5);
+    path.waypoints.emplace_back(x, y, z);
   }
   builder.setPath(path);
   builder.addPillars(400, 4.0);
@@ -204,8 +212,9 @@ RandomWorld room(SplitMix64& random, double radius) {
   TaughtPath path;
   // A zig-zag through the room: legs of 4 to 8 m, turns of at most 120 degrees, 30 to 55 m.
   while (true) {
-    path.waypoints.assign(
-        1, Eigen::Vector3d(random.uniform(1.5, 3.0), random.uniform(1.5, 10.5), 1.2));
+    const double start_y = random.uniform(1.5, 10.5);
+    const double start_x = random.uniform(1.5, 3.0);
+    path.waypoints.assign(1, Eigen::Vector3d(start_x, start_y, 1.2));
     double heading = random.uniform(-0.5 * kPi, 0.5 * kPi);
     for (int tries = 0; tries < 200 && pathLength(path) < 38.0; ++tries) {
       const double turn = random.uniform(-2.0 * kPi / 3.0, 2.0 * kPi / 3.0);
@@ -240,12 +249,16 @@ RandomWorld window(SplitMix64& random, double radius) {
   const double half_height = random.uniform(0.45, 0.6);
   TaughtPath path;
   path.waypoints.emplace_back(2.0, random.uniform(-4.0, 4.0), 1.2);
-  path.waypoints.emplace_back(random.uniform(6.0, 9.0), random.uniform(-4.0, 4.0),
-                              random.uniform(1.0, 2.2));
+  const auto waypoint = [&](double x_lower, double x_upper) {
+    const double z = random.uniform(1.0, 2.2);
+    const double y = random.uniform(-4.0, 4.0);
+    const double x = random.uniform(x_lower, x_upper);
+    return Eigen::Vector3d(x, y, z);
+  };
+  path.waypoints.push_back(waypoint(6.0, 9.0));
   path.waypoints.emplace_back(wall_x - 2.0, window_y, window_z);
   path.waypoints.emplace_back(wall_x + 2.0, window_y, window_z);
-  path.waypoints.emplace_back(random.uniform(21.0, 24.0), random.uniform(-4.0, 4.0),
-                              random.uniform(1.0, 2.2));
+  path.waypoints.push_back(waypoint(21.0, 24.0));
   path.waypoints.emplace_back(28.0, random.uniform(-4.0, 4.0), 1.2);
   builder.setPath(path);
   const auto slab = [&](double y_lower, double y_upper, double z_lower, double z_upper) {

@@ -116,7 +116,7 @@ void corridorNoHint(benchmark::State& state) {
   std::size_t k = 0;
   long ok = 0;
   for (auto _ : state) {
-    ok += buildTube(c.corridor, c.points[k], c.tangents[k], tube) == cmpcc::TubeStatus::kOk;
+    ok += buildTube(c.corridor, c.points[k], c.tangents[k], tube) == cmpcc::TubeStatus::ok;
     benchmark::DoNotOptimize(tube.area);
     benchmark::ClobberMemory();
     k = (k + 1) & (kSamples - 1);
@@ -133,7 +133,7 @@ void corridorWithHint(benchmark::State& state) {
   long ok = 0;
   for (auto _ : state) {
     ok += buildTube(c.corridor, c.points[k], c.tangents[k], tube, cmpcc::TubeSettings(),
-                    c.hints[k]) == cmpcc::TubeStatus::kOk;
+                    c.hints[k]) == cmpcc::TubeStatus::ok;
     benchmark::DoNotOptimize(tube.area);
     benchmark::ClobberMemory();
     k = (k + 1) & (kSamples - 1);

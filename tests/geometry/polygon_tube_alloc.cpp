@@ -70,9 +70,9 @@ TEST(PolygonTubeAllocation, BuildTubeDoesNotAllocateAfterSetUp) {
   points.emplace_back(1.0, 0.0, 0.0);
   tangents.emplace_back(0.0, 0.0, 0.0);  // zero tangent
   TubeSettings noFallback;
-  noFallback.fallbackToNearest = false;
+  noFallback.fallback_to_nearest = false;
   TubeSettings wrapping;
-  wrapping.wrapWindow = true;
+  wrapping.wrap_window = true;
   const Corridor empty;
   PolygonTube tube;
   long ok = 0;
@@ -81,13 +81,12 @@ TEST(PolygonTubeAllocation, BuildTubeDoesNotAllocateAfterSetUp) {
   const long before = gAllocations.load();
   for (std::size_t k = 0; k < points.size(); ++k) {
     const int hint = static_cast<int>(points[k].x());
-    ok += buildTube(corridor, points[k], tangents[k], tube) == TubeStatus::kOk;
-    ok +=
-        buildTube(corridor, points[k], tangents[k], tube, TubeSettings(), hint) == TubeStatus::kOk;
-    ok += buildTube(corridor, points[k], tangents[k], tube, wrapping, 29 - hint) == TubeStatus::kOk;
+    ok += buildTube(corridor, points[k], tangents[k], tube) == TubeStatus::ok;
+    ok += buildTube(corridor, points[k], tangents[k], tube, TubeSettings(), hint) == TubeStatus::ok;
+    ok += buildTube(corridor, points[k], tangents[k], tube, wrapping, 29 - hint) == TubeStatus::ok;
     outside +=
-        buildTube(corridor, points[k], tangents[k], tube, noFallback, hint) == TubeStatus::kOutside;
-    ok += buildTube(corridor.polyhedron(k % 30), points[k], tangents[k], tube) == TubeStatus::kOk;
+        buildTube(corridor, points[k], tangents[k], tube, noFallback, hint) == TubeStatus::outside;
+    ok += buildTube(corridor.polyhedron(k % 30), points[k], tangents[k], tube) == TubeStatus::ok;
     buildTube(empty, points[k], tangents[k], tube);
   }
   const long allocations = gAllocations.load() - before;

@@ -127,12 +127,12 @@ const Eigen::Vector3d kCentre(0.5, 0.5, 0.5);
 TEST(PolygonTubeCube, AxisSliceIsTheUnitSquare) {
   const Polyhedron cube = unitCube();
   PolygonTube tube;
-  ASSERT_EQ(buildTube(cube, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(cube, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::ok);
   expectConsistent(tube, cube);
   EXPECT_NEAR(tube.area, 1.0, 1e-12);
   expectVertices(tube, {{0.5, 0, 0}, {0.5, 1, 0}, {0.5, 1, 1}, {0.5, 0, 1}});
   EXPECT_EQ(faceSet(tube), (std::set<int>{2, 3, 4, 5}));
-  EXPECT_NEAR(tube.signedDistance, -0.5, 1e-15);
+  EXPECT_NEAR(tube.signed_distance, -0.5, 1e-15);
   EXPECT_EQ(tube.polyhedron, -1);
   // Basis convention: least aligned axis is y (tie with z goes to the lower index),
   // e1 = x cross y = z, e2 = tau cross e1 = -y.
@@ -150,7 +150,7 @@ TEST(PolygonTubeCube, FaceDiagonalSliceIsARectangleOfAreaSqrt2) {
   const Polyhedron cube = unitCube();
   PolygonTube tube;
   const Eigen::Vector3d tau = Eigen::Vector3d(1, 1, 0) / std::sqrt(2.0);
-  ASSERT_EQ(buildTube(cube, kCentre, tau, tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(cube, kCentre, tau, tube), TubeStatus::ok);
   expectConsistent(tube, cube);
   EXPECT_NEAR(tube.area, std::sqrt(2.0), 1e-12);
   expectVertices(tube, {{0, 1, 0}, {1, 0, 0}, {1, 0, 1}, {0, 1, 1}});
@@ -178,7 +178,7 @@ TEST(PolygonTubeCube, FaceDiagonalSliceIsARectangleOfAreaSqrt2) {
 TEST(PolygonTubeCube, MainDiagonalSliceIsTheRegularHexagon) {
   const Polyhedron cube = unitCube();
   PolygonTube tube;
-  ASSERT_EQ(buildTube(cube, kCentre, Eigen::Vector3d(2, 2, 2), tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(cube, kCentre, Eigen::Vector3d(2, 2, 2), tube), TubeStatus::ok);
   expectConsistent(tube, cube);
   EXPECT_NEAR(tube.area, 3.0 * std::sqrt(3.0) / 4.0, 1e-12);
   expectVertices(tube,
@@ -199,7 +199,7 @@ TEST(PolygonTubeCube, PlaneThroughThreeVerticesIsATriangleWithoutTouchingFaces) 
   const Polyhedron cube = unitCube();
   PolygonTube tube;
   const Eigen::Vector3d p = Eigen::Vector3d::Constant(1.0 / 3.0);
-  ASSERT_EQ(buildTube(cube, p, Eigen::Vector3d(1, 1, 1), tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(cube, p, Eigen::Vector3d(1, 1, 1), tube), TubeStatus::ok);
   expectConsistent(tube, cube);
   EXPECT_NEAR(tube.area, std::sqrt(3.0) / 2.0, 1e-12);
   expectVertices(tube, {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}});
@@ -216,7 +216,7 @@ TEST(PolygonTubeCube, OctahedronEquatorHasDuplicateLines) {
   const Polyhedron octahedron(normals, offsets);
   PolygonTube tube;
   ASSERT_EQ(buildTube(octahedron, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 1), tube),
-            TubeStatus::kOk);
+            TubeStatus::ok);
   expectConsistent(tube, octahedron);
   EXPECT_NEAR(tube.area, 2.0, 1e-12);
   expectVertices(tube, {{1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}});
@@ -227,7 +227,7 @@ TEST(PolygonTubeCube, OctahedronEquatorHasDuplicateLines) {
 TEST(PolygonTubeCube, RepeatedFacesGiveOneRow) {
   const Polyhedron cube = withExtraFaces(unitCube(), {{0, 1, 0}, {0, 2, 0}}, {1.0, 2.0});
   PolygonTube tube;
-  ASSERT_EQ(buildTube(cube, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(cube, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::ok);
   expectConsistent(tube, cube);
   EXPECT_NEAR(tube.area, 1.0, 1e-12);
   EXPECT_EQ(faceSet(tube), (std::set<int>{2, 3, 4, 5}));
@@ -243,7 +243,7 @@ TEST(PolygonTubeCube, TranslatedRotatedCubeKeepsItsCrossSection) {
   const Polyhedron cube(normals, offsets);
   PolygonTube tube;
   const Eigen::Vector3d p = centre + rotation * Eigen::Vector3d(0.1, -0.2, 0.3);
-  ASSERT_EQ(buildTube(cube, p, rotation * Eigen::Vector3d(0, 0, 1), tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(cube, p, rotation * Eigen::Vector3d(0, 0, 1), tube), TubeStatus::ok);
   // Coordinates near 2e3: a few ulps there are ~1e-12, offsets b carry |p| ~ 2e3.
   expectConsistent(tube, cube, 1e-10);
   EXPECT_NEAR(tube.area, 1.0, 1e-10);
@@ -257,7 +257,7 @@ TEST(PolygonTubeDegenerate, TangentAlongAFaceNormalAnyLengthAndSign) {
   for (const Eigen::Vector3d& tau :
        {Eigen::Vector3d(-3, 0, 0), Eigen::Vector3d(1e-200, 0, 0), Eigen::Vector3d(1e200, 0, 0)}) {
     PolygonTube tube;
-    ASSERT_EQ(buildTube(cube, kCentre, tau, tube), TubeStatus::kOk) << tau.transpose();
+    ASSERT_EQ(buildTube(cube, kCentre, tau, tube), TubeStatus::ok) << tau.transpose();
     expectConsistent(tube, cube);
     EXPECT_NEAR(tube.area, 1.0, 1e-12);
     EXPECT_EQ(faceSet(tube), (std::set<int>{2, 3, 4, 5}));
@@ -267,15 +267,15 @@ TEST(PolygonTubeDegenerate, TangentAlongAFaceNormalAnyLengthAndSign) {
 
 TEST(PolygonTubeDegenerate, TangentNearlyAlongAFaceNormal) {
   const Polyhedron cube = unitCube();
-  // |m| of the x faces is 1e-13: below parallelTolerance, dropped without dividing.
+  // |m| of the x faces is 1e-13: below parallel_tolerance, dropped without dividing.
   PolygonTube tube;
-  ASSERT_EQ(buildTube(cube, kCentre, Eigen::Vector3d(1, 1e-13, 0), tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(cube, kCentre, Eigen::Vector3d(1, 1e-13, 0), tube), TubeStatus::ok);
   expectConsistent(tube, cube);
   EXPECT_NEAR(tube.area, 1.0, 1e-12);
   EXPECT_EQ(faceSet(tube), (std::set<int>{2, 3, 4, 5}));
   // |m| = 1e-6 is above it: those faces' lines lie ~5e5 m away and are redundant; the slice
   // is the 1 x sqrt(1 + 1e-12) parallelogram.
-  ASSERT_EQ(buildTube(cube, kCentre, Eigen::Vector3d(1, 1e-6, 0), tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(cube, kCentre, Eigen::Vector3d(1, 1e-6, 0), tube), TubeStatus::ok);
   expectConsistent(tube, cube);
   EXPECT_NEAR(tube.area, std::sqrt(1.0 + 1e-12), 1e-13);
   EXPECT_EQ(faceSet(tube), (std::set<int>{2, 3, 4, 5}));
@@ -284,10 +284,10 @@ TEST(PolygonTubeDegenerate, TangentNearlyAlongAFaceNormal) {
 TEST(PolygonTubeDegenerate, NearlyCoincidentFaces) {
   const Polyhedron cube = unitCube();
   PolygonTube tube;
-  // A face 1e-10 rad from y <= 1 and 1e-12 m inside it: within parallelTolerance the two
+  // A face 1e-10 rad from y <= 1 and 1e-12 m inside it: within parallel_tolerance the two
   // lines are parallel and only the tighter one (the new face, 6) is kept.
   const Polyhedron twin = withExtraFaces(cube, {{0, 1, 1e-10}}, {1.0 - 1e-12});
-  ASSERT_EQ(buildTube(twin, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(twin, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::ok);
   expectConsistent(tube, twin);
   // The new face is the tighter one over the whole square: a trapezoid.
   EXPECT_NEAR(tube.area, 1.0 - 1e-12 - 0.5e-10, 1e-14);
@@ -297,7 +297,7 @@ TEST(PolygonTubeDegenerate, NearlyCoincidentFaces) {
   // lines 1e-7 rad apart is determined to ~1e-16 / 1e-7 along them.
   const double tilt = 1e-7;
   const Polyhedron tilted = withExtraFaces(cube, {{0, 1, tilt}}, {1.0 + 0.5 * tilt});
-  ASSERT_EQ(buildTube(tilted, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(tilted, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::ok);
   expectConsistent(tube, tilted, 1e-12);
   EXPECT_NEAR(tube.area, 1.0 - 0.125 * tilt, 1e-14);
   EXPECT_EQ(faceSet(tube), (std::set<int>{2, 3, 4, 5, 6}));
@@ -309,10 +309,10 @@ TEST(PolygonTubeDegenerate, PointOnAFaceGivesAZeroSlackRow) {
   const Polyhedron cube = unitCube();
   const Eigen::Vector3d p(1, 0.5, 0.5);
   PolygonTube tube;
-  ASSERT_EQ(buildTube(cube, p, Eigen::Vector3d(0, 1, 0), tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(cube, p, Eigen::Vector3d(0, 1, 0), tube), TubeStatus::ok);
   expectConsistent(tube, cube);
   EXPECT_NEAR(tube.area, 1.0, 1e-12);
-  EXPECT_DOUBLE_EQ(tube.signedDistance, 0.0);
+  EXPECT_DOUBLE_EQ(tube.signed_distance, 0.0);
   int tight = 0;
   for (int i = 0; i < tube.rowCount(); ++i) {
     const double slack = tube.b(i) - tube.C.row(i).dot(p);
@@ -331,10 +331,10 @@ TEST(PolygonTubeDegenerate, PointWithin1e12OfAFace) {
   for (const double offset : {1e-12, -1e-12}) {
     const Eigen::Vector3d p(1 + offset, 0.5, 0.5);
     PolygonTube tube;
-    ASSERT_EQ(buildTube(cube, p, Eigen::Vector3d(0, 1, 0), tube), TubeStatus::kOk) << offset;
+    ASSERT_EQ(buildTube(cube, p, Eigen::Vector3d(0, 1, 0), tube), TubeStatus::ok) << offset;
     expectConsistent(tube, cube);
     EXPECT_NEAR(tube.area, 1.0, 1e-12);
-    EXPECT_NEAR(tube.signedDistance, offset, 1e-15);
+    EXPECT_NEAR(tube.signed_distance, offset, 1e-15);
     for (int i = 0; i < tube.rowCount(); ++i) {
       if (tube.faces(i) == 1) {
         EXPECT_NEAR(tube.b(i) - tube.C.row(i).dot(p), -offset, 1e-15);
@@ -348,7 +348,7 @@ TEST(PolygonTubeDegenerate, PlaneIsAFaceOfThePolyhedron) {
   const Polyhedron cube = unitCube();
   PolygonTube tube;
   ASSERT_EQ(buildTube(cube, Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(1, 0, 0), tube),
-            TubeStatus::kOk);
+            TubeStatus::ok);
   expectConsistent(tube, cube);
   EXPECT_NEAR(tube.area, 1.0, 1e-12);
   expectVertices(tube, {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}, {1, 0, 1}});
@@ -358,11 +358,11 @@ TEST(PolygonTubeDegenerate, PlaneTouchingOnlyAnEdgeOrAVertexIsEmpty) {
   const Polyhedron cube = unitCube();
   PolygonTube tube;
   EXPECT_EQ(buildTube(cube, Eigen::Vector3d(1, 1, 0.5), Eigen::Vector3d(1, 1, 0), tube),
-            TubeStatus::kEmptySlice);
+            TubeStatus::empty_slice);
   EXPECT_FALSE(tube.hasRows());
   EXPECT_EQ(tube.area, 0.0);
   EXPECT_EQ(buildTube(cube, Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(1, 1, 1), tube),
-            TubeStatus::kEmptySlice);
+            TubeStatus::empty_slice);
   EXPECT_FALSE(tube.hasRows());
 }
 
@@ -372,21 +372,21 @@ TEST(PolygonTubeDegenerate, PointOutside) {
   // Beyond the tolerance: outside, but the plane y = 0.5 still cuts the cube, so the rows of
   // that slice are returned for use as a fallback.
   ASSERT_EQ(buildTube(cube, Eigen::Vector3d(2, 0.5, 0.5), Eigen::Vector3d(0, 1, 0), tube),
-            TubeStatus::kOutside);
-  EXPECT_NEAR(tube.signedDistance, 1.0, 1e-15);
+            TubeStatus::outside);
+  EXPECT_NEAR(tube.signed_distance, 1.0, 1e-15);
   ASSERT_TRUE(tube.hasRows());
   expectConsistent(tube, cube);
   EXPECT_NEAR(tube.area, 1.0, 1e-12);
   // The plane x = 2 misses the cube: the x faces are parallel to it and infeasible.
   EXPECT_EQ(buildTube(cube, Eigen::Vector3d(2, 0.5, 0.5), Eigen::Vector3d(1, 0, 0), tube),
-            TubeStatus::kOutside);
+            TubeStatus::outside);
   EXPECT_FALSE(tube.hasRows());
   // Just beyond the tolerance.
   EXPECT_EQ(buildTube(cube, Eigen::Vector3d(1 + 1e-6, 0.5, 0.5), Eigen::Vector3d(0, 1, 0), tube),
-            TubeStatus::kOutside);
+            TubeStatus::outside);
   // A plane that misses the cube through faces that are not parallel to it.
   EXPECT_EQ(buildTube(cube, Eigen::Vector3d(2, 2, 2), Eigen::Vector3d(1, 1, 1), tube),
-            TubeStatus::kOutside);
+            TubeStatus::outside);
   EXPECT_FALSE(tube.hasRows());
 }
 
@@ -397,33 +397,33 @@ TEST(PolygonTubeDegenerate, UnboundedSlices) {
   Eigen::VectorXd offsets = full.offsets().tail(4);
   const Polyhedron prism(normals, offsets);
   PolygonTube tube;
-  EXPECT_EQ(buildTube(prism, kCentre, Eigen::Vector3d(0, 1, 0), tube), TubeStatus::kUnboundedSlice);
+  EXPECT_EQ(buildTube(prism, kCentre, Eigen::Vector3d(0, 1, 0), tube), TubeStatus::unbounded_slice);
   EXPECT_FALSE(tube.hasRows());
   // Across the prism the slice is bounded.
-  ASSERT_EQ(buildTube(prism, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(prism, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::ok);
   EXPECT_NEAR(tube.area, 1.0, 1e-12);
-  ASSERT_EQ(buildTube(prism, kCentre, Eigen::Vector3d(1, 1, 0), tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(prism, kCentre, Eigen::Vector3d(1, 1, 0), tube), TubeStatus::ok);
   EXPECT_NEAR(tube.area, std::sqrt(2.0), 1e-12);
   // No faces at all: the whole plane.
   EXPECT_EQ(buildTube(Polyhedron(), kCentre, Eigen::Vector3d(1, 0, 0), tube),
-            TubeStatus::kUnboundedSlice);
+            TubeStatus::unbounded_slice);
 }
 
 TEST(PolygonTubeDegenerate, BadInputs) {
   const Polyhedron cube = unitCube();
   PolygonTube tube;
-  EXPECT_EQ(buildTube(cube, kCentre, Eigen::Vector3d::Zero(), tube), TubeStatus::kZeroTangent);
+  EXPECT_EQ(buildTube(cube, kCentre, Eigen::Vector3d::Zero(), tube), TubeStatus::zero_tangent);
   EXPECT_FALSE(tube.hasRows());
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   EXPECT_EQ(buildTube(cube, Eigen::Vector3d(nan, 0, 0), Eigen::Vector3d(1, 0, 0), tube),
-            TubeStatus::kNonFiniteInput);
+            TubeStatus::non_finite_input);
   EXPECT_EQ(buildTube(cube, kCentre, Eigen::Vector3d(inf, 0, 0), tube),
-            TubeStatus::kNonFiniteInput);
+            TubeStatus::non_finite_input);
   TubeSettings settings;
-  settings.edgeTolerance = -1.0;
+  settings.edge_tolerance = -1.0;
   EXPECT_EQ(buildTube(cube, kCentre, Eigen::Vector3d(1, 0, 0), tube, settings),
-            TubeStatus::kInvalidSettings);
+            TubeStatus::invalid_settings);
 }
 
 TEST(PolygonTubeDegenerate, Capacity) {
@@ -442,13 +442,13 @@ TEST(PolygonTubeDegenerate, Capacity) {
   PolygonTube tube;
   const Polyhedron full = padded(PolygonTube::kMaxFaces);
   ASSERT_EQ(full.faceCount(), 64);
-  ASSERT_EQ(buildTube(full, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(full, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::ok);
   EXPECT_NEAR(tube.area, 1.0, 1e-12);
   const Polyhedron over = padded(PolygonTube::kMaxFaces + 1);
-  EXPECT_EQ(buildTube(over, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::kTooManyFaces);
+  EXPECT_EQ(buildTube(over, kCentre, Eigen::Vector3d(1, 0, 0), tube), TubeStatus::too_many_faces);
   EXPECT_FALSE(tube.hasRows());
   EXPECT_EQ(buildTube(Corridor({cube, over}), kCentre, Eigen::Vector3d(1, 0, 0), tube),
-            TubeStatus::kTooManyFaces);
+            TubeStatus::too_many_faces);
 }
 
 TEST(PolygonTubeDegenerate, ReusedOutputShrinksAndResultsAreBitwiseRepeatable) {
@@ -457,10 +457,10 @@ TEST(PolygonTubeDegenerate, ReusedOutputShrinksAndResultsAreBitwiseRepeatable) {
   PolygonTube second;
   const Eigen::Vector3d tau(0.3, -0.7, 0.2);
   const Eigen::Vector3d p(0.4, 0.55, 0.6);
-  ASSERT_EQ(buildTube(cube, p, tau, first), TubeStatus::kOk);
-  ASSERT_EQ(buildTube(cube, kCentre, Eigen::Vector3d(1, 1, 1), second), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(cube, p, tau, first), TubeStatus::ok);
+  ASSERT_EQ(buildTube(cube, kCentre, Eigen::Vector3d(1, 1, 1), second), TubeStatus::ok);
   ASSERT_EQ(second.rowCount(), 6);
-  ASSERT_EQ(buildTube(cube, p, tau, second), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(cube, p, tau, second), TubeStatus::ok);
   ASSERT_EQ(second.rowCount(), first.rowCount());
   for (int i = 0; i < first.rowCount(); ++i) {
     for (int c = 0; c < 3; ++c) {
@@ -476,9 +476,9 @@ TEST(PolygonTubeDegenerate, ReusedOutputShrinksAndResultsAreBitwiseRepeatable) {
 TEST(PolygonTubeStatus, MessagesAreDistinct) {
   std::set<std::string> messages;
   for (const TubeStatus status :
-       {TubeStatus::kOk, TubeStatus::kOutside, TubeStatus::kEmptySlice, TubeStatus::kUnboundedSlice,
-        TubeStatus::kZeroTangent, TubeStatus::kNonFiniteInput, TubeStatus::kTooManyFaces,
-        TubeStatus::kEmptyCorridor, TubeStatus::kInvalidSettings}) {
+       {TubeStatus::ok, TubeStatus::outside, TubeStatus::empty_slice, TubeStatus::unbounded_slice,
+        TubeStatus::zero_tangent, TubeStatus::non_finite_input, TubeStatus::too_many_faces,
+        TubeStatus::empty_corridor, TubeStatus::invalid_settings}) {
     const char* message = toString(status);
     ASSERT_NE(message, nullptr);
     EXPECT_GT(std::strlen(message), 1u);
@@ -493,20 +493,20 @@ TEST(PolygonTubeSettings, ValidateNamesTheField) {
     try {
       settings.validate();
     } catch (const std::invalid_argument& error) {
-      EXPECT_FALSE(settings.isValid());
+      EXPECT_NE(settings.invalidField(), nullptr);
       return std::string(error.what());
     }
     return std::string("no throw");
   };
   TubeSettings settings;
-  settings.containmentTolerance = -1e-3;
-  EXPECT_NE(message(settings).find("containmentTolerance"), std::string::npos);
+  settings.containment_tolerance = -1e-3;
+  EXPECT_NE(message(settings).find("containment_tolerance"), std::string::npos);
   settings = TubeSettings();
-  settings.parallelTolerance = 1.0;
-  EXPECT_NE(message(settings).find("parallelTolerance"), std::string::npos);
+  settings.parallel_tolerance = 1.0;
+  EXPECT_NE(message(settings).find("parallel_tolerance"), std::string::npos);
   settings = TubeSettings();
-  settings.edgeTolerance = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(message(settings).find("edgeTolerance"), std::string::npos);
+  settings.edge_tolerance = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(message(settings).find("edge_tolerance"), std::string::npos);
   settings = TubeSettings();
   settings.window = -1;
   EXPECT_NE(message(settings).find("window"), std::string::npos);
@@ -532,8 +532,7 @@ int bestByBruteForce(const Corridor& corridor, const Eigen::Vector3d& p,
   double bestArea = -1.0;
   for (std::size_t i = 0; i < corridor.size(); ++i) {
     PolygonTube tube;
-    if (buildTube(corridor.polyhedron(i), p, tau, tube) == TubeStatus::kOk &&
-        tube.area > bestArea) {
+    if (buildTube(corridor.polyhedron(i), p, tau, tube) == TubeStatus::ok && tube.area > bestArea) {
       bestArea = tube.area;
       best = static_cast<int>(i);
     }
@@ -552,7 +551,7 @@ TEST(PolygonTubeCorridor, LargestAreaAmongContainingPolyhedra) {
       const int expected = bestByBruteForce(corridor, p, tau);
       ASSERT_GE(expected, 0);
       for (const int hint : {kNoTubeHint, i, i + 1, -7, 100}) {
-        ASSERT_EQ(buildTube(corridor, p, tau, tube, TubeSettings(), hint), TubeStatus::kOk);
+        ASSERT_EQ(buildTube(corridor, p, tau, tube, TubeSettings(), hint), TubeStatus::ok);
         EXPECT_EQ(tube.polyhedron, expected) << "x " << x << " hint " << hint;
         PolygonTube alone;
         buildTube(corridor.polyhedron(static_cast<std::size_t>(expected)), p, tau, alone);
@@ -563,7 +562,7 @@ TEST(PolygonTubeCorridor, LargestAreaAmongContainingPolyhedra) {
   }
   // Explicitly: at x = 1.2 boxes 0 (half-width 1) and 1 (1.25) contain p; box 1 is larger.
   ASSERT_EQ(buildTube(corridor, Eigen::Vector3d(1.2, 0, 0), Eigen::Vector3d(1, 0, 0), tube),
-            TubeStatus::kOk);
+            TubeStatus::ok);
   EXPECT_EQ(tube.polyhedron, 1);
   EXPECT_NEAR(tube.area, 2.5 * 2.5, 1e-12);
 }
@@ -577,24 +576,24 @@ TEST(PolygonTubeCorridor, HintWindowPrefersLocalPolyhedra) {
   const Eigen::Vector3d p(0.5, 0, 0);
   const Eigen::Vector3d tau(1, 0, 0);
   PolygonTube tube;
-  ASSERT_EQ(buildTube(corridor, p, tau, tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(corridor, p, tau, tube), TubeStatus::ok);
   EXPECT_EQ(tube.polyhedron, 25);
   EXPECT_NEAR(tube.area, 100.0, 1e-12);
-  ASSERT_EQ(buildTube(corridor, p, tau, tube, TubeSettings(), 1), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(corridor, p, tau, tube, TubeSettings(), 1), TubeStatus::ok);
   EXPECT_EQ(tube.polyhedron, 0);
   EXPECT_NEAR(tube.area, 4.0, 1e-12);
   // Hint 29 with window 1: without wrapping the window (28, 29) holds nothing containing p
   // and the search falls back to all; with wrapping it reaches box 0.
   TubeSettings settings;
   settings.window = 1;
-  ASSERT_EQ(buildTube(corridor, p, tau, tube, settings, 29), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(corridor, p, tau, tube, settings, 29), TubeStatus::ok);
   EXPECT_EQ(tube.polyhedron, 25);
-  settings.wrapWindow = true;
-  ASSERT_EQ(buildTube(corridor, p, tau, tube, settings, 29), TubeStatus::kOk);
+  settings.wrap_window = true;
+  ASSERT_EQ(buildTube(corridor, p, tau, tube, settings, 29), TubeStatus::ok);
   EXPECT_EQ(tube.polyhedron, 0);
   // A window covering the whole corridor applies the global rule.
   settings.window = 20;
-  ASSERT_EQ(buildTube(corridor, p, tau, tube, settings, 29), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(corridor, p, tau, tube, settings, 29), TubeStatus::ok);
   EXPECT_EQ(tube.polyhedron, 25);
 }
 
@@ -603,31 +602,31 @@ TEST(PolygonTubeCorridor, OutsideEveryPolyhedron) {
   PolygonTube tube;
   // 1 m before box 0 (signed distance 1; box 1 is at 2).
   const Eigen::Vector3d p(-1, 0, 0);
-  ASSERT_EQ(buildTube(corridor, p, Eigen::Vector3d(0, 1, 0), tube), TubeStatus::kOutside);
+  ASSERT_EQ(buildTube(corridor, p, Eigen::Vector3d(0, 1, 0), tube), TubeStatus::outside);
   EXPECT_EQ(tube.polyhedron, 0);
-  EXPECT_NEAR(tube.signedDistance, 1.0, 1e-15);
+  EXPECT_NEAR(tube.signed_distance, 1.0, 1e-15);
   // The plane y = 0 still cuts box 0: its 1.5 x 2 rectangle is the fallback.
   ASSERT_TRUE(tube.hasRows());
   EXPECT_NEAR(tube.area, 3.0, 1e-12);
   // The plane x = -1 misses box 0: nearest found, but no rows.
   ASSERT_EQ(buildTube(corridor, p, Eigen::Vector3d(1, 0, 0), tube, TubeSettings(), 3),
-            TubeStatus::kOutside);
+            TubeStatus::outside);
   EXPECT_EQ(tube.polyhedron, 0);
   EXPECT_FALSE(tube.hasRows());
   TubeSettings settings;
-  settings.fallbackToNearest = false;
-  ASSERT_EQ(buildTube(corridor, p, Eigen::Vector3d(0, 1, 0), tube, settings), TubeStatus::kOutside);
+  settings.fallback_to_nearest = false;
+  ASSERT_EQ(buildTube(corridor, p, Eigen::Vector3d(0, 1, 0), tube, settings), TubeStatus::outside);
   EXPECT_EQ(tube.polyhedron, 0);
-  EXPECT_NEAR(tube.signedDistance, 1.0, 1e-15);
+  EXPECT_NEAR(tube.signed_distance, 1.0, 1e-15);
   EXPECT_FALSE(tube.hasRows());
 }
 
 TEST(PolygonTubeCorridor, EmptyAndBadInput) {
   PolygonTube tube;
   EXPECT_EQ(buildTube(Corridor(), kCentre, Eigen::Vector3d(1, 0, 0), tube),
-            TubeStatus::kEmptyCorridor);
+            TubeStatus::empty_corridor);
   const Corridor corridor(chain(3));
-  EXPECT_EQ(buildTube(corridor, kCentre, Eigen::Vector3d::Zero(), tube), TubeStatus::kZeroTangent);
+  EXPECT_EQ(buildTube(corridor, kCentre, Eigen::Vector3d::Zero(), tube), TubeStatus::zero_tangent);
   EXPECT_EQ(tube.polyhedron, -1);
 }
 
@@ -638,12 +637,12 @@ TEST(PolygonTubeCorridor, OnlyDegenerateSlicesReportTheFirst) {
   // The plane x + y = 2 through (1, 1, .5) touches box 0 along an edge (a degenerate slice,
   // zero area) and cuts box 1 in a sqrt(2) x 1 rectangle: box 1 wins.
   ASSERT_EQ(buildTube(corridor, Eigen::Vector3d(1, 1, 0.5), Eigen::Vector3d(1, 1, 0), tube),
-            TubeStatus::kOk);
+            TubeStatus::ok);
   EXPECT_EQ(tube.polyhedron, 1);
   EXPECT_NEAR(tube.area, std::sqrt(2.0), 1e-12);
   // The plane x + y = 0 through the far corner of box 0 (only box 0 contains that point).
   EXPECT_EQ(buildTube(corridor, Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(1, 1, 0), tube),
-            TubeStatus::kEmptySlice);
+            TubeStatus::empty_slice);
   EXPECT_EQ(tube.polyhedron, 0);
 }
 

@@ -190,7 +190,7 @@ void checkAgainstBruteForce(const Polyhedron& polyhedron, const std::vector<Vert
                             const Eigen::Vector3d& p, const Eigen::Vector3d& tangent,
                             std::mt19937_64& rng, Stats& stats) {
   PolygonTube tube;
-  ASSERT_EQ(buildTube(polyhedron, p, tangent, tube), TubeStatus::kOk);
+  ASSERT_EQ(buildTube(polyhedron, p, tangent, tube), TubeStatus::ok);
   const Eigen::Vector3d tau = tangent.normalized();
   ASSERT_LT((tube.tangent - tau).norm(), 1e-15);
   ASSERT_LT((tube.e1.cross(tube.e2) - tau).norm(), 1e-15);
@@ -341,7 +341,7 @@ TEST(PolygonTubeRandom, PointsOnAFaceOfRandomPolyhedra) {
         return;
       }
       PolygonTube tube;
-      ASSERT_EQ(buildTube(polyhedron, p, tangent, tube), TubeStatus::kOk);
+      ASSERT_EQ(buildTube(polyhedron, p, tangent, tube), TubeStatus::ok);
       double minSlack = 1e9;
       for (int i = 0; i < tube.rowCount(); ++i) {
         minSlack = std::min(minSlack, tube.b(i) - tube.C.row(i).dot(p));

@@ -56,7 +56,7 @@ StageLinearization stageAt(int k) {
 // Three rows by hand (the problem reads C, b and the row count only).
 PolygonTube threeRowTube(int k) {
   PolygonTube tube;
-  tube.status = TubeStatus::kOk;
+  tube.status = TubeStatus::ok;
   tube.C.resize(3, 3);
   tube.b.resize(3);
   tube.C << 0.0, 1.0, 0.0, 0.0, -0.6, 0.8, 0.6, 0.0, -0.8;
@@ -217,7 +217,7 @@ TEST(ContouringProblem, BoxBoundsInTheDocumentedOrderWithTheTerminalVelocityBoun
 // A rectangle slice |x| <= 1, |y| <= half_height in the plane z = 0, with its vertices.
 PolygonTube rectangleTube(double half_height) {
   PolygonTube tube;
-  tube.status = TubeStatus::kOk;
+  tube.status = TubeStatus::ok;
   tube.C.resize(4, 3);
   tube.b.resize(4);
   tube.C << 1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0;

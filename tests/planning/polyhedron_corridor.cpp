@@ -65,9 +65,9 @@ void expectFreePolyhedra(const World& world, const Corridor& corridor, double ra
 TEST(PolyhedronCorridor, RandomWorldsFreeCoveredAndPlanned) {
   PlannerSettings settings;
   settings.corridor_kind = CorridorKind::polyhedron;
-  // Under the sanitizers (support/build_kind.hpp) the forest and the lap only.
+  // Under the sanitizers (support/build_kind.hpp) the lap only: closed, so the last pair wraps.
   const std::vector<WorldKind> kinds =
-      ::cmpcc::test::kSanitizedBuild ? std::vector<WorldKind>{WorldKind::forest, WorldKind::lap}
+      ::cmpcc::test::kSanitizedBuild ? std::vector<WorldKind>{WorldKind::lap}
                                      : std::vector<WorldKind>{WorldKind::forest, WorldKind::room,
                                                               WorldKind::window, WorldKind::lap};
   for (WorldKind kind : kinds) {

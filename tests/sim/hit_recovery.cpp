@@ -15,6 +15,7 @@
 #include "cmpcc/sim/flight_metrics.hpp"
 #include "cmpcc/sim/flight_run.hpp"
 #include "cmpcc/sim/simulator.hpp"
+#include "support/build_kind.hpp"
 
 namespace cmpcc::sim {
 namespace {
@@ -162,6 +163,10 @@ TEST(HitRecovery, WithoutTheLagCompensationTheVehicleSwingsFromWallToWall) {
 // ten seeds, both controllers on the same draws: the floor is CMPCC completing at least
 // as many laps as the baseline (measured 5 and 4 of 10).
 TEST(HitRecovery, UnderStrongGustsCmpccCompletesAtLeastAsOftenAsTheBaseline) {
+  if (::cmpcc::test::kSanitizedBuild) {
+    // A count over ten seeds is statistics, and the gust flights' code runs in the other tests.
+    GTEST_SKIP() << "statistics: run in the normal build only (tests/support/build_kind.hpp)";
+  }
   int cmpcc_completed = 0;
   int baseline_completed = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {

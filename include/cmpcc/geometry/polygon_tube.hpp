@@ -23,18 +23,18 @@
 
 namespace cmpcc {
 
-/// Outcome of a tube construction. Only kOk and kOutside can come with rows (see PolygonTube).
+/// Outcome of a tube construction. Only ok and outside can come with rows (see PolygonTube).
 enum class TubeStatus {
-  kOk,               ///< p inside (within tolerance), slice bounded with positive area.
-  kOutside,          ///< p outside the polyhedron (corridor: outside every one) by more than
+  ok,                ///< p inside (within tolerance), slice bounded with positive area.
+  outside,           ///< p outside the polyhedron (corridor: outside every one) by more than
                      ///< the tolerance; rows filled when the slice is still a polygon.
-  kEmptySlice,       ///< p inside, but the plane only touches the polyhedron (point or segment).
-  kUnboundedSlice,   ///< the slice is unbounded (the polyhedron is unbounded); no rows.
-  kZeroTangent,      ///< the tangent is the zero vector.
-  kNonFiniteInput,   ///< the point or the tangent has a NaN or infinite component.
-  kTooManyFaces,     ///< a polyhedron has more than PolygonTube::kMaxFaces faces.
-  kEmptyCorridor,    ///< the corridor has no polyhedra.
-  kInvalidSettings,  ///< TubeSettings::isValid() is false.
+  empty_slice,       ///< p inside, but the plane only touches the polyhedron (point or segment).
+  unbounded_slice,   ///< the slice is unbounded (the polyhedron is unbounded); no rows.
+  zero_tangent,      ///< the tangent is the zero vector.
+  non_finite_input,  ///< the point or the tangent has a NaN or infinite component.
+  too_many_faces,    ///< a polyhedron has more than PolygonTube::kMaxFaces faces.
+  empty_corridor,    ///< the corridor has no polyhedra.
+  invalid_settings,  ///< TubeSettings::invalidField() is not null.
 };
 
 /// A short English description of the status (static storage, never null).
@@ -43,24 +43,26 @@ const char* toString(TubeStatus status);
 /// Tolerances and corridor search options. Validate once at set-up.
 struct TubeSettings {
   /// p counts as inside a polyhedron when max_i (n_i . p - d_i) <= this (m). Default 1e-9.
-  double containmentTolerance = 1e-9;
+  double containment_tolerance = 1e-9;
   /// A face whose |m| = |n - (n.tau) tau| (the sine of the angle between n and tau) is at most
   /// this is parallel to the normal plane: vacuous there if p is on its inner side within
-  /// containmentTolerance, otherwise the slice is empty. The same bound on the sine of the
+  /// containment_tolerance, otherwise the slice is empty. The same bound on the sine of the
   /// angle between two slice lines makes them parallel. Unitless, in [0, 1). Default 1e-9.
-  double parallelTolerance = 1e-9;
+  double parallel_tolerance = 1e-9;
   /// Slice edges not longer than this (m) are dropped: their face touches Omega at a vertex
   /// only, and parallel lines closer than this are duplicates. Default 1e-9.
-  double edgeTolerance = 1e-9;
+  double edge_tolerance = 1e-9;
   /// Corridor search with a hint: polyhedra hint-window .. hint+window are tried first. >= 0.
   int window = 2;
   /// Corridor search with a hint: the window wraps around the ends (closed-loop corridors).
-  bool wrapWindow = false;
+  bool wrap_window = false;
   /// Corridor: when p is outside every polyhedron, return the tube of the nearest one (by
-  /// signed distance) with status kOutside instead of no rows.
-  bool fallbackToNearest = true;
+  /// signed distance) with status outside instead of no rows.
+  bool fallback_to_nearest = true;
 
-  bool isValid() const;
+  /// The first field that breaks its rule, or nullptr: the check of validate() without a throw
+  /// (buildTube runs it on every call and answers invalid_settings).
+  const char* invalidField() const;
   /// Throws std::invalid_argument naming the offending field and its value.
   void validate() const;
 };
@@ -78,7 +80,7 @@ struct PolygonTube {
   using Points2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor, kMaxFaces, 2>;
   using Indices = Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxFaces, 1>;
 
-  TubeStatus status = TubeStatus::kEmptySlice;
+  TubeStatus status = TubeStatus::empty_slice;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();    ///< p (m).
   Eigen::Vector3d tangent = Eigen::Vector3d::Zero();  ///< unit tau.
   /// Orthonormal basis of the normal plane; (e1, e2, tau) is right-handed. e1 is tau crossed
@@ -93,8 +95,8 @@ struct PolygonTube {
   Points2 vertices2;  ///< the same vertices as p + x e1 + y e2: row (x, y) (m).
   double area = 0.0;  ///< area of the slice (m^2); 0 when there are no rows.
   /// max_i (n_i . p - d_i) of the chosen polyhedron (m): negative inside.
-  double signedDistance = 0.0;
-  /// Corridor: index of the chosen polyhedron; with kOutside the nearest one (least signed
+  double signed_distance = 0.0;
+  /// Corridor: index of the chosen polyhedron; with outside the nearest one (least signed
   /// distance). -1 for single polyhedra and for input errors.
   int polyhedron = -1;
 
@@ -108,19 +110,19 @@ struct PolygonTube {
 constexpr int kNoTubeHint = -1;
 
 /// The tube of one polyhedron at p with tangent direction `tangent`. Fills `out` and returns
-/// out.status. When p is outside (kOutside) the slice is still computed, so the rows are there
+/// out.status. When p is outside (outside) the slice is still computed, so the rows are there
 /// if the plane still cuts the polyhedron in a polygon. Never allocates, never throws.
 TubeStatus buildTube(const Polyhedron& polyhedron, const Eigen::Vector3d& point,
                      const Eigen::Vector3d& tangent, PolygonTube& out,
                      const TubeSettings& settings = TubeSettings());
 
 /// The tube of a corridor at p: among the polyhedra that contain p (within
-/// containmentTolerance), the one whose slice has the largest area (the paper's rule; ties go
+/// containment_tolerance), the one whose slice has the largest area (the paper's rule; ties go
 /// to the lowest index). With a hint in [0, size), only the window around the hint is searched
 /// first, and all polyhedra only if none in the window contains p: the choice can then differ
 /// from the global rule, which is intended where the corridor passes near itself. A hint out of
-/// range means no hint. If p is outside every polyhedron the status is kOutside and, with
-/// fallbackToNearest, `out` holds the tube of the polyhedron of least signed distance.
+/// range means no hint. If p is outside every polyhedron the status is outside and, with
+/// fallback_to_nearest, `out` holds the tube of the polyhedron of least signed distance.
 /// Never allocates, never throws.
 TubeStatus buildTube(const Corridor& corridor, const Eigen::Vector3d& point,
                      const Eigen::Vector3d& tangent, PolygonTube& out,

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace cmpcc {
 
@@ -34,26 +35,26 @@ void clearRows(PolygonTube& out) {
 void reset(PolygonTube& out, TubeStatus status) {
   clearRows(out);
   out.status = status;
-  out.signedDistance = 0.0;
+  out.signed_distance = 0.0;
   out.polyhedron = -1;
 }
 
 /// Checks the inputs and builds the frame; on failure returns the status to report.
 bool makeFrame(const Eigen::Vector3d& point, const Eigen::Vector3d& tangent,
                const TubeSettings& settings, Frame& frame, TubeStatus& status) {
-  if (!settings.isValid()) {
-    status = TubeStatus::kInvalidSettings;
+  if (settings.invalidField() != nullptr) {
+    status = TubeStatus::invalid_settings;
     return false;
   }
   if (!point.allFinite() || !tangent.allFinite()) {
-    status = TubeStatus::kNonFiniteInput;
+    status = TubeStatus::non_finite_input;
     return false;
   }
   // Scaling by the largest component first keeps tiny (1e-200) and huge tangents from
   // underflowing or overflowing in the squared norm.
   const double scale = tangent.cwiseAbs().maxCoeff();
   if (scale == 0.0) {
-    status = TubeStatus::kZeroTangent;
+    status = TubeStatus::zero_tangent;
     return false;
   }
   frame.p = point;
@@ -68,7 +69,7 @@ bool makeFrame(const Eigen::Vector3d& point, const Eigen::Vector3d& tangent,
   // conditioned.
   frame.e1 = frame.tau.cross(Eigen::Vector3d::Unit(axis)).normalized();
   frame.e2 = frame.tau.cross(frame.e1);
-  status = TubeStatus::kOk;
+  status = TubeStatus::ok;
   return true;
 }
 
@@ -95,7 +96,7 @@ double pseudoAngle(double x, double y) { return y >= 0.0 ? 1.0 - x : 3.0 + x; }
 /// unit normal u and offset h = c/|a|. Instead of clipping a polygon incrementally (which
 /// accumulates error), every line is intersected with all others: the points of line i that
 /// satisfy every other half-plane form an interval [lo, hi] along the direction
-/// t = (-u_y, u_x); it is an edge of the slice when its length exceeds edgeTolerance. Each
+/// t = (-u_y, u_x); it is an edge of the slice when its length exceeds edge_tolerance. Each
 /// vertex is then the intersection of two input lines, computed from the input directly.
 TubeStatus sliceInto(const Polyhedron& polyhedron, const Frame& frame, const TubeSettings& settings,
                      PolygonTube& out) {
@@ -117,10 +118,10 @@ TubeStatus sliceInto(const Polyhedron& polyhedron, const Frame& frame, const Tub
     const double ax = n.dot(frame.e1);
     const double ay = n.dot(frame.e2);
     const double length = std::sqrt(ax * ax + ay * ay);
-    if (length <= settings.parallelTolerance) {
+    if (length <= settings.parallel_tolerance) {
       // The face is (nearly) the normal plane itself: on the plane its constraint is
       // 0 <= c, vacuous or infeasible; never divide by the tiny |m|.
-      if (c < -settings.containmentTolerance) {
+      if (c < -settings.containment_tolerance) {
         infeasible = true;
       }
       continue;
@@ -133,21 +134,21 @@ TubeStatus sliceInto(const Polyhedron& polyhedron, const Frame& frame, const Tub
   }
 
   clearRows(out);
-  out.signedDistance = distance;
+  out.signed_distance = distance;
   out.point = frame.p;
   out.tangent = frame.tau;
   out.e1 = frame.e1;
   out.e2 = frame.e2;
-  const bool outside = distance > settings.containmentTolerance;
-  out.status = outside ? TubeStatus::kOutside : TubeStatus::kOk;
+  const bool outside = distance > settings.containment_tolerance;
+  out.status = outside ? TubeStatus::outside : TubeStatus::ok;
 
   double lo[kMaxFaces];
   double key[kMaxFaces];
   int edge[kMaxFaces];
   int edges = 0;
   bool unbounded = false;
-  const double parallel = settings.parallelTolerance;
-  const double minLength = settings.edgeTolerance;
+  const double parallel = settings.parallel_tolerance;
+  const double minLength = settings.edge_tolerance;
   for (int i = 0; i < lines && !infeasible; ++i) {
     double low = -kInf;
     double high = kInf;
@@ -199,13 +200,13 @@ TubeStatus sliceInto(const Polyhedron& polyhedron, const Frame& frame, const Tub
   }
 
   if (infeasible) {
-    return out.status = outside ? TubeStatus::kOutside : TubeStatus::kEmptySlice;
+    return out.status = outside ? TubeStatus::outside : TubeStatus::empty_slice;
   }
   if (unbounded || lines == 0) {
-    return out.status = outside ? TubeStatus::kOutside : TubeStatus::kUnboundedSlice;
+    return out.status = outside ? TubeStatus::outside : TubeStatus::unbounded_slice;
   }
   if (edges < 3) {
-    return out.status = outside ? TubeStatus::kOutside : TubeStatus::kEmptySlice;
+    return out.status = outside ? TubeStatus::outside : TubeStatus::empty_slice;
   }
 
   // Insertion sort: at most kMaxFaces entries, usually fewer than a dozen, and no allocation.
@@ -252,52 +253,55 @@ TubeStatus sliceInto(const Polyhedron& polyhedron, const Frame& frame, const Tub
 
 const char* toString(TubeStatus status) {
   switch (status) {
-    case TubeStatus::kOk:
+    case TubeStatus::ok:
       return "ok";
-    case TubeStatus::kOutside:
+    case TubeStatus::outside:
       return "the point is outside the polyhedron (or every polyhedron of the corridor)";
-    case TubeStatus::kEmptySlice:
+    case TubeStatus::empty_slice:
       return "the normal plane only touches the polyhedron: the slice has no interior";
-    case TubeStatus::kUnboundedSlice:
+    case TubeStatus::unbounded_slice:
       return "the slice is unbounded (unbounded polyhedron)";
-    case TubeStatus::kZeroTangent:
+    case TubeStatus::zero_tangent:
       return "the tangent is the zero vector";
-    case TubeStatus::kNonFiniteInput:
+    case TubeStatus::non_finite_input:
       return "the point or the tangent is not finite";
-    case TubeStatus::kTooManyFaces:
+    case TubeStatus::too_many_faces:
       return "a polyhedron has more faces than PolygonTube::kMaxFaces";
-    case TubeStatus::kEmptyCorridor:
+    case TubeStatus::empty_corridor:
       return "the corridor has no polyhedra";
-    case TubeStatus::kInvalidSettings:
+    case TubeStatus::invalid_settings:
       return "invalid tube settings (see TubeSettings::validate)";
   }
   return "unknown tube status";
 }
 
-bool TubeSettings::isValid() const {
-  return std::isfinite(containmentTolerance) && containmentTolerance >= 0.0 &&
-         std::isfinite(parallelTolerance) && parallelTolerance >= 0.0 && parallelTolerance < 1.0 &&
-         std::isfinite(edgeTolerance) && edgeTolerance >= 0.0 && window >= 0;
+const char* TubeSettings::invalidField() const {
+  if (!std::isfinite(containment_tolerance) || containment_tolerance < 0.0) {
+    return "containment_tolerance";
+  }
+  if (!std::isfinite(parallel_tolerance) || parallel_tolerance < 0.0 || parallel_tolerance >= 1.0) {
+    return "parallel_tolerance";
+  }
+  if (!std::isfinite(edge_tolerance) || edge_tolerance < 0.0) return "edge_tolerance";
+  if (window < 0) return "window";
+  return nullptr;
 }
 
 void TubeSettings::validate() const {
-  const auto fail = [](const char* field, double value, const char* rule) {
-    std::ostringstream message;
-    message << "TubeSettings." << field << " must be " << rule << ", got " << value;
-    throw std::invalid_argument(message.str());
-  };
-  if (!std::isfinite(containmentTolerance) || containmentTolerance < 0.0) {
-    fail("containmentTolerance", containmentTolerance, "finite and >= 0 (m)");
+  const char* field = invalidField();
+  if (field == nullptr) return;
+  const std::string_view name(field);
+  std::ostringstream message;
+  message << "TubeSettings." << name << " must be ";
+  if (name == "window") {
+    message << ">= 0, got " << window;
+  } else if (name == "parallel_tolerance") {
+    message << "in [0, 1), got " << parallel_tolerance;
+  } else {
+    message << "finite and >= 0 (m), got "
+            << (name == "edge_tolerance" ? edge_tolerance : containment_tolerance);
   }
-  if (!std::isfinite(parallelTolerance) || parallelTolerance < 0.0 || parallelTolerance >= 1.0) {
-    fail("parallelTolerance", parallelTolerance, "in [0, 1)");
-  }
-  if (!std::isfinite(edgeTolerance) || edgeTolerance < 0.0) {
-    fail("edgeTolerance", edgeTolerance, "finite and >= 0 (m)");
-  }
-  if (window < 0) {
-    fail("window", window, ">= 0");
-  }
+  throw std::invalid_argument(message.str());
 }
 
 TubeStatus buildTube(const Polyhedron& polyhedron, const Eigen::Vector3d& point,
@@ -310,7 +314,7 @@ TubeStatus buildTube(const Polyhedron& polyhedron, const Eigen::Vector3d& point,
     return status;
   }
   if (polyhedron.faceCount() > kMaxFaces) {
-    reset(out, TubeStatus::kTooManyFaces);
+    reset(out, TubeStatus::too_many_faces);
     return out.status;
   }
   out.polyhedron = -1;
@@ -334,11 +338,11 @@ class Selection {
   void visit(int index) {
     const Polyhedron& polyhedron = corridor_.polyhedron(static_cast<std::size_t>(index));
     const double distance = signedDistanceOf(polyhedron, frame_.p);
-    if (distance < nearestDistance_ || (distance == nearestDistance_ && index < nearest_)) {
-      nearestDistance_ = distance;
+    if (distance < nearest_distance_ || (distance == nearest_distance_ && index < nearest_)) {
+      nearest_distance_ = distance;
       nearest_ = index;
     }
-    if (!(distance <= settings_.containmentTolerance)) {
+    if (!(distance <= settings_.containment_tolerance)) {
       return;
     }
     sliceInto(polyhedron, frame_, settings_, *candidate_);
@@ -350,19 +354,19 @@ class Selection {
     }
   }
 
-  bool foundUsable() const { return best_ != nullptr && best_->status == TubeStatus::kOk; }
+  bool foundUsable() const { return best_ != nullptr && best_->status == TubeStatus::ok; }
   void forget() { best_ = nullptr; }
   const PolygonTube* best() const { return best_; }
   int nearest() const { return nearest_; }
-  double nearestDistance() const { return nearestDistance_; }
+  double nearestDistance() const { return nearest_distance_; }
 
  private:
   bool better(const PolygonTube& candidate) const {
     if (best_ == nullptr) {
       return true;
     }
-    const bool candidateOk = candidate.status == TubeStatus::kOk;
-    const bool bestOk = best_->status == TubeStatus::kOk;
+    const bool candidateOk = candidate.status == TubeStatus::ok;
+    const bool bestOk = best_->status == TubeStatus::ok;
     if (candidateOk != bestOk) {
       return candidateOk;
     }
@@ -380,7 +384,7 @@ class Selection {
   PolygonTube* spare_;
   PolygonTube* best_ = nullptr;
   int nearest_ = -1;
-  double nearestDistance_ = kInf;
+  double nearest_distance_ = kInf;
 };
 
 }  // namespace
@@ -395,11 +399,11 @@ TubeStatus buildTube(const Corridor& corridor, const Eigen::Vector3d& point,
     return status;
   }
   if (corridor.empty()) {
-    reset(out, TubeStatus::kEmptyCorridor);
+    reset(out, TubeStatus::empty_corridor);
     return out.status;
   }
   if (corridor.maxFaceCount() > kMaxFaces) {
-    reset(out, TubeStatus::kTooManyFaces);
+    reset(out, TubeStatus::too_many_faces);
     return out.status;
   }
 
@@ -409,11 +413,11 @@ TubeStatus buildTube(const Corridor& corridor, const Eigen::Vector3d& point,
   const bool hinted = hint >= 0 && hint < size;
   if (hinted) {
     const int window = settings.window;
-    if (settings.wrapWindow && 2 * window + 1 >= size) {
+    if (settings.wrap_window && 2 * window + 1 >= size) {
       for (int index = 0; index < size; ++index) {
         selection.visit(index);
       }
-    } else if (settings.wrapWindow) {
+    } else if (settings.wrap_window) {
       for (int offset = -window; offset <= window; ++offset) {
         selection.visit(((hint + offset) % size + size) % size);
       }
@@ -439,7 +443,7 @@ TubeStatus buildTube(const Corridor& corridor, const Eigen::Vector3d& point,
     return out.status;
   }
   const int nearest = selection.nearest();
-  if (settings.fallbackToNearest) {
+  if (settings.fallback_to_nearest) {
     sliceInto(corridor.polyhedron(static_cast<std::size_t>(nearest)), frame, settings, out);
   } else {
     clearRows(out);
@@ -447,9 +451,9 @@ TubeStatus buildTube(const Corridor& corridor, const Eigen::Vector3d& point,
     out.tangent = frame.tau;
     out.e1 = frame.e1;
     out.e2 = frame.e2;
-    out.signedDistance = selection.nearestDistance();
+    out.signed_distance = selection.nearestDistance();
   }
-  out.status = TubeStatus::kOutside;
+  out.status = TubeStatus::outside;
   out.polyhedron = nearest;
   return out.status;
 }

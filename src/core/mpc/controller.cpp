@@ -102,7 +102,7 @@ CmpccController::CmpccController(const Trajectory& reference, const Corridor& co
       tubes_(static_cast<std::size_t>(settings.mpc.horizon) + 1),
       plan_(settings.mpc.horizon, settings.mpc.dt),
       candidate_(settings.mpc.horizon, settings.mpc.dt) {
-  settings_.tube.wrapWindow = reference.isClosed();
+  settings_.tube.wrap_window = reference.isClosed();
   plan_.setAccelerationLag(settings_.acceleration_lag);
   candidate_.setAccelerationLag(settings_.acceleration_lag);
 }
@@ -396,7 +396,7 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
 
 void CmpccController::replaceReference(const Trajectory& reference) {
   projector_ = ClosestPointProjector(reference, settings_.projection);
-  settings_.tube.wrapWindow = reference.isClosed();
+  settings_.tube.wrap_window = reference.isClosed();
   for (PolygonTube& tube : tubes_) tube.polyhedron = -1;
   warm_start_available_ = false;
   if (phase_ == ControllerPhase::waiting_for_estimate) return;

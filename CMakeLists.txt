@@ -24,7 +24,7 @@ if(CMPCC_SANITIZE)
   if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     # Eigen forms row views of zero-size matrices (a stage's ng x 0 D at stage N) as null + offset,
     # never dereferenced; clang's pointer-overflow check flags that, gcc's does not
-    # (docs/decisions.md, "The sanitizer tree stays with gcc, for now").
+    # (docs/decisions.md, "The sanitizer tree is built by clang").
     add_compile_options(-fno-sanitize=pointer-overflow)
   endif()
 endif()

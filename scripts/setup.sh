@@ -8,7 +8,7 @@ cd "$root"
 
 packages=(build-essential cmake git pkg-config libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libalglib-dev chromium
-  clang libclang-rt-14-dev)  # clang and its libFuzzer runtime: scripts/fuzz.sh
+  clang libclang-rt-14-dev)  # clang, its sanitizer and libFuzzer runtimes: test.sh, fuzz.sh
 # Node.js and npm: the machine's own when present (a NodeSource nodejs already bundles npm and
 # conflicts with Debian's npm package), Debian's otherwise.
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
@@ -34,7 +34,7 @@ jobs="$(nproc 2>/dev/null || echo 2)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$jobs"
 if [ "${1:-}" = "--sanitize" ]; then
-  cmake -S . -B build-sanitize -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release \
+  cmake -S . -B build-sanitize -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCMPCC_SANITIZE=ON -DCMPCC_BUILD_BENCHMARKS=OFF
   cmake --build build-sanitize -j "$jobs"
 fi

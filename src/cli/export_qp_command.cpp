@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "cmpcc/io/corridor_file.hpp"
@@ -15,6 +16,7 @@
 #include "cmpcc/qp/standard_form.hpp"
 #include "cmpcc/run/output_directory.hpp"
 #include "cmpcc/run/perfect_tracking.hpp"
+#include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "commands.hpp"
 #include "option_checks.hpp"
 
@@ -31,8 +33,15 @@ struct ExportOptions {
 };
 
 int exportQps(const ExportOptions& options) {
-  const Trajectory reference = io::loadTrajectory(options.reference);
-  const Corridor corridor = io::loadCorridor(options.corridor);
+  if (options.reference.empty() != options.corridor.empty()) {
+    throw std::invalid_argument("--reference and --corridor go together");
+  }
+  // Without files: the built-in lap, the same QPs `cmpcc bench` times.
+  const bool builtin = options.reference.empty();
+  const Trajectory reference =
+      builtin ? scenario::figureEightReference() : io::loadTrajectory(options.reference);
+  const Corridor corridor =
+      builtin ? scenario::figureEightCorridor() : io::loadCorridor(options.corridor);
   ControllerSettings settings;
   settings.mpc.horizon = options.horizon;
   int written = 0;
@@ -66,8 +75,9 @@ void addExportQpCommand(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<ExportOptions>();
   CLI::App* command = app.add_subcommand(
       "export-qp", "write the controller's QPs of a perfect-tracking run (docs/qp-format.md)");
-  command->add_option("--reference", options->reference, "reference trajectory file")->required();
-  command->add_option("--corridor", options->corridor, "corridor file")->required();
+  command->add_option("--reference", options->reference,
+                      "reference trajectory file (default: the built-in lap)");
+  command->add_option("--corridor", options->corridor, "corridor file (with --reference)");
   command->add_option("--out", options->out, "output folder")->required();
   command->add_option("--every", options->every, "write every K-th step")
       ->check(numberIn(1, 1000000));

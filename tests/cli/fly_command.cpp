@@ -270,5 +270,23 @@ TEST(ExportQpCommand, WritesEveryKthStepWithASolutionThatMatchesItsObjective) {
   EXPECT_FALSE(std::filesystem::exists(out / "step_00010.qp"));
 }
 
+TEST(ExportQpCommand, WithoutFilesExportsTheBuiltInLapAndRejectsAReferenceAlone) {
+  const auto scratch = scratchDirectory("export_qp_builtin");
+  const auto out = scratch / "qps";
+  const test::CommandRun run =
+      runCmpcc("export-qp --every 5 --steps 6 --out '" + out.string() + "'", scratch);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const io::ExportedQp exported = io::readQp((out / "step_00005.qp").string());
+  EXPECT_NEAR(exported.qp.objective(exported.solution), exported.objective,
+              1e-9 * (1.0 + std::abs(exported.objective)));
+  const auto alone = scratch / "alone";
+  const test::CommandRun half = runCmpcc(
+      "export-qp --reference '" + kExamples + "lap_reference.yaml' --out '" + alone.string() + "'",
+      scratch);
+  EXPECT_EQ(half.exit_code, 2);
+  EXPECT_NE(half.err.find("--reference and --corridor go together"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(alone));
+}
+
 }  // namespace
 }  // namespace cmpcc

@@ -48,7 +48,7 @@ int exportQps(const ExportOptions& options) {
   // Nothing is left behind on an error: a new folder appears only once every QP is written.
   run::writeDirectory(options.out, [&](const std::filesystem::path& directory) {
     run::perfectTrackingLoop(reference, corridor, settings, options.steps,
-                             [&](int step, const CmpccController& controller) {
+                             [&](int step, const CmpccController& controller, double) {
                                if (step % options.every != 0) return;
                                io::ExportedQp exported;
                                exported.qp = toStandardForm(controller.lastQp());

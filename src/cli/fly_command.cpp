@@ -222,6 +222,12 @@ void printTable(const run::RunResult& result) {
   row("solve p99 (us)", [&](const sim::FlightMetrics& m) { return fixed(m.solve_us.p99, 1); });
   row("solve max (us)", [&](const sim::FlightMetrics& m) { return fixed(m.solve_us.max, 1); });
   row("step median (us)", [&](const sim::FlightMetrics& m) { return fixed(m.step_us.median, 1); });
+  row("step CPU median (us)",
+      [&](const sim::FlightMetrics& m) { return fixed(m.step_cpu_us.median, 1); });
+  row("step CPU p99 (us)",
+      [&](const sim::FlightMetrics& m) { return fixed(m.step_cpu_us.p99, 1); });
+  row("step CPU max (us)",
+      [&](const sim::FlightMetrics& m) { return fixed(m.step_cpu_us.max, 1); });
   row("mean iterations", [&](const sim::FlightMetrics& m) { return fixed(m.mean_iterations, 2); });
   row("fallbacks", [](const sim::FlightMetrics& m) { return std::to_string(m.fallbacks); });
   row("resets", [](const sim::FlightMetrics& m) { return std::to_string(m.resets); });

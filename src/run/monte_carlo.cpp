@@ -23,7 +23,8 @@ namespace cmpcc::run {
 namespace {
 
 const char* const kControllers[] = {"cmpcc", "tracking"};
-const char* const kWallClockKeys[] = {"solve_us", "step_us", "wall_time_s", "real_time_factor"};
+const char* const kWallClockKeys[] = {"solve_us", "step_us", "step_cpu_us", "wall_time_s",
+                                      "real_time_factor"};
 
 std::string shortest(double value) {
   char buffer[64];

@@ -175,10 +175,10 @@ void writeFlightLog(std::ostream& out, const sim::FlightLog& log) {
 }
 
 void writeTimingLog(std::ostream& out, const sim::FlightLog& log) {
-  out << "time,solve_us,step_us,iterations\n";
+  out << "time,solve_us,step_us,iterations,step_cpu_us\n";
   for (const sim::PlannerTiming& timing : log.timings) {
     out << number(timing.time) << ',' << number(timing.solve_us) << ',' << number(timing.step_us)
-        << ',' << timing.iterations << '\n';
+        << ',' << timing.iterations << ',' << number(timing.step_cpu_us) << '\n';
   }
 }
 
@@ -198,6 +198,7 @@ nlohmann::json metricsToJson(const sim::FlightMetrics& m) {
                          {"max_acceleration_mps2", m.max_acceleration_mps2},
                          {"solve_us", percentilesJson(m.solve_us)},
                          {"step_us", percentilesJson(m.step_us)},
+                         {"step_cpu_us", percentilesJson(m.step_cpu_us)},
                          {"mean_iterations", m.mean_iterations},
                          {"planner_steps", m.planner_steps},
                          {"fallbacks", m.fallbacks},

@@ -63,16 +63,19 @@ FlightMetrics computeMetrics(const FlightLog& log) {
 
   std::vector<double> solve;
   std::vector<double> step;
+  std::vector<double> step_cpu;
   double iterations = 0.0;
   for (const PlannerTiming& timing : log.timings) {
     solve.push_back(timing.solve_us);
     step.push_back(timing.step_us);
+    step_cpu.push_back(timing.step_cpu_us);
     iterations += timing.iterations;
   }
   metrics.planner_steps = static_cast<long>(log.timings.size());
   metrics.mean_iterations = log.timings.empty() ? 0.0 : iterations / log.timings.size();
   metrics.solve_us = percentiles(std::move(solve));
   metrics.step_us = percentiles(std::move(step));
+  metrics.step_cpu_us = percentiles(std::move(step_cpu));
   metrics.fallbacks = static_cast<long>(log.statistics.fallbacks);
   metrics.resets = static_cast<long>(log.statistics.resets);
   metrics.stops = static_cast<long>(log.statistics.stops);

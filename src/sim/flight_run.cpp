@@ -1,4 +1,5 @@
 #include "cmpcc/sim/flight_run.hpp"
+#include "cmpcc/sim/thread_cpu_clock.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -217,7 +218,9 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
       }
       planner_odometry = odometry;
       const StateEstimate estimate{odometry.position, odometry.velocity, odometry.stamp};
+      const double cpu_start = threadCpuTimeUs();
       pending = controller->step(time, estimate);
+      const double step_cpu_us = threadCpuTimeUs() - cpu_start;
       const StepReport& report = controller->lastStep();
       pending_ready = time + settings.faults.solve_latency +
                       (settings.apply_solve_latency ? 1e-6 * report.step_time_us : 0.0);
@@ -237,8 +240,8 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
       last_planner_info.tube_slack = report.max_tube_slack;
       last_planner_info.binding_tube_stages = report.binding_tube_stages;
       last_planner_info.disturbance_estimate = report.disturbance_estimate;
-      log.timings.push_back(
-          {time, report.solver.solve_time_us, report.step_time_us, report.solver.iterations});
+      log.timings.push_back({time, report.solver.solve_time_us, report.step_time_us,
+                             report.solver.iterations, step_cpu_us});
       if (settings.plan_snapshot_every > 0 && planner_count % settings.plan_snapshot_every == 0) {
         PlanSnapshot snapshot;
         snapshot.time = time;

@@ -49,7 +49,11 @@ TEST(FlyCommand, WritesSummaryLogsAndReportWithTheDocumentedKeys) {
   }
   EXPECT_TRUE(std::filesystem::exists(out / "log_cmpcc.csv"));
   EXPECT_TRUE(std::filesystem::exists(out / "log_tracking.csv"));
-  EXPECT_TRUE(std::filesystem::exists(out / "timing_cmpcc.csv"));
+  // Wall clock and the step's thread CPU time per planner step (t = 0, 0.05, ..., 3 s) and the
+  // header.
+  const std::string timing = readFile(out / "timing_cmpcc.csv");
+  EXPECT_EQ(timing.rfind("time,solve_us,step_us,iterations,step_cpu_us\n", 0), 0u);
+  EXPECT_EQ(std::count(timing.begin(), timing.end(), '\n'), 62);
   EXPECT_TRUE(std::filesystem::exists(out / "report.html"));
   // 3 s at 100 Hz: 301 command ticks and the header.
   const std::string log = readFile(out / "log_cmpcc.csv");
@@ -226,15 +230,21 @@ TEST(VersionCommand, PrintsTheProjectVersion) {
 TEST(BenchCommand, JsonHasOneRowPerHorizonWithTheDocumentedKeys) {
   const auto scratch = scratchDirectory("bench_json");
   const test::CommandRun run =
-      runCmpcc("bench --horizons 10,20 --steps 60 --alglib-samples 1 --json", scratch);
+      runCmpcc("bench --horizons 10,20 --steps 60 --alglib-samples 1 --profile --json", scratch);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json rows = nlohmann::json::parse(run.out);
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0]["N"].get<int>(), 10);
   EXPECT_EQ(rows[1]["N"].get<int>(), 20);
   for (const nlohmann::json& row : rows) {
-    for (const char* key : {"N", "median_us", "p99_us", "max_us", "mean_iterations", "fallbacks"}) {
+    for (const char* key : {"N", "median_us", "p99_us", "max_us", "cpu_median_us", "cpu_p90_us",
+                            "cpu_p99_us", "cpu_max_us", "mean_iterations", "fallbacks"}) {
       EXPECT_TRUE(row.contains(key)) << key;
+    }
+    EXPECT_GT(row["cpu_median_us"].get<double>(), 0.0);
+    EXPECT_LE(row["cpu_median_us"].get<double>(), row["cpu_max_us"].get<double>());
+    for (const char* stage : {"projection", "tubes", "qp_build", "solve"}) {
+      EXPECT_GT(row["profile_median_us"][stage].get<double>(), 0.0) << stage;
     }
     EXPECT_GT(row["median_us"].get<double>(), 0.0);
     EXPECT_LE(row["median_us"].get<double>(), row["p99_us"].get<double>());

@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <vector>
 
 #include "cmpcc/mpc/controller.hpp"
+#include "cmpcc/mpc/step_profile.hpp"
 #include "cmpcc/qp/ipm_solver.hpp"
 #include "cmpcc/qp/standard_form.hpp"
 #include "cmpcc/run/alglib_qp.hpp"
@@ -19,7 +21,8 @@ namespace {
 std::vector<OcpQp> recordLoopQps(int steps, int every, const ControllerSettings& settings) {
   std::vector<OcpQp> qps;
   run::perfectTrackingLoop(scenario::figureEightReference(), scenario::figureEightCorridor(),
-                           settings, steps, [&](int step, const CmpccController& controller) {
+                           settings, steps,
+                           [&](int step, const CmpccController& controller, double) {
                              if (step % every == 0) qps.push_back(controller.lastQp());
                            });
   return qps;
@@ -70,6 +73,42 @@ void expectAgreement(const std::vector<OcpQp>& qps) {
 
 TEST(ControllerQpCrosscheck, SoftTubeQpsOfAClosedLoopLapAgreeWithAlglib) {
   expectAgreement(recordLoopQps(400, 25, ControllerSettings{}));
+}
+
+// The stage profile of `cmpcc bench --profile` (StepProfile): attaching it changes no plan bit,
+// and its stages are disjoint parts of the step, timed by the same clock as the whole step.
+TEST(ControllerStepProfile, ChangesNoResultAndItsStagesFitInTheStep) {
+  const auto run = [](StepProfile* profile, std::vector<double>& stage_sums) {
+    std::vector<double> plans;
+    run::perfectTrackingLoop(
+        scenario::figureEightReference(), scenario::figureEightCorridor(), ControllerSettings{}, 60,
+        [&](int, const CmpccController& controller, double) {
+          const TrajectoryPlan& plan = controller.plan();
+          for (int k = 0; k <= plan.horizon(); ++k) {
+            for (int i = 0; i < plan.state(k).size(); ++i) {
+              plans.push_back(plan.state(k)(i));
+            }
+          }
+          if (profile == nullptr) return;
+          const double sum =
+              profile->projection_us + profile->tubes_us + profile->qp_build_us + profile->solve_us;
+          EXPECT_GT(profile->tubes_us, 0.0);
+          EXPECT_GT(profile->solve_us, 0.0);
+          EXPECT_LE(sum, controller.lastStep().step_time_us);
+          stage_sums.push_back(sum);
+        },
+        profile);
+    return plans;
+  };
+  std::vector<double> sums;
+  StepProfile profile;
+  const std::vector<double> plain = run(nullptr, sums);
+  const std::vector<double> profiled = run(&profile, sums);
+  ASSERT_EQ(sums.size(), 60u);
+  ASSERT_EQ(plain.size(), profiled.size());
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    ASSERT_EQ(std::memcmp(&plain[i], &profiled[i], sizeof(double)), 0) << "entry " << i;
+  }
 }
 
 TEST(ControllerQpCrosscheck, LongHorizonQpsAgreeWithAlglib) {

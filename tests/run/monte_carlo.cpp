@@ -318,7 +318,8 @@ const std::string kStudyArguments = "montecarlo --scenario figure-eight-calm --l
                                     kShortLapsText + " --seed 3 --runs 4 --jobs 2";
 
 nlohmann::json withoutWallClock(nlohmann::json metrics) {
-  for (const char* key : {"solve_us", "step_us", "wall_time_s", "real_time_factor"}) {
+  for (const char* key :
+       {"solve_us", "step_us", "step_cpu_us", "wall_time_s", "real_time_factor"}) {
     metrics.erase(key);
   }
   return metrics;

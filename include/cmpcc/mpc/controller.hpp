@@ -23,6 +23,7 @@
 #include "cmpcc/mpc/contouring_problem.hpp"
 #include "cmpcc/mpc/controller_settings.hpp"
 #include "cmpcc/mpc/disturbance_observer.hpp"
+#include "cmpcc/mpc/step_profile.hpp"
 #include "cmpcc/mpc/trajectory_plan.hpp"
 #include "cmpcc/qp/ipm_info.hpp"
 #include "cmpcc/qp/ipm_solver.hpp"
@@ -148,6 +149,8 @@ class CmpccController {
   /// False until a step has used an estimate (and after reset()): until then the returned plan
   /// is not made from any measurement and must not be flown.
   bool initialized() const { return initialized_; }
+  /// Fill `profile` with every step's stage times from now on (nullptr: stop). Not owned.
+  void setProfile(StepProfile* profile) { profiler_.attach(profile); }
 
  private:
   void initialize(double time, const StateEstimate& estimate);
@@ -193,6 +196,7 @@ class CmpccController {
   StateEstimate last_estimate_;
   StepReport report_;
   ControllerStatistics statistics_;
+  StepProfiler profiler_;
 };
 
 }  // namespace cmpcc

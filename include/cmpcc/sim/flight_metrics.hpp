@@ -35,7 +35,8 @@ struct FlightMetrics {
   double max_speed_mps = 0.0;
   double max_acceleration_mps2 = 0.0;  ///< from the velocity at command ticks
   Percentiles solve_us;                ///< QP solve time per planner step (wall clock)
-  Percentiles step_us;  ///< whole planner step: projection, tubes, QP build and solve
+  Percentiles step_us;      ///< whole planner step: projection, tubes, QP build and solve
+  Percentiles step_cpu_us;  ///< the same steps' thread CPU time (preemption excluded)
   double mean_iterations = 0.0;
   long planner_steps = 0;
   long fallbacks = 0;

@@ -108,12 +108,15 @@ struct PlanSnapshot {
   std::vector<std::vector<Eigen::Vector3d>> tube_polygons;
 };
 
-/// Wall-clock timing of one planner step (not part of the deterministic log).
+/// Timing of one planner step (not part of the deterministic log).
 struct PlannerTiming {
   double time = 0.0;
-  double solve_us = 0.0;
-  double step_us = 0.0;
+  double solve_us = 0.0;  ///< wall clock, the QP solve(s)
+  double step_us = 0.0;   ///< wall clock, the whole step (the controller's own StepReport)
   int iterations = 0;
+  /// Thread CPU time of the whole step (CLOCK_THREAD_CPUTIME_ID around the call): well below
+  /// step_us means the step was preempted.
+  double step_cpu_us = 0.0;
 };
 
 struct FlightLog {

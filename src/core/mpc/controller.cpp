@@ -193,6 +193,7 @@ void CmpccController::linearize(double time, double predicted_t, double referenc
     stage.position = sample.position;
     stage.tangent = sample.velocity;
   }
+  profiler_.lap(&StepProfile::projection_us);
 }
 
 void CmpccController::buildTubes() {
@@ -215,10 +216,12 @@ void CmpccController::buildTubes() {
     if (tube.polyhedron >= 0) hint = tube.polyhedron;
   }
   report_.polyhedron = tubes_[1].polyhedron;
+  profiler_.lap(&StepProfile::tubes_us);
 }
 
 bool CmpccController::solve(double time, const MpcState& initial, bool warm) {
   problem_.update(initial, stages_, tubes_, timeLower(), timeUpper(), time + clock_offset_);
+  profiler_.lap(&StepProfile::qp_build_us);
   IpmSettings solver_settings = settings_.solver;
   const bool warm_start = warm && have_solution_ && solver_settings.warm_start;
   if (warm_start) {
@@ -244,6 +247,7 @@ bool CmpccController::solve(double time, const MpcState& initial, bool warm) {
     statistics_.iterations += report_.solver.iterations - warm_iterations;
     ++statistics_.cold_retries;
   }
+  profiler_.lap(&StepProfile::solve_us);
   solution_reference_time_ = initial(kAxisT);
   if (!acceptable(report_.solver, solver_settings, settings_.inexact_acceptance_factor)) {
     report_.failure = FailureReason::solver_status;
@@ -297,6 +301,7 @@ FailureReason CmpccController::checkEstimate(double time, const StateEstimate& e
 
 const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& estimate) {
   const auto started = std::chrono::steady_clock::now();
+  profiler_.start();
   ++statistics_.steps;
   const int consecutive_failures = report_.consecutive_failures;
   const PlanSource previous_source = report_.source;

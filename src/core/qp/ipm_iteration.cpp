@@ -1,0 +1,151 @@
+// The interior-point iteration (docs/solver.md, "Algorithm"): Mehrotra predictor-corrector
+// with an infeasible start. Each iteration: residuals and termination, one factorisation, an
+// affine (predictor) solve, the centring sigma = (mu_aff / mu)^3 with the target floored at a
+// tenth of the complementarity tolerance, a corrector solve with the same factors, and one
+// primal-dual step with the fraction-to-the-boundary rule. The step length tests 8 pairs at a
+// time and divides only for a pair that limits the current alpha.
+
+#include "ipm_kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cmpcc::detail {
+
+template <int NX, int NU>
+void IpmKernel<NX, NU>::solve(const OcpQp& qp, const IpmSettings& settings, OcpQpSolution& sol,
+                              IpmInfo& info) {
+  info = IpmInfo();
+  structured_ = settings.exploit_structure && detectChain(qp);
+  info.structured = structured_;
+  if (!loadProblem(qp)) {
+    info.status = IpmStatus::primal_infeasible;
+    info.iterations = 0;
+    initialise(qp, settings, sol, false);
+    computeResiduals();
+    fillInfo(info);
+    info.objective = objective();
+    writeSolution(sol);
+    return;
+  }
+  initialise(qp, settings, sol, settings.warm_start);
+
+  const int h = mh_, ms = m_ - mh_;
+  for (int iter = 0;; ++iter) {
+    computeResiduals();
+    fillInfo(info);
+    info.iterations = iter;
+    if (!allFinite()) {
+      info.status = IpmStatus::numerical_failure;
+      break;
+    }
+    const bool primalOk = res_eq_ <= settings.tol_equality * scaleEq_ &&
+                          res_ineq_ <= settings.tol_inequality * scaleIneq_;
+    const bool dualOk = res_stat_w_ <= settings.tol_stationarity * scaleStat_ &&
+                        res_stat_s_ <= settings.tol_stationarity * scaleSoft_;
+    if (primalOk && dualOk && mu_ <= settings.tol_complementarity) {
+      info.status = IpmStatus::solved;
+      break;
+    }
+    if (!primalOk && maxDual() > settings.infeasibility_dual_bound * scaleDual_) {
+      info.status = IpmStatus::primal_infeasible;
+      break;
+    }
+    if (!dualOk && maxPrimal() > settings.unboundedness_primal_bound * scalePrimal_) {
+      info.status = IpmStatus::dual_infeasible;
+      break;
+    }
+    if (iter >= settings.max_iterations) {
+      info.status = IpmStatus::max_iterations;
+      break;
+    }
+    if (!factorise()) {
+      info.status = IpmStatus::numerical_failure;
+      break;
+    }
+    // Predictor (affine scaling): target zero complementarity. Sides [0, mh) are hard
+    // (no soft slack), [mh, m) soft.
+    rc1_.head(m_) = lam_.head(m_).cwiseProduct(t_.head(m_));
+    rc2_.segment(h, ms) = nu_.segment(h, ms).cwiseProduct(s_.segment(h, ms));
+    solveNewton();
+    const double alphaAff = maxStep(1.0);
+    const double muAff = ((lam_.head(m_) + alphaAff * dlam_.head(m_)).array() *
+                          (t_.head(m_) + alphaAff * dt_.head(m_)).array())
+                             .sum() +
+                         ((nu_.segment(h, ms) + alphaAff * dnu_.segment(h, ms)).array() *
+                          (s_.segment(h, ms) + alphaAff * ds_.segment(h, ms)).array())
+                             .sum();
+    const double ratio = mu_ > 0.0 ? muAff / std::max(pairs_, 1) / mu_ : 0.0;
+    const double sigma = std::min(1.0, ratio * ratio * ratio);
+    // Never aim below a tenth of the complementarity tolerance: pushing mu further only
+    // inflates the barrier weights lam / t (to 1e15 and more), the Riccati factors lose
+    // accuracy and the stationarity residual grows instead of shrinking.
+    const double target = std::max(sigma * mu_, 0.1 * settings.tol_complementarity);
+    // Corrector: centring plus the second-order term of the affine step.
+    rc1_.head(m_).array() = lam_.head(m_).array() * t_.head(m_).array() +
+                            dlam_.head(m_).array() * dt_.head(m_).array() - target;
+    rc2_.segment(h, ms).array() = nu_.segment(h, ms).array() * s_.segment(h, ms).array() +
+                                  dnu_.segment(h, ms).array() * ds_.segment(h, ms).array() - target;
+    solveNewton();
+    // alpha = min(1, tau * alpha_max) = tau * min(1 / tau, alpha_max).
+    const double tau = settings.fraction_to_boundary;
+    const double alpha = tau * maxStep(1.0 / tau);
+    takeStep(alpha);
+  }
+  info.objective = objective();
+  writeSolution(sol);
+}
+
+template <int NX, int NU>
+double IpmKernel<NX, NU>::maxStep(double cap) const {
+  double alpha = cap;
+  auto limit = [&alpha](const Eigen::VectorXd& value, const Eigen::VectorXd& step, int b, int e) {
+    const double* v = value.data();
+    const double* s = step.data();
+    using Block = Eigen::Array<double, 8, 1>;
+    int i = b;
+    // Blocks of 8: one vectorised test whether any entry limits the current alpha.
+    for (; i + 8 <= e; i += 8) {
+      const Eigen::Map<const Block> vb(v + i), sb(s + i);
+      if ((vb + alpha * sb).minCoeff() >= 0.0) continue;
+      for (int j = i; j < i + 8; ++j) {
+        if (v[j] + alpha * s[j] < 0.0) alpha = -v[j] / s[j];
+      }
+    }
+    for (; i < e; ++i) {
+      if (v[i] + alpha * s[i] < 0.0) alpha = -v[i] / s[i];
+    }
+  };
+  limit(t_, dt_, 0, m_);
+  limit(lam_, dlam_, 0, m_);
+  limit(s_, ds_, mh_, m_);
+  limit(nu_, dnu_, mh_, m_);
+  return alpha;
+}
+
+template <int NX, int NU>
+void IpmKernel<NX, NU>::takeStep(double alpha) {
+  const int h = mh_, ms = m_ - mh_;
+  for (int k = 0; k <= N_; ++k) {
+    if (k > 0) x_[k] += alpha * dx_[k];
+    if (dims_.nu[k] > 0) u_[k] += alpha * du_[k];
+    if (k < N_) pi_[k] += alpha * dpi_[k];
+  }
+  t_.head(m_) += alpha * dt_.head(m_);
+  lam_.head(m_) += alpha * dlam_.head(m_);
+  s_.segment(h, ms) += alpha * ds_.segment(h, ms);
+  nu_.segment(h, ms) += alpha * dnu_.segment(h, ms);
+}
+
+// The two kernels IpmWorkspace instantiates.
+template void IpmKernel<12, 4>::solve(const OcpQp& qp, const IpmSettings& settings,
+                                      OcpQpSolution& sol, IpmInfo& info);
+template double IpmKernel<12, 4>::maxStep(double cap) const;
+template void IpmKernel<12, 4>::takeStep(double alpha);
+template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::solve(const OcpQp& qp,
+                                                               const IpmSettings& settings,
+                                                               OcpQpSolution& sol, IpmInfo& info);
+template double IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::maxStep(double cap) const;
+template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::takeStep(double alpha);
+
+}  // namespace cmpcc::detail

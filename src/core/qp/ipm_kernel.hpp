@@ -1,0 +1,311 @@
+#pragma once
+/// @file
+/// The interior-point kernel (private to src/core/qp): all solver memory for one set of dims and
+/// the declarations of its parts, each defined in its own file (docs/solver.md, "Map"):
+///   ipm_setup.cpp           memory (sized once), per-solve problem load, solution output
+///   ipm_sides.cpp           the flat list of finite bound sides: gather a'w, scatter sum c a
+///   ipm_starting_point.cpp  cold and warm starting points
+///   ipm_residuals.cpp       KKT residuals, objective, termination and infeasibility tests
+///   ipm_riccati.cpp         barrier Hessians, general Riccati factorisation, Newton solves
+///   ipm_chain.cpp           the integrator-chain path: detection and its Riccati stage
+///   ipm_iteration.cpp       Mehrotra predictor-corrector loop, step length, step
+/// One class template (fixed 12 x 4 sizes for CMPCC, dynamic otherwise) rather than a class per
+/// concept: every part works on the same per-stage arrays, and splitting the state would cost
+/// indirections in the per-iteration loops. The members are explicitly instantiated for the
+/// two kernels IpmWorkspace makes, in the file that defines them.
+
+#include <Eigen/Core>
+#include <cassert>
+#include <cstddef>
+#include <vector>
+
+#include "cmpcc/qp/ipm_info.hpp"
+#include "cmpcc/qp/ipm_settings.hpp"
+#include "cmpcc/qp/ocp_qp.hpp"
+#include "cmpcc/qp/ocp_qp_dims.hpp"
+#include "cmpcc/qp/ocp_qp_solution.hpp"
+
+namespace cmpcc::detail {
+
+class IpmKernelBase {
+ public:
+  virtual ~IpmKernelBase() = default;
+  virtual void solve(const OcpQp& qp, const IpmSettings& settings, OcpQpSolution& sol,
+                     IpmInfo& info) = 0;
+};
+
+/// A nonzero of a sparse stage matrix: M(row, col) = value.
+struct Nonzero {
+  int row;
+  int col;
+  double value;
+};
+
+/// A list with a fixed capacity (allocated by reserve(), outside the solve): push_back is a
+/// plain store, without std::vector's growth path that the compiler does not inline.
+template <typename T>
+class List {
+ public:
+  void reserve(std::size_t capacity) { data_.resize(capacity); }
+  void clear() { size_ = 0; }
+  /// Sets the size (within the capacity); the entries are then written through data().
+  void resizeTo(std::size_t size) {
+    assert(size <= data_.size());
+    size_ = size;
+  }
+  void push_back(const T& value) {
+    assert(size_ < data_.size());
+    data_[size_++] = value;
+  }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  T* data() { return data_.data(); }
+  const T* data() const { return data_.data(); }
+  const T& operator[](std::size_t i) const { return data_[i]; }
+  const T* begin() const { return data_.data(); }
+  const T* end() const { return data_.data() + size_; }
+
+ private:
+  std::vector<T> data_;
+  std::size_t size_ = 0;
+};
+
+/// A run [begin, end) of a nonzero list that shares one row or column `index`.
+struct Span {
+  int index;
+  int begin;
+  int end;
+};
+
+/// One finite side of a bound: sign * (a' w) - beta + s >= 0 (s only for soft rows).
+/// Lower side: sign = +1, beta = lb. Upper side: sign = -1, beta = -ub.
+struct Side {
+  enum Kind : int { state_box = 0, input_box = 1, general = 2 };
+  int kind;
+  int stage;
+  int slot;  ///< position in the box list (box) or row index (general)
+  int soft;  ///< position in idxs, or -1 for a hard side
+  double sign;
+  double beta;
+  double z;  ///< soft linear weight
+  double Z;  ///< soft quadratic weight
+};
+
+/// Dynamics of one stage with the integrator-chain structure, in the solver's internal state
+/// order [p_0..p_3, v_0..v_3, a_0..a_3] (derivative-major; the user order is axis-major
+/// [p_0, v_0, a_0, p_1, ...]): A = A3 (x) I_4 with A3 = [[1, a01, a02], [0, 1, a12], [0, 0, 1]],
+/// B = [b0; b1; b2] (x) I_4. Every product with A, A', B, B' is then a short combination of
+/// contiguous 4-blocks.
+struct Chain {
+  double a01, a02, a12, b0, b1, b2;
+};
+
+/// User state index -> internal index of the chain layout: 3 * axis + order -> 4 * order + axis.
+inline constexpr int kChainPerm[12] = {0, 4, 8, 1, 5, 9, 2, 6, 10, 3, 7, 11};
+
+template <int NX, int NU>
+class IpmKernel final : public IpmKernelBase {
+  using VecX = Eigen::Matrix<double, NX, 1>;
+  using VecU = Eigen::Matrix<double, NU, 1>;
+  using MatXX = Eigen::Matrix<double, NX, NX>;
+  using MatUU = Eigen::Matrix<double, NU, NU>;
+  using MatUX = Eigen::Matrix<double, NU, NX>;
+  using MatXU = Eigen::Matrix<double, NX, NU>;
+
+ public:
+  explicit IpmKernel(const OcpQpDims& dims);
+
+  void solve(const OcpQp& qp, const IpmSettings& settings, OcpQpSolution& sol,
+             IpmInfo& info) override;
+
+ private:
+  /// Copies the stage data, builds the sparsity lists and the list of finite bound sides.
+  /// Returns false when a hard bound has lower > upper (primal infeasible by inspection).
+  bool loadProblem(const OcpQp& qp);
+
+  /// Internal index of user state component i (identity unless the chain path is on).
+  int px(int i) const { return structured_ ? kChainPerm[i] : i; }
+
+  /// True when every stage has the integrator-chain dynamics (see Chain); fills chain_.
+  /// Entries are compared exactly, so any other A or B takes the general path.
+  bool detectChain(const OcpQp& qp);
+
+  /// out += A_k x + B_k u.
+  template <typename VX, typename VU, typename Out>
+  void dynamicsTimes(int k, const VX& x, const VU& u, Out& out) const {
+    if (structured_) {
+      const Chain& c = chain_[static_cast<std::size_t>(k)];
+      const auto x0 = x.template segment<4>(0);
+      const auto x1 = x.template segment<4>(4);
+      const auto x2 = x.template segment<4>(8);
+      const auto uu = u.template head<4>();
+      out.template segment<4>(0) += x0 + c.a01 * x1 + c.a02 * x2 + c.b0 * uu;
+      out.template segment<4>(4) += x1 + c.a12 * x2 + c.b1 * uu;
+      out.template segment<4>(8) += x2 + c.b2 * uu;
+    } else {
+      sparseTimes(Anz_[k], x, out);
+      sparseTimes(Bnz_[k], u, out);
+    }
+  }
+
+  /// outx += A_k' y, outu += B_k' y.
+  template <typename V, typename OutX, typename OutU>
+  void dynamicsTransposeTimes(int k, const V& y, OutX& outx, OutU& outu) const {
+    if (structured_) {
+      const Chain& c = chain_[static_cast<std::size_t>(k)];
+      const auto y0 = y.template segment<4>(0);
+      const auto y1 = y.template segment<4>(4);
+      const auto y2 = y.template segment<4>(8);
+      outx.template segment<4>(0) += y0;
+      outx.template segment<4>(4) += c.a01 * y0 + y1;
+      outx.template segment<4>(8) += c.a02 * y0 + c.a12 * y1 + y2;
+      outu.template head<4>() += c.b0 * y0 + c.b1 * y1 + c.b2 * y2;
+    } else {
+      sparseTransposeTimes(Anz_[k], y, outx);
+      sparseTransposeTimes(Bnz_[k], y, outu);
+    }
+  }
+
+  template <typename Mat>
+  static void buildNonzeros(const Mat& m, List<Nonzero>& nz) {
+    nz.clear();
+    for (int j = 0; j < m.cols(); ++j) {
+      for (int i = 0; i < m.rows(); ++i) {
+        if (m(i, j) != 0.0) nz.push_back({i, j, m(i, j)});
+      }
+    }
+  }
+
+  /// gathered_(i) = a_i' w for every side, at the iterate (x, u) or the step (dx, du).
+  void gatherSides(bool step);
+
+  /// stageAccum_ = sum over sides of coef_(i) e_{flat(i)}, then the row entries are pushed
+  /// onto the [x; u] entries through C, D (only over the rows' nonzeros).
+  void scatterSides(bool rows);
+
+  template <typename VX, typename VU>
+  void subtractAccum(int k, VX& outx, VU& outu) const {
+    const int nx = dims_.nx[k], nu = dims_.nu[k];
+    const double* seg = stageAccum_.data() + stageOffset_[static_cast<std::size_t>(k)];
+    outx -= Eigen::Map<const Eigen::VectorXd>(seg, nx);
+    if (nu > 0) outu -= Eigen::Map<const Eigen::VectorXd>(seg + nx, nu);
+  }
+
+  void initialise(const OcpQp& qp, const IpmSettings& settings, const OcpQpSolution& sol,
+                  bool warm);
+
+  /// Internal <- user state order.
+  template <typename V>
+  void loadState(const Eigen::VectorXd& user, V& internal) const {
+    if (structured_) {
+      for (int i = 0; i < 12; ++i) internal(kChainPerm[i]) = user(i);
+    } else {
+      internal = user;
+    }
+  }
+
+  /// User <- internal state order.
+  template <typename V>
+  void storeState(const V& internal, Eigen::VectorXd& user) const {
+    if (structured_) {
+      for (int i = 0; i < 12; ++i) user(i) = internal(kChainPerm[i]);
+    } else {
+      user = internal;
+    }
+  }
+
+  static double warmMultiplier(const Side& sd, const OcpQpSolution& sol);
+
+  void computeResiduals();
+
+  /// out += M v for a sparse stage matrix.
+  template <typename V, typename Out>
+  static void sparseTimes(const List<Nonzero>& nz, const V& v, Out& out) {
+    for (const Nonzero& n : nz) out(n.row) += n.value * v(n.col);
+  }
+
+  /// out += M' v.
+  template <typename V, typename Out>
+  static void sparseTransposeTimes(const List<Nonzero>& nz, const V& v, Out& out) {
+    for (const Nonzero& n : nz) out(n.col) += n.value * v(n.row);
+  }
+
+  void fillInfo(IpmInfo& info) const;
+
+  /// 1/2 x'Qx + q'x + u'Sx + 1/2 u'Ru + r'u + the soft terms at the current iterate. On the
+  /// dynamic-size kernel a product expression such as x.dot(Q * x) evaluates into a heap
+  /// temporary, so the products go through gx_, gu_ (preallocated scratch of solveNewton, free
+  /// here); the fixed-size kernel's temporaries live on the stack.
+  double objective();
+
+  bool allFinite() const;
+
+  double maxDual() const;
+
+  double maxPrimal() const;
+
+  /// Barrier-augmented stage Hessians and the Riccati factorisation.
+  bool factorise();
+
+  /// Cholesky of Rbar_k (in L_k) with one shifted retry.
+  bool factorRbar(int k);
+
+  /// One Riccati step with the chain dynamics (internal order, 4-blocks): PA = P A is three
+  /// block columns, A'(PA) three block rows, PB one block combination; Sbar' = S~' + A'(PB)
+  /// (P symmetric) avoids forming B'PA.
+  bool chainRiccatiStage(int k);
+
+  /// Solves the Newton system for the current rc1_, rc2_ (complementarity targets) and
+  /// recovers the inequality steps.
+  void solveNewton();
+
+  /// min(cap, largest step keeping every slack and multiplier non-negative). A ratio -v/dv
+  /// is only formed when v + alpha dv < 0 for the current alpha (rare, well predicted).
+  double maxStep(double cap) const;
+
+  void takeStep(double alpha);
+
+  void writeSolution(OcpQpSolution& sol) const;
+
+  OcpQpDims dims_;
+  int N_;
+  std::vector<MatXX> Q_, P_, PA_;
+  std::vector<MatXU> PB_;
+  std::vector<MatUX> S_, St_;
+  std::vector<MatXU> Wt_;
+  std::vector<MatUU> R_, Rt_, L_;
+  std::vector<MatUU> Rbar_;
+  std::vector<VecX> b_, q_, x_, pi_, dx_, dpi_, rdx_, req_, gx_, p_, phat_, Pe_;
+  std::vector<VecU> r_, u_, du_, rdu_, gu_, v_, Linv_;
+  std::vector<List<Nonzero>> Anz_, Bnz_, rowNz_;
+  /// Per stage, the products of each row's nonzeros: {row, column-major entry, a_j a_l} for
+  /// P (x, x), S~ (u, x) and R~ (u, u).
+  std::vector<List<Nonzero>> rowHessP_, rowHessS_, rowHessR_;
+  /// Per stage: [begin, end) of each row's nonzeros in rowNz_ (index = row), and the nonzeros
+  /// ordered by column in colNz_ with their spans (index = column of [x; u]).
+  std::vector<List<Span>> rowSpan_, colSpan_;
+  std::vector<List<Nonzero>> colNz_;
+  std::vector<int> colCount_;  ///< counting-sort scratch, max(nx + nu) + 1
+  /// Chain path (detected per solve): internal state order, A and B as Chain coefficients.
+  bool structured_ = false;
+  std::vector<Chain> chain_;
+  std::vector<char> hasS_;  ///< per stage: S_k has a nonzero
+  std::vector<std::vector<int>> rowSoft_;
+  /// Stage k owns [stageOffset_[k], stageOffset_[k+1]) = [x; u; g] of the flat buffers.
+  std::vector<int> stageOffset_;
+  Eigen::VectorXd stageBuffer_, stageAccum_;
+  List<Side> sides_;
+  List<int> flat_;  ///< per side: its entry of the flat stage buffer
+  int m_ = 0;       ///< sides
+  int mh_ = 0;      ///< hard sides: [0, mh_) hard, [mh_, m_) soft
+  int pairs_ = 0;   ///< complementarity pairs: mh_ + 2 (m_ - mh_)
+  Eigen::VectorXd t_, lam_, s_, nu_, dt_, dlam_, ds_, dnu_;
+  Eigen::VectorXd rp_, rs_, d_, sd_, rhot_, rhos_, rc1_, rc2_, invLam_, invS_, invZeta_;
+  Eigen::VectorXd sign_, beta_, z_, Z_, gathered_, coef_;
+  double res_stat_ = 0.0, res_stat_w_ = 0.0, res_stat_s_ = 0.0, res_eq_ = 0.0, res_ineq_ = 0.0,
+         mu_ = 0.0;
+  double scaleStat_ = 1.0, scaleSoft_ = 1.0, scaleDual_ = 1.0, scaleEq_ = 1.0, scaleIneq_ = 1.0,
+         scalePrimal_ = 1.0;
+};
+
+}  // namespace cmpcc::detail

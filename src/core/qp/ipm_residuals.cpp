@@ -1,0 +1,133 @@
+// KKT residuals and termination (docs/solver.md, "Termination", "Infeasibility detection"):
+// stationarity, dynamics, inequality and soft-stationarity residuals, the mean complementarity,
+// the objective, and the bounds that declare primal or dual infeasibility. Residuals are
+// unscaled here; the tests compare them with the tolerances times (1 + data norm).
+
+#include "ipm_kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cmpcc::detail {
+
+template <int NX, int NU>
+void IpmKernel<NX, NU>::computeResiduals() {
+  res_stat_w_ = res_eq_ = 0.0;
+  const int h = mh_, ms = m_ - mh_;
+  // Inequality residuals, soft stationarity and complementarity over the two side ranges.
+  gatherSides(false);
+  rp_.head(m_).array() = sign_.head(m_).array() * gathered_.head(m_).array() -
+                         beta_.head(m_).array() - t_.head(m_).array();
+  rp_.segment(h, ms) += s_.segment(h, ms);
+  rs_.segment(h, ms).array() = z_.segment(h, ms).array() +
+                               Z_.segment(h, ms).array() * s_.segment(h, ms).array() -
+                               lam_.segment(h, ms).array() - nu_.segment(h, ms).array();
+  res_ineq_ = m_ > 0 ? rp_.head(m_).cwiseAbs().maxCoeff() : 0.0;
+  res_stat_s_ = ms > 0 ? rs_.segment(h, ms).cwiseAbs().maxCoeff() : 0.0;
+  const double comp = lam_.head(m_).dot(t_.head(m_)) + nu_.segment(h, ms).dot(s_.segment(h, ms));
+  // Multiplier terms of the stationarity: - sum_i sign_i lam_i a_i.
+  coef_.head(m_) = sign_.head(m_).cwiseProduct(lam_.head(m_));
+  scatterSides(true);
+  for (int k = 0; k <= N_; ++k) {
+    const int nu = dims_.nu[k];
+    // Stationarity: H w + g + dynamics terms - sum a_i lam_i.
+    rdx_[k] = q_[k];
+    rdx_[k].noalias() += Q_[k].lazyProduct(x_[k]);
+    if (nu > 0) {
+      rdu_[k] = r_[k];
+      if (hasS_[static_cast<std::size_t>(k)]) {
+        rdx_[k].noalias() += S_[k].transpose().lazyProduct(u_[k]);
+        rdu_[k].noalias() += S_[k].lazyProduct(x_[k]);
+      }
+      rdu_[k].noalias() += R_[k].lazyProduct(u_[k]);
+    }
+    if (k < N_) {
+      dynamicsTransposeTimes(k, pi_[k], rdx_[k], rdu_[k]);
+      req_[k] = b_[k] - x_[k + 1];
+      dynamicsTimes(k, x_[k], u_[k], req_[k]);
+      res_eq_ = std::max(res_eq_, req_[k].cwiseAbs().maxCoeff());
+    }
+    if (k > 0) rdx_[k] -= pi_[k - 1];
+    subtractAccum(k, rdx_[k], rdu_[k]);
+    if (k > 0) res_stat_w_ = std::max(res_stat_w_, rdx_[k].cwiseAbs().maxCoeff());
+    if (nu > 0) res_stat_w_ = std::max(res_stat_w_, rdu_[k].cwiseAbs().maxCoeff());
+  }
+  mu_ = pairs_ > 0 ? comp / pairs_ : 0.0;
+  res_stat_ = std::max(res_stat_w_, res_stat_s_);
+}
+
+template <int NX, int NU>
+void IpmKernel<NX, NU>::fillInfo(IpmInfo& info) const {
+  info.res_stationarity = res_stat_;
+  info.res_equality = res_eq_;
+  info.res_inequality = res_ineq_;
+  info.res_complementarity = mu_;
+}
+
+template <int NX, int NU>
+double IpmKernel<NX, NU>::objective() {
+  double f = 0.0;
+  for (int k = 0; k <= N_; ++k) {
+    if constexpr (NX == Eigen::Dynamic || NU == Eigen::Dynamic) {
+      auto& Qx = gx_[k];
+      Qx.noalias() = Q_[k].lazyProduct(x_[k]);
+      f += 0.5 * x_[k].dot(Qx) + q_[k].dot(x_[k]);
+      if (dims_.nu[k] > 0) {
+        auto& Mu = gu_[k];
+        Mu.noalias() = S_[k].lazyProduct(x_[k]);
+        Mu.noalias() += 0.5 * R_[k].lazyProduct(u_[k]);
+        f += u_[k].dot(Mu) + r_[k].dot(u_[k]);
+      }
+    } else {
+      f += 0.5 * x_[k].dot(Q_[k] * x_[k]) + q_[k].dot(x_[k]);
+      if (dims_.nu[k] > 0) {
+        f += u_[k].dot(S_[k] * x_[k]) + 0.5 * u_[k].dot(R_[k] * u_[k]) + r_[k].dot(u_[k]);
+      }
+    }
+  }
+  for (int i = mh_; i < m_; ++i) f += z_(i) * s_(i) + 0.5 * Z_(i) * s_(i) * s_(i);
+  return f;
+}
+
+template <int NX, int NU>
+bool IpmKernel<NX, NU>::allFinite() const {
+  if (!std::isfinite(res_stat_) || !std::isfinite(res_eq_) || !std::isfinite(res_ineq_) ||
+      !std::isfinite(mu_)) {
+    return false;
+  }
+  return true;
+}
+
+template <int NX, int NU>
+double IpmKernel<NX, NU>::maxDual() const {
+  double v = 0.0;
+  for (int i = 0; i < m_; ++i) v = std::max(v, lam_(i));
+  for (int k = 0; k < N_; ++k) v = std::max(v, pi_[k].cwiseAbs().maxCoeff());
+  return v;
+}
+
+template <int NX, int NU>
+double IpmKernel<NX, NU>::maxPrimal() const {
+  double v = 0.0;
+  for (int k = 0; k <= N_; ++k) {
+    if (k > 0) v = std::max(v, x_[k].cwiseAbs().maxCoeff());
+    if (dims_.nu[k] > 0) v = std::max(v, u_[k].cwiseAbs().maxCoeff());
+  }
+  return v;
+}
+
+// The two kernels IpmWorkspace instantiates.
+template void IpmKernel<12, 4>::computeResiduals();
+template void IpmKernel<12, 4>::fillInfo(IpmInfo& info) const;
+template double IpmKernel<12, 4>::objective();
+template bool IpmKernel<12, 4>::allFinite() const;
+template double IpmKernel<12, 4>::maxDual() const;
+template double IpmKernel<12, 4>::maxPrimal() const;
+template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::computeResiduals();
+template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::fillInfo(IpmInfo& info) const;
+template double IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::objective();
+template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::allFinite() const;
+template double IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::maxDual() const;
+template double IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::maxPrimal() const;
+
+}  // namespace cmpcc::detail

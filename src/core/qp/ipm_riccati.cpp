@@ -1,0 +1,203 @@
+// The Newton system (docs/solver.md, "Algorithm" steps 2-5): barrier weights (one division per
+// pair), barrier-augmented stage Hessians assembled into P_k, the backward Riccati recursion
+// over the nonzero lists of A and B (general dynamics), and the two solves per iteration with
+// the same factors (backward sweep of the linear term, forward roll-out, bound steps). The
+// integrator-chain stage is in ipm_chain.cpp; everything else is shared by both paths.
+
+#include "ipm_kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dense_cholesky.hpp"
+
+namespace cmpcc::detail {
+
+template <int NX, int NU>
+bool IpmKernel<NX, NU>::factorise() {
+  const int h = mh_, ms = m_ - mh_;
+  // Barrier weights: hard d = lam / t; soft zeta = Z + nu / s, d = 1 / (1 / zeta + t / lam).
+  // One division per pair (divisions bound this loop): hard 1 / (lam t) gives 1 / lam and
+  // d = lam^2 / (lam t); soft 1 / (lam s) gives 1 / lam and 1 / s.
+  {
+    auto lam = lam_.head(h).array();
+    auto t = t_.head(h).array();
+    auto r = rhot_.head(h).array();  // scratch, overwritten by solveNewton
+    r = (lam * t).inverse();
+    invLam_.head(h).array() = t * r;
+    d_.head(h).array() = lam * lam * r;
+    auto lams = lam_.segment(h, ms).array();
+    auto ss = s_.segment(h, ms).array();
+    auto rs = rhot_.segment(h, ms).array();
+    rs = (lams * ss).inverse();
+    invLam_.segment(h, ms).array() = ss * rs;
+    invS_.segment(h, ms).array() = lams * rs;
+  }
+  invZeta_.segment(h, ms) =
+      (Z_.segment(h, ms) + nu_.segment(h, ms).cwiseProduct(invS_.segment(h, ms))).cwiseInverse();
+  d_.segment(h, ms) =
+      (invZeta_.segment(h, ms) + t_.segment(h, ms).cwiseProduct(invLam_.segment(h, ms)))
+          .cwiseInverse();
+  sd_.head(m_) = sign_.head(m_).cwiseProduct(d_.head(m_));
+  // Diagonal terms d e e' of the boxes and the row weights, through the stage buffer.
+  coef_.head(m_) = d_.head(m_);
+  scatterSides(false);
+  for (int k = 0; k <= N_; ++k) {
+    const int nx = dims_.nx[k], nu = dims_.nu[k];
+    const double* acc = stageAccum_.data() + stageOffset_[static_cast<std::size_t>(k)];
+    // The barrier-augmented Q~ is assembled straight into P_k, which the Riccati recursion
+    // starts from (P_k = Q~_k + A'PA - W'W), saving a 12 x 12 copy per stage.
+    P_[k] = Q_[k];
+    P_[k].diagonal() += Eigen::Map<const Eigen::VectorXd>(acc, nx);
+    if (nu > 0) {
+      St_[k] = S_[k];
+      Rt_[k] = R_[k];
+      Rt_[k].diagonal() += Eigen::Map<const Eigen::VectorXd>(acc + nx, nu);
+    }
+    // Rows: d_row * a a' over the rows' nonzero products (lists built at set-up).
+    const double* rowD = acc + nx + nu;
+    double* P = P_[k].data();
+    for (const Nonzero& n : rowHessP_[k]) P[n.col] += rowD[n.row] * n.value;
+    if (nu > 0) {
+      double* St = St_[k].data();
+      double* Rt = Rt_[k].data();
+      for (const Nonzero& n : rowHessS_[k]) St[n.col] += rowD[n.row] * n.value;
+      for (const Nonzero& n : rowHessR_[k]) Rt[n.col] += rowD[n.row] * n.value;
+    }
+  }
+
+  for (int k = N_ - 1; k >= 0; --k) {
+    const auto& P1 = P_[k + 1];
+    // P_{k+1} e_k is the same in the predictor and the corrector solve.
+    Pe_[k].noalias() = P1.lazyProduct(req_[k]);
+    if (structured_) {
+      if (!chainRiccatiStage(k)) return false;
+      continue;
+    }
+    auto& PA = PA_[k];
+    auto& PB = PB_[k];
+    PA.setZero();
+    PB.setZero();
+    for (const Nonzero& n : Anz_[k]) PA.col(n.col) += n.value * P1.col(n.row);
+    for (const Nonzero& n : Bnz_[k]) PB.col(n.col) += n.value * P1.col(n.row);
+    auto& L = L_[k];
+    // W is kept transposed (nx x nu, column-major): the triangular solve, W'W and the
+    // products with W then run over contiguous columns.
+    auto& Wt = Wt_[k];
+    L = Rt_[k];
+    Wt = St_[k].transpose();
+    for (const Nonzero& n : Bnz_[k]) {
+      L.row(n.col) += n.value * PB.row(n.row);
+      Wt.col(n.col) += n.value * PA.row(n.row).transpose();
+    }
+    if (!factorRbar(k)) return false;
+    lowerSolveColumnsInPlace(L, Linv_[k], Wt);
+    if (k > 0) {
+      auto& P = P_[k];
+      for (const Nonzero& n : Anz_[k]) P.row(n.col) += n.value * PA.row(n.row);
+      P.noalias() -= Wt.lazyProduct(Wt.transpose());
+    }
+  }
+  return true;
+}
+
+template <int NX, int NU>
+bool IpmKernel<NX, NU>::factorRbar(int k) {
+  auto& L = L_[k];
+  Rbar_[k] = L;
+  if (choleskyInPlace(L, Linv_[k])) return true;
+  // Cancellation in P = Qbar - W'W (barrier weights of 1e12 and more late in the solve)
+  // can leave Rbar numerically indefinite: retry once with a small diagonal shift.
+  L = Rbar_[k];
+  const double shift = 1e-9 * (1.0 + Rbar_[k].diagonal().cwiseAbs().maxCoeff());
+  L.diagonal().array() += shift;
+  return choleskyInPlace(L, Linv_[k]);
+}
+
+template <int NX, int NU>
+void IpmKernel<NX, NU>::solveNewton() {
+  const int h = mh_, ms = m_ - mh_;
+  // Eliminated inequality terms: rho = -rp - rc1 / lam (+ (rs + rc2 / s) / zeta if soft);
+  // the gradient gets - sum_i sign_i d_i rho_i a_i.
+  rhot_.head(m_).array() = -rp_.head(m_).array() - rc1_.head(m_).array() * invLam_.head(m_).array();
+  rhos_.segment(h, ms).array() =
+      rs_.segment(h, ms).array() + rc2_.segment(h, ms).array() * invS_.segment(h, ms).array();
+  rhot_.segment(h, ms).array() += rhos_.segment(h, ms).array() * invZeta_.segment(h, ms).array();
+  coef_.head(m_) = sd_.head(m_).cwiseProduct(rhot_.head(m_));
+  scatterSides(true);
+  for (int k = 0; k <= N_; ++k) {
+    gx_[k] = rdx_[k];
+    if (dims_.nu[k] > 0) gu_[k] = rdu_[k];
+    subtractAccum(k, gx_[k], gu_[k]);
+  }
+
+  // Backward sweep of the linear term.
+  p_[N_] = gx_[N_];
+  for (int k = N_ - 1; k >= 0; --k) {
+    auto& phat = phat_[k];
+    phat = p_[k + 1] + Pe_[k];
+    auto& v = v_[k];
+    v = gu_[k];
+    if (structured_) {
+      const Chain& c = chain_[static_cast<std::size_t>(k)];
+      v += c.b0 * phat.template segment<4>(0) + c.b1 * phat.template segment<4>(4) +
+           c.b2 * phat.template segment<4>(8);
+      lowerSolveInPlace(L_[k], Linv_[k], v);
+      if (k > 0) {
+        auto& p = p_[k];
+        const auto h0 = phat.template segment<4>(0);
+        const auto h1 = phat.template segment<4>(4);
+        const auto h2 = phat.template segment<4>(8);
+        p.template segment<4>(0) = gx_[k].template segment<4>(0) + h0;
+        p.template segment<4>(4) = gx_[k].template segment<4>(4) + c.a01 * h0 + h1;
+        p.template segment<4>(8) = gx_[k].template segment<4>(8) + c.a02 * h0 + c.a12 * h1 + h2;
+        p.noalias() -= Wt_[k].lazyProduct(v);
+      }
+      continue;
+    }
+    sparseTransposeTimes(Bnz_[k], phat, v);
+    lowerSolveInPlace(L_[k], Linv_[k], v);
+    if (k > 0) {
+      p_[k] = gx_[k];
+      sparseTransposeTimes(Anz_[k], phat, p_[k]);
+      p_[k].noalias() -= Wt_[k].lazyProduct(v);
+    }
+  }
+  // Forward rollout.
+  dx_[0].setZero();
+  for (int k = 0; k < N_; ++k) {
+    auto& du = du_[k];
+    du = v_[k];
+    if (k > 0) du.noalias() += Wt_[k].transpose().lazyProduct(dx_[k]);
+    upperTransposeSolveInPlace(L_[k], Linv_[k], du);
+    du = -du;
+    auto& dxn = dx_[k + 1];
+    dxn = req_[k];
+    dynamicsTimes(k, dx_[k], du, dxn);
+    dpi_[k] = p_[k + 1];
+    dpi_[k].noalias() += P_[k + 1].lazyProduct(dxn);
+  }
+  // Inequality steps: dlam = d (rho - sign a'dw), dt = (-rc1 - t dlam) / lam; soft sides
+  // also ds = (dlam - rhos) / zeta, dnu = (-rc2 - nu ds) / s.
+  gatherSides(true);
+  dlam_.head(m_).array() =
+      d_.head(m_).array() *
+      (rhot_.head(m_).array() - sign_.head(m_).array() * gathered_.head(m_).array());
+  dt_.head(m_).array() = (-rc1_.head(m_).array() - t_.head(m_).array() * dlam_.head(m_).array()) *
+                         invLam_.head(m_).array();
+  ds_.segment(h, ms).array() = (dlam_.segment(h, ms).array() - rhos_.segment(h, ms).array()) *
+                               invZeta_.segment(h, ms).array();
+  dnu_.segment(h, ms).array() =
+      (-rc2_.segment(h, ms).array() - nu_.segment(h, ms).array() * ds_.segment(h, ms).array()) *
+      invS_.segment(h, ms).array();
+}
+
+// The two kernels IpmWorkspace instantiates.
+template bool IpmKernel<12, 4>::factorise();
+template bool IpmKernel<12, 4>::factorRbar(int k);
+template void IpmKernel<12, 4>::solveNewton();
+template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::factorise();
+template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::factorRbar(int k);
+template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::solveNewton();
+
+}  // namespace cmpcc::detail

@@ -1,0 +1,346 @@
+// Kernel memory and the per-solve problem load (docs/solver.md, "Sides", "Integrator-chain
+// path"). The constructor sizes every buffer for the dims, once: solve() never allocates (the
+// lists have a fixed capacity). loadProblem copies the stage data, permuted to the chain order
+// when that path is on, lists the nonzeros of A, B and of the general rows (S = 0 and padding
+// rows are skipped, their products would add exact zeros), the row Hessian products, and the
+// finite bound sides, hard ones first; writeSolution maps the sides back to the user's fields.
+
+#include "ipm_kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cmpcc::detail {
+
+namespace {
+
+/// Resizes dynamic-size storage; fixed-size storage keeps its compile-time size (the terminal
+/// stage of the fixed kernel has nu = 0 and simply leaves its input blocks unused).
+template <typename M>
+void sizeMatrix(M& m, Eigen::Index rows, Eigen::Index cols) {
+  if constexpr (M::SizeAtCompileTime == Eigen::Dynamic) m.resize(rows, cols);
+  m.setZero();
+}
+
+}  // namespace
+
+template <int NX, int NU>
+IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
+  const auto stages = static_cast<std::size_t>(N_) + 1;
+  auto sizeAll = [&](auto& v, auto rows, auto cols) {
+    v.resize(stages);
+    for (std::size_t k = 0; k < stages; ++k) sizeMatrix(v[k], rows(k), cols(k));
+  };
+  auto nxk = [&](std::size_t k) { return dims_.nx[k]; };
+  auto nxk1 = [&](std::size_t k) { return k < stages - 1 ? dims_.nx[k + 1] : dims_.nx[k]; };
+  auto nuk = [&](std::size_t k) { return dims_.nu[k]; };
+  auto one = [](std::size_t) { return 1; };
+  sizeAll(b_, nxk1, one);
+  sizeAll(Q_, nxk, nxk);
+  sizeAll(S_, nuk, nxk);
+  sizeAll(R_, nuk, nuk);
+  sizeAll(q_, nxk, one);
+  sizeAll(r_, nuk, one);
+  sizeAll(x_, nxk, one);
+  sizeAll(u_, nuk, one);
+  sizeAll(pi_, nxk1, one);
+  sizeAll(dx_, nxk, one);
+  sizeAll(du_, nuk, one);
+  sizeAll(dpi_, nxk1, one);
+  sizeAll(rdx_, nxk, one);
+  sizeAll(rdu_, nuk, one);
+  sizeAll(req_, nxk1, one);
+  sizeAll(gx_, nxk, one);
+  sizeAll(gu_, nuk, one);
+  sizeAll(St_, nuk, nxk);
+  sizeAll(Rt_, nuk, nuk);
+  sizeAll(P_, nxk, nxk);
+  sizeAll(p_, nxk, one);
+  sizeAll(L_, nuk, nuk);
+  sizeAll(Rbar_, nuk, nuk);
+  sizeAll(Wt_, nxk, nuk);
+  sizeAll(v_, nuk, one);
+  sizeAll(Linv_, nuk, one);
+  sizeAll(PA_, nxk, nxk);  // P_{k+1} A_k is nx[k+1] x nx[k]; resized below
+  sizeAll(PB_, nxk, nuk);
+  sizeAll(phat_, nxk1, one);
+  sizeAll(Pe_, nxk1, one);
+  for (std::size_t k = 0; k < stages; ++k) {
+    sizeMatrix(PA_[k], nxk1(k), nxk(k));
+    sizeMatrix(PB_[k], nxk1(k), nuk(k));
+  }
+  Anz_.resize(stages);
+  Bnz_.resize(stages);
+  chain_.assign(stages, Chain{0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
+  hasS_.assign(stages, 1);
+  rowNz_.resize(stages);
+  rowHessP_.resize(stages);
+  rowSpan_.resize(stages);
+  colNz_.resize(stages);
+  colSpan_.resize(stages);
+  rowHessS_.resize(stages);
+  rowHessR_.resize(stages);
+  rowSoft_.resize(stages);
+  stageOffset_.assign(stages + 1, 0);
+  int maxColumns = 0;
+  for (std::size_t k = 0; k < stages; ++k) {
+    maxColumns = std::max(maxColumns, dims_.nx[k] + dims_.nu[k]);
+  }
+  colCount_.assign(static_cast<std::size_t>(maxColumns) + 1, 0);
+  std::size_t sides = 0;
+  for (std::size_t k = 0; k < stages; ++k) {
+    const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
+    Anz_[k].reserve(static_cast<std::size_t>(nxk1(k) * nx));
+    Bnz_[k].reserve(static_cast<std::size_t>(nxk1(k) * nu));
+    rowNz_[k].reserve(static_cast<std::size_t>(ng * (nx + nu)));
+    rowHessP_[k].reserve(static_cast<std::size_t>(ng * nx * nx));
+    rowSpan_[k].reserve(static_cast<std::size_t>(ng));
+    colNz_[k].reserve(static_cast<std::size_t>(ng * (nx + nu)));
+    colSpan_[k].reserve(static_cast<std::size_t>(nx + nu));
+    rowHessS_[k].reserve(static_cast<std::size_t>(ng * nx * nu));
+    rowHessR_[k].reserve(static_cast<std::size_t>(ng * nu * nu));
+    rowSoft_[k].assign(static_cast<std::size_t>(ng), -1);
+    stageOffset_[k + 1] = stageOffset_[k] + nx + nu + ng;
+    sides += 2 * static_cast<std::size_t>(dims_.nbx[k] + dims_.nbu[k] + ng);
+  }
+  sides_.reserve(sides);
+  flat_.reserve(sides);
+  const auto cap = static_cast<Eigen::Index>(sides);
+  for (Eigen::VectorXd* v :
+       {&t_,       &lam_,  &s_,    &nu_,   &dt_,   &dlam_,     &ds_,  &dnu_,    &rp_,
+        &rs_,      &d_,    &sd_,   &rhot_, &rhos_, &rc1_,      &rc2_, &invLam_, &invS_,
+        &invZeta_, &sign_, &beta_, &z_,    &Z_,    &gathered_, &coef_}) {
+    *v = Eigen::VectorXd::Zero(cap);
+  }
+  stageBuffer_ = Eigen::VectorXd::Zero(stageOffset_[stages]);
+  stageAccum_ = Eigen::VectorXd::Zero(stageOffset_[stages]);
+}
+
+template <int NX, int NU>
+bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
+  bool consistent = true;
+  sides_.clear();
+  flat_.clear();
+  double maxLinear = 0.0, maxSoft = 0.0, maxEq = 0.0, maxBound = 0.0;
+  for (int i = 0; i < qp.x0.size(); ++i) maxEq = std::max(maxEq, std::abs(qp.x0(i)));
+  for (int k = 0; k <= N_; ++k) {
+    const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
+    if (structured_) {
+      // Internal chain order: permute the state-indexed data once here.
+      if (k < N_) {
+        for (int i = 0; i < nx; ++i) b_[k](kChainPerm[i]) = qp.b[k](i);
+        Anz_[k].clear();
+        Bnz_[k].clear();
+      }
+      for (int j = 0; j < nx; ++j) {
+        const int pj = kChainPerm[j];
+        for (int i = 0; i < nx; ++i) Q_[k](kChainPerm[i], pj) = qp.Q[k](i, j);
+        q_[k](pj) = qp.q[k](j);
+        if (nu > 0) S_[k].col(pj) = qp.S[k].col(j);
+      }
+    } else {
+      if (k < N_) {
+        b_[k] = qp.b[k];
+        buildNonzeros(qp.A[k], Anz_[k]);
+        buildNonzeros(qp.B[k], Bnz_[k]);
+      }
+      Q_[k] = qp.Q[k];
+      q_[k] = qp.q[k];
+      if (nu > 0) S_[k] = qp.S[k];
+    }
+    if (k < N_ && b_[k].size() > 0) maxEq = std::max(maxEq, b_[k].cwiseAbs().maxCoeff());
+    if (nu > 0) {
+      R_[k] = qp.R[k];
+      r_[k] = qp.r[k];
+    }
+    // S = 0 (CMPCC): its products add exact zeros, skip them.
+    hasS_[static_cast<std::size_t>(k)] = nu > 0 && !S_[k].isZero(0.0);
+    if (k > 0 && nx > 0) maxLinear = std::max(maxLinear, q_[k].cwiseAbs().maxCoeff());
+    if (nu > 0) maxLinear = std::max(maxLinear, r_[k].cwiseAbs().maxCoeff());
+
+    // General rows: nonzeros over the stacked stage vector [x; u].
+    auto& nz = rowNz_[k];
+    nz.clear();
+    auto& soft = rowSoft_[k];
+    std::fill(soft.begin(), soft.end(), -1);
+    for (int s = 0; s < dims_.ns[k]; ++s) soft[static_cast<std::size_t>(qp.idxs[k][s])] = s;
+    for (int i = 0; i < ng; ++i) {
+      const double lo = qp.lg[k](i), hi = qp.ug[k](i);
+      // Rows with both sides infinite (padding) carry no side: skip their nonzeros so the
+      // per-iteration row products never touch them.
+      if (!std::isfinite(lo) && !std::isfinite(hi)) continue;
+      for (int j = 0; j < nx; ++j) {
+        if (qp.C[k](i, j) != 0.0) nz.push_back({i, px(j), qp.C[k](i, j)});
+      }
+      for (int j = 0; j < nu; ++j) {
+        if (qp.D[k](i, j) != 0.0) nz.push_back({i, nx + j, qp.D[k](i, j)});
+      }
+    }
+    // Spans of each row's nonzeros, and the same nonzeros ordered by column.
+    rowSpan_[k].clear();
+    for (std::size_t e0 = 0; e0 < nz.size();) {
+      std::size_t e1 = e0;
+      while (e1 < nz.size() && nz[e1].row == nz[e0].row) ++e1;
+      rowSpan_[k].push_back({nz[e0].row, static_cast<int>(e0), static_cast<int>(e1)});
+      e0 = e1;
+    }
+    colNz_[k].clear();
+    colSpan_[k].clear();
+    // Counting sort by column (stable: rows stay in order within a column).
+    int* count = colCount_.data();
+    std::fill(count, count + nx + nu + 1, 0);
+    for (const Nonzero& n : nz) ++count[n.col + 1];
+    for (int col = 0; col < nx + nu; ++col) count[col + 1] += count[col];
+    for (int col = 0; col < nx + nu; ++col) {
+      if (count[col + 1] > count[col]) colSpan_[k].push_back({col, count[col], count[col + 1]});
+    }
+    colNz_[k].resizeTo(nz.size());
+    Nonzero* sorted = colNz_[k].data();
+    for (const Nonzero& n : nz) sorted[count[n.col]++] = n;
+    // Products a_j a_l of each row's nonzeros, by target (P, S~ or R~) and column-major
+    // position: the barrier Hessian d_row a a' is then one multiply-add per entry.
+    rowHessP_[k].clear();
+    rowHessS_[k].clear();
+    rowHessR_[k].clear();
+    for (std::size_t e0 = 0; e0 < nz.size();) {
+      std::size_t e1 = e0;
+      while (e1 < nz.size() && nz[e1].row == nz[e0].row) ++e1;
+      for (std::size_t a = e0; a < e1; ++a) {
+        for (std::size_t c = e0; c < e1; ++c) {
+          const Nonzero& na = nz[a];
+          const Nonzero& nc = nz[c];
+          const double v = na.value * nc.value;
+          if (na.col < nx && nc.col < nx) {
+            rowHessP_[k].push_back({na.row, na.col + nx * nc.col, v});
+          } else if (na.col < nx) {
+            rowHessS_[k].push_back({na.row, (nc.col - nx) + nu * na.col, v});  // S~(u, x)
+          } else if (nc.col >= nx) {
+            rowHessR_[k].push_back({na.row, (na.col - nx) + nu * (nc.col - nx), v});
+          }
+        }
+      }
+      e0 = e1;
+    }
+  }
+  // Sides: every hard side of every stage first, then every soft side, so that the
+  // per-iteration side loops are two contiguous, branch-free, vectorisable ranges.
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) mh_ = static_cast<int>(sides_.size());
+    for (int k = 0; k <= N_; ++k) {
+      const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
+      const int base = stageOffset_[static_cast<std::size_t>(k)];
+      auto add = [&](const Side& side, int local) {
+        sides_.push_back(side);
+        flat_.push_back(base + local);
+      };
+      if (pass == 0) {
+        auto addBox = [&](int kind, const std::vector<int>& idx, const Eigen::VectorXd& lb,
+                          const Eigen::VectorXd& ub, int offset) {
+          // Lower sides, then upper sides: the two sides of one box are not adjacent, so
+          // the scatter loops do not add to one entry back to back (store-to-load stalls).
+          for (std::size_t j = 0; j < idx.size(); ++j) {
+            const auto jj = static_cast<Eigen::Index>(j);
+            if (lb(jj) > ub(jj)) consistent = false;
+            if (std::isfinite(lb(jj))) {
+              const int index = kind == Side::state_box ? px(idx[j]) : idx[j];
+              add({kind, k, static_cast<int>(j), -1, 1.0, lb(jj), 0.0, 0.0}, offset + index);
+              maxBound = std::max(maxBound, std::abs(lb(jj)));
+            }
+          }
+          for (std::size_t j = 0; j < idx.size(); ++j) {
+            const auto jj = static_cast<Eigen::Index>(j);
+            if (std::isfinite(ub(jj))) {
+              const int index = kind == Side::state_box ? px(idx[j]) : idx[j];
+              add({kind, k, static_cast<int>(j), -1, -1.0, -ub(jj), 0.0, 0.0}, offset + index);
+              maxBound = std::max(maxBound, std::abs(ub(jj)));
+            }
+          }
+        };
+        addBox(Side::state_box, qp.idxbx[k], qp.lbx[k], qp.ubx[k], 0);
+        addBox(Side::input_box, qp.idxbu[k], qp.lbu[k], qp.ubu[k], nx);
+      }
+      const auto& soft = rowSoft_[k];
+      for (int i = 0; i < ng; ++i) {
+        const int sp = soft[static_cast<std::size_t>(i)];
+        if ((sp >= 0) != (pass == 1)) continue;
+        const double z = sp >= 0 ? qp.zs[k](sp) : 0.0;
+        const double Z = sp >= 0 ? qp.Zs[k](sp) : 0.0;
+        if (sp >= 0) maxSoft = std::max(maxSoft, z);
+        const double lo = qp.lg[k](i), hi = qp.ug[k](i);
+        if (sp < 0 && lo > hi) consistent = false;
+        if (std::isfinite(lo)) {
+          add({Side::general, k, i, sp, 1.0, lo, z, Z}, nx + nu + i);
+          maxBound = std::max(maxBound, std::abs(lo));
+        }
+        if (std::isfinite(hi)) {
+          add({Side::general, k, i, sp, -1.0, -hi, z, Z}, nx + nu + i);
+          maxBound = std::max(maxBound, std::abs(hi));
+        }
+      }
+    }
+  }
+  m_ = static_cast<int>(sides_.size());
+  pairs_ = mh_ + 2 * (m_ - mh_);
+  for (int i = 0; i < m_; ++i) {
+    const Side& sd = sides_[static_cast<std::size_t>(i)];
+    sign_(i) = sd.sign;
+    beta_(i) = sd.beta;
+    z_(i) = sd.z;
+    Z_(i) = sd.Z;
+  }
+  scaleStat_ = 1.0 + maxLinear;
+  scaleSoft_ = 1.0 + maxSoft;
+  scaleDual_ = 1.0 + std::max(maxLinear, maxSoft);
+  scaleEq_ = 1.0 + maxEq;
+  scaleIneq_ = 1.0 + maxBound;
+  scalePrimal_ = 1.0 + std::max(maxBound, maxEq);
+  return consistent;
+}
+
+template <int NX, int NU>
+void IpmKernel<NX, NU>::writeSolution(OcpQpSolution& sol) const {
+  for (int k = 0; k <= N_; ++k) {
+    storeState(x_[k], sol.x[k]);
+    if (dims_.nu[k] > 0) sol.u[k] = u_[k];
+    if (k < N_) storeState(pi_[k], sol.pi[k]);
+    sol.lam_lbx[k].setZero();
+    sol.lam_ubx[k].setZero();
+    sol.lam_lbu[k].setZero();
+    sol.lam_ubu[k].setZero();
+    sol.lam_lg[k].setZero();
+    sol.lam_ug[k].setZero();
+    sol.sl[k].setZero();
+    sol.su[k].setZero();
+    sol.nu_sl[k].setZero();
+    sol.nu_su[k].setZero();
+  }
+  for (int i = 0; i < m_; ++i) {
+    const Side& sd = sides_[static_cast<std::size_t>(i)];
+    const int k = sd.stage;
+    const bool lower = sd.sign > 0;
+    switch (sd.kind) {
+      case Side::state_box:
+        (lower ? sol.lam_lbx : sol.lam_ubx)[k](sd.slot) = lam_(i);
+        break;
+      case Side::input_box:
+        (lower ? sol.lam_lbu : sol.lam_ubu)[k](sd.slot) = lam_(i);
+        break;
+      default:
+        (lower ? sol.lam_lg : sol.lam_ug)[k](sd.slot) = lam_(i);
+        if (sd.soft >= 0) {
+          (lower ? sol.sl : sol.su)[k](sd.soft) = s_(i);
+          (lower ? sol.nu_sl : sol.nu_su)[k](sd.soft) = nu_(i);
+        }
+    }
+  }
+}
+
+// The two kernels IpmWorkspace instantiates.
+template IpmKernel<12, 4>::IpmKernel(const OcpQpDims& dims);
+template bool IpmKernel<12, 4>::loadProblem(const OcpQp& qp);
+template void IpmKernel<12, 4>::writeSolution(OcpQpSolution& sol) const;
+template IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::IpmKernel(const OcpQpDims& dims);
+template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::loadProblem(const OcpQp& qp);
+template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::writeSolution(OcpQpSolution& sol) const;
+
+}  // namespace cmpcc::detail

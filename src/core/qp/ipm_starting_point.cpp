@@ -1,0 +1,115 @@
+// Starting points (docs/solver.md, "Cold start", "Warm start"). Cold: inputs at their box
+// point nearest 0, states rolled out from x_0, soft sides with lam = nu = (z + Z s) / 2 so the
+// soft stationarity starts at zero. Warm: the guess in the solution, pushed into the interior by
+// a slack floor and a floor on each pair's product, so the start keeps the guess's active set
+// and stays near the central path.
+
+#include "ipm_kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cmpcc::detail {
+
+template <int NX, int NU>
+void IpmKernel<NX, NU>::initialise(const OcpQp& qp, const IpmSettings& settings,
+                                   const OcpQpSolution& sol, bool warm) {
+  loadState(qp.x0, x_[0]);
+  for (int k = 0; k <= N_; ++k) {
+    if (warm) {
+      if (k > 0) loadState(sol.x[k], x_[k]);
+      if (dims_.nu[k] > 0) u_[k] = sol.u[k];
+      if (k < N_) loadState(sol.pi[k], pi_[k]);
+    } else {
+      // Cold start: inputs at the point of their box nearest to zero, states rolled out
+      // from x_0 so that the dynamics hold from the first iterate.
+      u_[k].setZero();
+      for (int j = 0; j < dims_.nbu[k]; ++j) {
+        const int c = qp.idxbu[k][j];
+        u_[k](c) = std::min(std::max(0.0, qp.lbu[k](j)), qp.ubu[k](j));
+        if (!std::isfinite(u_[k](c))) u_[k](c) = 0.0;
+      }
+      if (k > 0) {
+        x_[k] = b_[k - 1];
+        dynamicsTimes(k - 1, x_[k - 1], u_[k - 1], x_[k]);
+      }
+      if (k < N_) pi_[k].setZero();
+    }
+  }
+  if (!warm) {
+    // An unstable A can blow the roll-out up over a long horizon: fall back to zeros.
+    double worst = 0.0;
+    for (int k = 1; k <= N_; ++k) worst = std::max(worst, x_[k].cwiseAbs().maxCoeff());
+    if (!(worst < 1e6 * scalePrimal_)) {
+      for (int k = 1; k <= N_; ++k) x_[k].setZero();
+    }
+  }
+  gatherSides(false);
+  const double floor = warm ? settings.warm_start_min_slack : 1.0;
+  // Warm: lam * t >= muw (nu * s >= muw) by raising the multiplier.
+  const double muw = warm ? settings.warm_start_min_complementarity : 0.0;
+  for (int i = 0; i < m_; ++i) {
+    const Side& sd = sides_[static_cast<std::size_t>(i)];
+    const int k = sd.stage;
+    const double r0 = sd.sign * gathered_(i) - sd.beta;
+    double lam = 0.0, nu = 0.0, s = 0.0;
+    if (warm) {
+      lam = warmMultiplier(sd, sol);
+      if (sd.soft >= 0) {
+        s = sd.sign > 0 ? sol.sl[k](sd.soft) : sol.su[k](sd.soft);
+        nu = sd.sign > 0 ? sol.nu_sl[k](sd.soft) : sol.nu_su[k](sd.soft);
+      }
+    }
+    if (sd.soft >= 0) {
+      // Warm: an unused soft slack (nu ~ z) may start at muw / z, so that nu * s ~ muw like
+      // every other pair (the floor alone gave nu * s = z * floor = 0.1 for z = 1e3, ten
+      // times the mean complementarity of everything else, and slow steps when the pairs
+      // had to catch up). A violated row still gets s = floor - r0.
+      const double sFloor = warm && muw > 0.0 ? std::min(floor, muw / sd.z) : floor;
+      s = std::max({s, sFloor, floor - r0});
+      s_(i) = s;
+    } else {
+      s_(i) = 0.0;
+    }
+    t_(i) = std::max(r0 + s_(i), floor);
+    if (sd.soft >= 0) {
+      // Split z + Z s evenly between lam and nu: the soft stationarity residual starts at
+      // zero; starting from mu0 / t instead leaves a residual of size z that large
+      // penalty weights (1e3 and more) make the iteration crawl through.
+      const double half = 0.5 * (sd.z + sd.Z * s);
+      lam_(i) = warm ? std::max({lam, floor, muw / t_(i)}) : half;
+      // A warm guess with nu = 0 (e.g. a fresh solution) would leave z unbalanced.
+      nu_(i) = warm ? std::max({nu, floor, sd.z + sd.Z * s - lam_(i), muw / s}) : half;
+    } else {
+      lam_(i) = warm ? std::max({lam, floor, muw / t_(i)}) : settings.mu0 / t_(i);
+      nu_(i) = 0.0;
+    }
+  }
+}
+
+template <int NX, int NU>
+double IpmKernel<NX, NU>::warmMultiplier(const Side& sd, const OcpQpSolution& sol) {
+  const bool lower = sd.sign > 0;
+  const int k = sd.stage;
+  switch (sd.kind) {
+    case Side::state_box:
+      return lower ? sol.lam_lbx[k](sd.slot) : sol.lam_ubx[k](sd.slot);
+    case Side::input_box:
+      return lower ? sol.lam_lbu[k](sd.slot) : sol.lam_ubu[k](sd.slot);
+    default:
+      return lower ? sol.lam_lg[k](sd.slot) : sol.lam_ug[k](sd.slot);
+  }
+}
+
+// The two kernels IpmWorkspace instantiates.
+template void IpmKernel<12, 4>::initialise(const OcpQp& qp, const IpmSettings& settings,
+                                           const OcpQpSolution& sol, bool warm);
+template double IpmKernel<12, 4>::warmMultiplier(const Side& sd, const OcpQpSolution& sol);
+template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::initialise(const OcpQp& qp,
+                                                                    const IpmSettings& settings,
+                                                                    const OcpQpSolution& sol,
+                                                                    bool warm);
+template double IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::warmMultiplier(const Side& sd,
+                                                                          const OcpQpSolution& sol);
+
+}  // namespace cmpcc::detail

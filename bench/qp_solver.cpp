@@ -30,14 +30,14 @@ std::vector<OcpQp> problemSet(int N) {
   return set;
 }
 
-/// Arg 1: 1 = the integrator-chain path (default settings), 0 = exploit_structure off.
+/// Arg 1: 1 = the integrator-chain path (default settings), 0 = use_integrator_chain off.
 void BM_IpmCold(benchmark::State& state) {
   const int N = static_cast<int>(state.range(0));
   const std::vector<OcpQp> set = problemSet(N);
   IpmSolver solver(set[0].dims, IpmSettings::speed());
   IpmSettings cold = IpmSettings::speed();
   cold.warm_start = false;
-  cold.exploit_structure = state.range(1) != 0;
+  cold.use_integrator_chain = state.range(1) != 0;
   solver.setSettings(cold);
   OcpQpSolution sol(set[0].dims);
   std::size_t i = 0;

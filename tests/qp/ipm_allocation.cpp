@@ -66,12 +66,12 @@ TEST(IpmAllocation, FixedSizeKernelSolvesWithoutHeap) {
   {
     IpmSolver solver(problems[0].dims, cold);
     OcpQpSolution sol(problems[0].dims);
-    ASSERT_TRUE(solver.solve(problems[0], sol).structured);  // the integrator-chain path
+    ASSERT_TRUE(solver.solve(problems[0], sol).integrator_chain);  // the integrator-chain path
   }
   expectNoAllocation(problems, cold, true);
   expectNoAllocation(problems, IpmSettings::speed(), false);
   IpmSettings general = cold;
-  general.exploit_structure = false;  // the general fixed-size path
+  general.use_integrator_chain = false;  // the general fixed-size path
   expectNoAllocation(problems, general, true);
 }
 

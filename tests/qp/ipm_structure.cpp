@@ -1,4 +1,4 @@
-// The integrator-chain path of the IPM (IpmSettings::exploit_structure, docs/solver.md) against
+// The integrator-chain path of the IPM (IpmSettings::use_integrator_chain, docs/solver.md) against
 // the general path on the same QPs: detection, agreement of the iterates after a fixed number of
 // iterations (same Newton steps up to rounding), agreement of the converged solutions, and
 // problems with degenerate stages (no rows, zero-width boxes, all-padding rows, Q = 0, S != 0,
@@ -113,12 +113,12 @@ OcpQp randomChainQp(Rng& rng, const ChainOptions& opt) {
   return qp;
 }
 
-IpmSettings tightSettings(bool structured) {
+IpmSettings tightSettings(bool chain) {
   IpmSettings s = IpmSettings::robust();
   s.tol_stationarity = s.tol_equality = s.tol_inequality = 1e-10;
   s.tol_complementarity = 1e-12;
   s.max_iterations = 100;
-  s.exploit_structure = structured;
+  s.use_integrator_chain = chain;
   return s;
 }
 
@@ -174,10 +174,10 @@ double expectSameIterates(const OcpQp& qp, const std::string& label) {
   fixed.tol_complementarity = 1e-300;
   fixed.max_iterations = 6;
   const PathResult s = solveWith(qp, fixed);
-  fixed.exploit_structure = false;
+  fixed.use_integrator_chain = false;
   const PathResult g = solveWith(qp, fixed);
-  EXPECT_TRUE(s.info.structured) << label;
-  EXPECT_FALSE(g.info.structured) << label;
+  EXPECT_TRUE(s.info.integrator_chain) << label;
+  EXPECT_FALSE(g.info.integrator_chain) << label;
   EXPECT_EQ(s.info.iterations, 6) << label;
   EXPECT_EQ(g.info.iterations, 6) << label;
   const SolutionGap gap = compare(s.sol, g.sol);
@@ -202,11 +202,11 @@ double expectSameSolution(const OcpQp& qp, const std::string& label, double tol 
   settings.tol_stationarity = settings.tol_equality = settings.tol_inequality = tol;
   settings.tol_complementarity = tol_mu;
   const PathResult s = solveWith(qp, settings);
-  settings.exploit_structure = false;
+  settings.use_integrator_chain = false;
   const PathResult g = solveWith(qp, settings);
   EXPECT_EQ(s.info.status, IpmStatus::solved) << label << ": " << toString(s.info.status);
   EXPECT_EQ(g.info.status, IpmStatus::solved) << label << ": " << toString(g.info.status);
-  EXPECT_TRUE(s.info.structured) << label;
+  EXPECT_TRUE(s.info.integrator_chain) << label;
   EXPECT_LT(test::checkKkt(qp, s.sol).worst(), 1e-6) << label;
   EXPECT_LT(test::checkKkt(qp, g.sol).worst(), 1e-6) << label;
   EXPECT_NEAR(s.info.objective, g.info.objective, 1e-8 * (1.0 + std::abs(g.info.objective)))
@@ -306,22 +306,22 @@ TEST(IpmStructure, ZeroWidthBoxes) {
     IpmSettings settings = IpmSettings::robust();
     settings.tol_stationarity = settings.tol_equality = settings.tol_inequality = 1e-6;
     settings.tol_complementarity = 1e-8;
-    for (bool structured : {true, false}) {
-      settings.exploit_structure = structured;
+    for (bool chain : {true, false}) {
+      settings.use_integrator_chain = chain;
       const PathResult r = solveWith(qp, settings);
-      EXPECT_EQ(r.info.status, IpmStatus::solved) << label << " structured " << structured;
+      EXPECT_EQ(r.info.status, IpmStatus::solved) << label << " chain " << chain;
       // Scaled tolerance 1e-6 x (1 + data norm, here up to z = 100).
-      EXPECT_LT(test::checkKkt(qp, r.sol).worst(), 1e-4) << label << " structured " << structured;
+      EXPECT_LT(test::checkKkt(qp, r.sol).worst(), 1e-4) << label << " chain " << chain;
     }
   }
 }
 
 /// A QP that only nearly has the structure takes the general path, bit for bit the same as with
-/// exploit_structure = false.
+/// use_integrator_chain = false.
 TEST(IpmStructure, OtherDynamicsTakeTheGeneralPath) {
   Rng rng(94);
   const OcpQp base = test::randomCmpccQp(rng, test::CmpccOptions());
-  ASSERT_TRUE(solveWith(base, tightSettings(true)).info.structured);
+  ASSERT_TRUE(solveWith(base, tightSettings(true)).info.integrator_chain);
   const int stage = 7;
   std::vector<std::function<void(OcpQp&)>> breaks = {
       [&](OcpQp& qp) { qp.A[stage](4, 0) = 1e-12; },                 // coupling between axes
@@ -336,7 +336,7 @@ TEST(IpmStructure, OtherDynamicsTakeTheGeneralPath) {
     breaks[i](qp);
     const PathResult s = solveWith(qp, tightSettings(true));
     const PathResult g = solveWith(qp, tightSettings(false));
-    EXPECT_FALSE(s.info.structured) << "case " << i;
+    EXPECT_FALSE(s.info.integrator_chain) << "case " << i;
     EXPECT_EQ(s.info.status, IpmStatus::solved) << "case " << i;
     EXPECT_EQ(s.info.iterations, g.info.iterations) << "case " << i;
     const SolutionGap gap = compare(s.sol, g.sol);
@@ -362,7 +362,7 @@ TEST(IpmStructure, WarmStartAndInfeasibilityOnTheChainPath) {
   IpmWorkspace ws(qp.dims);
   const IpmInfo warm = solveOcpQp(qp, settings, ws, sol);
   ASSERT_EQ(warm.status, IpmStatus::solved);
-  EXPECT_TRUE(warm.structured);
+  EXPECT_TRUE(warm.integrator_chain);
   EXPECT_LE(warm.iterations, 3);
   const SolutionGap gap = compare(cold.sol, sol);
   EXPECT_LT(gap.gap, 1e-6 * (1.0 + gap.scale));
@@ -372,10 +372,10 @@ TEST(IpmStructure, WarmStartAndInfeasibilityOnTheChainPath) {
   opt.soft = false;
   OcpQp infeasible = test::randomCmpccQp(rng, opt);
   infeasible.x0(1) += 50.0;
-  for (bool structured : {true, false}) {
-    const PathResult r = solveWith(infeasible, tightSettings(structured));
-    EXPECT_EQ(r.info.status, IpmStatus::primal_infeasible) << structured;
-    EXPECT_EQ(r.info.structured, structured);
+  for (bool chain : {true, false}) {
+    const PathResult r = solveWith(infeasible, tightSettings(chain));
+    EXPECT_EQ(r.info.status, IpmStatus::primal_infeasible) << chain;
+    EXPECT_EQ(r.info.integrator_chain, chain);
   }
 }
 

@@ -24,7 +24,9 @@ struct IpmInfo {
   double res_complementarity = 0.0;  ///< mean complementarity mu
   double objective = 0.0;            ///< QP objective at the returned iterate (incl. soft penalty)
   double solve_time_us = 0.0;        ///< wall time of solve(), std::chrono::steady_clock, us
-  bool structured = false;  ///< the integrator-chain path was used (IpmSettings::exploit_structure)
+  /// The integrator-chain path was used (OcpQp::dynamics declared it and
+  /// IpmSettings::use_integrator_chain allowed it).
+  bool integrator_chain = false;
 };
 
 }  // namespace cmpcc

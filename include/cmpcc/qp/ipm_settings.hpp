@@ -34,7 +34,7 @@ struct IpmSettings {
   /// nu = 4, A = four identical unit upper-triangular 3x3 blocks, B = the matching 3x1 blocks,
   /// the CMPCC triple integrator; detected per solve, docs/solver.md). false: always the
   /// general path (same answers to rounding; for tests and comparisons).
-  bool exploit_structure = true;
+  bool use_integrator_chain = true;
 
   /// Defaults above: tight tolerances, 50 iterations.
   static IpmSettings robust();

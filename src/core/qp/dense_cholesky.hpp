@@ -3,7 +3,7 @@
 /// Small dense kernels of the Riccati recursion (private to src/core/qp): in-place Cholesky that
 /// keeps the reciprocal diagonal, and the three triangular solves with it. Templates over Eigen
 /// fixed- or dynamic-size matrices, written as plain loops: Eigen's LLT allocates for dynamic
-/// sizes and divides where these multiply (a division is ~15 cycles on the critical path).
+/// sizes and divides where these multiply (docs/solver.md, "Where the time goes").
 
 #include <Eigen/Core>
 #include <cmath>
@@ -11,9 +11,8 @@
 namespace cmpcc::detail {
 
 /// In-place Cholesky of a small SPD matrix (lower triangle); `inv` receives the reciprocals
-/// of the diagonal, so that the triangular solves multiply instead of divide (a division is
-/// ~15 cycles on their critical path). Returns false when a pivot is not positive: the Riccati
-/// recursion lost definiteness.
+/// of the diagonal, so that the triangular solves multiply instead of divide. Returns false when a
+/// pivot is not positive: the Riccati recursion lost definiteness.
 template <typename Mat, typename Vec>
 bool choleskyInPlace(Mat& m, Vec& inv) {
   const Eigen::Index n = m.rows();

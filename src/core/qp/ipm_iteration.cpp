@@ -16,8 +16,8 @@ template <int NX, int NU>
 void IpmKernel<NX, NU>::solve(const OcpQp& qp, const IpmSettings& settings, OcpQpSolution& sol,
                               IpmInfo& info) {
   info = IpmInfo();
-  structured_ = settings.exploit_structure && detectChain(qp);
-  info.structured = structured_;
+  integrator_chain_ = settings.use_integrator_chain && detectChain(qp);
+  info.integrator_chain = integrator_chain_;
   if (!loadProblem(qp)) {
     info.status = IpmStatus::primal_infeasible;
     info.iterations = 0;
@@ -65,8 +65,8 @@ void IpmKernel<NX, NU>::solve(const OcpQp& qp, const IpmSettings& settings, OcpQ
     }
     // Predictor (affine scaling): target zero complementarity. Sides [0, mh) are hard
     // (no soft slack), [mh, m) soft.
-    rc1_.head(m_) = lam_.head(m_).cwiseProduct(t_.head(m_));
-    rc2_.segment(h, ms) = nu_.segment(h, ms).cwiseProduct(s_.segment(h, ms));
+    complementarity_rhs_.head(m_) = lam_.head(m_).cwiseProduct(t_.head(m_));
+    soft_complementarity_rhs_.segment(h, ms) = nu_.segment(h, ms).cwiseProduct(s_.segment(h, ms));
     solveNewton();
     const double alphaAff = maxStep(1.0);
     const double muAff = ((lam_.head(m_) + alphaAff * dlam_.head(m_)).array() *
@@ -82,10 +82,11 @@ void IpmKernel<NX, NU>::solve(const OcpQp& qp, const IpmSettings& settings, OcpQ
     // accuracy and the stationarity residual grows instead of shrinking.
     const double target = std::max(sigma * mu_, 0.1 * settings.tol_complementarity);
     // Corrector: centring plus the second-order term of the affine step.
-    rc1_.head(m_).array() = lam_.head(m_).array() * t_.head(m_).array() +
-                            dlam_.head(m_).array() * dt_.head(m_).array() - target;
-    rc2_.segment(h, ms).array() = nu_.segment(h, ms).array() * s_.segment(h, ms).array() +
-                                  dnu_.segment(h, ms).array() * ds_.segment(h, ms).array() - target;
+    complementarity_rhs_.head(m_).array() = lam_.head(m_).array() * t_.head(m_).array() +
+                                            dlam_.head(m_).array() * dt_.head(m_).array() - target;
+    soft_complementarity_rhs_.segment(h, ms).array() =
+        nu_.segment(h, ms).array() * s_.segment(h, ms).array() +
+        dnu_.segment(h, ms).array() * ds_.segment(h, ms).array() - target;
     solveNewton();
     // alpha = min(1, tau * alpha_max) = tau * min(1 / tau, alpha_max).
     const double tau = settings.fraction_to_boundary;

@@ -124,7 +124,7 @@ class IpmKernel final : public IpmKernelBase {
   bool loadProblem(const OcpQp& qp);
 
   /// Internal index of user state component i (identity unless the chain path is on).
-  int px(int i) const { return structured_ ? kChainPerm[i] : i; }
+  int px(int i) const { return integrator_chain_ ? kChainPerm[i] : i; }
 
   /// True when every stage has the integrator-chain dynamics (see Chain); fills chain_.
   /// Entries are compared exactly, so any other A or B takes the general path.
@@ -133,7 +133,7 @@ class IpmKernel final : public IpmKernelBase {
   /// out += A_k x + B_k u.
   template <typename VX, typename VU, typename Out>
   void dynamicsTimes(int k, const VX& x, const VU& u, Out& out) const {
-    if (structured_) {
+    if (integrator_chain_) {
       const Chain& c = chain_[static_cast<std::size_t>(k)];
       const auto x0 = x.template segment<4>(0);
       const auto x1 = x.template segment<4>(4);
@@ -151,7 +151,7 @@ class IpmKernel final : public IpmKernelBase {
   /// outx += A_k' y, outu += B_k' y.
   template <typename V, typename OutX, typename OutU>
   void dynamicsTransposeTimes(int k, const V& y, OutX& outx, OutU& outu) const {
-    if (structured_) {
+    if (integrator_chain_) {
       const Chain& c = chain_[static_cast<std::size_t>(k)];
       const auto y0 = y.template segment<4>(0);
       const auto y1 = y.template segment<4>(4);
@@ -179,8 +179,8 @@ class IpmKernel final : public IpmKernelBase {
   /// gathered_(i) = a_i' w for every side, at the iterate (x, u) or the step (dx, du).
   void gatherSides(bool step);
 
-  /// stageAccum_ = sum over sides of coef_(i) e_{flat(i)}, then the row entries are pushed
-  /// onto the [x; u] entries through C, D (only over the rows' nonzeros).
+  /// stageAccum_ = sum over sides of scatter_coefficient_(i) e_{flat(i)}, then the row entries are
+  /// pushed onto the [x; u] entries through C, D (only over the rows' nonzeros).
   void scatterSides(bool rows);
 
   template <typename VX, typename VU>
@@ -197,7 +197,7 @@ class IpmKernel final : public IpmKernelBase {
   /// Internal <- user state order.
   template <typename V>
   void loadState(const Eigen::VectorXd& user, V& internal) const {
-    if (structured_) {
+    if (integrator_chain_) {
       for (int i = 0; i < 12; ++i) internal(kChainPerm[i]) = user(i);
     } else {
       internal = user;
@@ -207,7 +207,7 @@ class IpmKernel final : public IpmKernelBase {
   /// User <- internal state order.
   template <typename V>
   void storeState(const V& internal, Eigen::VectorXd& user) const {
-    if (structured_) {
+    if (integrator_chain_) {
       for (int i = 0; i < 12; ++i) user(i) = internal(kChainPerm[i]);
     } else {
       user = internal;
@@ -234,8 +234,8 @@ class IpmKernel final : public IpmKernelBase {
 
   /// 1/2 x'Qx + q'x + u'Sx + 1/2 u'Ru + r'u + the soft terms at the current iterate. On the
   /// dynamic-size kernel a product expression such as x.dot(Q * x) evaluates into a heap
-  /// temporary, so the products go through gx_, gu_ (preallocated scratch of solveNewton, free
-  /// here); the fixed-size kernel's temporaries live on the stack.
+  /// temporary, so the products go through newton_rhs_x_, newton_rhs_u_ (preallocated scratch of
+  /// solveNewton, free here); the fixed-size kernel's temporaries live on the stack.
   double objective();
 
   bool allFinite() const;
@@ -255,8 +255,8 @@ class IpmKernel final : public IpmKernelBase {
   /// (P symmetric) avoids forming B'PA.
   bool chainRiccatiStage(int k);
 
-  /// Solves the Newton system for the current rc1_, rc2_ (complementarity targets) and
-  /// recovers the inequality steps.
+  /// Solves the Newton system for the current complementarity_rhs_, soft_complementarity_rhs_
+  /// (complementarity targets) and recovers the inequality steps.
   void solveNewton();
 
   /// min(cap, largest step keeping every slack and multiplier non-negative). A ratio -v/dv
@@ -269,14 +269,15 @@ class IpmKernel final : public IpmKernelBase {
 
   OcpQpDims dims_;
   int N_;
-  std::vector<MatXX> Q_, P_, PA_;
-  std::vector<MatXU> PB_;
-  std::vector<MatUX> S_, St_;
-  std::vector<MatXU> Wt_;
-  std::vector<MatUU> R_, Rt_, L_;
-  std::vector<MatUU> Rbar_;
-  std::vector<VecX> b_, q_, x_, pi_, dx_, dpi_, rdx_, req_, gx_, p_, phat_, Pe_;
-  std::vector<VecU> r_, u_, du_, rdu_, gu_, v_, Linv_;
+
+  // Stage data (k = 0..N), in the solver's state order (the chain order on that path).
+  std::vector<MatXX> Q_;
+  std::vector<MatUX> S_;
+  std::vector<MatUU> R_;
+  std::vector<VecX> b_, q_;
+  std::vector<VecU> r_;
+  std::vector<char> hasS_;  ///< per stage: S_k has a nonzero (else its products are skipped)
+  /// Nonzeros of A_k, B_k (general path only) and of the live general rows over [x; u].
   std::vector<List<Nonzero>> Anz_, Bnz_, rowNz_;
   /// Per stage, the products of each row's nonzeros: {row, column-major entry, a_j a_l} for
   /// P (x, x), S~ (u, x) and R~ (u, u).
@@ -285,23 +286,75 @@ class IpmKernel final : public IpmKernelBase {
   /// ordered by column in colNz_ with their spans (index = column of [x; u]).
   std::vector<List<Span>> rowSpan_, colSpan_;
   std::vector<List<Nonzero>> colNz_;
-  std::vector<int> colCount_;  ///< counting-sort scratch, max(nx + nu) + 1
-  /// Chain path (detected per solve): internal state order, A and B as Chain coefficients.
-  bool structured_ = false;
+  std::vector<int> colCount_;              ///< counting-sort scratch, max(nx + nu) + 1
+  std::vector<std::vector<int>> rowSoft_;  ///< per stage and row: its position in idxs, or -1
+  /// The integrator-chain path is on for this solve; chain_ holds each stage's A, B.
+  bool integrator_chain_ = false;
   std::vector<Chain> chain_;
-  std::vector<char> hasS_;  ///< per stage: S_k has a nonzero
-  std::vector<std::vector<int>> rowSoft_;
+
+  // Primal-dual iterate and Newton step of the stage variables.
+  std::vector<VecX> x_, pi_, dx_, dpi_;
+  std::vector<VecU> u_, du_;
+
+  // Residuals (computeResiduals): stationarity in x_k and u_k (the Newton right-hand side
+  // before the eliminated side terms), and e_k = A x_k + B u_k + b - x_{k+1}.
+  std::vector<VecX> stationarity_x_, dynamics_residual_;
+  std::vector<VecU> stationarity_u_;
+
+  // Riccati factorisation (factorise) and the two solves (solveNewton).
+  /// P_k: starts as the barrier-augmented Q~_k, becomes the cost-to-go Hessian.
+  std::vector<MatXX> P_;
+  std::vector<MatXX> PA_;  ///< P_{k+1} A_k (general path); the chain path keeps G = P A here
+  std::vector<MatXU> PB_;  ///< P_{k+1} B_k
+  std::vector<MatUX> St_;  ///< S~_k: S_k plus the row barrier terms
+  std::vector<MatUU> Rt_;  ///< R~_k: R_k plus the box and row barrier terms
+  /// Cholesky factor of Rbar_k = R~ + B'PB (lower triangle), and the reciprocals of its
+  /// diagonal (the triangular solves multiply by them).
+  std::vector<MatUU> L_;
+  std::vector<VecU> L_reciprocal_diagonal_;
+  /// Rbar_k as it was before its Cholesky: the retry with a diagonal shift starts from it.
+  std::vector<MatUU> Rbar_backup_;
+  std::vector<MatXU> Wt_;  ///< W_k' = (L^{-1} Sbar_k)', kept transposed (contiguous columns)
+  /// P_{k+1} e_k: the same in the predictor and the corrector solve, formed once per factorisation.
+  std::vector<VecX> P_times_dynamics_residual_;
+  /// Newton right-hand sides g_x, g_u: the stationarity residual minus the eliminated side terms.
+  std::vector<VecX> newton_rhs_x_;
+  std::vector<VecU> newton_rhs_u_;
+  std::vector<VecX> p_;     ///< linear term of the cost-to-go (backward sweep)
+  std::vector<VecX> phat_;  ///< p_{k+1} + P_{k+1} e_k
+  std::vector<VecU> v_;     ///< L^{-1} (g_u + B' phat): the feed-forward of the input step
+
+  // Sides (finite bound sides, flat: [0, mh_) hard, [mh_, m_) soft; docs/solver.md "Sides").
   /// Stage k owns [stageOffset_[k], stageOffset_[k+1]) = [x; u; g] of the flat buffers.
   std::vector<int> stageOffset_;
-  Eigen::VectorXd stageBuffer_, stageAccum_;
+  Eigen::VectorXd stageBuffer_;  ///< [x; u; g] of every stage, filled by gatherSides
+  Eigen::VectorXd stageAccum_;   ///< sum_i c_i a_i per stage, filled by scatterSides
   List<Side> sides_;
   List<int> flat_;  ///< per side: its entry of the flat stage buffer
   int m_ = 0;       ///< sides
   int mh_ = 0;      ///< hard sides: [0, mh_) hard, [mh_, m_) soft
   int pairs_ = 0;   ///< complementarity pairs: mh_ + 2 (m_ - mh_)
+  /// Per side: slack t (sign a'w - beta + s - t = 0), multiplier lam, soft slack s and its
+  /// multiplier nu, and their Newton steps.
   Eigen::VectorXd t_, lam_, s_, nu_, dt_, dlam_, ds_, dnu_;
-  Eigen::VectorXd rp_, rs_, d_, sd_, rhot_, rhos_, rc1_, rc2_, invLam_, invS_, invZeta_;
-  Eigen::VectorXd sign_, beta_, z_, Z_, gathered_, coef_;
+  /// Per side: sign (+1 lower, -1 upper), beta (lb, or -ub), soft weights z, Z.
+  Eigen::VectorXd sign_, beta_, z_, Z_;
+  Eigen::VectorXd gathered_;  ///< a_i' w (or a_i' dw) per side, from gatherSides
+  /// Per side, the coefficient c_i that scatterSides spreads as sum_i c_i a_i.
+  Eigen::VectorXd scatter_coefficient_;
+  Eigen::VectorXd inequality_residual_;         ///< r_p = sign a'w - beta + s - t
+  Eigen::VectorXd soft_stationarity_residual_;  ///< r_s = z + Z s - lam - nu (soft sides)
+  /// Barrier weight d (hard: lam / t; soft: 1 / (1 / zeta + t / lam)) and sign * d.
+  Eigen::VectorXd barrier_weight_, signed_barrier_weight_;
+  Eigen::VectorXd invLam_, invS_, invZeta_;  ///< 1 / lam, 1 / s, 1 / zeta, zeta = Z + nu / s
+  /// Complementarity right-hand sides of the current solve: lam t (- target, + the
+  /// second-order term in the corrector), and the same for nu s.
+  Eigen::VectorXd complementarity_rhs_, soft_complementarity_rhs_;
+  /// The eliminated side terms rho = -r_p - rc / lam (+ (r_s + rc_s / s) / zeta for soft sides),
+  /// and the soft part (r_s + rc_s / s) alone.
+  Eigen::VectorXd eliminated_rhs_, soft_eliminated_rhs_;
+
+  // Residual norms (unscaled) and the data scales of the termination tests.
   double res_stat_ = 0.0, res_stat_w_ = 0.0, res_stat_s_ = 0.0, res_eq_ = 0.0, res_ineq_ = 0.0,
          mu_ = 0.0;
   double scaleStat_ = 1.0, scaleSoft_ = 1.0, scaleDual_ = 1.0, scaleEq_ = 1.0, scaleIneq_ = 1.0,

@@ -16,41 +16,41 @@ void IpmKernel<NX, NU>::computeResiduals() {
   const int h = mh_, ms = m_ - mh_;
   // Inequality residuals, soft stationarity and complementarity over the two side ranges.
   gatherSides(false);
-  rp_.head(m_).array() = sign_.head(m_).array() * gathered_.head(m_).array() -
-                         beta_.head(m_).array() - t_.head(m_).array();
-  rp_.segment(h, ms) += s_.segment(h, ms);
-  rs_.segment(h, ms).array() = z_.segment(h, ms).array() +
-                               Z_.segment(h, ms).array() * s_.segment(h, ms).array() -
-                               lam_.segment(h, ms).array() - nu_.segment(h, ms).array();
-  res_ineq_ = m_ > 0 ? rp_.head(m_).cwiseAbs().maxCoeff() : 0.0;
-  res_stat_s_ = ms > 0 ? rs_.segment(h, ms).cwiseAbs().maxCoeff() : 0.0;
+  inequality_residual_.head(m_).array() = sign_.head(m_).array() * gathered_.head(m_).array() -
+                                          beta_.head(m_).array() - t_.head(m_).array();
+  inequality_residual_.segment(h, ms) += s_.segment(h, ms);
+  soft_stationarity_residual_.segment(h, ms).array() =
+      z_.segment(h, ms).array() + Z_.segment(h, ms).array() * s_.segment(h, ms).array() -
+      lam_.segment(h, ms).array() - nu_.segment(h, ms).array();
+  res_ineq_ = m_ > 0 ? inequality_residual_.head(m_).cwiseAbs().maxCoeff() : 0.0;
+  res_stat_s_ = ms > 0 ? soft_stationarity_residual_.segment(h, ms).cwiseAbs().maxCoeff() : 0.0;
   const double comp = lam_.head(m_).dot(t_.head(m_)) + nu_.segment(h, ms).dot(s_.segment(h, ms));
   // Multiplier terms of the stationarity: - sum_i sign_i lam_i a_i.
-  coef_.head(m_) = sign_.head(m_).cwiseProduct(lam_.head(m_));
+  scatter_coefficient_.head(m_) = sign_.head(m_).cwiseProduct(lam_.head(m_));
   scatterSides(true);
   for (int k = 0; k <= N_; ++k) {
     const int nu = dims_.nu[k];
     // Stationarity: H w + g + dynamics terms - sum a_i lam_i.
-    rdx_[k] = q_[k];
-    rdx_[k].noalias() += Q_[k].lazyProduct(x_[k]);
+    stationarity_x_[k] = q_[k];
+    stationarity_x_[k].noalias() += Q_[k].lazyProduct(x_[k]);
     if (nu > 0) {
-      rdu_[k] = r_[k];
+      stationarity_u_[k] = r_[k];
       if (hasS_[static_cast<std::size_t>(k)]) {
-        rdx_[k].noalias() += S_[k].transpose().lazyProduct(u_[k]);
-        rdu_[k].noalias() += S_[k].lazyProduct(x_[k]);
+        stationarity_x_[k].noalias() += S_[k].transpose().lazyProduct(u_[k]);
+        stationarity_u_[k].noalias() += S_[k].lazyProduct(x_[k]);
       }
-      rdu_[k].noalias() += R_[k].lazyProduct(u_[k]);
+      stationarity_u_[k].noalias() += R_[k].lazyProduct(u_[k]);
     }
     if (k < N_) {
-      dynamicsTransposeTimes(k, pi_[k], rdx_[k], rdu_[k]);
-      req_[k] = b_[k] - x_[k + 1];
-      dynamicsTimes(k, x_[k], u_[k], req_[k]);
-      res_eq_ = std::max(res_eq_, req_[k].cwiseAbs().maxCoeff());
+      dynamicsTransposeTimes(k, pi_[k], stationarity_x_[k], stationarity_u_[k]);
+      dynamics_residual_[k] = b_[k] - x_[k + 1];
+      dynamicsTimes(k, x_[k], u_[k], dynamics_residual_[k]);
+      res_eq_ = std::max(res_eq_, dynamics_residual_[k].cwiseAbs().maxCoeff());
     }
-    if (k > 0) rdx_[k] -= pi_[k - 1];
-    subtractAccum(k, rdx_[k], rdu_[k]);
-    if (k > 0) res_stat_w_ = std::max(res_stat_w_, rdx_[k].cwiseAbs().maxCoeff());
-    if (nu > 0) res_stat_w_ = std::max(res_stat_w_, rdu_[k].cwiseAbs().maxCoeff());
+    if (k > 0) stationarity_x_[k] -= pi_[k - 1];
+    subtractAccum(k, stationarity_x_[k], stationarity_u_[k]);
+    if (k > 0) res_stat_w_ = std::max(res_stat_w_, stationarity_x_[k].cwiseAbs().maxCoeff());
+    if (nu > 0) res_stat_w_ = std::max(res_stat_w_, stationarity_u_[k].cwiseAbs().maxCoeff());
   }
   mu_ = pairs_ > 0 ? comp / pairs_ : 0.0;
   res_stat_ = std::max(res_stat_w_, res_stat_s_);
@@ -69,11 +69,11 @@ double IpmKernel<NX, NU>::objective() {
   double f = 0.0;
   for (int k = 0; k <= N_; ++k) {
     if constexpr (NX == Eigen::Dynamic || NU == Eigen::Dynamic) {
-      auto& Qx = gx_[k];
+      auto& Qx = newton_rhs_x_[k];
       Qx.noalias() = Q_[k].lazyProduct(x_[k]);
       f += 0.5 * x_[k].dot(Qx) + q_[k].dot(x_[k]);
       if (dims_.nu[k] > 0) {
-        auto& Mu = gu_[k];
+        auto& Mu = newton_rhs_u_[k];
         Mu.noalias() = S_[k].lazyProduct(x_[k]);
         Mu.noalias() += 0.5 * R_[k].lazyProduct(u_[k]);
         f += u_[k].dot(Mu) + r_[k].dot(u_[k]);

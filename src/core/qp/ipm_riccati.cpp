@@ -22,25 +22,25 @@ bool IpmKernel<NX, NU>::factorise() {
   {
     auto lam = lam_.head(h).array();
     auto t = t_.head(h).array();
-    auto r = rhot_.head(h).array();  // scratch, overwritten by solveNewton
+    auto r = eliminated_rhs_.head(h).array();  // scratch, overwritten by solveNewton
     r = (lam * t).inverse();
     invLam_.head(h).array() = t * r;
-    d_.head(h).array() = lam * lam * r;
+    barrier_weight_.head(h).array() = lam * lam * r;
     auto lams = lam_.segment(h, ms).array();
     auto ss = s_.segment(h, ms).array();
-    auto rs = rhot_.segment(h, ms).array();
+    auto rs = eliminated_rhs_.segment(h, ms).array();
     rs = (lams * ss).inverse();
     invLam_.segment(h, ms).array() = ss * rs;
     invS_.segment(h, ms).array() = lams * rs;
   }
   invZeta_.segment(h, ms) =
       (Z_.segment(h, ms) + nu_.segment(h, ms).cwiseProduct(invS_.segment(h, ms))).cwiseInverse();
-  d_.segment(h, ms) =
+  barrier_weight_.segment(h, ms) =
       (invZeta_.segment(h, ms) + t_.segment(h, ms).cwiseProduct(invLam_.segment(h, ms)))
           .cwiseInverse();
-  sd_.head(m_) = sign_.head(m_).cwiseProduct(d_.head(m_));
+  signed_barrier_weight_.head(m_) = sign_.head(m_).cwiseProduct(barrier_weight_.head(m_));
   // Diagonal terms d e e' of the boxes and the row weights, through the stage buffer.
-  coef_.head(m_) = d_.head(m_);
+  scatter_coefficient_.head(m_) = barrier_weight_.head(m_);
   scatterSides(false);
   for (int k = 0; k <= N_; ++k) {
     const int nx = dims_.nx[k], nu = dims_.nu[k];
@@ -69,8 +69,8 @@ bool IpmKernel<NX, NU>::factorise() {
   for (int k = N_ - 1; k >= 0; --k) {
     const auto& P1 = P_[k + 1];
     // P_{k+1} e_k is the same in the predictor and the corrector solve.
-    Pe_[k].noalias() = P1.lazyProduct(req_[k]);
-    if (structured_) {
+    P_times_dynamics_residual_[k].noalias() = P1.lazyProduct(dynamics_residual_[k]);
+    if (integrator_chain_) {
       if (!chainRiccatiStage(k)) return false;
       continue;
     }
@@ -91,7 +91,7 @@ bool IpmKernel<NX, NU>::factorise() {
       Wt.col(n.col) += n.value * PA.row(n.row).transpose();
     }
     if (!factorRbar(k)) return false;
-    lowerSolveColumnsInPlace(L, Linv_[k], Wt);
+    lowerSolveColumnsInPlace(L, L_reciprocal_diagonal_[k], Wt);
     if (k > 0) {
       auto& P = P_[k];
       for (const Nonzero& n : Anz_[k]) P.row(n.col) += n.value * PA.row(n.row);
@@ -104,14 +104,14 @@ bool IpmKernel<NX, NU>::factorise() {
 template <int NX, int NU>
 bool IpmKernel<NX, NU>::factorRbar(int k) {
   auto& L = L_[k];
-  Rbar_[k] = L;
-  if (choleskyInPlace(L, Linv_[k])) return true;
+  Rbar_backup_[k] = L;
+  if (choleskyInPlace(L, L_reciprocal_diagonal_[k])) return true;
   // Cancellation in P = Qbar - W'W (barrier weights of 1e12 and more late in the solve)
   // can leave Rbar numerically indefinite: retry once with a small diagonal shift.
-  L = Rbar_[k];
-  const double shift = 1e-9 * (1.0 + Rbar_[k].diagonal().cwiseAbs().maxCoeff());
+  L = Rbar_backup_[k];
+  const double shift = 1e-9 * (1.0 + Rbar_backup_[k].diagonal().cwiseAbs().maxCoeff());
   L.diagonal().array() += shift;
-  return choleskyInPlace(L, Linv_[k]);
+  return choleskyInPlace(L, L_reciprocal_diagonal_[k]);
 }
 
 template <int NX, int NU>
@@ -119,46 +119,52 @@ void IpmKernel<NX, NU>::solveNewton() {
   const int h = mh_, ms = m_ - mh_;
   // Eliminated inequality terms: rho = -rp - rc1 / lam (+ (rs + rc2 / s) / zeta if soft);
   // the gradient gets - sum_i sign_i d_i rho_i a_i.
-  rhot_.head(m_).array() = -rp_.head(m_).array() - rc1_.head(m_).array() * invLam_.head(m_).array();
-  rhos_.segment(h, ms).array() =
-      rs_.segment(h, ms).array() + rc2_.segment(h, ms).array() * invS_.segment(h, ms).array();
-  rhot_.segment(h, ms).array() += rhos_.segment(h, ms).array() * invZeta_.segment(h, ms).array();
-  coef_.head(m_) = sd_.head(m_).cwiseProduct(rhot_.head(m_));
+  eliminated_rhs_.head(m_).array() =
+      -inequality_residual_.head(m_).array() -
+      complementarity_rhs_.head(m_).array() * invLam_.head(m_).array();
+  soft_eliminated_rhs_.segment(h, ms).array() =
+      soft_stationarity_residual_.segment(h, ms).array() +
+      soft_complementarity_rhs_.segment(h, ms).array() * invS_.segment(h, ms).array();
+  eliminated_rhs_.segment(h, ms).array() +=
+      soft_eliminated_rhs_.segment(h, ms).array() * invZeta_.segment(h, ms).array();
+  scatter_coefficient_.head(m_) =
+      signed_barrier_weight_.head(m_).cwiseProduct(eliminated_rhs_.head(m_));
   scatterSides(true);
   for (int k = 0; k <= N_; ++k) {
-    gx_[k] = rdx_[k];
-    if (dims_.nu[k] > 0) gu_[k] = rdu_[k];
-    subtractAccum(k, gx_[k], gu_[k]);
+    newton_rhs_x_[k] = stationarity_x_[k];
+    if (dims_.nu[k] > 0) newton_rhs_u_[k] = stationarity_u_[k];
+    subtractAccum(k, newton_rhs_x_[k], newton_rhs_u_[k]);
   }
 
   // Backward sweep of the linear term.
-  p_[N_] = gx_[N_];
+  p_[N_] = newton_rhs_x_[N_];
   for (int k = N_ - 1; k >= 0; --k) {
     auto& phat = phat_[k];
-    phat = p_[k + 1] + Pe_[k];
+    phat = p_[k + 1] + P_times_dynamics_residual_[k];
     auto& v = v_[k];
-    v = gu_[k];
-    if (structured_) {
+    v = newton_rhs_u_[k];
+    if (integrator_chain_) {
       const Chain& c = chain_[static_cast<std::size_t>(k)];
       v += c.b0 * phat.template segment<4>(0) + c.b1 * phat.template segment<4>(4) +
            c.b2 * phat.template segment<4>(8);
-      lowerSolveInPlace(L_[k], Linv_[k], v);
+      lowerSolveInPlace(L_[k], L_reciprocal_diagonal_[k], v);
       if (k > 0) {
         auto& p = p_[k];
         const auto h0 = phat.template segment<4>(0);
         const auto h1 = phat.template segment<4>(4);
         const auto h2 = phat.template segment<4>(8);
-        p.template segment<4>(0) = gx_[k].template segment<4>(0) + h0;
-        p.template segment<4>(4) = gx_[k].template segment<4>(4) + c.a01 * h0 + h1;
-        p.template segment<4>(8) = gx_[k].template segment<4>(8) + c.a02 * h0 + c.a12 * h1 + h2;
+        p.template segment<4>(0) = newton_rhs_x_[k].template segment<4>(0) + h0;
+        p.template segment<4>(4) = newton_rhs_x_[k].template segment<4>(4) + c.a01 * h0 + h1;
+        p.template segment<4>(8) =
+            newton_rhs_x_[k].template segment<4>(8) + c.a02 * h0 + c.a12 * h1 + h2;
         p.noalias() -= Wt_[k].lazyProduct(v);
       }
       continue;
     }
     sparseTransposeTimes(Bnz_[k], phat, v);
-    lowerSolveInPlace(L_[k], Linv_[k], v);
+    lowerSolveInPlace(L_[k], L_reciprocal_diagonal_[k], v);
     if (k > 0) {
-      p_[k] = gx_[k];
+      p_[k] = newton_rhs_x_[k];
       sparseTransposeTimes(Anz_[k], phat, p_[k]);
       p_[k].noalias() -= Wt_[k].lazyProduct(v);
     }
@@ -169,10 +175,10 @@ void IpmKernel<NX, NU>::solveNewton() {
     auto& du = du_[k];
     du = v_[k];
     if (k > 0) du.noalias() += Wt_[k].transpose().lazyProduct(dx_[k]);
-    upperTransposeSolveInPlace(L_[k], Linv_[k], du);
+    upperTransposeSolveInPlace(L_[k], L_reciprocal_diagonal_[k], du);
     du = -du;
     auto& dxn = dx_[k + 1];
-    dxn = req_[k];
+    dxn = dynamics_residual_[k];
     dynamicsTimes(k, dx_[k], du, dxn);
     dpi_[k] = p_[k + 1];
     dpi_[k].noalias() += P_[k + 1].lazyProduct(dxn);
@@ -181,15 +187,17 @@ void IpmKernel<NX, NU>::solveNewton() {
   // also ds = (dlam - rhos) / zeta, dnu = (-rc2 - nu ds) / s.
   gatherSides(true);
   dlam_.head(m_).array() =
-      d_.head(m_).array() *
-      (rhot_.head(m_).array() - sign_.head(m_).array() * gathered_.head(m_).array());
-  dt_.head(m_).array() = (-rc1_.head(m_).array() - t_.head(m_).array() * dlam_.head(m_).array()) *
-                         invLam_.head(m_).array();
-  ds_.segment(h, ms).array() = (dlam_.segment(h, ms).array() - rhos_.segment(h, ms).array()) *
-                               invZeta_.segment(h, ms).array();
-  dnu_.segment(h, ms).array() =
-      (-rc2_.segment(h, ms).array() - nu_.segment(h, ms).array() * ds_.segment(h, ms).array()) *
-      invS_.segment(h, ms).array();
+      barrier_weight_.head(m_).array() *
+      (eliminated_rhs_.head(m_).array() - sign_.head(m_).array() * gathered_.head(m_).array());
+  dt_.head(m_).array() =
+      (-complementarity_rhs_.head(m_).array() - t_.head(m_).array() * dlam_.head(m_).array()) *
+      invLam_.head(m_).array();
+  ds_.segment(h, ms).array() =
+      (dlam_.segment(h, ms).array() - soft_eliminated_rhs_.segment(h, ms).array()) *
+      invZeta_.segment(h, ms).array();
+  dnu_.segment(h, ms).array() = (-soft_complementarity_rhs_.segment(h, ms).array() -
+                                 nu_.segment(h, ms).array() * ds_.segment(h, ms).array()) *
+                                invS_.segment(h, ms).array();
 }
 
 // The two kernels IpmWorkspace instantiates.

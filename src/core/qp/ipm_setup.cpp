@@ -47,24 +47,24 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
   sizeAll(dx_, nxk, one);
   sizeAll(du_, nuk, one);
   sizeAll(dpi_, nxk1, one);
-  sizeAll(rdx_, nxk, one);
-  sizeAll(rdu_, nuk, one);
-  sizeAll(req_, nxk1, one);
-  sizeAll(gx_, nxk, one);
-  sizeAll(gu_, nuk, one);
+  sizeAll(stationarity_x_, nxk, one);
+  sizeAll(stationarity_u_, nuk, one);
+  sizeAll(dynamics_residual_, nxk1, one);
+  sizeAll(newton_rhs_x_, nxk, one);
+  sizeAll(newton_rhs_u_, nuk, one);
   sizeAll(St_, nuk, nxk);
   sizeAll(Rt_, nuk, nuk);
   sizeAll(P_, nxk, nxk);
   sizeAll(p_, nxk, one);
   sizeAll(L_, nuk, nuk);
-  sizeAll(Rbar_, nuk, nuk);
+  sizeAll(Rbar_backup_, nuk, nuk);
   sizeAll(Wt_, nxk, nuk);
   sizeAll(v_, nuk, one);
-  sizeAll(Linv_, nuk, one);
+  sizeAll(L_reciprocal_diagonal_, nuk, one);
   sizeAll(PA_, nxk, nxk);  // P_{k+1} A_k is nx[k+1] x nx[k]; resized below
   sizeAll(PB_, nxk, nuk);
   sizeAll(phat_, nxk1, one);
-  sizeAll(Pe_, nxk1, one);
+  sizeAll(P_times_dynamics_residual_, nxk1, one);
   for (std::size_t k = 0; k < stages; ++k) {
     sizeMatrix(PA_[k], nxk1(k), nxk(k));
     sizeMatrix(PB_[k], nxk1(k), nuk(k));
@@ -106,10 +106,31 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
   sides_.reserve(sides);
   flat_.reserve(sides);
   const auto cap = static_cast<Eigen::Index>(sides);
-  for (Eigen::VectorXd* v :
-       {&t_,       &lam_,  &s_,    &nu_,   &dt_,   &dlam_,     &ds_,  &dnu_,    &rp_,
-        &rs_,      &d_,    &sd_,   &rhot_, &rhos_, &rc1_,      &rc2_, &invLam_, &invS_,
-        &invZeta_, &sign_, &beta_, &z_,    &Z_,    &gathered_, &coef_}) {
+  for (Eigen::VectorXd* v : {&t_,
+                             &lam_,
+                             &s_,
+                             &nu_,
+                             &dt_,
+                             &dlam_,
+                             &ds_,
+                             &dnu_,
+                             &inequality_residual_,
+                             &soft_stationarity_residual_,
+                             &barrier_weight_,
+                             &signed_barrier_weight_,
+                             &eliminated_rhs_,
+                             &soft_eliminated_rhs_,
+                             &complementarity_rhs_,
+                             &soft_complementarity_rhs_,
+                             &invLam_,
+                             &invS_,
+                             &invZeta_,
+                             &sign_,
+                             &beta_,
+                             &z_,
+                             &Z_,
+                             &gathered_,
+                             &scatter_coefficient_}) {
     *v = Eigen::VectorXd::Zero(cap);
   }
   stageBuffer_ = Eigen::VectorXd::Zero(stageOffset_[stages]);
@@ -125,7 +146,7 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
   for (int i = 0; i < qp.x0.size(); ++i) maxEq = std::max(maxEq, std::abs(qp.x0(i)));
   for (int k = 0; k <= N_; ++k) {
     const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
-    if (structured_) {
+    if (integrator_chain_) {
       // Internal chain order: permute the state-indexed data once here.
       if (k < N_) {
         for (int i = 0; i < nx; ++i) b_[k](kChainPerm[i]) = qp.b[k](i);

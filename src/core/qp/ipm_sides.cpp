@@ -37,7 +37,7 @@ void IpmKernel<NX, NU>::scatterSides(bool rows) {
   double* acc = stageAccum_.data();
   std::memset(acc, 0, sizeof(double) * static_cast<std::size_t>(stageAccum_.size()));
   const int* f = flat_.data();
-  for (int i = 0; i < m_; ++i) acc[f[i]] += coef_(i);
+  for (int i = 0; i < m_; ++i) acc[f[i]] += scatter_coefficient_(i);
   if (!rows) return;
   for (int k = 0; k <= N_; ++k) {
     double* seg = acc + stageOffset_[static_cast<std::size_t>(k)];

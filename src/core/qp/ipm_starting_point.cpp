@@ -62,9 +62,7 @@ void IpmKernel<NX, NU>::initialise(const OcpQp& qp, const IpmSettings& settings,
     }
     if (sd.soft >= 0) {
       // Warm: an unused soft slack (nu ~ z) may start at muw / z, so that nu * s ~ muw like
-      // every other pair (the floor alone gave nu * s = z * floor = 0.1 for z = 1e3, ten
-      // times the mean complementarity of everything else, and slow steps when the pairs
-      // had to catch up). A violated row still gets s = floor - r0.
+      // every other pair (docs/solver.md, "Warm start"). A violated row gets s = floor - r0.
       const double sFloor = warm && muw > 0.0 ? std::min(floor, muw / sd.z) : floor;
       s = std::max({s, sFloor, floor - r0});
       s_(i) = s;
@@ -74,8 +72,7 @@ void IpmKernel<NX, NU>::initialise(const OcpQp& qp, const IpmSettings& settings,
     t_(i) = std::max(r0 + s_(i), floor);
     if (sd.soft >= 0) {
       // Split z + Z s evenly between lam and nu: the soft stationarity residual starts at
-      // zero; starting from mu0 / t instead leaves a residual of size z that large
-      // penalty weights (1e3 and more) make the iteration crawl through.
+      // zero (docs/solver.md, "Cold start").
       const double half = 0.5 * (sd.z + sd.Z * s);
       lam_(i) = warm ? std::max({lam, floor, muw / t_(i)}) : half;
       // A warm guess with nu = 0 (e.g. a fresh solution) would leave z unbalanced.

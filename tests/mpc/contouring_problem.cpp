@@ -84,6 +84,9 @@ Built inputs(int empty_tube_stage) {
 
 TEST(ContouringProblem, DimsDynamicsAndJerkTermsAreTheTripleIntegrator) {
   ContouringProblem problem(smallSettings(), 4);
+  // The structure is declared for the solver's integrator-chain path, and it holds.
+  EXPECT_EQ(problem.qp().dynamics, DynamicsKind::integrator_chain);
+  EXPECT_TRUE(hasIntegratorChainDynamics(problem.qp()));
   const OcpQp& qp = problem.qp();
   ASSERT_EQ(qp.dims.N, kHorizon);
   for (int k = 0; k <= kHorizon; ++k) {

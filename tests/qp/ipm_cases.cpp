@@ -339,5 +339,73 @@ TEST(IpmCases, SettingsAndDimsValidation) {
   EXPECT_THROW(solver.solve(OcpQp(OcpQpDims(3, 2, 1)), wrong), std::invalid_argument);
 }
 
+/// The iteration cap with residuals close to the tolerances: solved_inaccurate within
+/// inaccurate_tolerance_factor, max_iterations without it (factor 1, the default).
+TEST(IpmStatus, SolvedInaccurateAtTheCapWithinTheFactorOnly) {
+  Rng rng(41);
+  const OcpQp qp = test::randomCmpccQp(rng, test::CmpccOptions());
+  IpmSettings settings = IpmSettings::speed();
+  settings.warm_start = false;
+  IpmWorkspace ws(qp.dims);
+  OcpQpSolution sol(qp.dims);
+  const IpmInfo full = solveOcpQp(qp, settings, ws, sol);
+  ASSERT_EQ(full.status, IpmStatus::solved);
+  ASSERT_GE(full.iterations, 3);
+  // One iteration short of convergence: above the tolerances (factor 1), within 1e6 of them.
+  settings.max_iterations = full.iterations - 1;
+  const IpmInfo capped = solveOcpQp(qp, settings, ws, sol);
+  EXPECT_EQ(capped.status, IpmStatus::max_iterations);
+  EXPECT_FALSE(isAcceptable(capped.status));
+  settings.inaccurate_tolerance_factor = 1e6;
+  const IpmInfo inaccurate = solveOcpQp(qp, settings, ws, sol);
+  EXPECT_EQ(inaccurate.status, IpmStatus::solved_inaccurate);
+  EXPECT_TRUE(isAcceptable(inaccurate.status));
+  EXPECT_EQ(inaccurate.iterations, capped.iterations);
+  // Far from the optimum (one iteration from cold) even a large factor does not accept.
+  settings.max_iterations = 1;
+  settings.inaccurate_tolerance_factor = 10.0;
+  EXPECT_EQ(solveOcpQp(qp, settings, ws, sol).status, IpmStatus::max_iterations);
+  settings.inaccurate_tolerance_factor = 0.5;
+  EXPECT_THROW(settings.validate(), std::invalid_argument);
+}
+
+/// cold_retry: a warm start that fails is repeated from cold in the same call, with the cold
+/// solve's result bit for bit and both solves' iterations counted.
+TEST(IpmStatus, ColdRetryRepeatsAFailedWarmSolveFromCold) {
+  Rng rng(42);
+  const OcpQp qp = test::randomCmpccQp(rng, test::CmpccOptions());
+  IpmSettings settings = IpmSettings::speed();
+  IpmWorkspace ws(qp.dims);
+  OcpQpSolution cold_solution(qp.dims);
+  settings.warm_start = false;
+  const IpmInfo cold = solveOcpQp(qp, settings, ws, cold_solution);
+  ASSERT_EQ(cold.status, IpmStatus::solved);
+  // A guess far from the optimum, and a cap the cold start meets but this warm start does not.
+  OcpQpSolution guess(qp.dims);
+  for (int k = 1; k <= qp.dims.N; ++k) guess.x[k].setConstant(50.0);
+  settings.warm_start = true;
+  settings.max_iterations = cold.iterations;
+  OcpQpSolution warm_solution = guess;
+  const IpmInfo warm = solveOcpQp(qp, settings, ws, warm_solution);
+  ASSERT_FALSE(isAcceptable(warm.status)) << toString(warm.status);
+  EXPECT_FALSE(warm.cold_retried);
+  settings.cold_retry = true;
+  OcpQpSolution retried_solution = guess;
+  const IpmInfo retried = solveOcpQp(qp, settings, ws, retried_solution);
+  EXPECT_TRUE(retried.cold_retried);
+  EXPECT_EQ(retried.status, IpmStatus::solved);
+  EXPECT_EQ(retried.iterations, warm.iterations + cold.iterations);
+  EXPECT_EQ(retried.objective, cold.objective);
+  for (int k = 0; k <= qp.dims.N; ++k) {
+    EXPECT_EQ(retried_solution.x[k], cold_solution.x[k]) << "stage " << k;
+    EXPECT_EQ(retried_solution.u[k], cold_solution.u[k]) << "stage " << k;
+  }
+  // A warm start that succeeds is not repeated.
+  OcpQpSolution good = cold_solution;
+  const IpmInfo good_warm = solveOcpQp(qp, settings, ws, good);
+  EXPECT_TRUE(isAcceptable(good_warm.status));
+  EXPECT_FALSE(good_warm.cold_retried);
+}
+
 }  // namespace
 }  // namespace cmpcc

@@ -1,13 +1,14 @@
 // The integrator-chain path of the IPM (IpmSettings::use_integrator_chain, docs/solver.md) against
-// the general path on the same QPs: detection, agreement of the iterates after a fixed number of
-// iterations (same Newton steps up to rounding), agreement of the converged solutions, and
-// problems with degenerate stages (no rows, zero-width boxes, all-padding rows, Q = 0, S != 0,
-// b != 0, rows that touch every state and input).
+// the general path on the same QPs: the declared structure and its check, agreement of the iterates
+// after a fixed number of iterations (same Newton steps up to rounding), agreement of the converged
+// solutions, and problems with degenerate stages (no rows, zero-width boxes, all-padding rows, Q =
+// 0, S != 0, b != 0, rows that touch every state and input).
 
 #include <gtest/gtest.h>
 
 #include <functional>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -109,6 +110,7 @@ OcpQp randomChainQp(Rng& rng, const ChainOptions& opt) {
     }
     for (int s = 0; s < dims.ns[k]; ++s) qp.zs[k](s) = rng.uniform(10, 100);
   }
+  qp.dynamics = DynamicsKind::integrator_chain;
   qp.validate();
   return qp;
 }
@@ -316,12 +318,20 @@ TEST(IpmStructure, ZeroWidthBoxes) {
   }
 }
 
-/// A QP that only nearly has the structure takes the general path, bit for bit the same as with
-/// use_integrator_chain = false.
-TEST(IpmStructure, OtherDynamicsTakeTheGeneralPath) {
+/// The structure is declared (OcpQp::dynamics), not detected by the solver: the check
+/// (hasIntegratorChainDynamics, behind OcpQp::validate) accepts the test chains and rejects a QP
+/// that only nearly has the structure; declared general, such a QP takes the general path, bit
+/// for bit the same as with use_integrator_chain = false.
+TEST(IpmStructure, OnlyDeclaredChainsTakeTheChainPathAndTheDeclarationIsChecked) {
   Rng rng(94);
   const OcpQp base = test::randomCmpccQp(rng, test::CmpccOptions());
+  ASSERT_TRUE(hasIntegratorChainDynamics(base));
   ASSERT_TRUE(solveWith(base, tightSettings(true)).info.integrator_chain);
+  Rng chain_rng(3);
+  EXPECT_TRUE(hasIntegratorChainDynamics(randomChainQp(chain_rng, ChainOptions())));
+  OcpQp undeclared = base;
+  undeclared.dynamics = DynamicsKind::general;
+  EXPECT_FALSE(solveWith(undeclared, tightSettings(true)).info.integrator_chain);
   const int stage = 7;
   std::vector<std::function<void(OcpQp&)>> breaks = {
       [&](OcpQp& qp) { qp.A[stage](4, 0) = 1e-12; },                 // coupling between axes
@@ -334,6 +344,10 @@ TEST(IpmStructure, OtherDynamicsTakeTheGeneralPath) {
   for (std::size_t i = 0; i < breaks.size(); ++i) {
     OcpQp qp = base;
     breaks[i](qp);
+    EXPECT_FALSE(hasIntegratorChainDynamics(qp)) << "case " << i;
+    EXPECT_THROW(qp.validate(), std::invalid_argument) << "case " << i;
+    qp.dynamics = DynamicsKind::general;
+    EXPECT_NO_THROW(qp.validate()) << "case " << i;
     const PathResult s = solveWith(qp, tightSettings(true));
     const PathResult g = solveWith(qp, tightSettings(false));
     EXPECT_FALSE(s.info.integrator_chain) << "case " << i;

@@ -156,6 +156,7 @@ inline OcpQp randomCmpccQp(Rng& rng, const CmpccOptions& opt) {
     }
     for (int s = 0; s < dims.ns[k]; ++s) qp.zs[k](s) = opt.soft_weight;
   }
+  qp.dynamics = DynamicsKind::integrator_chain;  // cmpccA, cmpccB: the CMPCC chains
   return qp;
 }
 

@@ -30,10 +30,18 @@ struct IpmSettings {
   /// Dual infeasibility (unbounded QP): primal iterate inf-norm above this times
   /// (1 + max finite |bound|, |b|, |x0|) while stationarity is still above tolerance.
   double unboundedness_primal_bound = 1e10;
-  /// Use the dedicated integrator-chain path when the dynamics have that structure (nx = 12,
-  /// nu = 4, A = four identical unit upper-triangular 3x3 blocks, B = the matching 3x1 blocks,
-  /// the CMPCC triple integrator; detected per solve, docs/solver.md). false: always the
-  /// general path (same answers to rounding; for tests and comparisons).
+  /// At the iteration cap, report solved_inaccurate instead of max_iterations when every scaled
+  /// residual is within this factor of its tolerance (and mu within this factor of
+  /// tol_complementarity). >= 1; 1 (default) switches the status off.
+  double inaccurate_tolerance_factor = 1.0;
+  /// With warm_start: when the warm-started solve is not acceptable (isAcceptable), solve once
+  /// more from cold in the same call (a disturbance can move the optimum far from the guess).
+  bool cold_retry = false;
+  /// Use the dedicated integrator-chain path when the QP declares that structure
+  /// (OcpQp::dynamics = DynamicsKind::integrator_chain: nx = 12, nu = 4, A = four identical
+  /// unit upper-triangular 3x3 blocks, B = the matching 3x1 blocks, the CMPCC triple
+  /// integrator; docs/solver.md). false: always the general path (same answers to rounding;
+  /// for tests and comparisons).
   bool use_integrator_chain = true;
 
   /// Defaults above: tight tolerances, 50 iterations.

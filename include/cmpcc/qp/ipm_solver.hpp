@@ -11,7 +11,7 @@
 ///     fill(qp);                            // same dims every cycle
 ///     sol.shift();                         // previous plan, one stage on
 ///     const cmpcc::IpmInfo& info = solver.solve(qp, sol);     // no heap allocation
-///     if (info.status != cmpcc::IpmStatus::solved) { ... }
+///     if (!cmpcc::isAcceptable(info.status)) { ... }
 ///   }
 /// @endcode
 
@@ -53,7 +53,8 @@ class IpmWorkspace {
 };
 
 /// Solves `qp` into `solution` (which must be sized for the workspace dims; it is read as the
-/// initial guess when settings.warm_start). Never allocates on the heap. Throws
+/// initial guess when settings.warm_start; with settings.cold_retry an unacceptable warm solve
+/// is repeated from cold, IpmInfo::cold_retried). Never allocates on the heap. Throws
 /// std::invalid_argument only when qp / solution dims differ from the workspace dims; every
 /// numerical outcome is reported through IpmInfo::status.
 IpmInfo solveOcpQp(const OcpQp& qp, const IpmSettings& settings, IpmWorkspace& workspace,
@@ -64,7 +65,8 @@ class IpmSolver {
  public:
   explicit IpmSolver(const OcpQpDims& dims, const IpmSettings& settings = IpmSettings());
   /// With settings.warm_start, warm-starts from `solution` only when the previous call
-  /// returned solved (the first call and any call after a failure start cold).
+  /// returned an acceptable status (isAcceptable; the first call and any call after a failure
+  /// start cold).
   const IpmInfo& solve(const OcpQp& qp, OcpQpSolution& solution);
   const IpmInfo& info() const { return info_; }
   const IpmSettings& settings() const { return settings_; }

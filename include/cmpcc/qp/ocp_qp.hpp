@@ -42,8 +42,22 @@
 
 namespace cmpcc {
 
+/// What the builder of a QP knows about its dynamics A_k, B_k (declared, not re-discovered by the
+/// solver at every solve).
+enum class DynamicsKind {
+  general,  ///< any A_k, B_k
+  /// nx = 12, nu = 4 on every stage; A_k = four identical unit upper-triangular 3x3 blocks
+  /// [[1, a01, a02], [0, 1, a12], [0, 0, 1]] on the axes (state order 3 * axis + derivative),
+  /// B_k the matching 3x1 blocks [b0; b1; b2] (coefficients may differ between stages): the
+  /// CMPCC triple integrator. The solver then takes its integrator-chain path
+  /// (IpmSettings::use_integrator_chain, docs/solver.md).
+  integrator_chain,
+};
+
 struct OcpQp {
   OcpQpDims dims;
+  /// Declared structure of A, B; validate() checks it entry by entry.
+  DynamicsKind dynamics = DynamicsKind::general;
 
   Eigen::VectorXd x0;  ///< given initial state (nx[0])
 
@@ -83,7 +97,14 @@ struct OcpQp {
   /// Throws std::invalid_argument naming the stage and field for wrong sizes, non-finite
   /// matrix entries, NaN bounds, out-of-range or repeated indices, z <= 0 or Z < 0.
   /// Does not throw for lb > ub: that is a primal infeasible problem, reported by the solver.
+  /// With dynamics = integrator_chain, also throws when A_k, B_k do not have that structure
+  /// exactly (naming the stage).
   void validate() const;
 };
+
+/// True when every A_k, B_k has the integrator-chain structure (DynamicsKind::integrator_chain)
+/// exactly, entry by entry, and N >= 1. The check behind validate() and the tests; the solver
+/// trusts the declaration.
+bool hasIntegratorChainDynamics(const OcpQp& qp);
 
 }  // namespace cmpcc

@@ -65,6 +65,7 @@ ContouringProblem::ContouringProblem(const MpcSettings& settings, int tube_rows)
       tube_rows_(validatedRows(settings, tube_rows)),
       qp_(makeDims(settings, tube_rows)) {
   const int horizon = settings_.horizon;
+  qp_.dynamics = DynamicsKind::integrator_chain;  // A, B below: four triple-integrator chains
   const Eigen::Matrix3d a = TripleIntegrator::transition(settings_.dt);
   const Eigen::Vector3d b = TripleIntegrator::input(settings_.dt);
   for (int k = 0; k < horizon; ++k) {

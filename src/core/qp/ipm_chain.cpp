@@ -1,4 +1,4 @@
-// The integrator-chain path (docs/solver.md, "Integrator-chain path"): dynamics that are four
+// The integrator-chain path (docs/solver.md, "Integrator-chain path"): dynamics declared to be four
 // identical unit upper-triangular 3x3 chains, worked in the derivative-major state order where
 // A = A3 (x) I_4 and B = b3 (x) I_4, so every product with A, A', B, B' in the Riccati stage
 // is a combination of contiguous 4-blocks (vectorised, half the multiply-adds of the nonzero
@@ -11,31 +11,11 @@
 namespace cmpcc::detail {
 
 template <int NX, int NU>
-bool IpmKernel<NX, NU>::detectChain(const OcpQp& qp) {
-  if constexpr (NX != 12 || NU != 4) {
-    return false;
-  } else {
-    if (N_ < 1) return false;
-    for (int k = 0; k < N_; ++k) {
-      const Eigen::MatrixXd& A = qp.A[k];
-      const Eigen::MatrixXd& B = qp.B[k];
-      const double a3[3][3] = {{1.0, A(0, 1), A(0, 2)}, {0.0, 1.0, A(1, 2)}, {0.0, 0.0, 1.0}};
-      const double b3[3] = {B(0, 0), B(1, 0), B(2, 0)};
-      for (int c = 0; c < 12; ++c) {
-        for (int r = 0; r < 12; ++r) {
-          const double expect = r / 3 == c / 3 ? a3[r % 3][c % 3] : 0.0;
-          if (A(r, c) != expect) return false;
-        }
-      }
-      for (int c = 0; c < 4; ++c) {
-        for (int r = 0; r < 12; ++r) {
-          const double expect = r / 3 == c ? b3[r % 3] : 0.0;
-          if (B(r, c) != expect) return false;
-        }
-      }
-      chain_[static_cast<std::size_t>(k)] = {a3[0][1], a3[0][2], a3[1][2], b3[0], b3[1], b3[2]};
-    }
-    return true;
+void IpmKernel<NX, NU>::loadChainCoefficients(const OcpQp& qp) {
+  for (int k = 0; k < N_; ++k) {
+    const Eigen::MatrixXd& A = qp.A[k];
+    const Eigen::MatrixXd& B = qp.B[k];
+    chain_[static_cast<std::size_t>(k)] = {A(0, 1), A(0, 2), A(1, 2), B(0, 0), B(1, 0), B(2, 0)};
   }
 }
 
@@ -95,9 +75,9 @@ bool IpmKernel<NX, NU>::chainRiccatiStage(int k) {
 }
 
 // The two kernels IpmWorkspace instantiates.
-template bool IpmKernel<12, 4>::detectChain(const OcpQp& qp);
+template void IpmKernel<12, 4>::loadChainCoefficients(const OcpQp& qp);
 template bool IpmKernel<12, 4>::chainRiccatiStage(int k);
-template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::detectChain(const OcpQp& qp);
+template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::loadChainCoefficients(const OcpQp& qp);
 template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::chainRiccatiStage(int k);
 
 }  // namespace cmpcc::detail

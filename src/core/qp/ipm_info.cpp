@@ -14,6 +14,8 @@ const char* toString(IpmStatus status) {
       return "dual infeasible: the objective is unbounded below";
     case IpmStatus::numerical_failure:
       return "numerical failure: non-finite values or an indefinite Riccati factor";
+    case IpmStatus::solved_inaccurate:
+      return "solved inaccurately: iteration cap reached within the inaccurate tolerances";
   }
   return "unknown status";
 }

@@ -16,7 +16,10 @@ template <int NX, int NU>
 void IpmKernel<NX, NU>::solve(const OcpQp& qp, const IpmSettings& settings, OcpQpSolution& sol,
                               IpmInfo& info) {
   info = IpmInfo();
-  integrator_chain_ = settings.use_integrator_chain && detectChain(qp);
+  // The chain path needs the fixed-size kernel (12 x 4) and the QP's declaration.
+  integrator_chain_ = NX == 12 && NU == 4 && N_ >= 1 && settings.use_integrator_chain &&
+                      qp.dynamics == DynamicsKind::integrator_chain;
+  if (integrator_chain_) loadChainCoefficients(qp);
   info.integrator_chain = integrator_chain_;
   if (!loadProblem(qp)) {
     info.status = IpmStatus::primal_infeasible;
@@ -35,30 +38,7 @@ void IpmKernel<NX, NU>::solve(const OcpQp& qp, const IpmSettings& settings, OcpQ
     computeResiduals();
     fillInfo(info);
     info.iterations = iter;
-    if (!allFinite()) {
-      info.status = IpmStatus::numerical_failure;
-      break;
-    }
-    const bool primalOk = res_eq_ <= settings.tol_equality * scaleEq_ &&
-                          res_ineq_ <= settings.tol_inequality * scaleIneq_;
-    const bool dualOk = res_stat_w_ <= settings.tol_stationarity * scaleStat_ &&
-                        res_stat_s_ <= settings.tol_stationarity * scaleSoft_;
-    if (primalOk && dualOk && mu_ <= settings.tol_complementarity) {
-      info.status = IpmStatus::solved;
-      break;
-    }
-    if (!primalOk && maxDual() > settings.infeasibility_dual_bound * scaleDual_) {
-      info.status = IpmStatus::primal_infeasible;
-      break;
-    }
-    if (!dualOk && maxPrimal() > settings.unboundedness_primal_bound * scalePrimal_) {
-      info.status = IpmStatus::dual_infeasible;
-      break;
-    }
-    if (iter >= settings.max_iterations) {
-      info.status = IpmStatus::max_iterations;
-      break;
-    }
+    if (terminated(settings, iter, info.status)) break;
     if (!factorise()) {
       info.status = IpmStatus::numerical_failure;
       break;

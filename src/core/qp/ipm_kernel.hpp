@@ -126,9 +126,9 @@ class IpmKernel final : public IpmKernelBase {
   /// Internal index of user state component i (identity unless the chain path is on).
   int px(int i) const { return integrator_chain_ ? kChainPerm[i] : i; }
 
-  /// True when every stage has the integrator-chain dynamics (see Chain); fills chain_.
-  /// Entries are compared exactly, so any other A or B takes the general path.
-  bool detectChain(const OcpQp& qp);
+  /// Reads each stage's chain coefficients (chain_) from the A, B the QP declares to be
+  /// integrator chains (OcpQp::dynamics; validate() checks the declaration).
+  void loadChainCoefficients(const OcpQp& qp);
 
   /// out += A_k x + B_k u.
   template <typename VX, typename VU, typename Out>
@@ -231,6 +231,14 @@ class IpmKernel final : public IpmKernelBase {
   }
 
   void fillInfo(IpmInfo& info) const;
+
+  /// The termination tests on the current residuals (docs/solver.md, "Termination"): true with
+  /// `status` set when the iteration stops here.
+  bool terminated(const IpmSettings& settings, int iteration, IpmStatus& status) const;
+  /// Dynamics and inequality residuals within `factor` times their scaled tolerances.
+  bool primalWithin(const IpmSettings& settings, double factor) const;
+  /// Stationarity (stage and soft) within `factor` times its scaled tolerance.
+  bool dualWithin(const IpmSettings& settings, double factor) const;
 
   /// 1/2 x'Qx + q'x + u'Sx + 1/2 u'Ru + r'u + the soft terms at the current iterate. On the
   /// dynamic-size kernel a product expression such as x.dot(Q * x) evaluates into a heap

@@ -116,6 +116,50 @@ double IpmKernel<NX, NU>::maxPrimal() const {
   return v;
 }
 
+template <int NX, int NU>
+bool IpmKernel<NX, NU>::primalWithin(const IpmSettings& settings, double factor) const {
+  return res_eq_ <= factor * settings.tol_equality * scaleEq_ &&
+         res_ineq_ <= factor * settings.tol_inequality * scaleIneq_;
+}
+
+template <int NX, int NU>
+bool IpmKernel<NX, NU>::dualWithin(const IpmSettings& settings, double factor) const {
+  return res_stat_w_ <= factor * settings.tol_stationarity * scaleStat_ &&
+         res_stat_s_ <= factor * settings.tol_stationarity * scaleSoft_;
+}
+
+template <int NX, int NU>
+bool IpmKernel<NX, NU>::terminated(const IpmSettings& settings, int iteration,
+                                   IpmStatus& status) const {
+  if (!allFinite()) {
+    status = IpmStatus::numerical_failure;
+    return true;
+  }
+  const bool primal_ok = primalWithin(settings, 1.0);
+  const bool dual_ok = dualWithin(settings, 1.0);
+  if (primal_ok && dual_ok && mu_ <= settings.tol_complementarity) {
+    status = IpmStatus::solved;
+    return true;
+  }
+  if (!primal_ok && maxDual() > settings.infeasibility_dual_bound * scaleDual_) {
+    status = IpmStatus::primal_infeasible;
+    return true;
+  }
+  if (!dual_ok && maxPrimal() > settings.unboundedness_primal_bound * scalePrimal_) {
+    status = IpmStatus::dual_infeasible;
+    return true;
+  }
+  if (iteration >= settings.max_iterations) {
+    const double factor = settings.inaccurate_tolerance_factor;
+    const bool inaccurate = factor > 1.0 && primalWithin(settings, factor) &&
+                            dualWithin(settings, factor) &&
+                            mu_ <= factor * settings.tol_complementarity;
+    status = inaccurate ? IpmStatus::solved_inaccurate : IpmStatus::max_iterations;
+    return true;
+  }
+  return false;
+}
+
 // The two kernels IpmWorkspace instantiates.
 template void IpmKernel<12, 4>::computeResiduals();
 template void IpmKernel<12, 4>::fillInfo(IpmInfo& info) const;
@@ -129,5 +173,18 @@ template double IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::objective();
 template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::allFinite() const;
 template double IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::maxDual() const;
 template double IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::maxPrimal() const;
+
+template bool IpmKernel<12, 4>::primalWithin(const IpmSettings& settings, double factor) const;
+template bool IpmKernel<12, 4>::dualWithin(const IpmSettings& settings, double factor) const;
+template bool IpmKernel<12, 4>::terminated(const IpmSettings& settings, int iteration,
+                                           IpmStatus& status) const;
+
+template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::primalWithin(const IpmSettings& settings,
+                                                                      double factor) const;
+template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::dualWithin(const IpmSettings& settings,
+                                                                    double factor) const;
+template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::terminated(const IpmSettings& settings,
+                                                                    int iteration,
+                                                                    IpmStatus& status) const;
 
 }  // namespace cmpcc::detail

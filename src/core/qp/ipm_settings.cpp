@@ -39,6 +39,11 @@ void IpmSettings::validate() const {
   }
   positive(infeasibility_dual_bound, "infeasibility_dual_bound");
   positive(unboundedness_primal_bound, "unboundedness_primal_bound");
+  if (!(inaccurate_tolerance_factor >= 1.0) || !std::isfinite(inaccurate_tolerance_factor)) {
+    throw std::invalid_argument(
+        "IpmSettings: inaccurate_tolerance_factor must be >= 1 and finite, got " +
+        std::to_string(inaccurate_tolerance_factor));
+  }
   if (max_iterations < 1) {
     throw std::invalid_argument("IpmSettings: max_iterations must be >= 1, got " +
                                 std::to_string(max_iterations));

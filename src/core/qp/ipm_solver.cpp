@@ -55,6 +55,14 @@ IpmInfo solveOcpQp(const OcpQp& qp, const IpmSettings& settings, IpmWorkspace& w
   }
   IpmInfo info;
   workspace.kernel_->solve(qp, settings, solution, info);
+  if (settings.warm_start && settings.cold_retry && !isAcceptable(info.status)) {
+    IpmSettings cold = settings;
+    cold.warm_start = false;
+    const int warm_iterations = info.iterations;
+    workspace.kernel_->solve(qp, cold, solution, info);
+    info.iterations += warm_iterations;
+    info.cold_retried = true;
+  }
   info.solve_time_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   return info;
@@ -75,7 +83,7 @@ const IpmInfo& IpmSolver::solve(const OcpQp& qp, OcpQpSolution& solution) {
   } else {
     info_ = solveOcpQp(qp, settings_, workspace_, solution);
   }
-  last_solved_ = info_.status == IpmStatus::solved;
+  last_solved_ = isAcceptable(info_.status);
   return info_;
 }
 

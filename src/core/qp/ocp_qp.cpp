@@ -121,6 +121,41 @@ OcpQp::OcpQp(const OcpQpDims& d) : dims(d) {
   }
 }
 
+namespace {
+
+/// Stage k's A, B have the integrator-chain structure, exactly.
+bool chainStage(const OcpQp& qp, int k) {
+  const Eigen::MatrixXd& A = qp.A[static_cast<std::size_t>(k)];
+  const Eigen::MatrixXd& B = qp.B[static_cast<std::size_t>(k)];
+  if (A.rows() != 12 || A.cols() != 12 || B.rows() != 12 || B.cols() != 4) return false;
+  const double a3[3][3] = {{1.0, A(0, 1), A(0, 2)}, {0.0, 1.0, A(1, 2)}, {0.0, 0.0, 1.0}};
+  const double b3[3] = {B(0, 0), B(1, 0), B(2, 0)};
+  for (int c = 0; c < 12; ++c) {
+    for (int r = 0; r < 12; ++r) {
+      if (A(r, c) != (r / 3 == c / 3 ? a3[r % 3][c % 3] : 0.0)) return false;
+    }
+  }
+  for (int c = 0; c < 4; ++c) {
+    for (int r = 0; r < 12; ++r) {
+      if (B(r, c) != (r / 3 == c ? b3[r % 3] : 0.0)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool hasIntegratorChainDynamics(const OcpQp& qp) {
+  const int N = qp.dims.N;
+  if (N < 1 || static_cast<int>(qp.A.size()) != N || static_cast<int>(qp.B.size()) != N) {
+    return false;
+  }
+  for (int k = 0; k < N; ++k) {
+    if (!chainStage(qp, k)) return false;
+  }
+  return true;
+}
+
 void OcpQp::validate() const {
   dims.validate();
   const int N = dims.N;
@@ -159,6 +194,16 @@ void OcpQp::validate() const {
     checkMatrix(A[k], dims.nx[k + 1], dims.nx[k], "A", k);
     checkMatrix(B[k], dims.nx[k + 1], dims.nu[k], "B", k);
     checkMatrix(b[k], dims.nx[k + 1], 1, "b", k);
+  }
+  if (dynamics == DynamicsKind::integrator_chain) {
+    if (N < 1) fail("dynamics", 0, "is integrator_chain but the horizon has no stage");
+    for (int k = 0; k < N; ++k) {
+      if (!chainStage(*this, k)) {
+        fail("A", k,
+             "and B do not have the declared integrator-chain structure (dynamics = "
+             "integrator_chain: four identical unit upper-triangular 3x3 blocks, nx = 12, nu = 4)");
+      }
+    }
   }
   for (int k = 0; k <= N; ++k) {
     const int nx = dims.nx[k], nu = dims.nu[k], ng = dims.ng[k];

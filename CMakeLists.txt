@@ -17,7 +17,16 @@ option(CMPCC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(CMPCC_PRECOMPILED_HEADERS "Precompile the third-party headers" ON)
 option(CMPCC_FUZZ "Build only the libFuzzer targets of the file loaders (clang; fuzz/)" OFF)
 
+# Opt-in: compile for this machine's instruction set (AVX2 and FMA where present). Results are
+# deterministic within one such build but differ in the last bits from the portable default (FMA
+# fuses a * b + c), so they are not comparable bit for bit across builds or machines
+# (docs/solver.md, "Host instruction set").
+option(CMPCC_NATIVE_ARCH "Compile for the build machine's instruction set (-march=native)" OFF)
+
 add_compile_options(-Wall -Wextra)
+if(CMPCC_NATIVE_ARCH)
+  add_compile_options(-march=native)
+endif()
 if(CMPCC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -88,9 +97,7 @@ cmpcc_add_layer(cmpcc_scenario scenario cmpcc_io cmpcc_sim yaml-cpp)
 
 include(cmake/report_bundle.cmake)
 # Flight runs as files: run log, summary.json, report_data.json; depends on scenario and report.
-find_package(ALGLIB REQUIRED)
-cmpcc_add_layer(cmpcc_run run cmpcc_scenario cmpcc_report nlohmann_json::nlohmann_json ${ALGLIB_LIB})
-target_include_directories(cmpcc_run PRIVATE ${ALGLIB_INCLUDE_DIRS})
+cmpcc_add_layer(cmpcc_run run cmpcc_scenario cmpcc_report nlohmann_json::nlohmann_json)
 
 file(GLOB_RECURSE CMPCC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(cmpcc_cli ${CMPCC_CLI_SOURCES})

@@ -1,5 +1,6 @@
 // `cmpcc bench`: times the controller step (projection, tubes, QP construction and solve) in
-// the perfect-tracking loop at several horizons, with ALGLIB on a sample of the same QPs.
+// the perfect-tracking loop at several horizons: wall clock and thread CPU time, optionally by
+// stage (--profile).
 
 #include <algorithm>
 #include <cstdio>
@@ -27,7 +28,6 @@ struct BenchOptions {
   std::string corridor;
   std::vector<int> horizons{10, 20, 40, 80, 160};
   int steps = 400;
-  int alglib_samples = 10;
   bool json = false;
   bool profile = false;
 };
@@ -66,7 +66,6 @@ int bench(const BenchOptions& options) {
   if (track.jerk_limit > 0.0) settings.controller.mpc.jerk_limit.setConstant(track.jerk_limit);
   settings.horizons = options.horizons;
   settings.steps = options.steps;
-  settings.alglib_samples = options.alglib_samples;
   settings.profile = options.profile;
   const std::vector<run::StepBenchmarkRow> rows =
       run::benchmarkSteps(track.reference, track.corridor, settings);
@@ -86,11 +85,7 @@ int bench(const BenchOptions& options) {
                      {"cpu_max_us", row.step_cpu_us.max},
                      {"solve_median_us", row.solve_us.median},
                      {"mean_iterations", row.mean_iterations},
-                     {"fallbacks", row.fallbacks},
-                     {"alglib_samples", row.alglib_solved},
-                     {"alglib_median_us", row.alglib_median_us},
-                     {"alglib_ratio", row.alglib_ratio},
-                     {"max_objective_gap", row.max_objective_gap}});
+                     {"fallbacks", row.fallbacks}});
       if (options.profile) {
         out.back()["profile_median_us"] = {{"projection", row.profile_median_us.projection_us},
                                            {"tubes", row.profile_median_us.tubes_us},
@@ -103,16 +98,14 @@ int bench(const BenchOptions& options) {
   }
   std::cout << "controller step (projection + tubes + QP build + solve), perfect tracking, "
             << track.label << "; wall clock, then thread CPU time (cpu_*), us\n";
-  std::printf("%5s %9s %9s %9s %9s %9s %9s %9s %9s %9s %8s %8s %10s %7s\n", "N", "median_us",
-              "p90_us", "p99_us", "max_us", "cpu_med", "cpu_p90", "cpu_p99", "cpu_max", "solve_us",
-              "mean_it", "fallback", "alglib_us", "ratio");
+  std::printf("%5s %9s %9s %9s %9s %9s %9s %9s %9s %9s %8s %8s\n", "N", "median_us", "p90_us",
+              "p99_us", "max_us", "cpu_med", "cpu_p90", "cpu_p99", "cpu_max", "solve_us", "mean_it",
+              "fallback");
   for (const run::StepBenchmarkRow& row : rows) {
-    std::printf(
-        "%5d %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %8.2f %8ld %10.1f %7.1f\n",
-        row.horizon, row.step_us.median, row.step_us.p90, row.step_us.p99, row.step_us.max,
-        row.step_cpu_us.median, row.step_cpu_us.p90, row.step_cpu_us.p99, row.step_cpu_us.max,
-        row.solve_us.median, row.mean_iterations, row.fallbacks, row.alglib_median_us,
-        row.alglib_ratio);
+    std::printf("%5d %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %9.1f %8.2f %8ld\n",
+                row.horizon, row.step_us.median, row.step_us.p90, row.step_us.p99, row.step_us.max,
+                row.step_cpu_us.median, row.step_cpu_us.p90, row.step_cpu_us.p99,
+                row.step_cpu_us.max, row.solve_us.median, row.mean_iterations, row.fallbacks);
   }
   if (options.profile) {
     std::cout << "median wall time of the step's stages (us; StepProfile)\n";
@@ -123,11 +116,6 @@ int bench(const BenchOptions& options) {
                   p.qp_build_us, p.solve_us);
     }
   }
-  std::cout << "ratio = ALGLIB sparse IPM median solve time / ours, same QPs ("
-            << options.alglib_samples << " per N); largest relative objective gap: ";
-  double gap = 0.0;
-  for (const run::StepBenchmarkRow& row : rows) gap = std::max(gap, row.max_objective_gap);
-  std::cout << gap << "\n";
   return 0;
 }
 
@@ -148,10 +136,6 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
       ->check(validatedBy<MpcSettings, int>([](MpcSettings& s, int v) { s.horizon = v; }));
   command->add_option("--steps", options->steps, "planner steps per horizon")
       ->check(numberIn(40, 100000));
-  command
-      ->add_option("--alglib-samples", options->alglib_samples,
-                   "QPs per horizon also solved by ALGLIB (0: none)")
-      ->check(numberIn(0, 1000));
   command->add_flag("--json", options->json, "print the table as JSON");
   command->add_flag("--profile", options->profile,
                     "also the median time of projection, tube slicing, QP build and solve");

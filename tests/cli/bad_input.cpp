@@ -114,7 +114,7 @@ void checkNumericOptions(bool of_fly) {
   const std::string fly =
       "fly --scenario figure-eight-calm --controller tracking --no-undisturbed --duration 0.05";
   const std::string check = "check " + files;
-  const std::string bench = "bench --steps 40 --horizons 5 --alglib-samples 0";
+  const std::string bench = "bench --steps 40 --horizons 5";
   const std::string export_qp = "export-qp " + files + " --steps 1";
   const std::string random = "scenario random";
   const std::vector<NumericOption> options = {
@@ -138,7 +138,6 @@ void checkNumericOptions(bool of_fly) {
       {check, "--min-clearance", {"-0.1"}},
       {bench, "--horizons", {"4", "10,401", "10,nan"}},
       {bench, "--steps", {"39", "100001"}},
-      {bench, "--alglib-samples", {"-1", "1001"}},
       {export_qp, "--every", {"0"}},
       {export_qp, "--steps", {"0", "1000001"}},
       {export_qp, "--horizon", {"4", "401"}},

@@ -230,7 +230,7 @@ TEST(VersionCommand, PrintsTheProjectVersion) {
 TEST(BenchCommand, JsonHasOneRowPerHorizonWithTheDocumentedKeys) {
   const auto scratch = scratchDirectory("bench_json");
   const test::CommandRun run =
-      runCmpcc("bench --horizons 10,20 --steps 60 --alglib-samples 1 --profile --json", scratch);
+      runCmpcc("bench --horizons 10,20 --steps 60 --profile --json", scratch);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json rows = nlohmann::json::parse(run.out);
   ASSERT_EQ(rows.size(), 2u);

@@ -10,10 +10,10 @@
 #include "cmpcc/mpc/step_profile.hpp"
 #include "cmpcc/qp/ipm_solver.hpp"
 #include "cmpcc/qp/standard_form.hpp"
-#include "cmpcc/run/alglib_qp.hpp"
 #include "cmpcc/run/perfect_tracking.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "qp/qp_test_utils.hpp"
+#include "support/alglib_oracle.hpp"
 
 namespace cmpcc {
 namespace {
@@ -42,7 +42,8 @@ void expectAgreement(const std::vector<OcpQp>& qps) {
     EXPECT_LT(kkt.worst(), 1e-5) << "QP " << i;
 
     const StandardFormQp standard = toStandardForm(qp);
-    const run::AlglibResult reference = run::solveWithAlglib(standard, 1e-10);
+    const test::alglib_oracle::AlglibResult reference =
+        test::alglib_oracle::solveWithAlglib(standard, 1e-10);
     ASSERT_TRUE(reference.solved) << "ALGLIB failed on QP " << i;
     const Eigen::VectorXd ours = stackSolution(qp, solution);
     EXPECT_NEAR(standard.objective(ours), reference.objective,

@@ -1,13 +1,30 @@
-#include "cmpcc/run/alglib_qp.hpp"
+#pragma once
+/// @file
+/// A test oracle: ALGLIB's sparse interior-point QP (minqp) on the standard form of an OCP-QP,
+/// every row a general constraint (as exported by cmpcc export-qp). Header-only, for the tests (the
+/// product libraries do not link ALGLIB; docs/decisions.md, "Where the ALGLIB oracle and the step
+/// harness live").
 
 #include <optimization.h>
 
+#include <Eigen/Core>
 #include <chrono>
 #include <cmath>
 
-namespace cmpcc::run {
+#include "cmpcc/qp/standard_form.hpp"
 
-AlglibResult solveWithAlglib(const StandardFormQp& qp, double tolerance) {
+namespace cmpcc::test::alglib_oracle {
+
+struct AlglibResult {
+  bool solved = false;
+  int termination_type = 0;  ///< ALGLIB's minqpreport.terminationtype (> 0: success)
+  Eigen::VectorXd z;         ///< primal solution in the standard form's variable order
+  double objective = 0.0;    ///< 1/2 z'Pz + q'z + constant
+  double solve_time_us = 0.0;
+};
+
+/// Solves `qp` with ALGLIB's sparse interior-point method to `tolerance` (its stopping eps).
+inline AlglibResult solveWithAlglib(const StandardFormQp& qp, double tolerance = 1e-9) {
   AlglibResult result;
   alglib::minqpstate state;
   alglib::minqpcreate(qp.n, state);
@@ -58,4 +75,4 @@ AlglibResult solveWithAlglib(const StandardFormQp& qp, double tolerance) {
   return result;
 }
 
-}  // namespace cmpcc::run
+}  // namespace cmpcc::test::alglib_oracle

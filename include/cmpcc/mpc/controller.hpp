@@ -23,6 +23,7 @@
 #include "cmpcc/mpc/contouring_problem.hpp"
 #include "cmpcc/mpc/controller_settings.hpp"
 #include "cmpcc/mpc/disturbance_observer.hpp"
+#include "cmpcc/mpc/step_profile.hpp"
 #include "cmpcc/mpc/trajectory_plan.hpp"
 #include "cmpcc/qp/ipm_info.hpp"
 #include "cmpcc/qp/ipm_solver.hpp"
@@ -171,6 +172,8 @@ class CmpccController {
   /// is not made from any measurement and must not be flown.
   bool initialized() const { return phase_ != ControllerPhase::waiting_for_estimate; }
   ControllerPhase phase() const { return phase_; }
+  /// Fill `profile` with every step's stage times from now on (nullptr: stop). Not owned.
+  void setProfile(StepProfile* profile) { profiler_.attach(profile); }
 
  private:
   /// What one attempt to plan from a measured state gives (StepReport's fields of the attempt).
@@ -242,6 +245,7 @@ class CmpccController {
   StateEstimate last_estimate_;
   StepReport report_;
   ControllerStatistics statistics_;
+  StepProfiler profiler_;
 };
 
 }  // namespace cmpcc

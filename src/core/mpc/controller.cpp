@@ -187,6 +187,7 @@ void CmpccController::linearize(double time, double predicted_t, double referenc
     stage.position = sample.position;
     stage.tangent = sample.velocity;
   }
+  profiler_.lap(&StepProfile::projection_us);
 }
 
 CmpccController::TubeSummary CmpccController::buildTubes() {
@@ -209,12 +210,14 @@ CmpccController::TubeSummary CmpccController::buildTubes() {
     if (tube.polyhedron >= 0) hint = tube.polyhedron;
   }
   summary.polyhedron = tubes_[1].polyhedron;
+  profiler_.lap(&StepProfile::tubes_us);
   return summary;
 }
 
 CmpccController::SolveOutcome CmpccController::solve(double time, const MpcState& initial,
                                                      bool warm) {
   problem_.update(initial, stages_, tubes_, timeLower(), timeUpper(), time + clock_offset_);
+  profiler_.lap(&StepProfile::qp_build_us);
   IpmSettings solver_settings = settings_.solver;
   const bool warm_start = warm && warm_start_available_ && solver_settings.warm_start;
   if (warm_start) {
@@ -238,6 +241,7 @@ CmpccController::SolveOutcome CmpccController::solve(double time, const MpcState
     ++statistics_.cold_retries;
     usable = acceptable(outcome.solver, solver_settings, settings_.inexact_acceptance_factor);
   }
+  profiler_.lap(&StepProfile::solve_us);
   warm_start_available_ = false;
   if (!usable) {
     outcome.failure = FailureReason::solver_status;
@@ -308,6 +312,7 @@ FailureReason CmpccController::checkEstimate(double time, const StateEstimate& e
 
 const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& estimate) {
   const auto started = std::chrono::steady_clock::now();
+  profiler_.start();
   ++statistics_.steps;
   StepReport report;
 

@@ -6,17 +6,15 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "cmpcc/scenario/scenario.hpp"
+#include "cmpcc/run/scenario_argument.hpp"
 
 namespace cmpcc::cli {
 void addPlanCommand(CLI::App& app, int& exit_code);
 void addScenarioCommand(CLI::App& app, int& exit_code);
 
-/// A built-in scenario by name, else a scenario file (scenario::loadScenario; a world + path
-/// scenario is planned). Throws io::LoadError on a bad file.
-scenario::Scenario loadScenarioArgument(const std::string& name_or_file);
-/// The built-in scenario names, comma-separated, for help texts.
-std::string builtinScenarioList();
+// `--scenario NAME|FILE` and the list of built-in names, shared with the Python package.
+using run::builtinScenarioList;
+using run::loadScenarioArgument;
 void addCheckCommand(CLI::App& app, int& exit_code);
 void addReportCommand(CLI::App& app, int& exit_code);
 void addFlyCommand(CLI::App& app, int& exit_code);

@@ -1,7 +1,6 @@
-// `cmpcc fly`: flies CMPCC and the tracking-only baseline on a scenario (built
-// in, a scenario file, or a reference and a corridor) under its disturbances,
-// prints the metrics side by side and writes the run's files
-// (docs/run-output.md) into an output folder.
+// `cmpcc fly`: parses the options into a run::FlightRequest, flies it (run::flyScenario: CMPCC
+// and the tracking-only baseline on a scenario under its disturbances), prints the metrics side
+// by side and writes the run's files (docs/run-output.md) into an output folder.
 
 #include <unistd.h>
 
@@ -19,16 +18,11 @@
 #include <string>
 #include <vector>
 
-#include "cmpcc/io/corridor_file.hpp"
-#include "cmpcc/io/load_error.hpp"
-#include "cmpcc/io/trajectory_file.hpp"
-#include "cmpcc/run/monte_carlo.hpp"
+#include "cmpcc/run/flight_request.hpp"
+#include "cmpcc/run/monte_carlo_draw.hpp"
 #include "cmpcc/run/run_output.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
-#include "cmpcc/scenario/scenario_file.hpp"
-#include "cmpcc/scenario/scenario_flight.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
-#include "cmpcc/sim/flight_run.hpp"
 #include "commands.hpp"
 #include "option_checks.hpp"
 
@@ -127,41 +121,6 @@ CLI::Validator disturbanceOption(
 template <class Value>
 CLI::Validator mpcField(std::function<void(MpcSettings&, Value)> assign) {
   return validatedBy<MpcSettings, Value>(std::move(assign));
-}
-
-scenario::Scenario loadInputs(const FlyOptions& options) {
-  if (!options.scenario.empty()) {
-    if (!options.reference.empty() || !options.corridor.empty()) {
-      throw std::invalid_argument("--scenario cannot be combined with --reference/--corridor");
-    }
-    return loadScenarioArgument(options.scenario);
-  }
-  if (options.reference.empty() != options.corridor.empty()) {
-    throw std::invalid_argument("--reference and --corridor go together");
-  }
-  if (options.reference.empty()) {
-    return scenario::builtinScenario(scenario::builtinScenarioNames().front());
-  }
-  // A reference and a corridor fly undisturbed unless a disturbance is given.
-  return scenario::Scenario{std::filesystem::path(options.reference).stem().string(),
-                            options.reference + " in " + options.corridor,
-                            io::loadTrajectory(options.reference),
-                            io::loadCorridor(options.corridor),
-                            {},
-                            1.0};
-}
-
-void applyDisturbanceOptions(const FlyOptions& options, sim::DisturbanceSpec& spec) {
-  if (options.no_disturbance) spec = sim::DisturbanceSpec{};
-  if (options.seed_given) spec.seed = options.seed;
-  if (!options.wind.empty()) applyWind(options.wind, spec);
-  if (!options.hit.empty()) applyHit(options.hit, spec);
-  if (options.gust >= 0.0) {
-    sim::GustDisturbance gust;
-    gust.intensity = options.gust;
-    spec.gusts.push_back(gust);
-  }
-  spec.validate();
 }
 
 std::string defaultOutputDirectory() {
@@ -270,119 +229,103 @@ void printTable(const run::RunResult& result) {
       [&](const sim::FlightMetrics& m) { return fixed(m.real_time_factor, 1); });
 }
 
-// Run I of a `cmpcc montecarlo` study: the same draw on the same settings, so the same flight.
-void applyMonteCarloRun(const FlyOptions& options, const scenario::Scenario& scenario,
-                        sim::FlightSettings& settings) {
-  if (!options.reference.empty()) {
-    throw std::invalid_argument("--montecarlo-run needs --scenario (the study's scenario)");
+sim::OdometryFault parseOdometryFault(const std::string& text) {
+  const std::size_t comma = text.find(',');
+  if (comma == std::string::npos) {
+    throw std::invalid_argument("--odometry-fault: expected kind,start,duration, got '" + text +
+                                "'");
   }
-  run::StudySpec spec;
-  spec.seed = options.montecarlo_seed;
-  const auto index = static_cast<std::uint64_t>(options.montecarlo_run);
-  if (!options.montecarlo_sweep.empty()) {
-    if (options.montecarlo_runs == 0) {
-      throw std::invalid_argument(
-          "--montecarlo-sweep needs --montecarlo-runs R (the study's --runs)");
-    }
-    spec.sweep = run::parseSweep(options.montecarlo_sweep);
-    spec.runs = options.montecarlo_runs;
-  } else {
-    spec.runs = options.montecarlo_runs > 0 ? options.montecarlo_runs : index + 1;
+  const std::vector<double> times = parseNumbers(text.substr(comma + 1), 2, "--odometry-fault");
+  sim::OdometryFault fault;
+  try {
+    fault.kind = sim::odometryFaultKindFrom(text.substr(0, comma));
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument(std::string("--odometry-fault: ") + error.what());
   }
-  spec.ranges = scenario.montecarlo;
-  spec.validate();
-  const run::MonteCarloDraw draw =
-      run::studyDraw(spec, index, run::nominalFlightDuration(scenario.reference, settings));
-  run::applyDraw(draw, spec.ranges, settings);
-  std::cout << "montecarlo run " << index << " (seed " << spec.seed
-            << "): " << run::drawJson(draw).dump() << "\n";
+  fault.start_time = times[0];
+  fault.duration = times[1];
+  return fault;
+}
+
+// The options as a run::FlightRequest: an option left at its sentinel (negative, 0 or empty) is
+// not set, so the scenario's value stays.
+run::FlightRequest flightRequest(const FlyOptions& options) {
+  run::FlightRequest request;
+  request.scenario = options.scenario;
+  request.reference = options.reference;
+  request.corridor = options.corridor;
+  request.controllers.clear();
+  if (options.controller == "cmpcc" || options.controller == "both") {
+    request.controllers.push_back(sim::ControllerKind::cmpcc);
+  }
+  if (options.controller == "tracking" || options.controller == "both") {
+    request.controllers.push_back(sim::ControllerKind::tracking);
+  }
+  request.laps = options.laps;
+  request.duration = options.duration;
+  request.no_disturbance = options.no_disturbance;
+  if (options.seed_given) request.seed = options.seed;
+  sim::DisturbanceSpec parsed;
+  if (!options.wind.empty()) {
+    applyWind(options.wind, parsed);
+    request.wind = parsed.constant_wind;
+  }
+  if (!options.hit.empty()) {
+    applyHit(options.hit, parsed);
+    request.hit = parsed.impulses.back();
+  }
+  if (options.gust >= 0.0) request.gust = options.gust;
+  if (options.rho >= 0.0) request.rho = options.rho;
+  if (options.horizon > 0) request.horizon = options.horizon;
+  if (options.progress_rate_max > 0.0) request.progress_rate_max = options.progress_rate_max;
+  if (options.jerk_limit > 0.0) request.jerk_limit = options.jerk_limit;
+  if (options.observer_gain > 0.0) request.observer_gain = options.observer_gain;
+  if (options.progress_rate_weight >= 0.0)
+    request.progress_rate_weight = options.progress_rate_weight;
+  if (options.clock_weight >= 0.0) request.clock_weight = options.clock_weight;
+  if (options.tube_margin >= 0.0) request.tube_margin = options.tube_margin;
+  if (options.tube_slack_weight > 0.0) request.tube_slack_weight = options.tube_slack_weight;
+  request.no_observer = options.no_observer;
+  request.no_lag_compensation = options.no_lag_compensation;
+  request.hard_tube = options.hard_tube;
+  request.no_tube = options.no_tube;
+  request.solve_latency = options.solve_latency;
+  request.injected_latency = options.injected_latency;
+  for (const std::string& text : options.odometry_faults) {
+    request.odometry_faults.push_back(parseOdometryFault(text));
+  }
+  if (options.montecarlo_run >= 0) {
+    run::MonteCarloReplay replay;
+    replay.seed = options.montecarlo_seed;
+    replay.run = static_cast<std::uint64_t>(options.montecarlo_run);
+    replay.runs = options.montecarlo_runs;
+    replay.sweep = options.montecarlo_sweep;
+    request.montecarlo = replay;
+  }
+  request.undisturbed_companion = !options.no_undisturbed;
+  return request;
 }
 
 int fly(const FlyOptions& options) {
-  scenario::Scenario scenario = loadInputs(options);
-  applyDisturbanceOptions(options, scenario.disturbances);
-
-  sim::FlightSettings settings = scenario::flightSettings(scenario);
-  if (options.laps > 0.0) settings.laps = options.laps;
-  settings.duration = options.duration;
-  settings.apply_solve_latency = options.solve_latency;
-  settings.faults.solve_latency = options.injected_latency;
-  for (const std::string& text : options.odometry_faults) {
-    const std::size_t comma = text.find(',');
-    if (comma == std::string::npos) {
-      throw std::invalid_argument("--odometry-fault: expected kind,start,duration, got '" + text +
-                                  "'");
-    }
-    const std::vector<double> times = parseNumbers(text.substr(comma + 1), 2, "--odometry-fault");
-    sim::OdometryFault fault;
-    try {
-      fault.kind = sim::odometryFaultKindFrom(text.substr(0, comma));
-    } catch (const std::invalid_argument& error) {
-      throw std::invalid_argument(std::string("--odometry-fault: ") + error.what());
-    }
-    fault.start_time = times[0];
-    fault.duration = times[1];
-    settings.faults.odometry.push_back(fault);
-  }
-  if (options.rho >= 0.0) settings.cmpcc.mpc.progress_weight = options.rho;
-  if (options.horizon > 0) settings.cmpcc.mpc.horizon = options.horizon;
-  if (options.progress_rate_max > 0.0)
-    settings.cmpcc.mpc.progress_rate_max = options.progress_rate_max;
-  if (options.jerk_limit > 0.0) settings.cmpcc.mpc.jerk_limit.setConstant(options.jerk_limit);
-  if (options.observer_gain > 0.0) settings.cmpcc.disturbance_observer.gain = options.observer_gain;
-  if (options.no_observer) settings.cmpcc.disturbance_observer.enabled = false;
-  if (options.no_lag_compensation) settings.cmpcc.acceleration_lag.setZero();
-  if (options.progress_rate_weight >= 0.0)
-    settings.cmpcc.mpc.progress_rate_weight = options.progress_rate_weight;
-  if (options.tube_margin >= 0.0) settings.cmpcc.mpc.tube_margin = options.tube_margin;
-  if (options.clock_weight >= 0.0) settings.cmpcc.mpc.clock_weight = options.clock_weight;
-  if (options.tube_slack_weight > 0.0)
-    settings.cmpcc.mpc.tube_slack_weight = options.tube_slack_weight;
-  if (options.hard_tube) settings.cmpcc.mpc.soft_tube = false;
-  if (options.no_tube) settings.cmpcc.mpc.tube_constraints = false;
-  if (options.montecarlo_run >= 0) applyMonteCarloRun(options, scenario, settings);
-  settings.validate();
-
-  std::vector<sim::ControllerKind> kinds;
-  if (options.controller == "cmpcc" || options.controller == "both") {
-    kinds.push_back(sim::ControllerKind::cmpcc);
-  }
-  if (options.controller == "tracking" || options.controller == "both") {
-    kinds.push_back(sim::ControllerKind::tracking);
+  const run::PreparedFlight flight = run::prepareFlight(flightRequest(options));
+  if (flight.montecarlo_draw) {
+    std::cout << "montecarlo run " << options.montecarlo_run << " (seed " << options.montecarlo_seed
+              << "): " << run::drawJson(*flight.montecarlo_draw).dump() << "\n";
   }
   const std::string out = options.out.empty() ? defaultOutputDirectory() : options.out;
 
-  const bool terminal = isatty(STDOUT_FILENO) != 0;
-  run::RunResult result;
-  for (const sim::ControllerKind kind : kinds) {
-    sim::FlightSettings flight = settings;
-    flight.controller = kind;
-    sim::FlightProgress progress;
-    if (terminal) {
-      progress = [kind](double time, double end) {
-        std::fprintf(stdout, "\rflying %-8s %6.1f s (at most %.0f s)", sim::toString(kind), time,
-                     end);
-        std::fflush(stdout);
-      };
-    }
-    run::FlownController flown{
-        sim::runFlight(scenario.reference, scenario.corridor, flight, progress), {}};
-    if (terminal) std::fprintf(stdout, "\r%60s\r", "");
-    flown.metrics = sim::computeMetrics(flown.log);
-    result.flights.push_back(std::move(flown));
+  run::ControllerProgress progress;
+  if (isatty(STDOUT_FILENO) != 0) {
+    progress = [](sim::ControllerKind kind, double time, double end) {
+      std::fprintf(stdout, "\rflying %-8s %6.1f s (at most %.0f s)", sim::toString(kind), time,
+                   end);
+      std::fflush(stdout);
+    };
   }
-  const bool disturbed =
-      !scenario.disturbances.impulses.empty() || !scenario.disturbances.fans.empty() ||
-      !scenario.disturbances.gusts.empty() || scenario.disturbances.constant_wind.norm() > 0.0;
-  if (disturbed && !options.no_undisturbed && !kinds.empty() &&
-      kinds.front() == sim::ControllerKind::cmpcc) {
-    sim::FlightSettings calm = settings;
-    calm.controller = sim::ControllerKind::cmpcc;
-    calm.simulator.disturbances = sim::DisturbanceSpec{};
-    calm.plan_snapshot_every = 0;
-    result.undisturbed_cmpcc = sim::runFlight(scenario.reference, scenario.corridor, calm).ticks;
-  }
+  const run::RunResult result = run::flyScenario(flight, progress);
+  if (progress) std::fprintf(stdout, "\r%60s\r", "");
 
+  const scenario::Scenario& scenario = flight.scenario;
   std::cout << "scenario: " << scenario.name;
   if (!scenario.description.empty()) std::cout << " (" << scenario.description << ")";
   std::cout << "\n\n";

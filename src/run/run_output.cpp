@@ -357,11 +357,18 @@ nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& r
   return data;
 }
 
+nlohmann::json runSummary(const RunResult& result) {
+  nlohmann::json summary = nlohmann::json::object();
+  for (const FlownController& flight : result.flights) {
+    summary[sim::toString(flight.log.controller)] = metricsToJson(flight.metrics);
+  }
+  return summary;
+}
+
 namespace {
 
 void writeRunFiles(const std::filesystem::path& root, const scenario::Scenario& scenario,
                    const RunResult& result) {
-  nlohmann::json summary = nlohmann::json::object();
   for (const FlownController& flight : result.flights) {
     const std::string name = sim::toString(flight.log.controller);
     std::ostringstream log;
@@ -372,9 +379,8 @@ void writeRunFiles(const std::filesystem::path& root, const scenario::Scenario& 
       writeTimingLog(timing, flight.log);
       writeFileAtomically(root / ("timing_" + name + ".csv"), timing.str());
     }
-    summary[name] = metricsToJson(flight.metrics);
   }
-  writeFileAtomically(root / "summary.json", summary.dump(2) + "\n");
+  writeFileAtomically(root / "summary.json", runSummary(result).dump(2) + "\n");
   writeFileAtomically(root / "report_data.json", reportData(scenario, result).dump() + "\n");
 }
 

@@ -10,24 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "cmpcc/run/run_result.hpp"
 #include "cmpcc/scenario/scenario.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
 #include "cmpcc/sim/flight_run.hpp"
 
 namespace cmpcc::run {
-
-/// One flown controller: its log and metrics.
-struct FlownController {
-  sim::FlightLog log;
-  sim::FlightMetrics metrics;
-};
-
-/// Everything of one `cmpcc fly`.
-struct RunResult {
-  std::vector<FlownController> flights;
-  /// CMPCC flown without the disturbances, for the report's time profile (optional).
-  std::vector<sim::FlightTick> undisturbed_cmpcc;
-};
 
 /// The run log CSV: a header row, then one row per command tick.
 void writeFlightLog(std::ostream& out, const sim::FlightLog& log);
@@ -35,6 +23,8 @@ void writeFlightLog(std::ostream& out, const sim::FlightLog& log);
 void writeTimingLog(std::ostream& out, const sim::FlightLog& log);
 /// The metrics of one controller as summary.json has them.
 nlohmann::json metricsToJson(const sim::FlightMetrics& metrics);
+/// summary.json: per controller (by sim::toString name) its metricsToJson.
+nlohmann::json runSummary(const RunResult& result);
 /// report_data.json (format cmpcc-report-data, version 1; docs/report.md).
 nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& result);
 

@@ -1,5 +1,4 @@
-// `--scenario NAME|FILE`, shared by fly, plan and check: a built-in scenario by name, else a
-// scenario file (planned when it has a world).
+#include "cmpcc/run/scenario_argument.hpp"
 
 #include <filesystem>
 #include <stdexcept>
@@ -9,9 +8,8 @@
 
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "cmpcc/scenario/scenario_file.hpp"
-#include "commands.hpp"
 
-namespace cmpcc::cli {
+namespace cmpcc::run {
 
 scenario::Scenario loadScenarioArgument(const std::string& name_or_file) {
   for (const std::string& name : scenario::builtinScenarioNames()) {
@@ -35,4 +33,4 @@ std::string builtinScenarioList() {
   return list;
 }
 
-}  // namespace cmpcc::cli
+}  // namespace cmpcc::run

@@ -1,0 +1,152 @@
+#include "cmpcc/run/flight_request.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+#include <utility>
+
+#include "cmpcc/io/corridor_file.hpp"
+#include "cmpcc/io/trajectory_file.hpp"
+#include "cmpcc/run/monte_carlo.hpp"
+#include "cmpcc/run/scenario_argument.hpp"
+#include "cmpcc/scenario/builtin_scenarios.hpp"
+#include "cmpcc/scenario/scenario_flight.hpp"
+
+namespace cmpcc::run {
+namespace {
+
+scenario::Scenario loadInputs(const FlightRequest& request) {
+  if (!request.scenario.empty()) {
+    if (!request.reference.empty() || !request.corridor.empty()) {
+      throw std::invalid_argument("--scenario cannot be combined with --reference/--corridor");
+    }
+    return loadScenarioArgument(request.scenario);
+  }
+  if (request.reference.empty() != request.corridor.empty()) {
+    throw std::invalid_argument("--reference and --corridor go together");
+  }
+  if (request.reference.empty()) {
+    return scenario::builtinScenario(scenario::builtinScenarioNames().front());
+  }
+  // A reference and a corridor fly undisturbed unless a disturbance is given.
+  return scenario::Scenario{std::filesystem::path(request.reference).stem().string(),
+                            request.reference + " in " + request.corridor,
+                            io::loadTrajectory(request.reference),
+                            io::loadCorridor(request.corridor),
+                            {},
+                            1.0};
+}
+
+void applyDisturbanceOptions(const FlightRequest& request, sim::DisturbanceSpec& spec) {
+  if (request.no_disturbance) spec = sim::DisturbanceSpec{};
+  if (request.seed) spec.seed = *request.seed;
+  if (request.wind) spec.constant_wind = *request.wind;
+  if (request.hit) spec.impulses.push_back(*request.hit);
+  if (request.gust) {
+    sim::GustDisturbance gust;
+    gust.intensity = *request.gust;
+    spec.gusts.push_back(gust);
+  }
+  spec.validate();
+}
+
+void applyControllerOptions(const FlightRequest& request, ControllerSettings& settings) {
+  MpcSettings& mpc = settings.mpc;
+  if (request.rho) mpc.progress_weight = *request.rho;
+  if (request.horizon) mpc.horizon = *request.horizon;
+  if (request.progress_rate_max) mpc.progress_rate_max = *request.progress_rate_max;
+  if (request.jerk_limit) mpc.jerk_limit.setConstant(*request.jerk_limit);
+  if (request.observer_gain) settings.disturbance_observer.gain = *request.observer_gain;
+  if (request.no_observer) settings.disturbance_observer.enabled = false;
+  if (request.no_lag_compensation) settings.acceleration_lag.setZero();
+  if (request.progress_rate_weight) mpc.progress_rate_weight = *request.progress_rate_weight;
+  if (request.tube_margin) mpc.tube_margin = *request.tube_margin;
+  if (request.clock_weight) mpc.clock_weight = *request.clock_weight;
+  if (request.tube_slack_weight) mpc.tube_slack_weight = *request.tube_slack_weight;
+  if (request.hard_tube) mpc.soft_tube = false;
+  if (request.no_tube) mpc.tube_constraints = false;
+}
+
+// Run I of a `cmpcc montecarlo` study: the same draw on the same settings, so the same flight.
+MonteCarloDraw applyMonteCarloReplay(const FlightRequest& request,
+                                     const scenario::Scenario& scenario,
+                                     sim::FlightSettings& settings) {
+  if (!request.reference.empty()) {
+    throw std::invalid_argument("--montecarlo-run needs --scenario (the study's scenario)");
+  }
+  const MonteCarloReplay& replay = *request.montecarlo;
+  StudySpec spec;
+  spec.seed = replay.seed;
+  if (!replay.sweep.empty()) {
+    if (replay.runs == 0) {
+      throw std::invalid_argument(
+          "--montecarlo-sweep needs --montecarlo-runs R (the study's --runs)");
+    }
+    spec.sweep = parseSweep(replay.sweep);
+    spec.runs = replay.runs;
+  } else {
+    spec.runs = replay.runs > 0 ? replay.runs : replay.run + 1;
+  }
+  spec.ranges = scenario.montecarlo;
+  spec.validate();
+  const MonteCarloDraw draw =
+      studyDraw(spec, replay.run, nominalFlightDuration(scenario.reference, settings));
+  applyDraw(draw, spec.ranges, settings);
+  return draw;
+}
+
+}  // namespace
+
+PreparedFlight prepareFlight(const FlightRequest& request) {
+  scenario::Scenario scenario = loadInputs(request);
+  applyDisturbanceOptions(request, scenario.disturbances);
+
+  sim::FlightSettings settings = scenario::flightSettings(scenario);
+  if (request.laps > 0.0) settings.laps = request.laps;
+  settings.duration = request.duration;
+  settings.apply_solve_latency = request.solve_latency;
+  settings.faults.solve_latency = request.injected_latency;
+  for (const sim::OdometryFault& fault : request.odometry_faults) {
+    settings.faults.odometry.push_back(fault);
+  }
+  applyControllerOptions(request, settings.cmpcc);
+  std::optional<MonteCarloDraw> draw;
+  if (request.montecarlo) draw = applyMonteCarloReplay(request, scenario, settings);
+  settings.validate();
+  return PreparedFlight{std::move(scenario), std::move(settings), request.controllers,
+                        request.undisturbed_companion, draw};
+}
+
+bool isDisturbed(const sim::DisturbanceSpec& disturbances) {
+  return !disturbances.impulses.empty() || !disturbances.fans.empty() ||
+         !disturbances.gusts.empty() || disturbances.constant_wind.norm() > 0.0;
+}
+
+RunResult flyScenario(const PreparedFlight& flight, const ControllerProgress& progress) {
+  const scenario::Scenario& scenario = flight.scenario;
+  RunResult result;
+  for (const sim::ControllerKind kind : flight.controllers) {
+    sim::FlightSettings settings = flight.settings;
+    settings.controller = kind;
+    sim::FlightProgress controller_progress;
+    if (progress) {
+      controller_progress = [&progress, kind](double time, double end) {
+        progress(kind, time, end);
+      };
+    }
+    FlownController flown{
+        sim::runFlight(scenario.reference, scenario.corridor, settings, controller_progress), {}};
+    flown.metrics = sim::computeMetrics(flown.log);
+    result.flights.push_back(std::move(flown));
+  }
+  if (isDisturbed(scenario.disturbances) && flight.undisturbed_companion &&
+      !flight.controllers.empty() && flight.controllers.front() == sim::ControllerKind::cmpcc) {
+    sim::FlightSettings calm = flight.settings;
+    calm.controller = sim::ControllerKind::cmpcc;
+    calm.simulator.disturbances = sim::DisturbanceSpec{};
+    calm.plan_snapshot_every = 0;
+    result.undisturbed_cmpcc = sim::runFlight(scenario.reference, scenario.corridor, calm).ticks;
+  }
+  return result;
+}
+
+}  // namespace cmpcc::run

@@ -16,6 +16,27 @@ option(CMPCC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 # instead of once per file: about a quarter of each file's compile time.
 option(CMPCC_PRECOMPILED_HEADERS "Precompile the third-party headers" ON)
 option(CMPCC_FUZZ "Build only the libFuzzer targets of the file loaders (clang; fuzz/)" OFF)
+# The Python package (python/, docs/python.md): ON when pybind11 and Python 3 are found, never in
+# a sanitizer build (Python cannot load an ASan-instrumented module without preloading the
+# runtime). Debian's /usr/bin/python3 unless -DPython3_EXECUTABLE says otherwise: another
+# python3 earlier on PATH (pyenv) has neither Debian's numpy nor dask.
+set(CMPCC_PYTHON_DEFAULT OFF)
+if(NOT CMPCC_SANITIZE AND NOT CMPCC_FUZZ)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python of the cmpcc package")
+  endif()
+  find_package(Python3 3.9 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(CMPCC_PYTHON_DEFAULT ON)
+  endif()
+endif()
+option(CMPCC_BUILD_PYTHON "Build the Python package (pybind11)" ${CMPCC_PYTHON_DEFAULT})
+if(CMPCC_BUILD_PYTHON AND CMPCC_SANITIZE)
+  message(FATAL_ERROR "CMPCC_BUILD_PYTHON cannot be combined with CMPCC_SANITIZE")
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(CMPCC_SANITIZE)
@@ -159,4 +180,7 @@ if(CMPCC_BUILD_TESTS)
 endif()
 if(CMPCC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(CMPCC_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -528,6 +528,50 @@ StudyResult runStudy(const scenario::Scenario& scenario, const StudySpec& spec,
   return result;
 }
 
+StudyResult assembleStudy(const StudySpec& spec, std::vector<nlohmann::json> runs,
+                          std::vector<nlohmann::json> timings, double wall_time_s, unsigned jobs) {
+  StudyResult result;
+  result.spec = spec;
+  result.spec.shard = Shard{};
+  result.spec.validate();
+  const std::uint64_t total = result.spec.totalRuns();
+  const auto index = [](const nlohmann::json& line) {
+    return line.at("index").get<std::uint64_t>();
+  };
+  std::map<std::uint64_t, nlohmann::json> timing_of;
+  for (nlohmann::json& timing : timings) {
+    const std::uint64_t i = index(timing);
+    timing_of[i] = std::move(timing);
+  }
+  std::map<std::uint64_t, nlohmann::json> run_of;
+  for (nlohmann::json& run : runs) {
+    const std::uint64_t i = index(run);
+    if (i >= total) {
+      throw std::invalid_argument("run " + std::to_string(i) + " is not in the study (" +
+                                  std::to_string(total) + " runs)");
+    }
+    if (!run_of.emplace(i, std::move(run)).second) {
+      throw std::invalid_argument("run " + std::to_string(i) + " is given twice");
+    }
+  }
+  for (std::uint64_t i = 0; i < total; ++i) {
+    if (run_of.count(i) == 0) {
+      throw std::invalid_argument("run " + std::to_string(i) + " of " + std::to_string(total) +
+                                  " is missing");
+    }
+    const auto timing = timing_of.find(i);
+    if (timing == timing_of.end()) {
+      throw std::invalid_argument("the timing of run " + std::to_string(i) + " is missing");
+    }
+    result.runs.push_back(std::move(run_of[i]));
+    result.timings.push_back(std::move(timing->second));
+  }
+  result.complete = true;
+  result.wall_time_s = wall_time_s;
+  result.jobs = jobs;
+  return result;
+}
+
 nlohmann::json studySummary(const StudyResult& result) {
   nlohmann::json summary;
   summary["format"] = "cmpcc-montecarlo-summary";

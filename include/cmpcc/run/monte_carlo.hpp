@@ -122,6 +122,13 @@ struct StudyResult {
 StudyResult runStudy(const scenario::Scenario& scenario, const StudySpec& spec,
                      const StudyOptions& options = {});
 
+/// The whole study (shard 0/1) from runs flown elsewhere, e.g. by runStudy on shards in other
+/// processes (the Python package's Dask tasks): runs and timings (their runs.jsonl and
+/// timing.jsonl objects) sorted by index. Throws std::invalid_argument naming the run when one
+/// is not in the study, given twice, missing, or its timing is missing.
+StudyResult assembleStudy(const StudySpec& spec, std::vector<nlohmann::json> runs,
+                          std::vector<nlohmann::json> timings, double wall_time_s, unsigned jobs);
+
 /// summary.json (docs/run-output.md): the spec, how many runs were done, whether complete, and
 /// per controller the success rate with its Wilson interval and the metric distributions; with
 /// a sweep, per step and the largest passing magnitudes.

@@ -1,0 +1,577 @@
+// cmpcc._cmpcc: the core types (trajectories, corridors, settings, the controller) with numpy
+// arrays in and out, and the loaders' errors as Python exceptions.
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "cmpcc/geometry/corridor.hpp"
+#include "cmpcc/geometry/union_clearance.hpp"
+#include "cmpcc/io/corridor_file.hpp"
+#include "cmpcc/io/load_error.hpp"
+#include "cmpcc/io/trajectory_file.hpp"
+#include "cmpcc/mpc/controller.hpp"
+#include "cmpcc/mpc/controller_settings.hpp"
+#include "cmpcc/mpc/mpc_settings.hpp"
+#include "cmpcc/trajectory/trajectory.hpp"
+
+namespace py = pybind11;
+
+namespace cmpcc::python {
+namespace {
+
+using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using Times = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// Times as a flat vector (a scalar is one time) and the shape the result keeps.
+std::vector<double> flatTimes(const Times& times) {
+  const double* data = times.data();
+  return std::vector<double>(data, data + times.size());
+}
+
+Points pointsFrom(const py::array_t<double, py::array::c_style | py::array::forcecast>& points,
+                  const char* name) {
+  if (points.ndim() == 1 && points.shape(0) == 3) {
+    Points one(1, 3);
+    for (int j = 0; j < 3; ++j) one(0, j) = points.data()[j];
+    return one;
+  }
+  if (points.ndim() != 2 || points.shape(1) != 3) {
+    throw std::invalid_argument(std::string(name) + ": expected an (n, 3) array of points, got " +
+                                std::to_string(points.ndim()) + " dimensions");
+  }
+  Points out(points.shape(0), 3);
+  std::copy(points.data(), points.data() + points.size(), out.data());
+  return out;
+}
+
+template <class Evaluate>
+Points evaluateAt(const Trajectory& trajectory, const Times& times, Evaluate evaluate) {
+  const std::vector<double> flat = flatTimes(times);
+  Points out(static_cast<Eigen::Index>(flat.size()), 3);
+  for (std::size_t i = 0; i < flat.size(); ++i) {
+    out.row(static_cast<Eigen::Index>(i)) = evaluate(trajectory, flat[i]).transpose();
+  }
+  return out;
+}
+
+Eigen::Vector3d vector3(const py::array_t<double, py::array::c_style | py::array::forcecast>& v,
+                        const char* name) {
+  if (v.size() != 3) {
+    throw std::invalid_argument(std::string(name) + ": expected 3 numbers, got " +
+                                std::to_string(v.size()));
+  }
+  return Eigen::Vector3d(v.data()[0], v.data()[1], v.data()[2]);
+}
+
+// A snapshot of one controller step: the plan, the tubes it was solved in and the report.
+struct StepResult {
+  TrajectoryPlan plan;
+  std::vector<Points> tubes;
+  StepReport report;
+  bool initialized = false;
+};
+
+const char* statusName(IpmStatus status) {
+  switch (status) {
+    case IpmStatus::solved:
+      return "solved";
+    case IpmStatus::max_iterations:
+      return "max_iterations";
+    case IpmStatus::primal_infeasible:
+      return "primal_infeasible";
+    case IpmStatus::dual_infeasible:
+      return "dual_infeasible";
+    case IpmStatus::numerical_failure:
+      return "numerical_failure";
+  }
+  return "unknown";
+}
+
+const char* sourceName(PlanSource source) {
+  switch (source) {
+    case PlanSource::solved:
+      return "solved";
+    case PlanSource::previous_plan:
+      return "previous_plan";
+    case PlanSource::reinitialized:
+      return "reinitialized";
+    case PlanSource::stop:
+      return "stop";
+  }
+  return "unknown";
+}
+
+const char* failureName(FailureReason reason) {
+  switch (reason) {
+    case FailureReason::none:
+      return "none";
+    case FailureReason::solver_status:
+      return "solver_status";
+    case FailureReason::non_finite:
+      return "non_finite";
+    case FailureReason::invalid_estimate:
+      return "invalid_estimate";
+    case FailureReason::stale_estimate:
+      return "stale_estimate";
+    case FailureReason::frozen_estimate:
+      return "frozen_estimate";
+  }
+  return "unknown";
+}
+
+py::dict solveInfo(const IpmInfo& info) {
+  py::dict out;
+  out["status"] = statusName(info.status);
+  out["status_text"] = toString(info.status);
+  out["iterations"] = info.iterations;
+  out["res_stationarity"] = info.res_stationarity;
+  out["res_equality"] = info.res_equality;
+  out["res_inequality"] = info.res_inequality;
+  out["res_complementarity"] = info.res_complementarity;
+  out["objective"] = info.objective;
+  out["solve_time_us"] = info.solve_time_us;
+  out["structured"] = info.structured;
+  return out;
+}
+
+py::dict stepReport(const StepReport& report) {
+  py::dict out;
+  // The C++ enumerators' names as keys; toString's sentences as *_text.
+  out["source"] = sourceName(report.source);
+  out["source_text"] = toString(report.source);
+  out["failure"] = failureName(report.failure);
+  out["failure_text"] = toString(report.failure);
+  out["solver"] = solveInfo(report.solver);
+  out["reference_time"] = report.reference_time;
+  out["contouring_distance"] = report.contouring_distance;
+  out["max_tube_slack"] = report.max_tube_slack;
+  out["stages_without_tube"] = report.stages_without_tube;
+  out["binding_tube_stages"] = report.binding_tube_stages;
+  out["polyhedron"] = report.polyhedron;
+  out["consecutive_failures"] = report.consecutive_failures;
+  out["disturbance_estimate"] = report.disturbance_estimate;
+  out["disturbance_updated"] = report.disturbance_updated;
+  out["step_time_us"] = report.step_time_us;
+  return out;
+}
+
+py::dict samplePlan(const TrajectoryPlan& plan, const Times& times) {
+  const std::vector<double> flat = flatTimes(times);
+  const auto n = static_cast<Eigen::Index>(flat.size());
+  Points position(n, 3), velocity(n, 3), acceleration(n, 3), jerk(n, 3), feedforward(n, 3);
+  Eigen::VectorXd reference_time(n), progress_rate(n), progress_acceleration(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const PlanSample s = plan.sample(flat[static_cast<std::size_t>(i)]);
+    position.row(i) = s.position.transpose();
+    velocity.row(i) = s.velocity.transpose();
+    acceleration.row(i) = s.acceleration.transpose();
+    jerk.row(i) = s.jerk.transpose();
+    feedforward.row(i) = s.feedforward_acceleration.transpose();
+    reference_time(i) = s.reference_time;
+    progress_rate(i) = s.progress_rate;
+    progress_acceleration(i) = s.progress_acceleration;
+  }
+  py::dict out;
+  out["position"] = position;
+  out["velocity"] = velocity;
+  out["acceleration"] = acceleration;
+  out["jerk"] = jerk;
+  out["feedforward_acceleration"] = feedforward;
+  out["reference_time"] = reference_time;
+  out["progress_rate"] = progress_rate;
+  out["progress_acceleration"] = progress_acceleration;
+  return out;
+}
+
+template <class Settings>
+void setFields(py::class_<Settings>& cls, std::vector<const char*> fields) {
+  py::tuple names(fields.size());
+  for (std::size_t i = 0; i < fields.size(); ++i) names[i] = fields[i];
+  cls.attr("_fields") = names;
+}
+
+void bindSettings(py::module_& m) {
+  py::class_<MpcSettings> mpc(m, "MpcSettings",
+                              "Settings of the CMPCC QP (C++ cmpcc::MpcSettings); every field "
+                              "starts at its documented default. validate() raises ValueError "
+                              "naming the field.");
+  mpc.def(py::init<>())
+      .def_readwrite("dt", &MpcSettings::dt, "step of discretisation and re-planning (s), 0.05")
+      .def_readwrite("horizon", &MpcSettings::horizon, "stages N, 20 (5..400)")
+      .def_readwrite("progress_weight", &MpcSettings::progress_weight,
+                     "rho: weight of the progress term -rho vt per stage, 0.005")
+      .def_readwrite("progress_rate_weight", &MpcSettings::progress_rate_weight,
+                     "weight of (vt - 1)^2 per stage, 0.1")
+      .def_readwrite("clock_weight", &MpcSettings::clock_weight,
+                     "weight of (t - reference clock)^2 per stage, 0.5")
+      .def_readwrite("jerk_weight", &MpcSettings::jerk_weight, "weight of each squared jerk, 1e-4")
+      .def_readwrite("velocity_limit", &MpcSettings::velocity_limit, "|v| bound per axis, 10 m/s")
+      .def_readwrite("acceleration_limit", &MpcSettings::acceleration_limit,
+                     "|a| bound per axis, 10 m/s^2")
+      .def_readwrite("jerk_limit", &MpcSettings::jerk_limit, "|j| bound per axis, 8 m/s^3")
+      .def_readwrite("progress_rate_min", &MpcSettings::progress_rate_min, "vt >= -0.1")
+      .def_readwrite("progress_rate_max", &MpcSettings::progress_rate_max, "vt <= 1.1")
+      .def_readwrite("progress_acceleration_limit", &MpcSettings::progress_acceleration_limit,
+                     "|at| bound, 20 1/s")
+      .def_readwrite("progress_jerk_limit", &MpcSettings::progress_jerk_limit,
+                     "|jt| bound, 15 1/s^2")
+      .def_readwrite("time_lower_margin", &MpcSettings::time_lower_margin,
+                     "margin of the bound on t (with bound_time), -0.1 s")
+      .def_readwrite("bound_time", &MpcSettings::bound_time, "bound t by the reference, False")
+      .def_readwrite("tube_constraints", &MpcSettings::tube_constraints,
+                     "polygon tube constraints, True")
+      .def_readwrite("soft_tube", &MpcSettings::soft_tube, "L1 slacks on the tube, True")
+      .def_readwrite("tube_slack_weight", &MpcSettings::tube_slack_weight,
+                     "penalty per metre of tube violation per stage, 100")
+      .def_readwrite("tube_margin", &MpcSettings::tube_margin,
+                     "margin the plan keeps inside the corridor, 0.05 m")
+      .def_readwrite("terminal_velocity_constraint", &MpcSettings::terminal_velocity_constraint,
+                     "terminal velocity bound, True")
+      .def_readwrite("terminal_velocity_margin", &MpcSettings::terminal_velocity_margin,
+                     "its margin, 0 m/s")
+      .def_readwrite("terminal_velocity_slack_weight", &MpcSettings::terminal_velocity_slack_weight,
+                     "its slack penalty, 100")
+      .def("validate", &MpcSettings::validate, "Raises ValueError naming an invalid field.");
+  setFields(mpc, {"dt",
+                  "horizon",
+                  "progress_weight",
+                  "progress_rate_weight",
+                  "clock_weight",
+                  "jerk_weight",
+                  "velocity_limit",
+                  "acceleration_limit",
+                  "jerk_limit",
+                  "progress_rate_min",
+                  "progress_rate_max",
+                  "progress_acceleration_limit",
+                  "progress_jerk_limit",
+                  "time_lower_margin",
+                  "bound_time",
+                  "tube_constraints",
+                  "soft_tube",
+                  "tube_slack_weight",
+                  "tube_margin",
+                  "terminal_velocity_constraint",
+                  "terminal_velocity_margin",
+                  "terminal_velocity_slack_weight"});
+
+  py::class_<DisturbanceObserverSettings> observer(
+      m, "DisturbanceObserverSettings",
+      "The disturbance observer (C++ cmpcc::DisturbanceObserverSettings), documented defaults.");
+  observer.def(py::init<>())
+      .def_readwrite("enabled", &DisturbanceObserverSettings::enabled, "True")
+      .def_readwrite("gain", &DisturbanceObserverSettings::gain, "per step, in (0, 1], 0.5")
+      .def_readwrite("max_acceleration", &DisturbanceObserverSettings::max_acceleration,
+                     "bound of the estimate, 10 m/s^2")
+      .def_readwrite("max_interval", &DisturbanceObserverSettings::max_interval,
+                     "longest step interval it updates over, 0.25 s")
+      .def("validate", &DisturbanceObserverSettings::validate,
+           "Raises ValueError naming an invalid field.");
+  setFields(observer, {"enabled", "gain", "max_acceleration", "max_interval"});
+
+  py::class_<ControllerSettings> controller(
+      m, "ControllerSettings",
+      "Settings of the CMPCC controller (C++ cmpcc::ControllerSettings): the QP's `mpc`, the "
+      "`disturbance_observer`, the inner-loop `acceleration_lag` and the fallback rules; "
+      "documented defaults. Nested settings are edited in place: s.mpc.horizon = 30.");
+  controller.def(py::init<>())
+      .def_readwrite("mpc", &ControllerSettings::mpc, "MpcSettings")
+      .def_readwrite("disturbance_observer", &ControllerSettings::disturbance_observer,
+                     "DisturbanceObserverSettings")
+      .def_readwrite("acceleration_lag", &ControllerSettings::acceleration_lag,
+                     "per-axis lag of the vehicle's acceleration the command leads (s), 0")
+      .def_readwrite("max_consecutive_failures", &ControllerSettings::max_consecutive_failures,
+                     "failed solves in a row before re-initialising, 3")
+      .def_readwrite("inexact_acceptance_factor", &ControllerSettings::inexact_acceptance_factor,
+                     "an iteration-capped solve is used within this factor of the tolerances, 100")
+      .def_readwrite("max_estimate_age", &ControllerSettings::max_estimate_age,
+                     "older stamped estimates are rejected, 0.1 s")
+      .def("validate", &ControllerSettings::validate, "Raises ValueError naming an invalid field.");
+  setFields(controller,
+            {"mpc", "disturbance_observer", "acceleration_lag", "max_consecutive_failures",
+             "inexact_acceptance_factor", "max_estimate_age"});
+}
+
+void bindStepResult(py::module_& m) {
+  py::class_<StepResult>(m, "Plan",
+                         "The plan of one Controller.step: stage arrays, the re-timing, the tubes "
+                         "as vertex arrays, the solve's info and the step's report. A copy: later "
+                         "steps do not change it.")
+      .def_property_readonly(
+          "start_time", [](const StepResult& r) { return r.plan.startTime(); }, "s")
+      .def_property_readonly(
+          "dt", [](const StepResult& r) { return r.plan.dt(); }, "stage length (s)")
+      .def_property_readonly(
+          "horizon", [](const StepResult& r) { return r.plan.horizon(); }, "stages N")
+      .def_property_readonly(
+          "times",
+          [](const StepResult& r) {
+            Eigen::VectorXd t(r.plan.horizon() + 1);
+            for (int k = 0; k <= r.plan.horizon(); ++k) t(k) = r.plan.startTime() + k * r.plan.dt();
+            return t;
+          },
+          "(N+1,) flight times of the stages (s)")
+      .def_property_readonly(
+          "states",
+          [](const StepResult& r) {
+            Eigen::Matrix<double, Eigen::Dynamic, 12, Eigen::RowMajor> s(r.plan.horizon() + 1, 12);
+            for (int k = 0; k <= r.plan.horizon(); ++k) s.row(k) = r.plan.state(k).transpose();
+            return s;
+          },
+          "(N+1, 12) states [x, vx, ax, y, vy, ay, z, vz, az, t, vt, at]")
+      .def_property_readonly(
+          "inputs",
+          [](const StepResult& r) {
+            Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> u(r.plan.horizon(), 4);
+            for (int k = 0; k < r.plan.horizon(); ++k) u.row(k) = r.plan.input(k).transpose();
+            return u;
+          },
+          "(N, 4) jerk inputs [jx, jy, jz, jt]")
+      .def_property_readonly(
+          "positions",
+          [](const StepResult& r) {
+            Points p(r.plan.horizon() + 1, 3);
+            for (int k = 0; k <= r.plan.horizon(); ++k) {
+              const MpcState& s = r.plan.state(k);
+              p.row(k) << s(kAxisX), s(kAxisY), s(kAxisZ);
+            }
+            return p;
+          },
+          "(N+1, 3) planned positions (m)")
+      .def_property_readonly(
+          "reference_times",
+          [](const StepResult& r) {
+            Eigen::VectorXd t(r.plan.horizon() + 1);
+            for (int k = 0; k <= r.plan.horizon(); ++k) t(k) = r.plan.state(k)(kAxisT);
+            return t;
+          },
+          "(N+1,) re-timing t of the stages (reference time, s)")
+      .def_property_readonly(
+          "progress_rates",
+          [](const StepResult& r) {
+            Eigen::VectorXd v(r.plan.horizon() + 1);
+            for (int k = 0; k <= r.plan.horizon(); ++k) v(k) = r.plan.state(k)(kAxisT + 1);
+            return v;
+          },
+          "(N+1,) vt = dt/dtau of the stages")
+      .def_readonly("tubes", &StepResult::tubes,
+                    "per stage 1..N the tube slice's vertices, a (k, 3) array (k = 0: no tube)")
+      .def_property_readonly(
+          "solve", [](const StepResult& r) { return solveInfo(r.report.solver); },
+          "the solver's status, iterations, residuals, objective and time")
+      .def_property_readonly(
+          "report", [](const StepResult& r) { return stepReport(r.report); },
+          "the step's report: plan source, failure reason, reference time, tube slack, ...")
+      .def_readonly("initialized", &StepResult::initialized,
+                    "False when no estimate has been used yet: the plan must not be flown")
+      .def(
+          "sample",
+          [](const StepResult& r, const Times& times) { return samplePlan(r.plan, times); },
+          py::arg("times"),
+          "The planned motion at flight times (s): dict of (n, 3) arrays position, velocity, "
+          "acceleration, jerk, feedforward_acceleration and (n,) reference_time, progress_rate, "
+          "progress_acceleration.");
+}
+
+void bindController(py::module_& m) {
+  py::class_<CmpccController>(
+      m, "Controller",
+      "The receding-horizon CMPCC controller (C++ cmpcc::CmpccController). Call step() every "
+      "settings.mpc.dt with the state estimate and sample the returned Plan at command rate.")
+      .def(py::init<const Trajectory&, const Corridor&, const ControllerSettings&>(),
+           py::arg("reference"), py::arg("corridor"), py::arg("settings") = ControllerSettings(),
+           "Copies the reference and the corridor. Raises ValueError on invalid settings or an "
+           "empty corridor.")
+      .def(
+          "step",
+          [](CmpccController& controller, double time,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& position,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& velocity,
+             double stamp) {
+            StateEstimate estimate;
+            estimate.position = vector3(position, "position");
+            estimate.velocity = vector3(velocity, "velocity");
+            estimate.stamp = stamp;
+            StepResult result;
+            result.plan = controller.step(time, estimate);
+            result.report = controller.lastStep();
+            result.initialized = controller.initialized();
+            result.tubes.reserve(static_cast<std::size_t>(result.plan.horizon()));
+            for (int k = 1; k <= result.plan.horizon(); ++k) {
+              result.tubes.emplace_back(controller.tube(k).vertices);
+            }
+            return result;
+          },
+          py::arg("time"), py::arg("position"), py::arg("velocity"),
+          py::arg("stamp") = std::numeric_limits<double>::quiet_NaN(),
+          "One step at flight time `time` (s) from the estimate (position, velocity: 3 numbers "
+          "each, m and m/s; stamp: when it was measured, NaN unknown). Returns the Plan. Never "
+          "raises for a failed solve: the plan falls back and report['source'] says how.")
+      .def(
+          "sample",
+          [](const CmpccController& controller, const Times& times) {
+            return samplePlan(controller.plan(), times);
+          },
+          py::arg("times"), "The current plan at flight times (s); see Plan.sample.")
+      .def("reset", &CmpccController::reset,
+           "Forget the plan and the disturbance estimate (the next step initialises).")
+      .def_property_readonly(
+          "statistics",
+          [](const CmpccController& controller) {
+            const ControllerStatistics& s = controller.statistics();
+            py::dict out;
+            out["steps"] = s.steps;
+            out["failed_solves"] = s.failed_solves;
+            out["rejected_estimates"] = s.rejected_estimates;
+            out["fallbacks"] = s.fallbacks;
+            out["resets"] = s.resets;
+            out["stops"] = s.stops;
+            out["cold_retries"] = s.cold_retries;
+            out["iterations"] = s.iterations;
+            return out;
+          },
+          "counts over the controller's life")
+      .def_property_readonly("settings", &CmpccController::settings, "the ControllerSettings");
+}
+
+}  // namespace
+
+void throwIfInterrupted() {
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+}
+
+void bindCore(py::module_& m) {
+  // A loader's error names the file, the place and the value; ValueError for `except ValueError`.
+  py::register_exception<io::LoadError>(m, "LoadError", PyExc_ValueError).attr("__doc__") =
+      "A file could not be loaded: the message names the file, the place in it and the value "
+      "(the same text as the cmpcc command prints). A ValueError.";
+
+  py::class_<Trajectory>(m, "Trajectory",
+                         "A piecewise polynomial reference p(t) (C++ cmpcc::Trajectory). "
+                         "Evaluate at arrays of times: position(times) -> (n, 3).")
+      .def_property_readonly("start_time", &Trajectory::startTime, "s")
+      .def_property_readonly("end_time", &Trajectory::endTime, "s")
+      .def_property_readonly("duration", &Trajectory::duration, "s")
+      .def_property_readonly("closed", &Trajectory::isClosed, "a lap (evaluation wraps)")
+      .def_property_readonly("breakpoints", &Trajectory::breakpoints,
+                             "start time of each segment and the end time (s)")
+      .def(
+          "position",
+          [](const Trajectory& t, const Times& times) {
+            return evaluateAt(t, times,
+                              [](const Trajectory& r, double s) { return r.position(s); });
+          },
+          py::arg("times"), "(n, 3) positions (m) at the times (s)")
+      .def(
+          "velocity",
+          [](const Trajectory& t, const Times& times) {
+            return evaluateAt(t, times,
+                              [](const Trajectory& r, double s) { return r.velocity(s); });
+          },
+          py::arg("times"), "(n, 3) velocities (m/s)")
+      .def(
+          "acceleration",
+          [](const Trajectory& t, const Times& times) {
+            return evaluateAt(t, times,
+                              [](const Trajectory& r, double s) { return r.acceleration(s); });
+          },
+          py::arg("times"), "(n, 3) accelerations (m/s^2)")
+      .def(
+          "jerk",
+          [](const Trajectory& t, const Times& times) {
+            return evaluateAt(t, times, [](const Trajectory& r, double s) { return r.jerk(s); });
+          },
+          py::arg("times"), "(n, 3) jerks (m/s^3)")
+      .def("__repr__", [](const Trajectory& t) {
+        std::ostringstream out;
+        out << "Trajectory(" << (t.isClosed() ? "closed" : "open") << ", " << t.segmentCount()
+            << " segments, t in [" << t.startTime() << ", " << t.endTime() << "] s)";
+        return out.str();
+      });
+
+  py::class_<Corridor>(m, "Corridor",
+                       "A chain of convex polyhedra (C++ cmpcc::Corridor). Containment and "
+                       "clearance for (n, 3) arrays of points.")
+      .def("__len__", &Corridor::size)
+      .def(
+          "polyhedron",
+          [](const Corridor& c, std::size_t index) {
+            if (index >= c.size()) throw py::index_error("polyhedron " + std::to_string(index));
+            const Polyhedron& p = c.polyhedron(index);
+            return py::make_tuple(Eigen::MatrixXd(p.normals()), Eigen::VectorXd(p.offsets()));
+          },
+          py::arg("index"), "(normals (m, 3), offsets (m,)): n_i . x <= d_i inside")
+      .def(
+          "contains",
+          [](const Corridor& c,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& points,
+             double tolerance) {
+            const Points p = pointsFrom(points, "points");
+            py::array_t<bool> out(p.rows());
+            auto view = out.mutable_unchecked<1>();
+            for (Eigen::Index i = 0; i < p.rows(); ++i) {
+              bool inside = false;
+              for (const Polyhedron& polyhedron : c.polyhedra()) {
+                if (polyhedron.contains(p.row(i).transpose(), tolerance)) {
+                  inside = true;
+                  break;
+                }
+              }
+              view(i) = inside;
+            }
+            return out;
+          },
+          py::arg("points"), py::arg("tolerance") = 0.0,
+          "(n,) bool: each point lies in some polyhedron (within tolerance, m)")
+      .def(
+          "clearance",
+          [](const Corridor& c,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& points) {
+            const Points p = pointsFrom(points, "points");
+            Eigen::VectorXd out(p.rows());
+            for (Eigen::Index i = 0; i < p.rows(); ++i) {
+              out(i) = unionClearance(c, p.row(i).transpose()).clearance;
+            }
+            return out;
+          },
+          py::arg("points"),
+          "(n,) signed distance (m) to the boundary of the union of the polyhedra: > 0 inside")
+      .def("__repr__", [](const Corridor& c) {
+        return "Corridor(" + std::to_string(c.size()) + " polyhedra)";
+      });
+
+  m.def(
+      "load_reference",
+      [](const std::filesystem::path& path) { return io::loadTrajectory(path.string()); },
+      py::arg("path"),
+      "A reference trajectory file (cmpcc-trajectory YAML or CSV, as the CLI reads them). "
+      "Raises cmpcc.LoadError naming the file, the place and the value.");
+  m.def(
+      "load_corridor",
+      [](const std::filesystem::path& path) { return io::loadCorridor(path.string()); },
+      py::arg("path"),
+      "A corridor file (cmpcc YAML or the authors' corridor.yaml). Raises cmpcc.LoadError.");
+
+  bindSettings(m);
+  bindStepResult(m);
+  bindController(m);
+}
+
+}  // namespace cmpcc::python
+
+PYBIND11_MODULE(_cmpcc, m) {
+  m.doc() = "C++ core of the cmpcc package (use the package `cmpcc`, not this module).";
+  cmpcc::python::bindCore(m);
+  cmpcc::python::bindRun(m);
+}

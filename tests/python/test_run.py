@@ -1,0 +1,137 @@
+"""cmpcc.fly, Run and plan: the same flights and files as `cmpcc fly` and `cmpcc plan`."""
+
+import json
+import os
+import threading
+import _thread
+
+import numpy as np
+import pytest
+
+import cmpcc
+from cmpcc import _cmpcc
+from conftest import without_wall_clock
+
+# A short disturbed flight with options of every kind (scenario, controller, disturbance,
+# fault, a study's draw): what `cmpcc fly` gets as options, cmpcc.fly as keyword arguments.
+CLI_OPTIONS = ["--scenario", "figure-eight", "--duration", "6", "--rho", "0.01", "--horizon",
+               "15", "--jerk-limit", "20", "--hit", "2,1,0.5,0,0.1", "--wind", "1,0,0",
+               "--gust", "0.5", "--seed", "4", "--odometry-fault", "nan,3,0.2",
+               "--montecarlo-run", "3", "--montecarlo-seed", "2"]
+PY_OPTIONS = dict(duration=6, rho=0.01, horizon=15, jerk_limit=20, hit=(2, 1, 0.5, 0, 0.1),
+                  wind=(1, 0, 0), gust=0.5, seed=4, odometry_faults=[("nan", 3, 0.2)],
+                  montecarlo_run=3, montecarlo_seed=2)
+
+
+def read(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
+@pytest.fixture(scope="module")
+def flown_pair(tmp_path_factory, cli):
+    out = tmp_path_factory.mktemp("runs")
+    cli("fly", *CLI_OPTIONS, "--out", out / "cli")
+    run = cmpcc.fly("figure-eight", out=out / "python", **PY_OPTIONS)
+    return run, out / "cli", out / "python"
+
+
+def test_fly_writes_the_files_of_cmpcc_fly(flown_pair):
+    run, cli_dir, py_dir = flown_pair
+    assert sorted(os.listdir(cli_dir)) == sorted(os.listdir(py_dir))
+    for name in ("log_cmpcc.csv", "log_tracking.csv"):
+        assert read(cli_dir / name) == read(py_dir / name), name
+    for name in ("summary.json", "report_data.json"):
+        cli_json = json.loads(read(cli_dir / name))
+        py_json = json.loads(read(py_dir / name))
+        assert without_wall_clock(cli_json) == without_wall_clock(py_json), name
+    assert run.montecarlo_draw["noise_seed"] > 0
+
+
+def test_logs_in_memory_are_the_files_bit_for_bit(flown_pair):
+    run, _, py_dir = flown_pair
+    loaded = cmpcc.Run.load(py_dir)
+    assert loaded.controllers == run.controllers == ["cmpcc", "tracking"]
+    assert loaded.summary == run.summary
+    for name in run.controllers:
+        assert run.logs[name].keys() == loaded.logs[name].keys()
+        for column, values in run.logs[name].items():
+            assert np.array_equal(values, loaded.logs[name][column]), (name, column)
+    log = run.logs["cmpcc"]
+    assert len(log["time"]) == 601  # 6 s at 100 Hz and the start
+    assert log["x"].dtype == np.float64
+    assert run.summary["cmpcc"]["flight_time_s"] == pytest.approx(6.0)
+    assert run.undisturbed is not None and len(run.undisturbed["time"]) > 0
+    assert "cmpcc" in run.timings and len(run.timings["cmpcc"]["solve_us"]) > 0
+    assert loaded.report_data["controllers"].keys() == run.report_data["controllers"].keys()
+
+
+def test_run_report_and_write(flown_pair, tmp_path):
+    run, _, py_dir = flown_pair
+    loaded = cmpcc.Run.load(py_dir)
+    os.remove(py_dir / "report.html")
+    assert loaded.report() == str(py_dir / "report.html")
+    assert os.path.getsize(py_dir / "report.html") > 10000
+    copy = loaded.write(tmp_path / "copy")
+    assert read(os.path.join(copy, "log_cmpcc.csv")) == read(py_dir / "log_cmpcc.csv")
+    assert run.report(tmp_path / "again").endswith("report.html")
+
+
+def test_fly_rejects_bad_options_with_the_clis_messages(tmp_path, cli):
+    with pytest.raises(ValueError, match="neither a built-in scenario .*room"):
+        cmpcc.fly("no-such-scenario")
+    with pytest.raises(ValueError, match="progress_weight"):
+        cmpcc.fly("room", rho=-1.0)
+    with pytest.raises(ValueError, match="controller 'fast'"):
+        cmpcc.fly("room", controller="fast")
+    with pytest.raises(TypeError):
+        cmpcc.fly("room", no_such_option=1)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("format: cmpcc-trajectory\nversion: 7\n")
+    with pytest.raises(cmpcc.LoadError) as error:
+        cmpcc.fly(reference=bad, corridor=bad)
+    result = cli("fly", "--reference", bad, "--corridor", bad, "--out", tmp_path / "x",
+                 check=False)
+    assert result.returncode == 2 and str(error.value) in result.stderr
+    assert not (tmp_path / "x").exists()
+
+
+def test_ctrl_c_interrupts_a_long_flight():
+    # An hour of flight (about 15 s of wall time). The call's result, if any, is collected by C
+    # code (list.extend over map) before any Python bytecode runs: a KeyboardInterrupt raised by
+    # the interpreter after the call returned would leave it in `returned`; the binding's own
+    # signal check raises inside the flight, so nothing returns.
+    request = cmpcc._run._request("room", controller="cmpcc", duration=3600, undisturbed=False)
+    returned = []
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        returned.extend(map(_cmpcc.fly, [request]))
+    timer.join()
+    assert returned == []
+
+
+def test_fly_reports_its_progress():
+    seen = []
+    cmpcc.fly("room", controller="cmpcc", duration=4, undisturbed=False,
+              progress=lambda controller, time, end: seen.append((controller, time, end)))
+    assert [c for c, _, _ in seen] == ["cmpcc"] * len(seen) and len(seen) >= 3
+    times = [t for _, t, _ in seen]
+    assert times == sorted(times) and times[-1] <= 4.0 and seen[0][2] == 4.0
+
+
+def test_plan_gives_the_files_of_cmpcc_plan(tmp_path, root, cli):
+    scenario = root / "examples" / "hall_scenario.yaml"
+    cli("plan", "--scenario", scenario, "--out", tmp_path / "cli")
+    planned = cmpcc.plan(scenario, out=tmp_path / "python")
+    assert planned.scenario.planned
+    for name in ("corridor.yaml", "reference.yaml"):
+        assert read(tmp_path / "cli" / name) == read(tmp_path / "python" / name), name
+    cli_plan = json.loads(read(tmp_path / "cli" / "plan.json"))
+    cli_plan.pop("planning_time_s")
+    summary = dict(planned.summary)
+    summary.pop("planning_time_s")
+    assert summary == cli_plan
+    assert len(planned.corridor) == cli_plan["polyhedra"]
+    times = np.linspace(planned.reference.start_time, planned.reference.end_time, 50)
+    assert planned.corridor.contains(planned.reference.position(times), 1e-6).all()

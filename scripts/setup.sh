@@ -8,7 +8,10 @@ cd "$root"
 
 packages=(build-essential cmake git pkg-config libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libalglib-dev chromium
-  clang libclang-rt-14-dev)  # clang and its libFuzzer runtime: scripts/fuzz.sh
+  clang libclang-rt-14-dev  # clang and its libFuzzer runtime: scripts/fuzz.sh
+  # The Python package (docs/python.md), for Debian's /usr/bin/python3:
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib
+  python3-dask python3-distributed)
 # Node.js and npm: the machine's own when present (a NodeSource nodejs already bundles npm and
 # conflicts with Debian's npm package), Debian's otherwise.
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
@@ -33,6 +36,12 @@ fi
 jobs="$(nproc 2>/dev/null || echo 2)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$jobs"
+# `import cmpcc` for Debian's python3: a .pth file in this user's site-packages puts build/python
+# (the package as the build assembles it) on sys.path (docs/python.md).
+user_site="$(/usr/bin/python3 -m site --user-site)"
+mkdir -p "$user_site"
+echo "$root/build/python" >"$user_site/cmpcc-build.pth"
+echo "setup: /usr/bin/python3 imports cmpcc from $root/build/python ($user_site/cmpcc-build.pth)"
 if [ "${1:-}" = "--sanitize" ]; then
   cmake -S . -B build-sanitize -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCMPCC_SANITIZE=ON -DCMPCC_BUILD_BENCHMARKS=OFF

@@ -153,7 +153,7 @@ class Run:
                         raise ValueError(f"{path}: {error}") from None
         data = run.report_data
         if data is not None:
-            run.scenario_name = data.get("scenario", {}).get("name")
+            run.scenario_name = data.get("title", "").split(":")[0] or None
         return run
 
     @property

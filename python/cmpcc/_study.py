@@ -51,21 +51,40 @@ def _progress_function(progress, label):
     return progress
 
 
-def _gather(futures, progress, cancel):
-    """Results of Dask futures as they finish, with the progress display; ``cancel`` on Ctrl-C."""
-    from distributed import as_completed
+def _results_in_order(futures, wait_as_completed, progress, cancel):
+    """The futures' results in the order of `futures`, taken as they finish (with the progress
+    display); on Ctrl-C the futures are cancelled (`cancel`) and KeyboardInterrupt re-raised."""
+    def identity(future):  # a Dask future by its task's key, a thread's by the object
+        return getattr(future, "key", None) or id(future)
 
+    position = {identity(future): k for k, future in enumerate(futures)}
+    results = [None] * len(futures)
     started = time.perf_counter()
-    results = []
     try:
-        for future in as_completed(futures):
-            results.append(future.result())
+        for done, future in enumerate(wait_as_completed(futures), start=1):
+            results[position[identity(future)]] = future.result()
             if progress:
-                progress(len(results), len(futures), time.perf_counter() - started)
+                progress(done, len(futures), time.perf_counter() - started)
     except KeyboardInterrupt:
         cancel(futures)
         raise
     return results
+
+
+def _on_dask(client, function, argument_lists, progress):
+    """One Dask task per argument list, gathered as they finish; results in submission order."""
+    from distributed import as_completed
+
+    futures = [client.submit(function, *arguments, pure=False) for arguments in argument_lists]
+    return _results_in_order(futures, as_completed, progress, client.cancel)
+
+
+def _on_threads(jobs, function, argument_lists, progress):
+    """As _on_dask on a pool of `jobs` threads here (the flights release the GIL)."""
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, int(jobs))) as pool:
+        futures = [pool.submit(function, *arguments) for arguments in argument_lists]
+        return _results_in_order(futures, concurrent.futures.as_completed, progress,
+                                 lambda pending: [f.cancel() for f in pending])
 
 
 class Study:
@@ -143,13 +162,11 @@ def montecarlo(scenario="room", runs=100, seed=1, *, sweep=None, laps=None, dura
         count = int(chunks or total)
         if count < 1:
             raise ValueError(f"chunks = {count}: must be >= 1")
-        futures = [
-            client.submit(_study_shard, scenario, int(seed), int(runs), sweep, laps, duration,
-                          k, count, pure=False) for k in range(min(count, total))
-        ]
-        results = _gather(futures, report, client.cancel)
-        run_lines = [line for shard, _ in results for line in shard]
-        timing_lines = [line for _, shard in results for line in shard]
+        shards = _on_dask(client, _study_shard,
+                          [(scenario, int(seed), int(runs), sweep, laps, duration, k, count)
+                           for k in range(min(count, total))], report)
+        run_lines = [line for runs_of_shard, _ in shards for line in runs_of_shard]
+        timing_lines = [line for _, timings_of_shard in shards for line in timings_of_shard]
         workers = len(client.scheduler_info().get("workers", {}))
         study = _cmpcc.assemble_study(loaded, scenario, int(seed), int(runs), sweep, laps,
                                       duration, run_lines, timing_lines,
@@ -219,39 +236,11 @@ def sweep(scenario, grid, seeds, client=None, *, controller="cmpcc", jobs=1, pro
     report = _progress_function(progress, "sweep")
     scenario = str(scenario)
     started = time.perf_counter()
+    argument_lists = [(scenario, point, seed, controller, options) for point, seed in tasks]
     if client is None:
-        summaries = [None] * len(tasks)
-        with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, int(jobs))) as pool:
-            futures = {pool.submit(_fly_point, scenario, point, seed, controller, options): k
-                       for k, (point, seed) in enumerate(tasks)}
-            done = 0
-            try:
-                for future in concurrent.futures.as_completed(futures):
-                    summaries[futures[future]] = future.result()
-                    done += 1
-                    if report:
-                        report(done, len(tasks), time.perf_counter() - started)
-            except KeyboardInterrupt:
-                for future in futures:
-                    future.cancel()
-                raise
+        summaries = _on_threads(jobs, _fly_point, argument_lists, report)
     else:
-        futures = [client.submit(_fly_point, scenario, point, seed, controller, options,
-                                 pure=False) for point, seed in tasks]
-        order = {future.key: k for k, future in enumerate(futures)}
-        summaries = [None] * len(tasks)
-        from distributed import as_completed
-
-        try:
-            done = 0
-            for future in as_completed(futures):
-                summaries[order[future.key]] = future.result()
-                done += 1
-                if report:
-                    report(done, len(tasks), time.perf_counter() - started)
-        except KeyboardInterrupt:
-            client.cancel(futures)
-            raise
+        summaries = _on_dask(client, _fly_point, argument_lists, report)
     rows = [dict(point, seed=seed, **summary)
             for (point, seed), summary in zip(tasks, summaries)]
     return SweepResult(names, rows, time.perf_counter() - started)

@@ -33,7 +33,7 @@ namespace {
 using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 using Times = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-// Times as a flat vector (a scalar is one time) and the shape the result keeps.
+// Times as a flat vector (a scalar is one time, any array is read in C order).
 std::vector<double> flatTimes(const Times& times) {
   const double* data = times.data();
   return std::vector<double>(data, data + times.size());

@@ -15,7 +15,6 @@
 #include <future>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -110,7 +109,7 @@ Study runStudyInterruptibly(const scenario::Scenario& scenario, const run::Study
                             unsigned jobs, const py::object& progress) {
   std::atomic<bool> cancel{false};
   std::atomic<std::uint64_t> done{0};
-  std::atomic<std::uint64_t> total{spec.shardIndices().size()};
+  const std::uint64_t total = spec.shardIndices().size();
   run::StudyOptions options;
   options.jobs = jobs;
   options.cancel = &cancel;
@@ -134,7 +133,7 @@ Study runStudyInterruptibly(const scenario::Scenario& scenario, const run::Study
       reported = done.load();
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      progress(reported, total.load(), elapsed);
+      progress(reported, total, elapsed);
     }
     if (status == std::future_status::ready) break;
   }

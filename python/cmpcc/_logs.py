@@ -9,7 +9,7 @@ def parse_csv(text):
     """A CSV with a header row as {column: (n,) float array}.
 
     The logs are written with the shortest round-trip text of every double, so the arrays are the
-    C++ values bit for bit, whether the text comes from memory or from a run folder.
+    C++ values bit for bit.
     """
     header, _, body = text.partition("\n")
     names = header.strip().split(",")

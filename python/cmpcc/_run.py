@@ -61,8 +61,9 @@ def _request(scenario=None, reference=None, corridor=None, controller="both", la
 def fly(scenario=None, *, out=None, progress=None, **options):
     """Fly a scenario as ``cmpcc fly`` does and return the :class:`Run`.
 
-    ``scenario`` is a built-in name (``cmpcc.builtin_scenarios()``) or a scenario file; or give
-    ``reference=`` and ``corridor=`` files instead. The keyword arguments are the command's
+    ``scenario`` is a built-in name (``cmpcc.builtin_scenarios()``), a scenario file or a
+    ``cmpcc.Scenario`` (``load_scenario``, ``plan(...).scenario``: loaded and planned once for
+    many flights); or give ``reference=`` and ``corridor=`` files instead. The keyword arguments are the command's
     options with ``-`` as ``_``: ``controller`` ('cmpcc', 'tracking' or 'both'), ``laps``,
     ``duration``, ``wind=(vx, vy, vz)``, ``hit=(t, fx, fy, fz, duration)``, ``gust``,
     ``no_disturbance``, ``seed``, ``rho``, ``progress_rate_weight``, ``clock_weight``,
@@ -78,7 +79,10 @@ def fly(scenario=None, *, out=None, progress=None, **options):
     option or the field, ``cmpcc.LoadError`` naming the file. The GIL is released while flying;
     Ctrl-C raises KeyboardInterrupt within a simulated second.
     """
-    flown = _cmpcc.fly(_request(scenario, **options), progress)
+    if isinstance(scenario, _cmpcc.Scenario):
+        flown = _cmpcc.fly(_request(**options), progress, scenario)
+    else:
+        flown = _cmpcc.fly(_request(scenario, **options), progress)
     run = Run._from_flown(flown)
     if out is not None:
         run.write(out)
@@ -95,9 +99,12 @@ class Run:
     * ``timings``: {controller: {column: array}} of timing_<controller>.csv (wall clock; CMPCC).
     * ``undisturbed``: the companion flight's ticks as a dict of arrays, or None.
     * ``report_data``: report_data.json as a dict (the report's plots, plan snapshots).
+    * ``controller_settings``: the ``ControllerSettings`` CMPCC flew with (a flown run; None
+      for a loaded one).
 
     A flown run keeps the C++ result and writes the same files as ``cmpcc fly`` (``write``); a
-    loaded run (``Run.load``) reads them back, bit for bit the same arrays.
+    loaded run (``Run.load``) reads them back, bit for bit the same arrays (the files hold the
+    shortest decimal text that reads back as the same double).
     """
 
     def __init__(self):
@@ -108,6 +115,7 @@ class Run:
         self.scenario_name = None
         self.directory = None
         self.montecarlo_draw = None
+        self.controller_settings = None
         self._flown = None
         self._report_data = None
 
@@ -116,15 +124,14 @@ class Run:
         run = cls()
         run._flown = flown
         run.scenario_name = flown.scenario.name
+        run.controller_settings = flown.controller_settings
         run.summary = json.loads(flown.summary_json())
         for name in flown.controllers:
-            run.logs[name] = parse_csv(flown.log_csv(name))
+            run.logs[name] = flown.log_arrays(name)
             timing = flown.timing_csv(name)
             if timing.count("\n") > 1:
                 run.timings[name] = parse_csv(timing)
-        undisturbed = flown.undisturbed_csv()
-        if undisturbed.count("\n") > 1:
-            run.undisturbed = parse_csv(undisturbed)
+        run.undisturbed = flown.undisturbed_arrays()
         draw = flown.montecarlo_draw_json()
         run.montecarlo_draw = None if draw is None else json.loads(draw)
         return run

@@ -179,7 +179,7 @@ def montecarlo(scenario="room", runs=100, seed=1, *, sweep=None, laps=None, dura
 
 def _fly_point(scenario, point, seed, controller, options):
     """One sweep task: fly the grid point with the seed; the metrics of each controller."""
-    run = fly(scenario, controller=controller, seed=seed, undisturbed=False,
+    run = fly(_scenario(scenario), controller=controller, seed=seed, undisturbed=False,
               **dict(options, **point))
     return run.summary
 

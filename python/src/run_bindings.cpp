@@ -4,6 +4,7 @@
 
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -50,12 +51,17 @@ struct FlownRun {
   }
 };
 
-std::string undisturbedCsv(const std::vector<sim::FlightTick>& ticks) {
-  sim::FlightLog log;
-  log.ticks = ticks;
-  std::ostringstream out;
-  run::writeFlightLog(out, log);
-  return out.str();
+// The ticks as {column: (n,) array} with the run log's columns (run::flightLogColumns): the
+// values log_<controller>.csv holds, without formatting and parsing them.
+py::dict logArrays(const std::vector<sim::FlightTick>& ticks) {
+  py::dict out;
+  for (const run::FlightLogColumn& column : run::flightLogColumns()) {
+    py::array_t<double> values(static_cast<py::ssize_t>(ticks.size()));
+    double* data = values.mutable_data();
+    for (std::size_t i = 0; i < ticks.size(); ++i) data[i] = column.value(ticks[i]);
+    out[column.name] = values;
+  }
+  return out;
 }
 
 // A study and its result, for the Python layer (JSON as text: the package parses it).
@@ -295,14 +301,15 @@ void bindFlight(py::module_& m) {
                                }
                                return names;
                              })
+      .def_property_readonly(
+          "controller_settings", [](const FlownRun& r) { return r.flight.settings.cmpcc; },
+          "the ControllerSettings CMPCC flew with (the scenario's and the options')")
       .def("summary_json", [](const FlownRun& r) { return run::runSummary(r.result).dump(); })
       .def("report_data_json",
            [](const FlownRun& r) { return run::reportData(r.flight.scenario, r.result).dump(); })
-      .def("log_csv",
+      .def("log_arrays",
            [](const FlownRun& r, const std::string& name) {
-             std::ostringstream out;
-             run::writeFlightLog(out, r.controller(name).log);
-             return out.str();
+             return logArrays(r.controller(name).log.ticks);
            })
       .def("timing_csv",
            [](const FlownRun& r, const std::string& name) {
@@ -310,8 +317,11 @@ void bindFlight(py::module_& m) {
              run::writeTimingLog(out, r.controller(name).log);
              return out.str();
            })
-      .def("undisturbed_csv",
-           [](const FlownRun& r) { return undisturbedCsv(r.result.undisturbed_cmpcc); })
+      .def("undisturbed_arrays",
+           [](const FlownRun& r) -> py::object {
+             if (r.result.undisturbed_cmpcc.empty()) return py::none();
+             return logArrays(r.result.undisturbed_cmpcc);
+           })
       .def("montecarlo_draw_json",
            [](const FlownRun& r) -> py::object {
              if (!r.flight.montecarlo_draw) return py::none();
@@ -324,9 +334,11 @@ void bindFlight(py::module_& m) {
 
   m.def(
       "fly",
-      [](const run::FlightRequest& request, const py::object& progress) {
+      [](const run::FlightRequest& request, const py::object& progress,
+         const scenario::Scenario* loaded) {
         py::gil_scoped_release release;
-        run::PreparedFlight flight = run::prepareFlight(request);
+        run::PreparedFlight flight =
+            loaded ? run::prepareFlight(request, *loaded) : run::prepareFlight(request);
         run::RunResult result = run::flyScenario(
             flight, [&progress](sim::ControllerKind kind, double time, double end) {
               py::gil_scoped_acquire acquire;
@@ -335,9 +347,10 @@ void bindFlight(py::module_& m) {
             });
         return FlownRun{std::move(flight), std::move(result)};
       },
-      py::arg("request"), py::arg("progress") = py::none(),
-      "Flies a FlightRequest (run::flyScenario, as `cmpcc fly`); progress(controller, time_s, "
-      "end_s) about once per simulated second.");
+      py::arg("request"), py::arg("progress") = py::none(), py::arg("scenario") = nullptr,
+      "Flies a FlightRequest (run::flyScenario, as `cmpcc fly`), on `scenario` when given "
+      "instead of request.scenario; progress(controller, time_s, end_s) about once per "
+      "simulated second.");
   m.def(
       "write_report",
       [](const std::string& run_dir) {

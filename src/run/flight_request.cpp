@@ -97,7 +97,10 @@ MonteCarloDraw applyMonteCarloReplay(const FlightRequest& request,
 }  // namespace
 
 PreparedFlight prepareFlight(const FlightRequest& request) {
-  scenario::Scenario scenario = loadInputs(request);
+  return prepareFlight(request, loadInputs(request));
+}
+
+PreparedFlight prepareFlight(const FlightRequest& request, scenario::Scenario scenario) {
   applyDisturbanceOptions(request, scenario.disturbances);
 
   sim::FlightSettings settings = scenario::flightSettings(scenario);

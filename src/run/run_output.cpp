@@ -130,46 +130,70 @@ nlohmann::json taughtPathJson(const planning::TaughtPath& path) {
   return {{"waypoints", flatPoints(path.waypoints)}, {"closed", path.closed}};
 }
 
+const std::vector<FlightLogColumn>& flightLogColumns() {
+  using Tick = sim::FlightTick;
+  static const std::vector<FlightLogColumn> columns = {
+      {"time", [](const Tick& t) { return t.time; }, false},
+      {"x", [](const Tick& t) { return t.position.x(); }, false},
+      {"y", [](const Tick& t) { return t.position.y(); }, false},
+      {"z", [](const Tick& t) { return t.position.z(); }, false},
+      {"vx", [](const Tick& t) { return t.velocity.x(); }, false},
+      {"vy", [](const Tick& t) { return t.velocity.y(); }, false},
+      {"vz", [](const Tick& t) { return t.velocity.z(); }, false},
+      {"qw", [](const Tick& t) { return t.attitude.w(); }, false},
+      {"qx", [](const Tick& t) { return t.attitude.x(); }, false},
+      {"qy", [](const Tick& t) { return t.attitude.y(); }, false},
+      {"qz", [](const Tick& t) { return t.attitude.z(); }, false},
+      {"cmd_x", [](const Tick& t) { return t.command_position.x(); }, false},
+      {"cmd_y", [](const Tick& t) { return t.command_position.y(); }, false},
+      {"cmd_z", [](const Tick& t) { return t.command_position.z(); }, false},
+      {"cmd_vx", [](const Tick& t) { return t.command_velocity.x(); }, false},
+      {"cmd_vy", [](const Tick& t) { return t.command_velocity.y(); }, false},
+      {"cmd_vz", [](const Tick& t) { return t.command_velocity.z(); }, false},
+      {"cmd_ax", [](const Tick& t) { return t.command_acceleration.x(); }, false},
+      {"cmd_ay", [](const Tick& t) { return t.command_acceleration.y(); }, false},
+      {"cmd_az", [](const Tick& t) { return t.command_acceleration.z(); }, false},
+      {"reference_t", [](const Tick& t) { return t.reference_time; }, false},
+      {"progress_rate", [](const Tick& t) { return t.progress_rate; }, false},
+      {"closest_t", [](const Tick& t) { return t.closest_time; }, false},
+      {"tracking_error", [](const Tick& t) { return t.tracking_error; }, false},
+      {"clearance", [](const Tick& t) { return t.clearance; }, false},
+      {"polyhedron", [](const Tick& t) { return static_cast<double>(t.polyhedron); }, true},
+      {"solve_status", [](const Tick& t) { return static_cast<double>(t.solve_status); }, true},
+      {"plan_source", [](const Tick& t) { return static_cast<double>(t.plan_source); }, true},
+      {"iterations", [](const Tick& t) { return static_cast<double>(t.iterations); }, true},
+      {"tube_slack", [](const Tick& t) { return t.tube_slack; }, false},
+      {"binding_tube_stages",
+       [](const Tick& t) { return static_cast<double>(t.binding_tube_stages); }, true},
+      {"disturbance_fx", [](const Tick& t) { return t.disturbance_force.x(); }, false},
+      {"disturbance_fy", [](const Tick& t) { return t.disturbance_force.y(); }, false},
+      {"disturbance_fz", [](const Tick& t) { return t.disturbance_force.z(); }, false},
+      {"wind_x", [](const Tick& t) { return t.wind.x(); }, false},
+      {"wind_y", [](const Tick& t) { return t.wind.y(); }, false},
+      {"wind_z", [](const Tick& t) { return t.wind.z(); }, false},
+      {"disturbance_estimate_x", [](const Tick& t) { return t.disturbance_estimate.x(); }, false},
+      {"disturbance_estimate_y", [](const Tick& t) { return t.disturbance_estimate.y(); }, false},
+      {"disturbance_estimate_z", [](const Tick& t) { return t.disturbance_estimate.z(); }, false},
+      {"failure", [](const Tick& t) { return static_cast<double>(t.failure); }, true},
+  };
+  return columns;
+}
+
 void writeFlightLog(std::ostream& out, const sim::FlightLog& log) {
-  out << "time,x,y,z,vx,vy,vz,qw,qx,qy,qz,cmd_x,cmd_y,cmd_z,cmd_vx,cmd_vy,cmd_vz,cmd_ax,cmd_ay,"
-         "cmd_az,reference_t,progress_rate,closest_t,tracking_error,clearance,polyhedron,"
-         "solve_status,plan_source,iterations,tube_slack,binding_tube_stages,disturbance_fx,"
-         "disturbance_fy,"
-         "disturbance_fz,wind_x,wind_y,wind_z,disturbance_estimate_x,disturbance_estimate_y,"
-         "disturbance_estimate_z,failure\n";
+  const std::vector<FlightLogColumn>& columns = flightLogColumns();
+  std::string header;
+  for (const FlightLogColumn& column : columns) {
+    header += (header.empty() ? "" : ",") + std::string(column.name);
+  }
+  out << header << '\n';
+  std::string row;
   for (const sim::FlightTick& tick : log.ticks) {
-    std::string row = number(tick.time);
-    const auto add = [&row](double value) {
-      row += ',';
-      row += number(value);
-    };
-    const auto addVector = [&add](const Eigen::Vector3d& v) {
-      add(v.x());
-      add(v.y());
-      add(v.z());
-    };
-    addVector(tick.position);
-    addVector(tick.velocity);
-    add(tick.attitude.w());
-    add(tick.attitude.x());
-    add(tick.attitude.y());
-    add(tick.attitude.z());
-    addVector(tick.command_position);
-    addVector(tick.command_velocity);
-    addVector(tick.command_acceleration);
-    add(tick.reference_time);
-    add(tick.progress_rate);
-    add(tick.closest_time);
-    add(tick.tracking_error);
-    add(tick.clearance);
-    row += ',' + std::to_string(tick.polyhedron) + ',' + std::to_string(tick.solve_status) + ',' +
-           std::to_string(tick.plan_source) + ',' + std::to_string(tick.iterations);
-    add(tick.tube_slack);
-    row += ',' + std::to_string(tick.binding_tube_stages);
-    addVector(tick.disturbance_force);
-    addVector(tick.wind);
-    addVector(tick.disturbance_estimate);
-    row += ',' + std::to_string(tick.failure);
+    row.clear();
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (c > 0) row += ',';
+      const double value = columns[c].value(tick);
+      row += columns[c].integer ? std::to_string(static_cast<long long>(value)) : number(value);
+    }
     out << row << '\n';
   }
 }

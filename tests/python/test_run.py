@@ -46,6 +46,18 @@ def test_fly_writes_the_files_of_cmpcc_fly(flown_pair):
         py_json = json.loads(read(py_dir / name))
         assert without_wall_clock(cli_json) == without_wall_clock(py_json), name
     assert run.montecarlo_draw["noise_seed"] > 0
+    # The options reached the flight (the comparison above cannot see a mapping both share).
+    mpc = run.controller_settings.mpc
+    assert (mpc.progress_weight, mpc.horizon, list(mpc.jerk_limit)) == (0.01, 15, [20.0] * 3)
+    assert run.summary["cmpcc"]["faulted_odometry_steps"] > 0
+    hits = run.report_data["disturbances"]["impulses"]
+    assert any(h["t"] == 2.0 and h["force"] == [1.0, 0.5, 0.0] for h in hits)
+    # --wind 1,0,0 adds 1 m/s to the drawn wind and the gust (same seeds, same gust).
+    no_wind = dict(PY_OPTIONS, duration=0.5, controller="tracking")
+    no_wind.pop("wind")
+    calm = cmpcc.fly("figure-eight", **no_wind).logs["tracking"]["wind_x"]
+    windy = run.logs["tracking"]["wind_x"][:len(calm)]
+    np.testing.assert_allclose(windy[1:] - calm[1:], 1.0, atol=1e-12)
 
 
 def test_logs_in_memory_are_the_files_bit_for_bit(flown_pair):

@@ -95,6 +95,9 @@ struct PreparedFlight {
 /// Loads the inputs and applies the options. Throws std::invalid_argument naming the option or
 /// the field (settings' validate()), io::LoadError naming the file.
 PreparedFlight prepareFlight(const FlightRequest& request);
+/// As above on a scenario loaded before (request.scenario, .reference and .corridor are not
+/// read): a caller flying one scenario many times loads (and plans) it once.
+PreparedFlight prepareFlight(const FlightRequest& request, scenario::Scenario scenario);
 
 /// Any disturbance at all (impulse, fan, gust or constant wind).
 bool isDisturbed(const sim::DisturbanceSpec& disturbances);

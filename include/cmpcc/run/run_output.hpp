@@ -17,7 +17,17 @@
 
 namespace cmpcc::run {
 
-/// The run log CSV: a header row, then one row per command tick.
+/// One column of the run log (log_<controller>.csv): its name and its value at a tick (an integer
+/// field as a double, exactly). The Python package makes its in-memory logs from the same table.
+struct FlightLogColumn {
+  const char* name;
+  double (*value)(const sim::FlightTick& tick);
+  bool integer;  ///< written as an integer
+};
+/// The run log's columns in file order (docs/run-output.md).
+const std::vector<FlightLogColumn>& flightLogColumns();
+
+/// The run log CSV: a header row, then one row per command tick (flightLogColumns).
 void writeFlightLog(std::ostream& out, const sim::FlightLog& log);
 /// The wall-clock timing CSV: one row per planner step.
 void writeTimingLog(std::ostream& out, const sim::FlightLog& log);

@@ -390,7 +390,8 @@ void bindController(py::module_& m) {
       "The receding-horizon CMPCC controller (C++ cmpcc::CmpccController). Call step() every "
       "settings.mpc.dt with the state estimate and sample the returned Plan at command rate.")
       .def(py::init<const Trajectory&, const Corridor&, const ControllerSettings&>(),
-           py::arg("reference"), py::arg("corridor"), py::arg("settings") = ControllerSettings(),
+           py::arg("reference"), py::arg("corridor"),
+           py::arg_v("settings", ControllerSettings(), "ControllerSettings()"),
            "Copies the reference and the corridor. Raises ValueError on invalid settings or an "
            "empty corridor.")
       .def(

@@ -10,31 +10,31 @@
 #include <string>
 #include <vector>
 
+#include "cmpcc/run/run_result.hpp"
 #include "cmpcc/scenario/scenario.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
 #include "cmpcc/sim/flight_run.hpp"
 
 namespace cmpcc::run {
 
-/// One flown controller: its log and metrics.
-struct FlownController {
-  sim::FlightLog log;
-  sim::FlightMetrics metrics;
+/// One column of the run log (log_<controller>.csv): its name and its value at a tick (an integer
+/// field as a double, exactly). The Python package makes its in-memory logs from the same table.
+struct FlightLogColumn {
+  const char* name;
+  double (*value)(const sim::FlightTick& tick);
+  bool integer;  ///< written as an integer
 };
+/// The run log's columns in file order (docs/run-output.md).
+const std::vector<FlightLogColumn>& flightLogColumns();
 
-/// Everything of one `cmpcc fly`.
-struct RunResult {
-  std::vector<FlownController> flights;
-  /// CMPCC flown without the disturbances, for the report's time profile (optional).
-  std::vector<sim::FlightTick> undisturbed_cmpcc;
-};
-
-/// The run log CSV: a header row, then one row per command tick.
+/// The run log CSV: a header row, then one row per command tick (flightLogColumns).
 void writeFlightLog(std::ostream& out, const sim::FlightLog& log);
 /// The wall-clock timing CSV: one row per planner step.
 void writeTimingLog(std::ostream& out, const sim::FlightLog& log);
 /// The metrics of one controller as summary.json has them.
 nlohmann::json metricsToJson(const sim::FlightMetrics& metrics);
+/// summary.json: per controller (by sim::toString name) its metricsToJson.
+nlohmann::json runSummary(const RunResult& result);
 /// report_data.json (format cmpcc-report-data, version 1; docs/report.md).
 nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& result);
 

@@ -23,12 +23,14 @@ CONSTANT = re.compile(r"^k[A-Z][A-Za-z0-9]*$")
 TYPE = re.compile(r"^[A-Z][A-Za-z0-9]*$")
 FUNCTION = re.compile(r"^[a-z][A-Za-z0-9]*$")
 # Operators, constructors and the standard-library style hooks a type may need to provide.
-FUNCTION_EXCEPTIONS = {"begin", "end", "size", "data", "operator", "swap", "hash"}
+FUNCTION_EXCEPTIONS = {"begin", "end", "size", "data", "operator", "swap", "hash", "push_back",
+                       "clear", "empty"}
 # Structs of the C library the code declares variables of (struct sigaction action;).
 C_TYPES = {"sigaction", "stat", "timespec", "tm"}
-# Mathematical symbols as in the papers and in HPIPM / OSQP (N, A, P, Z, PA_, St_): at most two
-# capitals and one small letter. Longer names are words and follow the rules.
-MATH_SYMBOL = re.compile(r"^[A-Z][A-Z]?[a-z]?[0-9]*_?$")
+# Mathematical symbols as in the papers and in HPIPM / OSQP (N, A, P, Z, PA_, Rbar_), alone or
+# followed by snake_case words (L_reciprocal_diagonal_): at most two capitals and three small
+# letters before the first underscore. Other names are words and follow the rules.
+MATH_SYMBOL = re.compile(r"^[A-Z][A-Z]?[a-z]{0,3}[0-9]*(_[a-z0-9]+)*_?$")
 
 
 def strip(text):

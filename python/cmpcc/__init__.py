@@ -5,7 +5,7 @@ The C++ core (no second implementation) with numpy arrays in and out:
 * files: ``load_reference``, ``load_corridor``, ``load_scenario`` (every format the ``cmpcc``
   command reads; a bad file raises ``cmpcc.LoadError`` with the loader's message);
 * geometry and control: ``Trajectory``, ``Corridor``, ``Controller`` with ``MpcSettings``,
-  ``ControllerSettings`` and ``DisturbanceObserverSettings``;
+  ``ControllerSettings``, ``DisturbanceObserverSettings`` and ``IpmSettings``;
 * runs: ``fly(...)`` -> ``Run`` (as ``cmpcc fly``), ``Run.load(dir)``, ``plan(...)`` (as
   ``cmpcc plan``);
 * studies: ``montecarlo(...)`` (as ``cmpcc montecarlo``, run for run) and ``sweep(...)``, on
@@ -21,6 +21,7 @@ from ._cmpcc import (
     ControllerSettings,
     Corridor,
     DisturbanceObserverSettings,
+    IpmSettings,
     LoadError,
     MpcSettings,
     Plan,
@@ -46,7 +47,7 @@ def _settings_repr(self):
     return f"{type(self).__name__}({', '.join(parts)})"
 
 
-for _settings in (MpcSettings, DisturbanceObserverSettings, ControllerSettings):
+for _settings in (MpcSettings, DisturbanceObserverSettings, IpmSettings, ControllerSettings):
     _settings.__repr__ = _settings_repr
     _settings.__str__ = _settings_repr
 
@@ -55,6 +56,7 @@ __all__ = [
     "ControllerSettings",
     "Corridor",
     "DisturbanceObserverSettings",
+    "IpmSettings",
     "LoadError",
     "MpcSettings",
     "Plan",

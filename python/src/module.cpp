@@ -283,6 +283,28 @@ void bindSettings(py::module_& m) {
            "Raises ValueError naming an invalid field.");
   setFields(observer, {"enabled", "gain", "max_acceleration", "max_interval"});
 
+  py::class_<IpmSettings> solver(
+      m, "IpmSettings",
+      "The interior-point solver (C++ cmpcc::IpmSettings); a controller's defaults are "
+      "cmpcc::controllerSolverSettings() (docs/solver.md).");
+  solver.def(py::init<>())
+      .def_readwrite("tol_stationarity", &IpmSettings::tol_stationarity, "scaled, 1e-6")
+      .def_readwrite("tol_equality", &IpmSettings::tol_equality, "scaled, 1e-6")
+      .def_readwrite("tol_inequality", &IpmSettings::tol_inequality, "scaled, 1e-6")
+      .def_readwrite("tol_complementarity", &IpmSettings::tol_complementarity, "1e-6")
+      .def_readwrite("max_iterations", &IpmSettings::max_iterations, "25")
+      .def_readwrite("warm_start", &IpmSettings::warm_start, "True")
+      .def_readwrite("cold_retry", &IpmSettings::cold_retry,
+                     "retry a failed warm solve from cold (a controller's: True)")
+      .def_readwrite(
+          "inaccurate_tolerance_factor", &IpmSettings::inaccurate_tolerance_factor,
+          "solved_inaccurate at the cap within this factor of the tolerances (a controller's: 100)")
+      .def_readwrite("use_integrator_chain", &IpmSettings::use_integrator_chain, "True")
+      .def("validate", &IpmSettings::validate, "Raises ValueError naming an invalid field.");
+  setFields(solver, {"tol_stationarity", "tol_equality", "tol_inequality", "tol_complementarity",
+                     "max_iterations", "warm_start", "cold_retry", "inaccurate_tolerance_factor",
+                     "use_integrator_chain"});
+
   py::class_<ControllerSettings> controller(
       m, "ControllerSettings",
       "Settings of the CMPCC controller (C++ cmpcc::ControllerSettings): the QP's `mpc`, the "
@@ -296,14 +318,12 @@ void bindSettings(py::module_& m) {
                      "per-axis lag of the vehicle's acceleration the command leads (s), 0")
       .def_readwrite("max_consecutive_failures", &ControllerSettings::max_consecutive_failures,
                      "failed solves in a row before re-initialising, 3")
-      .def_readwrite("inexact_acceptance_factor", &ControllerSettings::inexact_acceptance_factor,
-                     "an iteration-capped solve is used within this factor of the tolerances, 100")
+      .def_readwrite("solver", &ControllerSettings::solver, "IpmSettings")
       .def_readwrite("max_estimate_age", &ControllerSettings::max_estimate_age,
                      "older stamped estimates are rejected, 0.1 s")
       .def("validate", &ControllerSettings::validate, "Raises ValueError naming an invalid field.");
-  setFields(controller,
-            {"mpc", "disturbance_observer", "acceleration_lag", "max_consecutive_failures",
-             "inexact_acceptance_factor", "max_estimate_age"});
+  setFields(controller, {"mpc", "disturbance_observer", "acceleration_lag",
+                         "max_consecutive_failures", "solver", "max_estimate_age"});
 }
 
 void bindStepResult(py::module_& m) {

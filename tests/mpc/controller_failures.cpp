@@ -44,7 +44,7 @@ TEST(ControllerFailures, AColdRetryReportsTheIterationsOfBothSolves) {
   // reports the iterations of both solves.
   ControllerSettings settings;
   settings.solver.max_iterations = 8;
-  settings.inexact_acceptance_factor = 1.0;
+  settings.solver.inaccurate_tolerance_factor = 1.0;
   Loop loop(settings);
   int retried_steps = 0;
   for (int i = 0; i < 200; ++i) {

@@ -10,10 +10,18 @@
 
 namespace cmpcc {
 
+/// The controller's solver: the speed preset (1e-6 tolerances, warm start on, see
+/// docs/solver.md), a cold retry when the warm-started solve is not acceptable (a disturbance can
+/// move the optimum far from the shifted guess), and solved_inaccurate at the iteration cap with
+/// every scaled residual within 100 times its tolerance: a slightly inexact plan is safer than an
+/// old one.
+IpmSettings controllerSolverSettings();
+
 struct ControllerSettings {
   MpcSettings mpc;
-  /// The speed preset: 1e-6 tolerances, warm start on (see docs/solver.md).
-  IpmSettings solver = IpmSettings::speed();
+  /// controllerSolverSettings(). The solver's status is the one gate: a solve is used when it is
+  /// solved or solved_inaccurate (isAcceptable).
+  IpmSettings solver = controllerSolverSettings();
   ProjectionSettings projection;
   TubeSettings tube;
   /// External-acceleration estimate compensated in the feed-forward (on by default; off is the
@@ -28,9 +36,6 @@ struct ControllerSettings {
   /// After this many failed solves in a row the controller resets and re-initialises
   /// (the authors' release: more than 3). >= 1.
   int max_consecutive_failures = 3;
-  /// A solve that stops at the iteration cap is still used when its residuals are within this
-  /// factor of the tolerances: a slightly inexact plan is safer than an old one. >= 1.
-  double inexact_acceptance_factor = 100.0;
   /// An estimate whose stamp is older than this (s) at its step is not used (the plan would start
   /// where the vehicle was, not where it is: at 2 m/s, 0.1 s is 0.2 m). Two planner periods by
   /// default, far above the odometry's sampling and delay (400 Hz, 0 ms in the simulator). > 0.

@@ -30,17 +30,6 @@ const ControllerSettings& validated(const ControllerSettings& settings) {
   return settings;
 }
 
-bool acceptable(const IpmInfo& info, const IpmSettings& settings, double factor) {
-  if (info.status == IpmStatus::solved) return true;
-  if (info.status != IpmStatus::max_iterations) return false;
-  // Residuals here are unscaled; the solver's tolerances are scaled by (1 + data norm), so this
-  // only accepts iterates that are close in absolute terms too.
-  return info.res_stationarity <= factor * settings.tol_stationarity &&
-         info.res_equality <= factor * settings.tol_equality &&
-         info.res_inequality <= factor * settings.tol_inequality &&
-         info.res_complementarity <= factor * settings.tol_complementarity;
-}
-
 }  // namespace
 
 const char* toString(PlanSource source) {
@@ -228,22 +217,10 @@ CmpccController::SolveOutcome CmpccController::solve(double time, const MpcState
   SolveOutcome outcome;
   outcome.solver = solveOcpQp(problem_.qp(), solver_settings, workspace_, solution_);
   statistics_.iterations += outcome.solver.iterations;
-  bool usable = acceptable(outcome.solver, solver_settings, settings_.inexact_acceptance_factor);
-  if (warm_start && !usable) {
-    // A disturbance can move the optimum far from the shifted guess: retry once from cold.
-    const double warm_time_us = outcome.solver.solve_time_us;
-    const int warm_iterations = outcome.solver.iterations;
-    solver_settings.warm_start = false;
-    outcome.solver = solveOcpQp(problem_.qp(), solver_settings, workspace_, solution_);
-    statistics_.iterations += outcome.solver.iterations;
-    outcome.solver.solve_time_us += warm_time_us;
-    outcome.solver.iterations += warm_iterations;
-    ++statistics_.cold_retries;
-    usable = acceptable(outcome.solver, solver_settings, settings_.inexact_acceptance_factor);
-  }
+  if (outcome.solver.cold_retried) ++statistics_.cold_retries;
   profiler_.lap(&StepProfile::solve_us);
   warm_start_available_ = false;
-  if (!usable) {
+  if (!isAcceptable(outcome.solver.status)) {
     outcome.failure = FailureReason::solver_status;
     return outcome;
   }

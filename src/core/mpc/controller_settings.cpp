@@ -6,6 +6,13 @@
 
 namespace cmpcc {
 
+IpmSettings controllerSolverSettings() {
+  IpmSettings settings = IpmSettings::speed();
+  settings.cold_retry = true;
+  settings.inaccurate_tolerance_factor = 100.0;
+  return settings;
+}
+
 void ControllerSettings::validate() const {
   mpc.validate();
   solver.validate();
@@ -22,10 +29,6 @@ void ControllerSettings::validate() const {
   if (max_consecutive_failures < 1) {
     throw std::invalid_argument("ControllerSettings.max_consecutive_failures = " +
                                 std::to_string(max_consecutive_failures) + ": must be >= 1");
-  }
-  if (!(inexact_acceptance_factor >= 1.0)) {
-    throw std::invalid_argument("ControllerSettings.inexact_acceptance_factor = " +
-                                std::to_string(inexact_acceptance_factor) + ": must be >= 1");
   }
   if (!(max_estimate_age > 0.0) || !std::isfinite(max_estimate_age)) {
     throw std::invalid_argument("ControllerSettings.max_estimate_age = " +

@@ -73,7 +73,7 @@ const FLY_METRICS = ['completed', 'reached_end', 'flight_time_s', 'reference_dur
   'rms_tracking_error_m', 'max_tracking_error_m', 'final_time_lag_s', 'max_time_lag_s',
   'min_clearance_m', 'corridor_exits', 'time_outside_s', 'max_speed_mps', 'max_acceleration_mps2',
   ...PERCENTILE_KEYS.map((k) => `solve_us.${k}`), ...PERCENTILE_KEYS.map((k) => `step_us.${k}`),
-  'mean_iterations', 'planner_steps', 'fallbacks', 'resets', 'stops', 'max_tube_slack_m',
+  ...PERCENTILE_KEYS.map((k) => `step_cpu_us.${k}`), 'mean_iterations', 'planner_steps', 'fallbacks', 'resets', 'stops', 'max_tube_slack_m',
   'failed_solves', 'cold_retries', 'rejected_estimates', 'faulted_odometry_steps',
   'skipped_planner_steps', 'wall_time_s', 'real_time_factor'];
 const SAMPLE_METRICS = ['completed', 'flight_time_s', 'reference_duration_s', 'rms_tracking_error_m',
@@ -86,7 +86,8 @@ const DECIMALS = {
   wall_time_s: 2, rms_tracking_error_m: 3, max_tracking_error_m: 3, min_clearance_m: 3,
   max_tube_slack_m: 3, max_speed_mps: 2, mean_speed_mps: 2, max_acceleration_mps2: 2,
   mean_iterations: 2, real_time_factor: 2, 'iterations.median': 2, 'iterations.max': 2,
-  ...Object.fromEntries(PERCENTILE_KEYS.flatMap((k) => [[`solve_us.${k}`, 1], [`step_us.${k}`, 1]])),
+  ...Object.fromEntries(PERCENTILE_KEYS.flatMap((k) => [[`solve_us.${k}`, 1], [`step_us.${k}`, 1],
+    [`step_cpu_us.${k}`, 1]])),
 };
 function expectedText(key, value) {
   if (typeof value !== 'number') return typeof value === 'string' ? value : JSON.stringify(value);

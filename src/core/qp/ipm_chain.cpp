@@ -43,7 +43,7 @@ bool IpmKernel<NX, NU>::chainRiccatiStage(int k) {
     Wt.template middleRows<4>(4) += c.a01 * B0r + B1r;
     Wt.template middleRows<4>(8) += c.a02 * B0r + c.a12 * B1r + B2r;
     if (!factorRbar(k)) return false;
-    lowerSolveColumnsInPlace(L, L_reciprocal_diagonal_[k], Wt);
+    lowerSolveColumnsInPlace(L, cholesky_reciprocal_diagonal_[k], Wt);
     if (k == 0) return true;
     MatXX& G = PA_[k];
     G.template middleCols<4>(0) = P0c;

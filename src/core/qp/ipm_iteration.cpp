@@ -24,14 +24,14 @@ void IpmKernel<NX, NU>::solve(const OcpQp& qp, const IpmSettings& settings, OcpQ
   if (!loadProblem(qp)) {
     info.status = IpmStatus::primal_infeasible;
     info.iterations = 0;
-    initialise(qp, settings, sol, false);
+    initialize(qp, settings, sol, false);
     computeResiduals();
     fillInfo(info);
     info.objective = objective();
     writeSolution(sol);
     return;
   }
-  initialise(qp, settings, sol, settings.warm_start);
+  initialize(qp, settings, sol, settings.warm_start);
 
   const int h = mh_, ms = m_ - mh_;
   for (int iter = 0;; ++iter) {

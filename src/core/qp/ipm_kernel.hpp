@@ -41,7 +41,7 @@ struct Nonzero {
   double value;
 };
 
-/// A list with a fixed capacity (allocated by reserve(), outside the solve): push_back is a
+/// A list with a fixed capacity (allocated by reserve(), outside the solve): pushBack is a
 /// plain store, without std::vector's growth path that the compiler does not inline.
 template <typename T>
 class List {
@@ -53,7 +53,7 @@ class List {
     assert(size <= data_.size());
     size_ = size;
   }
-  void push_back(const T& value) {
+  void pushBack(const T& value) {
     assert(size_ < data_.size());
     data_[size_++] = value;
   }
@@ -80,7 +80,7 @@ struct Span {
 /// One finite side of a bound: sign * (a' w) - beta + s >= 0 (s only for soft rows).
 /// Lower side: sign = +1, beta = lb. Upper side: sign = -1, beta = -ub.
 struct Side {
-  enum Kind : int { state_box = 0, input_box = 1, general = 2 };
+  enum Kind : int { kStateBox = 0, kInputBox = 1, kGeneral = 2 };
   int kind;
   int stage;
   int slot;  ///< position in the box list (box) or row index (general)
@@ -143,8 +143,8 @@ class IpmKernel final : public IpmKernelBase {
       out.template segment<4>(4) += x1 + c.a12 * x2 + c.b1 * uu;
       out.template segment<4>(8) += x2 + c.b2 * uu;
     } else {
-      sparseTimes(Anz_[k], x, out);
-      sparseTimes(Bnz_[k], u, out);
+      sparseTimes(a_nonzeros_[k], x, out);
+      sparseTimes(b_nonzeros_[k], u, out);
     }
   }
 
@@ -161,8 +161,8 @@ class IpmKernel final : public IpmKernelBase {
       outx.template segment<4>(8) += c.a02 * y0 + c.a12 * y1 + y2;
       outu.template head<4>() += c.b0 * y0 + c.b1 * y1 + c.b2 * y2;
     } else {
-      sparseTransposeTimes(Anz_[k], y, outx);
-      sparseTransposeTimes(Bnz_[k], y, outu);
+      sparseTransposeTimes(a_nonzeros_[k], y, outx);
+      sparseTransposeTimes(b_nonzeros_[k], y, outu);
     }
   }
 
@@ -171,7 +171,7 @@ class IpmKernel final : public IpmKernelBase {
     nz.clear();
     for (int j = 0; j < m.cols(); ++j) {
       for (int i = 0; i < m.rows(); ++i) {
-        if (m(i, j) != 0.0) nz.push_back({i, j, m(i, j)});
+        if (m(i, j) != 0.0) nz.pushBack({i, j, m(i, j)});
       }
     }
   }
@@ -179,19 +179,19 @@ class IpmKernel final : public IpmKernelBase {
   /// gathered_(i) = a_i' w for every side, at the iterate (x, u) or the step (dx, du).
   void gatherSides(bool step);
 
-  /// stageAccum_ = sum over sides of scatter_coefficient_(i) e_{flat(i)}, then the row entries are
-  /// pushed onto the [x; u] entries through C, D (only over the rows' nonzeros).
+  /// stage_accumulator_ = sum over sides of scatter_coefficient_(i) e_{flat(i)}, then the row
+  /// entries are pushed onto the [x; u] entries through C, D (only over the rows' nonzeros).
   void scatterSides(bool rows);
 
   template <typename VX, typename VU>
   void subtractAccum(int k, VX& outx, VU& outu) const {
     const int nx = dims_.nx[k], nu = dims_.nu[k];
-    const double* seg = stageAccum_.data() + stageOffset_[static_cast<std::size_t>(k)];
+    const double* seg = stage_accumulator_.data() + stage_offset_[static_cast<std::size_t>(k)];
     outx -= Eigen::Map<const Eigen::VectorXd>(seg, nx);
     if (nu > 0) outu -= Eigen::Map<const Eigen::VectorXd>(seg + nx, nu);
   }
 
-  void initialise(const OcpQp& qp, const IpmSettings& settings, const OcpQpSolution& sol,
+  void initialize(const OcpQp& qp, const IpmSettings& settings, const OcpQpSolution& sol,
                   bool warm);
 
   /// Internal <- user state order.
@@ -284,18 +284,20 @@ class IpmKernel final : public IpmKernelBase {
   std::vector<MatUU> R_;
   std::vector<VecX> b_, q_;
   std::vector<VecU> r_;
-  std::vector<char> hasS_;  ///< per stage: S_k has a nonzero (else its products are skipped)
+  std::vector<char>
+      has_cross_term_;  ///< per stage: S_k has a nonzero (else its products are skipped)
   /// Nonzeros of A_k, B_k (general path only) and of the live general rows over [x; u].
-  std::vector<List<Nonzero>> Anz_, Bnz_, rowNz_;
+  std::vector<List<Nonzero>> a_nonzeros_, b_nonzeros_, row_nonzeros_;
   /// Per stage, the products of each row's nonzeros: {row, column-major entry, a_j a_l} for
   /// P (x, x), S~ (u, x) and R~ (u, u).
-  std::vector<List<Nonzero>> rowHessP_, rowHessS_, rowHessR_;
-  /// Per stage: [begin, end) of each row's nonzeros in rowNz_ (index = row), and the nonzeros
-  /// ordered by column in colNz_ with their spans (index = column of [x; u]).
-  std::vector<List<Span>> rowSpan_, colSpan_;
-  std::vector<List<Nonzero>> colNz_;
-  std::vector<int> colCount_;              ///< counting-sort scratch, max(nx + nu) + 1
-  std::vector<std::vector<int>> rowSoft_;  ///< per stage and row: its position in idxs, or -1
+  std::vector<List<Nonzero>> row_products_xx_, row_products_ux_, row_products_uu_;
+  /// Per stage: [begin, end) of each row's nonzeros in row_nonzeros_ (index = row), and the
+  /// nonzeros ordered by column in column_nonzeros_ with their spans (index = column of [x; u]).
+  std::vector<List<Span>> row_spans_, column_spans_;
+  std::vector<List<Nonzero>> column_nonzeros_;
+  std::vector<int> column_counts_;  ///< counting-sort scratch, max(nx + nu) + 1
+  std::vector<std::vector<int>>
+      row_soft_index_;  ///< per stage and row: its position in idxs, or -1
   /// The integrator-chain path is on for this solve; chain_ holds each stage's A, B.
   bool integrator_chain_ = false;
   std::vector<Chain> chain_;
@@ -319,12 +321,12 @@ class IpmKernel final : public IpmKernelBase {
   /// Cholesky factor of Rbar_k = R~ + B'PB (lower triangle), and the reciprocals of its
   /// diagonal (the triangular solves multiply by them).
   std::vector<MatUU> L_;
-  std::vector<VecU> L_reciprocal_diagonal_;
+  std::vector<VecU> cholesky_reciprocal_diagonal_;
   /// Rbar_k as it was before its Cholesky: the retry with a diagonal shift starts from it.
-  std::vector<MatUU> Rbar_backup_;
+  std::vector<MatUU> rbar_backup_;
   std::vector<MatXU> Wt_;  ///< W_k' = (L^{-1} Sbar_k)', kept transposed (contiguous columns)
   /// P_{k+1} e_k: the same in the predictor and the corrector solve, formed once per factorisation.
-  std::vector<VecX> P_times_dynamics_residual_;
+  std::vector<VecX> hessian_times_residual_;
   /// Newton right-hand sides g_x, g_u: the stationarity residual minus the eliminated side terms.
   std::vector<VecX> newton_rhs_x_;
   std::vector<VecU> newton_rhs_u_;
@@ -333,10 +335,10 @@ class IpmKernel final : public IpmKernelBase {
   std::vector<VecU> v_;     ///< L^{-1} (g_u + B' phat): the feed-forward of the input step
 
   // Sides (finite bound sides, flat: [0, mh_) hard, [mh_, m_) soft; docs/solver.md "Sides").
-  /// Stage k owns [stageOffset_[k], stageOffset_[k+1]) = [x; u; g] of the flat buffers.
-  std::vector<int> stageOffset_;
-  Eigen::VectorXd stageBuffer_;  ///< [x; u; g] of every stage, filled by gatherSides
-  Eigen::VectorXd stageAccum_;   ///< sum_i c_i a_i per stage, filled by scatterSides
+  /// Stage k owns [stage_offset_[k], stage_offset_[k+1]) = [x; u; g] of the flat buffers.
+  std::vector<int> stage_offset_;
+  Eigen::VectorXd stage_buffer_;       ///< [x; u; g] of every stage, filled by gatherSides
+  Eigen::VectorXd stage_accumulator_;  ///< sum_i c_i a_i per stage, filled by scatterSides
   List<Side> sides_;
   List<int> flat_;  ///< per side: its entry of the flat stage buffer
   int m_ = 0;       ///< sides
@@ -354,7 +356,7 @@ class IpmKernel final : public IpmKernelBase {
   Eigen::VectorXd soft_stationarity_residual_;  ///< r_s = z + Z s - lam - nu (soft sides)
   /// Barrier weight d (hard: lam / t; soft: 1 / (1 / zeta + t / lam)) and sign * d.
   Eigen::VectorXd barrier_weight_, signed_barrier_weight_;
-  Eigen::VectorXd invLam_, invS_, invZeta_;  ///< 1 / lam, 1 / s, 1 / zeta, zeta = Z + nu / s
+  Eigen::VectorXd inv_lam_, inv_s_, inv_zeta_;  ///< 1 / lam, 1 / s, 1 / zeta, zeta = Z + nu / s
   /// Complementarity right-hand sides of the current solve: lam t (- target, + the
   /// second-order term in the corrector), and the same for nu s.
   Eigen::VectorXd complementarity_rhs_, soft_complementarity_rhs_;
@@ -365,8 +367,8 @@ class IpmKernel final : public IpmKernelBase {
   // Residual norms (unscaled) and the data scales of the termination tests.
   double res_stat_ = 0.0, res_stat_w_ = 0.0, res_stat_s_ = 0.0, res_eq_ = 0.0, res_ineq_ = 0.0,
          mu_ = 0.0;
-  double scaleStat_ = 1.0, scaleSoft_ = 1.0, scaleDual_ = 1.0, scaleEq_ = 1.0, scaleIneq_ = 1.0,
-         scalePrimal_ = 1.0;
+  double scale_stat_ = 1.0, scale_soft_ = 1.0, scale_dual_ = 1.0, scale_eq_ = 1.0,
+         scale_ineq_ = 1.0, scale_primal_ = 1.0;
 };
 
 }  // namespace cmpcc::detail

@@ -35,7 +35,7 @@ void IpmKernel<NX, NU>::computeResiduals() {
     stationarity_x_[k].noalias() += Q_[k].lazyProduct(x_[k]);
     if (nu > 0) {
       stationarity_u_[k] = r_[k];
-      if (hasS_[static_cast<std::size_t>(k)]) {
+      if (has_cross_term_[static_cast<std::size_t>(k)]) {
         stationarity_x_[k].noalias() += S_[k].transpose().lazyProduct(u_[k]);
         stationarity_u_[k].noalias() += S_[k].lazyProduct(x_[k]);
       }
@@ -118,14 +118,14 @@ double IpmKernel<NX, NU>::maxPrimal() const {
 
 template <int NX, int NU>
 bool IpmKernel<NX, NU>::primalWithin(const IpmSettings& settings, double factor) const {
-  return res_eq_ <= factor * settings.tol_equality * scaleEq_ &&
-         res_ineq_ <= factor * settings.tol_inequality * scaleIneq_;
+  return res_eq_ <= factor * settings.tol_equality * scale_eq_ &&
+         res_ineq_ <= factor * settings.tol_inequality * scale_ineq_;
 }
 
 template <int NX, int NU>
 bool IpmKernel<NX, NU>::dualWithin(const IpmSettings& settings, double factor) const {
-  return res_stat_w_ <= factor * settings.tol_stationarity * scaleStat_ &&
-         res_stat_s_ <= factor * settings.tol_stationarity * scaleSoft_;
+  return res_stat_w_ <= factor * settings.tol_stationarity * scale_stat_ &&
+         res_stat_s_ <= factor * settings.tol_stationarity * scale_soft_;
 }
 
 template <int NX, int NU>
@@ -141,11 +141,11 @@ bool IpmKernel<NX, NU>::terminated(const IpmSettings& settings, int iteration,
     status = IpmStatus::solved;
     return true;
   }
-  if (!primal_ok && maxDual() > settings.infeasibility_dual_bound * scaleDual_) {
+  if (!primal_ok && maxDual() > settings.infeasibility_dual_bound * scale_dual_) {
     status = IpmStatus::primal_infeasible;
     return true;
   }
-  if (!dual_ok && maxPrimal() > settings.unboundedness_primal_bound * scalePrimal_) {
+  if (!dual_ok && maxPrimal() > settings.unboundedness_primal_bound * scale_primal_) {
     status = IpmStatus::dual_infeasible;
     return true;
   }

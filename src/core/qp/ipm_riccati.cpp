@@ -24,19 +24,19 @@ bool IpmKernel<NX, NU>::factorise() {
     auto t = t_.head(h).array();
     auto r = eliminated_rhs_.head(h).array();  // scratch, overwritten by solveNewton
     r = (lam * t).inverse();
-    invLam_.head(h).array() = t * r;
+    inv_lam_.head(h).array() = t * r;
     barrier_weight_.head(h).array() = lam * lam * r;
     auto lams = lam_.segment(h, ms).array();
     auto ss = s_.segment(h, ms).array();
     auto rs = eliminated_rhs_.segment(h, ms).array();
     rs = (lams * ss).inverse();
-    invLam_.segment(h, ms).array() = ss * rs;
-    invS_.segment(h, ms).array() = lams * rs;
+    inv_lam_.segment(h, ms).array() = ss * rs;
+    inv_s_.segment(h, ms).array() = lams * rs;
   }
-  invZeta_.segment(h, ms) =
-      (Z_.segment(h, ms) + nu_.segment(h, ms).cwiseProduct(invS_.segment(h, ms))).cwiseInverse();
+  inv_zeta_.segment(h, ms) =
+      (Z_.segment(h, ms) + nu_.segment(h, ms).cwiseProduct(inv_s_.segment(h, ms))).cwiseInverse();
   barrier_weight_.segment(h, ms) =
-      (invZeta_.segment(h, ms) + t_.segment(h, ms).cwiseProduct(invLam_.segment(h, ms)))
+      (inv_zeta_.segment(h, ms) + t_.segment(h, ms).cwiseProduct(inv_lam_.segment(h, ms)))
           .cwiseInverse();
   signed_barrier_weight_.head(m_) = sign_.head(m_).cwiseProduct(barrier_weight_.head(m_));
   // Diagonal terms d e e' of the boxes and the row weights, through the stage buffer.
@@ -44,7 +44,7 @@ bool IpmKernel<NX, NU>::factorise() {
   scatterSides(false);
   for (int k = 0; k <= N_; ++k) {
     const int nx = dims_.nx[k], nu = dims_.nu[k];
-    const double* acc = stageAccum_.data() + stageOffset_[static_cast<std::size_t>(k)];
+    const double* acc = stage_accumulator_.data() + stage_offset_[static_cast<std::size_t>(k)];
     // The barrier-augmented Q~ is assembled straight into P_k, which the Riccati recursion
     // starts from (P_k = Q~_k + A'PA - W'W), saving a 12 x 12 copy per stage.
     P_[k] = Q_[k];
@@ -57,19 +57,19 @@ bool IpmKernel<NX, NU>::factorise() {
     // Rows: d_row * a a' over the rows' nonzero products (lists built at set-up).
     const double* rowD = acc + nx + nu;
     double* P = P_[k].data();
-    for (const Nonzero& n : rowHessP_[k]) P[n.col] += rowD[n.row] * n.value;
+    for (const Nonzero& n : row_products_xx_[k]) P[n.col] += rowD[n.row] * n.value;
     if (nu > 0) {
       double* St = St_[k].data();
       double* Rt = Rt_[k].data();
-      for (const Nonzero& n : rowHessS_[k]) St[n.col] += rowD[n.row] * n.value;
-      for (const Nonzero& n : rowHessR_[k]) Rt[n.col] += rowD[n.row] * n.value;
+      for (const Nonzero& n : row_products_ux_[k]) St[n.col] += rowD[n.row] * n.value;
+      for (const Nonzero& n : row_products_uu_[k]) Rt[n.col] += rowD[n.row] * n.value;
     }
   }
 
   for (int k = N_ - 1; k >= 0; --k) {
     const auto& P1 = P_[k + 1];
     // P_{k+1} e_k is the same in the predictor and the corrector solve.
-    P_times_dynamics_residual_[k].noalias() = P1.lazyProduct(dynamics_residual_[k]);
+    hessian_times_residual_[k].noalias() = P1.lazyProduct(dynamics_residual_[k]);
     if (integrator_chain_) {
       if (!chainRiccatiStage(k)) return false;
       continue;
@@ -78,23 +78,23 @@ bool IpmKernel<NX, NU>::factorise() {
     auto& PB = PB_[k];
     PA.setZero();
     PB.setZero();
-    for (const Nonzero& n : Anz_[k]) PA.col(n.col) += n.value * P1.col(n.row);
-    for (const Nonzero& n : Bnz_[k]) PB.col(n.col) += n.value * P1.col(n.row);
+    for (const Nonzero& n : a_nonzeros_[k]) PA.col(n.col) += n.value * P1.col(n.row);
+    for (const Nonzero& n : b_nonzeros_[k]) PB.col(n.col) += n.value * P1.col(n.row);
     auto& L = L_[k];
     // W is kept transposed (nx x nu, column-major): the triangular solve, W'W and the
     // products with W then run over contiguous columns.
     auto& Wt = Wt_[k];
     L = Rt_[k];
     Wt = St_[k].transpose();
-    for (const Nonzero& n : Bnz_[k]) {
+    for (const Nonzero& n : b_nonzeros_[k]) {
       L.row(n.col) += n.value * PB.row(n.row);
       Wt.col(n.col) += n.value * PA.row(n.row).transpose();
     }
     if (!factorRbar(k)) return false;
-    lowerSolveColumnsInPlace(L, L_reciprocal_diagonal_[k], Wt);
+    lowerSolveColumnsInPlace(L, cholesky_reciprocal_diagonal_[k], Wt);
     if (k > 0) {
       auto& P = P_[k];
-      for (const Nonzero& n : Anz_[k]) P.row(n.col) += n.value * PA.row(n.row);
+      for (const Nonzero& n : a_nonzeros_[k]) P.row(n.col) += n.value * PA.row(n.row);
       P.noalias() -= Wt.lazyProduct(Wt.transpose());
     }
   }
@@ -104,14 +104,14 @@ bool IpmKernel<NX, NU>::factorise() {
 template <int NX, int NU>
 bool IpmKernel<NX, NU>::factorRbar(int k) {
   auto& L = L_[k];
-  Rbar_backup_[k] = L;
-  if (choleskyInPlace(L, L_reciprocal_diagonal_[k])) return true;
+  rbar_backup_[k] = L;
+  if (choleskyInPlace(L, cholesky_reciprocal_diagonal_[k])) return true;
   // Cancellation in P = Qbar - W'W (barrier weights of 1e12 and more late in the solve)
   // can leave Rbar numerically indefinite: retry once with a small diagonal shift.
-  L = Rbar_backup_[k];
-  const double shift = 1e-9 * (1.0 + Rbar_backup_[k].diagonal().cwiseAbs().maxCoeff());
+  L = rbar_backup_[k];
+  const double shift = 1e-9 * (1.0 + rbar_backup_[k].diagonal().cwiseAbs().maxCoeff());
   L.diagonal().array() += shift;
-  return choleskyInPlace(L, L_reciprocal_diagonal_[k]);
+  return choleskyInPlace(L, cholesky_reciprocal_diagonal_[k]);
 }
 
 template <int NX, int NU>
@@ -121,12 +121,12 @@ void IpmKernel<NX, NU>::solveNewton() {
   // the gradient gets - sum_i sign_i d_i rho_i a_i.
   eliminated_rhs_.head(m_).array() =
       -inequality_residual_.head(m_).array() -
-      complementarity_rhs_.head(m_).array() * invLam_.head(m_).array();
+      complementarity_rhs_.head(m_).array() * inv_lam_.head(m_).array();
   soft_eliminated_rhs_.segment(h, ms).array() =
       soft_stationarity_residual_.segment(h, ms).array() +
-      soft_complementarity_rhs_.segment(h, ms).array() * invS_.segment(h, ms).array();
+      soft_complementarity_rhs_.segment(h, ms).array() * inv_s_.segment(h, ms).array();
   eliminated_rhs_.segment(h, ms).array() +=
-      soft_eliminated_rhs_.segment(h, ms).array() * invZeta_.segment(h, ms).array();
+      soft_eliminated_rhs_.segment(h, ms).array() * inv_zeta_.segment(h, ms).array();
   scatter_coefficient_.head(m_) =
       signed_barrier_weight_.head(m_).cwiseProduct(eliminated_rhs_.head(m_));
   scatterSides(true);
@@ -140,14 +140,14 @@ void IpmKernel<NX, NU>::solveNewton() {
   p_[N_] = newton_rhs_x_[N_];
   for (int k = N_ - 1; k >= 0; --k) {
     auto& phat = phat_[k];
-    phat = p_[k + 1] + P_times_dynamics_residual_[k];
+    phat = p_[k + 1] + hessian_times_residual_[k];
     auto& v = v_[k];
     v = newton_rhs_u_[k];
     if (integrator_chain_) {
       const Chain& c = chain_[static_cast<std::size_t>(k)];
       v += c.b0 * phat.template segment<4>(0) + c.b1 * phat.template segment<4>(4) +
            c.b2 * phat.template segment<4>(8);
-      lowerSolveInPlace(L_[k], L_reciprocal_diagonal_[k], v);
+      lowerSolveInPlace(L_[k], cholesky_reciprocal_diagonal_[k], v);
       if (k > 0) {
         auto& p = p_[k];
         const auto h0 = phat.template segment<4>(0);
@@ -161,11 +161,11 @@ void IpmKernel<NX, NU>::solveNewton() {
       }
       continue;
     }
-    sparseTransposeTimes(Bnz_[k], phat, v);
-    lowerSolveInPlace(L_[k], L_reciprocal_diagonal_[k], v);
+    sparseTransposeTimes(b_nonzeros_[k], phat, v);
+    lowerSolveInPlace(L_[k], cholesky_reciprocal_diagonal_[k], v);
     if (k > 0) {
       p_[k] = newton_rhs_x_[k];
-      sparseTransposeTimes(Anz_[k], phat, p_[k]);
+      sparseTransposeTimes(a_nonzeros_[k], phat, p_[k]);
       p_[k].noalias() -= Wt_[k].lazyProduct(v);
     }
   }
@@ -175,7 +175,7 @@ void IpmKernel<NX, NU>::solveNewton() {
     auto& du = du_[k];
     du = v_[k];
     if (k > 0) du.noalias() += Wt_[k].transpose().lazyProduct(dx_[k]);
-    upperTransposeSolveInPlace(L_[k], L_reciprocal_diagonal_[k], du);
+    upperTransposeSolveInPlace(L_[k], cholesky_reciprocal_diagonal_[k], du);
     du = -du;
     auto& dxn = dx_[k + 1];
     dxn = dynamics_residual_[k];
@@ -191,13 +191,13 @@ void IpmKernel<NX, NU>::solveNewton() {
       (eliminated_rhs_.head(m_).array() - sign_.head(m_).array() * gathered_.head(m_).array());
   dt_.head(m_).array() =
       (-complementarity_rhs_.head(m_).array() - t_.head(m_).array() * dlam_.head(m_).array()) *
-      invLam_.head(m_).array();
+      inv_lam_.head(m_).array();
   ds_.segment(h, ms).array() =
       (dlam_.segment(h, ms).array() - soft_eliminated_rhs_.segment(h, ms).array()) *
-      invZeta_.segment(h, ms).array();
+      inv_zeta_.segment(h, ms).array();
   dnu_.segment(h, ms).array() = (-soft_complementarity_rhs_.segment(h, ms).array() -
                                  nu_.segment(h, ms).array() * ds_.segment(h, ms).array()) *
-                                invS_.segment(h, ms).array();
+                                inv_s_.segment(h, ms).array();
 }
 
 // The two kernels IpmWorkspace instantiates.

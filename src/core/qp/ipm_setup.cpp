@@ -57,50 +57,50 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
   sizeAll(P_, nxk, nxk);
   sizeAll(p_, nxk, one);
   sizeAll(L_, nuk, nuk);
-  sizeAll(Rbar_backup_, nuk, nuk);
+  sizeAll(rbar_backup_, nuk, nuk);
   sizeAll(Wt_, nxk, nuk);
   sizeAll(v_, nuk, one);
-  sizeAll(L_reciprocal_diagonal_, nuk, one);
+  sizeAll(cholesky_reciprocal_diagonal_, nuk, one);
   sizeAll(PA_, nxk, nxk);  // P_{k+1} A_k is nx[k+1] x nx[k]; resized below
   sizeAll(PB_, nxk, nuk);
   sizeAll(phat_, nxk1, one);
-  sizeAll(P_times_dynamics_residual_, nxk1, one);
+  sizeAll(hessian_times_residual_, nxk1, one);
   for (std::size_t k = 0; k < stages; ++k) {
     sizeMatrix(PA_[k], nxk1(k), nxk(k));
     sizeMatrix(PB_[k], nxk1(k), nuk(k));
   }
-  Anz_.resize(stages);
-  Bnz_.resize(stages);
+  a_nonzeros_.resize(stages);
+  b_nonzeros_.resize(stages);
   chain_.assign(stages, Chain{0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
-  hasS_.assign(stages, 1);
-  rowNz_.resize(stages);
-  rowHessP_.resize(stages);
-  rowSpan_.resize(stages);
-  colNz_.resize(stages);
-  colSpan_.resize(stages);
-  rowHessS_.resize(stages);
-  rowHessR_.resize(stages);
-  rowSoft_.resize(stages);
-  stageOffset_.assign(stages + 1, 0);
+  has_cross_term_.assign(stages, 1);
+  row_nonzeros_.resize(stages);
+  row_products_xx_.resize(stages);
+  row_spans_.resize(stages);
+  column_nonzeros_.resize(stages);
+  column_spans_.resize(stages);
+  row_products_ux_.resize(stages);
+  row_products_uu_.resize(stages);
+  row_soft_index_.resize(stages);
+  stage_offset_.assign(stages + 1, 0);
   int maxColumns = 0;
   for (std::size_t k = 0; k < stages; ++k) {
     maxColumns = std::max(maxColumns, dims_.nx[k] + dims_.nu[k]);
   }
-  colCount_.assign(static_cast<std::size_t>(maxColumns) + 1, 0);
+  column_counts_.assign(static_cast<std::size_t>(maxColumns) + 1, 0);
   std::size_t sides = 0;
   for (std::size_t k = 0; k < stages; ++k) {
     const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
-    Anz_[k].reserve(static_cast<std::size_t>(nxk1(k) * nx));
-    Bnz_[k].reserve(static_cast<std::size_t>(nxk1(k) * nu));
-    rowNz_[k].reserve(static_cast<std::size_t>(ng * (nx + nu)));
-    rowHessP_[k].reserve(static_cast<std::size_t>(ng * nx * nx));
-    rowSpan_[k].reserve(static_cast<std::size_t>(ng));
-    colNz_[k].reserve(static_cast<std::size_t>(ng * (nx + nu)));
-    colSpan_[k].reserve(static_cast<std::size_t>(nx + nu));
-    rowHessS_[k].reserve(static_cast<std::size_t>(ng * nx * nu));
-    rowHessR_[k].reserve(static_cast<std::size_t>(ng * nu * nu));
-    rowSoft_[k].assign(static_cast<std::size_t>(ng), -1);
-    stageOffset_[k + 1] = stageOffset_[k] + nx + nu + ng;
+    a_nonzeros_[k].reserve(static_cast<std::size_t>(nxk1(k) * nx));
+    b_nonzeros_[k].reserve(static_cast<std::size_t>(nxk1(k) * nu));
+    row_nonzeros_[k].reserve(static_cast<std::size_t>(ng * (nx + nu)));
+    row_products_xx_[k].reserve(static_cast<std::size_t>(ng * nx * nx));
+    row_spans_[k].reserve(static_cast<std::size_t>(ng));
+    column_nonzeros_[k].reserve(static_cast<std::size_t>(ng * (nx + nu)));
+    column_spans_[k].reserve(static_cast<std::size_t>(nx + nu));
+    row_products_ux_[k].reserve(static_cast<std::size_t>(ng * nx * nu));
+    row_products_uu_[k].reserve(static_cast<std::size_t>(ng * nu * nu));
+    row_soft_index_[k].assign(static_cast<std::size_t>(ng), -1);
+    stage_offset_[k + 1] = stage_offset_[k] + nx + nu + ng;
     sides += 2 * static_cast<std::size_t>(dims_.nbx[k] + dims_.nbu[k] + ng);
   }
   sides_.reserve(sides);
@@ -122,9 +122,9 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
                              &soft_eliminated_rhs_,
                              &complementarity_rhs_,
                              &soft_complementarity_rhs_,
-                             &invLam_,
-                             &invS_,
-                             &invZeta_,
+                             &inv_lam_,
+                             &inv_s_,
+                             &inv_zeta_,
                              &sign_,
                              &beta_,
                              &z_,
@@ -133,8 +133,8 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
                              &scatter_coefficient_}) {
     *v = Eigen::VectorXd::Zero(cap);
   }
-  stageBuffer_ = Eigen::VectorXd::Zero(stageOffset_[stages]);
-  stageAccum_ = Eigen::VectorXd::Zero(stageOffset_[stages]);
+  stage_buffer_ = Eigen::VectorXd::Zero(stage_offset_[stages]);
+  stage_accumulator_ = Eigen::VectorXd::Zero(stage_offset_[stages]);
 }
 
 template <int NX, int NU>
@@ -150,8 +150,8 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
       // Internal chain order: permute the state-indexed data once here.
       if (k < N_) {
         for (int i = 0; i < nx; ++i) b_[k](kChainPerm[i]) = qp.b[k](i);
-        Anz_[k].clear();
-        Bnz_[k].clear();
+        a_nonzeros_[k].clear();
+        b_nonzeros_[k].clear();
       }
       for (int j = 0; j < nx; ++j) {
         const int pj = kChainPerm[j];
@@ -162,8 +162,8 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
     } else {
       if (k < N_) {
         b_[k] = qp.b[k];
-        buildNonzeros(qp.A[k], Anz_[k]);
-        buildNonzeros(qp.B[k], Bnz_[k]);
+        buildNonzeros(qp.A[k], a_nonzeros_[k]);
+        buildNonzeros(qp.B[k], b_nonzeros_[k]);
       }
       Q_[k] = qp.Q[k];
       q_[k] = qp.q[k];
@@ -175,14 +175,14 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
       r_[k] = qp.r[k];
     }
     // S = 0 (CMPCC): its products add exact zeros, skip them.
-    hasS_[static_cast<std::size_t>(k)] = nu > 0 && !S_[k].isZero(0.0);
+    has_cross_term_[static_cast<std::size_t>(k)] = nu > 0 && !S_[k].isZero(0.0);
     if (k > 0 && nx > 0) maxLinear = std::max(maxLinear, q_[k].cwiseAbs().maxCoeff());
     if (nu > 0) maxLinear = std::max(maxLinear, r_[k].cwiseAbs().maxCoeff());
 
     // General rows: nonzeros over the stacked stage vector [x; u].
-    auto& nz = rowNz_[k];
+    auto& nz = row_nonzeros_[k];
     nz.clear();
-    auto& soft = rowSoft_[k];
+    auto& soft = row_soft_index_[k];
     std::fill(soft.begin(), soft.end(), -1);
     for (int s = 0; s < dims_.ns[k]; ++s) soft[static_cast<std::size_t>(qp.idxs[k][s])] = s;
     for (int i = 0; i < ng; ++i) {
@@ -191,38 +191,38 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
       // per-iteration row products never touch them.
       if (!std::isfinite(lo) && !std::isfinite(hi)) continue;
       for (int j = 0; j < nx; ++j) {
-        if (qp.C[k](i, j) != 0.0) nz.push_back({i, px(j), qp.C[k](i, j)});
+        if (qp.C[k](i, j) != 0.0) nz.pushBack({i, px(j), qp.C[k](i, j)});
       }
       for (int j = 0; j < nu; ++j) {
-        if (qp.D[k](i, j) != 0.0) nz.push_back({i, nx + j, qp.D[k](i, j)});
+        if (qp.D[k](i, j) != 0.0) nz.pushBack({i, nx + j, qp.D[k](i, j)});
       }
     }
     // Spans of each row's nonzeros, and the same nonzeros ordered by column.
-    rowSpan_[k].clear();
+    row_spans_[k].clear();
     for (std::size_t e0 = 0; e0 < nz.size();) {
       std::size_t e1 = e0;
       while (e1 < nz.size() && nz[e1].row == nz[e0].row) ++e1;
-      rowSpan_[k].push_back({nz[e0].row, static_cast<int>(e0), static_cast<int>(e1)});
+      row_spans_[k].pushBack({nz[e0].row, static_cast<int>(e0), static_cast<int>(e1)});
       e0 = e1;
     }
-    colNz_[k].clear();
-    colSpan_[k].clear();
+    column_nonzeros_[k].clear();
+    column_spans_[k].clear();
     // Counting sort by column (stable: rows stay in order within a column).
-    int* count = colCount_.data();
+    int* count = column_counts_.data();
     std::fill(count, count + nx + nu + 1, 0);
     for (const Nonzero& n : nz) ++count[n.col + 1];
     for (int col = 0; col < nx + nu; ++col) count[col + 1] += count[col];
     for (int col = 0; col < nx + nu; ++col) {
-      if (count[col + 1] > count[col]) colSpan_[k].push_back({col, count[col], count[col + 1]});
+      if (count[col + 1] > count[col]) column_spans_[k].pushBack({col, count[col], count[col + 1]});
     }
-    colNz_[k].resizeTo(nz.size());
-    Nonzero* sorted = colNz_[k].data();
+    column_nonzeros_[k].resizeTo(nz.size());
+    Nonzero* sorted = column_nonzeros_[k].data();
     for (const Nonzero& n : nz) sorted[count[n.col]++] = n;
     // Products a_j a_l of each row's nonzeros, by target (P, S~ or R~) and column-major
     // position: the barrier Hessian d_row a a' is then one multiply-add per entry.
-    rowHessP_[k].clear();
-    rowHessS_[k].clear();
-    rowHessR_[k].clear();
+    row_products_xx_[k].clear();
+    row_products_ux_[k].clear();
+    row_products_uu_[k].clear();
     for (std::size_t e0 = 0; e0 < nz.size();) {
       std::size_t e1 = e0;
       while (e1 < nz.size() && nz[e1].row == nz[e0].row) ++e1;
@@ -232,11 +232,11 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
           const Nonzero& nc = nz[c];
           const double v = na.value * nc.value;
           if (na.col < nx && nc.col < nx) {
-            rowHessP_[k].push_back({na.row, na.col + nx * nc.col, v});
+            row_products_xx_[k].pushBack({na.row, na.col + nx * nc.col, v});
           } else if (na.col < nx) {
-            rowHessS_[k].push_back({na.row, (nc.col - nx) + nu * na.col, v});  // S~(u, x)
+            row_products_ux_[k].pushBack({na.row, (nc.col - nx) + nu * na.col, v});  // S~(u, x)
           } else if (nc.col >= nx) {
-            rowHessR_[k].push_back({na.row, (na.col - nx) + nu * (nc.col - nx), v});
+            row_products_uu_[k].pushBack({na.row, (na.col - nx) + nu * (nc.col - nx), v});
           }
         }
       }
@@ -249,10 +249,10 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
     if (pass == 1) mh_ = static_cast<int>(sides_.size());
     for (int k = 0; k <= N_; ++k) {
       const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
-      const int base = stageOffset_[static_cast<std::size_t>(k)];
+      const int base = stage_offset_[static_cast<std::size_t>(k)];
       auto add = [&](const Side& side, int local) {
-        sides_.push_back(side);
-        flat_.push_back(base + local);
+        sides_.pushBack(side);
+        flat_.pushBack(base + local);
       };
       if (pass == 0) {
         auto addBox = [&](int kind, const std::vector<int>& idx, const Eigen::VectorXd& lb,
@@ -263,7 +263,7 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
             const auto jj = static_cast<Eigen::Index>(j);
             if (lb(jj) > ub(jj)) consistent = false;
             if (std::isfinite(lb(jj))) {
-              const int index = kind == Side::state_box ? px(idx[j]) : idx[j];
+              const int index = kind == Side::kStateBox ? px(idx[j]) : idx[j];
               add({kind, k, static_cast<int>(j), -1, 1.0, lb(jj), 0.0, 0.0}, offset + index);
               maxBound = std::max(maxBound, std::abs(lb(jj)));
             }
@@ -271,16 +271,16 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
           for (std::size_t j = 0; j < idx.size(); ++j) {
             const auto jj = static_cast<Eigen::Index>(j);
             if (std::isfinite(ub(jj))) {
-              const int index = kind == Side::state_box ? px(idx[j]) : idx[j];
+              const int index = kind == Side::kStateBox ? px(idx[j]) : idx[j];
               add({kind, k, static_cast<int>(j), -1, -1.0, -ub(jj), 0.0, 0.0}, offset + index);
               maxBound = std::max(maxBound, std::abs(ub(jj)));
             }
           }
         };
-        addBox(Side::state_box, qp.idxbx[k], qp.lbx[k], qp.ubx[k], 0);
-        addBox(Side::input_box, qp.idxbu[k], qp.lbu[k], qp.ubu[k], nx);
+        addBox(Side::kStateBox, qp.idxbx[k], qp.lbx[k], qp.ubx[k], 0);
+        addBox(Side::kInputBox, qp.idxbu[k], qp.lbu[k], qp.ubu[k], nx);
       }
-      const auto& soft = rowSoft_[k];
+      const auto& soft = row_soft_index_[k];
       for (int i = 0; i < ng; ++i) {
         const int sp = soft[static_cast<std::size_t>(i)];
         if ((sp >= 0) != (pass == 1)) continue;
@@ -290,11 +290,11 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
         const double lo = qp.lg[k](i), hi = qp.ug[k](i);
         if (sp < 0 && lo > hi) consistent = false;
         if (std::isfinite(lo)) {
-          add({Side::general, k, i, sp, 1.0, lo, z, Z}, nx + nu + i);
+          add({Side::kGeneral, k, i, sp, 1.0, lo, z, Z}, nx + nu + i);
           maxBound = std::max(maxBound, std::abs(lo));
         }
         if (std::isfinite(hi)) {
-          add({Side::general, k, i, sp, -1.0, -hi, z, Z}, nx + nu + i);
+          add({Side::kGeneral, k, i, sp, -1.0, -hi, z, Z}, nx + nu + i);
           maxBound = std::max(maxBound, std::abs(hi));
         }
       }
@@ -309,12 +309,12 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
     z_(i) = sd.z;
     Z_(i) = sd.Z;
   }
-  scaleStat_ = 1.0 + maxLinear;
-  scaleSoft_ = 1.0 + maxSoft;
-  scaleDual_ = 1.0 + std::max(maxLinear, maxSoft);
-  scaleEq_ = 1.0 + maxEq;
-  scaleIneq_ = 1.0 + maxBound;
-  scalePrimal_ = 1.0 + std::max(maxBound, maxEq);
+  scale_stat_ = 1.0 + maxLinear;
+  scale_soft_ = 1.0 + maxSoft;
+  scale_dual_ = 1.0 + std::max(maxLinear, maxSoft);
+  scale_eq_ = 1.0 + maxEq;
+  scale_ineq_ = 1.0 + maxBound;
+  scale_primal_ = 1.0 + std::max(maxBound, maxEq);
   return consistent;
 }
 
@@ -340,10 +340,10 @@ void IpmKernel<NX, NU>::writeSolution(OcpQpSolution& sol) const {
     const int k = sd.stage;
     const bool lower = sd.sign > 0;
     switch (sd.kind) {
-      case Side::state_box:
+      case Side::kStateBox:
         (lower ? sol.lam_lbx : sol.lam_ubx)[k](sd.slot) = lam_(i);
         break;
-      case Side::input_box:
+      case Side::kInputBox:
         (lower ? sol.lam_lbu : sol.lam_ubu)[k](sd.slot) = lam_(i);
         break;
       default:

@@ -12,17 +12,17 @@ namespace cmpcc::detail {
 
 template <int NX, int NU>
 void IpmKernel<NX, NU>::gatherSides(bool step) {
-  double* w = stageBuffer_.data();
+  double* w = stage_buffer_.data();
   for (int k = 0; k <= N_; ++k) {
     const int nx = dims_.nx[k], nu = dims_.nu[k];
-    double* seg = w + stageOffset_[static_cast<std::size_t>(k)];
+    double* seg = w + stage_offset_[static_cast<std::size_t>(k)];
     Eigen::Map<Eigen::VectorXd>(seg, nx) = step ? dx_[k] : x_[k];
     if (nu > 0) Eigen::Map<Eigen::VectorXd>(seg + nx, nu) = step ? du_[k] : u_[k];
     double* g = seg + nx + nu;
     for (int i = 0; i < dims_.ng[k]; ++i) g[i] = 0.0;
     // Row by row, summed in a register (a sum through memory stalls on every nonzero).
-    const Nonzero* nz = rowNz_[k].data();
-    for (const Span& r : rowSpan_[k]) {
+    const Nonzero* nz = row_nonzeros_[k].data();
+    for (const Span& r : row_spans_[k]) {
       double v = 0.0;
       for (int e = r.begin; e < r.end; ++e) v += nz[e].value * seg[nz[e].col];
       g[r.index] = v;
@@ -34,17 +34,17 @@ void IpmKernel<NX, NU>::gatherSides(bool step) {
 
 template <int NX, int NU>
 void IpmKernel<NX, NU>::scatterSides(bool rows) {
-  double* acc = stageAccum_.data();
-  std::memset(acc, 0, sizeof(double) * static_cast<std::size_t>(stageAccum_.size()));
+  double* acc = stage_accumulator_.data();
+  std::memset(acc, 0, sizeof(double) * static_cast<std::size_t>(stage_accumulator_.size()));
   const int* f = flat_.data();
   for (int i = 0; i < m_; ++i) acc[f[i]] += scatter_coefficient_(i);
   if (!rows) return;
   for (int k = 0; k <= N_; ++k) {
-    double* seg = acc + stageOffset_[static_cast<std::size_t>(k)];
+    double* seg = acc + stage_offset_[static_cast<std::size_t>(k)];
     const double* g = seg + dims_.nx[k] + dims_.nu[k];
     // Column by column over the column-ordered copy of the nonzeros (register sums).
-    const Nonzero* nz = colNz_[k].data();
-    for (const Span& c : colSpan_[k]) {
+    const Nonzero* nz = column_nonzeros_[k].data();
+    for (const Span& c : column_spans_[k]) {
       double v = seg[c.index];
       for (int e = c.begin; e < c.end; ++e) v += nz[e].value * g[nz[e].row];
       seg[c.index] = v;

@@ -12,7 +12,7 @@
 namespace cmpcc::detail {
 
 template <int NX, int NU>
-void IpmKernel<NX, NU>::initialise(const OcpQp& qp, const IpmSettings& settings,
+void IpmKernel<NX, NU>::initialize(const OcpQp& qp, const IpmSettings& settings,
                                    const OcpQpSolution& sol, bool warm) {
   loadState(qp.x0, x_[0]);
   for (int k = 0; k <= N_; ++k) {
@@ -40,7 +40,7 @@ void IpmKernel<NX, NU>::initialise(const OcpQp& qp, const IpmSettings& settings,
     // An unstable A can blow the roll-out up over a long horizon: fall back to zeros.
     double worst = 0.0;
     for (int k = 1; k <= N_; ++k) worst = std::max(worst, x_[k].cwiseAbs().maxCoeff());
-    if (!(worst < 1e6 * scalePrimal_)) {
+    if (!(worst < 1e6 * scale_primal_)) {
       for (int k = 1; k <= N_; ++k) x_[k].setZero();
     }
   }
@@ -89,9 +89,9 @@ double IpmKernel<NX, NU>::warmMultiplier(const Side& sd, const OcpQpSolution& so
   const bool lower = sd.sign > 0;
   const int k = sd.stage;
   switch (sd.kind) {
-    case Side::state_box:
+    case Side::kStateBox:
       return lower ? sol.lam_lbx[k](sd.slot) : sol.lam_ubx[k](sd.slot);
-    case Side::input_box:
+    case Side::kInputBox:
       return lower ? sol.lam_lbu[k](sd.slot) : sol.lam_ubu[k](sd.slot);
     default:
       return lower ? sol.lam_lg[k](sd.slot) : sol.lam_ug[k](sd.slot);
@@ -99,10 +99,10 @@ double IpmKernel<NX, NU>::warmMultiplier(const Side& sd, const OcpQpSolution& so
 }
 
 // The two kernels IpmWorkspace instantiates.
-template void IpmKernel<12, 4>::initialise(const OcpQp& qp, const IpmSettings& settings,
+template void IpmKernel<12, 4>::initialize(const OcpQp& qp, const IpmSettings& settings,
                                            const OcpQpSolution& sol, bool warm);
 template double IpmKernel<12, 4>::warmMultiplier(const Side& sd, const OcpQpSolution& sol);
-template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::initialise(const OcpQp& qp,
+template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::initialize(const OcpQp& qp,
                                                                     const IpmSettings& settings,
                                                                     const OcpQpSolution& sol,
                                                                     bool warm);

@@ -44,6 +44,20 @@ add_test(NAME layering_includes
     -DLAYER_TABLE=${PROJECT_BINARY_DIR}/cmpcc_layers.cmake -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
 set_tests_properties(layering_includes PROPERTIES LABELS layering)
 
+# One naming convention (docs/architecture.md, "Names"): the checker, then its self-test, which
+# plants one name off each rule and fails unless every one is found.
+if(NOT CMPCC_SANITIZE)
+  find_program(CMPCC_LINT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT CMPCC_LINT_PYTHON)
+    find_program(CMPCC_LINT_PYTHON NAMES python3 REQUIRED)
+  endif()
+  add_test(NAME naming_convention
+    COMMAND ${CMPCC_LINT_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/check_naming.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME naming_convention_self_test
+    COMMAND ${CMPCC_LINT_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/check_naming.py --self-test)
+  set_tests_properties(naming_convention naming_convention_self_test PROPERTIES LABELS layering)
+endif()
+
 # The installed package works for a downstream project: install into a scratch prefix, then
 # configure and build tests/install/downstream against it with find_package(cmpcc).
 if(NOT CMPCC_SANITIZE)

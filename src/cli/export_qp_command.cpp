@@ -11,10 +11,10 @@
 #include <string>
 
 #include "cmpcc/io/corridor_file.hpp"
+#include "cmpcc/io/output_directory.hpp"
 #include "cmpcc/io/qp_export.hpp"
 #include "cmpcc/io/trajectory_file.hpp"
 #include "cmpcc/qp/standard_form.hpp"
-#include "cmpcc/run/output_directory.hpp"
 #include "cmpcc/run/perfect_tracking.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "commands.hpp"
@@ -46,7 +46,7 @@ int exportQps(const ExportOptions& options) {
   settings.mpc.horizon = options.horizon;
   int written = 0;
   // Nothing is left behind on an error: a new folder appears only once every QP is written.
-  run::writeDirectory(options.out, [&](const std::filesystem::path& directory) {
+  io::writeDirectory(options.out, [&](const std::filesystem::path& directory) {
     run::perfectTrackingLoop(reference, corridor, settings, options.steps,
                              [&](int step, const CmpccController& controller, double) {
                                if (step % options.every != 0) return;

@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "cmpcc/run/atomic_file.hpp"
+#include "cmpcc/io/atomic_file.hpp"
 #include "cmpcc/run/run_output.hpp"
 #include "cmpcc/run/study_report.hpp"
 #include "cmpcc/run/study_statistics.hpp"
@@ -641,11 +641,11 @@ std::string writeStudyDirectory(const std::string& directory, const StudyResult&
   const std::string timings = jsonLines(result.timings);
   const std::string report = studyReportHtml(summary, result.runs, timing);
   std::filesystem::create_directories(root);
-  writeFileAtomically(root / "runs.jsonl", runs);
-  writeFileAtomically(root / "timing.jsonl", timings);
-  writeFileAtomically(root / "summary.json", summary.dump(2) + "\n");
-  writeFileAtomically(root / "timing.json", timing.dump(2) + "\n");
-  writeFileAtomically(root / "report.html", report);
+  io::writeFileAtomically(root / "runs.jsonl", runs);
+  io::writeFileAtomically(root / "timing.jsonl", timings);
+  io::writeFileAtomically(root / "summary.json", summary.dump(2) + "\n");
+  io::writeFileAtomically(root / "timing.json", timing.dump(2) + "\n");
+  io::writeFileAtomically(root / "report.html", report);
   return (root / "report.html").string();
 }
 

@@ -12,11 +12,11 @@
 #include <Eigen/Geometry>
 
 #include "cmpcc/geometry/polyhedron_vertices.hpp"
+#include "cmpcc/io/atomic_file.hpp"
 #include "cmpcc/io/corridor_file.hpp"
+#include "cmpcc/io/output_directory.hpp"
 #include "cmpcc/io/trajectory_yaml.hpp"
 #include "cmpcc/report/report_writer.hpp"
-#include "cmpcc/run/atomic_file.hpp"
-#include "cmpcc/run/output_directory.hpp"
 
 namespace cmpcc::run {
 namespace {
@@ -398,15 +398,15 @@ void writeRunFiles(const std::filesystem::path& root, const scenario::Scenario& 
     const std::string name = sim::toString(flight.log.controller);
     std::ostringstream log;
     writeFlightLog(log, flight.log);
-    writeFileAtomically(root / ("log_" + name + ".csv"), log.str());
+    io::writeFileAtomically(root / ("log_" + name + ".csv"), log.str());
     if (!flight.log.timings.empty()) {
       std::ostringstream timing;
       writeTimingLog(timing, flight.log);
-      writeFileAtomically(root / ("timing_" + name + ".csv"), timing.str());
+      io::writeFileAtomically(root / ("timing_" + name + ".csv"), timing.str());
     }
   }
-  writeFileAtomically(root / "summary.json", runSummary(result).dump(2) + "\n");
-  writeFileAtomically(root / "report_data.json", reportData(scenario, result).dump() + "\n");
+  io::writeFileAtomically(root / "summary.json", runSummary(result).dump(2) + "\n");
+  io::writeFileAtomically(root / "report_data.json", reportData(scenario, result).dump() + "\n");
 }
 
 }  // namespace
@@ -414,7 +414,7 @@ void writeRunFiles(const std::filesystem::path& root, const scenario::Scenario& 
 std::string writeRunDirectory(const std::string& directory, const scenario::Scenario& scenario,
                               const RunResult& result) {
   std::string report;
-  writeDirectory(directory, [&](const std::filesystem::path& root) {
+  io::writeDirectory(directory, [&](const std::filesystem::path& root) {
     writeRunFiles(root, scenario, result);
     report = report::writeReport(root.string());
   });
@@ -482,21 +482,21 @@ void writePlanFiles(const std::filesystem::path& root, const scenario::Scenario&
   std::ostringstream corridor;
   io::writeCorridor(corridor, scenario.corridor,
                     "planned for scenario " + scenario.name + " by cmpcc plan");
-  writeFileAtomically(root / "corridor.yaml", corridor.str());
+  io::writeFileAtomically(root / "corridor.yaml", corridor.str());
   std::ostringstream reference;
   io::saveTrajectoryYaml(reference, scenario.reference);
-  writeFileAtomically(root / "reference.yaml", reference.str());
+  io::writeFileAtomically(root / "reference.yaml", reference.str());
   if (scenario.path_reference && scenario.time_profile) {
     std::ostringstream path;
     io::saveTrajectoryYaml(path, *scenario.path_reference);
-    writeFileAtomically(root / "path_reference.yaml", path.str());
-    writeFileAtomically(root / "time_profile.csv", timeProfileCsv(*scenario.time_profile));
+    io::writeFileAtomically(root / "path_reference.yaml", path.str());
+    io::writeFileAtomically(root / "time_profile.csv", timeProfileCsv(*scenario.time_profile));
   }
   nlohmann::json data = reportData(scenario, RunResult{});
   data["plan"] = plan;
-  writeFileAtomically(root / "plan.json", plan.dump(2) + "\n");
-  writeFileAtomically(root / "summary.json", "{}\n");
-  writeFileAtomically(root / "report_data.json", data.dump() + "\n");
+  io::writeFileAtomically(root / "plan.json", plan.dump(2) + "\n");
+  io::writeFileAtomically(root / "summary.json", "{}\n");
+  io::writeFileAtomically(root / "report_data.json", data.dump() + "\n");
 }
 
 }  // namespace
@@ -504,7 +504,7 @@ void writePlanFiles(const std::filesystem::path& root, const scenario::Scenario&
 std::string writePlanDirectory(const std::string& directory, const scenario::Scenario& scenario,
                                const nlohmann::json& plan) {
   std::string report;
-  writeDirectory(directory, [&](const std::filesystem::path& root) {
+  io::writeDirectory(directory, [&](const std::filesystem::path& root) {
     writePlanFiles(root, scenario, plan);
     report = report::writeReport(root.string());
   });

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "cli/cli_test_support.hpp"
-#include "cmpcc/run/output_directory.hpp"
+#include "cmpcc/io/output_directory.hpp"
 #include "support/build_kind.hpp"
 
 namespace cmpcc {
@@ -328,29 +328,29 @@ TEST(BadInput, EveryFileOptionOfBenchExportQpPlanReportRejectsBadFiles) { checkF
 TEST(BadInput, AFailedWriteLeavesNoOutputFolder) {
   const fs::path scratch = scratchDirectory("bad_input_write");
   const fs::path target = scratch / "new" / "deeper" / "run";
-  EXPECT_THROW(run::writeDirectory(target.string(),
-                                   [](const fs::path& folder) {
-                                     // The staging folder has the final name (reports show it).
-                                     EXPECT_EQ(folder.filename(), "run");
-                                     std::ofstream(folder / "a.txt") << "partial";
-                                     throw std::runtime_error("disk full");
-                                   }),
+  EXPECT_THROW(io::writeDirectory(target.string(),
+                                  [](const fs::path& folder) {
+                                    // The staging folder has the final name (reports show it).
+                                    EXPECT_EQ(folder.filename(), "run");
+                                    std::ofstream(folder / "a.txt") << "partial";
+                                    throw std::runtime_error("disk full");
+                                  }),
                std::runtime_error);
   EXPECT_FALSE(fs::exists(scratch / "new"));
   EXPECT_EQ(std::distance(fs::directory_iterator(scratch), fs::directory_iterator()), 0);
 
-  run::writeDirectory(target.string(),
-                      [](const fs::path& folder) { std::ofstream(folder / "a.txt") << "done"; });
+  io::writeDirectory(target.string(),
+                     [](const fs::path& folder) { std::ofstream(folder / "a.txt") << "done"; });
   EXPECT_EQ(readFile(target / "a.txt"), "done");
   // Nothing else next to it: the staging folder is gone.
   EXPECT_EQ(std::distance(fs::directory_iterator(target.parent_path()), fs::directory_iterator()),
             1);
   // An existing folder is written into; a failure there leaves it (and what it had).
-  EXPECT_THROW(run::writeDirectory(target.string(),
-                                   [](const fs::path& folder) {
-                                     std::ofstream(folder / "b.txt") << "partial";
-                                     throw std::runtime_error("disk full");
-                                   }),
+  EXPECT_THROW(io::writeDirectory(target.string(),
+                                  [](const fs::path& folder) {
+                                    std::ofstream(folder / "b.txt") << "partial";
+                                    throw std::runtime_error("disk full");
+                                  }),
                std::runtime_error);
   EXPECT_EQ(readFile(target / "a.txt"), "done");
 }

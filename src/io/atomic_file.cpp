@@ -1,10 +1,10 @@
-#include "cmpcc/run/atomic_file.hpp"
+#include "cmpcc/io/atomic_file.hpp"
 
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
 
-namespace cmpcc::run {
+namespace cmpcc::io {
 
 void writeFileAtomically(const std::filesystem::path& path, const std::string& content) {
   const std::filesystem::path temporary = path.string() + ".partial";
@@ -23,4 +23,4 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& c
   }
 }
 
-}  // namespace cmpcc::run
+}  // namespace cmpcc::io

@@ -1,11 +1,11 @@
-#include "cmpcc/run/output_directory.hpp"
+#include "cmpcc/io/output_directory.hpp"
 
 #include <unistd.h>
 
 #include <stdexcept>
 #include <system_error>
 
-namespace cmpcc::run {
+namespace cmpcc::io {
 
 void writeDirectory(const std::string& directory,
                     const std::function<void(const std::filesystem::path& folder)>& write) {
@@ -45,4 +45,4 @@ void writeDirectory(const std::string& directory,
   }
 }
 
-}  // namespace cmpcc::run
+}  // namespace cmpcc::io

@@ -6,7 +6,7 @@
 #include <functional>
 #include <string>
 
-namespace cmpcc::run {
+namespace cmpcc::io {
 
 /// Calls `write(folder)` to fill the output folder `directory`. When `directory` does not exist
 /// yet, `folder` is a fresh folder of the same name inside a hidden staging folder next to it
@@ -18,4 +18,4 @@ namespace cmpcc::run {
 void writeDirectory(const std::string& directory,
                     const std::function<void(const std::filesystem::path& folder)>& write);
 
-}  // namespace cmpcc::run
+}  // namespace cmpcc::io

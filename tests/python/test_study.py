@@ -50,8 +50,9 @@ def test_montecarlo_on_a_local_cluster_gives_the_same_runs(serial, client, tmp_p
 
 
 def test_a_worker_killed_mid_study_leaves_every_run_once(client):
-    # Longer runs than STUDY's, so that runs are still on the workers after the first result.
-    study_spec = dict(STUDY, runs=6, duration=8)
+    # Longer and more runs than STUDY's, so that runs are still on the workers for several of the
+    # progress polls (every 50 ms) after the first result, on a fast machine too.
+    study_spec = dict(STUDY, runs=8, duration=12)
     pids = client.run(os.getpid)
     killed = {}
 
@@ -64,8 +65,8 @@ def test_a_worker_killed_mid_study_leaves_every_run_once(client):
             os.kill(pids[busy[0]], signal.SIGKILL)
 
     study = cmpcc.montecarlo(**study_spec, client=client, progress=kill_a_busy_worker)
-    assert killed and killed["done"] < 6  # it died running a run, with runs outstanding
-    assert [run["index"] for run in study.runs] == list(range(6))
+    assert killed and killed["done"] < 8  # it died running a run, with runs outstanding
+    assert [run["index"] for run in study.runs] == list(range(8))
     assert study.runs == cmpcc.montecarlo(**study_spec, jobs=2).runs
     # The nanny restarted the worker: the cluster is whole again for the next test.
     client.wait_for_workers(2, timeout=60)

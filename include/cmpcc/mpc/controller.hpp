@@ -197,10 +197,12 @@ class CmpccController {
     FailureReason failure = FailureReason::none;
   };
 
-  /// The step's pipeline from a usable estimate: current state (projection), linearisation,
-  /// tubes, QP build, solve (warm-started when `warm` and a solution is held), and on success
-  /// the new plan. Used by the normal step and by the re-initialisation alike.
-  PlanAttempt planStep(double time, const StateEstimate& estimate, bool warm);
+  /// The step's pipeline from a usable estimate and `predicted`, the current plan's state at
+  /// `time`: current state (projection), linearisation, tubes, QP build, solve (warm-started
+  /// when `warm` and a solution is held), and on success the new plan. Used by the normal step
+  /// and by the re-initialisation alike.
+  PlanAttempt planStep(double time, const StateEstimate& estimate, const MpcState& predicted,
+                       bool warm);
   /// Fills plan_ from the estimate alone: zero accelerations, t projected globally, nominal
   /// progress ahead.
   void initialize(double time, const StateEstimate& estimate);

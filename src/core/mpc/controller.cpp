@@ -236,9 +236,8 @@ CmpccController::SolveOutcome CmpccController::solve(double time, const MpcState
 }
 
 CmpccController::PlanAttempt CmpccController::planStep(double time, const StateEstimate& estimate,
-                                                       bool warm) {
+                                                       const MpcState& predicted, bool warm) {
   PlanAttempt attempt;
-  const MpcState predicted = plan_.stateAt(time);
   const MpcState initial = currentState(predicted, estimate, attempt.contouring_distance);
   attempt.reference_time = initial(kAxisT);
   linearize(time, predicted(kAxisT), initial(kAxisT));
@@ -301,20 +300,20 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
     ++statistics_.rejected_estimates;
   } else {
     last_estimate_ = estimate;
+    if (phase_ == ControllerPhase::waiting_for_estimate) {
+      initialize(time, estimate);
+      phase_ = ControllerPhase::following_previous_plan;
+    }
+    const MpcState predicted = plan_.stateAt(time);
     if (phase_ == ControllerPhase::solved) {
       // The plan was solved from the previous measured state: where the vehicle's velocity
       // departs from its prediction measures the disturbance.
-      const MpcState predicted = plan_.stateAt(time);
       const Eigen::Vector3d predicted_velocity(predicted(kAxisX + 1), predicted(kAxisY + 1),
                                                predicted(kAxisZ + 1));
       report.disturbance_updated =
           observer_.update(estimate.velocity, predicted_velocity, time - plan_.startTime());
     }
-    if (phase_ == ControllerPhase::waiting_for_estimate) {
-      initialize(time, estimate);
-      phase_ = ControllerPhase::following_previous_plan;
-    }
-    attempt = planStep(time, estimate, true);
+    attempt = planStep(time, estimate, predicted, true);
   }
 
   if (attempt.used) {
@@ -336,7 +335,7 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
       ++statistics_.resets;
       const FailureReason first_failure = attempt.failure;
       initialize(time, estimate);
-      attempt = planStep(time, estimate, false);
+      attempt = planStep(time, estimate, plan_.stateAt(time), false);
       if (attempt.used) {
         report.source = PlanSource::reinitialized;
         phase_ = ControllerPhase::solved;

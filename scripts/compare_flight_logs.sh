@@ -13,6 +13,12 @@ fi
 old="$1"
 new="$2"
 work="${3:-$(mktemp -d)}"
+for binary in "$old" "$new"; do
+  if [ ! -x "$binary" ]; then
+    echo "compare_flight_logs: $binary is not an executable cmpcc" >&2
+    exit 2
+  fi
+done
 
 flights=(
   "--scenario room" "--scenario room-calm" "--scenario figure-eight"

@@ -176,18 +176,6 @@ class CmpccController {
   void setProfile(StepProfile* profile) { profiler_.attach(profile); }
 
  private:
-  /// What one attempt to plan from a measured state gives (StepReport's fields of the attempt).
-  struct PlanAttempt {
-    bool used = false;  ///< the solve is acceptable and finite: plan_ now holds it
-    FailureReason failure = FailureReason::none;
-    IpmInfo solver;
-    double reference_time = 0.0;
-    double contouring_distance = 0.0;
-    int stages_without_tube = 0;
-    int polyhedron = -1;
-    double max_tube_slack = 0.0;
-    int binding_tube_stages = 0;
-  };
   struct TubeSummary {
     int stages_without_tube = 0;
     int polyhedron = -1;
@@ -200,9 +188,11 @@ class CmpccController {
   /// The step's pipeline from a usable estimate and `predicted`, the current plan's state at
   /// `time`: current state (projection), linearisation, tubes, QP build, solve (warm-started
   /// when `warm` and a solution is held), and on success the new plan. Used by the normal step
-  /// and by the re-initialisation alike.
-  PlanAttempt planStep(double time, const StateEstimate& estimate, const MpcState& predicted,
-                       bool warm);
+  /// and by the re-initialisation alike. Returns the report of the attempt (its source,
+  /// failures in a row, disturbance and time are the step's to fill); failure none: plan_ now
+  /// holds the new plan.
+  StepReport planStep(double time, const StateEstimate& estimate, const MpcState& predicted,
+                      bool warm);
   /// Fills plan_ from the estimate alone: zero accelerations, t projected globally, nominal
   /// progress ahead.
   void initialize(double time, const StateEstimate& estimate);

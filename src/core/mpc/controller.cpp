@@ -235,9 +235,9 @@ CmpccController::SolveOutcome CmpccController::solve(double time, const MpcState
   return outcome;
 }
 
-CmpccController::PlanAttempt CmpccController::planStep(double time, const StateEstimate& estimate,
-                                                       const MpcState& predicted, bool warm) {
-  PlanAttempt attempt;
+StepReport CmpccController::planStep(double time, const StateEstimate& estimate,
+                                     const MpcState& predicted, bool warm) {
+  StepReport attempt;
   const MpcState initial = currentState(predicted, estimate, attempt.contouring_distance);
   attempt.reference_time = initial(kAxisT);
   linearize(time, predicted(kAxisT), initial(kAxisT));
@@ -247,8 +247,7 @@ CmpccController::PlanAttempt CmpccController::planStep(double time, const StateE
   const SolveOutcome outcome = solve(time, initial, warm);
   attempt.solver = outcome.solver;
   attempt.failure = outcome.failure;
-  attempt.used = outcome.failure == FailureReason::none;
-  if (attempt.used) {
+  if (attempt.failure == FailureReason::none) {
     attempt.max_tube_slack = problem_.maxTubeSlack(solution_);
     attempt.binding_tube_stages = problem_.bindingTubeStages(solution_);
   }
@@ -294,9 +293,8 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
 
   const FailureReason estimate_failure = checkEstimate(time, estimate);
   const bool estimate_valid = estimate_failure == FailureReason::none;
-  PlanAttempt attempt;
   if (!estimate_valid) {
-    attempt.failure = estimate_failure;
+    report.failure = estimate_failure;
     ++statistics_.rejected_estimates;
   } else {
     last_estimate_ = estimate;
@@ -305,18 +303,20 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
       phase_ = ControllerPhase::following_previous_plan;
     }
     const MpcState predicted = plan_.stateAt(time);
+    bool disturbance_updated = false;
     if (phase_ == ControllerPhase::solved) {
       // The plan was solved from the previous measured state: where the vehicle's velocity
       // departs from its prediction measures the disturbance.
       const Eigen::Vector3d predicted_velocity(predicted(kAxisX + 1), predicted(kAxisY + 1),
                                                predicted(kAxisZ + 1));
-      report.disturbance_updated =
+      disturbance_updated =
           observer_.update(estimate.velocity, predicted_velocity, time - plan_.startTime());
     }
-    attempt = planStep(time, estimate, predicted, true);
+    report = planStep(time, estimate, predicted, true);
+    report.disturbance_updated = disturbance_updated;
   }
 
-  if (attempt.used) {
+  if (report.failure == FailureReason::none) {
     report.source = PlanSource::solved;
     phase_ = ControllerPhase::solved;
     consecutive_failures_ = 0;
@@ -333,10 +333,12 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
     if (estimate_valid && consecutive_failures_ > settings_.max_consecutive_failures) {
       // Re-initialise from the estimate alone: zero accelerations, t re-projected, cold start.
       ++statistics_.resets;
-      const FailureReason first_failure = attempt.failure;
+      const FailureReason first_failure = report.failure;
+      const bool disturbance_updated = report.disturbance_updated;
       initialize(time, estimate);
-      attempt = planStep(time, estimate, plan_.stateAt(time), false);
-      if (attempt.used) {
+      report = planStep(time, estimate, plan_.stateAt(time), false);
+      report.disturbance_updated = disturbance_updated;
+      if (report.failure == FailureReason::none) {
         report.source = PlanSource::reinitialized;
         phase_ = ControllerPhase::solved;
         consecutive_failures_ = 0;
@@ -346,7 +348,7 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
         report.source = PlanSource::stop;
         phase_ = ControllerPhase::stopped;
       }
-      if (attempt.failure == FailureReason::none) attempt.failure = first_failure;
+      if (report.failure == FailureReason::none) report.failure = first_failure;
     } else if (stopped || phase_ == ControllerPhase::waiting_for_estimate ||
                time > plan_.endTime()) {
       // Nothing left of the previous plan to follow.
@@ -358,14 +360,6 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
       phase_ = ControllerPhase::following_previous_plan;
     }
   }
-  report.failure = attempt.failure;
-  report.solver = attempt.solver;
-  report.reference_time = attempt.reference_time;
-  report.contouring_distance = attempt.contouring_distance;
-  report.max_tube_slack = attempt.max_tube_slack;
-  report.stages_without_tube = attempt.stages_without_tube;
-  report.binding_tube_stages = attempt.binding_tube_stages;
-  report.polyhedron = attempt.polyhedron;
   report.consecutive_failures = consecutive_failures_;
   plan_.setDisturbanceAcceleration(observer_.estimate());
   report.disturbance_estimate = observer_.estimate();

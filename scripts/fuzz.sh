@@ -4,6 +4,10 @@
 # Usage: scripts/fuzz.sh [TARGET...]      (default: every target)
 #   CMPCC_FUZZ_SECONDS  seconds per target (default 15)
 #   CMPCC_FUZZ_JOBS     targets run at the same time (default: the number of cores)
+#   CMPCC_FUZZ_RUNS     inputs per target instead of a time budget, with the fixed seed
+#                       CMPCC_FUZZ_SEED (default 1): the same inputs on every machine, so a
+#                       finding reproduces (what scripts/test.sh runs; CMPCC_FUZZ_SECONDS then
+#                       only guards against a slow machine)
 # Exit 0 when no target found anything; otherwise 1, the inputs in build-fuzz/findings/<target>/.
 # New inputs the fuzzers keep go to build-fuzz/corpus/<target>/, never into the repository.
 set -euo pipefail
@@ -11,6 +15,10 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 
 seconds="${CMPCC_FUZZ_SECONDS:-15}"
+budget=(-max_total_time="$seconds")
+if [ -n "${CMPCC_FUZZ_RUNS:-}" ]; then
+  budget+=(-runs="$CMPCC_FUZZ_RUNS" -seed="${CMPCC_FUZZ_SEED:-1}")
+fi
 jobs="${CMPCC_FUZZ_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 all_targets=(trajectory_csv trajectory_yaml corridor scenario qp world point_cloud_pcd
   point_cloud_ply point_cloud_xyz)
@@ -38,11 +46,11 @@ run_target() {
   local work="build-fuzz/corpus/$target" findings="build-fuzz/findings/$target"
   mkdir -p "$work" "$findings"
   # -timeout: one input taking 5 s is a hang; -rss_limit_mb: a loader asking for more is a finding.
-  if build-fuzz/"fuzz_$target" -max_total_time="$seconds" -max_len="$(max_len "$target")" \
+  if build-fuzz/"fuzz_$target" "${budget[@]}" -max_len="$(max_len "$target")" \
     -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$findings/" \
     "$work" "fuzz/corpus/$target" >"build-fuzz/fuzz_$target.log" 2>&1; then
     echo "fuzz: $target: ok ($(grep -o 'stat::number_of_executed_units: *[0-9]*' \
-      "build-fuzz/fuzz_$target.log" | grep -o '[0-9]*$') inputs in ${seconds} s)"
+      "build-fuzz/fuzz_$target.log" | grep -o '[0-9]*$') inputs)"
   else
     echo "fuzz: $target: FINDING, see build-fuzz/fuzz_$target.log and $findings/"
     tail -n 40 "build-fuzz/fuzz_$target.log"

@@ -3,7 +3,8 @@
 # same unit tests built by clang with AddressSanitizer and UndefinedBehaviorSanitizer in
 # build-sanitize/ (-O1 without NDEBUG: Eigen's bounds assertions are on there too; clang builds
 # this tree in about half gcc's CPU time, docs/decisions.md), then
-# the loaders' fuzzers for a bounded time (scripts/fuzz.sh, 5 s per target here; docs/fuzzing.md).
+# the loaders' fuzzers for a fixed number of inputs from a fixed seed (scripts/fuzz.sh, 30000
+# per target here, 1 to 15 s each: the same inputs on every run; docs/fuzzing.md).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -18,4 +19,5 @@ cmake --build build-sanitize -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-sanitize --output-on-failure -j "$jobs" -LE browser
 
-CMPCC_FUZZ_SECONDS="${CMPCC_FUZZ_SECONDS:-5}" scripts/fuzz.sh
+CMPCC_FUZZ_RUNS="${CMPCC_FUZZ_RUNS:-30000}" CMPCC_FUZZ_SECONDS="${CMPCC_FUZZ_SECONDS:-60}" \
+  scripts/fuzz.sh

@@ -198,6 +198,10 @@ double readCoordinate(const LineReader& reader, const std::string& text, const s
   return value;
 }
 
+// Counts are capped at a billion: a text file cannot hold more rows than that in practice, and
+// the cap keeps the products and sums of counts (WIDTH x HEIGHT, PLY rows, PCD columns) in range.
+constexpr long kMaxCount = 1000000000;
+
 long readCount(const LineReader& reader, const std::string& text, const std::string& what) {
   char* end = nullptr;
   errno = 0;
@@ -205,6 +209,9 @@ long readCount(const LineReader& reader, const std::string& text, const std::str
   if (text.empty() || end != text.c_str() + text.size() || errno != 0 || value < 0) {
     throw LoadError(reader.path(), reader.where(), what + ": expected a non-negative integer",
                     text);
+  }
+  if (value > kMaxCount) {
+    throw LoadError(reader.path(), reader.where(), what + ": more than 1e9 is not supported", text);
   }
   return value;
 }
@@ -260,7 +267,14 @@ std::vector<Eigen::Vector3d> loadPcd(const std::string& text, const std::string&
       fields_line = reader.number();
     } else if (key == "COUNT") {
       counts.clear();
-      for (const std::string& value : values) counts.push_back(readCount(reader, value, "COUNT"));
+      for (const std::string& value : values) {
+        // A field of 0 elements has no column: x, y or z there would index past the row.
+        const long count = readCount(reader, value, "COUNT");
+        if (count < 1) {
+          throw LoadError(path, reader.where(), "COUNT: every field has at least 1 element", value);
+        }
+        counts.push_back(count);
+      }
     } else if (key == "WIDTH" && values.size() == 1) {
       width = readCount(reader, values[0], "WIDTH");
     } else if (key == "HEIGHT" && values.size() == 1) {

@@ -248,6 +248,12 @@ TEST(WorldFile, BadPointCloudsNameTheLineAndTheValue) {
        "line 3: FIELDS has no 'z' (value: 'x y w intensity')"},
       {"c2.pcd", swap(pcd, "COUNT 1 1 1 1", "COUNT 1 1 1"),
        "header: COUNT has 3 entries, FIELDS 4"},
+      // A zero count gave z the column one past the row's end (a fuzzer finding).
+      {"c3.pcd", swap(pcd, "COUNT 1 1 1 1", "COUNT 1 1 0 1"),
+       "line 6: COUNT: every field has at least 1 element (value: '0')"},
+      // Counts are capped so that WIDTH x HEIGHT cannot overflow.
+      {"c4.pcd", swap(pcd, "WIDTH 3", "WIDTH 4000000000"),
+       "line 7: WIDTH: more than 1e9 is not supported (value: '4000000000')"},
       {"d.pcd", swap(pcd, "POINTS 3", "POINTS 4"),
        "data: the header says 4 points, the file has 3 (value: '3')"},
       {"e.pcd", swap(pcd, "POINTS 3", "POINTS 2"),
@@ -292,6 +298,15 @@ TEST(WorldFile, FuzzFindingsInPointCloudsAreHandled) {
   std::string pcd = kPcd;
   pcd.insert(pcd.find("FIELDS"), "\v\f\r\n");
   EXPECT_EQ(cmpcc::io::parsePointCloud(pcd, "vt.pcd").size(), 2u);
+  // COUNT 0 for z put z one column past the end of a 10-value row: the read of the missing
+  // value crashed.
+  EXPECT_EQ(errorOf([] {
+              cmpcc::io::parsePointCloud(
+                  "VERSION 0.7\nFIELDS normal x y z\nCOUNT 8 1 1 0\nWIDTH 1\nDATA ascii\n"
+                  "0 0 1 1 0 0 0 4 5 6\n",
+                  "count.pcd");
+            }),
+            "count.pcd: line 3: COUNT: every field has at least 1 element (value: '0')");
 }
 
 }  // namespace

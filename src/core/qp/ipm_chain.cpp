@@ -29,7 +29,7 @@ bool IpmKernel<NX, NU>::chainRiccatiStage(int k) {
     const auto P0c = P1.template middleCols<4>(0);
     const auto P1c = P1.template middleCols<4>(4);
     const auto P2c = P1.template middleCols<4>(8);
-    MatXU& PB = PB_[k];
+    MatXU& PB = PB_[static_cast<std::size_t>(scratchStage(k))];
     PB.noalias() = c.b0 * P0c + c.b1 * P1c + c.b2 * P2c;
     auto& L = L_[k];
     L.noalias() = Rt_[k] + c.b0 * PB.template middleRows<4>(0) +
@@ -45,7 +45,7 @@ bool IpmKernel<NX, NU>::chainRiccatiStage(int k) {
     if (!factorRbar(k)) return false;
     lowerSolveColumnsInPlace(L, cholesky_reciprocal_diagonal_[k], Wt);
     if (k == 0) return true;
-    MatXX& G = PA_[k];
+    MatXX& G = PA_[static_cast<std::size_t>(scratchStage(k))];
     G.template middleCols<4>(0) = P0c;
     G.template middleCols<4>(4) = c.a01 * P0c + P1c;
     G.template middleCols<4>(8) = c.a02 * P0c + c.a12 * P1c + P2c;

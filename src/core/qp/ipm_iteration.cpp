@@ -47,7 +47,7 @@ void IpmKernel<NX, NU>::solve(const OcpQp& qp, const IpmSettings& settings, OcpQ
     // (no soft slack), [mh, m) soft.
     complementarity_rhs_.head(m_) = lam_.head(m_).cwiseProduct(t_.head(m_));
     soft_complementarity_rhs_.segment(h, ms) = nu_.segment(h, ms).cwiseProduct(s_.segment(h, ms));
-    solveNewton();
+    solveNewton(false);
     const double alphaAff = maxStep(1.0);
     const double muAff = ((lam_.head(m_) + alphaAff * dlam_.head(m_)).array() *
                           (t_.head(m_) + alphaAff * dt_.head(m_)).array())
@@ -67,7 +67,7 @@ void IpmKernel<NX, NU>::solve(const OcpQp& qp, const IpmSettings& settings, OcpQ
     soft_complementarity_rhs_.segment(h, ms).array() =
         nu_.segment(h, ms).array() * s_.segment(h, ms).array() +
         dnu_.segment(h, ms).array() * ds_.segment(h, ms).array() - target;
-    solveNewton();
+    solveNewton(true);
     // alpha = min(1, tau * alpha_max) = tau * min(1 / tau, alpha_max).
     const double tau = settings.fraction_to_boundary;
     const double alpha = tau * maxStep(1.0 / tau);

@@ -264,8 +264,10 @@ class IpmKernel final : public IpmKernelBase {
   bool chainRiccatiStage(int k);
 
   /// Solves the Newton system for the current complementarity_rhs_, soft_complementarity_rhs_
-  /// (complementarity targets) and recovers the inequality steps.
-  void solveNewton();
+  /// (complementarity targets) and recovers the inequality steps. The step of the dynamics
+  /// multipliers (dpi_, a 12 x 12 product per stage) only when `multiplier_step`: the predictor
+  /// needs the primal and side steps alone (step length, mu_aff, the second-order term).
+  void solveNewton(bool multiplier_step);
 
   /// min(cap, largest step keeping every slack and multiplier non-negative). A ratio -v/dv
   /// is only formed when v + alpha dv < 0 for the current alpha (rare, well predicted).
@@ -314,8 +316,14 @@ class IpmKernel final : public IpmKernelBase {
   // Riccati factorisation (factorise) and the two solves (solveNewton).
   /// P_k: starts as the barrier-augmented Q~_k, becomes the cost-to-go Hessian.
   std::vector<MatXX> P_;
-  std::vector<MatXX> PA_;  ///< P_{k+1} A_k (general path); the chain path keeps G = P A here
-  std::vector<MatXU> PB_;  ///< P_{k+1} B_k
+  /// P_{k+1} A_k (general path; the chain path keeps G = P A here) and P_{k+1} B_k: used only
+  /// within stage k's Riccati step. The fixed-size kernel keeps one of each (scratchStage), a
+  /// fifth less memory per stage; the dynamic kernel one per stage, since its stage sizes may
+  /// differ and a resize would allocate.
+  std::vector<MatXX> PA_;
+  std::vector<MatXU> PB_;
+  /// Index of stage k's scratch in PA_, PB_, rbar_backup_.
+  static int scratchStage(int k) { return NX == Eigen::Dynamic ? k : 0; }
   std::vector<MatUX> St_;  ///< S~_k: S_k plus the row barrier terms
   std::vector<MatUU> Rt_;  ///< R~_k: R_k plus the box and row barrier terms
   /// Cholesky factor of Rbar_k = R~ + B'PB (lower triangle), and the reciprocals of its
@@ -323,7 +331,7 @@ class IpmKernel final : public IpmKernelBase {
   std::vector<MatUU> L_;
   std::vector<VecU> cholesky_reciprocal_diagonal_;
   /// Rbar_k as it was before its Cholesky: the retry with a diagonal shift starts from it.
-  std::vector<MatUU> rbar_backup_;
+  std::vector<MatUU> rbar_backup_;  ///< indexed by scratchStage(k)
   std::vector<MatXU> Wt_;  ///< W_k' = (L^{-1} Sbar_k)', kept transposed (contiguous columns)
   /// P_{k+1} e_k: the same in the predictor and the corrector solve, formed once per factorisation.
   std::vector<VecX> hessian_times_residual_;

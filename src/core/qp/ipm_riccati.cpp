@@ -74,8 +74,8 @@ bool IpmKernel<NX, NU>::factorise() {
       if (!chainRiccatiStage(k)) return false;
       continue;
     }
-    auto& PA = PA_[k];
-    auto& PB = PB_[k];
+    auto& PA = PA_[static_cast<std::size_t>(scratchStage(k))];
+    auto& PB = PB_[static_cast<std::size_t>(scratchStage(k))];
     PA.setZero();
     PB.setZero();
     for (const Nonzero& n : a_nonzeros_[k]) PA.col(n.col) += n.value * P1.col(n.row);
@@ -104,18 +104,19 @@ bool IpmKernel<NX, NU>::factorise() {
 template <int NX, int NU>
 bool IpmKernel<NX, NU>::factorRbar(int k) {
   auto& L = L_[k];
-  rbar_backup_[k] = L;
+  auto& backup = rbar_backup_[static_cast<std::size_t>(scratchStage(k))];
+  backup = L;
   if (choleskyInPlace(L, cholesky_reciprocal_diagonal_[k])) return true;
   // Cancellation in P = Qbar - W'W (barrier weights of 1e12 and more late in the solve)
   // can leave Rbar numerically indefinite: retry once with a small diagonal shift.
-  L = rbar_backup_[k];
-  const double shift = 1e-9 * (1.0 + rbar_backup_[k].diagonal().cwiseAbs().maxCoeff());
+  L = backup;
+  const double shift = 1e-9 * (1.0 + backup.diagonal().cwiseAbs().maxCoeff());
   L.diagonal().array() += shift;
   return choleskyInPlace(L, cholesky_reciprocal_diagonal_[k]);
 }
 
 template <int NX, int NU>
-void IpmKernel<NX, NU>::solveNewton() {
+void IpmKernel<NX, NU>::solveNewton(bool multiplier_step) {
   const int h = mh_, ms = m_ - mh_;
   // Eliminated inequality terms: rho = -rp - rc1 / lam (+ (rs + rc2 / s) / zeta if soft);
   // the gradient gets - sum_i sign_i d_i rho_i a_i.
@@ -180,8 +181,10 @@ void IpmKernel<NX, NU>::solveNewton() {
     auto& dxn = dx_[k + 1];
     dxn = dynamics_residual_[k];
     dynamicsTimes(k, dx_[k], du, dxn);
-    dpi_[k] = p_[k + 1];
-    dpi_[k].noalias() += P_[k + 1].lazyProduct(dxn);
+    if (multiplier_step) {
+      dpi_[k] = p_[k + 1];
+      dpi_[k].noalias() += P_[k + 1].lazyProduct(dxn);
+    }
   }
   // Inequality steps: dlam = d (rho - sign a'dw), dt = (-rc1 - t dlam) / lam; soft sides
   // also ds = (dlam - rhos) / zeta, dnu = (-rc2 - nu ds) / s.
@@ -203,9 +206,9 @@ void IpmKernel<NX, NU>::solveNewton() {
 // The two kernels IpmWorkspace instantiates.
 template bool IpmKernel<12, 4>::factorise();
 template bool IpmKernel<12, 4>::factorRbar(int k);
-template void IpmKernel<12, 4>::solveNewton();
+template void IpmKernel<12, 4>::solveNewton(bool multiplier_step);
 template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::factorise();
 template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::factorRbar(int k);
-template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::solveNewton();
+template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::solveNewton(bool multiplier_step);
 
 }  // namespace cmpcc::detail

@@ -69,6 +69,11 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
     sizeMatrix(PA_[k], nxk1(k), nxk(k));
     sizeMatrix(PB_[k], nxk1(k), nuk(k));
   }
+  if constexpr (NX != Eigen::Dynamic) {
+    PA_.resize(1);
+    PB_.resize(1);
+    rbar_backup_.resize(1);
+  }
   a_nonzeros_.resize(stages);
   b_nonzeros_.resize(stages);
   chain_.assign(stages, Chain{0.0, 0.0, 0.0, 0.0, 0.0, 0.0});

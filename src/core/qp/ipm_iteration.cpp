@@ -112,10 +112,24 @@ void IpmKernel<NX, NU>::takeStep(double alpha) {
     if (dims_.nu[k] > 0) u_[k] += alpha * du_[k];
     if (k < N_) pi_[k] += alpha * dpi_[k];
   }
-  t_.head(m_) += alpha * dt_.head(m_);
-  lam_.head(m_) += alpha * dlam_.head(m_);
-  s_.segment(h, ms) += alpha * ds_.segment(h, ms);
-  nu_.segment(h, ms) += alpha * dnu_.segment(h, ms);
+  double* t = t_.data();
+  double* lam = lam_.data();
+  double* s = s_.data();
+  double* nu = nu_.data();
+  const double* dt = dt_.data();
+  const double* dlam = dlam_.data();
+  const double* ds = ds_.data();
+  const double* dnu = dnu_.data();
+  for (int i = 0; i < h; ++i) {
+    t[i] += alpha * dt[i];
+    lam[i] += alpha * dlam[i];
+  }
+  for (int i = h; i < h + ms; ++i) {
+    t[i] += alpha * dt[i];
+    lam[i] += alpha * dlam[i];
+    s[i] += alpha * ds[i];
+    nu[i] += alpha * dnu[i];
+  }
 }
 
 // The two kernels IpmWorkspace instantiates.

@@ -187,8 +187,8 @@ class IpmKernel final : public IpmKernelBase {
   void subtractAccum(int k, VX& outx, VU& outu) const {
     const int nx = dims_.nx[k], nu = dims_.nu[k];
     const double* seg = stage_accumulator_.data() + stage_offset_[static_cast<std::size_t>(k)];
-    outx -= Eigen::Map<const Eigen::VectorXd>(seg, nx);
-    if (nu > 0) outu -= Eigen::Map<const Eigen::VectorXd>(seg + nx, nu);
+    outx -= Eigen::Map<const VecX>(seg, nx);
+    if (nu > 0) outu -= Eigen::Map<const VecU>(seg + nx, nu);
   }
 
   void initialize(const OcpQp& qp, const IpmSettings& settings, const OcpQpSolution& sol,

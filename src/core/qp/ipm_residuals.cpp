@@ -16,17 +16,35 @@ void IpmKernel<NX, NU>::computeResiduals() {
   const int h = mh_, ms = m_ - mh_;
   // Inequality residuals, soft stationarity and complementarity over the two side ranges.
   gatherSides(false);
-  inequality_residual_.head(m_).array() = sign_.head(m_).array() * gathered_.head(m_).array() -
-                                          beta_.head(m_).array() - t_.head(m_).array();
-  inequality_residual_.segment(h, ms) += s_.segment(h, ms);
-  soft_stationarity_residual_.segment(h, ms).array() =
-      z_.segment(h, ms).array() + Z_.segment(h, ms).array() * s_.segment(h, ms).array() -
-      lam_.segment(h, ms).array() - nu_.segment(h, ms).array();
+  // One pass per side range for the residuals and the multiplier terms of the stationarity
+  // (- sum_i sign_i lam_i a_i); the norms and the complementarity stay Eigen reductions (their
+  // summation order and NaN propagation are those of the rest of the solver).
+  {
+    const double* sign = sign_.data();
+    const double* gathered = gathered_.data();
+    const double* beta = beta_.data();
+    const double* t = t_.data();
+    const double* s = s_.data();
+    const double* z = z_.data();
+    const double* Z = Z_.data();
+    const double* lam = lam_.data();
+    const double* nu = nu_.data();
+    double* rp = inequality_residual_.data();
+    double* rs = soft_stationarity_residual_.data();
+    double* coefficient = scatter_coefficient_.data();
+    for (int i = 0; i < h; ++i) {
+      rp[i] = sign[i] * gathered[i] - beta[i] - t[i];
+      coefficient[i] = sign[i] * lam[i];
+    }
+    for (int i = h; i < m_; ++i) {
+      rp[i] = (sign[i] * gathered[i] - beta[i] - t[i]) + s[i];
+      rs[i] = z[i] + Z[i] * s[i] - lam[i] - nu[i];
+      coefficient[i] = sign[i] * lam[i];
+    }
+  }
   res_ineq_ = m_ > 0 ? inequality_residual_.head(m_).cwiseAbs().maxCoeff() : 0.0;
   res_stat_s_ = ms > 0 ? soft_stationarity_residual_.segment(h, ms).cwiseAbs().maxCoeff() : 0.0;
   const double comp = lam_.head(m_).dot(t_.head(m_)) + nu_.segment(h, ms).dot(s_.segment(h, ms));
-  // Multiplier terms of the stationarity: - sum_i sign_i lam_i a_i.
-  scatter_coefficient_.head(m_) = sign_.head(m_).cwiseProduct(lam_.head(m_));
   scatterSides(true);
   for (int k = 0; k <= N_; ++k) {
     const int nu = dims_.nu[k];

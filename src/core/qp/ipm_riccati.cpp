@@ -15,32 +15,46 @@ namespace cmpcc::detail {
 
 template <int NX, int NU>
 bool IpmKernel<NX, NU>::factorise() {
-  const int h = mh_, ms = m_ - mh_;
   // Barrier weights: hard d = lam / t; soft zeta = Z + nu / s, d = 1 / (1 / zeta + t / lam).
   // One division per pair (divisions bound this loop): hard 1 / (lam t) gives 1 / lam and
-  // d = lam^2 / (lam t); soft 1 / (lam s) gives 1 / lam and 1 / s.
+  // d = lam^2 / (lam t); soft 1 / (lam s) gives 1 / lam and 1 / s. One pass over each side range
+  // writes every per-side factor (Eigen expressions made one pass per factor, eight in all).
   {
-    auto lam = lam_.head(h).array();
-    auto t = t_.head(h).array();
-    auto r = eliminated_rhs_.head(h).array();  // scratch, overwritten by solveNewton
-    r = (lam * t).inverse();
-    inv_lam_.head(h).array() = t * r;
-    barrier_weight_.head(h).array() = lam * lam * r;
-    auto lams = lam_.segment(h, ms).array();
-    auto ss = s_.segment(h, ms).array();
-    auto rs = eliminated_rhs_.segment(h, ms).array();
-    rs = (lams * ss).inverse();
-    inv_lam_.segment(h, ms).array() = ss * rs;
-    inv_s_.segment(h, ms).array() = lams * rs;
+    const double* lam = lam_.data();
+    const double* t = t_.data();
+    const double* s = s_.data();
+    const double* nu = nu_.data();
+    const double* Z = Z_.data();
+    const double* sign = sign_.data();
+    double* inv_lam = inv_lam_.data();
+    double* inv_s = inv_s_.data();
+    double* inv_zeta = inv_zeta_.data();
+    double* weight = barrier_weight_.data();
+    double* signed_weight = signed_barrier_weight_.data();
+    double* coefficient = scatter_coefficient_.data();
+    for (int i = 0; i < mh_; ++i) {
+      const double r = 1.0 / (lam[i] * t[i]);
+      inv_lam[i] = t[i] * r;
+      const double d = lam[i] * lam[i] * r;
+      weight[i] = d;
+      signed_weight[i] = sign[i] * d;
+      coefficient[i] = d;
+    }
+    for (int i = mh_; i < m_; ++i) {
+      const double r = 1.0 / (lam[i] * s[i]);
+      const double il = s[i] * r;
+      const double is = lam[i] * r;
+      inv_lam[i] = il;
+      inv_s[i] = is;
+      const double iz = 1.0 / (Z[i] + nu[i] * is);
+      inv_zeta[i] = iz;
+      const double d = 1.0 / (iz + t[i] * il);
+      weight[i] = d;
+      signed_weight[i] = sign[i] * d;
+      coefficient[i] = d;
+    }
   }
-  inv_zeta_.segment(h, ms) =
-      (Z_.segment(h, ms) + nu_.segment(h, ms).cwiseProduct(inv_s_.segment(h, ms))).cwiseInverse();
-  barrier_weight_.segment(h, ms) =
-      (inv_zeta_.segment(h, ms) + t_.segment(h, ms).cwiseProduct(inv_lam_.segment(h, ms)))
-          .cwiseInverse();
-  signed_barrier_weight_.head(m_) = sign_.head(m_).cwiseProduct(barrier_weight_.head(m_));
   // Diagonal terms d e e' of the boxes and the row weights, through the stage buffer.
-  scatter_coefficient_.head(m_) = barrier_weight_.head(m_);
   scatterSides(false);
   for (int k = 0; k <= N_; ++k) {
     const int nx = dims_.nx[k], nu = dims_.nu[k];
@@ -48,11 +62,11 @@ bool IpmKernel<NX, NU>::factorise() {
     // The barrier-augmented Q~ is assembled straight into P_k, which the Riccati recursion
     // starts from (P_k = Q~_k + A'PA - W'W), saving a 12 x 12 copy per stage.
     P_[k] = Q_[k];
-    P_[k].diagonal() += Eigen::Map<const Eigen::VectorXd>(acc, nx);
+    P_[k].diagonal() += Eigen::Map<const VecX>(acc, nx);
     if (nu > 0) {
       St_[k] = S_[k];
       Rt_[k] = R_[k];
-      Rt_[k].diagonal() += Eigen::Map<const Eigen::VectorXd>(acc + nx, nu);
+      Rt_[k].diagonal() += Eigen::Map<const VecU>(acc + nx, nu);
     }
     // Rows: d_row * a a' over the rows' nonzero products (lists built at set-up).
     const double* rowD = acc + nx + nu;
@@ -117,19 +131,33 @@ bool IpmKernel<NX, NU>::factorRbar(int k) {
 
 template <int NX, int NU>
 void IpmKernel<NX, NU>::solveNewton(bool multiplier_step) {
-  const int h = mh_, ms = m_ - mh_;
   // Eliminated inequality terms: rho = -rp - rc1 / lam (+ (rs + rc2 / s) / zeta if soft);
-  // the gradient gets - sum_i sign_i d_i rho_i a_i.
-  eliminated_rhs_.head(m_).array() =
-      -inequality_residual_.head(m_).array() -
-      complementarity_rhs_.head(m_).array() * inv_lam_.head(m_).array();
-  soft_eliminated_rhs_.segment(h, ms).array() =
-      soft_stationarity_residual_.segment(h, ms).array() +
-      soft_complementarity_rhs_.segment(h, ms).array() * inv_s_.segment(h, ms).array();
-  eliminated_rhs_.segment(h, ms).array() +=
-      soft_eliminated_rhs_.segment(h, ms).array() * inv_zeta_.segment(h, ms).array();
-  scatter_coefficient_.head(m_) =
-      signed_barrier_weight_.head(m_).cwiseProduct(eliminated_rhs_.head(m_));
+  // the gradient gets - sum_i sign_i d_i rho_i a_i. One pass per side range.
+  {
+    const double* rp = inequality_residual_.data();
+    const double* rc = complementarity_rhs_.data();
+    const double* rs = soft_stationarity_residual_.data();
+    const double* rcs = soft_complementarity_rhs_.data();
+    const double* inv_lam = inv_lam_.data();
+    const double* inv_s = inv_s_.data();
+    const double* inv_zeta = inv_zeta_.data();
+    const double* signed_weight = signed_barrier_weight_.data();
+    double* rho = eliminated_rhs_.data();
+    double* rho_soft = soft_eliminated_rhs_.data();
+    double* coefficient = scatter_coefficient_.data();
+    for (int i = 0; i < mh_; ++i) {
+      const double e = -rp[i] - rc[i] * inv_lam[i];
+      rho[i] = e;
+      coefficient[i] = signed_weight[i] * e;
+    }
+    for (int i = mh_; i < m_; ++i) {
+      const double soft = rs[i] + rcs[i] * inv_s[i];
+      rho_soft[i] = soft;
+      const double e = (-rp[i] - rc[i] * inv_lam[i]) + soft * inv_zeta[i];
+      rho[i] = e;
+      coefficient[i] = signed_weight[i] * e;
+    }
+  }
   scatterSides(true);
   for (int k = 0; k <= N_; ++k) {
     newton_rhs_x_[k] = stationarity_x_[k];
@@ -189,18 +217,37 @@ void IpmKernel<NX, NU>::solveNewton(bool multiplier_step) {
   // Inequality steps: dlam = d (rho - sign a'dw), dt = (-rc1 - t dlam) / lam; soft sides
   // also ds = (dlam - rhos) / zeta, dnu = (-rc2 - nu ds) / s.
   gatherSides(true);
-  dlam_.head(m_).array() =
-      barrier_weight_.head(m_).array() *
-      (eliminated_rhs_.head(m_).array() - sign_.head(m_).array() * gathered_.head(m_).array());
-  dt_.head(m_).array() =
-      (-complementarity_rhs_.head(m_).array() - t_.head(m_).array() * dlam_.head(m_).array()) *
-      inv_lam_.head(m_).array();
-  ds_.segment(h, ms).array() =
-      (dlam_.segment(h, ms).array() - soft_eliminated_rhs_.segment(h, ms).array()) *
-      inv_zeta_.segment(h, ms).array();
-  dnu_.segment(h, ms).array() = (-soft_complementarity_rhs_.segment(h, ms).array() -
-                                 nu_.segment(h, ms).array() * ds_.segment(h, ms).array()) *
-                                inv_s_.segment(h, ms).array();
+  {
+    const double* weight = barrier_weight_.data();
+    const double* rho = eliminated_rhs_.data();
+    const double* rho_soft = soft_eliminated_rhs_.data();
+    const double* sign = sign_.data();
+    const double* gathered = gathered_.data();
+    const double* rc = complementarity_rhs_.data();
+    const double* rcs = soft_complementarity_rhs_.data();
+    const double* t = t_.data();
+    const double* nu = nu_.data();
+    const double* inv_lam = inv_lam_.data();
+    const double* inv_s = inv_s_.data();
+    const double* inv_zeta = inv_zeta_.data();
+    double* dlam = dlam_.data();
+    double* dt = dt_.data();
+    double* ds = ds_.data();
+    double* dnu = dnu_.data();
+    for (int i = 0; i < mh_; ++i) {
+      const double step = weight[i] * (rho[i] - sign[i] * gathered[i]);
+      dlam[i] = step;
+      dt[i] = (-rc[i] - t[i] * step) * inv_lam[i];
+    }
+    for (int i = mh_; i < m_; ++i) {
+      const double step = weight[i] * (rho[i] - sign[i] * gathered[i]);
+      dlam[i] = step;
+      dt[i] = (-rc[i] - t[i] * step) * inv_lam[i];
+      const double soft_step = (step - rho_soft[i]) * inv_zeta[i];
+      ds[i] = soft_step;
+      dnu[i] = (-rcs[i] - nu[i] * soft_step) * inv_s[i];
+    }
+  }
 }
 
 // The two kernels IpmWorkspace instantiates.

@@ -16,8 +16,8 @@ void IpmKernel<NX, NU>::gatherSides(bool step) {
   for (int k = 0; k <= N_; ++k) {
     const int nx = dims_.nx[k], nu = dims_.nu[k];
     double* seg = w + stage_offset_[static_cast<std::size_t>(k)];
-    Eigen::Map<Eigen::VectorXd>(seg, nx) = step ? dx_[k] : x_[k];
-    if (nu > 0) Eigen::Map<Eigen::VectorXd>(seg + nx, nu) = step ? du_[k] : u_[k];
+    Eigen::Map<VecX>(seg, nx) = step ? dx_[k] : x_[k];
+    if (nu > 0) Eigen::Map<VecU>(seg + nx, nu) = step ? du_[k] : u_[k];
     double* g = seg + nx + nu;
     for (int i = 0; i < dims_.ng[k]; ++i) g[i] = 0.0;
     // Row by row, summed in a register (a sum through memory stalls on every nonzero).

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -14,6 +16,7 @@
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "qp/qp_test_utils.hpp"
 #include "support/alglib_oracle.hpp"
+#include "support/build_kind.hpp"
 
 namespace cmpcc {
 namespace {
@@ -74,6 +77,39 @@ void expectAgreement(const std::vector<OcpQp>& qps) {
 
 TEST(ControllerQpCrosscheck, SoftTubeQpsOfAClosedLoopLapAgreeWithAlglib) {
   expectAgreement(recordLoopQps(400, 25, ControllerSettings{}));
+}
+
+// The tests above re-solve the controller's QPs with the robust preset; this one checks the
+// controller's own solves (controllerSolverSettings: the speed preset, tolerances 1e-6, warm
+// started) against the same QP solved to 1e-10 from cold. An iterate whose scaled residuals are
+// within 1e-6 has an objective within about 1e-6 of the optimum relative to the data scale;
+// measured on this lap (400 steps): largest gap 8.2e-7, median 4.8e-8. The bounds are three
+// times those. Stationarity, equality and inequality tolerances of 1e-5 give 3.7e-6 and 2.1e-7
+// and fail both; that is the kind of speed-up this test exists to catch.
+TEST(ControllerQpCrosscheck, TheControllersOwnSolvesAreNearTheOptimum) {
+  IpmSettings exact = IpmSettings::robust();
+  exact.tol_stationarity = exact.tol_equality = exact.tol_inequality = 1e-10;
+  exact.tol_complementarity = 1e-11;
+  exact.max_iterations = 200;
+  const int every = static_cast<int>(test::repetitions(1, 8));
+  std::vector<double> gaps;
+  run::perfectTrackingLoop(
+      scenario::figureEightReference(), scenario::figureEightCorridor(), ControllerSettings{}, 400,
+      [&](int step, const CmpccController& controller, double) {
+        if (step % every != 0) return;
+        const OcpQp& qp = controller.lastQp();
+        ASSERT_TRUE(isAcceptable(controller.lastStep().solver.status)) << "step " << step;
+        IpmWorkspace workspace(qp.dims);
+        OcpQpSolution solution(qp.dims);
+        const IpmInfo info = solveOcpQp(qp, exact, workspace, solution);
+        ASSERT_EQ(info.status, IpmStatus::solved) << "step " << step;
+        gaps.push_back(std::abs(controller.lastStep().solver.objective - info.objective) /
+                       (1.0 + std::abs(info.objective)));
+      });
+  ASSERT_EQ(gaps.size(), static_cast<std::size_t>(400 / every));
+  std::sort(gaps.begin(), gaps.end());
+  EXPECT_LT(gaps.back(), 2.5e-6);
+  EXPECT_LT(gaps[gaps.size() / 2], 1.5e-7);
 }
 
 // The stage profile of `cmpcc bench --profile` (StepProfile): attaching it changes no plan bit,

@@ -106,7 +106,6 @@ double IpmKernel<NX, NU>::maxStep(double cap) const {
 
 template <int NX, int NU>
 void IpmKernel<NX, NU>::takeStep(double alpha) {
-  const int h = mh_, ms = m_ - mh_;
   for (int k = 0; k <= N_; ++k) {
     if (k > 0) x_[k] += alpha * dx_[k];
     if (dims_.nu[k] > 0) u_[k] += alpha * du_[k];
@@ -120,11 +119,11 @@ void IpmKernel<NX, NU>::takeStep(double alpha) {
   const double* dlam = dlam_.data();
   const double* ds = ds_.data();
   const double* dnu = dnu_.data();
-  for (int i = 0; i < h; ++i) {
+  for (int i = 0; i < mh_; ++i) {
     t[i] += alpha * dt[i];
     lam[i] += alpha * dlam[i];
   }
-  for (int i = h; i < h + ms; ++i) {
+  for (int i = mh_; i < m_; ++i) {
     t[i] += alpha * dt[i];
     lam[i] += alpha * dlam[i];
     s[i] += alpha * ds[i];

@@ -329,6 +329,35 @@ TEST(ContouringProblem, AWarmStartMovesTheReTimingToTheNewReferenceTime) {
   }
 }
 
+// The shifted guess is a roll-out of its inputs: the last stage is the repeated last input
+// rolled through the dynamics, not the repeated last state (which misses the last dynamics row
+// by a step of velocity and acceleration). Values below 10 and A's entries below 1 in a sum of
+// 16 terms: 1e-12 is a few hundred ulp of the largest value.
+TEST(ContouringProblem, AShiftedWarmStartSatisfiesEveryDynamicsRow) {
+  ContouringProblem problem(smallSettings(), 4);
+  Built built = inputs(-1);
+  problem.update(built.initial, built.stages, built.tubes, -kInf, kInf);
+  const OcpQp& qp = problem.qp();
+  OcpQpSolution solution(qp.dims);
+  solution.x[0] = qp.x0;
+  solution.x[0].head<9>() << 0.3, 2.0, -1.0, -0.2, 1.5, 0.5, 1.0, -0.4, 0.8;
+  for (int k = 0; k < kHorizon; ++k) {
+    solution.u[k] << 1.0 - 0.3 * k, 0.2 * k, -0.5, 0.1;
+    solution.x[k + 1] = qp.A[k] * solution.x[k] + qp.B[k] * solution.u[k] + qp.b[k];
+  }
+  built.initial = solution.x[1];
+  built.initial(kAxisT) += kT0;
+  problem.update(built.initial, built.stages, built.tubes, -kInf, kInf);
+  problem.shiftWarmStart(solution);
+  for (int k = 0; k < kHorizon; ++k) {
+    const Eigen::VectorXd residual =
+        qp.A[k] * solution.x[k] + qp.B[k] * solution.u[k] + qp.b[k] - solution.x[k + 1];
+    EXPECT_LT(residual.cwiseAbs().maxCoeff(), 1e-12) << "stage " << k;
+  }
+  // The guess starts where the new problem does.
+  EXPECT_LT((solution.x[0] - qp.x0).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TEST(ContouringProblem, InitialStateEntersWithTauZeroAndPlansGetT0Back) {
   ContouringProblem problem(smallSettings(), 4);
   const Built built = inputs(-1);

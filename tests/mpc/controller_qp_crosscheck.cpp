@@ -17,6 +17,7 @@
 #include "qp/qp_test_utils.hpp"
 #include "support/alglib_oracle.hpp"
 #include "support/build_kind.hpp"
+#include "support/measured.hpp"
 
 namespace cmpcc {
 namespace {
@@ -83,9 +84,13 @@ TEST(ControllerQpCrosscheck, SoftTubeQpsOfAClosedLoopLapAgreeWithAlglib) {
 // controller's own solves (controllerSolverSettings: the speed preset, tolerances 1e-6, warm
 // started) against the same QP solved to 1e-10 from cold. An iterate whose scaled residuals are
 // within 1e-6 has an objective within about 1e-6 of the optimum relative to the data scale;
-// measured on this lap (400 steps): largest gap 8.2e-7, median 4.8e-8. The bounds are three
-// times those. Stationarity, equality and inequality tolerances of 1e-5 give 3.7e-6 and 2.1e-7
-// and fail both; that is the kind of speed-up this test exists to catch.
+// measured on this lap (400 steps): largest gap 1.4e-6, median 5.9e-8 (8.2e-7 and 4.8e-8 with
+// the warm start before 2026-12-17, whose solves took one iteration more). The bounds are
+// about twice those. A complementarity tolerance of 1e-5 gives 9.2e-6 and 4.2e-7 (280 steps)
+// and fails both; that is the kind of speed-up this test exists to catch. (Stationarity,
+// equality and inequality tolerances of 1e-5 failed it with the earlier warm start, 3.7e-6;
+// with this one most solves end at 2 iterations far inside them and the gaps stay 2.0e-6 and
+// 6.2e-8.)
 TEST(ControllerQpCrosscheck, TheControllersOwnSolvesAreNearTheOptimum) {
   IpmSettings exact = IpmSettings::robust();
   exact.tol_stationarity = exact.tol_equality = exact.tol_inequality = 1e-10;
@@ -108,8 +113,50 @@ TEST(ControllerQpCrosscheck, TheControllersOwnSolvesAreNearTheOptimum) {
       });
   ASSERT_EQ(gaps.size(), static_cast<std::size_t>(400 / every));
   std::sort(gaps.begin(), gaps.end());
-  EXPECT_LT(gaps.back(), 2.5e-6);
-  EXPECT_LT(gaps[gaps.size() / 2], 1.5e-7);
+  CMPCC_EXPECT_MEASURED_LT("largest objective gap", gaps.back(), 2.5e-6);
+  CMPCC_EXPECT_MEASURED_LT("median objective gap", gaps[gaps.size() / 2], 1.5e-7);
+}
+
+// The warm start (the previous solution shifted one stage, its last state rolled through the
+// dynamics, every multiplier-slack pair below lam t = 3e-5 raised to it by one common factor)
+// leaves most of a lap's solves two iterations from the 1e-6 tolerances. Measured over 400
+// steps: lap 2.30 mean, 82% of the steps at 2; the planner-made room (rest to rest, walls
+// skimmed) 2.40, 83%. The warm start before 2026-12-17 (last state repeated, the multiplier
+// raised alone, to 1e-4) took 3.13 on the lap with its median step at 3; raising the multiplier
+// alone to 3e-5 gives 2.52 with 57% at 2. Bounds: between the measured values and those.
+TEST(ControllerWarmStart, MostWarmStartedSolvesTakeTwoIterations) {
+  const auto iterationsOf = [](const Trajectory& reference, const Corridor& corridor, int steps) {
+    std::vector<int> iterations;
+    run::perfectTrackingLoop(reference, corridor, ControllerSettings{}, steps,
+                             [&](int, const CmpccController& controller, double) {
+                               const IpmInfo& info = controller.lastStep().solver;
+                               EXPECT_TRUE(isAcceptable(info.status));
+                               iterations.push_back(info.iterations);
+                             });
+    return iterations;
+  };
+  struct Counts {
+    int median;
+    double mean;
+    double at_two;
+  };
+  const auto countsOf = [](std::vector<int> iterations) {
+    double sum = 0.0;
+    for (int count : iterations) sum += count;
+    const auto size = static_cast<double>(iterations.size());
+    const auto two = std::count(iterations.begin(), iterations.end(), 2);
+    std::sort(iterations.begin(), iterations.end());
+    return Counts{iterations[iterations.size() / 2], sum / size, static_cast<double>(two) / size};
+  };
+  const Counts lap = countsOf(
+      iterationsOf(scenario::figureEightReference(), scenario::figureEightCorridor(), 400));
+  EXPECT_EQ(lap.median, 2);
+  CMPCC_EXPECT_MEASURED_LT("lap mean iterations", lap.mean, 2.45);
+  CMPCC_EXPECT_MEASURED_GT("lap share of 2-iteration steps", lap.at_two, 0.7);
+  const scenario::Scenario room = scenario::builtinScenario("room");
+  const Counts planned = countsOf(iterationsOf(room.reference, room.corridor, 280));
+  EXPECT_EQ(planned.median, 2);
+  CMPCC_EXPECT_MEASURED_LT("room mean iterations", planned.mean, 2.7);
 }
 
 // The stage profile of `cmpcc bench --profile` (StepProfile): attaching it changes no plan bit,

@@ -20,10 +20,11 @@ struct IpmSettings {
   bool warm_start = false;
   double warm_start_min_slack = 1e-4;  ///< smallest slack / multiplier kept from a warm start
   /// Warm start: each pair of a multiplier and its slack starts with lam * t (and nu * s) at
-  /// least this, by raising the multiplier (an inactive side gets lam = this / t): the start
-  /// keeps the active set of the guess and is still this close to the central path. An unused
+  /// least this; a pair below it has both raised by the same factor, so lam / t (the active
+  /// set of the guess) is kept and the start is this close to the central path. An unused
   /// soft slack may start below warm_start_min_slack, at this / z (its multiplier is ~z).
-  double warm_start_min_complementarity = 1e-4;
+  /// 3e-5: docs/solver.md, "Warm start".
+  double warm_start_min_complementarity = 3e-5;
   /// Primal infeasibility: declared when the largest inequality multiplier exceeds this value
   /// times (1 + max|q, r, z|) while the inequality residual is still above tolerance.
   double infeasibility_dual_bound = 1e8;

@@ -198,6 +198,14 @@ void ContouringProblem::extractPlan(const std::vector<Eigen::VectorXd>& states,
 
 void ContouringProblem::shiftWarmStart(OcpQpSolution& solution) const {
   solution.shift();
+  // The last stage has no successor to take: roll the repeated last input through the
+  // dynamics instead of repeating the last state, so the guess satisfies every dynamics row
+  // (a repeated state misses the last one by a step's velocity, 0.2 m at 4 m/s).
+  const int last = settings_.horizon;
+  Eigen::VectorXd& terminal = solution.x[last];
+  terminal = qp_.b[last - 1];
+  terminal.noalias() += qp_.A[last - 1] * solution.x[last - 1];
+  terminal.noalias() += qp_.B[last - 1] * solution.u[last - 1];
   const double offset = t0_ - previous_t0_;
   for (Eigen::VectorXd& x : solution.x) x(kAxisT) -= offset;
 }

@@ -1,8 +1,8 @@
 // Starting points (docs/solver.md, "Cold start", "Warm start"). Cold: inputs at their box
 // point nearest 0, states rolled out from x_0, soft sides with lam = nu = (z + Z s) / 2 so the
 // soft stationarity starts at zero. Warm: the guess in the solution, pushed into the interior by
-// a slack floor and a floor on each pair's product, so the start keeps the guess's active set
-// and stays near the central path.
+// a slack floor and a floor on each pair's product (both raised by one factor), so the start
+// keeps the guess's active set and stays near the central path.
 
 #include "ipm_kernel.hpp"
 
@@ -46,7 +46,7 @@ void IpmKernel<NX, NU>::initialize(const OcpQp& qp, const IpmSettings& settings,
   }
   gatherSides(false);
   const double floor = warm ? settings.warm_start_min_slack : 1.0;
-  // Warm: lam * t >= muw (nu * s >= muw) by raising the multiplier.
+  // Warm: every pair starts with lam * t >= muw (nu * s >= muw).
   const double muw = warm ? settings.warm_start_min_complementarity : 0.0;
   for (int i = 0; i < m_; ++i) {
     const Side& sd = sides_[static_cast<std::size_t>(i)];
@@ -70,15 +70,28 @@ void IpmKernel<NX, NU>::initialize(const OcpQp& qp, const IpmSettings& settings,
       s_(i) = 0.0;
     }
     t_(i) = std::max(r0 + s_(i), floor);
+    if (warm) {
+      lam = std::max(lam, floor);
+      const double product = lam * t_(i);
+      if (product < muw) {
+        // Raise slack and multiplier by the same factor: the pair reaches lam t = muw with its
+        // ratio lam / t (which of the two is small, the guess's active set) kept. Raising the
+        // multiplier alone gave a side that the shift left just violated (t at the floor) a
+        // multiplier of muw / floor, far above its guess (docs/solver.md, "Warm start").
+        const double factor = std::sqrt(muw / product);
+        t_(i) *= factor;
+        lam *= factor;
+      }
+    }
     if (sd.soft >= 0) {
       // Split z + Z s evenly between lam and nu: the soft stationarity residual starts at
       // zero (docs/solver.md, "Cold start").
       const double half = 0.5 * (sd.z + sd.Z * s);
-      lam_(i) = warm ? std::max({lam, floor, muw / t_(i)}) : half;
+      lam_(i) = warm ? lam : half;
       // A warm guess with nu = 0 (e.g. a fresh solution) would leave z unbalanced.
       nu_(i) = warm ? std::max({nu, floor, sd.z + sd.Z * s - lam_(i), muw / s}) : half;
     } else {
-      lam_(i) = warm ? std::max({lam, floor, muw / t_(i)}) : settings.mu0 / t_(i);
+      lam_(i) = warm ? lam : settings.mu0 / t_(i);
       nu_(i) = 0.0;
     }
   }

@@ -260,8 +260,8 @@ TEST(BuiltinScenarios, TheDefaultRoomPushesTheBaselineOutAndTheTubeKeepsCmpccIn)
   });
   EXPECT_GE(no_tube.corridor_exits, 1);
   // Not balanced on an edge of the tuning: CMPCC stays inside with the clock term weak or four
-  // times stronger, a smaller tube margin and light gusts (measured minima 0.035, 0.030, 0.019,
-  // 0.022 m). With the clock term off it leaves by 8 mm at the fan's corner when its QPs are
+  // times stronger, a smaller tube margin and light gusts (measured minima 0.036, 0.030, 0.020,
+  // 0.023 m). With the clock term off it leaves by 8 mm at the fan's corner when its QPs are
   // solved to 1e-9 (docs/decisions.md, "The default scenario"), so that variant is not asserted.
   const std::vector<std::pair<std::string, std::function<void(sim::FlightSettings&)>>> variants{
       {"clock weight 0.1", [](sim::FlightSettings& s) { s.cmpcc.mpc.clock_weight = 0.1; }},

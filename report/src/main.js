@@ -21,6 +21,12 @@ function h(tag, attributes = {}, ...children) {
   return node;
 }
 
+// The q-quantile of the finite values (nearest rank below), NaN when there are none.
+function quantile(values, q) {
+  const finite = values.filter((v) => Number.isFinite(v)).sort((a, b) => a - b);
+  return finite.length > 0 ? finite[Math.floor(q * (finite.length - 1))] : NaN;
+}
+
 function metricsTable(summary) {
   const controllers = Object.keys(summary);
   const keys = [];
@@ -192,6 +198,7 @@ function buildPlots(grid, data, controllers) {
     xLabel: 'solve time (µs)', yLabel: 'planner steps', bins: 40,
     groups: solving.map((c) => ({ label: c.label, color: c.color, values: c.series.solve_us })),
     vlines: summaryLines,
+    max: 2 * quantile(solving.flatMap((c) => c.series.solve_us), 0.99),
   });
   return plots;
 }

@@ -200,15 +200,21 @@ export function linePlot(figure, spec) {
 }
 
 /**
- * A histogram in `figure`: spec { xLabel, yLabel, groups: [{label, color, values}], bins, vlines? }.
- * Bins are shared by all groups; bars of the groups stand side by side in each bin.
+ * A histogram in `figure`: spec { xLabel, yLabel, groups: [{label, color, values}], bins, vlines?,
+ * max? }. Bins are shared by all groups; bars of the groups stand side by side in each bin.
+ * `max` ends the range below the largest value: larger values are counted in the last bar, and
+ * the x label says how many (one preempted step of 60 ms would otherwise put every other step
+ * of a 60 µs solve into the first of 40 bars).
  */
 export function histogram(figure, spec) {
   const range = [Infinity, -Infinity];
   for (const g of spec.groups) extent(g.values, range);
   let [lo, hi] = range;
   if (!(hi >= lo)) [lo, hi] = [0, 1];
+  if (Number.isFinite(spec.max) && spec.max > lo && spec.max < hi) hi = spec.max;
   if (hi === lo) [lo, hi] = [lo - 0.5, hi + 0.5];
+  let overflow = 0;
+  for (const g of spec.groups) for (const v of g.values) if (Number.isFinite(v) && v > hi) overflow += 1;
   const bins = spec.bins || 30;
   const width = (hi - lo) / bins;
   const counts = spec.groups.map((g) => {
@@ -234,7 +240,8 @@ export function histogram(figure, spec) {
     el('line', { x1: MARGIN.left, x2: MARGIN.left + plotW, y1: Y(t), y2: Y(t), class: 'grid' }, axes);
     el('text', { x: MARGIN.left - 6, y: Y(t) + 4, class: 'tick', 'text-anchor': 'end' }, axes).textContent = tickText(t);
   }
-  el('text', { x: MARGIN.left + plotW / 2, y: HEIGHT - 6, class: 'axis-label', 'text-anchor': 'middle' }, axes).textContent = spec.xLabel;
+  const xLabel = overflow > 0 ? `${spec.xLabel}; last bar: ${overflow} above ${tickText(hi)}` : spec.xLabel;
+  el('text', { x: MARGIN.left + plotW / 2, y: HEIGHT - 6, class: 'axis-label', 'text-anchor': 'middle' }, axes).textContent = xLabel;
   el('text', {
     x: 14, y: MARGIN.top + plotH / 2, class: 'axis-label', 'text-anchor': 'middle',
     transform: `rotate(-90 14 ${MARGIN.top + plotH / 2})`,
@@ -261,5 +268,7 @@ export function histogram(figure, spec) {
   for (const v of spec.vlines || []) entries.push({ label: v.label, color: v.color, dash: true });
   legend(figure, entries);
   figure.dataset.points = String(points);
+  figure.dataset.xmax = String(hi);
+  figure.dataset.overflow = String(overflow);
   return { points, setCursor() {} };
 }

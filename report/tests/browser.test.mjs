@@ -361,13 +361,24 @@ async function main() {
         series: [...f.querySelectorAll('path.series')].map((p) => ({ label: p.dataset.label, segments: (p.getAttribute('d').match(/L/g) || []).length })),
         bars: f.querySelectorAll('rect.bar').length,
         bands: f.querySelectorAll('rect.band').length,
+        xmax: Number(f.dataset.xmax),
+        overflow: Number(f.dataset.overflow),
       })));
       for (const id of PLOTS) {
         const plot = plots.find((p) => p.id === id);
         assert(plot, `plot '${id}' is missing`);
         assert(plot.points > 10, `plot '${id}' has ${plot.points} points`);
         for (const s of plot.series) assert(s.segments > 10, `plot '${id}', series '${s.label}' has ${s.segments} segments`);
-        if (id === 'solve-histogram') assert(plot.bars > 3, `histogram has ${plot.bars} bars`);
+        if (id === 'solve-histogram') {
+          assert(plot.bars > 3, `histogram has ${plot.bars} bars`);
+          // The range ends at twice the p99, so that one preempted step of milliseconds (a
+          // shared machine) cannot squeeze every other step into the first bar; the steps
+          // beyond are counted in the last bar.
+          const p99 = Math.max(...Object.values(summary).map((m) => (m.solve_us ? m.solve_us.p99 : 0)));
+          assert(plot.xmax <= 2 * p99 * 1.001 + 1e-9, `histogram ends at ${plot.xmax} us, p99 ${p99} us`);
+          const beyond = Object.values(summary).some((m) => m.solve_us && m.solve_us.max > plot.xmax);
+          assert(beyond === (plot.overflow > 0), `histogram: ${plot.overflow} steps counted beyond ${plot.xmax} us`);
+        }
       }
       const labels = (id) => plots.find((p) => p.id === id).series.map((s) => s.label);
       assert(isDeepStrictEqual(labels('spatial'), ['reference', 'CMPCC', 'Tracking baseline']), `spatial: ${labels('spatial')}`);

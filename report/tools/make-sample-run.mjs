@@ -226,7 +226,9 @@ function fly({ laps, rate, boxes, stiffness, damping, progress, disturbed, rando
         series.push_estimate.push(round(estimate, 3));
         const disturbedNow = norm(e) > 0.1;
         const us = Math.exp(Math.log(disturbedNow ? 900 : 520) + 0.25 * random.normal());
-        series.solve_us.push(round(us, 1));
+        // One step preempted for 40 ms, as on a shared machine: the solve-time histogram must
+        // not squeeze every other step into its first bar (report/tests/browser.test.mjs).
+        series.solve_us.push(series.solve_us.length === 100 ? 40000 : round(us, 1));
         series.iterations.push(Math.max(2, Math.round((disturbedNow ? 9 : 5) + 1.5 * random.normal())));
         // The tube binds where the drone comes within 0.4 m of the wall: more stages, closer.
         series.tube_binding.push(c < 0.4 ? Math.min(20, Math.ceil(20 * (0.4 - c) / 0.1)) : 0);

@@ -25,7 +25,7 @@ void IpmKernel<NX, NU>::solve(const OcpQp& qp, const IpmSettings& settings, OcpQ
     info.status = IpmStatus::primal_infeasible;
     info.iterations = 0;
     initialize(qp, settings, sol, false);
-    computeResiduals();
+    computeResiduals(true);
     fillInfo(info);
     info.objective = objective();
     writeSolution(sol);
@@ -35,7 +35,8 @@ void IpmKernel<NX, NU>::solve(const OcpQp& qp, const IpmSettings& settings, OcpQ
 
   const int h = mh_, ms = m_ - mh_;
   for (int iter = 0;; ++iter) {
-    computeResiduals();
+    // The first residuals are at the starting point, whose side values initialize() gathered.
+    computeResiduals(iter == 0);
     fillInfo(info);
     info.iterations = iter;
     if (terminated(settings, iter, info.status)) break;

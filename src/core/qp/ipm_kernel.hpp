@@ -216,7 +216,9 @@ class IpmKernel final : public IpmKernelBase {
 
   static double warmMultiplier(const Side& sd, const OcpQpSolution& sol);
 
-  void computeResiduals();
+  /// `sides_gathered`: gathered_ already holds a_i'w for the current w (initialize() leaves
+  /// it so), and the gather is skipped.
+  void computeResiduals(bool sides_gathered = false);
 
   /// out += M v for a sparse stage matrix.
   template <typename V, typename Out>

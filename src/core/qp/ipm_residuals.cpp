@@ -11,11 +11,11 @@
 namespace cmpcc::detail {
 
 template <int NX, int NU>
-void IpmKernel<NX, NU>::computeResiduals() {
+void IpmKernel<NX, NU>::computeResiduals(bool sides_gathered) {
   res_stat_w_ = res_eq_ = 0.0;
   const int h = mh_, ms = m_ - mh_;
   // Inequality residuals, soft stationarity and complementarity over the two side ranges.
-  gatherSides(false);
+  if (!sides_gathered) gatherSides(false);
   // One pass per side range for the residuals and the multiplier terms of the stationarity
   // (- sum_i sign_i lam_i a_i); the norms and the complementarity stay Eigen reductions (their
   // summation order and NaN propagation are those of the rest of the solver).
@@ -179,13 +179,13 @@ bool IpmKernel<NX, NU>::terminated(const IpmSettings& settings, int iteration,
 }
 
 // The two kernels IpmWorkspace instantiates.
-template void IpmKernel<12, 4>::computeResiduals();
+template void IpmKernel<12, 4>::computeResiduals(bool sides_gathered);
 template void IpmKernel<12, 4>::fillInfo(IpmInfo& info) const;
 template double IpmKernel<12, 4>::objective();
 template bool IpmKernel<12, 4>::allFinite() const;
 template double IpmKernel<12, 4>::maxDual() const;
 template double IpmKernel<12, 4>::maxPrimal() const;
-template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::computeResiduals();
+template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::computeResiduals(bool sides_gathered);
 template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::fillInfo(IpmInfo& info) const;
 template double IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::objective();
 template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::allFinite() const;

@@ -21,12 +21,6 @@ function h(tag, attributes = {}, ...children) {
   return node;
 }
 
-// The q-quantile of the finite values (nearest rank below), NaN when there are none.
-function quantile(values, q) {
-  const finite = values.filter((v) => Number.isFinite(v)).sort((a, b) => a - b);
-  return finite.length > 0 ? finite[Math.floor(q * (finite.length - 1))] : NaN;
-}
-
 function metricsTable(summary) {
   const controllers = Object.keys(summary);
   const keys = [];
@@ -189,16 +183,20 @@ function buildPlots(grid, data, controllers) {
   grid.append(hist);
   const solving = controllers.filter((c) => Array.isArray(c.series.solve_us));
   const summaryLines = [];
+  let p99 = NaN;
   for (const c of solving) {
     const solve = data.summary && data.summary[c.name] && data.summary[c.name].solve_us;
     if (solve && typeof solve.median === 'number') summaryLines.push({ x: solve.median, color: c.color, label: `${c.label} median`, dash: '2 2' });
-    if (solve && typeof solve.p99 === 'number') summaryLines.push({ x: solve.p99, color: c.color, label: `${c.label} p99`, dash: '6 3' });
+    if (solve && typeof solve.p99 === 'number') {
+      summaryLines.push({ x: solve.p99, color: c.color, label: `${c.label} p99`, dash: '6 3' });
+      p99 = Number.isNaN(p99) ? solve.p99 : Math.max(p99, solve.p99);
+    }
   }
   plots['solve-histogram'] = histogram(hist, {
     xLabel: 'solve time (µs)', yLabel: 'planner steps', bins: 40,
     groups: solving.map((c) => ({ label: c.label, color: c.color, values: c.series.solve_us })),
     vlines: summaryLines,
-    max: 2 * quantile(solving.flatMap((c) => c.series.solve_us), 0.99),
+    max: 2 * p99,
   });
   return plots;
 }

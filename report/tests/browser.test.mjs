@@ -371,10 +371,9 @@ async function main() {
         for (const s of plot.series) assert(s.segments > 10, `plot '${id}', series '${s.label}' has ${s.segments} segments`);
         if (id === 'solve-histogram') {
           assert(plot.bars > 3, `histogram has ${plot.bars} bars`);
-          // The range ends at twice the p99 of the plotted samples, so that one preempted step
-          // of milliseconds (a shared machine; the sample run has one of 40 ms) cannot squeeze
+          // The range ends at twice summary.json's p99, so that one preempted step of
+          // milliseconds (a shared machine; the sample run has one of 40 ms) cannot squeeze
           // every other step into the first bar; the steps beyond are counted in the last bar.
-          // Bound: 3 times summary.json's p99 (the plotted samples may be a decimated subset).
           const p99 = Math.max(...Object.values(summary).map((m) => (m.solve_us ? m.solve_us.p99 : 0)));
           const max = Math.max(...Object.values(summary).map((m) => (m.solve_us ? m.solve_us.max : 0)));
           assert(plot.xmax <= 3 * p99, `histogram ends at ${plot.xmax} us, p99 ${p99} us`);

@@ -218,7 +218,7 @@ class IpmKernel final : public IpmKernelBase {
 
   /// `sides_gathered`: gathered_ already holds a_i'w for the current w (initialize() leaves
   /// it so), and the gather is skipped.
-  void computeResiduals(bool sides_gathered = false);
+  void computeResiduals(bool sides_gathered);
 
   /// out += M v for a sparse stage matrix.
   template <typename V, typename Out>

@@ -179,17 +179,25 @@ class IpmKernel final : public IpmKernelBase {
   /// gathered_(i) = a_i' w for every side, at the iterate (x, u) or the step (dx, du).
   void gatherSides(bool step);
 
-  /// stage_accumulator_ = sum over sides of scatter_coefficient_(i) e_{flat(i)}, then the row
-  /// entries are pushed onto the [x; u] entries through C, D (only over the rows' nonzeros).
-  void scatterSides(bool rows);
+  /// gathered_(i) = a_i' w for the sides of stage k alone (its [x; u; g] in stage_values_).
+  void gatherStage(int k, bool step);
+
+  /// sum over the sides of stage k of scatter_coefficient_(i) e_{flat(i)} in stage_sums_ (its
+  /// [x; u; g]), then, with `rows`, the row entries pushed onto the [x; u] entries through C, D
+  /// (only over the rows' nonzeros). Returns stage_sums_: valid until the next call. Each
+  /// consumer scatters a stage just before it uses it, so the sums never leave the cache.
+  const double* scatterStage(int k, bool rows);
 
   template <typename VX, typename VU>
-  void subtractAccum(int k, VX& outx, VU& outu) const {
+  void subtractSums(int k, const double* sums, VX& outx, VU& outu) const {
     const int nx = dims_.nx[k], nu = dims_.nu[k];
-    const double* seg = stage_accumulator_.data() + stage_offset_[static_cast<std::size_t>(k)];
-    outx -= Eigen::Map<const VecX>(seg, nx);
-    if (nu > 0) outu -= Eigen::Map<const VecU>(seg + nx, nu);
+    outx -= Eigen::Map<const VecX>(sums, nx);
+    if (nu > 0) outu -= Eigen::Map<const VecU>(sums + nx, nu);
   }
+
+  /// P_k = Q~_k (Q plus the box and row barrier terms), S~_k and R~_k, from the barrier weights
+  /// in scatter_coefficient_.
+  void assembleBarrierHessian(int k);
 
   void initialize(const OcpQp& qp, const IpmSettings& settings, const OcpQpSolution& sol,
                   bool warm);
@@ -345,12 +353,15 @@ class IpmKernel final : public IpmKernelBase {
   std::vector<VecU> v_;     ///< L^{-1} (g_u + B' phat): the feed-forward of the input step
 
   // Sides (finite bound sides, flat: [0, mh_) hard, [mh_, m_) soft; docs/solver.md "Sides").
-  /// Stage k owns [stage_offset_[k], stage_offset_[k+1]) = [x; u; g] of the flat buffers.
+  /// Stage k's segment [x; u; g] (g = row values) has length stage_offset_[k+1] - stage_offset_[k].
   std::vector<int> stage_offset_;
-  Eigen::VectorXd stage_buffer_;       ///< [x; u; g] of every stage, filled by gatherSides
-  Eigen::VectorXd stage_accumulator_;  ///< sum_i c_i a_i per stage, filled by scatterSides
+  /// Stage k's hard sides are [hard_begin_[k], hard_begin_[k+1]), its soft ones
+  /// [soft_begin_[k], soft_begin_[k+1]).
+  std::vector<int> hard_begin_, soft_begin_;
+  Eigen::VectorXd stage_values_;  ///< one stage's [x; u; g] (gatherStage), longest stage
+  Eigen::VectorXd stage_sums_;    ///< one stage's sum_i c_i a_i (scatterStage), longest stage
   List<Side> sides_;
-  List<int> flat_;  ///< per side: its entry of the flat stage buffer
+  List<int> flat_;  ///< per side: its entry of its stage's segment [x; u; g]
   int m_ = 0;       ///< sides
   int mh_ = 0;      ///< hard sides: [0, mh_) hard, [mh_, m_) soft
   int pairs_ = 0;   ///< complementarity pairs: mh_ + 2 (m_ - mh_)

@@ -45,9 +45,9 @@ void IpmKernel<NX, NU>::computeResiduals(bool sides_gathered) {
   res_ineq_ = m_ > 0 ? inequality_residual_.head(m_).cwiseAbs().maxCoeff() : 0.0;
   res_stat_s_ = ms > 0 ? soft_stationarity_residual_.segment(h, ms).cwiseAbs().maxCoeff() : 0.0;
   const double comp = lam_.head(m_).dot(t_.head(m_)) + nu_.segment(h, ms).dot(s_.segment(h, ms));
-  scatterSides(true);
   for (int k = 0; k <= N_; ++k) {
     const int nu = dims_.nu[k];
+    const double* sums = scatterStage(k, true);
     // Stationarity: H w + g + dynamics terms - sum a_i lam_i.
     stationarity_x_[k] = q_[k];
     stationarity_x_[k].noalias() += Q_[k].lazyProduct(x_[k]);
@@ -66,7 +66,7 @@ void IpmKernel<NX, NU>::computeResiduals(bool sides_gathered) {
       res_eq_ = std::max(res_eq_, dynamics_residual_[k].cwiseAbs().maxCoeff());
     }
     if (k > 0) stationarity_x_[k] -= pi_[k - 1];
-    subtractAccum(k, stationarity_x_[k], stationarity_u_[k]);
+    subtractSums(k, sums, stationarity_x_[k], stationarity_u_[k]);
     if (k > 0) res_stat_w_ = std::max(res_stat_w_, stationarity_x_[k].cwiseAbs().maxCoeff());
     if (nu > 0) res_stat_w_ = std::max(res_stat_w_, stationarity_u_[k].cwiseAbs().maxCoeff());
   }

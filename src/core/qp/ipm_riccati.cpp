@@ -54,33 +54,9 @@ bool IpmKernel<NX, NU>::factorise() {
       coefficient[i] = d;
     }
   }
-  // Diagonal terms d e e' of the boxes and the row weights, through the stage buffer.
-  scatterSides(false);
-  for (int k = 0; k <= N_; ++k) {
-    const int nx = dims_.nx[k], nu = dims_.nu[k];
-    const double* acc = stage_accumulator_.data() + stage_offset_[static_cast<std::size_t>(k)];
-    // The barrier-augmented Q~ is assembled straight into P_k, which the Riccati recursion
-    // starts from (P_k = Q~_k + A'PA - W'W), saving a 12 x 12 copy per stage.
-    P_[k] = Q_[k];
-    P_[k].diagonal() += Eigen::Map<const VecX>(acc, nx);
-    if (nu > 0) {
-      St_[k] = S_[k];
-      Rt_[k] = R_[k];
-      Rt_[k].diagonal() += Eigen::Map<const VecU>(acc + nx, nu);
-    }
-    // Rows: d_row * a a' over the rows' nonzero products (lists built at set-up).
-    const double* rowD = acc + nx + nu;
-    double* P = P_[k].data();
-    for (const Nonzero& n : row_products_xx_[k]) P[n.col] += rowD[n.row] * n.value;
-    if (nu > 0) {
-      double* St = St_[k].data();
-      double* Rt = Rt_[k].data();
-      for (const Nonzero& n : row_products_ux_[k]) St[n.col] += rowD[n.row] * n.value;
-      for (const Nonzero& n : row_products_uu_[k]) Rt[n.col] += rowD[n.row] * n.value;
-    }
-  }
-
+  assembleBarrierHessian(N_);
   for (int k = N_ - 1; k >= 0; --k) {
+    assembleBarrierHessian(k);
     const auto& P1 = P_[k + 1];
     // P_{k+1} e_k is the same in the predictor and the corrector solve.
     hessian_times_residual_[k].noalias() = P1.lazyProduct(dynamics_residual_[k]);
@@ -113,6 +89,32 @@ bool IpmKernel<NX, NU>::factorise() {
     }
   }
   return true;
+}
+
+template <int NX, int NU>
+void IpmKernel<NX, NU>::assembleBarrierHessian(int k) {
+  const int nx = dims_.nx[k], nu = dims_.nu[k];
+  // Diagonal terms d e e' of the boxes and the row weights, through the stage's sums.
+  const double* acc = scatterStage(k, false);
+  // The barrier-augmented Q~ is assembled straight into P_k, which the Riccati recursion
+  // starts from (P_k = Q~_k + A'PA - W'W), saving a 12 x 12 copy per stage.
+  P_[k] = Q_[k];
+  P_[k].diagonal() += Eigen::Map<const VecX>(acc, nx);
+  if (nu > 0) {
+    St_[k] = S_[k];
+    Rt_[k] = R_[k];
+    Rt_[k].diagonal() += Eigen::Map<const VecU>(acc + nx, nu);
+  }
+  // Rows: d_row * a a' over the rows' nonzero products (lists built at set-up).
+  const double* rowD = acc + nx + nu;
+  double* P = P_[k].data();
+  for (const Nonzero& n : row_products_xx_[k]) P[n.col] += rowD[n.row] * n.value;
+  if (nu > 0) {
+    double* St = St_[k].data();
+    double* Rt = Rt_[k].data();
+    for (const Nonzero& n : row_products_ux_[k]) St[n.col] += rowD[n.row] * n.value;
+    for (const Nonzero& n : row_products_uu_[k]) Rt[n.col] += rowD[n.row] * n.value;
+  }
 }
 
 template <int NX, int NU>
@@ -158,16 +160,20 @@ void IpmKernel<NX, NU>::solveNewton(bool multiplier_step) {
       coefficient[i] = signed_weight[i] * e;
     }
   }
-  scatterSides(true);
-  for (int k = 0; k <= N_; ++k) {
+  // Newton right-hand sides g = stationarity - sum_i c_i a_i, each stage's formed as the backward
+  // sweep reaches it.
+  auto formRhs = [this](int k) {
+    const double* sums = scatterStage(k, true);
     newton_rhs_x_[k] = stationarity_x_[k];
     if (dims_.nu[k] > 0) newton_rhs_u_[k] = stationarity_u_[k];
-    subtractAccum(k, newton_rhs_x_[k], newton_rhs_u_[k]);
-  }
+    subtractSums(k, sums, newton_rhs_x_[k], newton_rhs_u_[k]);
+  };
 
   // Backward sweep of the linear term.
+  formRhs(N_);
   p_[N_] = newton_rhs_x_[N_];
   for (int k = N_ - 1; k >= 0; --k) {
+    formRhs(k);
     auto& phat = phat_[k];
     phat = p_[k + 1] + hessian_times_residual_[k];
     auto& v = v_[k];
@@ -206,6 +212,7 @@ void IpmKernel<NX, NU>::solveNewton(bool multiplier_step) {
     if (k > 0) du.noalias() += Wt_[k].transpose().lazyProduct(dx_[k]);
     upperTransposeSolveInPlace(L_[k], cholesky_reciprocal_diagonal_[k], du);
     du = -du;
+    gatherStage(k, true);
     auto& dxn = dx_[k + 1];
     dxn = dynamics_residual_[k];
     dynamicsTimes(k, dx_[k], du, dxn);
@@ -214,9 +221,9 @@ void IpmKernel<NX, NU>::solveNewton(bool multiplier_step) {
       dpi_[k].noalias() += P_[k + 1].lazyProduct(dxn);
     }
   }
+  gatherStage(N_, true);
   // Inequality steps: dlam = d (rho - sign a'dw), dt = (-rc1 - t dlam) / lam; soft sides
   // also ds = (dlam - rhos) / zeta, dnu = (-rc2 - nu ds) / s.
-  gatherSides(true);
   {
     const double* weight = barrier_weight_.data();
     const double* rho = eliminated_rhs_.data();
@@ -252,9 +259,11 @@ void IpmKernel<NX, NU>::solveNewton(bool multiplier_step) {
 
 // The two kernels IpmWorkspace instantiates.
 template bool IpmKernel<12, 4>::factorise();
+template void IpmKernel<12, 4>::assembleBarrierHessian(int k);
 template bool IpmKernel<12, 4>::factorRbar(int k);
 template void IpmKernel<12, 4>::solveNewton(bool multiplier_step);
 template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::factorise();
+template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::assembleBarrierHessian(int k);
 template bool IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::factorRbar(int k);
 template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::solveNewton(bool multiplier_step);
 

@@ -87,6 +87,8 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
   row_products_uu_.resize(stages);
   row_soft_index_.resize(stages);
   stage_offset_.assign(stages + 1, 0);
+  hard_begin_.assign(stages + 1, 0);
+  soft_begin_.assign(stages + 1, 0);
   int maxColumns = 0;
   for (std::size_t k = 0; k < stages; ++k) {
     maxColumns = std::max(maxColumns, dims_.nx[k] + dims_.nu[k]);
@@ -138,8 +140,12 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
                              &scatter_coefficient_}) {
     *v = Eigen::VectorXd::Zero(cap);
   }
-  stage_buffer_ = Eigen::VectorXd::Zero(stage_offset_[stages]);
-  stage_accumulator_ = Eigen::VectorXd::Zero(stage_offset_[stages]);
+  int longestStage = 0;
+  for (std::size_t k = 0; k < stages; ++k) {
+    longestStage = std::max(longestStage, stage_offset_[k + 1] - stage_offset_[k]);
+  }
+  stage_values_ = Eigen::VectorXd::Zero(longestStage);
+  stage_sums_ = Eigen::VectorXd::Zero(longestStage);
 }
 
 template <int NX, int NU>
@@ -249,15 +255,18 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
     }
   }
   // Sides: every hard side of every stage first, then every soft side, so that the
-  // per-iteration side loops are two contiguous, branch-free, vectorisable ranges.
+  // per-iteration side loops are two contiguous, branch-free, vectorisable ranges. Each stage's
+  // hard sides and its soft sides are contiguous runs too (hard_begin_, soft_begin_): the
+  // per-stage gather and scatter walk just those two.
   for (int pass = 0; pass < 2; ++pass) {
     if (pass == 1) mh_ = static_cast<int>(sides_.size());
+    std::vector<int>& stageBegin = pass == 0 ? hard_begin_ : soft_begin_;
     for (int k = 0; k <= N_; ++k) {
       const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
-      const int base = stage_offset_[static_cast<std::size_t>(k)];
+      stageBegin[static_cast<std::size_t>(k)] = static_cast<int>(sides_.size());
       auto add = [&](const Side& side, int local) {
         sides_.pushBack(side);
-        flat_.pushBack(base + local);
+        flat_.pushBack(local);
       };
       if (pass == 0) {
         auto addBox = [&](int kind, const std::vector<int>& idx, const Eigen::VectorXd& lb,
@@ -304,6 +313,7 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
         }
       }
     }
+    stageBegin[static_cast<std::size_t>(N_) + 1] = static_cast<int>(sides_.size());
   }
   m_ = static_cast<int>(sides_.size());
   pairs_ = mh_ + 2 * (m_ - mh_);

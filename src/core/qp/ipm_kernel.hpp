@@ -70,25 +70,25 @@ class List {
   std::size_t size_ = 0;
 };
 
-/// A run [begin, end) of a nonzero list that shares one row or column `index`.
+/// A run [begin, end) of a nonzero list that shares one row or column `index`. For a row,
+/// [begin, middle) are its state entries and [middle, end) its input entries.
 struct Span {
   int index;
   int begin;
   int end;
+  int middle = 0;
 };
 
-/// One finite side of a bound: sign * (a' w) - beta + s >= 0 (s only for soft rows).
-/// Lower side: sign = +1, beta = lb. Upper side: sign = -1, beta = -ub.
+/// Where one finite side of a bound comes from: sign * (a' w) - beta + s >= 0 (s only for soft
+/// rows). Lower side: sign = +1, beta = lb. Upper side: sign = -1, beta = -ub. Its numbers (sign,
+/// beta, z, Z) live in the kernel's per-side arrays.
 struct Side {
   enum Kind : int { kStateBox = 0, kInputBox = 1, kGeneral = 2 };
   int kind;
   int stage;
   int slot;  ///< position in the box list (box) or row index (general)
   int soft;  ///< position in idxs, or -1 for a hard side
-  double sign;
-  double beta;
-  double z;  ///< soft linear weight
-  double Z;  ///< soft quadratic weight
+  bool lower;
 };
 
 /// Dynamics of one stage with the integrator-chain structure, in the solver's internal state
@@ -300,9 +300,6 @@ class IpmKernel final : public IpmKernelBase {
       has_cross_term_;  ///< per stage: S_k has a nonzero (else its products are skipped)
   /// Nonzeros of A_k, B_k (general path only) and of the live general rows over [x; u].
   std::vector<List<Nonzero>> a_nonzeros_, b_nonzeros_, row_nonzeros_;
-  /// Per stage, the products of each row's nonzeros: {row, column-major entry, a_j a_l} for
-  /// P (x, x), S~ (u, x) and R~ (u, u).
-  std::vector<List<Nonzero>> row_products_xx_, row_products_ux_, row_products_uu_;
   /// Per stage: [begin, end) of each row's nonzeros in row_nonzeros_ (index = row), and the
   /// nonzeros ordered by column in column_nonzeros_ with their spans (index = column of [x; u]).
   std::vector<List<Span>> row_spans_, column_spans_;

@@ -105,15 +105,30 @@ void IpmKernel<NX, NU>::assembleBarrierHessian(int k) {
     Rt_[k] = R_[k];
     Rt_[k].diagonal() += Eigen::Map<const VecU>(acc + nx, nu);
   }
-  // Rows: d_row * a a' over the rows' nonzero products (lists built at set-up).
+  // Rows: d_row * (a_j a_l) over each row's pairs of nonzeros: its state pairs into P, its
+  // (state, input) pairs into S~, its input pairs into R~.
   const double* rowD = acc + nx + nu;
+  const Nonzero* nz = row_nonzeros_[k].data();
   double* P = P_[k].data();
-  for (const Nonzero& n : row_products_xx_[k]) P[n.col] += rowD[n.row] * n.value;
-  if (nu > 0) {
-    double* St = St_[k].data();
-    double* Rt = Rt_[k].data();
-    for (const Nonzero& n : row_products_ux_[k]) St[n.col] += rowD[n.row] * n.value;
-    for (const Nonzero& n : row_products_uu_[k]) Rt[n.col] += rowD[n.row] * n.value;
+  double* St = nu > 0 ? St_[k].data() : nullptr;
+  double* Rt = nu > 0 ? Rt_[k].data() : nullptr;
+  for (const Span& row : row_spans_[k]) {
+    const double d = rowD[row.index];
+    for (int a = row.begin; a < row.middle; ++a) {
+      const Nonzero& na = nz[a];
+      for (int c = row.begin; c < row.middle; ++c) {
+        P[na.col + nx * nz[c].col] += d * (na.value * nz[c].value);
+      }
+      for (int c = row.middle; c < row.end; ++c) {
+        St[(nz[c].col - nx) + nu * na.col] += d * (na.value * nz[c].value);
+      }
+    }
+    for (int a = row.middle; a < row.end; ++a) {
+      const Nonzero& na = nz[a];
+      for (int c = row.middle; c < row.end; ++c) {
+        Rt[(na.col - nx) + nu * (nz[c].col - nx)] += d * (na.value * nz[c].value);
+      }
+    }
   }
 }
 

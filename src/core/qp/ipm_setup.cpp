@@ -2,8 +2,10 @@
 // path"). The constructor sizes every buffer for the dims, once: solve() never allocates (the
 // lists have a fixed capacity). loadProblem copies the stage data, permuted to the chain order
 // when that path is on, lists the nonzeros of A, B and of the general rows (S = 0 and padding
-// rows are skipped, their products would add exact zeros), the row Hessian products, and the
-// finite bound sides, hard ones first; writeSolution maps the sides back to the user's fields.
+// rows are skipped, their products would add exact zeros) and the finite bound sides, hard ones
+// first; writeSolution maps the sides back to the user's fields. The row Hessian products
+// d a_j a_l are formed where they are used (assembleBarrierHessian): listing them here cost
+// more than the multiplication they saved, and their lists were the largest per-stage memory.
 
 #include "ipm_kernel.hpp"
 
@@ -79,12 +81,9 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
   chain_.assign(stages, Chain{0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
   has_cross_term_.assign(stages, 1);
   row_nonzeros_.resize(stages);
-  row_products_xx_.resize(stages);
   row_spans_.resize(stages);
   column_nonzeros_.resize(stages);
   column_spans_.resize(stages);
-  row_products_ux_.resize(stages);
-  row_products_uu_.resize(stages);
   row_soft_index_.resize(stages);
   stage_offset_.assign(stages + 1, 0);
   hard_begin_.assign(stages + 1, 0);
@@ -100,12 +99,9 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
     a_nonzeros_[k].reserve(static_cast<std::size_t>(nxk1(k) * nx));
     b_nonzeros_[k].reserve(static_cast<std::size_t>(nxk1(k) * nu));
     row_nonzeros_[k].reserve(static_cast<std::size_t>(ng * (nx + nu)));
-    row_products_xx_[k].reserve(static_cast<std::size_t>(ng * nx * nx));
     row_spans_[k].reserve(static_cast<std::size_t>(ng));
     column_nonzeros_[k].reserve(static_cast<std::size_t>(ng * (nx + nu)));
     column_spans_[k].reserve(static_cast<std::size_t>(nx + nu));
-    row_products_ux_[k].reserve(static_cast<std::size_t>(ng * nx * nu));
-    row_products_uu_[k].reserve(static_cast<std::size_t>(ng * nu * nu));
     row_soft_index_[k].assign(static_cast<std::size_t>(ng), -1);
     stage_offset_[k + 1] = stage_offset_[k] + nx + nu + ng;
     sides += 2 * static_cast<std::size_t>(dims_.nbx[k] + dims_.nbu[k] + ng);
@@ -213,7 +209,10 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
     for (std::size_t e0 = 0; e0 < nz.size();) {
       std::size_t e1 = e0;
       while (e1 < nz.size() && nz[e1].row == nz[e0].row) ++e1;
-      row_spans_[k].pushBack({nz[e0].row, static_cast<int>(e0), static_cast<int>(e1)});
+      std::size_t middle = e0;
+      while (middle < e1 && nz[middle].col < nx) ++middle;
+      row_spans_[k].pushBack(
+          {nz[e0].row, static_cast<int>(e0), static_cast<int>(e1), static_cast<int>(middle)});
       e0 = e1;
     }
     column_nonzeros_[k].clear();
@@ -229,30 +228,6 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
     column_nonzeros_[k].resizeTo(nz.size());
     Nonzero* sorted = column_nonzeros_[k].data();
     for (const Nonzero& n : nz) sorted[count[n.col]++] = n;
-    // Products a_j a_l of each row's nonzeros, by target (P, S~ or R~) and column-major
-    // position: the barrier Hessian d_row a a' is then one multiply-add per entry.
-    row_products_xx_[k].clear();
-    row_products_ux_[k].clear();
-    row_products_uu_[k].clear();
-    for (std::size_t e0 = 0; e0 < nz.size();) {
-      std::size_t e1 = e0;
-      while (e1 < nz.size() && nz[e1].row == nz[e0].row) ++e1;
-      for (std::size_t a = e0; a < e1; ++a) {
-        for (std::size_t c = e0; c < e1; ++c) {
-          const Nonzero& na = nz[a];
-          const Nonzero& nc = nz[c];
-          const double v = na.value * nc.value;
-          if (na.col < nx && nc.col < nx) {
-            row_products_xx_[k].pushBack({na.row, na.col + nx * nc.col, v});
-          } else if (na.col < nx) {
-            row_products_ux_[k].pushBack({na.row, (nc.col - nx) + nu * na.col, v});  // S~(u, x)
-          } else if (nc.col >= nx) {
-            row_products_uu_[k].pushBack({na.row, (na.col - nx) + nu * (nc.col - nx), v});
-          }
-        }
-      }
-      e0 = e1;
-    }
   }
   // Sides: every hard side of every stage first, then every soft side, so that the
   // per-iteration side loops are two contiguous, branch-free, vectorisable ranges. Each stage's
@@ -264,7 +239,12 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
     for (int k = 0; k <= N_; ++k) {
       const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
       stageBegin[static_cast<std::size_t>(k)] = static_cast<int>(sides_.size());
-      auto add = [&](const Side& side, int local) {
+      auto add = [&](const Side& side, int local, double beta, double z, double Z) {
+        const auto i = static_cast<Eigen::Index>(sides_.size());
+        sign_(i) = side.lower ? 1.0 : -1.0;
+        beta_(i) = beta;
+        z_(i) = z;
+        Z_(i) = Z;
         sides_.pushBack(side);
         flat_.pushBack(local);
       };
@@ -278,7 +258,7 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
             if (lb(jj) > ub(jj)) consistent = false;
             if (std::isfinite(lb(jj))) {
               const int index = kind == Side::kStateBox ? px(idx[j]) : idx[j];
-              add({kind, k, static_cast<int>(j), -1, 1.0, lb(jj), 0.0, 0.0}, offset + index);
+              add({kind, k, static_cast<int>(j), -1, true}, offset + index, lb(jj), 0.0, 0.0);
               maxBound = std::max(maxBound, std::abs(lb(jj)));
             }
           }
@@ -286,7 +266,7 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
             const auto jj = static_cast<Eigen::Index>(j);
             if (std::isfinite(ub(jj))) {
               const int index = kind == Side::kStateBox ? px(idx[j]) : idx[j];
-              add({kind, k, static_cast<int>(j), -1, -1.0, -ub(jj), 0.0, 0.0}, offset + index);
+              add({kind, k, static_cast<int>(j), -1, false}, offset + index, -ub(jj), 0.0, 0.0);
               maxBound = std::max(maxBound, std::abs(ub(jj)));
             }
           }
@@ -304,11 +284,11 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
         const double lo = qp.lg[k](i), hi = qp.ug[k](i);
         if (sp < 0 && lo > hi) consistent = false;
         if (std::isfinite(lo)) {
-          add({Side::kGeneral, k, i, sp, 1.0, lo, z, Z}, nx + nu + i);
+          add({Side::kGeneral, k, i, sp, true}, nx + nu + i, lo, z, Z);
           maxBound = std::max(maxBound, std::abs(lo));
         }
         if (std::isfinite(hi)) {
-          add({Side::kGeneral, k, i, sp, -1.0, -hi, z, Z}, nx + nu + i);
+          add({Side::kGeneral, k, i, sp, false}, nx + nu + i, -hi, z, Z);
           maxBound = std::max(maxBound, std::abs(hi));
         }
       }
@@ -317,13 +297,6 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
   }
   m_ = static_cast<int>(sides_.size());
   pairs_ = mh_ + 2 * (m_ - mh_);
-  for (int i = 0; i < m_; ++i) {
-    const Side& sd = sides_[static_cast<std::size_t>(i)];
-    sign_(i) = sd.sign;
-    beta_(i) = sd.beta;
-    z_(i) = sd.z;
-    Z_(i) = sd.Z;
-  }
   scale_stat_ = 1.0 + maxLinear;
   scale_soft_ = 1.0 + maxSoft;
   scale_dual_ = 1.0 + std::max(maxLinear, maxSoft);
@@ -353,7 +326,7 @@ void IpmKernel<NX, NU>::writeSolution(OcpQpSolution& sol) const {
   for (int i = 0; i < m_; ++i) {
     const Side& sd = sides_[static_cast<std::size_t>(i)];
     const int k = sd.stage;
-    const bool lower = sd.sign > 0;
+    const bool lower = sd.lower;
     switch (sd.kind) {
       case Side::kStateBox:
         (lower ? sol.lam_lbx : sol.lam_ubx)[k](sd.slot) = lam_(i);

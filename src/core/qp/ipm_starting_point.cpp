@@ -51,19 +51,19 @@ void IpmKernel<NX, NU>::initialize(const OcpQp& qp, const IpmSettings& settings,
   for (int i = 0; i < m_; ++i) {
     const Side& sd = sides_[static_cast<std::size_t>(i)];
     const int k = sd.stage;
-    const double r0 = sd.sign * gathered_(i) - sd.beta;
+    const double r0 = sign_(i) * gathered_(i) - beta_(i);
     double lam = 0.0, nu = 0.0, s = 0.0;
     if (warm) {
       lam = warmMultiplier(sd, sol);
       if (sd.soft >= 0) {
-        s = sd.sign > 0 ? sol.sl[k](sd.soft) : sol.su[k](sd.soft);
-        nu = sd.sign > 0 ? sol.nu_sl[k](sd.soft) : sol.nu_su[k](sd.soft);
+        s = sd.lower ? sol.sl[k](sd.soft) : sol.su[k](sd.soft);
+        nu = sd.lower ? sol.nu_sl[k](sd.soft) : sol.nu_su[k](sd.soft);
       }
     }
     if (sd.soft >= 0) {
       // Warm: an unused soft slack (nu ~ z) may start at muw / z, so that nu * s ~ muw like
       // every other pair (docs/solver.md, "Warm start"). A violated row gets s = floor - r0.
-      const double sFloor = warm && muw > 0.0 ? std::min(floor, muw / sd.z) : floor;
+      const double sFloor = warm && muw > 0.0 ? std::min(floor, muw / z_(i)) : floor;
       s = std::max({s, sFloor, floor - r0});
       s_(i) = s;
     } else {
@@ -86,10 +86,10 @@ void IpmKernel<NX, NU>::initialize(const OcpQp& qp, const IpmSettings& settings,
     if (sd.soft >= 0) {
       // Split z + Z s evenly between lam and nu: the soft stationarity residual starts at
       // zero (docs/solver.md, "Cold start").
-      const double half = 0.5 * (sd.z + sd.Z * s);
+      const double half = 0.5 * (z_(i) + Z_(i) * s);
       lam_(i) = warm ? lam : half;
       // A warm guess with nu = 0 (e.g. a fresh solution) would leave z unbalanced.
-      nu_(i) = warm ? std::max({nu, floor, sd.z + sd.Z * s - lam_(i), muw / s}) : half;
+      nu_(i) = warm ? std::max({nu, floor, z_(i) + Z_(i) * s - lam_(i), muw / s}) : half;
     } else {
       lam_(i) = warm ? lam : settings.mu0 / t_(i);
       nu_(i) = 0.0;
@@ -99,7 +99,7 @@ void IpmKernel<NX, NU>::initialize(const OcpQp& qp, const IpmSettings& settings,
 
 template <int NX, int NU>
 double IpmKernel<NX, NU>::warmMultiplier(const Side& sd, const OcpQpSolution& sol) {
-  const bool lower = sd.sign > 0;
+  const bool lower = sd.lower;
   const int k = sd.stage;
   switch (sd.kind) {
     case Side::kStateBox:

@@ -32,8 +32,10 @@ struct OcpQpSolution {
   /// units of C x + D u) the plan violates its softened rows.
   double maxSlack() const;
 
-  /// Shift by one stage for warm starting a receding-horizon problem: stage k takes stage k+1,
-  /// the last stage repeats. Requires uniform sizes over the shifted stages. No allocation.
+  /// Shift by one stage for warm starting a receding-horizon problem: stage k takes stage k+1
+  /// where the two have the same size, every other stage keeps its value (so the last stage,
+  /// and the last of every run of equal sizes, repeats). Storage is swapped down each run: one
+  /// copy per run, no allocation.
   void shift();
 };
 

@@ -37,11 +37,22 @@ double OcpQpSolution::maxSlack() const {
 }
 
 namespace {
-// Stage k takes stage k+1 where the sizes agree; otherwise it keeps its own value.
+// Stage k takes stage k+1 where the sizes agree; otherwise it keeps its own value. Over a run
+// of equal sizes the storage is swapped down the run (no copy), and only the run's last stage,
+// which keeps its value, is copied back from the stage that now holds it.
 template <typename Vectors>
 void shiftStages(Vectors& v, std::size_t count) {
-  for (std::size_t k = 0; k + 1 < count; ++k) {
-    if (v[k].size() == v[k + 1].size()) v[k] = v[k + 1];
+  std::size_t k = 0;
+  while (k + 1 < count) {
+    if (v[k].size() != v[k + 1].size()) {
+      ++k;
+      continue;
+    }
+    std::size_t last = k + 1;
+    while (last + 1 < count && v[last + 1].size() == v[k].size()) ++last;
+    for (std::size_t j = k; j < last; ++j) v[j].swap(v[j + 1]);
+    v[last] = v[last - 1];
+    k = last;
   }
 }
 }  // namespace

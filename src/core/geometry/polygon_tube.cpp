@@ -153,22 +153,24 @@ TubeStatus sliceInto(const Polyhedron& polyhedron, const Frame& frame, const Tub
     double low = -kInf;
     double high = kInf;
     bool keep = true;
+    // Line i's numbers in registers: through the arrays the compiler reloaded them for every j.
+    const double uxi = ux[i], uyi = uy[i], hi = h[i];
     for (int j = 0; j < lines; ++j) {
       if (j == i) {
         continue;
       }
-      const double den = ux[i] * uy[j] - uy[i] * ux[j];
-      const double cosine = ux[i] * ux[j] + uy[i] * uy[j];
+      const double den = uxi * uy[j] - uyi * ux[j];
+      const double cosine = uxi * ux[j] + uyi * uy[j];
       if (std::abs(den) <= parallel) {
         if (cosine > 0.0) {
           // Same direction: only the tightest line survives; exact comparison with the
           // index as tie-break is a strict total order, so exactly one of a group of
           // duplicates is kept.
-          if (h[j] < h[i] || (h[j] == h[i] && j < i)) {
+          if (h[j] < hi || (h[j] == hi && j < i)) {
             keep = false;
             break;
           }
-        } else if (h[i] + h[j] < -minLength) {
+        } else if (hi + h[j] < -minLength) {
           // Opposite directions with the slab between them empty.
           infeasible = true;
           keep = false;
@@ -176,7 +178,7 @@ TubeStatus sliceInto(const Polyhedron& polyhedron, const Frame& frame, const Tub
         }
         continue;
       }
-      const double s = (h[j] - h[i] * cosine) / den;
+      const double s = (h[j] - hi * cosine) / den;
       if (den > 0.0) {
         high = s < high ? s : high;
       } else {

@@ -35,7 +35,11 @@ bool IpmKernel<NX, NU>::chainRiccatiStage(int k) {
     L.noalias() = Rt_[k] + c.b0 * PB.template middleRows<4>(0) +
                   c.b1 * PB.template middleRows<4>(4) + c.b2 * PB.template middleRows<4>(8);
     auto& Wt = Wt_[k];
-    Wt = St_[k].transpose();
+    if (zero_cross_block_[static_cast<std::size_t>(k)]) {
+      Wt.setZero();
+    } else {
+      Wt = St_[k].transpose();
+    }
     const auto B0r = PB.template middleRows<4>(0);
     const auto B1r = PB.template middleRows<4>(4);
     const auto B2r = PB.template middleRows<4>(8);

@@ -298,6 +298,9 @@ class IpmKernel final : public IpmKernelBase {
   std::vector<VecU> r_;
   std::vector<char>
       has_cross_term_;  ///< per stage: S_k has a nonzero (else its products are skipped)
+  /// Per stage: S~_k is +0 in every entry (S_k all +0, no row with an input entry): St_ is left
+  /// unused and W starts from zero.
+  std::vector<char> zero_cross_block_;
   /// Nonzeros of A_k, B_k (general path only) and of the live general rows over [x; u].
   std::vector<List<Nonzero>> a_nonzeros_, b_nonzeros_, row_nonzeros_;
   /// Per stage: [begin, end) of each row's nonzeros in row_nonzeros_ (index = row), and the

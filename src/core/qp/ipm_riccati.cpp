@@ -75,7 +75,11 @@ bool IpmKernel<NX, NU>::factorise() {
     // products with W then run over contiguous columns.
     auto& Wt = Wt_[k];
     L = Rt_[k];
-    Wt = St_[k].transpose();
+    if (zero_cross_block_[static_cast<std::size_t>(k)]) {
+      Wt.setZero();
+    } else {
+      Wt = St_[k].transpose();
+    }
     for (const Nonzero& n : b_nonzeros_[k]) {
       L.row(n.col) += n.value * PB.row(n.row);
       Wt.col(n.col) += n.value * PA.row(n.row).transpose();
@@ -101,7 +105,7 @@ void IpmKernel<NX, NU>::assembleBarrierHessian(int k) {
   P_[k] = Q_[k];
   P_[k].diagonal() += Eigen::Map<const VecX>(acc, nx);
   if (nu > 0) {
-    St_[k] = S_[k];
+    if (!zero_cross_block_[static_cast<std::size_t>(k)]) St_[k] = S_[k];
     Rt_[k] = R_[k];
     Rt_[k].diagonal() += Eigen::Map<const VecU>(acc + nx, nu);
   }

@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace cmpcc::detail {
 
@@ -22,6 +24,17 @@ template <typename M>
 void sizeMatrix(M& m, Eigen::Index rows, Eigen::Index cols) {
   if constexpr (M::SizeAtCompileTime == Eigen::Dynamic) m.resize(rows, cols);
   m.setZero();
+}
+
+/// True when every bit of the n doubles is 0, i.e. every entry is +0.
+bool allBitsClear(const double* values, Eigen::Index n) {
+  std::uint64_t bits = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    std::uint64_t word;
+    std::memcpy(&word, values + i, sizeof word);
+    bits |= word;
+  }
+  return bits == 0;
 }
 
 }  // namespace
@@ -80,6 +93,7 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
   b_nonzeros_.resize(stages);
   chain_.assign(stages, Chain{0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
   has_cross_term_.assign(stages, 1);
+  zero_cross_block_.assign(stages, 0);
   row_nonzeros_.resize(stages);
   row_spans_.resize(stages);
   column_nonzeros_.resize(stages);
@@ -181,8 +195,11 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
       R_[k] = qp.R[k];
       r_[k] = qp.r[k];
     }
-    // S = 0 (CMPCC): its products add exact zeros, skip them.
-    has_cross_term_[static_cast<std::size_t>(k)] = nu > 0 && !S_[k].isZero(0.0);
+    // S = 0 (CMPCC): its products add exact zeros, skip them. All bits clear means +0 in
+    // every entry (the common case, and cheaper to test than the values).
+    const bool s_all_positive_zero = allBitsClear(S_[k].data(), S_[k].size());
+    has_cross_term_[static_cast<std::size_t>(k)] =
+        nu > 0 && !s_all_positive_zero && !S_[k].isZero(0.0);
     if (k > 0 && nx > 0) maxLinear = std::max(maxLinear, q_[k].cwiseAbs().maxCoeff());
     if (nu > 0) maxLinear = std::max(maxLinear, r_[k].cwiseAbs().maxCoeff());
 
@@ -206,6 +223,7 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
     }
     // Spans of each row's nonzeros, and the same nonzeros ordered by column.
     row_spans_[k].clear();
+    bool inputs_in_rows = false;
     for (std::size_t e0 = 0; e0 < nz.size();) {
       std::size_t e1 = e0;
       while (e1 < nz.size() && nz[e1].row == nz[e0].row) ++e1;
@@ -213,8 +231,14 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
       while (middle < e1 && nz[middle].col < nx) ++middle;
       row_spans_[k].pushBack(
           {nz[e0].row, static_cast<int>(e0), static_cast<int>(e1), static_cast<int>(middle)});
+      inputs_in_rows = inputs_in_rows || middle < e1;
       e0 = e1;
     }
+    // S~ = S + the rows' (state, input) terms is +0 everywhere when S is all +0 (bit for bit)
+    // and no row touches an input (CMPCC): the factorisation then starts W from zero and never
+    // reads or writes S~.
+    zero_cross_block_[static_cast<std::size_t>(k)] =
+        nu > 0 && s_all_positive_zero && !inputs_in_rows;
     column_nonzeros_[k].clear();
     column_spans_[k].clear();
     // Counting sort by column (stable: rows stay in order within a column).

@@ -111,12 +111,28 @@ TubeStatus sliceInto(const Polyhedron& polyhedron, const Frame& frame, const Tub
   int lines = 0;
   bool infeasible = false;
   double distance = -kInf;
+  // The three products of every face first, a column of the normals at a time (contiguous,
+  // vectorised), summed in the order of Vector3d::dot: (n0 m0 + n1 m1) + n2 m2.
+  double offset[kMaxFaces];
+  double along1[kMaxFaces];
+  double along2[kMaxFaces];
+  {
+    const double* n0 = normals.data();
+    const double* n1 = n0 + faceCount;
+    const double* n2 = n1 + faceCount;
+    const double* d = offsets.data();
+    const Eigen::Vector3d &p = frame.p, &e1 = frame.e1, &e2 = frame.e2;
+    for (int face = 0; face < faceCount; ++face) {
+      offset[face] = d[face] - ((n0[face] * p(0) + n1[face] * p(1)) + n2[face] * p(2));
+      along1[face] = (n0[face] * e1(0) + n1[face] * e1(1)) + n2[face] * e1(2);
+      along2[face] = (n0[face] * e2(0) + n1[face] * e2(1)) + n2[face] * e2(2);
+    }
+  }
   for (int face = 0; face < faceCount; ++face) {
-    const Eigen::Vector3d n = normals.row(face).transpose();
-    const double c = offsets(face) - n.dot(frame.p);
+    const double c = offset[face];
     distance = -c > distance ? -c : distance;
-    const double ax = n.dot(frame.e1);
-    const double ay = n.dot(frame.e2);
+    const double ax = along1[face];
+    const double ay = along2[face];
     const double length = std::sqrt(ax * ax + ay * ay);
     if (length <= settings.parallel_tolerance) {
       // The face is (nearly) the normal plane itself: on the plane its constraint is

@@ -227,8 +227,10 @@ int ContouringProblem::bindingTubeStages(const OcpQpSolution& solution, double t
   int stages = 0;
   for (int k = 1; k <= settings_.horizon; ++k) {
     bool binding = false;
-    // Tube rows act on the positions only and come first in the stage.
+    // Tube rows act on the positions only and come first in the stage; unused rows (upper
+    // bound +inf) never bind.
     for (int row = 0; row < rows && !binding; ++row) {
+      if (qp_.ug[k](row) == kInfinity) continue;
       double value = 0.0;
       for (int i = 0; i < 3; ++i)
         value += qp_.C[k](row, kPositionIndex[i]) * solution.x[k](kPositionIndex[i]);

@@ -202,10 +202,16 @@ void ContouringProblem::shiftWarmStart(OcpQpSolution& solution) const {
   // dynamics instead of repeating the last state, so the guess satisfies every dynamics row
   // (a repeated state misses the last one by a step's velocity, 0.2 m at 4 m/s).
   const int last = settings_.horizon;
-  Eigen::VectorXd& terminal = solution.x[last];
-  terminal = qp_.b[last - 1];
-  terminal.noalias() += qp_.A[last - 1] * solution.x[last - 1];
-  terminal.noalias() += qp_.B[last - 1] * solution.u[last - 1];
+  // Fixed-size views (the sizes are this problem's): a dynamic-size product goes through the
+  // general matrix-vector kernel, several times the cost of these 12 x 12 and 12 x 4 ones.
+  Eigen::Map<Eigen::Matrix<double, 12, 1>> terminal(solution.x[last].data());
+  const Eigen::Map<const Eigen::Matrix<double, 12, 12>> A(qp_.A[last - 1].data());
+  const Eigen::Map<const Eigen::Matrix<double, 12, 4>> B(qp_.B[last - 1].data());
+  terminal = Eigen::Map<const Eigen::Matrix<double, 12, 1>>(qp_.b[last - 1].data());
+  terminal.noalias() +=
+      A * Eigen::Map<const Eigen::Matrix<double, 12, 1>>(solution.x[last - 1].data());
+  terminal.noalias() +=
+      B * Eigen::Map<const Eigen::Matrix<double, 4, 1>>(solution.u[last - 1].data());
   const double offset = t0_ - previous_t0_;
   for (Eigen::VectorXd& x : solution.x) x(kAxisT) -= offset;
 }

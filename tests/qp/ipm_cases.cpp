@@ -209,6 +209,68 @@ TEST(IpmCases, DuplicatedRowsAgreeWithSingleRow) {
   }
 }
 
+// A row whose coefficients are all zero but whose bounds are finite constrains 0 itself. The
+// solver keeps one scratch segment for the row values of every stage, so such a row must be
+// written (as 0) at each gather: at the odd stages here it sits where the even stages keep a
+// real tube row, whose value would otherwise be read in its place.
+TEST(IpmCases, ARowWithZeroCoefficientsConstrainsZero) {
+  Rng rng(21);
+  test::CmpccOptions opt;
+  opt.N = 8;
+  opt.min_rows = opt.max_rows = 4;
+  opt.soft = false;
+  const OcpQp single = test::randomCmpccQp(rng, opt);
+  OcpQpDims dims = single.dims;
+  for (int k = 1; k <= opt.N; ++k) dims.ng[k] = 5;
+  auto withZeroRows = [&](double lower, double upper) {
+    OcpQp qp(dims);
+    qp.x0 = single.x0;
+    qp.A = single.A;
+    qp.B = single.B;
+    qp.Q = single.Q;
+    qp.R = single.R;
+    qp.q = single.q;
+    qp.idxbx = single.idxbx;
+    qp.lbx = single.lbx;
+    qp.ubx = single.ubx;
+    qp.idxbu = single.idxbu;
+    qp.lbu = single.lbu;
+    qp.ubu = single.ubu;
+    qp.dynamics = single.dynamics;
+    for (int k = 1; k <= opt.N; ++k) {
+      const bool odd = k % 2 == 1;
+      const int first = odd ? 1 : 0;  // the tube rows; row 0 (odd) or 4 (even) is the extra one
+      qp.C[k].setZero();
+      qp.C[k].middleRows(first, 4) = single.C[k];
+      qp.lg[k].setConstant(-test::kInf);
+      qp.ug[k].setConstant(test::kInf);
+      qp.lg[k].segment(first, 4) = single.lg[k];
+      qp.ug[k].segment(first, 4) = single.ug[k];
+      if (odd) {
+        qp.lg[k](0) = lower;
+        qp.ug[k](0) = upper;
+      }
+    }
+    return qp;
+  };
+  OcpQpSolution reference(single.dims), zero(dims), outside(dims);
+  const IpmInfo ir = solveChecked(single, reference);
+  const IpmInfo iz = solveChecked(withZeroRows(-1.0, 1.0), zero);
+  // 0 in [-1, 1]: the rows change nothing but a barrier term of size mu.
+  EXPECT_NEAR(ir.objective, iz.objective, 1e-7 * (1.0 + std::abs(ir.objective)));
+  for (int k = 1; k <= opt.N; ++k) {
+    EXPECT_LT((reference.x[k] - zero.x[k]).cwiseAbs().maxCoeff(), 1e-4) << "stage " << k;
+    if (k % 2 == 1) {
+      EXPECT_LT(zero.lam_lg[k](0) + zero.lam_ug[k](0), 1e-6) << "stage " << k;
+    }
+  }
+  // 0 > -0.5: no plan can satisfy the rows.
+  IpmWorkspace workspace(dims);
+  const IpmInfo io =
+      solveOcpQp(withZeroRows(-test::kInf, -0.5), tightSettings(), workspace, outside);
+  EXPECT_NE(io.status, IpmStatus::solved);
+}
+
 /// A hard position constraint at stage 3 that the jerk box makes unreachable.
 OcpQp unreachableTarget(bool soft, double weight) {
   const int N = 5;

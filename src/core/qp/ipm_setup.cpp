@@ -209,30 +209,26 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
     auto& soft = row_soft_index_[k];
     std::fill(soft.begin(), soft.end(), -1);
     for (int s = 0; s < dims_.ns[k]; ++s) soft[static_cast<std::size_t>(qp.idxs[k][s])] = s;
+    // Each live row gets a span, an empty one when all its coefficients are zero: the gather
+    // then writes every row value a side can refer to, and never clears the row part.
+    row_spans_[k].clear();
+    bool inputs_in_rows = false;
     for (int i = 0; i < ng; ++i) {
       const double lo = qp.lg[k](i), hi = qp.ug[k](i);
       // Rows with both sides infinite (padding) carry no side: skip their nonzeros so the
       // per-iteration row products never touch them.
       if (!std::isfinite(lo) && !std::isfinite(hi)) continue;
+      const auto begin = static_cast<int>(nz.size());
       for (int j = 0; j < nx; ++j) {
         if (qp.C[k](i, j) != 0.0) nz.pushBack({i, px(j), qp.C[k](i, j)});
       }
+      const auto middle = static_cast<int>(nz.size());
       for (int j = 0; j < nu; ++j) {
         if (qp.D[k](i, j) != 0.0) nz.pushBack({i, nx + j, qp.D[k](i, j)});
       }
-    }
-    // Spans of each row's nonzeros, and the same nonzeros ordered by column.
-    row_spans_[k].clear();
-    bool inputs_in_rows = false;
-    for (std::size_t e0 = 0; e0 < nz.size();) {
-      std::size_t e1 = e0;
-      while (e1 < nz.size() && nz[e1].row == nz[e0].row) ++e1;
-      std::size_t middle = e0;
-      while (middle < e1 && nz[middle].col < nx) ++middle;
-      row_spans_[k].pushBack(
-          {nz[e0].row, static_cast<int>(e0), static_cast<int>(e1), static_cast<int>(middle)});
-      inputs_in_rows = inputs_in_rows || middle < e1;
-      e0 = e1;
+      const auto end = static_cast<int>(nz.size());
+      row_spans_[k].pushBack({i, begin, end, middle});
+      inputs_in_rows = inputs_in_rows || middle < end;
     }
     // S~ = S + the rows' (state, input) terms is +0 everywhere when S is all +0 (bit for bit)
     // and no row touches an input (CMPCC): the factorisation then starts W from zero and never

@@ -19,8 +19,8 @@ void IpmKernel<NX, NU>::gatherStage(int k, bool step) {
   Eigen::Map<VecX>(seg, nx) = step ? dx_[k] : x_[k];
   if (nu > 0) Eigen::Map<VecU>(seg + nx, nu) = step ? du_[k] : u_[k];
   double* g = seg + nx + nu;
-  for (int i = 0; i < dims_.ng[k]; ++i) g[i] = 0.0;
-  // Row by row, summed in a register (a sum through memory stalls on every nonzero).
+  // Row by row, summed in a register (a sum through memory stalls on every nonzero). Every row
+  // a side refers to has a span (loadProblem), so no entry of g is left from another stage.
   const Nonzero* nz = row_nonzeros_[k].data();
   for (const Span& r : row_spans_[k]) {
     double v = 0.0;

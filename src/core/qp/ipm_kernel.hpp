@@ -222,8 +222,6 @@ class IpmKernel final : public IpmKernelBase {
     }
   }
 
-  static double warmMultiplier(const Side& sd, const OcpQpSolution& sol);
-
   /// `sides_gathered`: gathered_ already holds a_i'w for the current w (initialize() leaves
   /// it so), and the gather is skipped.
   void computeResiduals(bool sides_gathered);

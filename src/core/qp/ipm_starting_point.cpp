@@ -48,78 +48,82 @@ void IpmKernel<NX, NU>::initialize(const OcpQp& qp, const IpmSettings& settings,
   const double floor = warm ? settings.warm_start_min_slack : 1.0;
   // Warm: every pair starts with lam * t >= muw (nu * s >= muw).
   const double muw = warm ? settings.warm_start_min_complementarity : 0.0;
-  for (int i = 0; i < m_; ++i) {
-    const Side& sd = sides_[static_cast<std::size_t>(i)];
-    const int k = sd.stage;
-    const double r0 = sign_(i) * gathered_(i) - beta_(i);
-    double lam = 0.0, nu = 0.0, s = 0.0;
+  // Stage by stage (the guess's multipliers of a stage in a small table by side kind and
+  // lower/upper), the hard sides apart from the soft ones, which alone have soft slacks.
+  for (int k = 0; k <= N_; ++k) {
+    const auto stage = static_cast<std::size_t>(k);
+    const double* guess[3][2] = {};
     if (warm) {
-      lam = warmMultiplier(sd, sol);
-      if (sd.soft >= 0) {
-        s = sd.lower ? sol.sl[k](sd.soft) : sol.su[k](sd.soft);
-        nu = sd.lower ? sol.nu_sl[k](sd.soft) : sol.nu_su[k](sd.soft);
-      }
+      guess[Side::kStateBox][0] = sol.lam_lbx[k].data();
+      guess[Side::kStateBox][1] = sol.lam_ubx[k].data();
+      guess[Side::kInputBox][0] = sol.lam_lbu[k].data();
+      guess[Side::kInputBox][1] = sol.lam_ubu[k].data();
+      guess[Side::kGeneral][0] = sol.lam_lg[k].data();
+      guess[Side::kGeneral][1] = sol.lam_ug[k].data();
     }
-    if (sd.soft >= 0) {
-      // Warm: an unused soft slack (nu ~ z) may start at muw / z, so that nu * s ~ muw like
-      // every other pair (docs/solver.md, "Warm start"). A violated row gets s = floor - r0.
-      const double sFloor = warm && muw > 0.0 ? std::min(floor, muw / z_(i)) : floor;
-      s = std::max({s, sFloor, floor - r0});
-      s_(i) = s;
-    } else {
-      s_(i) = 0.0;
-    }
-    t_(i) = std::max(r0 + s_(i), floor);
-    if (warm) {
-      lam = std::max(lam, floor);
-      const double product = lam * t_(i);
+    auto raiseToFloor = [muw](double& t, double& lam) {
+      const double product = lam * t;
       if (product < muw) {
         // Raise slack and multiplier by the same factor: the pair reaches lam t = muw with its
         // ratio lam / t (which of the two is small, the guess's active set) kept. Raising the
         // multiplier alone gave a side that the shift left just violated (t at the floor) a
         // multiplier of muw / floor, far above its guess (docs/solver.md, "Warm start").
         const double factor = std::sqrt(muw / product);
-        t_(i) *= factor;
+        t *= factor;
         lam *= factor;
       }
+    };
+    for (int i = hard_begin_[stage]; i < hard_begin_[stage + 1]; ++i) {
+      const Side& sd = sides_[static_cast<std::size_t>(i)];
+      const double r0 = sign_(i) * gathered_(i) - beta_(i);
+      s_(i) = 0.0;
+      double t = std::max(r0 + 0.0, floor);
+      if (warm) {
+        double lam = std::max(guess[sd.kind][sd.lower ? 0 : 1][sd.slot], floor);
+        raiseToFloor(t, lam);
+        lam_(i) = lam;
+      } else {
+        lam_(i) = settings.mu0 / t;
+      }
+      t_(i) = t;
+      nu_(i) = 0.0;
     }
-    if (sd.soft >= 0) {
+    for (int i = soft_begin_[stage]; i < soft_begin_[stage + 1]; ++i) {
+      const Side& sd = sides_[static_cast<std::size_t>(i)];
+      const double r0 = sign_(i) * gathered_(i) - beta_(i);
+      double lam = 0.0, nu = 0.0, s = 0.0;
+      if (warm) {
+        lam = guess[sd.kind][sd.lower ? 0 : 1][sd.slot];
+        s = sd.lower ? sol.sl[k](sd.soft) : sol.su[k](sd.soft);
+        nu = sd.lower ? sol.nu_sl[k](sd.soft) : sol.nu_su[k](sd.soft);
+      }
+      // Warm: an unused soft slack (nu ~ z) may start at muw / z, so that nu * s ~ muw like
+      // every other pair (docs/solver.md, "Warm start"). A violated row gets s = floor - r0.
+      const double sFloor = warm && muw > 0.0 ? std::min(floor, muw / z_(i)) : floor;
+      s = std::max({s, sFloor, floor - r0});
+      s_(i) = s;
+      double t = std::max(r0 + s, floor);
+      if (warm) {
+        lam = std::max(lam, floor);
+        raiseToFloor(t, lam);
+      }
+      t_(i) = t;
       // Split z + Z s evenly between lam and nu: the soft stationarity residual starts at
       // zero (docs/solver.md, "Cold start").
       const double half = 0.5 * (z_(i) + Z_(i) * s);
       lam_(i) = warm ? lam : half;
       // A warm guess with nu = 0 (e.g. a fresh solution) would leave z unbalanced.
       nu_(i) = warm ? std::max({nu, floor, z_(i) + Z_(i) * s - lam_(i), muw / s}) : half;
-    } else {
-      lam_(i) = warm ? lam : settings.mu0 / t_(i);
-      nu_(i) = 0.0;
     }
-  }
-}
-
-template <int NX, int NU>
-double IpmKernel<NX, NU>::warmMultiplier(const Side& sd, const OcpQpSolution& sol) {
-  const bool lower = sd.lower;
-  const int k = sd.stage;
-  switch (sd.kind) {
-    case Side::kStateBox:
-      return lower ? sol.lam_lbx[k](sd.slot) : sol.lam_ubx[k](sd.slot);
-    case Side::kInputBox:
-      return lower ? sol.lam_lbu[k](sd.slot) : sol.lam_ubu[k](sd.slot);
-    default:
-      return lower ? sol.lam_lg[k](sd.slot) : sol.lam_ug[k](sd.slot);
   }
 }
 
 // The two kernels IpmWorkspace instantiates.
 template void IpmKernel<12, 4>::initialize(const OcpQp& qp, const IpmSettings& settings,
                                            const OcpQpSolution& sol, bool warm);
-template double IpmKernel<12, 4>::warmMultiplier(const Side& sd, const OcpQpSolution& sol);
 template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::initialize(const OcpQp& qp,
                                                                     const IpmSettings& settings,
                                                                     const OcpQpSolution& sol,
                                                                     bool warm);
-template double IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::warmMultiplier(const Side& sd,
-                                                                          const OcpQpSolution& sol);
 
 }  // namespace cmpcc::detail

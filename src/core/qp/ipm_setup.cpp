@@ -332,6 +332,7 @@ void IpmKernel<NX, NU>::writeSolution(OcpQpSolution& sol) const {
     storeState(x_[k], sol.x[k]);
     if (dims_.nu[k] > 0) sol.u[k] = u_[k];
     if (k < N_) storeState(pi_[k], sol.pi[k]);
+    // Entries without a finite side keep multiplier (and soft slack) 0.
     sol.lam_lbx[k].setZero();
     sol.lam_ubx[k].setZero();
     sol.lam_lbu[k].setZero();
@@ -342,24 +343,20 @@ void IpmKernel<NX, NU>::writeSolution(OcpQpSolution& sol) const {
     sol.su[k].setZero();
     sol.nu_sl[k].setZero();
     sol.nu_su[k].setZero();
-  }
-  for (int i = 0; i < m_; ++i) {
-    const Side& sd = sides_[static_cast<std::size_t>(i)];
-    const int k = sd.stage;
-    const bool lower = sd.lower;
-    switch (sd.kind) {
-      case Side::kStateBox:
-        (lower ? sol.lam_lbx : sol.lam_ubx)[k](sd.slot) = lam_(i);
-        break;
-      case Side::kInputBox:
-        (lower ? sol.lam_lbu : sol.lam_ubu)[k](sd.slot) = lam_(i);
-        break;
-      default:
-        (lower ? sol.lam_lg : sol.lam_ug)[k](sd.slot) = lam_(i);
-        if (sd.soft >= 0) {
-          (lower ? sol.sl : sol.su)[k](sd.soft) = s_(i);
-          (lower ? sol.nu_sl : sol.nu_su)[k](sd.soft) = nu_(i);
-        }
+    // The stage's multiplier fields by side kind and lower/upper, as the starting point reads them.
+    double* multiplier[3][2] = {{sol.lam_lbx[k].data(), sol.lam_ubx[k].data()},
+                                {sol.lam_lbu[k].data(), sol.lam_ubu[k].data()},
+                                {sol.lam_lg[k].data(), sol.lam_ug[k].data()}};
+    const auto stage = static_cast<std::size_t>(k);
+    for (int i = hard_begin_[stage]; i < hard_begin_[stage + 1]; ++i) {
+      const Side& sd = sides_[static_cast<std::size_t>(i)];
+      multiplier[sd.kind][sd.lower ? 0 : 1][sd.slot] = lam_(i);
+    }
+    for (int i = soft_begin_[stage]; i < soft_begin_[stage + 1]; ++i) {
+      const Side& sd = sides_[static_cast<std::size_t>(i)];
+      multiplier[sd.kind][sd.lower ? 0 : 1][sd.slot] = lam_(i);
+      (sd.lower ? sol.sl : sol.su)[k](sd.soft) = s_(i);
+      (sd.lower ? sol.nu_sl : sol.nu_su)[k](sd.soft) = nu_(i);
     }
   }
 }

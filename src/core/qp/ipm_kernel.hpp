@@ -369,7 +369,7 @@ class IpmKernel final : public IpmKernelBase {
   /// Per side: sign (+1 lower, -1 upper), beta (lb, or -ub), soft weights z, Z.
   Eigen::VectorXd sign_, beta_, z_, Z_;
   Eigen::VectorXd gathered_;  ///< a_i' w (or a_i' dw) per side, from gatherSides
-  /// Per side, the coefficient c_i that scatterSides spreads as sum_i c_i a_i.
+  /// Per side, the coefficient c_i that scatterStage spreads as sum_i c_i a_i.
   Eigen::VectorXd scatter_coefficient_;
   Eigen::VectorXd inequality_residual_;         ///< r_p = sign a'w - beta + s - t
   Eigen::VectorXd soft_stationarity_residual_;  ///< r_s = z + Z s - lam - nu (soft sides)

@@ -118,8 +118,10 @@ bool IpmKernel<NX, NU>::allFinite() const {
 
 template <int NX, int NU>
 double IpmKernel<NX, NU>::maxDual() const {
+  // A vectorised maximum: the multipliers are finite here (terminated() tests that first), and
+  // the largest of finite values does not depend on the order they are compared in.
   double v = 0.0;
-  for (int i = 0; i < m_; ++i) v = std::max(v, lam_(i));
+  if (m_ > 0) v = std::max(v, lam_.head(m_).maxCoeff());
   for (int k = 0; k < N_; ++k) v = std::max(v, pi_[k].cwiseAbs().maxCoeff());
   return v;
 }

@@ -330,7 +330,7 @@ class IpmKernel final : public IpmKernelBase {
   /// differ and a resize would allocate.
   std::vector<MatXX> PA_;
   std::vector<MatXU> PB_;
-  /// Index of stage k's scratch in PA_, PB_, rbar_backup_.
+  /// Index of stage k's scratch in PA_, PB_, rbar_backup_, newton_rhs_x_, newton_rhs_u_, phat_.
   static int scratchStage(int k) { return NX == Eigen::Dynamic ? k : 0; }
   std::vector<MatUX> St_;  ///< S~_k: S_k plus the row barrier terms
   std::vector<MatUU> Rt_;  ///< R~_k: R_k plus the box and row barrier terms
@@ -344,10 +344,11 @@ class IpmKernel final : public IpmKernelBase {
   /// P_{k+1} e_k: the same in the predictor and the corrector solve, formed once per factorisation.
   std::vector<VecX> hessian_times_residual_;
   /// Newton right-hand sides g_x, g_u: the stationarity residual minus the eliminated side terms.
+  /// Used only within one stage of the backward sweep: indexed by scratchStage(k).
   std::vector<VecX> newton_rhs_x_;
   std::vector<VecU> newton_rhs_u_;
   std::vector<VecX> p_;     ///< linear term of the cost-to-go (backward sweep)
-  std::vector<VecX> phat_;  ///< p_{k+1} + P_{k+1} e_k
+  std::vector<VecX> phat_;  ///< p_{k+1} + P_{k+1} e_k, indexed by scratchStage(k)
   std::vector<VecU> v_;     ///< L^{-1} (g_u + B' phat): the feed-forward of the input step
 
   // Sides (finite bound sides, flat: [0, mh_) hard, [mh_, m_) soft; docs/solver.md "Sides").

@@ -180,23 +180,26 @@ void IpmKernel<NX, NU>::solveNewton(bool multiplier_step) {
     }
   }
   // Newton right-hand sides g = stationarity - sum_i c_i a_i, each stage's formed as the backward
-  // sweep reaches it.
+  // sweep reaches it, into stage scratch (one copy in the fixed-size kernel, see scratchStage).
   auto formRhs = [this](int k) {
     const double* sums = scatterStage(k, true);
-    newton_rhs_x_[k] = stationarity_x_[k];
-    if (dims_.nu[k] > 0) newton_rhs_u_[k] = stationarity_u_[k];
-    subtractSums(k, sums, newton_rhs_x_[k], newton_rhs_u_[k]);
+    const auto scratch = static_cast<std::size_t>(scratchStage(k));
+    newton_rhs_x_[scratch] = stationarity_x_[k];
+    if (dims_.nu[k] > 0) newton_rhs_u_[scratch] = stationarity_u_[k];
+    subtractSums(k, sums, newton_rhs_x_[scratch], newton_rhs_u_[scratch]);
   };
 
   // Backward sweep of the linear term.
   formRhs(N_);
-  p_[N_] = newton_rhs_x_[N_];
+  p_[N_] = newton_rhs_x_[static_cast<std::size_t>(scratchStage(N_))];
   for (int k = N_ - 1; k >= 0; --k) {
     formRhs(k);
-    auto& phat = phat_[k];
+    const auto scratch = static_cast<std::size_t>(scratchStage(k));
+    const auto& rhs_x = newton_rhs_x_[scratch];
+    auto& phat = phat_[scratch];
     phat = p_[k + 1] + hessian_times_residual_[k];
     auto& v = v_[k];
-    v = newton_rhs_u_[k];
+    v = newton_rhs_u_[scratch];
     if (integrator_chain_) {
       const Chain& c = chain_[static_cast<std::size_t>(k)];
       v += c.b0 * phat.template segment<4>(0) + c.b1 * phat.template segment<4>(4) +
@@ -207,10 +210,9 @@ void IpmKernel<NX, NU>::solveNewton(bool multiplier_step) {
         const auto h0 = phat.template segment<4>(0);
         const auto h1 = phat.template segment<4>(4);
         const auto h2 = phat.template segment<4>(8);
-        p.template segment<4>(0) = newton_rhs_x_[k].template segment<4>(0) + h0;
-        p.template segment<4>(4) = newton_rhs_x_[k].template segment<4>(4) + c.a01 * h0 + h1;
-        p.template segment<4>(8) =
-            newton_rhs_x_[k].template segment<4>(8) + c.a02 * h0 + c.a12 * h1 + h2;
+        p.template segment<4>(0) = rhs_x.template segment<4>(0) + h0;
+        p.template segment<4>(4) = rhs_x.template segment<4>(4) + c.a01 * h0 + h1;
+        p.template segment<4>(8) = rhs_x.template segment<4>(8) + c.a02 * h0 + c.a12 * h1 + h2;
         p.noalias() -= Wt_[k].lazyProduct(v);
       }
       continue;
@@ -218,7 +220,7 @@ void IpmKernel<NX, NU>::solveNewton(bool multiplier_step) {
     sparseTransposeTimes(b_nonzeros_[k], phat, v);
     lowerSolveInPlace(L_[k], cholesky_reciprocal_diagonal_[k], v);
     if (k > 0) {
-      p_[k] = newton_rhs_x_[k];
+      p_[k] = rhs_x;
       sparseTransposeTimes(a_nonzeros_[k], phat, p_[k]);
       p_[k].noalias() -= Wt_[k].lazyProduct(v);
     }

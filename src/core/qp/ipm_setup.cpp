@@ -88,6 +88,9 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
     PA_.resize(1);
     PB_.resize(1);
     rbar_backup_.resize(1);
+    newton_rhs_x_.resize(1);
+    newton_rhs_u_.resize(1);
+    phat_.resize(1);
   }
   a_nonzeros_.resize(stages);
   b_nonzeros_.resize(stages);

@@ -32,13 +32,14 @@ bool IpmKernel<NX, NU>::chainRiccatiStage(int k) {
     MatXU& PB = PB_[static_cast<std::size_t>(scratchStage(k))];
     PB.noalias() = c.b0 * P0c + c.b1 * P1c + c.b2 * P2c;
     auto& L = L_[k];
-    L.noalias() = Rt_[k] + c.b0 * PB.template middleRows<4>(0) +
-                  c.b1 * PB.template middleRows<4>(4) + c.b2 * PB.template middleRows<4>(8);
+    L.noalias() = Rt_[static_cast<std::size_t>(scratchStage(k))] +
+                  c.b0 * PB.template middleRows<4>(0) + c.b1 * PB.template middleRows<4>(4) +
+                  c.b2 * PB.template middleRows<4>(8);
     auto& Wt = Wt_[k];
     if (zero_cross_block_[static_cast<std::size_t>(k)]) {
       Wt.setZero();
     } else {
-      Wt = St_[k].transpose();
+      Wt = St_[static_cast<std::size_t>(scratchStage(k))].transpose();
     }
     const auto B0r = PB.template middleRows<4>(0);
     const auto B1r = PB.template middleRows<4>(4);

@@ -330,10 +330,14 @@ class IpmKernel final : public IpmKernelBase {
   /// differ and a resize would allocate.
   std::vector<MatXX> PA_;
   std::vector<MatXU> PB_;
-  /// Index of stage k's scratch in PA_, PB_, rbar_backup_, newton_rhs_x_, newton_rhs_u_, phat_.
+  /// Index of stage k's scratch in PA_, PB_, rbar_backup_, St_, Rt_, newton_rhs_x_,
+  /// newton_rhs_u_, phat_.
   static int scratchStage(int k) { return NX == Eigen::Dynamic ? k : 0; }
-  std::vector<MatUX> St_;  ///< S~_k: S_k plus the row barrier terms
-  std::vector<MatUU> Rt_;  ///< R~_k: R_k plus the box and row barrier terms
+  /// S~_k: S_k plus the row barrier terms, and R~_k: R_k plus the box and row barrier terms.
+  /// Assembled just before stage k's Riccati step, which alone reads them: indexed by
+  /// scratchStage(k).
+  std::vector<MatUX> St_;
+  std::vector<MatUU> Rt_;
   /// Cholesky factor of Rbar_k = R~ + B'PB (lower triangle), and the reciprocals of its
   /// diagonal (the triangular solves multiply by them).
   std::vector<MatUU> L_;

@@ -74,11 +74,11 @@ bool IpmKernel<NX, NU>::factorise() {
     // W is kept transposed (nx x nu, column-major): the triangular solve, W'W and the
     // products with W then run over contiguous columns.
     auto& Wt = Wt_[k];
-    L = Rt_[k];
+    L = Rt_[static_cast<std::size_t>(scratchStage(k))];
     if (zero_cross_block_[static_cast<std::size_t>(k)]) {
       Wt.setZero();
     } else {
-      Wt = St_[k].transpose();
+      Wt = St_[static_cast<std::size_t>(scratchStage(k))].transpose();
     }
     for (const Nonzero& n : b_nonzeros_[k]) {
       L.row(n.col) += n.value * PB.row(n.row);
@@ -104,18 +104,20 @@ void IpmKernel<NX, NU>::assembleBarrierHessian(int k) {
   // starts from (P_k = Q~_k + A'PA - W'W), saving a 12 x 12 copy per stage.
   P_[k] = Q_[k];
   P_[k].diagonal() += Eigen::Map<const VecX>(acc, nx);
+  MatUX& cross = St_[static_cast<std::size_t>(scratchStage(k))];
+  MatUU& inputs = Rt_[static_cast<std::size_t>(scratchStage(k))];
   if (nu > 0) {
-    if (!zero_cross_block_[static_cast<std::size_t>(k)]) St_[k] = S_[k];
-    Rt_[k] = R_[k];
-    Rt_[k].diagonal() += Eigen::Map<const VecU>(acc + nx, nu);
+    if (!zero_cross_block_[static_cast<std::size_t>(k)]) cross = S_[k];
+    inputs = R_[k];
+    inputs.diagonal() += Eigen::Map<const VecU>(acc + nx, nu);
   }
   // Rows: d_row * (a_j a_l) over each row's pairs of nonzeros: its state pairs into P, its
   // (state, input) pairs into S~, its input pairs into R~.
   const double* rowD = acc + nx + nu;
   const Nonzero* nz = row_nonzeros_[k].data();
   double* P = P_[k].data();
-  double* St = nu > 0 ? St_[k].data() : nullptr;
-  double* Rt = nu > 0 ? Rt_[k].data() : nullptr;
+  double* St = nu > 0 ? cross.data() : nullptr;
+  double* Rt = nu > 0 ? inputs.data() : nullptr;
   for (const Span& row : row_spans_[k]) {
     const double d = rowD[row.index];
     for (int a = row.begin; a < row.middle; ++a) {

@@ -91,6 +91,8 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
     newton_rhs_x_.resize(1);
     newton_rhs_u_.resize(1);
     phat_.resize(1);
+    St_.resize(1);
+    Rt_.resize(1);
   }
   a_nonzeros_.resize(stages);
   b_nonzeros_.resize(stages);

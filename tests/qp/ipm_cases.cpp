@@ -168,6 +168,25 @@ TEST(IpmCases, ZeroWidthBoxAndOneSidedInfiniteBounds) {
   EXPECT_LT((stackSolution(qp, sol) - ref.z).cwiseAbs().maxCoeff(), 1e-6);
 }
 
+/// A QP of `dims` (the stages of `from`, other row counts) with everything of `from` but its
+/// general rows, which stay unset, and its dynamics declaration, which stays general.
+OcpQp everythingButTheRows(const OcpQp& from, const OcpQpDims& dims) {
+  OcpQp qp(dims);
+  qp.x0 = from.x0;
+  qp.A = from.A;
+  qp.B = from.B;
+  qp.Q = from.Q;
+  qp.R = from.R;
+  qp.q = from.q;
+  qp.idxbx = from.idxbx;
+  qp.lbx = from.lbx;
+  qp.ubx = from.ubx;
+  qp.idxbu = from.idxbu;
+  qp.lbu = from.lbu;
+  qp.ubu = from.ubu;
+  return qp;
+}
+
 TEST(IpmCases, DuplicatedRowsAgreeWithSingleRow) {
   Rng rng(9);
   test::CmpccOptions opt;
@@ -177,19 +196,7 @@ TEST(IpmCases, DuplicatedRowsAgreeWithSingleRow) {
   const OcpQp single = test::randomCmpccQp(rng, opt);
   OcpQpDims dims = single.dims;
   for (int k = 1; k <= opt.N; ++k) dims.ng[k] = 8;
-  OcpQp doubled(dims);
-  doubled.x0 = single.x0;
-  doubled.A = single.A;
-  doubled.B = single.B;
-  doubled.Q = single.Q;
-  doubled.R = single.R;
-  doubled.q = single.q;
-  doubled.idxbx = single.idxbx;
-  doubled.lbx = single.lbx;
-  doubled.ubx = single.ubx;
-  doubled.idxbu = single.idxbu;
-  doubled.lbu = single.lbu;
-  doubled.ubu = single.ubu;
+  OcpQp doubled = everythingButTheRows(single, dims);
   for (int k = 1; k <= opt.N; ++k) {
     doubled.C[k] << single.C[k], single.C[k];
     doubled.lg[k] << single.lg[k], single.lg[k];
@@ -223,19 +230,7 @@ TEST(IpmCases, ARowWithZeroCoefficientsConstrainsZero) {
   OcpQpDims dims = single.dims;
   for (int k = 1; k <= opt.N; ++k) dims.ng[k] = 5;
   auto withZeroRows = [&](double lower, double upper) {
-    OcpQp qp(dims);
-    qp.x0 = single.x0;
-    qp.A = single.A;
-    qp.B = single.B;
-    qp.Q = single.Q;
-    qp.R = single.R;
-    qp.q = single.q;
-    qp.idxbx = single.idxbx;
-    qp.lbx = single.lbx;
-    qp.ubx = single.ubx;
-    qp.idxbu = single.idxbu;
-    qp.lbu = single.lbu;
-    qp.ubu = single.ubu;
+    OcpQp qp = everythingButTheRows(single, dims);
     qp.dynamics = single.dynamics;
     for (int k = 1; k <= opt.N; ++k) {
       const bool odd = k % 2 == 1;

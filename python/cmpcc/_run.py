@@ -1,6 +1,8 @@
 """``fly`` and ``Run``: one flight of a scenario, as ``cmpcc fly`` runs it."""
 
 import json
+import math
+import operator
 import os
 import shutil
 
@@ -8,6 +10,30 @@ from . import _cmpcc
 from ._logs import parse_csv
 
 _CONTROLLERS = {"both": ["cmpcc", "tracking"], "cmpcc": ["cmpcc"], "tracking": ["tracking"]}
+
+
+def _controller_json(rho=None, progress_rate_weight=None, clock_weight=None, vt_max=None,
+                     tube_margin=None, horizon=None, jerk_limit=None, observer_gain=None,
+                     tube_slack_weight=None, no_observer=False, no_lag_compensation=False,
+                     hard_tube=False, no_tube=False):
+    """The controller options as the JSON of run::ControllerOptions (only those given)."""
+    options = {}
+    for key, value in (("rho", rho), ("progress_rate_weight", progress_rate_weight),
+                       ("clock_weight", clock_weight), ("progress_rate_max", vt_max),
+                       ("tube_margin", tube_margin), ("jerk_limit", jerk_limit),
+                       ("observer_gain", observer_gain), ("tube_slack_weight", tube_slack_weight)):
+        if value is not None:
+            number = float(value)
+            if not math.isfinite(number):
+                raise ValueError(f"{key} = {value!r}: must be a finite number")
+            options[key] = number
+    if horizon is not None:
+        options["horizon"] = operator.index(horizon)
+    for key, flag in (("no_observer", no_observer), ("no_lag_compensation", no_lag_compensation),
+                      ("hard_tube", hard_tube), ("no_tube", no_tube)):
+        if flag:
+            options[key] = True
+    return json.dumps(options)
 
 
 def _request(scenario=None, reference=None, corridor=None, controller="both", laps=None,
@@ -35,19 +61,12 @@ def _request(scenario=None, reference=None, corridor=None, controller="both", la
     request.wind = None if wind is None else [float(v) for v in wind]
     request.hit = None if hit is None else [float(v) for v in hit]
     request.gust = gust
-    request.rho = rho
-    request.progress_rate_weight = progress_rate_weight
-    request.clock_weight = clock_weight
-    request.progress_rate_max = vt_max
-    request.tube_margin = tube_margin
-    request.horizon = horizon
-    request.jerk_limit = jerk_limit
-    request.observer_gain = observer_gain
-    request.tube_slack_weight = tube_slack_weight
-    request.no_observer = bool(no_observer)
-    request.no_lag_compensation = bool(no_lag_compensation)
-    request.hard_tube = bool(hard_tube)
-    request.no_tube = bool(no_tube)
+    request.controller_json = _controller_json(
+        rho=rho, progress_rate_weight=progress_rate_weight, clock_weight=clock_weight,
+        vt_max=vt_max, tube_margin=tube_margin, horizon=horizon, jerk_limit=jerk_limit,
+        observer_gain=observer_gain, tube_slack_weight=tube_slack_weight,
+        no_observer=no_observer, no_lag_compensation=no_lag_compensation, hard_tube=hard_tube,
+        no_tube=no_tube)
     request.solve_latency = bool(solve_latency)
     request.injected_latency = float(injected_latency)
     request.odometry_faults = [(str(k), float(s), float(d)) for k, s, d in odometry_faults]

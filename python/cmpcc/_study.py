@@ -10,7 +10,7 @@ import sys
 import time
 
 from . import _cmpcc
-from ._run import fly
+from ._run import _controller_json, fly
 
 
 @functools.lru_cache(maxsize=8)
@@ -122,19 +122,25 @@ class Study:
                 f"tracking {c['tracking']['successes']}/{c['tracking']['runs']})")
 
 
-def _study_shard(scenario, seed, runs, sweep, laps, duration, index, count):
+def _study_shard(scenario, seed, runs, sweep, laps, duration, controller, index, count):
     """One Dask task: the runs i % count == index of the study, as JSON lines."""
     shard = _cmpcc.run_study(_scenario(scenario), scenario, seed, runs, sweep, laps, duration,
-                             index, count, 1, None)
+                             controller, index, count, 1, None)
     return shard.runs_jsonl(), shard.timings_jsonl()
 
 
 def montecarlo(scenario="room", runs=100, seed=1, *, sweep=None, laps=None, duration=None,
-               client=None, chunks=None, jobs=None, progress=False, out=None):
+               client=None, chunks=None, jobs=None, progress=False, out=None, **controller):
     """A Monte Carlo study: ``runs`` flights of CMPCC and of the tracking baseline on the same
     random draws of the scenario's ``montecarlo:`` ranges, as ``cmpcc montecarlo --scenario
     SCENARIO --runs RUNS --seed SEED [--sweep SWEEP] [--laps L] [--duration S]`` (its runs,
     summary and files are the same, run for run).
+
+    ``controller``: the controller options of :func:`fly` (``horizon``, ``rho``, ``vt_max``,
+    ``jerk_limit``, ``observer_gain``, ``progress_rate_weight``, ``clock_weight``,
+    ``tube_margin``, ``tube_slack_weight``, ``no_observer``, ``no_lag_compensation``,
+    ``hard_tube``, ``no_tube``), the command's options of those names: CMPCC flies every run
+    with them, and every run's replay command repeats them.
 
     Without ``client`` the study runs on ``jobs`` threads (default: the cores; the GIL is
     released) in this process. With a ``dask.distributed.Client`` it is split into ``chunks``
@@ -146,6 +152,10 @@ def montecarlo(scenario="room", runs=100, seed=1, *, sweep=None, laps=None, dura
     KeyboardInterrupt (without a client: after the runs in flight).
     """
     scenario = str(scenario)
+    try:
+        controller = _controller_json(**controller)
+    except TypeError as error:
+        raise TypeError(str(error).replace("_controller_json()", "montecarlo()")) from None
     sweep = sweep or ""
     laps = 0.0 if laps is None else float(laps)
     duration = 0.0 if duration is None else float(duration)
@@ -153,23 +163,24 @@ def montecarlo(scenario="room", runs=100, seed=1, *, sweep=None, laps=None, dura
     report = _progress_function(progress, "montecarlo")
     started = time.perf_counter()
     if client is None:
-        study = _cmpcc.run_study(loaded, scenario, int(seed), int(runs), sweep, laps, duration, 0,
-                                 1, int(jobs or 0), report)
+        study = _cmpcc.run_study(loaded, scenario, int(seed), int(runs), sweep, laps, duration,
+                                 controller, 0, 1, int(jobs or 0), report)
     else:
         # Validates the study here, before anything is submitted.
         total = _cmpcc.study_total_runs(loaded, scenario, int(seed), int(runs), sweep, laps,
-                                        duration)
+                                        duration, controller)
         count = int(chunks or total)
         if count < 1:
             raise ValueError(f"chunks = {count}: must be >= 1")
         shards = _on_dask(client, _study_shard,
-                          [(scenario, int(seed), int(runs), sweep, laps, duration, k, count)
+                          [(scenario, int(seed), int(runs), sweep, laps, duration, controller, k,
+                            count)
                            for k in range(min(count, total))], report)
         run_lines = [line for runs_of_shard, _ in shards for line in runs_of_shard]
         timing_lines = [line for _, timings_of_shard in shards for line in timings_of_shard]
         workers = len(client.scheduler_info().get("workers", {}))
         study = _cmpcc.assemble_study(loaded, scenario, int(seed), int(runs), sweep, laps,
-                                      duration, run_lines, timing_lines,
+                                      duration, controller, run_lines, timing_lines,
                                       time.perf_counter() - started, workers)
     result = Study(study)
     if out is not None:

@@ -69,10 +69,19 @@ struct Study {
   run::StudyResult result;
 };
 
+/// The controller options from the JSON the Python package writes (cmpcc._run._controller_json).
+run::ControllerOptions controllerOptions(const std::string& text) {
+  try {
+    return run::controllerOptionsFromJson(nlohmann::json::parse(text));
+  } catch (const nlohmann::json::exception& error) {
+    throw std::invalid_argument(std::string("controller options: ") + error.what());
+  }
+}
+
 run::StudySpec studySpec(const scenario::Scenario& scenario, const std::string& scenario_argument,
                          std::uint64_t seed, std::uint64_t runs, const std::string& sweep,
-                         double laps, double duration, std::uint64_t shard_index,
-                         std::uint64_t shard_count) {
+                         double laps, double duration, const std::string& controller_json,
+                         std::uint64_t shard_index, std::uint64_t shard_count) {
   run::StudySpec spec;
   spec.scenario_argument = scenario_argument;
   spec.scenario_name = scenario.name;
@@ -81,6 +90,7 @@ run::StudySpec studySpec(const scenario::Scenario& scenario, const std::string& 
   if (!sweep.empty()) spec.sweep = run::parseSweep(sweep);
   spec.laps = laps;
   spec.duration = duration;
+  spec.controller = controllerOptions(controller_json);
   spec.ranges = scenario.montecarlo;
   spec.shard = run::Shard{shard_index, shard_count};
   spec.validate();
@@ -234,19 +244,15 @@ void bindFlight(py::module_& m) {
             r.hit = impulse;
           })
       .def_readwrite("gust", &run::FlightRequest::gust)
-      .def_readwrite("rho", &run::FlightRequest::rho)
-      .def_readwrite("horizon", &run::FlightRequest::horizon)
-      .def_readwrite("progress_rate_max", &run::FlightRequest::progress_rate_max)
-      .def_readwrite("jerk_limit", &run::FlightRequest::jerk_limit)
-      .def_readwrite("observer_gain", &run::FlightRequest::observer_gain)
-      .def_readwrite("progress_rate_weight", &run::FlightRequest::progress_rate_weight)
-      .def_readwrite("clock_weight", &run::FlightRequest::clock_weight)
-      .def_readwrite("tube_margin", &run::FlightRequest::tube_margin)
-      .def_readwrite("tube_slack_weight", &run::FlightRequest::tube_slack_weight)
-      .def_readwrite("no_observer", &run::FlightRequest::no_observer)
-      .def_readwrite("no_lag_compensation", &run::FlightRequest::no_lag_compensation)
-      .def_readwrite("hard_tube", &run::FlightRequest::hard_tube)
-      .def_readwrite("no_tube", &run::FlightRequest::no_tube)
+      .def_property(
+          "controller_json",
+          [](const run::FlightRequest& r) {
+            return run::controllerOptionsJson(r.controller).dump();
+          },
+          [](run::FlightRequest& r, const std::string& text) {
+            r.controller = controllerOptions(text);
+          },
+          "the controller options (run::ControllerOptions) as JSON, {\"horizon\": 40, ...}")
       .def_readwrite("solve_latency", &run::FlightRequest::solve_latency)
       .def_readwrite("injected_latency", &run::FlightRequest::injected_latency)
       .def_property(
@@ -395,41 +401,43 @@ void bindStudy(py::module_& m) {
       "run_study",
       [](const scenario::Scenario& scenario, const std::string& scenario_argument,
          std::uint64_t seed, std::uint64_t runs, const std::string& sweep, double laps,
-         double duration, std::uint64_t shard_index, std::uint64_t shard_count, unsigned jobs,
-         const py::object& progress) {
+         double duration, const std::string& controller_json, std::uint64_t shard_index,
+         std::uint64_t shard_count, unsigned jobs, const py::object& progress) {
         const run::StudySpec spec = studySpec(scenario, scenario_argument, seed, runs, sweep, laps,
-                                              duration, shard_index, shard_count);
+                                              duration, controller_json, shard_index, shard_count);
         return runStudyInterruptibly(scenario, spec, jobs, progress);
       },
       py::arg("scenario"), py::arg("scenario_argument"), py::arg("seed"), py::arg("runs"),
-      py::arg("sweep"), py::arg("laps"), py::arg("duration"), py::arg("shard_index"),
-      py::arg("shard_count"), py::arg("jobs"), py::arg("progress"),
+      py::arg("sweep"), py::arg("laps"), py::arg("duration"), py::arg("controller_json"),
+      py::arg("shard_index"), py::arg("shard_count"), py::arg("jobs"), py::arg("progress"),
       "run::runStudy on worker threads (the shard's indices i % count == index).");
   m.def(
       "study_total_runs",
       [](const scenario::Scenario& scenario, const std::string& scenario_argument,
          std::uint64_t seed, std::uint64_t runs, const std::string& sweep, double laps,
-         double duration) {
-        return studySpec(scenario, scenario_argument, seed, runs, sweep, laps, duration, 0, 1)
+         double duration, const std::string& controller_json) {
+        return studySpec(scenario, scenario_argument, seed, runs, sweep, laps, duration,
+                         controller_json, 0, 1)
             .totalRuns();
       },
       py::arg("scenario"), py::arg("scenario_argument"), py::arg("seed"), py::arg("runs"),
-      py::arg("sweep"), py::arg("laps"), py::arg("duration"),
+      py::arg("sweep"), py::arg("laps"), py::arg("duration"), py::arg("controller_json"),
       "Validates a study's spec (ValueError naming the field) and returns its number of runs.");
   m.def(
       "assemble_study",
       [](const scenario::Scenario& scenario, const std::string& scenario_argument,
          std::uint64_t seed, std::uint64_t runs, const std::string& sweep, double laps,
-         double duration, const std::vector<std::string>& run_lines,
-         const std::vector<std::string>& timing_lines, double wall_time_s, unsigned jobs) {
-        const run::StudySpec spec =
-            studySpec(scenario, scenario_argument, seed, runs, sweep, laps, duration, 0, 1);
+         double duration, const std::string& controller_json,
+         const std::vector<std::string>& run_lines, const std::vector<std::string>& timing_lines,
+         double wall_time_s, unsigned jobs) {
+        const run::StudySpec spec = studySpec(scenario, scenario_argument, seed, runs, sweep, laps,
+                                              duration, controller_json, 0, 1);
         return Study{run::assembleStudy(spec, parseLines(run_lines, "runs"),
                                         parseLines(timing_lines, "timings"), wall_time_s, jobs)};
       },
       py::arg("scenario"), py::arg("scenario_argument"), py::arg("seed"), py::arg("runs"),
-      py::arg("sweep"), py::arg("laps"), py::arg("duration"), py::arg("run_lines"),
-      py::arg("timing_lines"), py::arg("wall_time_s"), py::arg("jobs"),
+      py::arg("sweep"), py::arg("laps"), py::arg("duration"), py::arg("controller_json"),
+      py::arg("run_lines"), py::arg("timing_lines"), py::arg("wall_time_s"), py::arg("jobs"),
       "The whole study from runs flown by shards elsewhere (run::assembleStudy).");
 }
 

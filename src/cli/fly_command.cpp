@@ -24,6 +24,7 @@
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
 #include "commands.hpp"
+#include "controller_flags.hpp"
 #include "option_checks.hpp"
 
 namespace cmpcc::cli {
@@ -38,19 +39,7 @@ struct FlyOptions {
   double laps = 0.0;
   std::uint64_t seed = 1;
   bool seed_given = false;
-  double rho = -1.0;
-  int horizon = 0;
-  double progress_rate_max = -1.0;
-  double jerk_limit = -1.0;
-  double observer_gain = -1.0;
-  double tube_slack_weight = -1.0;
-  bool no_observer = false;
-  bool no_lag_compensation = false;
-  double progress_rate_weight = -1.0;
-  double clock_weight = -1.0;
-  double tube_margin = -1.0;
-  bool hard_tube = false;
-  bool no_tube = false;
+  ControllerFlags controller_flags;
   bool solve_latency = false;
   double injected_latency = 0.0;
   std::vector<std::string> odometry_faults;
@@ -116,11 +105,6 @@ CLI::Validator disturbanceOption(
         return {};
       },
       "");
-}
-
-template <class Value>
-CLI::Validator mpcField(std::function<void(MpcSettings&, Value)> assign) {
-  return validatedBy<MpcSettings, Value>(std::move(assign));
 }
 
 std::string defaultOutputDirectory() {
@@ -281,20 +265,7 @@ run::FlightRequest flightRequest(const FlyOptions& options) {
     request.hit = parsed.impulses.back();
   }
   if (options.gust >= 0.0) request.gust = options.gust;
-  if (options.rho >= 0.0) request.rho = options.rho;
-  if (options.horizon > 0) request.horizon = options.horizon;
-  if (options.progress_rate_max > 0.0) request.progress_rate_max = options.progress_rate_max;
-  if (options.jerk_limit > 0.0) request.jerk_limit = options.jerk_limit;
-  if (options.observer_gain > 0.0) request.observer_gain = options.observer_gain;
-  if (options.progress_rate_weight >= 0.0)
-    request.progress_rate_weight = options.progress_rate_weight;
-  if (options.clock_weight >= 0.0) request.clock_weight = options.clock_weight;
-  if (options.tube_margin >= 0.0) request.tube_margin = options.tube_margin;
-  if (options.tube_slack_weight > 0.0) request.tube_slack_weight = options.tube_slack_weight;
-  request.no_observer = options.no_observer;
-  request.no_lag_compensation = options.no_lag_compensation;
-  request.hard_tube = options.hard_tube;
-  request.no_tube = options.no_tube;
+  request.controller = controllerOptionsFrom(options.controller_flags);
   request.solve_latency = options.solve_latency;
   request.injected_latency = options.injected_latency;
   for (const std::string& text : options.odometry_faults) {
@@ -365,48 +336,7 @@ void addFlyCommand(CLI::App& app, int& exit_code) {
   command->add_option("--seed", options->seed, "seed of the random disturbances")
       ->check(numberIn<std::uint64_t>(0, std::numeric_limits<std::uint64_t>::max()))
       ->each([options](const std::string&) { options->seed_given = true; });
-  command->add_option("--rho", options->rho, "progress weight (default 0.005)")
-      ->check(mpcField<double>([](MpcSettings& s, double v) { s.progress_weight = v; }));
-  command->add_option("--horizon", options->horizon, "MPC stages N (default 20)")
-      ->check(mpcField<int>([](MpcSettings& s, int v) { s.horizon = v; }));
-  command
-      ->add_option("--vt-max", options->progress_rate_max,
-                   "upper bound of the progress rate vt (default 1.1; the authors' 1)")
-      ->check(mpcField<double>([](MpcSettings& s, double v) { s.progress_rate_max = v; }));
-  command
-      ->add_option("--jerk-limit", options->jerk_limit,
-                   "jerk bound of x, y, z (m/s^3; default: the scenario's, else 8)")
-      ->check(mpcField<double>([](MpcSettings& s, double v) { s.jerk_limit.setConstant(v); }));
-  command
-      ->add_option("--observer-gain", options->observer_gain,
-                   "gain of the disturbance observer per step, in (0, 1] (default 0.5)")
-      ->check(validatedBy<DisturbanceObserverSettings, double>(
-          [](DisturbanceObserverSettings& s, double v) { s.gain = v; }));
-  command->add_flag("--no-observer", options->no_observer,
-                    "no disturbance estimate: feed-forward the planned acceleration (the paper)");
-  command
-      ->add_option("--progress-rate-weight", options->progress_rate_weight,
-                   "weight of (vt - 1)^2 per stage: keep the reference's clock (default 0.1; 0: "
-                   "the paper's linear progress term alone)")
-      ->check(mpcField<double>([](MpcSettings& s, double v) { s.progress_rate_weight = v; }));
-  command
-      ->add_option("--clock-weight", options->clock_weight,
-                   "weight of (t - reference clock)^2 per stage: make up a lag (default 0.5; 0: "
-                   "off)")
-      ->check(mpcField<double>([](MpcSettings& s, double v) { s.clock_weight = v; }));
-  command
-      ->add_option("--tube-margin", options->tube_margin,
-                   "safety margin the plan keeps inside the corridor (m, default 0.05)")
-      ->check(mpcField<double>([](MpcSettings& s, double v) { s.tube_margin = v; }));
-  command->add_flag("--no-lag-compensation", options->no_lag_compensation,
-                    "command the planned acceleration without leading it by the vehicle's "
-                    "inner-loop lag (the paper)");
-  command
-      ->add_option("--tube-slack-weight", options->tube_slack_weight,
-                   "penalty per metre of tube violation per stage (default 100)")
-      ->check(mpcField<double>([](MpcSettings& s, double v) { s.tube_slack_weight = v; }));
-  command->add_flag("--hard-tube", options->hard_tube, "no slacks on the tube (the paper's QP)");
-  command->add_flag("--no-tube", options->no_tube, "no tube constraints at all");
+  addControllerFlags(*command, options->controller_flags);
   command->add_flag("--solve-latency", options->solve_latency,
                     "a plan is usable only after its measured solve time (not reproducible)");
   command

@@ -18,6 +18,7 @@
 #include "cmpcc/run/study_statistics.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "commands.hpp"
+#include "controller_flags.hpp"
 
 namespace cmpcc::cli {
 namespace {
@@ -40,6 +41,7 @@ struct MonteCarloOptions {
   std::string sweep;
   double laps = 0.0;
   double duration = 0.0;
+  ControllerFlags controller_flags;
   std::string out;
 };
 
@@ -97,6 +99,12 @@ void printResult(const run::StudyResult& result, const std::string& report) {
             << summary["runs_done"].get<std::uint64_t>() << " of "
             << summary["runs_planned"].get<std::uint64_t>() << " runs"
             << (result.complete ? "" : " (interrupted: partial result)") << "\n";
+  const std::vector<std::string> arguments = run::controllerArguments(result.spec.controller);
+  if (!arguments.empty()) {
+    std::cout << "controller options:";
+    for (const std::string& argument : arguments) std::cout << " " << argument;
+    std::cout << "\n";
+  }
   for (const char* controller : {"cmpcc", "tracking"}) {
     const nlohmann::json& c = summary["controllers"][controller];
     char line[256];
@@ -141,6 +149,7 @@ int monteCarlo(const MonteCarloOptions& options) {
   if (!options.sweep.empty()) spec.sweep = run::parseSweep(options.sweep);
   spec.laps = options.laps;
   spec.duration = options.duration;
+  spec.controller = controllerOptionsFrom(options.controller_flags);
   spec.validate();
   const scenario::Scenario scenario = loadScenarioArgument(spec.scenario_argument);
   spec.scenario_name = scenario.name;
@@ -197,6 +206,9 @@ void addMonteCarloCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::PositiveNumber);
   command->add_option("--duration", options->duration, "fly each run exactly this long (s)")
       ->check(CLI::PositiveNumber);
+  // The controller options of `cmpcc fly`: every run of the study flies CMPCC with them (the
+  // tracking baseline has none), and each run's replay command repeats them.
+  addControllerFlags(*command, options->controller_flags);
   command->add_option("--out", options->out, "output folder")->required();
   command->callback([options, &exit_code] {
     try {

@@ -49,23 +49,6 @@ void applyDisturbanceOptions(const FlightRequest& request, sim::DisturbanceSpec&
   spec.validate();
 }
 
-void applyControllerOptions(const FlightRequest& request, ControllerSettings& settings) {
-  MpcSettings& mpc = settings.mpc;
-  if (request.rho) mpc.progress_weight = *request.rho;
-  if (request.horizon) mpc.horizon = *request.horizon;
-  if (request.progress_rate_max) mpc.progress_rate_max = *request.progress_rate_max;
-  if (request.jerk_limit) mpc.jerk_limit.setConstant(*request.jerk_limit);
-  if (request.observer_gain) settings.disturbance_observer.gain = *request.observer_gain;
-  if (request.no_observer) settings.disturbance_observer.enabled = false;
-  if (request.no_lag_compensation) settings.acceleration_lag.setZero();
-  if (request.progress_rate_weight) mpc.progress_rate_weight = *request.progress_rate_weight;
-  if (request.tube_margin) mpc.tube_margin = *request.tube_margin;
-  if (request.clock_weight) mpc.clock_weight = *request.clock_weight;
-  if (request.tube_slack_weight) mpc.tube_slack_weight = *request.tube_slack_weight;
-  if (request.hard_tube) mpc.soft_tube = false;
-  if (request.no_tube) mpc.tube_constraints = false;
-}
-
 // Run I of a `cmpcc montecarlo` study: the same draw on the same settings, so the same flight.
 MonteCarloDraw applyMonteCarloReplay(const FlightRequest& request,
                                      const scenario::Scenario& scenario,
@@ -111,7 +94,7 @@ PreparedFlight prepareFlight(const FlightRequest& request, scenario::Scenario sc
   for (const sim::OdometryFault& fault : request.odometry_faults) {
     settings.faults.odometry.push_back(fault);
   }
-  applyControllerOptions(request, settings.cmpcc);
+  applyControllerOptions(request.controller, settings.cmpcc);
   std::optional<MonteCarloDraw> draw;
   if (request.montecarlo) draw = applyMonteCarloReplay(request, scenario, settings);
   settings.validate();

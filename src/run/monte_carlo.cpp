@@ -89,6 +89,7 @@ nlohmann::json specJson(const StudySpec& spec) {
   }
   out["laps"] = spec.laps;
   out["duration"] = spec.duration;
+  out["controller"] = controllerOptionsJson(spec.controller);
   out["montecarlo"] = monteCarloSettingsJson(spec.ranges);
   out["shard"] = {{"index", spec.shard.index}, {"count", spec.shard.count}};
   return out;
@@ -121,6 +122,9 @@ StudySpec specFromJson(const nlohmann::json& study) {
   }
   spec.laps = study.at("laps").get<double>();
   spec.duration = study.at("duration").get<double>();
+  // Studies written before the controller options had none.
+  if (study.contains("controller"))
+    spec.controller = controllerOptionsFromJson(study.at("controller"));
   const nlohmann::json& m = study.at("montecarlo");
   scenario::MonteCarloSettings& r = spec.ranges;
   r.hit_impulse = rangeFromJson(m.at("hit_impulse"));
@@ -385,6 +389,7 @@ void StudySpec::validate() const {
   if (!std::isfinite(duration) || duration < 0.0) {
     throw std::invalid_argument("StudySpec.duration = " + shortest(duration) + ": must be >= 0");
   }
+  validateControllerOptions(controller);
   ranges.validate();
 }
 
@@ -404,6 +409,7 @@ std::string StudySpec::replayCommand(std::uint64_t index) const {
   }
   if (laps > 0.0) command += " --laps " + shortest(laps);
   if (duration > 0.0) command += " --duration " + shortest(duration);
+  for (const std::string& argument : controllerArguments(controller)) command += " " + argument;
   return command;
 }
 
@@ -411,6 +417,7 @@ sim::FlightSettings studyFlightSettings(const scenario::Scenario& scenario, cons
   sim::FlightSettings settings = scenario::flightSettings(scenario);
   if (spec.laps > 0.0) settings.laps = spec.laps;
   settings.duration = spec.duration;
+  applyControllerOptions(spec.controller, settings.cmpcc);
   settings.plan_snapshot_every = 0;
   return settings;
 }
@@ -682,12 +689,17 @@ StudyResult mergeStudies(const std::vector<std::string>& directories) {
       first_study = study;
       merged.spec = spec;
     } else {
+      // A study written before the controller options had none: {}.
+      const auto entry = [](const nlohmann::json& of, const std::string& key) {
+        return key == "controller" ? of.value(key, nlohmann::json::object()) : of.at(key);
+      };
       for (const char* key : {"scenario", "scenario_argument", "seed", "runs", "sweep", "laps",
-                              "duration", "montecarlo"}) {
-        if (study.at(key) != first_study.at(key)) {
-          throw std::runtime_error(summary_path.string() + ": study." + key + " is " +
-                                   study.at(key).dump() + " but " + first_study.at(key).dump() +
-                                   " in " + directories.front() + ": not shards of one study");
+                              "duration", "controller", "montecarlo"}) {
+        const nlohmann::json mine = entry(study, key), theirs = entry(first_study, key);
+        if (mine != theirs) {
+          throw std::runtime_error(summary_path.string() + ": study." + key + " is " + mine.dump() +
+                                   " but " + theirs.dump() + " in " + directories.front() +
+                                   ": not shards of one study");
         }
       }
     }

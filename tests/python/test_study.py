@@ -49,6 +49,27 @@ def test_montecarlo_on_a_local_cluster_gives_the_same_runs(serial, client, tmp_p
     assert read(tmp_path / "dask" / "runs.jsonl") == read(tmp_path / "serial" / "runs.jsonl")
 
 
+def test_controller_options_reach_every_run_the_cli_and_the_cluster(serial, client, tmp_path,
+                                                                     cli):
+    # Without its tube CMPCC flies other flights on the same draws; the baseline is unchanged.
+    study = cmpcc.montecarlo(**STUDY, jobs=2, no_tube=True, horizon=16)
+    assert study.summary["study"]["controller"] == {"horizon": 16, "no_tube": True}
+    assert all(run["replay"].endswith(" --horizon 16 --no-tube") for run in study.runs)
+    assert [run["tracking"] for run in study.runs] == [run["tracking"] for run in serial.runs]
+    assert [run["cmpcc"] for run in study.runs] != [run["cmpcc"] for run in serial.runs]
+    cli("montecarlo", "--scenario", "room", "--runs", 4, "--seed", 5, "--duration", 3,
+        "--no-tube", "--horizon", 16, "--out", tmp_path / "cli")
+    study.write(tmp_path / "python")
+    for name in ("runs.jsonl", "summary.json"):
+        assert read(tmp_path / "cli" / name) == read(tmp_path / "python" / name), name
+    on_cluster = cmpcc.montecarlo(**STUDY, client=client, chunks=2, no_tube=True, horizon=16)
+    assert on_cluster.runs == study.runs
+    with pytest.raises(ValueError, match="MpcSettings.horizon"):
+        cmpcc.montecarlo(**STUDY, horizon=2)
+    with pytest.raises(TypeError, match=r"montecarlo\(\) got an unexpected keyword argument"):
+        cmpcc.montecarlo(**STUDY, bogus=1)
+
+
 def test_a_worker_killed_mid_study_leaves_every_run_once(client):
     # Longer and more runs than STUDY's, so that runs are still on the workers for several of the
     # progress polls (every 50 ms) after the first result, on a fast machine too.
@@ -77,7 +98,7 @@ def test_a_study_is_assembled_from_every_run_exactly_once(serial):
     scenario = cmpcc.load_scenario("room")
     lines = [json.dumps(run) for run in serial.runs]
     timings = [json.dumps(t) for t in serial.timings]
-    arguments = (scenario, "room", 5, 4, "", 0.0, 3.0)
+    arguments = (scenario, "room", 5, 4, "", 0.0, 3.0, "{}")
     from cmpcc import _cmpcc
 
     whole = _cmpcc.assemble_study(*arguments, lines[::-1], timings, 1.0, 2)
@@ -104,7 +125,7 @@ def test_ctrl_c_interrupts_a_study():
     # raised would be collected in `returned` by C code.
     from cmpcc import _cmpcc
 
-    arguments = [cmpcc.load_scenario("room"), "room", 1, 60, "", 0.0, 3.0, 0, 1, 1, None]
+    arguments = [cmpcc.load_scenario("room"), "room", 1, 60, "", 0.0, 3.0, "{}", 0, 1, 1, None]
     returned = []
     timer = threading.Timer(0.3, _thread.interrupt_main)
     timer.start()

@@ -325,6 +325,20 @@ nlohmann::json withoutWallClock(nlohmann::json metrics) {
   return metrics;
 }
 
+// Flies run's replay command (`cmpcc fly ...`) into dir / "replay": both controllers' metrics
+// must be the run's, bit for bit.
+void expectReplayFliesTheRun(const nlohmann::json& run, const std::filesystem::path& dir) {
+  const std::string replay = run["replay"].get<std::string>();
+  ASSERT_EQ(replay.rfind("cmpcc fly ", 0), 0u) << replay;
+  const auto flown = runCmpcc(
+      replay.substr(6) + " --no-undisturbed --out '" + (dir / "replay").string() + "'", dir);
+  ASSERT_EQ(flown.exit_code, 0) << flown.err;
+  const nlohmann::json summary = nlohmann::json::parse(readFile(dir / "replay" / "summary.json"));
+  for (const char* controller : {"cmpcc", "tracking"}) {
+    EXPECT_EQ(withoutWallClock(summary[controller]).dump(), run[controller].dump()) << controller;
+  }
+}
+
 TEST(MonteCarloCommand, MergedShardsEqualTheUnshardedStudyByteForByte) {
   const auto dir = scratchDirectory("montecarlo_shards");
   const auto whole = runCmpcc(kStudyArguments + " --out '" + (dir / "whole").string() + "'", dir);
@@ -395,18 +409,51 @@ TEST(MonteCarloCommand, FlyReplaysOneRunOfTheStudyBitForBit) {
   const nlohmann::json run = nlohmann::json::parse(runs[3]);
   EXPECT_EQ(run["sweep_value"], 3.0);
   EXPECT_EQ(run["draw"]["wind_speed_mps"], 3.0);
-  const std::string replay = run["replay"].get<std::string>();
-  ASSERT_EQ(replay.rfind("cmpcc fly ", 0), 0u) << replay;
-  const auto flown = runCmpcc(
-      replay.substr(6) + " --no-undisturbed --out '" + (dir / "replay").string() + "'", dir);
-  ASSERT_EQ(flown.exit_code, 0) << flown.err;
-  const nlohmann::json summary = nlohmann::json::parse(readFile(dir / "replay" / "summary.json"));
-  for (const char* controller : {"cmpcc", "tracking"}) {
-    EXPECT_EQ(withoutWallClock(summary[controller]).dump(), run[controller].dump()) << controller;
-  }
+  expectReplayFliesTheRun(run, dir);
   // The other draw of the same step is a different flight.
   const nlohmann::json neighbour = nlohmann::json::parse(runs[2]);
   EXPECT_NE(neighbour["cmpcc"].dump(), run["cmpcc"].dump());
+}
+
+TEST(MonteCarloCommand, ControllerOptionsFlyEveryRunAndTheReplay) {
+  const auto dir = scratchDirectory("montecarlo_controller_options");
+  const std::string study = "montecarlo --scenario figure-eight-calm --laps " + kShortLapsText +
+                            " --seed 3 --runs 2 --jobs 2";
+  const std::string options = " --horizon 12 --tube-margin 0.08 --no-observer";
+  const auto with = runCmpcc(study + options + " --out '" + (dir / "with").string() + "'", dir);
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  EXPECT_NE(with.out.find("controller options: --horizon 12 --tube-margin 0.08 --no-observer"),
+            std::string::npos)
+      << with.out;
+  const auto without = runCmpcc(study + " --out '" + (dir / "without").string() + "'", dir);
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  const nlohmann::json summary = nlohmann::json::parse(readFile(dir / "with" / "summary.json"));
+  EXPECT_EQ(summary["study"]["controller"],
+            nlohmann::json::parse(R"({"horizon": 12, "tube_margin": 0.08, "no_observer": true})"));
+  EXPECT_EQ(
+      nlohmann::json::parse(readFile(dir / "without" / "summary.json"))["study"]["controller"],
+      nlohmann::json::object());
+  const std::vector<std::string> runs = lines(readFile(dir / "with" / "runs.jsonl"));
+  const std::vector<std::string> plain = lines(readFile(dir / "without" / "runs.jsonl"));
+  ASSERT_EQ(runs.size(), 2u);
+  ASSERT_EQ(plain.size(), 2u);
+  const nlohmann::json run = nlohmann::json::parse(runs[1]);
+  const nlohmann::json plain_run = nlohmann::json::parse(plain[1]);
+  // The options are CMPCC's: its flight changes, the tracking baseline's does not.
+  EXPECT_NE(run["cmpcc"].dump(), plain_run["cmpcc"].dump());
+  EXPECT_EQ(run["tracking"].dump(), plain_run["tracking"].dump());
+  // The replay repeats them and flies the same run bit for bit.
+  EXPECT_NE(run["replay"].get<std::string>().find(options), std::string::npos) << run["replay"];
+  expectReplayFliesTheRun(run, dir);
+  // Shards flown with other controller options are not one study.
+  const std::string shard = study + " --shard 1/2 --out '" + (dir / "shard").string() + "'";
+  ASSERT_EQ(runCmpcc(shard, dir).exit_code, 0);
+  const auto merged = runCmpcc("merge --out '" + (dir / "merged").string() + "' '" +
+                                   (dir / "with").string() + "' '" + (dir / "shard").string() + "'",
+                               dir);
+  EXPECT_EQ(merged.exit_code, 2);
+  EXPECT_NE(merged.err.find("study.controller is {} but"), std::string::npos) << merged.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "merged"));
 }
 
 TEST(MonteCarloCommand, BadArgumentsExitWithTwoAndWriteNothing) {
@@ -425,6 +472,8 @@ TEST(MonteCarloCommand, BadArgumentsExitWithTwoAndWriteNothing) {
       {base + " --runs 4 --sweep hit:2:1:3", "MIN 2 > MAX 1"},
       {base + " --runs 4 --sweep hit:0:1:0", "STEPS '0'"},
       {base + " --runs 4 --jobs 0", "--jobs"},
+      {base + " --runs 4 --horizon 2", "--horizon"},
+      {base + " --runs 4 --tube-margin -0.1", "--tube-margin"},
       {"montecarlo --scenario no-such-scenario.yaml --runs 4", "no-such-scenario.yaml"},
   };
   for (const auto& c : cases) {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cmpcc/run/controller_options.hpp"
 #include "cmpcc/run/monte_carlo_draw.hpp"
 #include "cmpcc/run/run_result.hpp"
 #include "cmpcc/scenario/scenario.hpp"
@@ -57,19 +58,7 @@ struct FlightRequest {
   std::optional<double> gust;  ///< gust intensity (m/s)
 
   /// Controller settings (MpcSettings, ControllerSettings).
-  std::optional<double> rho;  ///< MpcSettings::progress_weight
-  std::optional<int> horizon;
-  std::optional<double> progress_rate_max;
-  std::optional<double> jerk_limit;  ///< the bound of x, y and z
-  std::optional<double> observer_gain;
-  std::optional<double> progress_rate_weight;
-  std::optional<double> clock_weight;
-  std::optional<double> tube_margin;
-  std::optional<double> tube_slack_weight;
-  bool no_observer = false;
-  bool no_lag_compensation = false;
-  bool hard_tube = false;
-  bool no_tube = false;
+  ControllerOptions controller;
 
   /// Timing and faults (sim::FlightSettings, sim::FlightFaults).
   bool solve_latency = false;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "cmpcc/run/controller_options.hpp"
 #include "cmpcc/run/monte_carlo_draw.hpp"
 #include "cmpcc/scenario/scenario.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
@@ -62,13 +63,16 @@ struct StudySpec {
   /// Overrides of the scenario's flight length (0: the scenario's laps / fly to the end).
   double laps = 0.0;
   double duration = 0.0;
+  /// Overrides of the scenario's controller settings, the same in every run of the study.
+  ControllerOptions controller;
   scenario::MonteCarloSettings ranges;
 
   /// Run indices of the whole study: runs x sweep steps. Run i of a sweep is step i / runs with
   /// draw i % runs, so every step sees the same draws of the other quantities.
   std::uint64_t totalRuns() const;
   /// Throws std::invalid_argument naming the field: runs == 0, a bad sweep or shard, negative
-  /// laps or duration, invalid ranges.
+  /// laps or duration, controller options that make the controller's settings invalid,
+  /// invalid ranges.
   void validate() const;
   /// The indices this shard runs, increasing.
   std::vector<std::uint64_t> shardIndices() const;
@@ -77,7 +81,7 @@ struct StudySpec {
 };
 
 /// The flight settings of every run before its draw: the scenario's (scenario::flightSettings),
-/// with the spec's laps and duration and no plan snapshots.
+/// with the spec's laps, duration and controller options and no plan snapshots.
 sim::FlightSettings studyFlightSettings(const scenario::Scenario& scenario, const StudySpec& spec);
 /// Run `index`'s draw (drawRun with the spec's seed, sweep step and ranges).
 MonteCarloDraw studyDraw(const StudySpec& spec, std::uint64_t index, double nominal_duration_s);

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "cmpcc/report/html_escape.hpp"
+#include "cmpcc/run/controller_options.hpp"
 #include "cmpcc/run/monte_carlo_draw.hpp"
 #include "cmpcc/run/study_statistics.hpp"
 
@@ -308,6 +309,15 @@ std::string studyReportHtml(const nlohmann::json& summary, const std::vector<nlo
     html += "<span class=\"partial\">Partial result: the study was interrupted.</span> ";
   }
   html += "Success: " + report::escapeHtml(summary.at("success").get<std::string>()) + ". ";
+  // A study written before the controller options had none.
+  const std::vector<std::string> options = controllerArguments(
+      controllerOptionsFromJson(study.value("controller", nlohmann::json::object())));
+  if (!options.empty()) {
+    std::string flags;
+    for (const std::string& option : options) flags += (flags.empty() ? "" : " ") + option;
+    html +=
+        "CMPCC flew with the controller options <code>" + report::escapeHtml(flags) + "</code>. ";
+  }
   html += "Wall time " + number(timing.at("wall_time_s"), 1) + " s" +
           (timing.at("merged_shards").get<unsigned>() > 0
                ? " (summed over shards)"

@@ -428,6 +428,11 @@ TEST(MonteCarloCommand, ControllerOptionsFlyEveryRunAndTheReplay) {
   const auto without = runCmpcc(study + " --out '" + (dir / "without").string() + "'", dir);
   ASSERT_EQ(without.exit_code, 0) << without.err;
   const nlohmann::json summary = nlohmann::json::parse(readFile(dir / "with" / "summary.json"));
+  EXPECT_NE(readFile(dir / "with" / "report.html")
+                .find("controller options <code>--horizon 12 --tube-margin 0.08 --no-observer"),
+            std::string::npos);
+  EXPECT_EQ(readFile(dir / "without" / "report.html").find("controller options"),
+            std::string::npos);
   EXPECT_EQ(summary["study"]["controller"],
             nlohmann::json::parse(R"({"horizon": 12, "tube_margin": 0.08, "no_observer": true})"));
   EXPECT_EQ(

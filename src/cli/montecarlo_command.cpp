@@ -99,11 +99,9 @@ void printResult(const run::StudyResult& result, const std::string& report) {
             << summary["runs_done"].get<std::uint64_t>() << " of "
             << summary["runs_planned"].get<std::uint64_t>() << " runs"
             << (result.complete ? "" : " (interrupted: partial result)") << "\n";
-  const std::vector<std::string> arguments = run::controllerArguments(result.spec.controller);
-  if (!arguments.empty()) {
-    std::cout << "controller options:";
-    for (const std::string& argument : arguments) std::cout << " " << argument;
-    std::cout << "\n";
+  if (!result.spec.controller.empty()) {
+    std::cout << "controller options: " << run::controllerArgumentsText(result.spec.controller)
+              << "\n";
   }
   for (const char* controller : {"cmpcc", "tracking"}) {
     const nlohmann::json& c = summary["controllers"][controller];

@@ -95,6 +95,14 @@ std::vector<std::string> controllerArguments(const ControllerOptions& options) {
   return arguments;
 }
 
+std::string controllerArgumentsText(const ControllerOptions& options) {
+  std::string text;
+  for (const std::string& argument : controllerArguments(options)) {
+    text += (text.empty() ? "" : " ") + argument;
+  }
+  return text;
+}
+
 nlohmann::json controllerOptionsJson(const ControllerOptions& options) {
   nlohmann::json out = nlohmann::json::object();
   if (options.horizon) out["horizon"] = *options.horizon;

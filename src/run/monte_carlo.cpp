@@ -409,7 +409,7 @@ std::string StudySpec::replayCommand(std::uint64_t index) const {
   }
   if (laps > 0.0) command += " --laps " + shortest(laps);
   if (duration > 0.0) command += " --duration " + shortest(duration);
-  for (const std::string& argument : controllerArguments(controller)) command += " " + argument;
+  if (!controller.empty()) command += " " + controllerArgumentsText(controller);
   return command;
 }
 
@@ -659,7 +659,6 @@ std::string writeStudyDirectory(const std::string& directory, const StudyResult&
 StudyResult mergeStudies(const std::vector<std::string>& directories) {
   if (directories.empty()) throw std::runtime_error("merge: no study folders given");
   StudyResult merged;
-  nlohmann::json first_study;
   std::map<std::uint64_t, std::pair<nlohmann::json, nlohmann::json>> by_index;
   std::map<std::uint64_t, std::string> owner;
   for (const std::string& directory : directories) {
@@ -685,21 +684,18 @@ StudyResult mergeStudies(const std::vector<std::string>& directories) {
     } catch (const std::invalid_argument& error) {
       throw std::runtime_error(summary_path.string() + ": " + error.what());
     }
-    if (first_study.is_null()) {
-      first_study = study;
+    if (&directory == &directories.front()) {
       merged.spec = spec;
     } else {
-      // A study written before the controller options had none: {}.
-      const auto entry = [](const nlohmann::json& of, const std::string& key) {
-        return key == "controller" ? of.value(key, nlohmann::json::object()) : of.at(key);
-      };
+      // Compared as read (specFromJson), so that a study written before a field existed compares
+      // with its default.
+      const nlohmann::json mine = specJson(spec), theirs = specJson(merged.spec);
       for (const char* key : {"scenario", "scenario_argument", "seed", "runs", "sweep", "laps",
                               "duration", "controller", "montecarlo"}) {
-        const nlohmann::json mine = entry(study, key), theirs = entry(first_study, key);
-        if (mine != theirs) {
-          throw std::runtime_error(summary_path.string() + ": study." + key + " is " + mine.dump() +
-                                   " but " + theirs.dump() + " in " + directories.front() +
-                                   ": not shards of one study");
+        if (mine.at(key) != theirs.at(key)) {
+          throw std::runtime_error(summary_path.string() + ": study." + key + " is " +
+                                   mine.at(key).dump() + " but " + theirs.at(key).dump() + " in " +
+                                   directories.front() + ": not shards of one study");
         }
       }
     }

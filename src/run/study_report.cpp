@@ -310,13 +310,11 @@ std::string studyReportHtml(const nlohmann::json& summary, const std::vector<nlo
   }
   html += "Success: " + report::escapeHtml(summary.at("success").get<std::string>()) + ". ";
   // A study written before the controller options had none.
-  const std::vector<std::string> options = controllerArguments(
+  const std::string options = controllerArgumentsText(
       controllerOptionsFromJson(study.value("controller", nlohmann::json::object())));
   if (!options.empty()) {
-    std::string flags;
-    for (const std::string& option : options) flags += (flags.empty() ? "" : " ") + option;
     html +=
-        "CMPCC flew with the controller options <code>" + report::escapeHtml(flags) + "</code>. ";
+        "CMPCC flew with the controller options <code>" + report::escapeHtml(options) + "</code>. ";
   }
   html += "Wall time " + number(timing.at("wall_time_s"), 1) + " s" +
           (timing.at("merged_shards").get<unsigned>() > 0

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -459,6 +460,19 @@ TEST(MonteCarloCommand, ControllerOptionsFlyEveryRunAndTheReplay) {
   EXPECT_EQ(merged.exit_code, 2);
   EXPECT_NE(merged.err.find("study.controller is {} but"), std::string::npos) << merged.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "merged"));
+  // A shard written before studies had controller options (no study.controller) is a shard of
+  // the study without options.
+  nlohmann::json older = nlohmann::json::parse(readFile(dir / "shard" / "summary.json"));
+  older["study"].erase("controller");
+  std::ofstream(dir / "shard" / "summary.json") << older.dump(2) << "\n";
+  const std::string other = study + " --shard 0/2 --out '" + (dir / "other").string() + "'";
+  ASSERT_EQ(runCmpcc(other, dir).exit_code, 0);
+  const auto joined =
+      runCmpcc("merge --out '" + (dir / "joined").string() + "' '" + (dir / "other").string() +
+                   "' '" + (dir / "shard").string() + "'",
+               dir);
+  EXPECT_EQ(joined.exit_code, 0) << joined.err;
+  EXPECT_EQ(readFile(dir / "joined" / "runs.jsonl"), readFile(dir / "without" / "runs.jsonl"));
 }
 
 TEST(MonteCarloCommand, BadArgumentsExitWithTwoAndWriteNothing) {

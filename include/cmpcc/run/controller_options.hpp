@@ -42,6 +42,8 @@ void validateControllerOptions(const ControllerOptions& options);
 /// The `cmpcc fly` arguments that give these options ("--horizon", "40", "--no-tube", ...), in
 /// a fixed order, numbers in the shortest text that reads back to the same double.
 std::vector<std::string> controllerArguments(const ControllerOptions& options);
+/// The same joined by single spaces ("" for none).
+std::string controllerArgumentsText(const ControllerOptions& options);
 
 /// {"horizon": 40, "no_tube": true, ...}: only the options that are set.
 nlohmann::json controllerOptionsJson(const ControllerOptions& options);

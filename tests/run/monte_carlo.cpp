@@ -318,6 +318,14 @@ TEST(MonteCarloStudy, SpecAndArgumentsAreChecked) {
 const std::string kStudyArguments = "montecarlo --scenario figure-eight-calm --laps " +
                                     kShortLapsText + " --seed 3 --runs 4 --jobs 2";
 
+// `cmpcc merge --out DIR/out DIR/folder...`.
+test::CommandRun runMerge(const std::filesystem::path& dir, const std::string& out,
+                          const std::vector<std::string>& folders) {
+  std::string arguments = "merge --out '" + (dir / out).string() + "'";
+  for (const std::string& folder : folders) arguments += " '" + (dir / folder).string() + "'";
+  return runCmpcc(arguments, dir);
+}
+
 nlohmann::json withoutWallClock(nlohmann::json metrics) {
   for (const char* key :
        {"solve_us", "step_us", "step_cpu_us", "wall_time_s", "real_time_factor"}) {
@@ -352,10 +360,7 @@ TEST(MonteCarloCommand, MergedShardsEqualTheUnshardedStudyByteForByte) {
     ASSERT_EQ(run.exit_code, 0) << run.err;
   }
   EXPECT_EQ(lines(readFile(dir / "shard1" / "runs.jsonl")).size(), 2u);
-  const auto merge =
-      runCmpcc("merge --out '" + (dir / "merged").string() + "' '" + (dir / "shard1").string() +
-                   "' '" + (dir / "shard0").string() + "'",
-               dir);
+  const auto merge = runMerge(dir, "merged", {"shard1", "shard0"});
   ASSERT_EQ(merge.exit_code, 0) << merge.err;
   EXPECT_EQ(readFile(dir / "merged" / "runs.jsonl"), readFile(dir / "whole" / "runs.jsonl"));
   EXPECT_EQ(readFile(dir / "merged" / "summary.json"), readFile(dir / "whole" / "summary.json"));
@@ -367,14 +372,10 @@ TEST(MonteCarloCommand, MergedShardsEqualTheUnshardedStudyByteForByte) {
   EXPECT_EQ(report.find("<script"), std::string::npos);
 
   // Bad merges: a shard twice, a shard missing, shards of different studies.
-  const auto twice =
-      runCmpcc("merge --out '" + (dir / "bad").string() + "' '" + (dir / "shard0").string() +
-                   "' '" + (dir / "whole").string() + "'",
-               dir);
+  const auto twice = runMerge(dir, "bad", {"shard0", "whole"});
   EXPECT_EQ(twice.exit_code, 2);
   EXPECT_NE(twice.err.find("run 0 is in both"), std::string::npos) << twice.err;
-  const auto missing = runCmpcc(
-      "merge --out '" + (dir / "bad").string() + "' '" + (dir / "shard0").string() + "'", dir);
+  const auto missing = runMerge(dir, "bad", {"shard0"});
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("2 of 4 runs are missing (1, 3)"), std::string::npos) << missing.err;
   const auto other =
@@ -382,14 +383,10 @@ TEST(MonteCarloCommand, MergedShardsEqualTheUnshardedStudyByteForByte) {
                    " --seed 4 --runs 4 --shard 1/2 --out '" + (dir / "other").string() + "'",
                dir);
   ASSERT_EQ(other.exit_code, 0) << other.err;
-  const auto mismatched =
-      runCmpcc("merge --out '" + (dir / "bad").string() + "' '" + (dir / "shard0").string() +
-                   "' '" + (dir / "other").string() + "'",
-               dir);
+  const auto mismatched = runMerge(dir, "bad", {"shard0", "other"});
   EXPECT_EQ(mismatched.exit_code, 2);
   EXPECT_NE(mismatched.err.find("study.seed is 4 but 3"), std::string::npos) << mismatched.err;
-  const auto not_a_study = runCmpcc(
-      "merge --out '" + (dir / "bad").string() + "' '" + (dir / "nowhere").string() + "'", dir);
+  const auto not_a_study = runMerge(dir, "bad", {"nowhere"});
   EXPECT_EQ(not_a_study.exit_code, 2);
   EXPECT_NE(not_a_study.err.find("nowhere/summary.json: cannot open"), std::string::npos)
       << not_a_study.err;
@@ -454,9 +451,7 @@ TEST(MonteCarloCommand, ControllerOptionsFlyEveryRunAndTheReplay) {
   // Shards flown with other controller options are not one study.
   const std::string shard = study + " --shard 1/2 --out '" + (dir / "shard").string() + "'";
   ASSERT_EQ(runCmpcc(shard, dir).exit_code, 0);
-  const auto merged = runCmpcc("merge --out '" + (dir / "merged").string() + "' '" +
-                                   (dir / "with").string() + "' '" + (dir / "shard").string() + "'",
-                               dir);
+  const auto merged = runMerge(dir, "merged", {"with", "shard"});
   EXPECT_EQ(merged.exit_code, 2);
   EXPECT_NE(merged.err.find("study.controller is {} but"), std::string::npos) << merged.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "merged"));
@@ -467,10 +462,7 @@ TEST(MonteCarloCommand, ControllerOptionsFlyEveryRunAndTheReplay) {
   std::ofstream(dir / "shard" / "summary.json") << older.dump(2) << "\n";
   const std::string other = study + " --shard 0/2 --out '" + (dir / "other").string() + "'";
   ASSERT_EQ(runCmpcc(other, dir).exit_code, 0);
-  const auto joined =
-      runCmpcc("merge --out '" + (dir / "joined").string() + "' '" + (dir / "other").string() +
-                   "' '" + (dir / "shard").string() + "'",
-               dir);
+  const auto joined = runMerge(dir, "joined", {"other", "shard"});
   EXPECT_EQ(joined.exit_code, 0) << joined.err;
   EXPECT_EQ(readFile(dir / "joined" / "runs.jsonl"), readFile(dir / "without" / "runs.jsonl"));
 }

@@ -70,6 +70,62 @@ class List {
   std::size_t size_ = 0;
 };
 
+/// One list per stage, all stored back to back in one buffer and filled in stage order (k = 0
+/// first). The stage loops then read them as one stream in either direction, which the hardware
+/// prefetchers follow; with a buffer per stage every stage's few entries sat on a page of its
+/// own, and at long horizons (beyond the L2 cache) each stage's first access waited for memory.
+template <typename T>
+class StageLists {
+ public:
+  /// Capacity for all stages together (allocated here, outside the solve).
+  void reserve(std::size_t capacity, std::size_t stages) {
+    data_.resize(capacity);
+    begin_.assign(stages + 1, 0);
+  }
+  /// Starts stage k's list, empty; stage 0 empties every list.
+  void startStage(int k) {
+    if (k == 0) size_ = 0;
+    stage_ = static_cast<std::size_t>(k);
+    begin_[stage_] = size_;
+    begin_[stage_ + 1] = size_;
+  }
+  void pushBack(const T& value) {
+    assert(size_ < data_.size());
+    data_[size_++] = value;
+    begin_[stage_ + 1] = size_;
+  }
+  /// Appends `count` entries to the current stage, to be written through the pointer returned.
+  T* grow(std::size_t count) {
+    assert(size_ + count <= data_.size());
+    T* first = data_.data() + size_;
+    size_ += count;
+    begin_[stage_ + 1] = size_;
+    return first;
+  }
+  /// Entries of stage k so far (while it is filled) or in all.
+  int size(int k) const {
+    const auto stage = static_cast<std::size_t>(k);
+    return static_cast<int>(begin_[stage + 1] - begin_[stage]);
+  }
+  const T* data(int k) const { return data_.data() + begin_[static_cast<std::size_t>(k)]; }
+  const T* begin(int k) const { return data(k); }
+  const T* end(int k) const { return data(k) + size(k); }
+  /// Stage k's entries, for a range-for.
+  struct Range {
+    const T* first;
+    const T* last;
+    const T* begin() const { return first; }
+    const T* end() const { return last; }
+  };
+  Range stage(int k) const { return {begin(k), end(k)}; }
+
+ private:
+  std::vector<T> data_;
+  std::vector<std::size_t> begin_;  ///< stage k: [begin_[k], begin_[k + 1])
+  std::size_t size_ = 0;
+  std::size_t stage_ = 0;
+};
+
 /// A run [begin, end) of a nonzero list that shares one row or column `index`. For a row,
 /// [begin, middle) are its state entries and [middle, end) its input entries.
 struct Span {
@@ -143,8 +199,8 @@ class IpmKernel final : public IpmKernelBase {
       out.template segment<4>(4) += x1 + c.a12 * x2 + c.b1 * uu;
       out.template segment<4>(8) += x2 + c.b2 * uu;
     } else {
-      sparseTimes(a_nonzeros_[k], x, out);
-      sparseTimes(b_nonzeros_[k], u, out);
+      sparseTimes(a_nonzeros_.stage(k), x, out);
+      sparseTimes(b_nonzeros_.stage(k), u, out);
     }
   }
 
@@ -161,14 +217,13 @@ class IpmKernel final : public IpmKernelBase {
       outx.template segment<4>(8) += c.a02 * y0 + c.a12 * y1 + y2;
       outu.template head<4>() += c.b0 * y0 + c.b1 * y1 + c.b2 * y2;
     } else {
-      sparseTransposeTimes(a_nonzeros_[k], y, outx);
-      sparseTransposeTimes(b_nonzeros_[k], y, outu);
+      sparseTransposeTimes(a_nonzeros_.stage(k), y, outx);
+      sparseTransposeTimes(b_nonzeros_.stage(k), y, outu);
     }
   }
 
   template <typename Mat>
-  static void buildNonzeros(const Mat& m, List<Nonzero>& nz) {
-    nz.clear();
+  static void buildNonzeros(const Mat& m, StageLists<Nonzero>& nz) {
     for (int j = 0; j < m.cols(); ++j) {
       for (int i = 0; i < m.rows(); ++i) {
         if (m(i, j) != 0.0) nz.pushBack({i, j, m(i, j)});
@@ -228,13 +283,13 @@ class IpmKernel final : public IpmKernelBase {
 
   /// out += M v for a sparse stage matrix.
   template <typename V, typename Out>
-  static void sparseTimes(const List<Nonzero>& nz, const V& v, Out& out) {
+  static void sparseTimes(typename StageLists<Nonzero>::Range nz, const V& v, Out& out) {
     for (const Nonzero& n : nz) out(n.row) += n.value * v(n.col);
   }
 
   /// out += M' v.
   template <typename V, typename Out>
-  static void sparseTransposeTimes(const List<Nonzero>& nz, const V& v, Out& out) {
+  static void sparseTransposeTimes(typename StageLists<Nonzero>::Range nz, const V& v, Out& out) {
     for (const Nonzero& n : nz) out(n.col) += n.value * v(n.row);
   }
 
@@ -300,14 +355,15 @@ class IpmKernel final : public IpmKernelBase {
   /// unused and W starts from zero.
   std::vector<char> zero_cross_block_;
   /// Nonzeros of A_k, B_k (general path only) and of the live general rows over [x; u].
-  std::vector<List<Nonzero>> a_nonzeros_, b_nonzeros_, row_nonzeros_;
-  /// Per stage: [begin, end) of each row's nonzeros in row_nonzeros_ (index = row), and the
-  /// nonzeros ordered by column in column_nonzeros_ with their spans (index = column of [x; u]).
-  std::vector<List<Span>> row_spans_, column_spans_;
-  std::vector<List<Nonzero>> column_nonzeros_;
+  StageLists<Nonzero> a_nonzeros_, b_nonzeros_, row_nonzeros_;
+  /// Per stage: [begin, end) of each row's nonzeros in row_nonzeros_ (index = row, positions
+  /// within the stage's list), and the nonzeros ordered by column in column_nonzeros_ with their
+  /// spans (index = column of [x; u]).
+  StageLists<Span> row_spans_, column_spans_;
+  StageLists<Nonzero> column_nonzeros_;
   std::vector<int> column_counts_;  ///< counting-sort scratch, max(nx + nu) + 1
-  std::vector<std::vector<int>>
-      row_soft_index_;  ///< per stage and row: its position in idxs, or -1
+  /// Per stage and row: its position in idxs, or -1; stage k's rows start at row_begin_[k].
+  std::vector<int> row_soft_index_, row_begin_;
   /// The integrator-chain path is on for this solve; chain_ holds each stage's A, B.
   bool integrator_chain_ = false;
   std::vector<Chain> chain_;

@@ -68,8 +68,8 @@ bool IpmKernel<NX, NU>::factorise() {
     auto& PB = PB_[static_cast<std::size_t>(scratchStage(k))];
     PA.setZero();
     PB.setZero();
-    for (const Nonzero& n : a_nonzeros_[k]) PA.col(n.col) += n.value * P1.col(n.row);
-    for (const Nonzero& n : b_nonzeros_[k]) PB.col(n.col) += n.value * P1.col(n.row);
+    for (const Nonzero& n : a_nonzeros_.stage(k)) PA.col(n.col) += n.value * P1.col(n.row);
+    for (const Nonzero& n : b_nonzeros_.stage(k)) PB.col(n.col) += n.value * P1.col(n.row);
     auto& L = L_[k];
     // W is kept transposed (nx x nu, column-major): the triangular solve, W'W and the
     // products with W then run over contiguous columns.
@@ -80,7 +80,7 @@ bool IpmKernel<NX, NU>::factorise() {
     } else {
       Wt = St_[static_cast<std::size_t>(scratchStage(k))].transpose();
     }
-    for (const Nonzero& n : b_nonzeros_[k]) {
+    for (const Nonzero& n : b_nonzeros_.stage(k)) {
       L.row(n.col) += n.value * PB.row(n.row);
       Wt.col(n.col) += n.value * PA.row(n.row).transpose();
     }
@@ -88,7 +88,7 @@ bool IpmKernel<NX, NU>::factorise() {
     lowerSolveColumnsInPlace(L, cholesky_reciprocal_diagonal_[k], Wt);
     if (k > 0) {
       auto& P = P_[k];
-      for (const Nonzero& n : a_nonzeros_[k]) P.row(n.col) += n.value * PA.row(n.row);
+      for (const Nonzero& n : a_nonzeros_.stage(k)) P.row(n.col) += n.value * PA.row(n.row);
       P.noalias() -= Wt.lazyProduct(Wt.transpose());
     }
   }
@@ -114,11 +114,11 @@ void IpmKernel<NX, NU>::assembleBarrierHessian(int k) {
   // Rows: d_row * (a_j a_l) over each row's pairs of nonzeros: its state pairs into P, its
   // (state, input) pairs into S~, its input pairs into R~.
   const double* rowD = acc + nx + nu;
-  const Nonzero* nz = row_nonzeros_[k].data();
+  const Nonzero* nz = row_nonzeros_.data(k);
   double* P = P_[k].data();
   double* St = nu > 0 ? cross.data() : nullptr;
   double* Rt = nu > 0 ? inputs.data() : nullptr;
-  for (const Span& row : row_spans_[k]) {
+  for (const Span& row : row_spans_.stage(k)) {
     const double d = rowD[row.index];
     for (int a = row.begin; a < row.middle; ++a) {
       const Nonzero& na = nz[a];
@@ -219,11 +219,11 @@ void IpmKernel<NX, NU>::solveNewton(bool multiplier_step) {
       }
       continue;
     }
-    sparseTransposeTimes(b_nonzeros_[k], phat, v);
+    sparseTransposeTimes(b_nonzeros_.stage(k), phat, v);
     lowerSolveInPlace(L_[k], cholesky_reciprocal_diagonal_[k], v);
     if (k > 0) {
       p_[k] = rhs_x;
-      sparseTransposeTimes(a_nonzeros_[k], phat, p_[k]);
+      sparseTransposeTimes(a_nonzeros_.stage(k), phat, p_[k]);
       p_[k].noalias() -= Wt_[k].lazyProduct(v);
     }
   }

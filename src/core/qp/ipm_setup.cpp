@@ -94,16 +94,10 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
     St_.resize(1);
     Rt_.resize(1);
   }
-  a_nonzeros_.resize(stages);
-  b_nonzeros_.resize(stages);
   chain_.assign(stages, Chain{0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
   has_cross_term_.assign(stages, 1);
   zero_cross_block_.assign(stages, 0);
-  row_nonzeros_.resize(stages);
-  row_spans_.resize(stages);
-  column_nonzeros_.resize(stages);
-  column_spans_.resize(stages);
-  row_soft_index_.resize(stages);
+  row_begin_.assign(stages + 1, 0);
   stage_offset_.assign(stages + 1, 0);
   hard_begin_.assign(stages + 1, 0);
   soft_begin_.assign(stages + 1, 0);
@@ -112,19 +106,26 @@ IpmKernel<NX, NU>::IpmKernel(const OcpQpDims& dims) : dims_(dims), N_(dims.N) {
     maxColumns = std::max(maxColumns, dims_.nx[k] + dims_.nu[k]);
   }
   column_counts_.assign(static_cast<std::size_t>(maxColumns) + 1, 0);
-  std::size_t sides = 0;
+  std::size_t sides = 0, stateNonzeros = 0, inputNonzeros = 0, rowNonzeros = 0, rows = 0,
+              columns = 0;
   for (std::size_t k = 0; k < stages; ++k) {
     const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
-    a_nonzeros_[k].reserve(static_cast<std::size_t>(nxk1(k) * nx));
-    b_nonzeros_[k].reserve(static_cast<std::size_t>(nxk1(k) * nu));
-    row_nonzeros_[k].reserve(static_cast<std::size_t>(ng * (nx + nu)));
-    row_spans_[k].reserve(static_cast<std::size_t>(ng));
-    column_nonzeros_[k].reserve(static_cast<std::size_t>(ng * (nx + nu)));
-    column_spans_[k].reserve(static_cast<std::size_t>(nx + nu));
-    row_soft_index_[k].assign(static_cast<std::size_t>(ng), -1);
+    stateNonzeros += static_cast<std::size_t>(nxk1(k) * nx);
+    inputNonzeros += static_cast<std::size_t>(nxk1(k) * nu);
+    rowNonzeros += static_cast<std::size_t>(ng * (nx + nu));
+    rows += static_cast<std::size_t>(ng);
+    columns += static_cast<std::size_t>(nx + nu);
+    row_begin_[k + 1] = row_begin_[k] + ng;
     stage_offset_[k + 1] = stage_offset_[k] + nx + nu + ng;
     sides += 2 * static_cast<std::size_t>(dims_.nbx[k] + dims_.nbu[k] + ng);
   }
+  row_soft_index_.assign(rows, -1);
+  a_nonzeros_.reserve(stateNonzeros, stages);
+  b_nonzeros_.reserve(inputNonzeros, stages);
+  row_nonzeros_.reserve(rowNonzeros, stages);
+  column_nonzeros_.reserve(rowNonzeros, stages);
+  row_spans_.reserve(rows, stages);
+  column_spans_.reserve(columns, stages);
   sides_.reserve(sides);
   flat_.reserve(sides);
   const auto cap = static_cast<Eigen::Index>(sides);
@@ -172,12 +173,12 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
   for (int i = 0; i < qp.x0.size(); ++i) maxEq = std::max(maxEq, std::abs(qp.x0(i)));
   for (int k = 0; k <= N_; ++k) {
     const int nx = dims_.nx[k], nu = dims_.nu[k], ng = dims_.ng[k];
+    a_nonzeros_.startStage(k);
+    b_nonzeros_.startStage(k);
     if (integrator_chain_) {
       // Internal chain order: permute the state-indexed data once here.
       if (k < N_) {
         for (int i = 0; i < nx; ++i) b_[k](kChainPerm[i]) = qp.b[k](i);
-        a_nonzeros_[k].clear();
-        b_nonzeros_[k].clear();
       }
       for (int j = 0; j < nx; ++j) {
         const int pj = kChainPerm[j];
@@ -188,8 +189,8 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
     } else {
       if (k < N_) {
         b_[k] = qp.b[k];
-        buildNonzeros(qp.A[k], a_nonzeros_[k]);
-        buildNonzeros(qp.B[k], b_nonzeros_[k]);
+        buildNonzeros(qp.A[k], a_nonzeros_);
+        buildNonzeros(qp.B[k], b_nonzeros_);
       }
       Q_[k] = qp.Q[k];
       q_[k] = qp.q[k];
@@ -209,30 +210,30 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
     if (nu > 0) maxLinear = std::max(maxLinear, r_[k].cwiseAbs().maxCoeff());
 
     // General rows: nonzeros over the stacked stage vector [x; u].
-    auto& nz = row_nonzeros_[k];
-    nz.clear();
-    auto& soft = row_soft_index_[k];
-    std::fill(soft.begin(), soft.end(), -1);
-    for (int s = 0; s < dims_.ns[k]; ++s) soft[static_cast<std::size_t>(qp.idxs[k][s])] = s;
+    auto& nz = row_nonzeros_;
+    nz.startStage(k);
+    int* soft = row_soft_index_.data() + row_begin_[static_cast<std::size_t>(k)];
+    std::fill(soft, soft + ng, -1);
+    for (int s = 0; s < dims_.ns[k]; ++s) soft[qp.idxs[k][s]] = s;
     // Each live row gets a span, an empty one when all its coefficients are zero: the gather
     // then writes every row value a side can refer to, and never clears the row part.
-    row_spans_[k].clear();
+    row_spans_.startStage(k);
     bool inputs_in_rows = false;
     for (int i = 0; i < ng; ++i) {
       const double lo = qp.lg[k](i), hi = qp.ug[k](i);
       // Rows with both sides infinite (padding) carry no side: skip their nonzeros so the
       // per-iteration row products never touch them.
       if (!std::isfinite(lo) && !std::isfinite(hi)) continue;
-      const auto begin = static_cast<int>(nz.size());
+      const int begin = nz.size(k);
       for (int j = 0; j < nx; ++j) {
         if (qp.C[k](i, j) != 0.0) nz.pushBack({i, px(j), qp.C[k](i, j)});
       }
-      const auto middle = static_cast<int>(nz.size());
+      const int middle = nz.size(k);
       for (int j = 0; j < nu; ++j) {
         if (qp.D[k](i, j) != 0.0) nz.pushBack({i, nx + j, qp.D[k](i, j)});
       }
-      const auto end = static_cast<int>(nz.size());
-      row_spans_[k].pushBack({i, begin, end, middle});
+      const int end = nz.size(k);
+      row_spans_.pushBack({i, begin, end, middle});
       inputs_in_rows = inputs_in_rows || middle < end;
     }
     // S~ = S + the rows' (state, input) terms is +0 everywhere when S is all +0 (bit for bit)
@@ -240,19 +241,18 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
     // reads or writes S~.
     zero_cross_block_[static_cast<std::size_t>(k)] =
         nu > 0 && s_all_positive_zero && !inputs_in_rows;
-    column_nonzeros_[k].clear();
-    column_spans_[k].clear();
+    column_nonzeros_.startStage(k);
+    column_spans_.startStage(k);
     // Counting sort by column (stable: rows stay in order within a column).
     int* count = column_counts_.data();
     std::fill(count, count + nx + nu + 1, 0);
-    for (const Nonzero& n : nz) ++count[n.col + 1];
+    for (const Nonzero& n : nz.stage(k)) ++count[n.col + 1];
     for (int col = 0; col < nx + nu; ++col) count[col + 1] += count[col];
     for (int col = 0; col < nx + nu; ++col) {
-      if (count[col + 1] > count[col]) column_spans_[k].pushBack({col, count[col], count[col + 1]});
+      if (count[col + 1] > count[col]) column_spans_.pushBack({col, count[col], count[col + 1]});
     }
-    column_nonzeros_[k].resizeTo(nz.size());
-    Nonzero* sorted = column_nonzeros_[k].data();
-    for (const Nonzero& n : nz) sorted[count[n.col]++] = n;
+    Nonzero* sorted = column_nonzeros_.grow(static_cast<std::size_t>(nz.size(k)));
+    for (const Nonzero& n : nz.stage(k)) sorted[count[n.col]++] = n;
   }
   // Sides: every hard side of every stage first, then every soft side, so that the
   // per-iteration side loops are two contiguous, branch-free, vectorisable ranges. Each stage's
@@ -299,9 +299,9 @@ bool IpmKernel<NX, NU>::loadProblem(const OcpQp& qp) {
         addBox(Side::kStateBox, qp.idxbx[k], qp.lbx[k], qp.ubx[k], 0);
         addBox(Side::kInputBox, qp.idxbu[k], qp.lbu[k], qp.ubu[k], nx);
       }
-      const auto& soft = row_soft_index_[k];
+      const int* soft = row_soft_index_.data() + row_begin_[static_cast<std::size_t>(k)];
       for (int i = 0; i < ng; ++i) {
-        const int sp = soft[static_cast<std::size_t>(i)];
+        const int sp = soft[i];
         if ((sp >= 0) != (pass == 1)) continue;
         const double z = sp >= 0 ? qp.zs[k](sp) : 0.0;
         const double Z = sp >= 0 ? qp.Zs[k](sp) : 0.0;

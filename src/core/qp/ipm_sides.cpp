@@ -21,8 +21,8 @@ void IpmKernel<NX, NU>::gatherStage(int k, bool step) {
   double* g = seg + nx + nu;
   // Row by row, summed in a register (a sum through memory stalls on every nonzero). Every row
   // a side refers to has a span (loadProblem), so no entry of g is left from another stage.
-  const Nonzero* nz = row_nonzeros_[k].data();
-  for (const Span& r : row_spans_[k]) {
+  const Nonzero* nz = row_nonzeros_.data(k);
+  for (const Span& r : row_spans_.stage(k)) {
     double v = 0.0;
     for (int e = r.begin; e < r.end; ++e) v += nz[e].value * seg[nz[e].col];
     g[r.index] = v;
@@ -54,8 +54,8 @@ const double* IpmKernel<NX, NU>::scatterStage(int k, bool rows) {
   if (!rows) return seg;
   const double* g = seg + dims_.nx[k] + dims_.nu[k];
   // Column by column over the column-ordered copy of the nonzeros (register sums).
-  const Nonzero* nz = column_nonzeros_[k].data();
-  for (const Span& col : column_spans_[k]) {
+  const Nonzero* nz = column_nonzeros_.data(k);
+  for (const Span& col : column_spans_.stage(k)) {
     double v = seg[col.index];
     for (int e = col.begin; e < col.end; ++e) v += nz[e].value * g[nz[e].row];
     seg[col.index] = v;

@@ -3,7 +3,8 @@
 // affine (predictor) solve, the centring sigma = (mu_aff / mu)^3 with the target floored at a
 // tenth of the complementarity tolerance, a corrector solve with the same factors, and one
 // primal-dual step with the fraction-to-the-boundary rule. The step length tests 8 pairs at a
-// time and divides only for a pair that limits the current alpha.
+// time and divides only for a pair that limits the current alpha. A corrector that follows a
+// blocked affine step and would raise mu is replaced by the centring step (see solve()).
 
 #include "ipm_kernel.hpp"
 
@@ -11,6 +12,18 @@
 #include <cmath>
 
 namespace cmpcc::detail {
+
+namespace {
+
+/// An affine step blocked below this fraction of its length: the corrector that follows is
+/// checked before it is taken (see solve()).
+constexpr double kBlockedAffineStep = 0.1;
+
+/// Such a corrector is replaced by the centring step when its step would raise mu by more than
+/// this factor.
+constexpr double kMaxComplementarityRise = 1.05;
+
+}  // namespace
 
 template <int NX, int NU>
 void IpmKernel<NX, NU>::solve(const OcpQp& qp, const IpmSettings& settings, OcpQpSolution& sol,
@@ -50,12 +63,7 @@ void IpmKernel<NX, NU>::solve(const OcpQp& qp, const IpmSettings& settings, OcpQ
     soft_complementarity_rhs_.segment(h, ms) = nu_.segment(h, ms).cwiseProduct(s_.segment(h, ms));
     solveNewton(false);
     const double alphaAff = maxStep(1.0);
-    const double muAff = ((lam_.head(m_) + alphaAff * dlam_.head(m_)).array() *
-                          (t_.head(m_) + alphaAff * dt_.head(m_)).array())
-                             .sum() +
-                         ((nu_.segment(h, ms) + alphaAff * dnu_.segment(h, ms)).array() *
-                          (s_.segment(h, ms) + alphaAff * ds_.segment(h, ms)).array())
-                             .sum();
+    const double muAff = complementarityAfterStep(alphaAff);
     const double ratio = mu_ > 0.0 ? muAff / std::max(pairs_, 1) / mu_ : 0.0;
     const double sigma = std::min(1.0, ratio * ratio * ratio);
     // Never aim below a tenth of the complementarity tolerance: pushing mu further only
@@ -71,11 +79,35 @@ void IpmKernel<NX, NU>::solve(const OcpQp& qp, const IpmSettings& settings, OcpQ
     solveNewton(true);
     // alpha = min(1, tau * alpha_max) = tau * min(1 / tau, alpha_max).
     const double tau = settings.fraction_to_boundary;
-    const double alpha = tau * maxStep(1.0 / tau);
+    double alpha = tau * maxStep(1.0 / tau);
+    // After a blocked affine step, the second-order term (the complementarity error of the full
+    // affine step) can dominate the corrector's right-hand side, and its step then raises mu.
+    // Alternating with ordinary steps that lower it again, mu stalls: 67 iterations from cold on
+    // the first QP of `room` at N = 80, mu between 3e-4 and 6e-4 from the 14th on
+    // (docs/solver.md, "Algorithm"). Such a step is replaced by the centring step.
+    if (alphaAff < kBlockedAffineStep &&
+        complementarityAfterStep(alpha) > kMaxComplementarityRise * mu_ * std::max(pairs_, 1)) {
+      complementarity_rhs_.head(m_).array() = lam_.head(m_).array() * t_.head(m_).array() - target;
+      soft_complementarity_rhs_.segment(h, ms).array() =
+          nu_.segment(h, ms).array() * s_.segment(h, ms).array() - target;
+      solveNewton(true);
+      alpha = tau * maxStep(1.0 / tau);
+    }
     takeStep(alpha);
   }
   info.objective = objective();
   writeSolution(sol);
+}
+
+template <int NX, int NU>
+double IpmKernel<NX, NU>::complementarityAfterStep(double alpha) const {
+  const int h = mh_, ms = m_ - mh_;
+  return ((lam_.head(m_) + alpha * dlam_.head(m_)).array() *
+          (t_.head(m_) + alpha * dt_.head(m_)).array())
+             .sum() +
+         ((nu_.segment(h, ms) + alpha * dnu_.segment(h, ms)).array() *
+          (s_.segment(h, ms) + alpha * ds_.segment(h, ms)).array())
+             .sum();
 }
 
 template <int NX, int NU>
@@ -135,11 +167,14 @@ void IpmKernel<NX, NU>::takeStep(double alpha) {
 // The two kernels IpmWorkspace instantiates.
 template void IpmKernel<12, 4>::solve(const OcpQp& qp, const IpmSettings& settings,
                                       OcpQpSolution& sol, IpmInfo& info);
+template double IpmKernel<12, 4>::complementarityAfterStep(double alpha) const;
 template double IpmKernel<12, 4>::maxStep(double cap) const;
 template void IpmKernel<12, 4>::takeStep(double alpha);
 template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::solve(const OcpQp& qp,
                                                                const IpmSettings& settings,
                                                                OcpQpSolution& sol, IpmInfo& info);
+template double IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::complementarityAfterStep(
+    double alpha) const;
 template double IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::maxStep(double cap) const;
 template void IpmKernel<Eigen::Dynamic, Eigen::Dynamic>::takeStep(double alpha);
 

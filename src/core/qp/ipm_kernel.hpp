@@ -332,6 +332,10 @@ class IpmKernel final : public IpmKernelBase {
   /// needs the primal and side steps alone (step length, mu_aff, the second-order term).
   void solveNewton(bool multiplier_step);
 
+  /// sum over the pairs of (lam + alpha dlam)(t + alpha dt) and (nu + alpha dnu)(s + alpha ds):
+  /// the complementarity after a step of length alpha along the current step.
+  double complementarityAfterStep(double alpha) const;
+
   /// min(cap, largest step keeping every slack and multiplier non-negative). A ratio -v/dv
   /// is only formed when v + alpha dv < 0 for the current alpha (rare, well predicted).
   double maxStep(double cap) const;

@@ -1,4 +1,5 @@
 #include "cmpcc/io/trajectory_csv.hpp"
+#include "cmpcc/io/number_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -63,8 +64,8 @@ bool sameVector(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 
 std::string vectorText(const Eigen::Vector3d& v) {
-  return trajectory_text::formatNumber(v.x()) + "," + trajectory_text::formatNumber(v.y()) + "," +
-         trajectory_text::formatNumber(v.z());
+  return shortestNumberText(v.x()) + "," + shortestNumberText(v.y()) + "," +
+         shortestNumberText(v.z());
 }
 
 const char* fitName(SampleFit fit) {
@@ -126,7 +127,7 @@ Trajectory parseTrajectoryCsv(const std::string& text, const std::string& file,
     if (!samples.times.empty() && !(values[0] > samples.times.back())) {
       throw LoadError(file, lineName(line_number) + ", column t",
                       "time does not increase (previous row, line " + std::to_string(lines.back()) +
-                          ", has t = " + trajectory_text::formatNumber(samples.times.back()) + ")",
+                          ", has t = " + shortestNumberText(samples.times.back()) + ")",
                       std::string(fields[0]));
     }
     samples.times.push_back(values[0]);
@@ -162,7 +163,7 @@ Trajectory parseTrajectoryCsv(const std::string& text, const std::string& file,
       if (!(gap <= options.closure_tolerance)) {
         throw LoadError(file, lineName(lines[last]),
                         "closed lap requested, but the last position is " +
-                            trajectory_text::formatNumber(gap) +
+                            shortestNumberText(gap) +
                             " m from the first (it must repeat the first row)",
                         vectorText(samples.positions[last]));
       }
@@ -203,12 +204,11 @@ Trajectory loadTrajectoryCsv(const std::string& path, const TrajectoryCsvOptions
 }
 
 void saveTrajectoryCsv(std::ostream& out, const TrajectorySamples& samples) {
-  using trajectory_text::formatNumber;
   const bool with_v = !samples.velocities.empty();
   const bool with_a = with_v && !samples.accelerations.empty();
   out << "t,x,y,z" << (with_v ? ",vx,vy,vz" : "") << (with_a ? ",ax,ay,az" : "") << "\n";
   for (std::size_t i = 0; i < samples.times.size(); ++i) {
-    out << formatNumber(samples.times[i]) << "," << vectorText(samples.positions[i]);
+    out << shortestNumberText(samples.times[i]) << "," << vectorText(samples.positions[i]);
     if (with_v) out << "," << vectorText(samples.velocities[i]);
     if (with_a) out << "," << vectorText(samples.accelerations[i]);
     out << "\n";

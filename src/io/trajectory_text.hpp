@@ -43,14 +43,6 @@ inline NumberStatus parseNumber(std::string_view text, double& value) {
   return NumberStatus::ok;
 }
 
-/// Shortest text that reads back as the same double (a negative zero is written as 0).
-inline std::string formatNumber(double value) {
-  if (value == 0.0) return "0";
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
-
 /// The whole file, or a LoadError naming it when it cannot be read (readTextFile).
 inline std::string readFile(const std::string& path) { return readTextFile(path); }
 

@@ -1,4 +1,5 @@
 #include "cmpcc/io/trajectory_yaml.hpp"
+#include "cmpcc/io/number_text.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -196,22 +197,21 @@ Trajectory loadTrajectoryYaml(const std::string& path) {
 }
 
 void saveTrajectoryYaml(std::ostream& out, const Trajectory& trajectory) {
-  using trajectory_text::formatNumber;
   out << "# cmpcc piecewise-polynomial trajectory (docs/formats.md). Per segment and axis the\n"
          "# coefficients are in ascending powers of the local time s in [0, duration]; m, s.\n";
   out << "format: " << kFormat << "\n";
   out << "version: " << kVersion << "\n";
   out << "topology: " << (trajectory.isClosed() ? "closed" : "open") << "\n";
-  out << "start_time: " << formatNumber(trajectory.startTime()) << "\n";
+  out << "start_time: " << shortestNumberText(trajectory.startTime()) << "\n";
   out << "segments:\n";
   const char* axes[3] = {"x", "y", "z"};
   for (std::size_t k = 0; k < trajectory.segmentCount(); ++k) {
     const PolynomialSegment& piece = trajectory.segment(k);
-    out << "  - duration: " << formatNumber(piece.duration) << "\n";
+    out << "  - duration: " << shortestNumberText(piece.duration) << "\n";
     for (int axis = 0; axis < 3; ++axis) {
       out << "    " << axes[axis] << ": [";
       for (Eigen::Index i = 0; i < piece.coefficients.cols(); ++i) {
-        out << (i == 0 ? "" : ", ") << formatNumber(piece.coefficients(axis, i));
+        out << (i == 0 ? "" : ", ") << shortestNumberText(piece.coefficients(axis, i));
       }
       out << "]\n";
     }

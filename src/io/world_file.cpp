@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +12,7 @@
 #include <sstream>
 
 #include "cmpcc/io/load_error.hpp"
+#include "cmpcc/io/number_text.hpp"
 #include "cmpcc/io/text_file.hpp"
 #include "corridor_yaml.hpp"
 
@@ -548,19 +548,11 @@ planning::World readWorld(const std::string& path, const std::filesystem::path& 
   return world;
 }
 
-// Shortest text that reads back as the same double; no "-0".
-std::string exactNumber(double value) {
-  if (value == 0.0) return "0";
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
-
 std::string numberList(std::initializer_list<double> values) {
   std::string text = "[";
   for (const double value : values) {
     if (text.size() > 1) text += ", ";
-    text += exactNumber(value);
+    text += shortestNumberText(value);
   }
   return text + "]";
 }
@@ -641,7 +633,7 @@ std::string worldYaml(const planning::World& world, const std::string& indent) {
         const bool about_z =
             r(2, 2) == 1.0 && r(0, 2) == 0.0 && r(1, 2) == 0.0 && r(2, 0) == 0.0 && r(2, 1) == 0.0;
         if (about_z) {
-          entry += ", yaw: " + exactNumber(std::atan2(r(1, 0), r(0, 0)));
+          entry += ", yaw: " + shortestNumberText(std::atan2(r(1, 0), r(0, 0)));
         } else {
           const Eigen::Quaterniond q(r);
           entry += ", rotation: " + numberList({q.w(), q.x(), q.y(), q.z()});
@@ -654,7 +646,7 @@ std::string worldYaml(const planning::World& world, const std::string& indent) {
     line("cylinders:");
     for (const planning::Cylinder& cylinder : world.cylinders) {
       line("  - {center: " + numberList({cylinder.center.x(), cylinder.center.y()}) +
-           ", radius: " + exactNumber(cylinder.radius) +
+           ", radius: " + shortestNumberText(cylinder.radius) +
            ", z: " + numberList({cylinder.z_min, cylinder.z_max}) + "}");
     }
   }

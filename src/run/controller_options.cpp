@@ -1,17 +1,12 @@
 #include "cmpcc/run/controller_options.hpp"
 
-#include <charconv>
+#include "cmpcc/io/number_text.hpp"
+
 #include <stdexcept>
 
 namespace cmpcc::run {
 
 namespace {
-
-std::string shortestText(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
 
 /// One table of the numeric options: their JSON key, their `cmpcc fly` option and their field,
 /// so that the arguments, the JSON and its inverse cannot disagree.
@@ -86,7 +81,7 @@ std::vector<std::string> controllerArguments(const ControllerOptions& options) {
   for (const NumericOption& option : kNumericOptions) {
     if (const std::optional<double>& value = options.*option.field) {
       arguments.push_back(option.flag);
-      arguments.push_back(shortestText(*value));
+      arguments.push_back(io::shortestNumberText(*value));
     }
   }
   for (const SwitchOption& option : kSwitchOptions) {

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "cmpcc/io/atomic_file.hpp"
+#include "cmpcc/io/number_text.hpp"
 #include "cmpcc/run/run_output.hpp"
 #include "cmpcc/run/study_report.hpp"
 #include "cmpcc/run/study_statistics.hpp"
@@ -25,12 +26,6 @@ namespace {
 const char* const kControllers[] = {"cmpcc", "tracking"};
 const char* const kWallClockKeys[] = {"solve_us", "step_us", "step_cpu_us", "wall_time_s",
                                       "real_time_factor"};
-
-std::string shortest(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
 
 bool parseDouble(const std::string& text, double& value) {
   if (text.empty()) return false;
@@ -300,8 +295,8 @@ double Sweep::value(int k) const {
 }
 
 std::string Sweep::text() const {
-  return std::string(sweepName(quantity)) + ":" + shortest(min) + ":" + shortest(max) + ":" +
-         std::to_string(steps);
+  return std::string(sweepName(quantity)) + ":" + io::shortestNumberText(min) + ":" +
+         io::shortestNumberText(max) + ":" + std::to_string(steps);
 }
 
 void Sweep::validate() const {
@@ -310,8 +305,8 @@ void Sweep::validate() const {
     throw std::invalid_argument("sweep " + name + ": MIN and MAX must be finite numbers");
   }
   if (min > max) {
-    throw std::invalid_argument("sweep " + name + ": MIN " + shortest(min) + " > MAX " +
-                                shortest(max));
+    throw std::invalid_argument("sweep " + name + ": MIN " + io::shortestNumberText(min) +
+                                " > MAX " + io::shortestNumberText(max));
   }
   if (steps < 1) {
     throw std::invalid_argument("sweep " + name + ": STEPS " + std::to_string(steps) +
@@ -319,7 +314,8 @@ void Sweep::validate() const {
   }
   if (isFactor(quantity) ? !(min > 0.0 || (quantity == DrawQuantity::drag && min == 0.0))
                          : min < 0.0) {
-    throw std::invalid_argument("sweep " + name + ": MIN " + shortest(min) + " must be " +
+    throw std::invalid_argument("sweep " + name + ": MIN " + io::shortestNumberText(min) +
+                                " must be " +
                                 (isFactor(quantity) ? "> 0 (a factor)" : ">= 0 (a magnitude)"));
   }
 }
@@ -384,10 +380,12 @@ void StudySpec::validate() const {
                                 std::to_string(shard.count) + ": need 0 <= index < count");
   }
   if (!std::isfinite(laps) || laps < 0.0) {
-    throw std::invalid_argument("StudySpec.laps = " + shortest(laps) + ": must be >= 0");
+    throw std::invalid_argument("StudySpec.laps = " + io::shortestNumberText(laps) +
+                                ": must be >= 0");
   }
   if (!std::isfinite(duration) || duration < 0.0) {
-    throw std::invalid_argument("StudySpec.duration = " + shortest(duration) + ": must be >= 0");
+    throw std::invalid_argument("StudySpec.duration = " + io::shortestNumberText(duration) +
+                                ": must be >= 0");
   }
   validateControllerOptions(controller);
   ranges.validate();
@@ -407,8 +405,8 @@ std::string StudySpec::replayCommand(std::uint64_t index) const {
     command +=
         " --montecarlo-runs " + std::to_string(runs) + " --montecarlo-sweep " + sweep->text();
   }
-  if (laps > 0.0) command += " --laps " + shortest(laps);
-  if (duration > 0.0) command += " --duration " + shortest(duration);
+  if (laps > 0.0) command += " --laps " + io::shortestNumberText(laps);
+  if (duration > 0.0) command += " --duration " + io::shortestNumberText(duration);
   if (!controller.empty()) command += " " + controllerArgumentsText(controller);
   return command;
 }

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -17,6 +16,7 @@
 
 #include "cmpcc/io/corridor_file.hpp"
 #include "cmpcc/io/load_error.hpp"
+#include "cmpcc/io/number_text.hpp"
 #include "cmpcc/io/trajectory_file.hpp"
 #include "cmpcc/io/world_file.hpp"
 
@@ -495,13 +495,6 @@ ScenarioFileContents parseScenarioFile(const std::string& text, const std::strin
 
 namespace {
 
-std::string exactNumber(double value) {
-  if (value == 0.0) return "0";
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
-
 std::string quoted(const std::string& text) {
   YAML::Emitter out;
   out << YAML::DoubleQuoted << text;
@@ -517,22 +510,22 @@ std::string worldScenarioYaml(const std::string& name, const std::string& descri
   out += "name: " + quoted(name) + "\n";
   if (!description.empty()) out += "description: " + quoted(description) + "\n";
   out += "planner:\n";
-  out += "  vehicle_radius: " + exactNumber(planner.vehicle_radius) + "\n";
+  out += "  vehicle_radius: " + io::shortestNumberText(planner.vehicle_radius) + "\n";
   out += std::string("  corridor: ") +
          (planner.corridor_kind == planning::CorridorKind::box ? "box" : "polyhedron") + "\n";
-  out += "  max_half_size: " + exactNumber(planner.max_half_size) + "\n";
-  out += "  min_overlap: " + exactNumber(planner.min_overlap) + "\n";
-  out += "  max_speed: " + exactNumber(planner.max_speed) + "\n";
-  out += "  max_acceleration: " + exactNumber(planner.max_acceleration) + "\n";
-  out += "  dt: " + exactNumber(planner.dt) + "\n";
+  out += "  max_half_size: " + io::shortestNumberText(planner.max_half_size) + "\n";
+  out += "  min_overlap: " + io::shortestNumberText(planner.min_overlap) + "\n";
+  out += "  max_speed: " + io::shortestNumberText(planner.max_speed) + "\n";
+  out += "  max_acceleration: " + io::shortestNumberText(planner.max_acceleration) + "\n";
+  out += "  dt: " + io::shortestNumberText(planner.dt) + "\n";
   out +=
       std::string("  time_profile: ") + (planner.separate_time_profile ? "true" : "false") + "\n";
   out += "path:\n";
   out += std::string("  closed: ") + (path.closed ? "true" : "false") + "\n";
   out += "  waypoints:\n";
   for (const Eigen::Vector3d& p : path.waypoints) {
-    out += "    - [" + exactNumber(p.x()) + ", " + exactNumber(p.y()) + ", " + exactNumber(p.z()) +
-           "]\n";
+    out += "    - [" + io::shortestNumberText(p.x()) + ", " + io::shortestNumberText(p.y()) + ", " +
+           io::shortestNumberText(p.z()) + "]\n";
   }
   out += "world:\n" + io::worldYaml(world, "  ");
   return out;

@@ -48,22 +48,14 @@ class List {
  public:
   void reserve(std::size_t capacity) { data_.resize(capacity); }
   void clear() { size_ = 0; }
-  /// Sets the size (within the capacity); the entries are then written through data().
-  void resizeTo(std::size_t size) {
-    assert(size <= data_.size());
-    size_ = size;
-  }
   void pushBack(const T& value) {
     assert(size_ < data_.size());
     data_[size_++] = value;
   }
   std::size_t size() const { return size_; }
-  bool empty() const { return size_ == 0; }
   T* data() { return data_.data(); }
   const T* data() const { return data_.data(); }
   const T& operator[](std::size_t i) const { return data_[i]; }
-  const T* begin() const { return data_.data(); }
-  const T* end() const { return data_.data() + size_; }
 
  private:
   std::vector<T> data_;

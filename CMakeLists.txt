@@ -75,6 +75,7 @@ endif()
 #   core   (src/core, include/cmpcc/{trajectory,geometry,qp,mpc,planning}): math only, no I/O
 #   io     (src/io, include/cmpcc/io): file formats, depends on core
 #   sim    (src/sim, include/cmpcc/sim): quadrotor simulator and flight runs, depends on core
+#   node   (src/node, include/cmpcc/node): a flight-stack node's logic (ROS-free), depends on core
 #   scenario (src/scenario, include/cmpcc/scenario): scenarios, depends on io and sim
 #   report (src/report, include/cmpcc/report): HTML report writer
 #   run    (src/run, include/cmpcc/run): a flight's output files, depends on scenario and report
@@ -113,6 +114,10 @@ cmpcc_add_layer(cmpcc_io io yaml-cpp nlohmann_json::nlohmann_json)
 add_library(cmpcc::io ALIAS cmpcc_io)
 set_target_properties(cmpcc_io PROPERTIES EXPORT_NAME io)
 cmpcc_add_layer(cmpcc_sim sim)
+# The logic of a flight-stack node (ROS 1 in ros/, a ROS 2 node later): core only, no middleware.
+cmpcc_add_layer(cmpcc_node node)
+add_library(cmpcc::node ALIAS cmpcc_node)
+set_target_properties(cmpcc_node PROPERTIES EXPORT_NAME node)
 # Scenarios: a reference, a corridor and disturbances together, built in or loaded from YAML.
 cmpcc_add_layer(cmpcc_scenario scenario cmpcc_io cmpcc_sim yaml-cpp)
 
@@ -131,9 +136,9 @@ target_link_libraries(cmpcc_cli PRIVATE cmpcc_core cmpcc_io cmpcc_sim cmpcc_scen
 # target links: written for the layering test (cmake/check_layers.cmake), which fails when a
 # file includes a header of a layer its target does not link.
 set(CMPCC_LAYER_FOLDERS trajectory=cmpcc_core geometry=cmpcc_core qp=cmpcc_core mpc=cmpcc_core
-  planning=cmpcc_core core=cmpcc_core io=cmpcc_io sim=cmpcc_sim scenario=cmpcc_scenario
+  planning=cmpcc_core core=cmpcc_core io=cmpcc_io sim=cmpcc_sim node=cmpcc_node scenario=cmpcc_scenario
   report=cmpcc_report run=cmpcc_run cli=cmpcc_cli)
-set(CMPCC_LAYER_TARGETS cmpcc_core cmpcc_io cmpcc_sim cmpcc_scenario cmpcc_report cmpcc_run cmpcc_cli)
+set(CMPCC_LAYER_TARGETS cmpcc_core cmpcc_io cmpcc_sim cmpcc_node cmpcc_scenario cmpcc_report cmpcc_run cmpcc_cli)
 function(cmpcc_layer_links target out)
   set(found "")
   get_target_property(direct ${target} LINK_LIBRARIES)
@@ -161,12 +166,13 @@ endforeach()
 file(WRITE ${PROJECT_BINARY_DIR}/cmpcc_layers.cmake "${CMPCC_LAYER_TABLE}")
 
 # Installed CMake package: find_package(cmpcc) gives cmpcc::cmpcc (core), cmpcc::io (file
-# formats) and cmpcc::sim (the simulator, for users who fly in their own loop), with exactly
+# formats), cmpcc::sim (the simulator, for users who fly in their own loop) and cmpcc::node (a
+# flight-stack node's logic, for other middleware), with exactly
 # their headers; scenario, report and run are the command line's layers and stay inside.
 include(CMakePackageConfigHelpers)
 add_library(cmpcc::sim ALIAS cmpcc_sim)
 set_target_properties(cmpcc_sim PROPERTIES EXPORT_NAME sim)
-install(TARGETS cmpcc_core cmpcc_io cmpcc_sim EXPORT cmpccTargets
+install(TARGETS cmpcc_core cmpcc_io cmpcc_sim cmpcc_node EXPORT cmpccTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -180,6 +186,11 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/cmpccConfigVersion.cmake
   COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/cmpccConfig.cmake ${PROJECT_BINARY_DIR}/cmpccConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cmpcc)
+
+# The same targets and the scenario layer from this build tree, for the ROS workspace (ros/,
+# scripts/build_ros.sh): its nodes link the libraries of this very build without an install.
+export(TARGETS cmpcc_core cmpcc_io cmpcc_sim cmpcc_node cmpcc_scenario NAMESPACE cmpcc::
+  FILE ${PROJECT_BINARY_DIR}/cmpccBuildTreeTargets.cmake)
 
 if(CMPCC_BUILD_TESTS)
   enable_testing()

@@ -14,7 +14,7 @@ foreach(layer ${CMPCC_TEST_LAYERS})
     set(target test_${layer}_${stem})
     add_executable(${target} ${source})
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${ALGLIB_INCLUDE_DIRS})
-    target_link_libraries(${target} PRIVATE cmpcc_core cmpcc_io cmpcc_sim cmpcc_scenario cmpcc_run cmpcc_report
+    target_link_libraries(${target} PRIVATE cmpcc_core cmpcc_io cmpcc_sim cmpcc_node cmpcc_scenario cmpcc_run cmpcc_report
       nlohmann_json::nlohmann_json yaml-cpp ${ALGLIB_LIB} GTest::gtest GTest::gtest_main)
     target_compile_definitions(${target} PRIVATE
       CMPCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CMPCC_BINARY_DIR="${PROJECT_BINARY_DIR}"

@@ -174,7 +174,14 @@ Eigen::Vector3d DisturbanceSet::windAt(const Eigen::Vector3d& p) const {
   for (const FanDisturbance& fan : spec_.fans) {
     if (fan.region.contains(p)) wind += fan.wind;
   }
+  if (has_operator_wind_) wind += operator_wind_;
   return wind;
+}
+
+void DisturbanceSet::setOperatorWind(const Eigen::Vector3d& wind) {
+  if (!wind.allFinite()) throw std::invalid_argument("operator wind: not finite");
+  operator_wind_ = wind;
+  has_operator_wind_ = true;
 }
 
 }  // namespace cmpcc::sim

@@ -9,6 +9,7 @@
 
 #include "cmpcc/sim/disturbance.hpp"
 #include "cmpcc/sim/quadrotor.hpp"
+#include "cmpcc/sim/simulator.hpp"
 
 namespace {
 
@@ -290,3 +291,31 @@ TEST(DisturbanceSpec, ValidateNamesTheEntry) {
 }
 
 }  // namespace
+
+namespace cmpcc::sim {
+namespace {
+
+TEST(OperatorWind, AddsToTheSpecsWindFromWhenItIsSet) {
+  DisturbanceSpec spec;
+  spec.constant_wind = Eigen::Vector3d(1.0, 0.0, 0.0);
+  DisturbanceSet disturbances(spec);
+  disturbances.beginStep(0.0, 1e-3);
+  EXPECT_EQ(disturbances.windAt(Eigen::Vector3d::Zero()), Eigen::Vector3d(1.0, 0.0, 0.0));
+  disturbances.setOperatorWind(Eigen::Vector3d(0.0, 4.0, -0.5));
+  EXPECT_EQ(disturbances.windAt(Eigen::Vector3d::Zero()), Eigen::Vector3d(1.0, 4.0, -0.5));
+  EXPECT_THROW(disturbances.setOperatorWind(Eigen::Vector3d(NAN, 0.0, 0.0)), std::invalid_argument);
+  // Through the simulator: a hovering vehicle is pushed downwind.
+  Simulator still(SimulatorSettings{}, Eigen::Vector3d(0.0, 0.0, 1.0));
+  Simulator windy(SimulatorSettings{}, Eigen::Vector3d(0.0, 0.0, 1.0));
+  windy.setOperatorWind(Eigen::Vector3d(0.0, 8.0, 0.0));
+  for (int step = 0; step < 500; ++step) {
+    still.step();
+    windy.step();
+  }
+  EXPECT_LT(still.state().position.y(), 1e-9);
+  EXPECT_GT(windy.state().position.y(), 1e-3);
+  EXPECT_EQ(windy.lastStep().wind, Eigen::Vector3d(0.0, 8.0, 0.0));
+}
+
+}  // namespace
+}  // namespace cmpcc::sim

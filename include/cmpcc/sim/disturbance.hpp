@@ -107,6 +107,11 @@ class DisturbanceSet {
   Eigen::Vector3d windAt(const Eigen::Vector3d& p) const;
   /// The gust part of the wind during the current step, m/s.
   const Eigen::Vector3d& gustWind() const { return gust_wind_; }
+  /// A uniform wind added at run time on top of the spec (m/s, world): what an operator pushes
+  /// in while flying (the authors drive one from a joystick; cmpcc_sim_node from a topic).
+  /// Throws std::invalid_argument when not finite.
+  void setOperatorWind(const Eigen::Vector3d& wind);
+  const Eigen::Vector3d& operatorWind() const { return operator_wind_; }
 
   const DisturbanceSpec& spec() const { return spec_; }
 
@@ -120,6 +125,9 @@ class DisturbanceSet {
   std::vector<GustState> gust_states_;
   Eigen::Vector3d force_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d gust_wind_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d operator_wind_ = Eigen::Vector3d::Zero();
+  // Only a set wind is added, so flights without one stay bit for bit what they were.
+  bool has_operator_wind_ = false;
   double last_time_ = 0.0;
   bool started_ = false;
 };

@@ -71,6 +71,8 @@ class Simulator {
   /// True when the last step made a new odometry sample available.
   bool newOdometry() const { return new_odometry_; }
   const StepRecord& lastStep() const { return record_; }
+  /// Adds a uniform wind from now on (m/s, world; DisturbanceSet::setOperatorWind).
+  void setOperatorWind(const Eigen::Vector3d& wind) { disturbances_.setOperatorWind(wind); }
 
   const SimulatorSettings& settings() const { return settings_; }
   const QuadrotorParams& trueVehicle() const { return vehicle_.params(); }

@@ -23,4 +23,28 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& c
   }
 }
 
+void writeFileAtomically(const std::filesystem::path& path,
+                         const std::function<void(std::ostream& out)>& write) {
+  const std::filesystem::path temporary = path.string() + ".partial";
+  try {
+    {
+      std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+      if (!out) throw std::runtime_error(temporary.string() + ": cannot open for writing");
+      write(out);
+      out.flush();
+      if (!out) throw std::runtime_error(temporary.string() + ": write failed");
+    }
+    std::error_code error;
+    std::filesystem::rename(temporary, path, error);
+    if (error) {
+      throw std::runtime_error(path.string() + ": cannot rename from " + temporary.string() + ": " +
+                               error.message());
+    }
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw;
+  }
+}
+
 }  // namespace cmpcc::io

@@ -3,6 +3,8 @@
 /// Output files written whole or not at all.
 
 #include <filesystem>
+#include <functional>
+#include <ostream>
 #include <string>
 
 namespace cmpcc::io {
@@ -11,5 +13,12 @@ namespace cmpcc::io {
 /// half-written file and an error leaves the previous file (or none). Throws std::runtime_error
 /// naming the file on I/O failure.
 void writeFileAtomically(const std::filesystem::path& path, const std::string& content);
+
+/// The same for content too large to hold in memory: `write` fills the temporary file (a binary
+/// ofstream, seekable), which is renamed to `path` once it returns. If `write` or the file
+/// fails, the temporary file is removed and the exception rethrown (std::runtime_error naming the
+/// file for an I/O failure): neither file is left.
+void writeFileAtomically(const std::filesystem::path& path,
+                         const std::function<void(std::ostream& out)>& write);
 
 }  // namespace cmpcc::io

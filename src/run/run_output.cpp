@@ -412,11 +412,12 @@ void writeRunFiles(const std::filesystem::path& root, const scenario::Scenario& 
 }  // namespace
 
 std::string writeRunDirectory(const std::string& directory, const scenario::Scenario& scenario,
-                              const RunResult& result) {
+                              const RunResult& result, const ExtraRunFiles& extra) {
   std::string report;
   io::writeDirectory(directory, [&](const std::filesystem::path& root) {
     writeRunFiles(root, scenario, result);
     report = report::writeReport(root.string());
+    if (extra) extra(root);
   });
   return (std::filesystem::path(directory) / std::filesystem::path(report).filename()).string();
 }

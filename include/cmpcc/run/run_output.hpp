@@ -5,6 +5,8 @@
 /// `summary.json` (the metrics), `report_data.json` (what the HTML report draws) and
 /// `report.html`.
 
+#include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
@@ -44,11 +46,17 @@ nlohmann::json worldJson(const planning::World& world);
 /// report_data.json's `taught_path`: flat waypoints and whether the path is closed.
 nlohmann::json taughtPathJson(const planning::TaughtPath& path);
 
-/// Writes every file into `directory` (created if missing). Each file is written to a temporary
-/// name and renamed, so an error leaves no partial file. Returns the report's path.
+/// More files of a run (`cmpcc fly --bag`): called by writeRunDirectory after the run's own
+/// files with the folder being filled (the staging folder while `directory` is new, see
+/// io::writeDirectory), so that they are kept or lost together with the run folder.
+using ExtraRunFiles = std::function<void(const std::filesystem::path& folder)>;
+
+/// Writes every file into `directory` (created if missing), then calls `extra` if set. Each file
+/// is written to a temporary name and renamed, so an error leaves no partial file; a folder that
+/// did not exist before is not left after an error. Returns the report's path.
 /// Throws std::runtime_error naming the file on I/O failure.
 std::string writeRunDirectory(const std::string& directory, const scenario::Scenario& scenario,
-                              const RunResult& result);
+                              const RunResult& result, const ExtraRunFiles& extra = {});
 
 /// What `cmpcc plan` reports about a planned scenario (plan.json; report_data.json's `plan`):
 /// polyhedra, waypoints, reference duration (s) and length (m), its peak speed (m/s) and

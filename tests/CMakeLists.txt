@@ -2,6 +2,33 @@ find_package(GTest REQUIRED)
 find_package(ALGLIB REQUIRED)
 include(GoogleTest)
 
+# `cmpcc fly --bag` read back by ROS (tests/cli/fly_bag.cpp, CMPCC_ROSBAG_PYTHON and _TOOL).
+# Debian's python3-rosbag (the reader) and its `rosbag` tool, looked for once here; without them
+# the test still writes the bags and compares them, and skips the read-back saying why.
+set(CMPCC_ROSBAG_PYTHON "")
+set(CMPCC_ROSBAG_TOOL "")
+if(EXISTS /usr/bin/python3)
+  execute_process(COMMAND /usr/bin/python3 -c "import rosbag, genpy.dynamic"
+    RESULT_VARIABLE cmpcc_rosbag_import OUTPUT_QUIET ERROR_QUIET)
+  if(cmpcc_rosbag_import EQUAL 0)
+    set(CMPCC_ROSBAG_PYTHON /usr/bin/python3)
+    find_program(CMPCC_ROSBAG_PROGRAM rosbag)
+    if(CMPCC_ROSBAG_PROGRAM)
+      set(CMPCC_ROSBAG_TOOL ${CMPCC_ROSBAG_PROGRAM})
+    else()
+      # The reader without its command: the check fails rather than skips (rosbag info is part
+      # of it).
+      set(CMPCC_ROSBAG_TOOL rosbag)
+    endif()
+  endif()
+endif()
+if(CMPCC_ROSBAG_PYTHON)
+  message(STATUS "cmpcc: the bag test reads bags with ${CMPCC_ROSBAG_PYTHON} (python3-rosbag)")
+else()
+  message(STATUS "cmpcc: python3-rosbag not importable by /usr/bin/python3; the bag read-back "
+    "test will be skipped")
+endif()
+
 # Every tests/<layer>/*.cpp is one test executable named test_<layer>_<file>.
 file(GLOB CMPCC_TEST_LAYERS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(layer ${CMPCC_TEST_LAYERS})
@@ -19,7 +46,8 @@ foreach(layer ${CMPCC_TEST_LAYERS})
     target_compile_definitions(${target} PRIVATE
       CMPCC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CMPCC_BINARY_DIR="${PROJECT_BINARY_DIR}"
       CMPCC_EXECUTABLE="$<TARGET_FILE:cmpcc_cli>" CMPCC_PROJECT_VERSION="${PROJECT_VERSION}"
-      CMPCC_REPORT_BUNDLE_EXPECTED=${CMPCC_REPORT_BUNDLE_EXPECTED})
+      CMPCC_REPORT_BUNDLE_EXPECTED=${CMPCC_REPORT_BUNDLE_EXPECTED}
+      CMPCC_ROSBAG_PYTHON="${CMPCC_ROSBAG_PYTHON}" CMPCC_ROSBAG_TOOL="${CMPCC_ROSBAG_TOOL}")
     if(CMPCC_SANITIZE)
       target_compile_definitions(${target} PRIVATE CMPCC_SANITIZED_BUILD=1)
     endif()
@@ -88,3 +116,4 @@ if(NOT CMPCC_SANITIZE)
       --source fly)
   set_tests_properties(report_browser_fly PROPERTIES LABELS browser TIMEOUT 300)
 endif()
+

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "cmpcc/run/flight_bag.hpp"
 #include "cmpcc/run/flight_request.hpp"
 #include "cmpcc/run/monte_carlo_draw.hpp"
 #include "cmpcc/run/run_output.hpp"
@@ -44,6 +45,7 @@ struct FlyOptions {
   double injected_latency = 0.0;
   std::vector<std::string> odometry_faults;
   std::string out;
+  std::string bag;
   std::string wind;
   std::string hit;
   double gust = -1.0;
@@ -283,6 +285,42 @@ run::FlightRequest flightRequest(const FlyOptions& options) {
   return request;
 }
 
+// Where --bag goes, checked before the flight so that a bad path costs no flight and leaves
+// nothing behind. A bag in the --out folder itself is written into it with the run's files
+// (the folder need not exist yet); elsewhere its folder must exist and be writable.
+struct BagTarget {
+  std::filesystem::path path;
+  bool in_run_folder = false;
+};
+
+BagTarget bagTarget(const std::string& bag, const std::string& out) {
+  namespace fs = std::filesystem;
+  const auto fail = [&](const std::string& why) {
+    return std::invalid_argument("--bag '" + bag + "': " + why);
+  };
+  if (bag.empty()) throw fail("empty path");
+  BagTarget target;
+  target.path = fs::path(bag).lexically_normal();
+  if (target.path.filename().empty() || target.path.filename() == "." ||
+      target.path.filename() == ".." || fs::is_directory(target.path)) {
+    throw fail("is a folder, not a file");
+  }
+  fs::path folder = target.path.parent_path();
+  if (folder.empty()) folder = ".";
+  fs::path run_folder = fs::path(out).lexically_normal();
+  if (run_folder.filename().empty()) run_folder = run_folder.parent_path();
+  if (folder == run_folder) {
+    target.in_run_folder = true;
+    return target;
+  }
+  if (!fs::exists(folder)) throw fail("folder '" + folder.string() + "' does not exist");
+  if (!fs::is_directory(folder)) throw fail("'" + folder.string() + "' is not a folder");
+  if (::access(folder.c_str(), W_OK) != 0) {
+    throw fail("cannot write in folder '" + folder.string() + "'");
+  }
+  return target;
+}
+
 int fly(const FlyOptions& options) {
   const run::PreparedFlight flight = run::prepareFlight(flightRequest(options));
   if (flight.montecarlo_draw) {
@@ -290,6 +328,8 @@ int fly(const FlyOptions& options) {
               << "): " << run::drawJson(*flight.montecarlo_draw).dump() << "\n";
   }
   const std::string out = options.out.empty() ? defaultOutputDirectory() : options.out;
+  BagTarget bag;
+  if (!options.bag.empty()) bag = bagTarget(options.bag, out);
 
   run::ControllerProgress progress;
   if (isatty(STDOUT_FILENO) != 0) {
@@ -307,8 +347,23 @@ int fly(const FlyOptions& options) {
   if (!scenario.description.empty()) std::cout << " (" << scenario.description << ")";
   std::cout << "\n\n";
   printTable(result);
-  const std::string report = run::writeRunDirectory(out, scenario, result);
+  run::ExtraRunFiles extra;
+  if (!options.bag.empty()) {
+    // The CMPCC flight (flown first when it is flown at all), else the baseline's.
+    run::FlightBagInput input;
+    input.reference = &scenario.reference;
+    input.corridor = &scenario.corridor;
+    input.log = &result.flights.front().log;
+    input.plan_dt = flight.settings.cmpcc.mpc.dt;
+    input.position_gain = flight.settings.simulator.controller.position_gain;
+    input.velocity_gain = flight.settings.simulator.controller.velocity_gain;
+    extra = [&bag, input](const std::filesystem::path& folder) {
+      run::writeFlightBagFile(bag.in_run_folder ? folder / bag.path.filename() : bag.path, input);
+    };
+  }
+  const std::string report = run::writeRunDirectory(out, scenario, result, extra);
   std::cout << "\noutput: " << out << "\nreport: " << report << "\n";
+  if (!options.bag.empty()) std::cout << "bag: " << bag.path.string() << "\n";
   return 0;
 }
 
@@ -350,6 +405,10 @@ void addFlyCommand(CLI::App& app, int& exit_code) {
                    "nan, inf, dropout or frozen; s; duration 0: one planner step); repeatable")
       ->take_all();
   command->add_option("--out", options->out, "output folder (default: a new one under runs/)");
+  command->add_option("--bag", options->bag,
+                      "also write the flight as a ROS 1 bag (format 2.0) to this file: the CMPCC "
+                      "flight (with --controller both too), the baseline's with --controller "
+                      "tracking; docs/run-output.md");
   command->add_option("--wind", options->wind, "constant wind vx,vy,vz (m/s)")
       ->check(disturbanceOption(
           [](const std::string& text, sim::DisturbanceSpec& spec) { applyWind(text, spec); }));

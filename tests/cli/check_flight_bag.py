@@ -45,7 +45,7 @@ def main():
         "/position_cmd": ("quadrotor_msgs/PositionCommand", len(rows)),
         "/predict_path": ("nav_msgs/Path", len(plans)),
         "/refer_path": ("nav_msgs/Path", 1),
-        "/corridor": ("visualization_msgs/MarkerArray", 1),
+        "/corridor_markers": ("visualization_msgs/MarkerArray", 1),
     }
     bag = rosbag.Bag(bag_path)
     info = bag.get_type_and_topic_info()
@@ -129,11 +129,11 @@ def main():
                     for c in (pose.pose.position.x, pose.pose.position.y, pose.pose.position.z)]
             check(len(message.poses) > 0 and flat == horizon,
                   f"/predict_path {index}: not the report's horizon")
-        elif topic == "/corridor":
+        elif topic == "/corridor_markers":
             check(len(message.markers) > 0 and
                   all(m.type == 5 and len(m.points) >= 12 and len(m.points) % 2 == 0
                       for m in message.markers),
-                  "/corridor: not one LINE_LIST with a polyhedron's edges per marker")
+                  "/corridor_markers: not one LINE_LIST with a polyhedron's edges per marker")
         elif topic == "/refer_path":
             check(len(message.poses) > 1, "/refer_path: no poses")
     print(f"{bag_path}: {bag.get_message_count()} messages in {len(bag._chunks)} chunk(s)")

@@ -189,7 +189,10 @@ install(FILES ${PROJECT_BINARY_DIR}/cmpccConfig.cmake ${PROJECT_BINARY_DIR}/cmpc
 
 # The same targets and the scenario layer from this build tree, for the ROS workspace (ros/,
 # scripts/build_ros.sh): its nodes link the libraries of this very build without an install.
-export(TARGETS cmpcc_core cmpcc_io cmpcc_sim cmpcc_node cmpcc_scenario NAMESPACE cmpcc::
+set_target_properties(cmpcc_scenario PROPERTIES EXPORT_NAME scenario)
+set_target_properties(cmpcc_report PROPERTIES EXPORT_NAME report)
+set_target_properties(cmpcc_run PROPERTIES EXPORT_NAME run)
+export(TARGETS cmpcc_core cmpcc_io cmpcc_sim cmpcc_node cmpcc_scenario cmpcc_report cmpcc_run NAMESPACE cmpcc::
   FILE ${PROJECT_BINARY_DIR}/cmpccBuildTreeTargets.cmake)
 
 if(CMPCC_BUILD_TESTS)

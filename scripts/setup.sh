@@ -11,7 +11,12 @@ packages=(build-essential cmake git pkg-config libeigen3-dev libyaml-cpp-dev nlo
   clang libclang-rt-14-dev  # clang, its sanitizer and libFuzzer runtimes: test.sh, fuzz.sh
   # The Python package (docs/python.md), for Debian's /usr/bin/python3:
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib
-  python3-dask python3-distributed)
+  python3-dask python3-distributed
+  # ROS 1 from Debian 12 (docs/ros.md): catkin, roscpp, rospy, rostest, rosbag and the messages
+  # the nodes use; rviz and Xvfb for sim.launch's view and its screenshot.
+  ros-core-dev catkin ros-message-generation librostest-dev python3-rostest python3-rosbag
+  libnav-msgs-dev libvisualization-msgs-dev libtf2-msgs-dev librosbag-storage-dev python3-genmsg
+  python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-tf2-msgs rviz xvfb x11-apps)
 # Node.js and npm: the machine's own when present (a NodeSource nodejs already bundles npm and
 # conflicts with Debian's npm package), Debian's otherwise.
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
@@ -42,6 +47,8 @@ user_site="$(/usr/bin/python3 -m site --user-site)"
 mkdir -p "$user_site"
 echo "$root/build/python" >"$user_site/cmpcc-build.pth"
 echo "setup: /usr/bin/python3 imports cmpcc from $root/build/python ($user_site/cmpcc-build.pth)"
+# The ROS 1 workspace (ros/) against this build: `source build-ros/devel/setup.bash` afterwards.
+scripts/build_ros.sh
 if [ "${1:-}" = "--sanitize" ]; then
   cmake -S . -B build-sanitize -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCMPCC_SANITIZE=ON -DCMPCC_BUILD_BENCHMARKS=OFF

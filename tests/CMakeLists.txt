@@ -117,3 +117,22 @@ if(NOT CMPCC_SANITIZE)
   set_tests_properties(report_browser_fly PROPERTIES LABELS browser TIMEOUT 300)
 endif()
 
+
+# The ROS 1 packages (ros/, docs/ros.md), where Debian's catkin is installed: the workspace is
+# built against this build tree first (a fixture), then each rostest starts its own master; one
+# at a time, as they share the machine's ports.
+if(NOT CMPCC_SANITIZE AND EXISTS /usr/share/catkin/cmake/catkinConfig.cmake)
+  add_test(NAME ros_workspace_build COMMAND ${PROJECT_SOURCE_DIR}/scripts/build_ros.sh)
+  set_tests_properties(ros_workspace_build PROPERTIES FIXTURES_SETUP ros_workspace LABELS ros
+    TIMEOUT 900)
+  set(CMPCC_ROS_TESTS md5 parameter_table launch_files open_loop faults drop_in:uav_simulator
+    drop_in:ego_planner drop_in:px4ctrl closed_loop:room
+    closed_loop:forest closed_loop:window)
+  foreach(entry ${CMPCC_ROS_TESTS})
+    string(REPLACE ":" ";" arguments ${entry})
+    string(REPLACE ":" "_" name ${entry})
+    add_test(NAME ros_${name} COMMAND ${PROJECT_SOURCE_DIR}/scripts/ros_test.sh ${arguments})
+    set_tests_properties(ros_${name} PROPERTIES FIXTURES_REQUIRED ros_workspace
+      RESOURCE_LOCK ros_master LABELS ros TIMEOUT 400)
+  endforeach()
+endif()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs one of the ROS tests (ctest calls it; docs/ros.md): each rostest starts its own master.
-#   scripts/ros_test.sh md5 | open_loop | faults | closed_loop SCENARIO | launch_files
+#   scripts/ros_test.sh md5 | open_loop | faults | parameters | closed_loop SCENARIO | launch_files
 #   scripts/ros_test.sh drop_in uav_simulator | ego_planner | px4ctrl
 #   scripts/ros_test.sh parameter_table [--update]   (docs/ros.md's table against the node's)
 # ROS_HOSTNAME=localhost: rostest's master must be reachable where the host name does not resolve.
@@ -19,8 +19,8 @@ case "$1" in
   md5)
     /usr/bin/python3 "$root/ros/cmpcc_ros/test/message_md5.py" "$root/ros"
     ;;
-  open_loop | faults)
-    rostest cmpcc_ros "$1.test"
+  open_loop | faults | parameters)
+    CMPCC_ROS_DEVEL="$root/build-ros/devel" rostest cmpcc_ros "$1.test"
     ;;
   drop_in)
     rostest cmpcc_ros "drop_in_$2.test"

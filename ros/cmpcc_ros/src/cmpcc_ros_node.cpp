@@ -38,6 +38,7 @@ CmpccRosNode::CmpccRosNode(ros::NodeHandle& node, ros::NodeHandle& private_node)
     : scenario_(loadScenario(private_node)),
       parameters_(readNodeParameters(private_node, baseSettings(scenario_))),
       logic_(parameters_.node) {
+  writeEffectiveSettings(private_node, parameters_.node.controller);
   tick_period_ns_ = std::llround(1e9 / parameters_.command_rate);
   ticks_per_step_ =
       static_cast<int>(std::lround(parameters_.command_rate * parameters_.node.controller.mpc.dt));

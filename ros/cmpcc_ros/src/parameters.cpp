@@ -205,6 +205,30 @@ void readControllerSettings(const ros::NodeHandle& private_node,
   settings.validate();
 }
 
+void writeEffectiveSettings(const ros::NodeHandle& private_node,
+                            const cmpcc::ControllerSettings& settings) {
+  for (const cmpcc::SettingDescription& setting : cmpcc::controllerSettingsDescription()) {
+    const std::vector<double> values = cmpcc::settingValue(settings, setting);
+    XmlRpc::XmlRpcValue value;
+    switch (setting.kind) {
+      case cmpcc::SettingKind::integer:
+        value = static_cast<int>(values[0]);
+        break;
+      case cmpcc::SettingKind::flag:
+        value = values[0] != 0.0;
+        break;
+      case cmpcc::SettingKind::real:
+        value = values[0];
+        break;
+      case cmpcc::SettingKind::vector3:
+        value.setSize(3);
+        for (int i = 0; i < 3; ++i) value[i] = values[static_cast<std::size_t>(i)];
+        break;
+    }
+    private_node.setParam("effective/" + parameterName(setting.key), value);
+  }
+}
+
 NodeParameters readNodeParameters(const ros::NodeHandle& private_node,
                                   const cmpcc::ControllerSettings& base) {
   NodeParameters parameters;

@@ -57,6 +57,11 @@ NodeParameters readNodeParameters(const ros::NodeHandle& private_node,
 void readControllerSettings(const ros::NodeHandle& private_node,
                             cmpcc::ControllerSettings& settings);
 
+/// Writes the settings the node flies with under ~effective/ (one parameter per setting, named as
+/// the inputs), so a user sees what the scenario, the file and the defaults made of them.
+void writeEffectiveSettings(const ros::NodeHandle& private_node,
+                            const cmpcc::ControllerSettings& settings);
+
 /// The ROS parameter name of a settings key: "mpc.horizon" -> "mpc/horizon".
 std::string parameterName(const std::string& key);
 

@@ -2,6 +2,7 @@
 # Runs one of the ROS tests (ctest calls it; docs/ros.md): each rostest starts its own master.
 #   scripts/ros_test.sh md5 | open_loop | faults | parameters | closed_loop SCENARIO | launch_files
 #   scripts/ros_test.sh drop_in uav_simulator | ego_planner | px4ctrl
+#   scripts/ros_test.sh sim_wind | latency [TICKS]
 #   scripts/ros_test.sh parameter_table [--update]   (docs/ros.md's table against the node's)
 # ROS_HOSTNAME=localhost: rostest's master must be reachable where the host name does not resolve.
 set -euo pipefail
@@ -39,6 +40,17 @@ case "$1" in
       exit 1
     fi
     echo "closed_loop $scenario: over ROS"; cat "$work/ros_1.json"
+    ;;
+  sim_wind)
+    "$root/build/cmpcc" fly --scenario room-calm --controller cmpcc --out "$work/fly" >/dev/null
+    rostest cmpcc_ros sim_wind.test fly_summary:="$work/fly/summary.json"
+    ;;
+  latency)
+    # The benchmark, short: a master of its own on a free port.
+    port="$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("localhost", 0)); print(s.getsockname()[1])')"
+    export ROS_MASTER_URI="http://localhost:$port"
+    roslaunch -p "$port" cmpcc_ros latency_bench.launch ticks:="${2:-300}" | tee "$work/latency.log"
+    grep -q '"planner_ticks"' "$work/latency.log"
     ;;
   parameter_table)
     "$root/build-ros/devel/lib/cmpcc_ros/cmpcc_node" --parameter-table >"$work/table.md"

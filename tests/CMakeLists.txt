@@ -126,7 +126,7 @@ if(NOT CMPCC_SANITIZE AND EXISTS /usr/share/catkin/cmake/catkinConfig.cmake)
   set_tests_properties(ros_workspace_build PROPERTIES FIXTURES_SETUP ros_workspace LABELS ros
     TIMEOUT 900)
   set(CMPCC_ROS_TESTS md5 parameter_table launch_files parameters open_loop faults drop_in:uav_simulator
-    drop_in:ego_planner drop_in:px4ctrl closed_loop:room
+    drop_in:ego_planner drop_in:px4ctrl sim_wind latency closed_loop:room
     closed_loop:forest closed_loop:window)
   foreach(entry ${CMPCC_ROS_TESTS})
     string(REPLACE ":" ";" arguments ${entry})

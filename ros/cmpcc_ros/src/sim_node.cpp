@@ -282,6 +282,7 @@ class SimNode {
         {"corridor_exits", corridorExits()},
         {"rms_tracking_error_m", metrics.rms_tracking_error_m},
         {"max_tracking_error_m", metrics.max_tracking_error_m},
+        {"max_wind_mps", maxWind()},
         {"missed_commands", missed_commands_},
         {"non_finite_commands", non_finite_commands_},
         {"ticks", log_.ticks.size()},
@@ -294,6 +295,12 @@ class SimNode {
       std::ofstream out(parameters_.summary_file);
       out << summary.dump(2) << "\n";
     }
+  }
+
+  double maxWind() const {
+    double largest = 0.0;
+    for (const FlightTick& tick : log_.ticks) largest = std::max(largest, tick.wind.norm());
+    return largest;
   }
 
   long corridorExits() const {

@@ -94,6 +94,7 @@ void CmpccRosNode::onOdometry(const nav_msgs::Odometry::ConstPtr& message) {
     logic_.rejectOdometry("odometry in another frame than ~frame_id");
     ROS_WARN_THROTTLE(1.0, "cmpcc_node: odometry in frame '%s', expected '%s': not used",
                       message->header.frame_id.c_str(), parameters_.frame_id.c_str());
+    publishStatus(ros::Time::now());
     return;
   }
   if (!epoch_known_) {

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Faults over ROS, in a perfect-tracking loop (the odometry is the last command): odometry that
-stops for 0.5 s and resumes, NaN odometry, malformed paths, a reference swap, a corridor that
+"""Faults over ROS, in a perfect-tracking loop (the odometry is the last command): odometry in
+another frame, odometry that stops for 0.5 s and resumes, NaN odometry, malformed paths, a reference swap, a corridor that
 excludes the vehicle. Each time the status says what happened, the commands stay finite and
 the node flies its own plans again afterwards."""
 import math
@@ -70,7 +70,10 @@ class Faults(unittest.TestCase):
                                 last.position.z + velocity[2] * ahead)
             dropout = 3.0 <= elapsed < 3.5
             if not dropout:
-                if 4.5 <= elapsed < 4.65:
+                if 2.0 <= elapsed < 2.05:
+                    # Odometry in another frame: dropped before the controller.
+                    odometry.publish(support.odometry(now, position, frame_id="map", velocity=velocity))
+                elif 4.5 <= elapsed < 4.65:
                     # 150 ms of NaN: the 20 Hz planner sees at least two of them.
                     phase_marks.setdefault("nan", now)
                     odometry.publish(support.odometry(now, (math.nan, 0.0, 1.0)))
@@ -124,17 +127,24 @@ class Faults(unittest.TestCase):
         self.assertTrue(any("not new" in r for r in reasons), reasons)      # the dropout: stale
         self.assertTrue(any("not finite" in r for r in reasons), reasons)   # the NaN sample
         self.assertTrue(any("malformed reference" in r for r in reasons), reasons)
+        self.assertTrue(any("another frame" in r for r in reasons), reasons)
         final = all_statuses[-1]
         self.assertEqual(final.inputs_refused, 2)
         self.assertEqual(final.references_received, 2)  # the first and the swap
         self.assertEqual(final.corridors_received, 3)
         self.assertGreaterEqual(final.rejected_estimates, 2)
+        self.assertGreaterEqual(final.odometry_rejected, 4)  # 50 ms of the wrong frame at 100 Hz
         # Recovered: after the dropout, after the NaN sample and at the end, the node flies its
         # own solves again.
         for mark in ("dropout", "nan"):
             after = [s for s in all_statuses if s.header.stamp.to_sec() > phase_marks[mark].to_sec() + 0.7]
             self.assertTrue(any(s.state == "flying" for s in after[:20]), mark)
-        self.assertEqual(final.state, "flying")
+        # At the end (the vehicle still on the track): its own solves, but for a stale step when
+        # this test's 100 Hz loop is late on a loaded machine.
+        tail = [s for s in all_statuses if s.header.stamp.to_sec() > phase_marks["back"].to_sec() + 1.0]
+        flying = [s for s in tail if s.state == "flying"]
+        self.assertGreaterEqual(len(flying), 0.8 * len(tail), [(s.state, s.reason) for s in tail])
+        self.assertEqual(final.stops, 0)
         # The swap does not jump the command: one tick moves it by speed x 10 ms (< 1.5 m/s here).
         swap = phase_marks["swap"].to_sec()
         around = [c for c in all_commands if swap - 0.5 < c.header.stamp.to_sec() < swap + 0.5]

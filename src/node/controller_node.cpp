@@ -8,7 +8,8 @@ namespace cmpcc::node {
 namespace {
 
 // An open reference is completed when the plan has reached its end and the vehicle is this close
-// to the end point (m): the same rule as the simulator's flights (sim::runFlight).
+// to the end point (m): the rule of the simulator's flights (sim::kEndReachedDistance, which this
+// core-only layer cannot include).
 constexpr double kEndDistance = 0.25;
 constexpr double kEndTimeTolerance = 1e-6;
 
@@ -30,6 +31,8 @@ void ControllerNode::setReference(const Trajectory& reference) {
   ++status_.references_received;
   if (controller_) {
     controller_->replaceReference(reference);
+    // A new reference after the end of the last one is a new flight, not a completed one.
+    if (status_.flag == TrajectoryFlag::completed) status_.flag = TrajectoryFlag::ready;
   } else {
     pending_reference_ = reference;
   }

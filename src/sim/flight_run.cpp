@@ -17,19 +17,6 @@ namespace {
 constexpr double kMaxLaps = 100.0;
 constexpr double kMaxDuration = 3600.0;  // s
 
-double corridorClearance(const Corridor& corridor, const Eigen::Vector3d& point, int& polyhedron) {
-  double best = -std::numeric_limits<double>::infinity();
-  polyhedron = -1;
-  for (std::size_t i = 0; i < corridor.size(); ++i) {
-    const double clearance = -corridor.polyhedron(i).signedDistance(point);
-    if (clearance > best) {
-      best = clearance;
-      polyhedron = static_cast<int>(i);
-    }
-  }
-  return best;
-}
-
 // Keeps a projected (wrapped) time continuous with the previous unwrapped one on a closed lap.
 double unwrapNear(const Trajectory& reference, double wrapped, double previous_unwrapped) {
   if (!reference.isClosed()) return wrapped;
@@ -88,6 +75,30 @@ bool faultedSample(const std::vector<OdometryFault>& faults, double time, double
 }
 
 }  // namespace
+
+QuadrotorState initialFlightState(const Trajectory& reference, const FlightSettings& settings) {
+  const TrajectorySample start = reference.evaluate(reference.startTime());
+  QuadrotorState initial;
+  initial.position = start.position + settings.initial_position_offset;
+  initial.velocity = settings.flying_start ? start.velocity : Eigen::Vector3d::Zero();
+  initial.motor_rpm.setConstant(
+      applyMismatch(settings.simulator.vehicle, settings.simulator.disturbances.mismatch)
+          .hoverRpm());
+  return initial;
+}
+
+double corridorClearance(const Corridor& corridor, const Eigen::Vector3d& point, int& polyhedron) {
+  double best = -std::numeric_limits<double>::infinity();
+  polyhedron = -1;
+  for (std::size_t i = 0; i < corridor.size(); ++i) {
+    const double clearance = -corridor.polyhedron(i).signedDistance(point);
+    if (clearance > best) {
+      best = clearance;
+      polyhedron = static_cast<int>(i);
+    }
+  }
+  return best;
+}
 
 const char* toString(ControllerKind kind) {
   return kind == ControllerKind::cmpcc ? "cmpcc" : "tracking";
@@ -155,14 +166,7 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
   log.ticks.reserve(static_cast<std::size_t>(total_steps / command_steps + 2));
   log.timings.reserve(static_cast<std::size_t>(total_steps / planner_steps + 2));
 
-  const TrajectorySample start = reference.evaluate(reference.startTime());
-  QuadrotorState initial;
-  initial.position = start.position + settings.initial_position_offset;
-  initial.velocity = settings.flying_start ? start.velocity : Eigen::Vector3d::Zero();
-  initial.motor_rpm.setConstant(
-      applyMismatch(settings.simulator.vehicle, settings.simulator.disturbances.mismatch)
-          .hoverRpm());
-  Simulator simulator(settings.simulator, initial);
+  Simulator simulator(settings.simulator, initialFlightState(reference, settings));
   const Trajectory* flown_reference = &reference;
   const Corridor* flown_corridor = &corridor;
   std::vector<bool> corridor_swapped(settings.faults.corridor_swaps.size(), false);
@@ -315,8 +319,9 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
       // Progress: the baseline's clock, CMPCC's re-timing. The open reference is reached when
       // the vehicle itself is at its end.
       const bool progressed = reference_time - progress_origin >= log.reference_duration - 1e-9;
-      const bool at_end = reference.isClosed() ||
-                          (state.position - reference.position(reference.endTime())).norm() < 0.25;
+      const bool at_end =
+          reference.isClosed() ||
+          (state.position - reference.position(reference.endTime())).norm() < kEndReachedDistance;
       if (!log.reached_end && progressed && at_end) {
         log.reached_end = true;
         log.flight_time = time;

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -195,6 +196,13 @@ TEST(ControllerNode, AnOpenReferenceEndsCompleted) {
   EXPECT_EQ(node.status().flag, TrajectoryFlag::completed);
   EXPECT_EQ(node.status().state, NodeState::completed);
   EXPECT_LT((loop.position - Eigen::Vector3d(2.0, 0.0, 1.0)).norm(), 0.05);
+  // A new reference from there (back to the start) is flown: ready again, not completed.
+  StampedPath back = path;
+  std::reverse(back.positions.begin(), back.positions.end());
+  node.setReference(referenceFromPath(back));
+  loop.run(100);
+  EXPECT_EQ(node.status().flag, TrajectoryFlag::ready);
+  EXPECT_LT(loop.position.x(), 1.9);
 }
 
 TEST(PathReference, ReproducesACubicAndRefusesBadPaths) {

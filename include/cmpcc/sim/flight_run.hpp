@@ -64,6 +64,19 @@ struct FlightSettings {
   void validate() const;
 };
 
+/// An open reference's end is reached when the vehicle is this close to its end point (m) and the
+/// re-timing has reached the end: the rule of runFlight and of every loop that flies like it
+/// (cmpcc_sim_node, cmpcc::node::ControllerNode's completed flag).
+inline constexpr double kEndReachedDistance = 0.25;
+
+/// Signed clearance of `point` to the corridor (m, > 0 inside): the largest over the polyhedra of
+/// the distance to their boundary; `polyhedron` receives the index of that polyhedron.
+double corridorClearance(const Corridor& corridor, const Eigen::Vector3d& point, int& polyhedron);
+
+/// The vehicle at the start of a flight: at the reference's start (plus the settings' offset), at
+/// its initial velocity for a flying start, at rest otherwise, motors at the true hover speed.
+QuadrotorState initialFlightState(const Trajectory& reference, const FlightSettings& settings);
+
 /// One command tick (command_rate). Positions m, velocities m/s, times s.
 struct FlightTick {
   double time = 0.0;

@@ -25,15 +25,15 @@ void setJerk(Message& message, const Eigen::Vector3d& jerk) {
 
 Eigen::Vector3d vector(const geometry_msgs::Point& point) { return {point.x, point.y, point.z}; }
 
-geometry_msgs::Point point(const Eigen::Vector3d& value) {
+}  // namespace
+
+geometry_msgs::Point toPoint(const Eigen::Vector3d& value) {
   geometry_msgs::Point out;
   out.x = value.x();
   out.y = value.y();
   out.z = value.z();
   return out;
 }
-
-}  // namespace
 
 cmpcc::node::StampedPath stampedPath(const nav_msgs::Path& path) {
   cmpcc::node::StampedPath out;
@@ -66,7 +66,7 @@ void fillCommand(const cmpcc::node::FlightCommand& command, const ros::Time& sta
                  quadrotor_msgs::PositionCommand& out) {
   out.header.stamp = stamp;
   out.header.frame_id = frame_id;
-  out.position = point(command.position);
+  out.position = toPoint(command.position);
   out.velocity.x = command.velocity.x();
   out.velocity.y = command.velocity.y();
   out.velocity.z = command.velocity.z();
@@ -92,7 +92,8 @@ void fillPlanPath(const cmpcc::TrajectoryPlan& plan, const ros::Time& epoch,
     geometry_msgs::PoseStamped& pose = out.poses[static_cast<std::size_t>(k)];
     pose.header.frame_id = frame_id;
     pose.header.stamp = epoch + ros::Duration(plan.startTime() + k * plan.dt());
-    pose.pose.position = point({state(cmpcc::kAxisX), state(cmpcc::kAxisY), state(cmpcc::kAxisZ)});
+    pose.pose.position =
+        toPoint({state(cmpcc::kAxisX), state(cmpcc::kAxisY), state(cmpcc::kAxisZ)});
     pose.pose.orientation.w = 1.0;
   }
 }
@@ -113,7 +114,7 @@ nav_msgs::Path referenceAsPath(const cmpcc::Trajectory& reference, double spacin
     geometry_msgs::PoseStamped pose;
     pose.header.frame_id = frame_id;
     pose.header.stamp = start + ros::Duration(t - reference.startTime());
-    pose.pose.position = point(reference.position(t));
+    pose.pose.position = toPoint(reference.position(t));
     pose.pose.orientation.w = 1.0;
     out.poses.push_back(pose);
   }
@@ -127,8 +128,8 @@ decomp_ros_msgs::PolyhedronArray corridorAsMessage(const cmpcc::Corridor& corrid
   for (const cmpcc::Polyhedron& polyhedron : corridor.polyhedra()) {
     decomp_ros_msgs::Polyhedron faces;
     for (Eigen::Index face = 0; face < polyhedron.faceCount(); ++face) {
-      faces.points.push_back(point(polyhedron.normal(face) * polyhedron.offset(face)));
-      faces.normals.push_back(point(polyhedron.normal(face)));
+      faces.points.push_back(toPoint(polyhedron.normal(face) * polyhedron.offset(face)));
+      faces.normals.push_back(toPoint(polyhedron.normal(face)));
     }
     out.polyhedrons.push_back(faces);
   }

@@ -17,6 +17,8 @@
 
 namespace cmpcc_ros {
 
+geometry_msgs::Point toPoint(const Eigen::Vector3d& value);
+
 /// The poses' stamps (s) and positions; orientations are ignored (CMPCC plans position only).
 cmpcc::node::StampedPath stampedPath(const nav_msgs::Path& path);
 std::vector<cmpcc::node::FacePolyhedron> facePolyhedra(

@@ -1,6 +1,7 @@
 #include "markers.hpp"
 
 #include "cmpcc/geometry/polyhedron_vertices.hpp"
+#include "conversions.hpp"
 
 namespace cmpcc_ros {
 
@@ -23,14 +24,6 @@ visualization_msgs::Marker lineMarker(const std::string& frame_id, const std::st
   return marker;
 }
 
-geometry_msgs::Point point(const Eigen::Vector3d& value) {
-  geometry_msgs::Point out;
-  out.x = value.x();
-  out.y = value.y();
-  out.z = value.z();
-  return out;
-}
-
 }  // namespace
 
 visualization_msgs::MarkerArray corridorMarkers(const cmpcc::Corridor& corridor,
@@ -47,8 +40,8 @@ visualization_msgs::MarkerArray corridorMarkers(const cmpcc::Corridor& corridor,
     for (const cmpcc::FacePolygon& face : cmpcc::polyhedronFacePolygons(corridor.polyhedron(i))) {
       const std::size_t count = face.vertices.size();
       for (std::size_t v = 0; v < count; ++v) {
-        marker.points.push_back(point(face.vertices[v]));
-        marker.points.push_back(point(face.vertices[(v + 1) % count]));
+        marker.points.push_back(toPoint(face.vertices[v]));
+        marker.points.push_back(toPoint(face.vertices[(v + 1) % count]));
       }
     }
     out.markers.push_back(std::move(marker));
@@ -71,7 +64,7 @@ void fillTubeMarkers(const cmpcc::CmpccController& controller, const ros::Time& 
     const int count = tube.vertexCount();
     marker.points.resize(count > 0 ? static_cast<std::size_t>(count) + 1 : 0);
     for (int v = 0; v < count; ++v) {
-      marker.points[static_cast<std::size_t>(v)] = point(tube.vertices.row(v).transpose());
+      marker.points[static_cast<std::size_t>(v)] = toPoint(tube.vertices.row(v).transpose());
     }
     if (count > 0) marker.points[static_cast<std::size_t>(count)] = marker.points[0];
   }

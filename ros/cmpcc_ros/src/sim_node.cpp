@@ -43,26 +43,14 @@ struct SimParameters {
   double command_timeout = 5.0;
 };
 
-double clearanceOf(const cmpcc::Corridor& corridor, const Eigen::Vector3d& point, int& polyhedron) {
-  double best = -std::numeric_limits<double>::infinity();
-  polyhedron = -1;
-  for (std::size_t i = 0; i < corridor.size(); ++i) {
-    const double clearance = -corridor.polyhedron(i).signedDistance(point);
-    if (clearance > best) {
-      best = clearance;
-      polyhedron = static_cast<int>(i);
-    }
-  }
-  return best;
-}
-
 class SimNode {
  public:
   SimNode(ros::NodeHandle& node, ros::NodeHandle& private_node)
       : parameters_(read(private_node)),
         scenario_(cmpcc::run::loadScenarioArgument(parameters_.scenario)),
         settings_(cmpcc::scenario::flightSettings(scenario_)),
-        simulator_(settings_.simulator, initialState()),
+        simulator_(settings_.simulator,
+                   cmpcc::sim::initialFlightState(scenario_.reference, settings_)),
         path_(scenario_.reference, settings_.cmpcc.projection) {
     odometry_publisher_ = node.advertise<nav_msgs::Odometry>("odom", 400);
     tf_publisher_ = node.advertise<tf2_msgs::TFMessage>("/tf", 100);
@@ -147,19 +135,6 @@ class SimNode {
     return p;
   }
 
-  cmpcc::sim::QuadrotorState initialState() const {
-    const cmpcc::TrajectorySample start =
-        scenario_.reference.evaluate(scenario_.reference.startTime());
-    cmpcc::sim::QuadrotorState initial;
-    initial.position = start.position + settings_.initial_position_offset;
-    initial.velocity = settings_.flying_start ? start.velocity : Eigen::Vector3d::Zero();
-    initial.motor_rpm.setConstant(
-        cmpcc::sim::applyMismatch(settings_.simulator.vehicle,
-                                  settings_.simulator.disturbances.mismatch)
-            .hoverRpm());
-    return initial;
-  }
-
   void onCommand(const quadrotor_msgs::PositionCommand::ConstPtr& message) {
     std::lock_guard<std::mutex> lock(mutex_);
     cmpcc::sim::PositionCommand command;
@@ -239,7 +214,8 @@ class SimNode {
     tick.closest_time = closest_time_;
     tick.reference_time = closest_time_;
     tick.tracking_error = projection.distance;
-    tick.clearance = clearanceOf(scenario_.corridor, state.position, tick.polyhedron);
+    tick.clearance =
+        cmpcc::sim::corridorClearance(scenario_.corridor, state.position, tick.polyhedron);
     tick.disturbance_force = simulator_.lastStep().disturbance_force;
     tick.wind = simulator_.lastStep().wind;
     log_.ticks.push_back(tick);
@@ -251,7 +227,8 @@ class SimNode {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       const bool at_end =
-          (simulator_.state().position - reference.position(reference.endTime())).norm() < 0.25;
+          (simulator_.state().position - reference.position(reference.endTime())).norm() <
+          cmpcc::sim::kEndReachedDistance;
       done = !reference.isClosed() && completed_flag_ && at_end;
     }
     if (done && !log_.reached_end) {
@@ -279,7 +256,7 @@ class SimNode {
         {"reference_duration_s", log_.reference_duration},
         {"min_clearance_m", metrics.min_clearance_m},
         {"time_outside_s", metrics.time_outside_s},
-        {"corridor_exits", corridorExits()},
+        {"corridor_exits", metrics.corridor_exits},
         {"rms_tracking_error_m", metrics.rms_tracking_error_m},
         {"max_tracking_error_m", metrics.max_tracking_error_m},
         {"max_wind_mps", maxWind()},
@@ -301,16 +278,6 @@ class SimNode {
     double largest = 0.0;
     for (const FlightTick& tick : log_.ticks) largest = std::max(largest, tick.wind.norm());
     return largest;
-  }
-
-  long corridorExits() const {
-    long exits = 0;
-    bool outside = false;
-    for (const FlightTick& tick : log_.ticks) {
-      if (tick.clearance < 0.0 && !outside) ++exits;
-      outside = tick.clearance < 0.0;
-    }
-    return exits;
   }
 
   void publishClock(double time) {

@@ -64,7 +64,7 @@ def test_controller_options_reach_every_run_the_cli_and_the_cluster(serial, clie
         assert read(tmp_path / "cli" / name) == read(tmp_path / "python" / name), name
     on_cluster = cmpcc.montecarlo(**STUDY, client=client, chunks=2, no_tube=True, horizon=16)
     assert on_cluster.runs == study.runs
-    with pytest.raises(ValueError, match="MpcSettings.horizon"):
+    with pytest.raises(ValueError, match="setting mpc.horizon"):
         cmpcc.montecarlo(**STUDY, horizon=2)
     with pytest.raises(TypeError, match=r"montecarlo\(\) got an unexpected keyword argument"):
         cmpcc.montecarlo(**STUDY, bogus=1)

@@ -101,7 +101,7 @@ TEST(ControllerOptions, BadJsonAndBadValuesAreNamed) {
     validateControllerOptions(options);
     FAIL() << "a horizon of 2 was accepted";
   } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("MpcSettings.horizon"), std::string::npos)
+    EXPECT_NE(std::string(error.what()).find("setting mpc.horizon"), std::string::npos)
         << error.what();
     EXPECT_NE(std::string(error.what()).find(R"({"horizon":2})"), std::string::npos)
         << error.what();

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "cmpcc/core/setting_fields.hpp"
 #include "cmpcc/geometry/corridor.hpp"
 #include "cmpcc/geometry/polyhedron.hpp"
 
@@ -52,7 +53,7 @@ struct TubeSettings {
   /// Slice edges not longer than this (m) are dropped: their face touches Omega at a vertex
   /// only, and parallel lines closer than this are duplicates. Default 1e-9.
   double edge_tolerance = 1e-9;
-  /// Corridor search with a hint: polyhedra hint-window .. hint+window are tried first. >= 0.
+  /// Corridor search with a hint: polyhedra hint-window .. hint+window are tried first. [0, 1000].
   int window = 2;
   /// Corridor search with a hint: the window wraps around the ends (closed-loop corridors).
   bool wrap_window = false;
@@ -63,9 +64,14 @@ struct TubeSettings {
   /// The first field that breaks its rule, or nullptr: the check of validate() without a throw
   /// (buildTube runs it on every call and answers invalid_settings).
   const char* invalidField() const;
-  /// Throws std::invalid_argument naming the offending field and its value.
+  /// Throws std::invalid_argument naming the offending field and its value (the ranges of
+  /// tubeSettingFields()).
   void validate() const;
 };
+
+/// Every field's name, unit, help and valid range, in declaration order (the ranges validate()
+/// and invalidField() check; settings_description.hpp lists them as "tube.<name>").
+SettingFields<TubeSettings> tubeSettingFields();
 
 /// The result of a tube construction; fixed capacity (about 5 KB), so reusing it never
 /// allocates.

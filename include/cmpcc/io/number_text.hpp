@@ -2,18 +2,12 @@
 /// @file
 /// Numbers as text in the files, commands and messages the loaders, scenarios and runs write.
 
-#include <charconv>
-#include <string>
+#include "cmpcc/core/number_text.hpp"
 
 namespace cmpcc::io {
 
-/// The shortest text that reads back as the same double (std::to_chars); a negative zero is
-/// written as 0, so that a value and its negation of zero never read differently in a file.
-inline std::string shortestNumberText(double value) {
-  if (value == 0.0) return "0";
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
+/// cmpcc::shortestNumberText (core/number_text.hpp): the shortest text that reads back as the
+/// same double, a negative zero written as 0.
+using cmpcc::shortestNumberText;
 
 }  // namespace cmpcc::io

@@ -34,14 +34,17 @@ struct ControllerSettings {
   /// the paper's command; `sim::accelerationLag` derives it for the simulated vehicle. [0, 0.5].
   Eigen::Vector3d acceleration_lag = Eigen::Vector3d::Zero();
   /// After this many failed solves in a row the controller resets and re-initialises
-  /// (the authors' release: more than 3). >= 1.
+  /// (the authors' release: more than 3). [1, 1000].
   int max_consecutive_failures = 3;
   /// An estimate whose stamp is older than this (s) at its step is not used (the plan would start
   /// where the vehicle was, not where it is: at 2 m/s, 0.1 s is 0.2 m). Two planner periods by
-  /// default, far above the odometry's sampling and delay (400 Hz, 0 ms in the simulator). > 0.
+  /// default, far above the odometry's sampling and delay (400 Hz, 0 ms in the simulator).
+  /// [0.001, 100].
   double max_estimate_age = 0.1;
 
-  /// Validates every part; throws std::invalid_argument naming the field.
+  /// Checks every field against its range in controllerSettingsDescription()
+  /// (settings_description.hpp), then the rules between fields; throws std::invalid_argument
+  /// naming the field by its key and the value ("setting mpc.horizon: 2 is not in [5, 400]").
   void validate() const;
 };
 

@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "cmpcc/core/setting_fields.hpp"
+
 namespace cmpcc {
 
 struct DisturbanceObserverSettings {
@@ -27,9 +29,14 @@ struct DisturbanceObserverSettings {
   /// An update needs a plan no older than this (s); older predictions are skipped.
   double max_interval = 0.25;
 
-  /// Throws std::invalid_argument naming the field and the value.
+  /// Throws std::invalid_argument naming the field and the value (the ranges of
+  /// disturbanceObserverSettingFields()).
   void validate() const;
 };
+
+/// Every field's name, unit, help and valid range, in declaration order (the ranges validate()
+/// checks; settings_description.hpp lists them as "disturbance_observer.<name>").
+SettingFields<DisturbanceObserverSettings> disturbanceObserverSettingFields();
 
 class DisturbanceObserver {
  public:

@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "cmpcc/core/setting_fields.hpp"
+
 namespace cmpcc {
 
 struct MpcSettings {
@@ -63,8 +65,14 @@ struct MpcSettings {
   double terminal_velocity_margin = 0.0;
   double terminal_velocity_slack_weight = 100.0;
 
-  /// Throws std::invalid_argument naming the first bad field and its value.
+  /// Throws std::invalid_argument naming the first bad field and its value ("MpcSettings.horizon:
+  /// 2 is not in [5, 400]"): the ranges of mpcSettingFields(), then progress_rate_max >
+  /// progress_rate_min.
   void validate() const;
 };
+
+/// Every field's name, unit, help and valid range, in declaration order (the ranges validate()
+/// checks; settings_description.hpp lists them as "mpc.<name>").
+SettingFields<MpcSettings> mpcSettingFields();
 
 }  // namespace cmpcc

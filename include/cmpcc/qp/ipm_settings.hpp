@@ -2,6 +2,8 @@
 /// @file
 /// Settings of the interior-point OCP-QP solver.
 
+#include "cmpcc/core/setting_fields.hpp"
+
 namespace cmpcc {
 
 /// Tolerances are on the residual inf-norms divided by (1 + the matching data norm), see
@@ -50,8 +52,13 @@ struct IpmSettings {
   /// 1e-6 tolerances, 25 iterations, warm start on: for the receding-horizon controller.
   static IpmSettings speed();
 
-  /// Throws std::invalid_argument naming the field and value when out of range.
+  /// Throws std::invalid_argument naming the field and value when out of range
+  /// ("IpmSettings.max_iterations: 0 is not in [1, 1000]"; the ranges of ipmSettingFields()).
   void validate() const;
 };
+
+/// Every field's name, help and valid range, in declaration order (the ranges validate()
+/// checks; settings_description.hpp lists them as "solver.<name>").
+SettingFields<IpmSettings> ipmSettingFields();
 
 }  // namespace cmpcc

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "cmpcc/core/setting_fields.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
 namespace cmpcc {
@@ -46,9 +47,14 @@ struct ProjectionSettings {
   double global_sample_spacing = 0.02;
   int global_samples_per_segment = 4;
 
-  /// Throws std::invalid_argument naming the first field out of range.
+  /// Throws std::invalid_argument naming the first field out of range and its value (the
+  /// ranges of projectionSettingFields()).
   void validate() const;
 };
+
+/// Every field's name, unit, help and valid range, in declaration order (the ranges validate()
+/// checks; settings_description.hpp lists them as "projection.<name>").
+SettingFields<ProjectionSettings> projectionSettingFields();
 
 /// Result of a projection.
 struct Projection {

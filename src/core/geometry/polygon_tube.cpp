@@ -3,10 +3,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string>
-#include <string_view>
 
 namespace cmpcc {
 
@@ -293,33 +291,44 @@ const char* toString(TubeStatus status) {
   return "unknown tube status";
 }
 
+namespace {
+
+using S = TubeSettings;
+
+constexpr SettingField<S> kTubeFields[] = {
+    realSetting<S>("containment_tolerance", &S::containment_tolerance, "m", closedRange(0.0, 1.0),
+                   "A point counts as inside a polyhedron when no face is violated by more "
+                   "than this."),
+    realSetting<S>("parallel_tolerance", &S::parallel_tolerance, "", openAboveRange(0.0, 1.0),
+                   "A face whose normal is within this sine of the tangent is parallel to the "
+                   "normal plane (and two slice lines this close in angle are parallel)."),
+    realSetting<S>("edge_tolerance", &S::edge_tolerance, "m", closedRange(0.0, 1.0),
+                   "Slice edges not longer than this are dropped (a face touching the slice at "
+                   "a vertex, or a duplicate line)."),
+    integerSetting<S>("window", &S::window, closedRange(0, 1000),
+                      "Corridor search with a hint: the polyhedra within this many of the hint "
+                      "are tried first."),
+    flagSetting<S>("wrap_window", &S::wrap_window,
+                   "Corridor search with a hint: the window wraps around the ends (closed-loop "
+                   "corridors); the controller sets it from whether the reference is closed."),
+    flagSetting<S>("fallback_to_nearest", &S::fallback_to_nearest,
+                   "When the point is outside every polyhedron, use the tube of the nearest "
+                   "one (status outside) instead of no rows."),
+};
+
+}  // namespace
+
+SettingFields<TubeSettings> tubeSettingFields() {
+  return {kTubeFields, sizeof(kTubeFields) / sizeof(kTubeFields[0])};
+}
+
 const char* TubeSettings::invalidField() const {
-  if (!std::isfinite(containment_tolerance) || containment_tolerance < 0.0) {
-    return "containment_tolerance";
-  }
-  if (!std::isfinite(parallel_tolerance) || parallel_tolerance < 0.0 || parallel_tolerance >= 1.0) {
-    return "parallel_tolerance";
-  }
-  if (!std::isfinite(edge_tolerance) || edge_tolerance < 0.0) return "edge_tolerance";
-  if (window < 0) return "window";
-  return nullptr;
+  const SettingField<TubeSettings>* field = firstInvalidSettingField(tubeSettingFields(), *this);
+  return field == nullptr ? nullptr : field->description.key;
 }
 
 void TubeSettings::validate() const {
-  const char* field = invalidField();
-  if (field == nullptr) return;
-  const std::string_view name(field);
-  std::ostringstream message;
-  message << "TubeSettings." << name << " must be ";
-  if (name == "window") {
-    message << ">= 0, got " << window;
-  } else if (name == "parallel_tolerance") {
-    message << "in [0, 1), got " << parallel_tolerance;
-  } else {
-    message << "finite and >= 0 (m), got "
-            << (name == "edge_tolerance" ? edge_tolerance : containment_tolerance);
-  }
-  throw std::invalid_argument(message.str());
+  checkSettingFields(tubeSettingFields(), *this, "TubeSettings.");
 }
 
 TubeStatus buildTube(const Polyhedron& polyhedron, const Eigen::Vector3d& point,

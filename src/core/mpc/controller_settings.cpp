@@ -1,8 +1,6 @@
 #include "cmpcc/mpc/controller_settings.hpp"
 
-#include <cmath>
-#include <stdexcept>
-#include <string>
+#include "settings_rules.hpp"
 
 namespace cmpcc {
 
@@ -13,27 +11,32 @@ IpmSettings controllerSolverSettings() {
   return settings;
 }
 
+namespace {
+
+using S = ControllerSettings;
+
+constexpr SettingField<S> kTopLevelFields[] = {
+    vector3Setting<S>("acceleration_lag", &S::acceleration_lag, "s", closedRange(0.0, 0.5),
+                      "Lag from the commanded acceleration to the vehicle's per axis x, y, z: "
+                      "the feed-forward leads the plan by it (0 is the paper's command)."),
+    integerSetting<S>("max_consecutive_failures", &S::max_consecutive_failures,
+                      closedRange(1, 1000),
+                      "After this many failed solves in a row the controller resets and "
+                      "re-initialises."),
+    realSetting<S>("max_estimate_age", &S::max_estimate_age, "s", closedRange(1e-3, 100.0),
+                   "An estimate whose stamp is older than this at its step is not used (the "
+                   "plan would start where the vehicle was, not where it is)."),
+};
+
+}  // namespace
+
+SettingFields<ControllerSettings> controllerTopLevelSettingFields() {
+  return {kTopLevelFields, sizeof(kTopLevelFields) / sizeof(kTopLevelFields[0])};
+}
+
 void ControllerSettings::validate() const {
-  mpc.validate();
-  solver.validate();
-  projection.validate();
-  tube.validate();
-  disturbance_observer.validate();
-  for (int axis = 0; axis < 3; ++axis) {
-    if (!(acceleration_lag(axis) >= 0.0 && acceleration_lag(axis) <= 0.5)) {
-      throw std::invalid_argument("ControllerSettings.acceleration_lag[" + std::to_string(axis) +
-                                  "] = " + std::to_string(acceleration_lag(axis)) +
-                                  ": must be in [0, 0.5] s");
-    }
-  }
-  if (max_consecutive_failures < 1) {
-    throw std::invalid_argument("ControllerSettings.max_consecutive_failures = " +
-                                std::to_string(max_consecutive_failures) + ": must be >= 1");
-  }
-  if (!(max_estimate_age > 0.0) || !std::isfinite(max_estimate_age)) {
-    throw std::invalid_argument("ControllerSettings.max_estimate_age = " +
-                                std::to_string(max_estimate_age) + ": must be finite and > 0 s");
-  }
+  validateControllerSettingRanges(*this);
+  checkMpcSettingRelations(mpc, "setting mpc.");
 }
 
 }  // namespace cmpcc

@@ -1,23 +1,33 @@
 #include "cmpcc/mpc/disturbance_observer.hpp"
 
-#include <cmath>
-#include <stdexcept>
-#include <string>
-
 namespace cmpcc {
 
+namespace {
+
+using S = DisturbanceObserverSettings;
+
+constexpr SettingField<S> kFields[] = {
+    flagSetting<S>("enabled", &S::enabled,
+                   "Estimate the external acceleration and subtract it from the feed-forward; "
+                   "off is the paper's controller."),
+    realSetting<S>("gain", &S::gain, "", openBelowRange(0.0, 1.0),
+                   "Fraction of the residual acceleration added per update: larger converges "
+                   "faster and follows noise more."),
+    realSetting<S>("max_acceleration", &S::max_acceleration, "m/s^2", closedRange(0.0, 100.0),
+                   "Bound on the norm of the estimate: a wrong estimate can push at most this "
+                   "hard."),
+    realSetting<S>("max_interval", &S::max_interval, "s", closedRange(1e-3, 10.0),
+                   "An update needs a plan no older than this; older predictions are skipped."),
+};
+
+}  // namespace
+
+SettingFields<DisturbanceObserverSettings> disturbanceObserverSettingFields() {
+  return {kFields, sizeof(kFields) / sizeof(kFields[0])};
+}
+
 void DisturbanceObserverSettings::validate() const {
-  const auto fail = [](const char* field, double value, const char* rule) {
-    throw std::invalid_argument(std::string("DisturbanceObserverSettings.") + field + " = " +
-                                std::to_string(value) + ": must be " + rule);
-  };
-  if (!(gain > 0.0 && gain <= 1.0)) fail("gain", gain, "in (0, 1]");
-  if (!(std::isfinite(max_acceleration) && max_acceleration >= 0.0)) {
-    fail("max_acceleration", max_acceleration, "finite and >= 0");
-  }
-  if (!(std::isfinite(max_interval) && max_interval > 0.0)) {
-    fail("max_interval", max_interval, "finite and > 0");
-  }
+  checkSettingFields(disturbanceObserverSettingFields(), *this, "DisturbanceObserverSettings.");
 }
 
 DisturbanceObserver::DisturbanceObserver(const DisturbanceObserverSettings& settings)

@@ -13,33 +13,50 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-void require(bool condition, const std::string& field, const std::string& rule, double value) {
-  if (!condition) {
-    throw std::invalid_argument("projection settings: " + field + " must be " + rule + " (is " +
-                                std::to_string(value) + ")");
-  }
-}
+using S = ProjectionSettings;
+
+// The global table has max(global_samples_per_segment, length / global_sample_spacing) samples
+// per piece: both are bounded so that it stays small for any reference.
+constexpr SettingField<S> kFields[] = {
+    realSetting<S>("window_half_width", &S::window_half_width, "s", closedRange(1e-3, 100.0),
+                   "Half-width of the local search window around the previous t: wider "
+                   "survives more missed steps, narrower is less likely to jump to a nearby "
+                   "branch of the track."),
+    integerSetting<S>("window_samples", &S::window_samples, closedRange(3, 10000),
+                      "Samples over the whole window: enough that every local minimum of the "
+                      "distance has one in its basin."),
+    realSetting<S>("ridge_tolerance", &S::ridge_tolerance, "m", closedRange(0.0, 10.0),
+                   "Forward ridge crossing: the walk goes on over a rise of at most this when "
+                   "the distance then drops below the minimum found; 0 disables."),
+    realSetting<S>("time_tolerance", &S::time_tolerance, "s", closedRange(1e-12, 1.0),
+                   "Refinement stops when a Newton or bisection step moves t by less than "
+                   "this."),
+    integerSetting<S>("max_refinement_iterations", &S::max_refinement_iterations,
+                      closedRange(1, 1000),
+                      "Cap on refinement iterations (each one trajectory evaluation)."),
+    realSetting<S>("lost_distance", &S::lost_distance, "m", closedRange(1e-3, 1e6),
+                   "A window result farther than this from the position is distrusted and a "
+                   "global search is run; a very large value disables the global search."),
+    realSetting<S>("global_acceptance_ratio", &S::global_acceptance_ratio, "",
+                   openBelowRange(0.0, 1.0),
+                   "The global result replaces the distrusted window result only when its "
+                   "distance is at most this fraction of the window's."),
+    realSetting<S>("global_sample_spacing", &S::global_sample_spacing, "s", closedRange(1e-3, 10.0),
+                   "Spacing of the coarse sample table of the global search."),
+    integerSetting<S>("global_samples_per_segment", &S::global_samples_per_segment,
+                      closedRange(1, 1000),
+                      "Least samples per piece in the global table, so that short pieces are "
+                      "not skipped."),
+};
 
 }  // namespace
 
+SettingFields<ProjectionSettings> projectionSettingFields() {
+  return {kFields, sizeof(kFields) / sizeof(kFields[0])};
+}
+
 void ProjectionSettings::validate() const {
-  require(std::isfinite(window_half_width) && window_half_width > 0.0, "window_half_width",
-          "positive and finite", window_half_width);
-  require(window_samples >= 3, "window_samples", ">= 3", window_samples);
-  require(std::isfinite(ridge_tolerance) && ridge_tolerance >= 0.0, "ridge_tolerance",
-          "finite and >= 0", ridge_tolerance);
-  require(std::isfinite(time_tolerance) && time_tolerance > 0.0, "time_tolerance",
-          "positive and finite", time_tolerance);
-  require(max_refinement_iterations >= 1, "max_refinement_iterations", ">= 1",
-          max_refinement_iterations);
-  require(lost_distance > 0.0 && !std::isnan(lost_distance), "lost_distance",
-          "positive (infinity disables the global search)", lost_distance);
-  require(global_acceptance_ratio > 0.0 && global_acceptance_ratio <= 1.0,
-          "global_acceptance_ratio", "in (0, 1]", global_acceptance_ratio);
-  require(std::isfinite(global_sample_spacing) && global_sample_spacing > 0.0,
-          "global_sample_spacing", "positive and finite", global_sample_spacing);
-  require(global_samples_per_segment >= 1, "global_samples_per_segment", ">= 1",
-          global_samples_per_segment);
+  checkSettingFields(projectionSettingFields(), *this, "ProjectionSettings.");
 }
 
 ClosestPointProjector::ClosestPointProjector(const Trajectory& trajectory,

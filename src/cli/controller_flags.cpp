@@ -57,6 +57,23 @@ void addControllerFlags(CLI::App& command, ControllerFlags& flags) {
       ->check(mpcField<double>([](MpcSettings& s, double v) { s.tube_slack_weight = v; }));
   command.add_flag("--hard-tube", flags.hard_tube, "no slacks on the tube (the paper's QP)");
   command.add_flag("--no-tube", flags.no_tube, "no tube constraints at all");
+  command
+      .add_option("--set", flags.set,
+                  "KEY=VALUE: any controller setting (`cmpcc settings` lists the keys and "
+                  "ranges; VALUE a number, x,y,z for a vector, true/false for a flag), applied "
+                  "after the options above; repeatable, the last of a key wins")
+      ->type_size(1)
+      ->allow_extra_args(false)
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            try {
+              run::parseSettingAssignment(text);
+            } catch (const std::invalid_argument& error) {
+              return "value '" + text + "' rejected: " + error.what();
+            }
+            return {};
+          },
+          "KEY=VALUE"));
 }
 
 run::ControllerOptions controllerOptionsFrom(const ControllerFlags& flags) {
@@ -74,6 +91,9 @@ run::ControllerOptions controllerOptionsFrom(const ControllerFlags& flags) {
   options.no_lag_compensation = flags.no_lag_compensation;
   options.hard_tube = flags.hard_tube;
   options.no_tube = flags.no_tube;
+  for (const std::string& text : flags.set) {
+    run::addSetting(options, run::parseSettingAssignment(text));
+  }
   return options;
 }
 

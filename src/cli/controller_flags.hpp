@@ -3,6 +3,8 @@
 // registration for both commands so that their names, help and checks cannot drift apart.
 
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
 
 #include "cmpcc/run/controller_options.hpp"
 
@@ -23,11 +25,14 @@ struct ControllerFlags {
   bool no_lag_compensation = false;
   bool hard_tube = false;
   bool no_tube = false;
+  /// `--set KEY=VALUE`, each checked by run::parseSettingAssignment.
+  std::vector<std::string> set;
 };
 
 /// Adds --rho, --horizon, --vt-max, --jerk-limit, --observer-gain, --no-observer,
 /// --progress-rate-weight, --clock-weight, --tube-margin, --no-lag-compensation,
-/// --tube-slack-weight, --hard-tube and --no-tube, each checked by the settings' validate().
+/// --tube-slack-weight, --hard-tube and --no-tube, each checked by the settings' validate(), and
+/// the generic --set KEY=VALUE (repeatable) for any setting of controllerSettingsDescription().
 void addControllerFlags(CLI::App& command, ControllerFlags& flags);
 
 run::ControllerOptions controllerOptionsFrom(const ControllerFlags& flags);

@@ -2,6 +2,11 @@
 
 #include "cmpcc/io/number_text.hpp"
 
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <optional>
 #include <stdexcept>
 
 namespace cmpcc::run {
@@ -40,7 +45,100 @@ constexpr SwitchOption kSwitchOptions[] = {
     {"no_tube", "--no-tube", &ControllerOptions::no_tube},
 };
 
+/// `text` as a finite number (the whole text), else nothing.
+std::optional<double> strictNumber(const std::string& text) {
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front()))) return std::nullopt;
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+/// The key's position in controllerSettingsDescription(); std::invalid_argument when unknown.
+std::size_t descriptionIndex(const std::string& key) {
+  const SettingDescription* setting = findSetting(key);
+  if (setting == nullptr) {
+    throw std::invalid_argument("setting " + key +
+                                ": unknown setting (`cmpcc settings` lists them)");
+  }
+  return static_cast<std::size_t>(setting - controllerSettingsDescription().data());
+}
+
 }  // namespace
+
+SettingAssignment parseSettingAssignment(const std::string& text) {
+  const std::size_t equals = text.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw std::invalid_argument("'" + text + "' is not KEY=VALUE");
+  }
+  SettingAssignment assignment;
+  assignment.key = text.substr(0, equals);
+  const std::string value = text.substr(equals + 1);
+  const SettingDescription* setting = findSetting(assignment.key);
+  if (setting == nullptr) {
+    throw std::invalid_argument("setting " + assignment.key +
+                                ": unknown setting (`cmpcc settings` lists them)");
+  }
+  const auto fail = [&](const char* expected) {
+    throw std::invalid_argument("setting " + assignment.key + ": '" + value + "' is not " +
+                                expected);
+  };
+  if (setting->kind == SettingKind::flag) {
+    if (value == "true" || value == "1") {
+      assignment.values = {1.0};
+    } else if (value == "false" || value == "0") {
+      assignment.values = {0.0};
+    } else {
+      fail("true or false");
+    }
+  } else if (setting->kind == SettingKind::vector3) {
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t comma = value.find(',', start);
+      const std::optional<double> number =
+          strictNumber(value.substr(start, comma == std::string::npos ? comma : comma - start));
+      if (!number) fail("x,y,z (three finite numbers)");
+      assignment.values.push_back(*number);
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    if (assignment.values.size() != 3) fail("x,y,z (three finite numbers)");
+  } else {
+    const std::optional<double> number = strictNumber(value);
+    if (!number) fail(setting->kind == SettingKind::integer ? "an integer" : "a finite number");
+    assignment.values = {*number};
+  }
+  ControllerSettings check;
+  setSetting(check, *setting, assignment.values);
+  return assignment;
+}
+
+std::string settingAssignmentText(const SettingAssignment& assignment) {
+  const SettingDescription* setting = findSetting(assignment.key);
+  std::string text = assignment.key + "=";
+  if (setting != nullptr && setting->kind == SettingKind::flag && assignment.values.size() == 1) {
+    return text + (assignment.values[0] != 0.0 ? "true" : "false");
+  }
+  for (std::size_t i = 0; i < assignment.values.size(); ++i) {
+    text += (i == 0 ? "" : ",") + io::shortestNumberText(assignment.values[i]);
+  }
+  return text;
+}
+
+void addSetting(ControllerOptions& options, const SettingAssignment& assignment) {
+  const std::size_t index = descriptionIndex(assignment.key);
+  ControllerSettings check;
+  setSetting(check, assignment.key, assignment.values);
+  std::vector<SettingAssignment>& list = options.settings;
+  auto at = list.begin();
+  while (at != list.end() && descriptionIndex(at->key) < index) ++at;
+  if (at != list.end() && at->key == assignment.key) {
+    *at = assignment;
+  } else {
+    list.insert(at, assignment);
+  }
+}
 
 bool ControllerOptions::empty() const { return controllerArguments(*this).empty(); }
 
@@ -59,6 +157,9 @@ void applyControllerOptions(const ControllerOptions& options, ControllerSettings
   if (options.tube_slack_weight) mpc.tube_slack_weight = *options.tube_slack_weight;
   if (options.hard_tube) mpc.soft_tube = false;
   if (options.no_tube) mpc.tube_constraints = false;
+  for (const SettingAssignment& assignment : options.settings) {
+    setSetting(settings, assignment.key, assignment.values);
+  }
 }
 
 void validateControllerOptions(const ControllerOptions& options) {
@@ -87,6 +188,10 @@ std::vector<std::string> controllerArguments(const ControllerOptions& options) {
   for (const SwitchOption& option : kSwitchOptions) {
     if (options.*option.field) arguments.push_back(option.flag);
   }
+  for (const SettingAssignment& assignment : options.settings) {
+    arguments.push_back("--set");
+    arguments.push_back(settingAssignmentText(assignment));
+  }
   return arguments;
 }
 
@@ -107,6 +212,24 @@ nlohmann::json controllerOptionsJson(const ControllerOptions& options) {
   for (const SwitchOption& option : kSwitchOptions) {
     if (options.*option.field) out[option.key] = true;
   }
+  if (!options.settings.empty()) {
+    nlohmann::json& set = out["set"];
+    set = nlohmann::json::object();
+    for (const SettingAssignment& assignment : options.settings) {
+      const SettingDescription* setting = findSetting(assignment.key);
+      const SettingKind kind = setting != nullptr ? setting->kind : SettingKind::real;
+      nlohmann::json& entry = set[assignment.key];
+      if (assignment.values.size() != 1) {
+        entry = assignment.values;
+      } else if (kind == SettingKind::flag) {
+        entry = assignment.values[0] != 0.0;
+      } else if (kind == SettingKind::integer) {
+        entry = static_cast<long long>(assignment.values[0]);
+      } else {
+        entry = assignment.values[0];
+      }
+    }
+  }
   return out;
 }
 
@@ -115,6 +238,23 @@ ControllerOptions controllerOptionsFromJson(const nlohmann::json& value) {
   for (const auto& [key, entry] : value.items()) {
     if (key == "horizon") {
       options.horizon = entry.get<int>();
+      continue;
+    }
+    if (key == "set") {
+      if (!entry.is_object()) {
+        throw std::invalid_argument("controller: 'set' must be an object {KEY: VALUE}");
+      }
+      for (const auto& [setting_key, setting_value] : entry.items()) {
+        SettingAssignment assignment{setting_key, {}};
+        if (setting_value.is_boolean()) {
+          assignment.values = {setting_value.get<bool>() ? 1.0 : 0.0};
+        } else if (setting_value.is_array()) {
+          assignment.values = setting_value.get<std::vector<double>>();
+        } else {
+          assignment.values = {setting_value.get<double>()};
+        }
+        addSetting(options, assignment);
+      }
       continue;
     }
     bool known = false;

@@ -113,3 +113,95 @@ TEST(ControllerOptions, BadJsonAndBadValuesAreNamed) {
 
 }  // namespace
 }  // namespace cmpcc::run
+
+namespace cmpcc::run {
+namespace {
+
+TEST(ControllerOptions, SetAssignmentsParseApplyLastAndRoundTrip) {
+  ControllerOptions options;
+  options.horizon = 30;
+  // Given out of the description's order, one key twice: kept once, in the table's order.
+  addSetting(options, parseSettingAssignment("solver.max_iterations=30"));
+  addSetting(options, parseSettingAssignment("mpc.jerk_limit=1,2,0.1"));
+  addSetting(options, parseSettingAssignment("mpc.soft_tube=false"));
+  addSetting(options, parseSettingAssignment("mpc.horizon=40"));
+  addSetting(options, parseSettingAssignment("solver.max_iterations=12"));
+  addSetting(options, parseSettingAssignment("mpc.tube_margin=0.1"));
+  ASSERT_EQ(options.settings.size(), 5u);
+  const std::vector<std::string> expected = {"--horizon", "30",
+                                             "--set",     "mpc.horizon=40",
+                                             "--set",     "mpc.jerk_limit=1,2,0.1",
+                                             "--set",     "mpc.soft_tube=false",
+                                             "--set",     "mpc.tube_margin=0.1",
+                                             "--set",     "solver.max_iterations=12"};
+  EXPECT_EQ(controllerArguments(options), expected);
+  // Applied after the other options: --set mpc.horizon wins over --horizon.
+  ControllerSettings settings;
+  applyControllerOptions(options, settings);
+  EXPECT_EQ(settings.mpc.horizon, 40);
+  EXPECT_EQ(settings.solver.max_iterations, 12);
+  EXPECT_EQ(settings.mpc.jerk_limit, Eigen::Vector3d(1, 2, 0.1));
+  EXPECT_FALSE(settings.mpc.soft_tube);
+  EXPECT_EQ(settings.mpc.tube_margin, 0.1);
+  // JSON: numbers, an array for a vector, a boolean for a flag; it reads back to the same.
+  const nlohmann::json json = controllerOptionsJson(options);
+  EXPECT_EQ(json.at("set").dump(),
+            R"({"mpc.horizon":40,"mpc.jerk_limit":[1.0,2.0,0.1],"mpc.soft_tube":false,)"
+            R"("mpc.tube_margin":0.1,"solver.max_iterations":12})");
+  const ControllerOptions back = controllerOptionsFromJson(nlohmann::json::parse(json.dump()));
+  EXPECT_EQ(back.settings, options.settings);
+  EXPECT_EQ(controllerArguments(back), controllerArguments(options));
+  // The arguments parse back to the same assignments.
+  ControllerOptions reparsed;
+  const std::vector<std::string> arguments = controllerArguments(options);
+  for (std::size_t i = 0; i + 1 < arguments.size(); ++i) {
+    if (arguments[i] == "--set") addSetting(reparsed, parseSettingAssignment(arguments[i + 1]));
+  }
+  EXPECT_EQ(reparsed.settings, options.settings);
+  EXPECT_NO_THROW(validateControllerOptions(options));
+}
+
+TEST(ControllerOptions, BadSetAssignmentsNameTheKeyAndTheValue) {
+  const auto message = [](const std::string& text) {
+    try {
+      parseSettingAssignment(text);
+    } catch (const std::invalid_argument& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message("solver.max_iterations=0"),
+            "setting solver.max_iterations: 0 is not in [1, 1000]");
+  EXPECT_EQ(message("solver.max_iterations=2.5"),
+            "setting solver.max_iterations: 2.5 is not an integer");
+  EXPECT_EQ(message("solver.max_iterations=many"),
+            "setting solver.max_iterations: 'many' is not an integer");
+  EXPECT_EQ(message("mpc.dt=nan"), "setting mpc.dt: 'nan' is not a finite number");
+  EXPECT_EQ(message("mpc.jerk_limit=1,2"),
+            "setting mpc.jerk_limit: '1,2' is not x,y,z (three finite numbers)");
+  EXPECT_EQ(message("mpc.soft_tube=maybe"), "setting mpc.soft_tube: 'maybe' is not true or false");
+  EXPECT_EQ(message("mpc.bogus=1"),
+            "setting mpc.bogus: unknown setting (`cmpcc settings` lists them)");
+  EXPECT_EQ(message("mpc.horizon"), "'mpc.horizon' is not KEY=VALUE");
+  EXPECT_EQ(message("=1"), "'=1' is not KEY=VALUE");
+  // From JSON: the same checks.
+  EXPECT_THROW(controllerOptionsFromJson(nlohmann::json::parse(R"({"set": {"mpc.horizon": 2}})")),
+               std::invalid_argument);
+  EXPECT_THROW(controllerOptionsFromJson(nlohmann::json::parse(R"({"set": {"mpc.bogus": 2}})")),
+               std::invalid_argument);
+  EXPECT_THROW(controllerOptionsFromJson(nlohmann::json::parse(R"({"set": [1]})")),
+               std::invalid_argument);
+  // A rule between fields: validateControllerOptions names it.
+  ControllerOptions options;
+  addSetting(options, parseSettingAssignment("mpc.progress_rate_min=2"));
+  try {
+    validateControllerOptions(options);
+    FAIL() << "progress_rate_min above progress_rate_max accepted";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("setting mpc.progress_rate_max"), std::string::npos)
+        << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace cmpcc::run

@@ -1,0 +1,123 @@
+// The generic `--set KEY=VALUE` of `cmpcc fly` and `cmpcc montecarlo` through the executable:
+// a setting reaching the flight (the solver's iteration cap),
+// the study's record and replay, and bad assignments exiting 2 with nothing written.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/cli_test_support.hpp"
+
+namespace cmpcc {
+namespace {
+
+using test::readFile;
+using test::runCmpcc;
+using test::scratchDirectory;
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// The largest value of the `iterations` column of timing_cmpcc.csv.
+int largestIterations(const std::string& timing) {
+  std::istringstream lines(timing);
+  std::string line;
+  std::getline(lines, line);  // time,solve_us,step_us,iterations,step_cpu_us
+  int largest = -1;
+  while (std::getline(lines, line)) {
+    std::istringstream cells(line);
+    std::string cell;
+    for (int column = 0; column < 4; ++column) std::getline(cells, cell, ',');
+    largest = std::max(largest, std::stoi(cell));
+  }
+  return largest;
+}
+
+TEST(SettingsCommand, SetReachesTheSolversIterationCapInFly) {
+  const auto scratch = scratchDirectory("settings_fly");
+  const std::string fly =
+      "fly --scenario figure-eight-calm --controller cmpcc --no-undisturbed --duration 2 ";
+  const test::CommandRun free_run =
+      runCmpcc(fly + "--out '" + (scratch / "free").string() + "'", scratch);
+  ASSERT_EQ(free_run.exit_code, 0) << free_run.err;
+  const test::CommandRun capped = runCmpcc(
+      fly + "--set solver.max_iterations=1 --out '" + (scratch / "capped").string() + "'", scratch);
+  ASSERT_EQ(capped.exit_code, 0) << capped.err;
+  // A warm solve and its cold retry: at most 2 iterations a step with the cap at 1.
+  EXPECT_GT(largestIterations(readFile(scratch / "free" / "timing_cmpcc.csv")), 2);
+  EXPECT_LE(largestIterations(readFile(scratch / "capped" / "timing_cmpcc.csv")), 2);
+}
+
+TEST(SettingsCommand, MontecarloRecordsSetAndItsReplayRepeatsIt) {
+  const auto scratch = scratchDirectory("settings_montecarlo");
+  const auto out = scratch / "study";
+  const test::CommandRun study = runCmpcc(
+      "montecarlo --scenario room --runs 2 --seed 5 --duration 1 --jobs 1 "
+      "--set solver.max_iterations=30 --set mpc.jerk_limit=20,20,10 --out '" +
+          out.string() + "'",
+      scratch);
+  ASSERT_EQ(study.exit_code, 0) << study.err;
+  const nlohmann::json summary = nlohmann::json::parse(readFile(out / "summary.json"));
+  EXPECT_EQ(summary["study"]["controller"].dump(),
+            R"({"set":{"mpc.jerk_limit":[20.0,20.0,10.0],"solver.max_iterations":30}})");
+  std::istringstream runs(readFile(out / "runs.jsonl"));
+  std::string line;
+  ASSERT_TRUE(static_cast<bool>(std::getline(runs, line)));
+  const nlohmann::json first = nlohmann::json::parse(line);
+  const std::string replay = first.at("replay").get<std::string>();
+  EXPECT_TRUE(contains(replay, " --set mpc.jerk_limit=20,20,10 --set solver.max_iterations=30"))
+      << replay;
+  ASSERT_EQ(replay.rfind("cmpcc ", 0), 0u) << replay;
+  const auto replayed = scratch / "replay";
+  const test::CommandRun again = runCmpcc(
+      replay.substr(6) + " --controller cmpcc --no-undisturbed --out '" + replayed.string() + "'",
+      scratch);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const nlohmann::json flown = nlohmann::json::parse(readFile(replayed / "summary.json"));
+  EXPECT_EQ(flown["cmpcc"]["rms_tracking_error_m"], first["cmpcc"]["rms_tracking_error_m"]) << line;
+}
+
+TEST(SettingsCommand, BadSetExitsTwoNamingTheFlagKeyAndValueAndWritesNothing) {
+  const auto scratch = scratchDirectory("settings_bad");
+  const auto out = scratch / "run";
+  struct Case {
+    std::string assignment;
+    std::vector<std::string> named;
+  };
+  const std::vector<Case> cases = {
+      {"solver.max_iterations=0", {"solver.max_iterations", "0", "[1, 1000]"}},
+      {"solver.max_iterations=2.5", {"solver.max_iterations", "2.5", "integer"}},
+      {"mpc.dt=1e-9", {"mpc.dt", "1e-09", "[0.005, 1]"}},
+      {"mpc.jerk_limit=1,2", {"mpc.jerk_limit", "1,2"}},
+      {"mpc.soft_tube=maybe", {"mpc.soft_tube", "maybe"}},
+      {"mpc.bogus=1", {"mpc.bogus", "unknown"}},
+      {"mpc.horizon", {"mpc.horizon", "KEY=VALUE"}},
+  };
+  for (const char* command :
+       {"fly --scenario figure-eight-calm --duration 0.1", "montecarlo --runs 1 --duration 0.1"}) {
+    for (const Case& c : cases) {
+      const test::CommandRun run = runCmpcc(
+          std::string(command) + " --set " + c.assignment + " --out '" + out.string() + "'",
+          scratch);
+      EXPECT_EQ(run.exit_code, 2) << command << " --set " << c.assignment;
+      EXPECT_TRUE(contains(run.err, "--set")) << run.err;
+      for (const std::string& part : c.named) EXPECT_TRUE(contains(run.err, part)) << run.err;
+      EXPECT_FALSE(std::filesystem::exists(out)) << command << " --set " << c.assignment;
+    }
+    // A rule between two fields: checked before anything is written too.
+    const test::CommandRun run = runCmpcc(
+        std::string(command) + " --set mpc.progress_rate_min=2 --out '" + out.string() + "'",
+        scratch);
+    EXPECT_EQ(run.exit_code, 2) << run.err;
+    EXPECT_TRUE(contains(run.err, "mpc.progress_rate_max")) << run.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+}
+
+}  // namespace
+}  // namespace cmpcc

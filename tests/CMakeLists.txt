@@ -47,6 +47,12 @@ add_test(NAME layering_includes
     -DLAYER_TABLE=${PROJECT_BINARY_DIR}/cmpcc_layers.cmake -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
 set_tests_properties(layering_includes PROPERTIES LABELS layering)
 
+# docs/settings.md is `cmpcc settings --markdown`: generated from the settings description.
+add_test(NAME cli_settings_doc_current
+  COMMAND ${CMAKE_COMMAND} -DCMPCC=$<TARGET_FILE:cmpcc_cli> -DDOC=${PROJECT_SOURCE_DIR}/docs/settings.md
+    -P ${PROJECT_SOURCE_DIR}/cmake/check_settings_doc.cmake)
+set_tests_properties(cli_settings_doc_current PROPERTIES LABELS cli)
+
 # One naming convention (docs/architecture.md, "Names"): the checker, then its self-test, which
 # plants one name off each rule and fails unless every one is found.
 if(NOT CMPCC_SANITIZE)

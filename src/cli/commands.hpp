@@ -22,4 +22,5 @@ void addBenchCommand(CLI::App& app, int& exit_code);
 void addExportQpCommand(CLI::App& app, int& exit_code);
 void addMonteCarloCommand(CLI::App& app, int& exit_code);
 void addMergeCommand(CLI::App& app, int& exit_code);
+void addSettingsCommand(CLI::App& app, int& exit_code);
 }  // namespace cmpcc::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   cmpcc::cli::addScenarioCommand(app, exit_code);
   cmpcc::cli::addMonteCarloCommand(app, exit_code);
   cmpcc::cli::addMergeCommand(app, exit_code);
+  cmpcc::cli::addSettingsCommand(app, exit_code);
   app.add_subcommand("version", "print the version")->callback([] {
     std::cout << "cmpcc " << CMPCC_VERSION << "\n";
   });

@@ -1,5 +1,5 @@
-// The generic `--set KEY=VALUE` of `cmpcc fly` and `cmpcc montecarlo` through the executable:
-// a setting reaching the flight (the solver's iteration cap),
+// `cmpcc settings` and the generic `--set KEY=VALUE` of `cmpcc fly` and `cmpcc montecarlo`
+// through the executable: the table, a setting reaching the flight (the solver's iteration cap),
 // the study's record and replay, and bad assignments exiting 2 with nothing written.
 
 #include <gtest/gtest.h>
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/cli_test_support.hpp"
+#include "cmpcc/mpc/settings_description.hpp"
 
 namespace cmpcc {
 namespace {
@@ -36,6 +37,31 @@ int largestIterations(const std::string& timing) {
     largest = std::max(largest, std::stoi(cell));
   }
   return largest;
+}
+
+TEST(SettingsCommand, JsonAndMarkdownListEverySetting) {
+  const auto scratch = scratchDirectory("settings_command");
+  const test::CommandRun json = runCmpcc("settings --json", scratch);
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const nlohmann::json table = nlohmann::json::parse(json.out);
+  const std::vector<SettingDescription>& all = controllerSettingsDescription();
+  ASSERT_EQ(table.size(), all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(table[i].at("key").get<std::string>(), all[i].key);
+    EXPECT_EQ(table[i].at("rule").get<std::string>(), all[i].rule);
+    for (const char* field : {"kind", "unit", "default", "lower", "upper", "help"}) {
+      EXPECT_TRUE(table[i].contains(field)) << all[i].key << "." << field;
+    }
+  }
+  EXPECT_EQ(table[1].at("key"), "mpc.horizon");
+  EXPECT_EQ(table[1].at("default"), 20);
+  const test::CommandRun markdown = runCmpcc("settings --markdown", scratch);
+  ASSERT_EQ(markdown.exit_code, 0) << markdown.err;
+  EXPECT_TRUE(contains(markdown.out, "| `solver.max_iterations` | integer |  | 25 | [1, 1000] |"))
+      << markdown.out;
+  const test::CommandRun text = runCmpcc("settings", scratch);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_TRUE(contains(text.out, "mpc.jerk_limit  vector3  m/s^3  default 8,8,8")) << text.out;
 }
 
 TEST(SettingsCommand, SetReachesTheSolversIterationCapInFly) {

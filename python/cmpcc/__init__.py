@@ -31,6 +31,7 @@ from ._cmpcc import (
     load_corridor,
     load_reference,
     load_scenario,
+    settings_description,
 )
 from ._run import Run, fly
 from ._plan import PlannedScenario, plan
@@ -71,6 +72,7 @@ __all__ = [
     "load_corridor",
     "load_reference",
     "load_scenario",
+    "settings_description",
     "montecarlo",
     "plan",
     "sweep",

@@ -2,6 +2,7 @@
 
 import json
 import math
+import numbers
 import operator
 import os
 import shutil
@@ -15,8 +16,12 @@ _CONTROLLERS = {"both": ["cmpcc", "tracking"], "cmpcc": ["cmpcc"], "tracking": [
 def _controller_json(rho=None, progress_rate_weight=None, clock_weight=None, vt_max=None,
                      tube_margin=None, horizon=None, jerk_limit=None, observer_gain=None,
                      tube_slack_weight=None, no_observer=False, no_lag_compensation=False,
-                     hard_tube=False, no_tube=False):
-    """The controller options as the JSON of run::ControllerOptions (only those given)."""
+                     hard_tube=False, no_tube=False, settings=None):
+    """The controller options as the JSON of run::ControllerOptions (only those given).
+
+    ``settings``: {key: value} of ``cmpcc settings`` (``settings_description()``), the command's
+    ``--set KEY=VALUE``: a number, ``(x, y, z)`` for a vector3, a bool for a flag.
+    """
     options = {}
     for key, value in (("rho", rho), ("progress_rate_weight", progress_rate_weight),
                        ("clock_weight", clock_weight), ("progress_rate_max", vt_max),
@@ -33,7 +38,36 @@ def _controller_json(rho=None, progress_rate_weight=None, clock_weight=None, vt_
                       ("hard_tube", hard_tube), ("no_tube", no_tube)):
         if flag:
             options[key] = True
+    if settings:
+        options["set"] = {str(key): _setting_json(str(key), value)
+                          for key, value in dict(settings).items()}
     return json.dumps(options)
+
+
+def _setting_json(key, value):
+    """One value of ``settings=`` as the JSON of --set (checked by the C++ table)."""
+    if isinstance(value, bool):
+        return value
+    expected = f"setting {key}: {value!r} is not a number, a bool or (x, y, z)"
+    scalar = isinstance(value, numbers.Real)
+    if scalar:
+        values = [value]
+    elif isinstance(value, (str, bytes)):
+        raise ValueError(expected)
+    else:
+        try:
+            values = list(value)
+        except TypeError:
+            raise ValueError(expected) from None
+    written = []
+    for item in values:
+        if not isinstance(item, numbers.Real) or isinstance(item, bool):
+            raise ValueError(expected)
+        number = float(item)
+        if not math.isfinite(number):
+            raise ValueError(f"setting {key}: {value!r} is not a finite number")
+        written.append(int(number) if isinstance(item, numbers.Integral) else number)
+    return written[0] if scalar else written
 
 
 def _request(scenario=None, reference=None, corridor=None, controller="both", laps=None,
@@ -41,7 +75,8 @@ def _request(scenario=None, reference=None, corridor=None, controller="both", la
              rho=None, progress_rate_weight=None, clock_weight=None, vt_max=None,
              tube_margin=None, horizon=None, jerk_limit=None, observer_gain=None,
              tube_slack_weight=None, no_observer=False, no_lag_compensation=False,
-             hard_tube=False, no_tube=False, solve_latency=False, injected_latency=0.0,
+             hard_tube=False, no_tube=False, settings=None, solve_latency=False,
+             injected_latency=0.0,
              odometry_faults=(), montecarlo_run=None, montecarlo_seed=1, montecarlo_runs=0,
              montecarlo_sweep=None, undisturbed=True):
     request = _cmpcc.FlightRequest()
@@ -66,7 +101,7 @@ def _request(scenario=None, reference=None, corridor=None, controller="both", la
         vt_max=vt_max, tube_margin=tube_margin, horizon=horizon, jerk_limit=jerk_limit,
         observer_gain=observer_gain, tube_slack_weight=tube_slack_weight,
         no_observer=no_observer, no_lag_compensation=no_lag_compensation, hard_tube=hard_tube,
-        no_tube=no_tube)
+        no_tube=no_tube, settings=settings)
     request.solve_latency = bool(solve_latency)
     request.injected_latency = float(injected_latency)
     request.odometry_faults = [(str(k), float(s), float(d)) for k, s, d in odometry_faults]
@@ -88,7 +123,9 @@ def fly(scenario=None, *, out=None, progress=None, **options):
     ``no_disturbance``, ``seed``, ``rho``, ``progress_rate_weight``, ``clock_weight``,
     ``vt_max``, ``tube_margin``, ``horizon``, ``jerk_limit``, ``observer_gain``,
     ``tube_slack_weight``, ``no_observer``, ``no_lag_compensation``, ``hard_tube``, ``no_tube``,
-    ``solve_latency``, ``injected_latency``, ``odometry_faults=[(kind, start, duration), ...]``,
+    ``settings={key: value}`` (any controller setting, the command's ``--set KEY=VALUE``: the
+    keys and ranges of ``cmpcc.settings_description()``; a number, ``(x, y, z)`` for a vector3,
+    a bool for a flag; e.g. ``settings={"solver.max_iterations": 30}``), ``solve_latency``, ``injected_latency``, ``odometry_faults=[(kind, start, duration), ...]``,
     ``montecarlo_run``/``montecarlo_seed``/``montecarlo_runs``/``montecarlo_sweep`` (replay a
     study's run) and ``undisturbed`` (False: no undisturbed CMPCC companion flight, the
     command's ``--no-undisturbed``). An option not given keeps the scenario's value.

@@ -139,8 +139,9 @@ def montecarlo(scenario="room", runs=100, seed=1, *, sweep=None, laps=None, dura
     ``controller``: the controller options of :func:`fly` (``horizon``, ``rho``, ``vt_max``,
     ``jerk_limit``, ``observer_gain``, ``progress_rate_weight``, ``clock_weight``,
     ``tube_margin``, ``tube_slack_weight``, ``no_observer``, ``no_lag_compensation``,
-    ``hard_tube``, ``no_tube``), the command's options of those names: CMPCC flies every run
-    with them, and every run's replay command repeats them.
+    ``hard_tube``, ``no_tube``, ``settings={key: value}`` for ``--set KEY=VALUE``), the
+    command's options of those names: CMPCC flies every run with them, and every run's replay
+    command repeats them.
 
     Without ``client`` the study runs on ``jobs`` threads (default: the cores; the GIL is
     released) in this process. With a ``dask.distributed.Client`` it is split into ``chunks``

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/geometry/corridor.hpp"
 #include "cmpcc/geometry/union_clearance.hpp"
 #include "cmpcc/io/corridor_file.hpp"
@@ -23,6 +24,7 @@
 #include "cmpcc/mpc/controller.hpp"
 #include "cmpcc/mpc/controller_settings.hpp"
 #include "cmpcc/mpc/mpc_settings.hpp"
+#include "cmpcc/mpc/settings_description.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
 namespace py = pybind11;
@@ -288,22 +290,43 @@ void bindSettings(py::module_& m) {
       "The interior-point solver (C++ cmpcc::IpmSettings); a controller's defaults are "
       "cmpcc::controllerSolverSettings() (docs/solver.md).");
   solver.def(py::init<>())
-      .def_readwrite("tol_stationarity", &IpmSettings::tol_stationarity, "scaled, 1e-6")
-      .def_readwrite("tol_equality", &IpmSettings::tol_equality, "scaled, 1e-6")
-      .def_readwrite("tol_inequality", &IpmSettings::tol_inequality, "scaled, 1e-6")
-      .def_readwrite("tol_complementarity", &IpmSettings::tol_complementarity, "1e-6")
-      .def_readwrite("max_iterations", &IpmSettings::max_iterations, "25")
-      .def_readwrite("warm_start", &IpmSettings::warm_start, "True")
-      .def_readwrite("cold_retry", &IpmSettings::cold_retry,
-                     "retry a failed warm solve from cold (a controller's: True)")
-      .def_readwrite(
-          "inaccurate_tolerance_factor", &IpmSettings::inaccurate_tolerance_factor,
-          "solved_inaccurate at the cap within this factor of the tolerances (a controller's: 100)")
-      .def_readwrite("use_integrator_chain", &IpmSettings::use_integrator_chain, "True")
       .def("validate", &IpmSettings::validate, "Raises ValueError naming an invalid field.");
-  setFields(solver, {"tol_stationarity", "tol_equality", "tol_inequality", "tol_complementarity",
-                     "max_iterations", "warm_start", "cold_retry", "inaccurate_tolerance_factor",
-                     "use_integrator_chain"});
+  // Every field from its description (ipmSettingFields()): the help, the range and both
+  // defaults, IpmSettings()'s and a controller's, which differ (tolerances, cap, warm start).
+  const IpmSettings plain;
+  const IpmSettings controller_solver = controllerSolverSettings();
+  std::vector<const char*> solver_fields;
+  for (const SettingField<IpmSettings>& field : ipmSettingFields()) {
+    double plain_value[3];
+    double controller_value[3];
+    readSettingField(field, plain, plain_value);
+    readSettingField(field, controller_solver, controller_value);
+    const bool flag = field.description.kind == SettingKind::flag;
+    const auto text = [flag](double value) {
+      return flag ? std::string(value != 0.0 ? "True" : "False") : shortestNumberText(value);
+    };
+    const std::string doc = std::string(field.description.help) + " Range " +
+                            settingRuleText(field.description) +
+                            "; IpmSettings(): " + text(plain_value[0]) +
+                            ", a controller's: " + text(controller_value[0]) + ".";
+    const char* name = field.description.key;
+    switch (field.description.kind) {
+      case SettingKind::real:
+        solver.def_readwrite(name, field.real, doc.c_str());
+        break;
+      case SettingKind::integer:
+        solver.def_readwrite(name, field.integer, doc.c_str());
+        break;
+      case SettingKind::flag:
+        solver.def_readwrite(name, field.flag, doc.c_str());
+        break;
+      case SettingKind::vector3:
+        solver.def_readwrite(name, field.vector3, doc.c_str());
+        break;
+    }
+    solver_fields.push_back(name);
+  }
+  setFields(solver, solver_fields);
 
   py::class_<ControllerSettings> controller(
       m, "ControllerSettings",
@@ -588,6 +611,49 @@ void bindCore(py::module_& m) {
       "A corridor file (cmpcc YAML or the authors' corridor.yaml). Raises cmpcc.LoadError.");
 
   bindSettings(m);
+  m.def(
+      "settings_description",
+      [] {
+        py::list out;
+        const ControllerSettings defaults;
+        for (const SettingDescription& setting : controllerSettingsDescription()) {
+          const std::vector<double> values = settingValue(defaults, setting);
+          py::object value;
+          switch (setting.kind) {
+            case SettingKind::real:
+              value = py::float_(values[0]);
+              break;
+            case SettingKind::integer:
+              value = py::int_(static_cast<long long>(values[0]));
+              break;
+            case SettingKind::flag:
+              value = py::bool_(values[0] != 0.0);
+              break;
+            case SettingKind::vector3:
+              value = py::make_tuple(values[0], values[1], values[2]);
+              break;
+          }
+          static const char* const kKinds[] = {"real", "integer", "flag", "vector3"};
+          py::dict entry;
+          entry["key"] = setting.key;
+          entry["kind"] = kKinds[static_cast<int>(setting.kind)];
+          entry["unit"] = setting.unit;
+          entry["default"] = value;
+          entry["rule"] = setting.rule;
+          entry["lower"] = setting.lower;
+          entry["upper"] = setting.upper;
+          entry["lower_open"] = setting.lower_open;
+          entry["upper_open"] = setting.upper_open;
+          entry["help"] = setting.help;
+          out.append(entry);
+        }
+        return out;
+      },
+      "Every controller setting (C++ cmpcc::controllerSettingsDescription(), `cmpcc settings`, "
+      "docs/settings.md), in its fixed order: a list of dicts with key (the dotted path, the key "
+      "of fly's and montecarlo's settings={key: value}), kind ('real', 'integer', 'flag', "
+      "'vector3'), unit, default (of ControllerSettings()), rule (the range as text), lower, "
+      "upper, lower_open, upper_open (the range as numbers, infinite where unbounded) and help.");
   bindStepResult(m);
   bindController(m);
 }

@@ -147,3 +147,61 @@ def test_plan_gives_the_files_of_cmpcc_plan(tmp_path, root, cli):
     assert len(planned.corridor) == cli_plan["polyhedra"]
     times = np.linspace(planned.reference.start_time, planned.reference.end_time, 50)
     assert planned.corridor.contains(planned.reference.position(times), 1e-6).all()
+
+
+def test_settings_reach_the_flight_as_set_does(tmp_path, cli):
+    # The solver's iteration cap, which no named option sets: settings= is --set, flight for flight.
+    options = dict(controller="cmpcc", duration=1, undisturbed=False)
+    capped = cmpcc.fly("figure-eight-calm", out=tmp_path / "python",
+                       settings={"solver.max_iterations": 1}, **options)
+    cli("fly", "--scenario", "figure-eight-calm", "--controller", "cmpcc", "--duration", 1,
+        "--no-undisturbed", "--set", "solver.max_iterations=1", "--out", tmp_path / "cli")
+    assert read(tmp_path / "cli" / "log_cmpcc.csv") == read(tmp_path / "python" / "log_cmpcc.csv")
+    assert capped.controller_settings.solver.max_iterations == 1
+    # A warm solve and its cold retry: at most 2 iterations a step; more without the cap.
+    assert max(capped.timings["cmpcc"]["iterations"]) <= 2
+    free = cmpcc.fly("figure-eight-calm", **options)
+    assert max(free.timings["cmpcc"]["iterations"]) > 2
+    # A vector and a flag.
+    run = cmpcc.fly("figure-eight-calm", controller="cmpcc", duration=0.2, undisturbed=False,
+                    settings={"mpc.jerk_limit": (20, 20, 10), "mpc.soft_tube": False})
+    assert list(run.controller_settings.mpc.jerk_limit) == [20.0, 20.0, 10.0]
+    assert not run.controller_settings.mpc.soft_tube
+    # Bad values: the messages of --set.
+    for settings, message in (({"solver.max_iterations": 0},
+                               r"setting solver.max_iterations: 0 is not in \[1, 1000\]"),
+                              ({"solver.max_iterations": 2.5}, "is not an integer"),
+                              ({"mpc.bogus": 1}, "setting mpc.bogus: unknown setting"),
+                              ({"mpc.dt": float("nan")}, "setting mpc.dt: nan is not a finite"),
+                              ({"mpc.jerk_limit": (1, 2)}, "setting mpc.jerk_limit: 1,2 is 2"),
+                              ({"mpc.soft_tube": "yes"}, "setting mpc.soft_tube")):
+        with pytest.raises(ValueError, match=message):
+            cmpcc.fly("figure-eight-calm", duration=0.1, settings=settings)
+
+
+def test_settings_description_is_the_table_of_docs_settings_md(root):
+    table = cmpcc.settings_description()
+    with open(root / "docs" / "settings.md", encoding="utf-8") as f:
+        documented = [line.split("`")[1] for line in f if line.startswith("| `")]
+    assert [entry["key"] for entry in table] == documented
+    by_key = {entry["key"]: entry for entry in table}
+    cap = by_key["solver.max_iterations"]
+    assert (cap["kind"], cap["default"], cap["rule"]) == ("integer", 25, "[1, 1000]")
+    assert (cap["lower"], cap["upper"], cap["lower_open"], cap["upper_open"]) == (1, 1000, False,
+                                                                                  False)
+    assert by_key["mpc.jerk_limit"]["default"] == (8.0, 8.0, 8.0)
+    assert by_key["mpc.soft_tube"]["default"] is True
+    assert by_key["mpc.horizon"]["default"] == cmpcc.ControllerSettings().mpc.horizon
+    assert all(entry["help"] for entry in table)
+
+
+def test_ipm_settings_document_their_defaults_and_the_controllers():
+    # IpmSettings() is the robust preset; a controller's solver is controllerSolverSettings().
+    plain = cmpcc.IpmSettings()
+    assert (plain.tol_stationarity, plain.max_iterations, plain.warm_start) == (1e-8, 50, False)
+    assert "IpmSettings(): 1e-08, a controller's: 1e-06" in cmpcc.IpmSettings.tol_stationarity.__doc__
+    assert "IpmSettings(): 50, a controller's: 25" in cmpcc.IpmSettings.max_iterations.__doc__
+    assert "IpmSettings(): False, a controller's: True" in cmpcc.IpmSettings.warm_start.__doc__
+    controller = cmpcc.ControllerSettings().solver
+    assert (controller.max_iterations, controller.warm_start) == (25, True)
+    assert "max_iterations=50" in repr(plain)

@@ -37,6 +37,20 @@ def test_montecarlo_is_cmpcc_montecarlo_run_for_run(serial, tmp_path, cli):
     assert 0.0 <= serial.success_rate("cmpcc") <= 1.0
 
 
+def test_montecarlo_settings_are_set_in_the_summary_and_every_replay(tmp_path, cli):
+    study = cmpcc.montecarlo("room", runs=2, seed=5, duration=1, jobs=2,
+                             settings={"solver.max_iterations": 30})
+    assert study.summary["study"]["controller"] == {"set": {"solver.max_iterations": 30}}
+    assert all(run["replay"].endswith(" --set solver.max_iterations=30") for run in study.runs)
+    cli("montecarlo", "--scenario", "room", "--runs", 2, "--seed", 5, "--duration", 1,
+        "--set", "solver.max_iterations=30", "--out", tmp_path / "cli")
+    study.write(tmp_path / "python")
+    for name in ("runs.jsonl", "summary.json"):
+        assert read(tmp_path / "cli" / name) == read(tmp_path / "python" / name), name
+    with pytest.raises(ValueError, match="setting solver.max_iterations: 0"):
+        cmpcc.montecarlo("room", runs=1, duration=1, settings={"solver.max_iterations": 0})
+
+
 def test_montecarlo_on_a_local_cluster_gives_the_same_runs(serial, client, tmp_path):
     calls = []
     study = cmpcc.montecarlo(**STUDY, client=client,

@@ -5,7 +5,8 @@ The C++ core (no second implementation) with numpy arrays in and out:
 * files: ``load_reference``, ``load_corridor``, ``load_scenario`` (every format the ``cmpcc``
   command reads; a bad file raises ``cmpcc.LoadError`` with the loader's message);
 * geometry and control: ``Trajectory``, ``Corridor``, ``Controller`` with ``MpcSettings``,
-  ``ControllerSettings``, ``DisturbanceObserverSettings`` and ``IpmSettings``;
+  ``ControllerSettings``, ``DisturbanceObserverSettings``, ``IpmSettings``,
+  ``ProjectionSettings`` and ``TubeSettings`` (every setting: ``settings_description()``);
 * runs: ``fly(...)`` -> ``Run`` (as ``cmpcc fly``), ``Run.load(dir)``, ``plan(...)`` (as
   ``cmpcc plan``);
 * studies: ``montecarlo(...)`` (as ``cmpcc montecarlo``, run for run) and ``sweep(...)``, on
@@ -25,8 +26,10 @@ from ._cmpcc import (
     LoadError,
     MpcSettings,
     Plan,
+    ProjectionSettings,
     Scenario,
     Trajectory,
+    TubeSettings,
     builtin_scenarios,
     load_corridor,
     load_reference,
@@ -48,7 +51,8 @@ def _settings_repr(self):
     return f"{type(self).__name__}({', '.join(parts)})"
 
 
-for _settings in (MpcSettings, DisturbanceObserverSettings, IpmSettings, ControllerSettings):
+for _settings in (MpcSettings, DisturbanceObserverSettings, IpmSettings, ProjectionSettings,
+                  TubeSettings, ControllerSettings):
     _settings.__repr__ = _settings_repr
     _settings.__str__ = _settings_repr
 
@@ -61,12 +65,14 @@ __all__ = [
     "LoadError",
     "MpcSettings",
     "Plan",
+    "ProjectionSettings",
     "PlannedScenario",
     "Run",
     "Scenario",
     "Study",
     "SweepResult",
     "Trajectory",
+    "TubeSettings",
     "builtin_scenarios",
     "fly",
     "load_corridor",

@@ -206,127 +206,96 @@ void setFields(py::class_<Settings>& cls, std::vector<const char*> fields) {
   cls.attr("_fields") = names;
 }
 
+// A value of a settings field as Python writes it: 0.05, 20, True, (8, 8, 8).
+std::string pythonValueText(SettingKind kind, const double* values) {
+  if (kind == SettingKind::flag) return values[0] != 0.0 ? "True" : "False";
+  if (kind != SettingKind::vector3) return shortestNumberText(values[0]);
+  return "(" + shortestNumberText(values[0]) + ", " + shortestNumberText(values[1]) + ", " +
+         shortestNumberText(values[2]) + ")";
+}
+
+// Every field of `Settings` bound from its description (SettingFields): the attribute, its
+// docstring (the help, the range and the default; `other` adds a second default, e.g. a
+// controller's), and `_fields` for repr.
+template <class Settings>
+void bindFields(py::class_<Settings>& cls, const SettingFields<Settings>& fields,
+                const Settings* other = nullptr, const char* other_name = nullptr) {
+  static const Settings defaults;  // static: zero-filled padding (gcc -Wmaybe-uninitialized)
+  std::vector<const char*> names;
+  for (const SettingField<Settings>& field : fields) {
+    const SettingDescription& description = field.description;
+    double values[3];
+    readSettingField(field, defaults, values);
+    std::string doc = std::string(description.help) + " Range " + settingRuleText(description) +
+                      (description.unit[0] != '\0' ? std::string(" ") + description.unit : "") +
+                      "; default " + pythonValueText(description.kind, values);
+    if (other != nullptr) {
+      readSettingField(field, *other, values);
+      doc += std::string(", ") + other_name + ": " + pythonValueText(description.kind, values);
+    }
+    doc += ".";
+    switch (description.kind) {
+      case SettingKind::real:
+        cls.def_readwrite(description.key, field.real, doc.c_str());
+        break;
+      case SettingKind::integer:
+        cls.def_readwrite(description.key, field.integer, doc.c_str());
+        break;
+      case SettingKind::flag:
+        cls.def_readwrite(description.key, field.flag, doc.c_str());
+        break;
+      case SettingKind::vector3:
+        cls.def_readwrite(description.key, field.vector3, doc.c_str());
+        break;
+    }
+    names.push_back(description.key);
+  }
+  setFields(cls, names);
+}
+
 void bindSettings(py::module_& m) {
   py::class_<MpcSettings> mpc(m, "MpcSettings",
                               "Settings of the CMPCC QP (C++ cmpcc::MpcSettings); every field "
                               "starts at its documented default. validate() raises ValueError "
                               "naming the field.");
   mpc.def(py::init<>())
-      .def_readwrite("dt", &MpcSettings::dt, "step of discretisation and re-planning (s), 0.05")
-      .def_readwrite("horizon", &MpcSettings::horizon, "stages N, 20 (5..400)")
-      .def_readwrite("progress_weight", &MpcSettings::progress_weight,
-                     "rho: weight of the progress term -rho vt per stage, 0.005")
-      .def_readwrite("progress_rate_weight", &MpcSettings::progress_rate_weight,
-                     "weight of (vt - 1)^2 per stage, 0.1")
-      .def_readwrite("clock_weight", &MpcSettings::clock_weight,
-                     "weight of (t - reference clock)^2 per stage, 0.5")
-      .def_readwrite("jerk_weight", &MpcSettings::jerk_weight, "weight of each squared jerk, 1e-4")
-      .def_readwrite("velocity_limit", &MpcSettings::velocity_limit, "|v| bound per axis, 10 m/s")
-      .def_readwrite("acceleration_limit", &MpcSettings::acceleration_limit,
-                     "|a| bound per axis, 10 m/s^2")
-      .def_readwrite("jerk_limit", &MpcSettings::jerk_limit, "|j| bound per axis, 8 m/s^3")
-      .def_readwrite("progress_rate_min", &MpcSettings::progress_rate_min, "vt >= -0.1")
-      .def_readwrite("progress_rate_max", &MpcSettings::progress_rate_max, "vt <= 1.1")
-      .def_readwrite("progress_acceleration_limit", &MpcSettings::progress_acceleration_limit,
-                     "|at| bound, 20 1/s")
-      .def_readwrite("progress_jerk_limit", &MpcSettings::progress_jerk_limit,
-                     "|jt| bound, 15 1/s^2")
-      .def_readwrite("time_lower_margin", &MpcSettings::time_lower_margin,
-                     "margin of the bound on t (with bound_time), -0.1 s")
-      .def_readwrite("bound_time", &MpcSettings::bound_time, "bound t by the reference, False")
-      .def_readwrite("tube_constraints", &MpcSettings::tube_constraints,
-                     "polygon tube constraints, True")
-      .def_readwrite("soft_tube", &MpcSettings::soft_tube, "L1 slacks on the tube, True")
-      .def_readwrite("tube_slack_weight", &MpcSettings::tube_slack_weight,
-                     "penalty per metre of tube violation per stage, 100")
-      .def_readwrite("tube_margin", &MpcSettings::tube_margin,
-                     "margin the plan keeps inside the corridor, 0.05 m")
-      .def_readwrite("terminal_velocity_constraint", &MpcSettings::terminal_velocity_constraint,
-                     "terminal velocity bound, True")
-      .def_readwrite("terminal_velocity_margin", &MpcSettings::terminal_velocity_margin,
-                     "its margin, 0 m/s")
-      .def_readwrite("terminal_velocity_slack_weight", &MpcSettings::terminal_velocity_slack_weight,
-                     "its slack penalty, 100")
       .def("validate", &MpcSettings::validate, "Raises ValueError naming an invalid field.");
-  setFields(mpc, {"dt",
-                  "horizon",
-                  "progress_weight",
-                  "progress_rate_weight",
-                  "clock_weight",
-                  "jerk_weight",
-                  "velocity_limit",
-                  "acceleration_limit",
-                  "jerk_limit",
-                  "progress_rate_min",
-                  "progress_rate_max",
-                  "progress_acceleration_limit",
-                  "progress_jerk_limit",
-                  "time_lower_margin",
-                  "bound_time",
-                  "tube_constraints",
-                  "soft_tube",
-                  "tube_slack_weight",
-                  "tube_margin",
-                  "terminal_velocity_constraint",
-                  "terminal_velocity_margin",
-                  "terminal_velocity_slack_weight"});
+  bindFields(mpc, mpcSettingFields());
 
   py::class_<DisturbanceObserverSettings> observer(
       m, "DisturbanceObserverSettings",
       "The disturbance observer (C++ cmpcc::DisturbanceObserverSettings), documented defaults.");
   observer.def(py::init<>())
-      .def_readwrite("enabled", &DisturbanceObserverSettings::enabled, "True")
-      .def_readwrite("gain", &DisturbanceObserverSettings::gain, "per step, in (0, 1], 0.5")
-      .def_readwrite("max_acceleration", &DisturbanceObserverSettings::max_acceleration,
-                     "bound of the estimate, 10 m/s^2")
-      .def_readwrite("max_interval", &DisturbanceObserverSettings::max_interval,
-                     "longest step interval it updates over, 0.25 s")
       .def("validate", &DisturbanceObserverSettings::validate,
            "Raises ValueError naming an invalid field.");
-  setFields(observer, {"enabled", "gain", "max_acceleration", "max_interval"});
+  bindFields(observer, disturbanceObserverSettingFields());
 
   py::class_<IpmSettings> solver(
       m, "IpmSettings",
-      "The interior-point solver (C++ cmpcc::IpmSettings); a controller's defaults are "
-      "cmpcc::controllerSolverSettings() (docs/solver.md).");
+      "The interior-point solver (C++ cmpcc::IpmSettings). IpmSettings() is the robust preset "
+      "(1e-8 tolerances, 50 iterations, no warm start); a controller's solver is "
+      "cmpcc::controllerSolverSettings() (1e-6, 25, warm start and cold retry; docs/solver.md): "
+      "each field documents both defaults.");
   solver.def(py::init<>())
       .def("validate", &IpmSettings::validate, "Raises ValueError naming an invalid field.");
-  // Every field from its description (ipmSettingFields()): the help, the range and both
-  // defaults, IpmSettings()'s and a controller's, which differ (tolerances, cap, warm start).
-  const IpmSettings plain;
   const IpmSettings controller_solver = controllerSolverSettings();
-  std::vector<const char*> solver_fields;
-  for (const SettingField<IpmSettings>& field : ipmSettingFields()) {
-    double plain_value[3];
-    double controller_value[3];
-    readSettingField(field, plain, plain_value);
-    readSettingField(field, controller_solver, controller_value);
-    const bool flag = field.description.kind == SettingKind::flag;
-    const auto text = [flag](double value) {
-      return flag ? std::string(value != 0.0 ? "True" : "False") : shortestNumberText(value);
-    };
-    const std::string doc = std::string(field.description.help) + " Range " +
-                            settingRuleText(field.description) +
-                            "; IpmSettings(): " + text(plain_value[0]) +
-                            ", a controller's: " + text(controller_value[0]) + ".";
-    const char* name = field.description.key;
-    switch (field.description.kind) {
-      case SettingKind::real:
-        solver.def_readwrite(name, field.real, doc.c_str());
-        break;
-      case SettingKind::integer:
-        solver.def_readwrite(name, field.integer, doc.c_str());
-        break;
-      case SettingKind::flag:
-        solver.def_readwrite(name, field.flag, doc.c_str());
-        break;
-      case SettingKind::vector3:
-        solver.def_readwrite(name, field.vector3, doc.c_str());
-        break;
-    }
-    solver_fields.push_back(name);
-  }
-  setFields(solver, solver_fields);
+  bindFields(solver, ipmSettingFields(), &controller_solver, "a controller's");
+
+  py::class_<ProjectionSettings> projection(
+      m, "ProjectionSettings",
+      "The closest-point projection onto the reference (C++ cmpcc::ProjectionSettings), "
+      "documented defaults.");
+  projection.def(py::init<>())
+      .def("validate", &ProjectionSettings::validate, "Raises ValueError naming an invalid field.");
+  bindFields(projection, projectionSettingFields());
+
+  py::class_<TubeSettings> tube(
+      m, "TubeSettings",
+      "The polygon tube's tolerances and corridor search (C++ cmpcc::TubeSettings), documented "
+      "defaults.");
+  tube.def(py::init<>())
+      .def("validate", &TubeSettings::validate, "Raises ValueError naming an invalid field.");
+  bindFields(tube, tubeSettingFields());
 
   py::class_<ControllerSettings> controller(
       m, "ControllerSettings",
@@ -342,11 +311,13 @@ void bindSettings(py::module_& m) {
       .def_readwrite("max_consecutive_failures", &ControllerSettings::max_consecutive_failures,
                      "failed solves in a row before re-initialising, 3")
       .def_readwrite("solver", &ControllerSettings::solver, "IpmSettings")
+      .def_readwrite("projection", &ControllerSettings::projection, "ProjectionSettings")
+      .def_readwrite("tube", &ControllerSettings::tube, "TubeSettings")
       .def_readwrite("max_estimate_age", &ControllerSettings::max_estimate_age,
                      "older stamped estimates are rejected, 0.1 s")
       .def("validate", &ControllerSettings::validate, "Raises ValueError naming an invalid field.");
-  setFields(controller, {"mpc", "disturbance_observer", "acceleration_lag",
-                         "max_consecutive_failures", "solver", "max_estimate_age"});
+  setFields(controller, {"mpc", "solver", "projection", "tube", "disturbance_observer",
+                         "acceleration_lag", "max_consecutive_failures", "max_estimate_age"});
 }
 
 void bindStepResult(py::module_& m) {

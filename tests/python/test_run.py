@@ -199,9 +199,23 @@ def test_ipm_settings_document_their_defaults_and_the_controllers():
     # IpmSettings() is the robust preset; a controller's solver is controllerSolverSettings().
     plain = cmpcc.IpmSettings()
     assert (plain.tol_stationarity, plain.max_iterations, plain.warm_start) == (1e-8, 50, False)
-    assert "IpmSettings(): 1e-08, a controller's: 1e-06" in cmpcc.IpmSettings.tol_stationarity.__doc__
-    assert "IpmSettings(): 50, a controller's: 25" in cmpcc.IpmSettings.max_iterations.__doc__
-    assert "IpmSettings(): False, a controller's: True" in cmpcc.IpmSettings.warm_start.__doc__
+    assert "default 1e-08, a controller's: 1e-06." in cmpcc.IpmSettings.tol_stationarity.__doc__
+    assert "default 50, a controller's: 25." in cmpcc.IpmSettings.max_iterations.__doc__
+    assert "default False, a controller's: True." in cmpcc.IpmSettings.warm_start.__doc__
     controller = cmpcc.ControllerSettings().solver
     assert (controller.max_iterations, controller.warm_start) == (25, True)
     assert "max_iterations=50" in repr(plain)
+    # Every part of ControllerSettings is bound from its table: every key of the description is an
+    # attribute path, with the table's help in its docstring.
+    settings = cmpcc.ControllerSettings()
+    for entry in cmpcc.settings_description():
+        *parts, name = entry["key"].split(".")
+        owner = settings
+        for part in parts:
+            owner = getattr(owner, part)
+        value = getattr(owner, name)
+        value = tuple(value) if entry["kind"] == "vector3" else value
+        assert value == entry["default"], entry["key"]
+        if parts:
+            assert entry["help"] in getattr(type(owner), name).__doc__, entry["key"]
+    assert "Range [5, 400]; default 20." in cmpcc.MpcSettings.horizon.__doc__

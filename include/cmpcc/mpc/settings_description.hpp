@@ -27,7 +27,8 @@ const std::vector<SettingDescription>& controllerSettingsDescription();
 const SettingDescription* findSetting(const std::string& key);
 
 /// The field's value: 1 entry (real and integer; a flag as 0 or 1) or 3 (vector3). `setting`
-/// is an entry of controllerSettingsDescription() (or has the key of one).
+/// is an entry of controllerSettingsDescription() or has the key of one (else
+/// std::invalid_argument naming the key).
 std::vector<double> settingValue(const ControllerSettings& settings,
                                  const SettingDescription& setting);
 

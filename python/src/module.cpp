@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/geometry/corridor.hpp"
 #include "cmpcc/geometry/union_clearance.hpp"
 #include "cmpcc/io/corridor_file.hpp"
@@ -23,6 +24,7 @@
 #include "cmpcc/mpc/controller.hpp"
 #include "cmpcc/mpc/controller_settings.hpp"
 #include "cmpcc/mpc/mpc_settings.hpp"
+#include "cmpcc/mpc/settings_description.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
 namespace py = pybind11;
@@ -204,106 +206,96 @@ void setFields(py::class_<Settings>& cls, std::vector<const char*> fields) {
   cls.attr("_fields") = names;
 }
 
+// A value of a settings field as Python writes it: 0.05, 20, True, (8, 8, 8).
+std::string pythonValueText(SettingKind kind, const double* values) {
+  if (kind == SettingKind::flag) return values[0] != 0.0 ? "True" : "False";
+  if (kind != SettingKind::vector3) return shortestNumberText(values[0]);
+  return "(" + shortestNumberText(values[0]) + ", " + shortestNumberText(values[1]) + ", " +
+         shortestNumberText(values[2]) + ")";
+}
+
+// Every field of `Settings` bound from its description (SettingFields): the attribute, its
+// docstring (the help, the range and the default; `other` adds a second default, e.g. a
+// controller's), and `_fields` for repr.
+template <class Settings>
+void bindFields(py::class_<Settings>& cls, const SettingFields<Settings>& fields,
+                const Settings* other = nullptr, const char* other_name = nullptr) {
+  static const Settings defaults;  // static: zero-filled padding (gcc -Wmaybe-uninitialized)
+  std::vector<const char*> names;
+  for (const SettingField<Settings>& field : fields) {
+    const SettingDescription& description = field.description;
+    double values[3];
+    readSettingField(field, defaults, values);
+    std::string doc = std::string(description.help) + " Range " + settingRuleText(description) +
+                      (description.unit[0] != '\0' ? std::string(" ") + description.unit : "") +
+                      "; default " + pythonValueText(description.kind, values);
+    if (other != nullptr) {
+      readSettingField(field, *other, values);
+      doc += std::string(", ") + other_name + ": " + pythonValueText(description.kind, values);
+    }
+    doc += ".";
+    switch (description.kind) {
+      case SettingKind::real:
+        cls.def_readwrite(description.key, field.real, doc.c_str());
+        break;
+      case SettingKind::integer:
+        cls.def_readwrite(description.key, field.integer, doc.c_str());
+        break;
+      case SettingKind::flag:
+        cls.def_readwrite(description.key, field.flag, doc.c_str());
+        break;
+      case SettingKind::vector3:
+        cls.def_readwrite(description.key, field.vector3, doc.c_str());
+        break;
+    }
+    names.push_back(description.key);
+  }
+  setFields(cls, names);
+}
+
 void bindSettings(py::module_& m) {
   py::class_<MpcSettings> mpc(m, "MpcSettings",
                               "Settings of the CMPCC QP (C++ cmpcc::MpcSettings); every field "
                               "starts at its documented default. validate() raises ValueError "
                               "naming the field.");
   mpc.def(py::init<>())
-      .def_readwrite("dt", &MpcSettings::dt, "step of discretisation and re-planning (s), 0.05")
-      .def_readwrite("horizon", &MpcSettings::horizon, "stages N, 20 (5..400)")
-      .def_readwrite("progress_weight", &MpcSettings::progress_weight,
-                     "rho: weight of the progress term -rho vt per stage, 0.005")
-      .def_readwrite("progress_rate_weight", &MpcSettings::progress_rate_weight,
-                     "weight of (vt - 1)^2 per stage, 0.1")
-      .def_readwrite("clock_weight", &MpcSettings::clock_weight,
-                     "weight of (t - reference clock)^2 per stage, 0.5")
-      .def_readwrite("jerk_weight", &MpcSettings::jerk_weight, "weight of each squared jerk, 1e-4")
-      .def_readwrite("velocity_limit", &MpcSettings::velocity_limit, "|v| bound per axis, 10 m/s")
-      .def_readwrite("acceleration_limit", &MpcSettings::acceleration_limit,
-                     "|a| bound per axis, 10 m/s^2")
-      .def_readwrite("jerk_limit", &MpcSettings::jerk_limit, "|j| bound per axis, 8 m/s^3")
-      .def_readwrite("progress_rate_min", &MpcSettings::progress_rate_min, "vt >= -0.1")
-      .def_readwrite("progress_rate_max", &MpcSettings::progress_rate_max, "vt <= 1.1")
-      .def_readwrite("progress_acceleration_limit", &MpcSettings::progress_acceleration_limit,
-                     "|at| bound, 20 1/s")
-      .def_readwrite("progress_jerk_limit", &MpcSettings::progress_jerk_limit,
-                     "|jt| bound, 15 1/s^2")
-      .def_readwrite("time_lower_margin", &MpcSettings::time_lower_margin,
-                     "margin of the bound on t (with bound_time), -0.1 s")
-      .def_readwrite("bound_time", &MpcSettings::bound_time, "bound t by the reference, False")
-      .def_readwrite("tube_constraints", &MpcSettings::tube_constraints,
-                     "polygon tube constraints, True")
-      .def_readwrite("soft_tube", &MpcSettings::soft_tube, "L1 slacks on the tube, True")
-      .def_readwrite("tube_slack_weight", &MpcSettings::tube_slack_weight,
-                     "penalty per metre of tube violation per stage, 100")
-      .def_readwrite("tube_margin", &MpcSettings::tube_margin,
-                     "margin the plan keeps inside the corridor, 0.05 m")
-      .def_readwrite("terminal_velocity_constraint", &MpcSettings::terminal_velocity_constraint,
-                     "terminal velocity bound, True")
-      .def_readwrite("terminal_velocity_margin", &MpcSettings::terminal_velocity_margin,
-                     "its margin, 0 m/s")
-      .def_readwrite("terminal_velocity_slack_weight", &MpcSettings::terminal_velocity_slack_weight,
-                     "its slack penalty, 100")
       .def("validate", &MpcSettings::validate, "Raises ValueError naming an invalid field.");
-  setFields(mpc, {"dt",
-                  "horizon",
-                  "progress_weight",
-                  "progress_rate_weight",
-                  "clock_weight",
-                  "jerk_weight",
-                  "velocity_limit",
-                  "acceleration_limit",
-                  "jerk_limit",
-                  "progress_rate_min",
-                  "progress_rate_max",
-                  "progress_acceleration_limit",
-                  "progress_jerk_limit",
-                  "time_lower_margin",
-                  "bound_time",
-                  "tube_constraints",
-                  "soft_tube",
-                  "tube_slack_weight",
-                  "tube_margin",
-                  "terminal_velocity_constraint",
-                  "terminal_velocity_margin",
-                  "terminal_velocity_slack_weight"});
+  bindFields(mpc, mpcSettingFields());
 
   py::class_<DisturbanceObserverSettings> observer(
       m, "DisturbanceObserverSettings",
       "The disturbance observer (C++ cmpcc::DisturbanceObserverSettings), documented defaults.");
   observer.def(py::init<>())
-      .def_readwrite("enabled", &DisturbanceObserverSettings::enabled, "True")
-      .def_readwrite("gain", &DisturbanceObserverSettings::gain, "per step, in (0, 1], 0.5")
-      .def_readwrite("max_acceleration", &DisturbanceObserverSettings::max_acceleration,
-                     "bound of the estimate, 10 m/s^2")
-      .def_readwrite("max_interval", &DisturbanceObserverSettings::max_interval,
-                     "longest step interval it updates over, 0.25 s")
       .def("validate", &DisturbanceObserverSettings::validate,
            "Raises ValueError naming an invalid field.");
-  setFields(observer, {"enabled", "gain", "max_acceleration", "max_interval"});
+  bindFields(observer, disturbanceObserverSettingFields());
 
   py::class_<IpmSettings> solver(
       m, "IpmSettings",
-      "The interior-point solver (C++ cmpcc::IpmSettings); a controller's defaults are "
-      "cmpcc::controllerSolverSettings() (docs/solver.md).");
+      "The interior-point solver (C++ cmpcc::IpmSettings). IpmSettings() is the robust preset "
+      "(1e-8 tolerances, 50 iterations, no warm start); a controller's solver is "
+      "cmpcc::controllerSolverSettings() (1e-6, 25, warm start and cold retry; docs/solver.md): "
+      "each field documents both defaults.");
   solver.def(py::init<>())
-      .def_readwrite("tol_stationarity", &IpmSettings::tol_stationarity, "scaled, 1e-6")
-      .def_readwrite("tol_equality", &IpmSettings::tol_equality, "scaled, 1e-6")
-      .def_readwrite("tol_inequality", &IpmSettings::tol_inequality, "scaled, 1e-6")
-      .def_readwrite("tol_complementarity", &IpmSettings::tol_complementarity, "1e-6")
-      .def_readwrite("max_iterations", &IpmSettings::max_iterations, "25")
-      .def_readwrite("warm_start", &IpmSettings::warm_start, "True")
-      .def_readwrite("cold_retry", &IpmSettings::cold_retry,
-                     "retry a failed warm solve from cold (a controller's: True)")
-      .def_readwrite(
-          "inaccurate_tolerance_factor", &IpmSettings::inaccurate_tolerance_factor,
-          "solved_inaccurate at the cap within this factor of the tolerances (a controller's: 100)")
-      .def_readwrite("use_integrator_chain", &IpmSettings::use_integrator_chain, "True")
       .def("validate", &IpmSettings::validate, "Raises ValueError naming an invalid field.");
-  setFields(solver, {"tol_stationarity", "tol_equality", "tol_inequality", "tol_complementarity",
-                     "max_iterations", "warm_start", "cold_retry", "inaccurate_tolerance_factor",
-                     "use_integrator_chain"});
+  const IpmSettings controller_solver = controllerSolverSettings();
+  bindFields(solver, ipmSettingFields(), &controller_solver, "a controller's");
+
+  py::class_<ProjectionSettings> projection(
+      m, "ProjectionSettings",
+      "The closest-point projection onto the reference (C++ cmpcc::ProjectionSettings), "
+      "documented defaults.");
+  projection.def(py::init<>())
+      .def("validate", &ProjectionSettings::validate, "Raises ValueError naming an invalid field.");
+  bindFields(projection, projectionSettingFields());
+
+  py::class_<TubeSettings> tube(
+      m, "TubeSettings",
+      "The polygon tube's tolerances and corridor search (C++ cmpcc::TubeSettings), documented "
+      "defaults.");
+  tube.def(py::init<>())
+      .def("validate", &TubeSettings::validate, "Raises ValueError naming an invalid field.");
+  bindFields(tube, tubeSettingFields());
 
   py::class_<ControllerSettings> controller(
       m, "ControllerSettings",
@@ -319,11 +311,13 @@ void bindSettings(py::module_& m) {
       .def_readwrite("max_consecutive_failures", &ControllerSettings::max_consecutive_failures,
                      "failed solves in a row before re-initialising, 3")
       .def_readwrite("solver", &ControllerSettings::solver, "IpmSettings")
+      .def_readwrite("projection", &ControllerSettings::projection, "ProjectionSettings")
+      .def_readwrite("tube", &ControllerSettings::tube, "TubeSettings")
       .def_readwrite("max_estimate_age", &ControllerSettings::max_estimate_age,
                      "older stamped estimates are rejected, 0.1 s")
       .def("validate", &ControllerSettings::validate, "Raises ValueError naming an invalid field.");
-  setFields(controller, {"mpc", "disturbance_observer", "acceleration_lag",
-                         "max_consecutive_failures", "solver", "max_estimate_age"});
+  setFields(controller, {"mpc", "solver", "projection", "tube", "disturbance_observer",
+                         "acceleration_lag", "max_consecutive_failures", "max_estimate_age"});
 }
 
 void bindStepResult(py::module_& m) {
@@ -588,6 +582,49 @@ void bindCore(py::module_& m) {
       "A corridor file (cmpcc YAML or the authors' corridor.yaml). Raises cmpcc.LoadError.");
 
   bindSettings(m);
+  m.def(
+      "settings_description",
+      [] {
+        py::list out;
+        const ControllerSettings defaults;
+        for (const SettingDescription& setting : controllerSettingsDescription()) {
+          const std::vector<double> values = settingValue(defaults, setting);
+          py::object value;
+          switch (setting.kind) {
+            case SettingKind::real:
+              value = py::float_(values[0]);
+              break;
+            case SettingKind::integer:
+              value = py::int_(static_cast<long long>(values[0]));
+              break;
+            case SettingKind::flag:
+              value = py::bool_(values[0] != 0.0);
+              break;
+            case SettingKind::vector3:
+              value = py::make_tuple(values[0], values[1], values[2]);
+              break;
+          }
+          static const char* const kKinds[] = {"real", "integer", "flag", "vector3"};
+          py::dict entry;
+          entry["key"] = setting.key;
+          entry["kind"] = kKinds[static_cast<int>(setting.kind)];
+          entry["unit"] = setting.unit;
+          entry["default"] = value;
+          entry["rule"] = setting.rule;
+          entry["lower"] = setting.lower;
+          entry["upper"] = setting.upper;
+          entry["lower_open"] = setting.lower_open;
+          entry["upper_open"] = setting.upper_open;
+          entry["help"] = setting.help;
+          out.append(entry);
+        }
+        return out;
+      },
+      "Every controller setting (C++ cmpcc::controllerSettingsDescription(), `cmpcc settings`, "
+      "docs/settings.md), in its fixed order: a list of dicts with key (the dotted path, the key "
+      "of fly's and montecarlo's settings={key: value}), kind ('real', 'integer', 'flag', "
+      "'vector3'), unit, default (of ControllerSettings()), rule (the range as text), lower, "
+      "upper, lower_open, upper_open (the range as numbers, infinite where unbounded) and help.");
   bindStepResult(m);
   bindController(m);
 }

@@ -34,10 +34,14 @@ class Parameters(unittest.TestCase):
         # A setting of ours next to the file: the solver's iteration cap.
         self.assertEqual(self.effective("solver/max_iterations"), 30)
 
+    runs = 0
+
     def run_node(self, *arguments):
+        # A node name per run: private parameters given as _name:=value stay on the server.
+        Parameters.runs += 1
         node = os.path.join(os.environ["CMPCC_ROS_DEVEL"], "lib", "cmpcc_ros", "cmpcc_node")
-        result = subprocess.run([node, "__name:=bad_node", *arguments], capture_output=True,
-                                text=True, timeout=30)
+        result = subprocess.run([node, "__name:=bad_node_%d" % Parameters.runs, *arguments],
+                                capture_output=True, text=True, timeout=30)
         return result.returncode, result.stdout + result.stderr
 
     def test_invalid_values_stop_the_node_naming_them(self):

@@ -16,6 +16,7 @@
 #include "cmpcc/sim/flight_run.hpp"
 #include "cmpcc/sim/simulator.hpp"
 #include "support/build_kind.hpp"
+#include "support/measured.hpp"
 
 namespace cmpcc::sim {
 namespace {
@@ -122,6 +123,14 @@ double lastTimeOutside(const FlightLog& log) {
   return last;
 }
 
+double maxErrorBetween(const FlightLog& log, double from, double to) {
+  double worst = 0.0;
+  for (const FlightTick& tick : log.ticks) {
+    if (tick.time >= from && tick.time <= to) worst = std::max(worst, tick.tracking_error);
+  }
+  return worst;
+}
+
 double maxErrorAfter(const FlightLog& log, double from) {
   double worst = 0.0;
   for (const FlightTick& tick : log.ticks) {
@@ -130,20 +139,33 @@ double maxErrorAfter(const FlightLog& log, double from) {
   return worst;
 }
 
-// 5 N s hits (the largest) across the track, each way, on the 0.5 m half-width lap: they
-// throw both controllers out of the corridor.
+// 5 N s hits (the largest) across the track on the 0.5 m half-width lap, in +x and both
+// ways in y: they throw both controllers out of the corridor (a -x hit there pushes along the
+// track and throws neither out: it tests no recovery).
 TEST(HitRecovery, ThrownOutCmpccComesBackOnceAndSettles) {
-  const Eigen::Vector3d forces[] = {{50.0, 0.0, 0.0}, {0.0, 40.0, 0.0}, {-50.0, 0.0, 0.0}};
+  const Eigen::Vector3d forces[] = {{50.0, 0.0, 0.0}, {0.0, 40.0, 0.0}, {0.0, -40.0, 0.0}};
   for (const Eigen::Vector3d& force : forces) {
     SCOPED_TRACE(::testing::Message() << "hit " << force.transpose() << " N for 0.1 s");
     const HitFlight cmpcc = flyHit(ControllerKind::cmpcc, force, true);
     const HitFlight baseline = flyHit(ControllerKind::tracking, force, true);
-    EXPECT_LE(excursionsAfter(cmpcc.log, 0.0), std::max(1, excursionsAfter(baseline.log, 0.0)));
-    EXPECT_LE(excursionsAfter(cmpcc.log, 11.0), 1);
+    const int cmpcc_excursions = excursionsAfter(cmpcc.log, 11.0);
     const double last_outside = lastTimeOutside(cmpcc.log);
-    if (last_outside >= 0.0) {
-      EXPECT_LT(last_outside, 11.0 + 1.0);
-    }
+    std::printf("excursions after the hit: cmpcc %d, baseline %d; cmpcc last outside %.2f s\n",
+                cmpcc_excursions, excursionsAfter(baseline.log, 11.0), last_outside);
+    // First, the hit does what it is here for (a hit that did nothing would pass every recovery
+    // check below): it throws both out of the corridor, CMPCC well off its reference (measured
+    // 0.63-0.72 m in the second after the hit; 0.3 m is most of the 0.5 m half-width).
+    const double thrown = maxErrorBetween(cmpcc.log, 11.0, 12.0);
+    test::printMeasured("peak error in the second after the hit", thrown, ">", 0.3);
+    ASSERT_GT(thrown, 0.3);
+    ASSERT_GE(cmpcc_excursions, 1) << "the hit no longer throws CMPCC out";
+    ASSERT_GE(excursionsAfter(baseline.log, 11.0), 1)
+        << "the hit no longer throws the baseline out";
+    EXPECT_EQ(excursionsAfter(cmpcc.log, 0.0), cmpcc_excursions)
+        << "CMPCC left the corridor before the hit";
+    // Then the recovery: one excursion, back inside within a second (measured 0.55-0.82 s).
+    EXPECT_EQ(cmpcc_excursions, 1);
+    EXPECT_LT(last_outside, 11.0 + 1.0);
     // Under 10 cm from 3 s after the hit on: the settled error of the undisturbed lap is about
     // 1 mm, so 10 cm allows the remaining decay and nothing like a second swing (0.5 m and more).
     EXPECT_LT(maxErrorAfter(cmpcc.log, 14.0), 0.1);

@@ -14,6 +14,7 @@
 #include "cmpcc/sim/flight_metrics.hpp"
 #include "cmpcc/sim/flight_run.hpp"
 #include "support/build_kind.hpp"
+#include "support/measured.hpp"
 #include "support/planner_tracks.hpp"
 
 namespace cmpcc::sim {
@@ -21,6 +22,12 @@ namespace {
 
 // 20 tracks, 4 under the sanitizers (support/build_kind.hpp); likewise below.
 constexpr std::size_t kTracks = test::repetitions(20, 4);
+// m/s: "at rest" at completion (an open flight completes within 0.25 m of its end point, still
+// stopping): measured 0.06-0.15 m/s after peaks near 4 m/s; 0.25 m/s is 6 % of the peak speed
+// and 1.6 times the largest measured. Two seconds later (the next test) it is below 0.05 m/s.
+constexpr double kRestSpeed = 0.25;
+// m: the peak tracking error in the second after a 5 N s hit that counts as thrown off.
+constexpr double kThrownOff = 0.5;
 
 scenario::Scenario scenarioOf(const test::PlannerTrack& track) {
   return scenario::Scenario{track.name(), "", track.reference, track.corridor, {}, 1.0, 0.0};
@@ -42,6 +49,7 @@ Flight fly(const scenario::Scenario& scenario, ControllerKind kind, double durat
 
 TEST(PlannerTracks, UndisturbedCmpccFliesEveryTrackInsideOnTimeAndToRest) {
   int baseline_exits = 0;
+  int open = 0;
   for (std::size_t i = 0; i < kTracks; ++i) {
     const test::PlannerTrack& track = test::plannerTrack(i);
     SCOPED_TRACE(track.name());
@@ -67,14 +75,25 @@ TEST(PlannerTracks, UndisturbedCmpccFliesEveryTrackInsideOnTimeAndToRest) {
     // flight completes within 0.25 m of the end point).
     EXPECT_NEAR(m.flight_time_s, m.reference_duration_s, 0.02 * m.reference_duration_s);
     EXPECT_LT(m.max_tracking_error_m, 0.1);
+    if (!track.reference.isClosed()) {
+      // To rest: an open flight completes near the end point with the vehicle stopping there.
+      ++open;
+      const double speed = cmpcc.log.ticks.back().velocity.norm();
+      test::printMeasured(track.name() + " speed at completion", speed, "<", kRestSpeed);
+      EXPECT_LT(speed, kRestSpeed);
+    }
   }
   std::printf("baseline exits over the %zu tracks: %d\n", kTracks, baseline_exits);
+  // Every kind of world but the lap is open: three in four tracks (15 of 20, 3 of 4).
+  EXPECT_GE(open, static_cast<int>(kTracks / 2));
 }
 
 TEST(PlannerTracks, AnOpenTrackEndsAtRestAtItsEndPoint) {
+  int checked = 0;
   for (std::size_t i = 0; i < kTracks; ++i) {
     const test::PlannerTrack& track = test::plannerTrack(i);
     if (track.reference.isClosed()) continue;
+    ++checked;
     SCOPED_TRACE(track.name());
     // Two seconds past the reference's end: the plan must have brought the vehicle to rest there.
     const Flight cmpcc =
@@ -87,6 +106,7 @@ TEST(PlannerTracks, AnOpenTrackEndsAtRestAtItsEndPoint) {
     EXPECT_EQ(cmpcc.metrics.resets, 0);
     EXPECT_EQ(cmpcc.metrics.corridor_exits, 0);
   }
+  EXPECT_GE(checked, static_cast<int>(kTracks / 2));
 }
 
 // A 2 N s hit across the track a third of the way, and a 6 m/s cross wind over the whole track,
@@ -124,6 +144,11 @@ TEST(PlannerTracks, DisturbedCmpccNeverLeavesMoreOftenThanTheBaseline) {
           cmpcc.metrics.corridor_exits, cmpcc.metrics.max_tracking_error_m,
           cmpcc.metrics.min_clearance_m, baseline.metrics.corridor_exits,
           baseline.metrics.max_tracking_error_m, baseline.metrics.min_clearance_m);
+      if (kind == 0) {
+        // The hit does what it is here for: it throws CMPCC 0.28-0.29 m off (measured) where
+        // undisturbed flights stay within 0.07 m.
+        EXPECT_GT(cmpcc.metrics.max_tracking_error_m, 0.15);
+      }
       EXPECT_LE(cmpcc.metrics.corridor_exits, baseline.metrics.corridor_exits + 1);
       EXPECT_EQ(cmpcc.metrics.fallbacks, 0);
       cmpcc_total += cmpcc.metrics.corridor_exits;
@@ -132,7 +157,12 @@ TEST(PlannerTracks, DisturbedCmpccNeverLeavesMoreOftenThanTheBaseline) {
   }
   std::printf("exits over the disturbed flights: cmpcc %d, baseline %d\n", cmpcc_total,
               baseline_total);
-  // Measured: 0 against 9.
+  // Measured: 0 against 9. The disturbances must push the baseline out (a third of the
+  // measured count), or "clearly fewer" holds at 0 against 0; a sanitizer build's two tracks
+  // (no baseline exit measured there) are a smoke test.
+  if (!test::kSanitizedBuild) {
+    EXPECT_GE(baseline_total, 3);
+  }
   EXPECT_LE(2 * cmpcc_total, baseline_total);
 }
 
@@ -142,6 +172,7 @@ TEST(PlannerTracks, DisturbedCmpccNeverLeavesMoreOftenThanTheBaseline) {
 TEST(PlannerTracks, AfterA5NsHitCmpccComesBackOnceAndSettles) {
   int cmpcc_total = 0;
   int baseline_total = 0;
+  int thrown_out = 0;
   for (std::size_t i = 0; i < test::repetitions(12, 2); ++i) {
     const test::PlannerTrack& track = test::plannerTrack(i);
     SCOPED_TRACE(track.name());
@@ -161,9 +192,20 @@ TEST(PlannerTracks, AfterA5NsHitCmpccComesBackOnceAndSettles) {
       if (tick.clearance < 0.0) last_outside = tick.time;
       if (tick.time > t_hit + 3.0) settled_error = std::max(settled_error, tick.tracking_error);
     }
-    if (last_outside >= 0.0) {
-      EXPECT_LT(last_outside, t_hit + 1.0);
+    // First, the hit does what it is here for: it throws CMPCC off the reference (measured
+    // 1.0-1.4 m; a hit that did nothing would pass every recovery check below).
+    double thrown = 0.0;
+    for (const FlightTick& tick : cmpcc.log.ticks) {
+      if (tick.time >= t_hit && tick.time <= t_hit + 1.0) {
+        thrown = std::max(thrown, tick.tracking_error);
+      }
     }
+    test::printMeasured(track.name() + " peak error in the second after the hit", thrown, ">",
+                        kThrownOff);
+    ASSERT_GT(thrown, kThrownOff);
+    // Then the recovery: back inside within a second of the hit (or never out), one excursion.
+    EXPECT_LT(last_outside, t_hit + 1.0);
+    if (last_outside >= 0.0) ++thrown_out;
     EXPECT_LE(cmpcc.metrics.corridor_exits, 1);
     // 10 cm: the bound; measured up to 5 cm (the re-timing still catching up).
     EXPECT_LT(settled_error, 0.1);
@@ -171,8 +213,14 @@ TEST(PlannerTracks, AfterA5NsHitCmpccComesBackOnceAndSettles) {
     cmpcc_total += cmpcc.metrics.corridor_exits;
     baseline_total += baseline.metrics.corridor_exits;
   }
-  std::printf("exits after 5 N s hits: cmpcc %d, baseline %d\n", cmpcc_total, baseline_total);
+  std::printf("exits after 5 N s hits: cmpcc %d, baseline %d; cmpcc thrown out on %d tracks\n",
+              cmpcc_total, baseline_total, thrown_out);
   EXPECT_LE(cmpcc_total, baseline_total);
+  // The recovery from outside was exercised (measured: thrown out on 6 of the 12 tracks; the
+  // two tracks of a sanitizer build are a smoke test).
+  if (!test::kSanitizedBuild) {
+    EXPECT_GE(thrown_out, 3);
+  }
 }
 
 // The same open tracks re-timed by a separate time profile (the authors' planner's hand-over:

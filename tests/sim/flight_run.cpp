@@ -140,20 +140,20 @@ TEST(FlightRun, SolveLatencyKeepsThePreviousPlanUntilTheStepTimeHasPassed) {
   // Every plan kept (plan_snapshot_every = 1): plan k starts at t_k = 0.05 k, and its stage 1 is
   // at t_k + 0.05 = t_{k+1}. The command tick at t_k comes from plan k (its initial state)
   // without the latency and from plan k-1 (its stage 1, the state it predicted for t_k) with it.
+  // The latency is injected (20 ms, under the 50 ms step), not measured: the same on every
+  // machine, however loaded (the measured one has its own test below).
   const scenario::Scenario calm = scenario::builtinScenario("figure-eight-calm");
   FlightSettings settings;
   settings.duration = 1.0;
   settings.plan_snapshot_every = 1;
   for (const bool latency : {false, true}) {
-    settings.apply_solve_latency = latency;
+    settings.faults.solve_latency = latency ? 0.02 : 0.0;
     const FlightLog log = runFlight(calm.reference, calm.corridor, settings);
     ASSERT_GE(log.plans.size(), 20u);
+    EXPECT_EQ(log.skipped_planner_steps, 0);
     double from_new = 0.0, from_old = 0.0;
-    ASSERT_EQ(log.timings.size(), log.plans.size());
     std::size_t compared = 0;
     for (std::size_t k = 1; k < log.plans.size(); ++k) {
-      // A step that took a whole planner period (a stalled machine) was not ready by t_k.
-      if (latency && log.timings[k - 1].step_us >= 0.9e6 * 0.05) continue;
       ++compared;
       const FlightTick& tick = log.ticks[5 * k];
       ASSERT_NEAR(tick.time, log.plans[k].time, 1e-9);
@@ -163,7 +163,7 @@ TEST(FlightRun, SolveLatencyKeepsThePreviousPlanUntilTheStepTimeHasPassed) {
     // The QP keeps the dynamics to its equality tolerance: a stage-1 state and the plan sampled
     // there agree to well under 1e-6 m. The new plan starts at the measured state, the old one's
     // prediction of it is off by the tracking error (~1e-4 m).
-    EXPECT_GE(compared, 15u);
+    EXPECT_GE(compared, 19u);
     if (latency) {
       EXPECT_LT(from_old, 1e-6);
       EXPECT_GT(from_new, 1e-5);
@@ -178,6 +178,23 @@ TEST(FlightRun, SolveLatencyKeepsThePreviousPlanUntilTheStepTimeHasPassed) {
         1e-9)
         << (latency ? "with" : "without") << " latency";
   }
+}
+
+// The measured latency (wall clock, so not reproducible): a smoke test. However long the steps
+// took, every planner step due was either planned or skipped (busy with the previous solve).
+TEST(FlightRun, MeasuredSolveLatencyPlansOrSkipsEveryStepDue) {
+  const scenario::Scenario calm = scenario::builtinScenario("figure-eight-calm");
+  FlightSettings settings;
+  settings.duration = 1.0;
+  settings.plan_snapshot_every = 1;
+  const FlightLog undelayed = runFlight(calm.reference, calm.corridor, settings);
+  ASSERT_EQ(undelayed.skipped_planner_steps, 0);
+  settings.apply_solve_latency = true;
+  const FlightLog log = runFlight(calm.reference, calm.corridor, settings);
+  EXPECT_GE(log.plans.size(), 1u);
+  EXPECT_EQ(log.plans.size() + static_cast<std::size_t>(log.skipped_planner_steps),
+            undelayed.plans.size());
+  EXPECT_EQ(log.ticks.size(), undelayed.ticks.size());
 }
 
 TEST(FlightRun, SameSeedSameFlightDifferentSeedDifferentGusts) {

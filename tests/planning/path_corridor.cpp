@@ -12,6 +12,7 @@
 #include "cmpcc/planning/path_corridor.hpp"
 #include "cmpcc/planning/random_world.hpp"
 #include "planning/planning_test_support.hpp"
+#include "support/build_kind.hpp"
 
 namespace cmpcc::planning {
 namespace {
@@ -150,8 +151,9 @@ TEST(PathCorridor, HundredThousandPointCloudEveryPointChecked) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   expectValidCorridor(world, path, corridor, 0.2, settings.min_overlap, "point hall");
   EXPECT_GE(corridor.corridor.size(), 6u);
-  // Loose sanity bound (the benchmark measures it): about 5 ms here; 50x for a loaded machine.
-  EXPECT_LT(seconds, 0.25);
+  // Loose sanity bound (the benchmark measures it): about 5 ms here; 50x for a loaded machine,
+  // times the sanitizers' slowdown in a sanitizer build (support/build_kind.hpp).
+  EXPECT_LT(seconds, 0.25 * ::cmpcc::test::kTimeScale);
 }
 
 TEST(PathCorridor, ClosedLapOverlapsAcrossTheSeam) {

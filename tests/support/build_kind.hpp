@@ -13,6 +13,9 @@ inline constexpr bool kSanitizedBuild = true;
 inline constexpr bool kSanitizedBuild = false;
 #endif
 
+/// Factor for a wall-clock bound: the sanitizers' instrumented code runs 5-20 times slower.
+inline constexpr double kTimeScale = kSanitizedBuild ? 20.0 : 1.0;
+
 /// `full` in a normal build, `sanitized` in a sanitizer build.
 constexpr std::size_t repetitions(std::size_t full, std::size_t sanitized) {
   return kSanitizedBuild ? sanitized : full;

@@ -8,8 +8,10 @@
 #                       CMPCC_FUZZ_SEED (default 1): the same inputs on every machine, so a
 #                       finding reproduces (what scripts/test.sh runs; CMPCC_FUZZ_SECONDS then
 #                       only guards against a slow machine)
-# Exit 0 when no target found anything; otherwise 1, the inputs in build-fuzz/findings/<target>/.
-# New inputs the fuzzers keep go to build-fuzz/corpus/<target>/, never into the repository.
+# Exit 0 when no target found anything (and, with CMPCC_FUZZ_RUNS, each ran that many inputs);
+# otherwise 1, the inputs in build-fuzz/findings/<target>/. Every run starts from the seed corpus
+# alone: the inputs a fuzzer keeps go to a fresh work folder build-fuzz/work/<target>/ (emptied
+# first, never into the repository), so a reused machine runs the same inputs as a fresh one.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -43,17 +45,28 @@ max_len() {
 
 run_target() {
   local target="$1"
-  local work="build-fuzz/corpus/$target" findings="build-fuzz/findings/$target"
+  local work="build-fuzz/work/$target" findings="build-fuzz/findings/$target" log executed
+  log="build-fuzz/fuzz_$target.log"
+  rm -rf "$work"
   mkdir -p "$work" "$findings"
   # -timeout: one input taking 5 s is a hang; -rss_limit_mb: a loader asking for more is a finding.
   if build-fuzz/"fuzz_$target" "${budget[@]}" -max_len="$(max_len "$target")" \
     -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$findings/" \
-    "$work" "fuzz/corpus/$target" >"build-fuzz/fuzz_$target.log" 2>&1; then
-    echo "fuzz: $target: ok ($(grep -o 'stat::number_of_executed_units: *[0-9]*' \
-      "build-fuzz/fuzz_$target.log" | grep -o '[0-9]*$') inputs)"
+    "$work" "fuzz/corpus/$target" >"$log" 2>&1; then
+    executed="$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)"
+    if [ -z "$executed" ]; then
+      echo "fuzz: $target: no input count in $log"
+      return 1
+    fi
+    if [ -n "${CMPCC_FUZZ_RUNS:-}" ] && [ "$executed" -lt "$CMPCC_FUZZ_RUNS" ]; then
+      echo "fuzz: $target: only $executed of the $CMPCC_FUZZ_RUNS inputs asked for ran (the" \
+        "${seconds} s budget ran out first: raise CMPCC_FUZZ_SECONDS)"
+      return 1
+    fi
+    echo "fuzz: $target: ok ($executed inputs)"
   else
     echo "fuzz: $target: FINDING, see build-fuzz/fuzz_$target.log and $findings/"
-    tail -n 40 "build-fuzz/fuzz_$target.log"
+    tail -n 40 "$log"
     return 1
   fi
 }

@@ -81,10 +81,12 @@ TEST(ConvexDistance, CylinderAgainstClosedForm) {
 }
 
 TEST(InflatedObstacles, BoxCheckIsExactAtTheInflationRadius) {
-  // A rotated box, a cylinder and a point, each probed by boxes 1e-7 m inside and outside the
-  // inflation radius along random directions.
+  // A rotated box, a cylinder, a point and an axis-aligned box (the check's own fast path), each
+  // probed by boxes 1e-7 m inside and outside the inflation radius along random directions.
   World world = emptyWorld();
   world.boxes.push_back({Eigen::Vector3d(0.0, 0.0, 1.5), yaw(0.5), Eigen::Vector3d(0.5, 0.3, 0.4)});
+  world.boxes.push_back({Eigen::Vector3d(0.0, 4.0, 1.5), Eigen::Matrix3d::Identity(),
+                         Eigen::Vector3d(0.4, 0.3, 0.5)});
   world.cylinders.push_back({Eigen::Vector2d(4.0, 0.0), 0.4, 0.5, 2.0});
   world.points.push_back(Eigen::Vector3d(-4.0, 0.0, 1.5));
   const double radius = 0.2;
@@ -92,11 +94,12 @@ TEST(InflatedObstacles, BoxCheckIsExactAtTheInflationRadius) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> unit(-1.0, 1.0), size(0.05, 0.3);
   int tested = 0;
-  for (int trial = 0; trial < 3000 && tested < 600; ++trial) {
-    const int which = trial % 3;
+  for (int trial = 0; trial < 4000 && tested < 800; ++trial) {
+    const int which = trial % 4;
     const Eigen::Vector3d anchor = which == 0   ? world.boxes[0].center
                                    : which == 1 ? Eigen::Vector3d(4.0, 0.0, 1.25)
-                                                : world.points[0];
+                                   : which == 2 ? world.points[0]
+                                                : world.boxes[1].center;
     AxisBox probe;
     const Eigen::Vector3d half(size(rng), size(rng), size(rng));
     const Eigen::Vector3d direction = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
@@ -106,7 +109,8 @@ TEST(InflatedObstacles, BoxCheckIsExactAtTheInflationRadius) {
       probe.upper = anchor + offset * direction + half;
       if (which == 0) return test::axisBoxOrientedBoxDistance(probe, world.boxes[0]);
       if (which == 1) return test::axisBoxCylinderDistance(probe, world.cylinders[0]);
-      return test::pointAxisBoxDistance(world.points[0], probe);
+      if (which == 2) return test::pointAxisBoxDistance(world.points[0], probe);
+      return test::axisBoxOrientedBoxDistance(probe, world.boxes[1]);
     };
     double inside = 0.0, outside = 4.0;
     if (distance(outside) < radius + 1e-6) continue;
@@ -133,7 +137,7 @@ TEST(InflatedObstacles, BoxCheckIsExactAtTheInflationRadius) {
         << "trial " << trial << " obstacle " << which;
     ++tested;
   }
-  EXPECT_EQ(tested, 600);
+  EXPECT_EQ(tested, 800);
 }
 
 TEST(InflatedObstacles, RotatedPolyhedronAgainstPoints) {

@@ -88,3 +88,20 @@ if(NOT CMPCC_SANITIZE)
       --source fly)
   set_tests_properties(report_browser_fly PROPERTIES LABELS browser TIMEOUT 300)
 endif()
+
+# ---- mutation checks (tests/mutation, docs/testing.md) --------------------------------------------
+# mutation_table (a second or two): every mutation of tests/mutation/mutations.txt still applies
+# to its file and every test it lists still exists. mutation_short: the short set, run on an
+# incremental scratch copy in mutation/ of this build folder (one mutated line, only the listed
+# test executables rebuilt, only the listed tests run); it takes both cores while it builds.
+if(NOT CMPCC_SANITIZE)
+  find_program(CMPCC_BASH bash REQUIRED)
+  add_test(NAME mutation_table
+    COMMAND ${CMPCC_LINT_PYTHON} ${PROJECT_SOURCE_DIR}/tests/mutation/check_table.py
+      --source ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINARY_DIR})
+  set_tests_properties(mutation_table PROPERTIES LABELS mutation-table TIMEOUT 120)
+  add_test(NAME mutation_short
+    COMMAND ${CMPCC_BASH} ${PROJECT_SOURCE_DIR}/tests/mutation/run_mutations.sh --short --jobs 2)
+  set_tests_properties(mutation_short PROPERTIES LABELS "mutation;slow" TIMEOUT 2400 PROCESSORS 2
+    ENVIRONMENT "CMPCC_MUTATION_DIR=${PROJECT_BINARY_DIR}/mutation")
+endif()

@@ -171,6 +171,55 @@ TEST(ContouringProblem, StageCostIsTheLinearisedContouringErrorMinusProgress) {
   }
 }
 
+// The clock term w (t0 + tau_k - clock_k)^2, clock_k = clock + k dt (contouring_problem.hpp):
+// on z = (..., tau, ...) it is 1/2 (2 w) tau^2 + 2 w (t0 - clock_k) tau + const, so against the
+// same problem without a clock it adds exactly 2 w to Q(tau, tau) and 2 w (t0 - clock_k) to
+// q(tau), and nothing else. Here w = 0.8 and the clock runs 0.3 s ahead of the reference time t0:
+// t0 - clock_k = -(0.3 + 0.1 k).
+TEST(ContouringProblem, ClockTermDrawsEachStageTowardsItsClockTime) {
+  MpcSettings settings = smallSettings();
+  settings.clock_weight = 0.8;
+  constexpr double kClockAhead = 0.3;
+  const Built built = inputs(-1);
+  ContouringProblem clocked(settings, 4);
+  clocked.update(built.initial, built.stages, built.tubes, -kInf, kInf, kT0 + kClockAhead);
+  ContouringProblem unclocked(settings, 4);
+  unclocked.update(built.initial, built.stages, built.tubes, -kInf, kInf);
+  const OcpQp& with = clocked.qp();
+  const OcpQp& without = unclocked.qp();
+  std::mt19937_64 generator(5);
+  std::uniform_real_distribution<double> uniform(-3.0, 3.0);
+  for (int k = 1; k <= kHorizon; ++k) {
+    const double lead = kClockAhead + kDt * k;  // clock_k - t0
+    // Q(9,9) is 2 |g|^2 + 1.6 <= 4: a few ulp of 4; q(9) sums two terms of size ~10: 1e-13.
+    EXPECT_NEAR(with.Q[k](9, 9) - without.Q[k](9, 9), 2.0 * 0.8, 1e-14) << "stage " << k;
+    EXPECT_NEAR(with.q[k](9) - without.q[k](9), -2.0 * 0.8 * lead, 1e-13) << "stage " << k;
+    Eigen::MatrixXd q_difference = with.Q[k] - without.Q[k];
+    q_difference(9, 9) = 0.0;
+    Eigen::VectorXd g_difference = with.q[k] - without.q[k];
+    g_difference(9) = 0.0;
+    EXPECT_TRUE(q_difference.isZero(0.0)) << "stage " << k;
+    EXPECT_TRUE(g_difference.isZero(0.0)) << "stage " << k;
+    // As a function of the stage vector: the added cost is 0.8 (tau - lead)^2 minus its
+    // constant 0.8 lead^2, at any z.
+    for (int trial = 0; trial < 5; ++trial) {
+      Eigen::VectorXd z(12);
+      for (int i = 0; i < 12; ++i) z(i) = uniform(generator);
+      const double added = 0.5 * z.dot((with.Q[k] - without.Q[k]) * z) +
+                           (with.q[k] - without.q[k]).dot(z) + 0.8 * lead * lead;
+      EXPECT_NEAR(added, 0.8 * (z(9) - lead) * (z(9) - lead), 1e-12) << "stage " << k;
+    }
+  }
+  // No clock time (NaN, the default) or a zero weight: no clock term.
+  settings.clock_weight = 0.0;
+  ContouringProblem weightless(settings, 4);
+  weightless.update(built.initial, built.stages, built.tubes, -kInf, kInf, kT0 + kClockAhead);
+  for (int k = 1; k <= kHorizon; ++k) {
+    EXPECT_EQ(weightless.qp().Q[k], without.Q[k]) << "stage " << k;
+    EXPECT_EQ(weightless.qp().q[k], without.q[k]) << "stage " << k;
+  }
+}
+
 TEST(ContouringProblem, BoxBoundsInTheDocumentedOrderWithTheTerminalVelocityBound) {
   MpcSettings bounded = smallSettings();
   bounded.bound_time = true;

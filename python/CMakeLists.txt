@@ -29,6 +29,7 @@ if(CMPCC_BUILD_TESTS)
   # tests/python with the same interpreter; the CLI binary for the byte-for-byte comparisons.
   add_test(NAME python_package
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
-  set_tests_properties(python_package PROPERTIES LABELS python TIMEOUT 300
+  # 14 s measured
+  set_tests_properties(python_package PROPERTIES LABELS "python;slow" TIMEOUT 180
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CMPCC_CLI=$<TARGET_FILE:cmpcc_cli>;PYTHONDONTWRITEBYTECODE=1;CMPCC_PYTEST_STRICT=1")
 endif()

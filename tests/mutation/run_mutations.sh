@@ -98,6 +98,10 @@ log() { echo "[mutation $(($(date +%s) - started))s] $*"; }
 # ---- scratch copy: exactly the files git sees ------------------------------------------------
 # Only files that differ are copied (with a fresh mtime), so the scratch build stays incremental;
 # files the list does not have are deleted.
+if ! git -C "$root" rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+  echo "run_mutations: $root is not a git work tree: the scratch copy is the files git sees" >&2
+  exit 2
+fi
 log "syncing $root -> $src"
 mkdir -p "$src" "$build"
 wanted="$work/files.wanted"

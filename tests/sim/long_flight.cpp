@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -37,6 +38,12 @@ double residentBytes() {
 }
 
 TEST(LongFlight, ThirtyMinutesOfGustyLapsKeepMemoryAndSolverEffortFlat) {
+  // Where transparent huge pages are `always`, a heap that grows by a few pages can become
+  // resident 2 MiB at a time, far beyond the 32 KiB bound below: this process asks for none
+  // (Linux 3.15 and later; a setting of this process alone), so the bound measures the flight's own
+  // pages on every machine.
+  ASSERT_EQ(prctl(PR_SET_THP_DISABLE, 1, 0, 0, 0), 0);
+  ASSERT_EQ(prctl(PR_GET_THP_DISABLE, 0, 0, 0, 0), 1);
   // Sanitizer builds (about 10x slower) fly 2.5 minutes: a first and a last minute apart.
   const double duration = test::kSanitizedBuild ? 150.0 : 1800.0;
   scenario::Scenario scenario = scenario::builtinScenario("figure-eight-calm");

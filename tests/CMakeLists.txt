@@ -13,9 +13,10 @@ if(CMPCC_SANITIZE)
 else()
   set(CMPCC_TEST_TIMEOUT_SCALE 1)
 endif()
-# Measured (ctest -j2, Release, gcc 12, a loaded 2-core machine; issue 26): the whole suite 230 s
-# of test time, 121 s wall; every test outside this table under 2 s, the slowest 1.9 s
-# (FlyCommand.ObserverOffIsThePapersControllerAndLosesTheFan). Timeouts are 4-10 times the
+# Measured (ctest -j2, Release, gcc 12, a loaded 2-core machine; issue 26): the suite without the
+# browser and mutation tests 230 s of test time, 121 s wall; every gtest case outside this table
+# under 2 s, the slowest 1.9 s
+# (FlyCommand.ObserverOffIsThePapersControllerAndLosesTheFan). Timeouts are 6-15 times the
 # measured seconds given in each line.
 set(CMPCC_QUICK_TEST_TIMEOUT 30)
 set(CMPCC_SLOW_TESTS

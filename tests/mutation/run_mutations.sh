@@ -250,7 +250,7 @@ for i in "${!names[@]}"; do
     stale=$((stale + 1))
     continue
   fi
-  caught=0 total=0 summary=""
+  caught=0 total=0 broken=0 summary=""
   for test in $tests; do
     total=$((total + 1))
     run_test "$test"
@@ -267,6 +267,7 @@ for i in "${!names[@]}"; do
         summary="$summary; ${test#*:}: passes"
         ;;
       *)
+        broken=$((broken + 1))
         log "$name: NOT CAUGHT: $test $outcome"
         tail -5 "$work/test.log" | sed 's/^/    /'
         summary="$summary; ${test#*:}: $outcome"
@@ -277,6 +278,9 @@ for i in "${!names[@]}"; do
     verdict="caught"
   elif [ "$caught" -gt 0 ]; then
     verdict="PARTLY caught ($caught of $total)"
+    bad=$((bad + 1))
+  elif [ "$broken" -gt 0 ]; then
+    verdict="NOT CAUGHT (a listed test crashed or timed out)"
     bad=$((bad + 1))
   else
     verdict="SURVIVED"

@@ -3,11 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstring>
 
 #include "cmpcc/geometry/corridor_validation.hpp"
 #include "cmpcc/planning/global_planner.hpp"
 #include "cmpcc/planning/random_world.hpp"
+#include "cmpcc/planning/reference_optimizer.hpp"
 
 namespace cmpcc::planning {
 namespace {
@@ -111,18 +113,39 @@ TEST(PlanTrack, BadInputsNameTheCulprit) {
 
   PlannerSettings settings;
   settings.max_speed = -1.0;
-  EXPECT_NE(
-      planError(smallRoom(), smallRoomPath(), settings).find("PlannerSettings.max_speed = -1"),
-      std::string::npos);
+  EXPECT_NE(planError(smallRoom(), smallRoomPath(), settings)
+                .find("PlannerSettings.max_speed: -1 is not in [0.5, 50]"),
+            std::string::npos);
   settings = {};
   settings.dt = 0.5;
-  EXPECT_NE(planError(smallRoom(), smallRoomPath(), settings).find("PlannerSettings.dt = 0.5"),
+  EXPECT_NE(planError(smallRoom(), smallRoomPath(), settings)
+                .find("PlannerSettings.dt: 0.5 is not in [0.005, 0.1]"),
             std::string::npos);
   settings = {};
   settings.min_overlap = 5.0;
-  EXPECT_NE(
-      planError(smallRoom(), smallRoomPath(), settings).find("PlannerSettings.min_overlap = 5"),
-      std::string::npos);
+  EXPECT_NE(planError(smallRoom(), smallRoomPath(), settings)
+                .find("PlannerSettings.min_overlap: 5 is not < max_half_size (3)"),
+            std::string::npos);
+}
+
+// The world's size is not bounded by the settings' ranges: a long path at the slow ends is
+// refused by the optimiser's stage limit (kMaxReferenceStages) before any QP is built.
+TEST(GlobalPlanner, APathTooLongForTheStageLimitIsRefusedNamingTheStages) {
+  World hall;
+  hall.bounds_min = {0.0, 0.0, 0.0};
+  hall.bounds_max = {400.0, 6.0, 3.0};
+  TaughtPath path;
+  path.waypoints = {{1.0, 3.0, 1.5}, {399.0, 3.0, 1.5}};
+  PlannerSettings settings;
+  settings.max_speed = 0.5;
+  settings.dt = 0.005;
+  const auto started = std::chrono::steady_clock::now();
+  const std::string error = planError(hall, path, settings);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), 5.0);
+  EXPECT_NE(error.find("stages"), std::string::npos) << error;
+  EXPECT_NE(error.find("more than " + std::to_string(kMaxReferenceStages)), std::string::npos)
+      << error;
+  EXPECT_NE(error.find("planner.dt"), std::string::npos) << error;
 }
 
 TEST(RandomWorld, SameSeedSameBits) {

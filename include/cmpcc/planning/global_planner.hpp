@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "cmpcc/core/setting_fields.hpp"
 #include "cmpcc/geometry/corridor.hpp"
 #include "cmpcc/planning/time_profile.hpp"
 #include "cmpcc/planning/world.hpp"
@@ -37,9 +38,16 @@ struct PlannerSettings {
   /// PlannedTrack::time_profile. The reference itself keeps the optimiser's own (C2) timing.
   bool separate_time_profile = false;
 
-  /// Throws std::invalid_argument naming the first bad field and its value.
+  /// Throws std::invalid_argument naming the first bad field and its value ("PlannerSettings.dt:
+  /// 1e-07 is not in [0.005, 0.1]"): corridor_kind, the ranges of plannerSettingFields(), then
+  /// min_overlap < max_half_size and max_acceleration dt / 4 < max_speed.
   void validate() const;
 };
+
+/// The numeric and flag fields of PlannerSettings (all but corridor_kind) with their ranges, in
+/// declaration order: what validate() checks, `cmpcc settings --planner` lists and the scenario
+/// file's `planner:` block reads.
+SettingFields<PlannerSettings> plannerSettingFields();
 
 struct PlannedTrack {
   Corridor corridor;

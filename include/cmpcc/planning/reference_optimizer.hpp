@@ -44,7 +44,14 @@ struct ReferenceReport {
   double landing_jerk_change = 0.0;
 };
 
-/// Throws std::invalid_argument when no time in the refinement range gives a feasible QP.
+/// Most stages a reference QP may have (its duration / dt): about 400 MB and a minute of solving
+/// (measured: 20000 stages, 490 MB, 64 s). The planner's ranges keep a world of a few tens of
+/// metres far below it; a longer path at a small dt and max_speed is refused instead of
+/// exhausting memory.
+inline constexpr int kMaxReferenceStages = 20000;
+
+/// Throws std::invalid_argument when no time in the refinement range gives a feasible QP, or
+/// when a round would need more than kMaxReferenceStages stages (naming the count and dt).
 Trajectory optimizeReference(const PathCorridor& corridor, const TaughtPolyline& path,
                              const ReferenceSettings& settings, ReferenceReport* report = nullptr);
 

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/mpc/triple_integrator.hpp"
 #include "cmpcc/planning/time_allocation.hpp"
 #include "cmpcc/qp/ipm_solver.hpp"
@@ -99,7 +100,15 @@ class ReferenceProblem {
   /// it exactly by re-solving the last three jerks (landExactly).
   Outcome solve(double scale) const {
     const double dt = settings_.dt;
-    const int steps = std::max(4, static_cast<int>(std::ceil(scale * guess_.duration() / dt)));
+    const double wanted = std::ceil(scale * guess_.duration() / dt);
+    if (!(wanted <= kMaxReferenceStages)) {
+      throw std::invalid_argument(
+          "the reference would need " + shortestNumberText(wanted) + " stages (about " +
+          shortestNumberText(scale * guess_.duration()) + " s at dt = " + shortestNumberText(dt) +
+          " s), more than " + std::to_string(kMaxReferenceStages) +
+          ": raise planner.dt or planner.max_speed, or shorten the path");
+    }
+    const int steps = std::max(4, static_cast<int>(wanted));
     std::vector<StageSet> sets;
     if (!assign(steps, sets)) return {};
     return path_.closed() ? solveClosed(steps, sets) : solveOpen(steps, sets);

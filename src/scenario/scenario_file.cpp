@@ -364,18 +364,20 @@ planning::PlannerSettings readPlanner(const Reader& reader, const YAML::Node& no
   reader.checkKeys(node, "planner",
                    {"vehicle_radius", "corridor", "max_half_size", "min_overlap", "max_speed",
                     "max_acceleration", "dt", "time_profile"});
-  const auto positive = [&](const char* key, double& value) {
-    if (!node[key].IsDefined()) return;
-    const std::string field = std::string("planner.") + key;
-    value = reader.number(node[key], field);
-    if (!(value > 0.0)) reader.failAt(node[key], field, "must be > 0", node[key].Scalar());
-  };
-  if (node["vehicle_radius"].IsDefined()) {
-    settings.vehicle_radius = reader.number(node["vehicle_radius"], "planner.vehicle_radius");
-    if (!(settings.vehicle_radius >= 0.0)) {
-      reader.failAt(node["vehicle_radius"], "planner.vehicle_radius", "must be >= 0",
-                    node["vehicle_radius"].Scalar());
+  // The numeric fields by their PlannerSettings table (the same keys): a value out of its range
+  // fails at its line with the field and the value.
+  for (const SettingField<planning::PlannerSettings>& entry : planning::plannerSettingFields()) {
+    const SettingDescription& setting = entry.description;
+    if (setting.kind != SettingKind::real || !node[setting.key].IsDefined()) continue;
+    const std::string field = std::string("planner.") + setting.key;
+    const double value = reader.number(node[setting.key], field);
+    if (!settingValueAllowed(setting, value)) {
+      reader.failAt(node[setting.key], field,
+                    io::shortestNumberText(value) + " is not in " + settingRuleText(setting) +
+                        " (`cmpcc settings --planner`)",
+                    node[setting.key].Scalar());
     }
+    settings.*entry.real = value;
   }
   if (node["corridor"].IsDefined()) {
     const std::string kind = reader.string(node["corridor"], "planner.corridor");
@@ -387,11 +389,6 @@ planning::PlannerSettings readPlanner(const Reader& reader, const YAML::Node& no
       reader.failAt(node["corridor"], "planner.corridor", "expected box or polyhedron", kind);
     }
   }
-  positive("max_half_size", settings.max_half_size);
-  positive("min_overlap", settings.min_overlap);
-  positive("max_speed", settings.max_speed);
-  positive("max_acceleration", settings.max_acceleration);
-  positive("dt", settings.dt);
   if (node["time_profile"].IsDefined()) {
     settings.separate_time_profile = reader.boolean(node["time_profile"], "planner.time_profile");
   }

@@ -116,7 +116,15 @@ TEST(WorldScenario, BadFieldsNameFileFieldAndValue) {
   expectError(kWorld + kPath + "planner: {corridor: sphere}\n", "planner.corridor", "sphere");
   expectError(kWorld + kPath + "planner: {max_speed: 0}\n", "planner.max_speed", "'0'");
   expectError(kWorld + kPath + "planner: {vehicle_radius: -1}\n", "planner.vehicle_radius", "-1");
-  expectError(kWorld + kPath + "planner: {dt: 0.5}\n", "planner", "dt");
+  expectError(kWorld + kPath + "planner: {dt: 0.5}\n", "planner.dt", "0.5 is not in [0.005, 0.1]");
+  // Below the ranges the planner used to exhaust memory (dt 1e-7: past 8 GB in 20 s).
+  expectError(kWorld + kPath + "planner: {dt: 1e-7}\n", "planner.dt",
+              "1e-07 is not in [0.005, 0.1]");
+  expectError(kWorld + kPath + "planner: {max_acceleration: 1e-9}\n", "planner.max_acceleration",
+              "1e-09 is not in [0.1, 100]");
+  // A rule between two fields, after the ranges: named by the planner's settings.
+  expectError(kWorld + kPath + "planner: {min_overlap: 4}\n", "planner",
+              "PlannerSettings.min_overlap: 4 is not < max_half_size (3)");
   expectError(kWorld + kPath + "planner: {speed: 3}\n", "planner.speed", "unknown field");
   expectError(kWorld + kPath + "planner: {time_profile: maybe}\n", "planner.time_profile", "maybe");
   expectError(kWorld + "path: {waypoints: [[1, 1, 1]]}\n", "path.waypoints",

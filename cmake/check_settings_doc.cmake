@@ -1,5 +1,6 @@
-# Fails when docs/settings.md is not the output of `cmpcc settings --markdown` (the settings
-# table is generated from controllerSettingsDescription(), include/cmpcc/mpc/settings_description.hpp).
+# Fails when docs/settings.md is not the output of `cmpcc settings --markdown` (its two tables are
+# generated from controllerSettingsDescription(), include/cmpcc/mpc/settings_description.hpp, and
+# planning::plannerSettingFields(), include/cmpcc/planning/global_planner.hpp).
 # Run as a test: cmake -DCMPCC=<the cmpcc executable> -DDOC=<docs/settings.md> -P this file.
 cmake_minimum_required(VERSION 3.20)
 execute_process(COMMAND ${CMPCC} settings --markdown OUTPUT_VARIABLE generated RESULT_VARIABLE rc)

@@ -1,6 +1,8 @@
-// `cmpcc settings [--markdown|--json]`: every controller setting (controllerSettingsDescription:
-// key, kind, unit, default, valid range, help), the keys of `--set KEY=VALUE`. docs/settings.md
-// is the --markdown output (the ctest cli_settings_doc_current fails when it is stale).
+// `cmpcc settings [--markdown|--json] [--planner]`: every controller setting
+// (controllerSettingsDescription: key, kind, unit, default, valid range, help), the keys of
+// `--set KEY=VALUE`; with --planner the planner's (planning::plannerSettingFields, a scenario
+// file's planner: block). docs/settings.md is the --markdown output, both tables (the ctest
+// cli_settings_doc_current fails when it is stale).
 
 #include <cmath>
 #include <iostream>
@@ -11,6 +13,8 @@
 
 #include "cmpcc/core/number_text.hpp"
 #include "cmpcc/mpc/settings_description.hpp"
+#include "cmpcc/planning/global_planner.hpp"
+#include "cmpcc/planning/reference_optimizer.hpp"
 #include "commands.hpp"
 
 namespace cmpcc::cli {
@@ -30,13 +34,43 @@ const char* kindName(SettingKind kind) {
   return "?";
 }
 
+// One listed setting: its description (dotted key and rule set) and its default values.
+struct Row {
+  SettingDescription setting;
+  std::string key;
+  std::string rule;
+  std::vector<double> defaults;
+};
+
+std::vector<Row> controllerRows() {
+  std::vector<Row> rows;
+  for (const SettingDescription& setting : controllerSettingsDescription()) {
+    rows.push_back(
+        {setting, setting.key, setting.rule, settingValue(ControllerSettings{}, setting)});
+  }
+  return rows;
+}
+
+// The planner's table (planning::plannerSettingFields) with the scenario file's prefix.
+std::vector<Row> plannerRows() {
+  std::vector<Row> rows;
+  static const planning::PlannerSettings defaults{};
+  for (const SettingField<planning::PlannerSettings>& field : planning::plannerSettingFields()) {
+    double values[3];
+    const int count = readSettingField(field, defaults, values);
+    rows.push_back({field.description, std::string("planner.") + field.description.key,
+                    settingRuleText(field.description),
+                    std::vector<double>(values, values + count)});
+  }
+  return rows;
+}
+
 // The default as `--set` takes it: 0.05, 20, true, 8,8,8.
-std::string defaultText(const SettingDescription& setting) {
-  const std::vector<double> values = settingValue(ControllerSettings{}, setting);
-  if (setting.kind == SettingKind::flag) return values[0] != 0.0 ? "true" : "false";
+std::string defaultText(const Row& row) {
+  if (row.setting.kind == SettingKind::flag) return row.defaults[0] != 0.0 ? "true" : "false";
   std::string text;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    text += (i == 0 ? "" : ",") + shortestNumberText(values[i]);
+  for (std::size_t i = 0; i < row.defaults.size(); ++i) {
+    text += (i == 0 ? "" : ",") + shortestNumberText(row.defaults[i]);
   }
   return text;
 }
@@ -48,6 +82,16 @@ std::string markdownCell(const std::string& text) {
     out += c;
   }
   return out;
+}
+
+void printMarkdownTable(const std::vector<Row>& rows) {
+  std::cout << "| key | kind | unit | default | range | help |\n"
+               "|---|---|---|---|---|---|\n";
+  for (const Row& row : rows) {
+    std::cout << "| `" << row.key << "` | " << kindName(row.setting.kind) << " | "
+              << markdownCell(row.setting.unit) << " | " << defaultText(row) << " | "
+              << markdownCell(row.rule) << " | " << markdownCell(row.setting.help) << " |\n";
+  }
 }
 
 void printMarkdown() {
@@ -62,20 +106,32 @@ void printMarkdown() {
                "`--set KEY=VALUE` (a number, `x,y,z` for a vector3, `true`/`false` for a flag), "
                "the Python package with `settings={KEY: VALUE}`.\n\n"
                "This file is generated: `cmpcc settings --markdown > docs/settings.md` (the "
-               "ctest `cli_settings_doc_current` fails when it is stale).\n\n"
-               "| key | kind | unit | default | range | help |\n"
-               "|---|---|---|---|---|---|\n";
-  for (const SettingDescription& setting : controllerSettingsDescription()) {
-    std::cout << "| `" << setting.key << "` | " << kindName(setting.kind) << " | "
-              << markdownCell(setting.unit) << " | " << defaultText(setting) << " | "
-              << markdownCell(setting.rule) << " | " << markdownCell(setting.help) << " |\n";
-  }
+               "ctest `cli_settings_doc_current` fails when it is stale).\n\n";
+  printMarkdownTable(controllerRows());
+  std::cout << "\n# Planner settings\n\n"
+               "The numeric fields of `planning::PlannerSettings` "
+               "(include/cmpcc/planning/global_planner.hpp), as `plannerSettingFields()` "
+               "describes them (`cmpcc settings --planner` lists them too): the range is what "
+               "`validate()` accepts, chosen so that no accepted value can exhaust memory or "
+               "time on a world of a few tens of metres (the ctest "
+               "`PlannerSettingRanges.*` plans at each end of each range and bounds the peak "
+               "memory and time). A scenario file sets them in its `planner:` block under the "
+               "key without the `planner.` prefix (the flag `separate_time_profile` is "
+               "`time_profile` there, next to `corridor: box|polyhedron`). Two rules join "
+               "fields: `min_overlap < max_half_size` and `max_acceleration * dt / 4 < "
+               "max_speed`. The world's size is not bounded, so a longer path is refused by the "
+               "reference optimiser once it would need more than "
+            << planning::kMaxReferenceStages
+            << " stages (duration / dt; `kMaxReferenceStages`, "
+               "include/cmpcc/planning/reference_optimizer.hpp).\n\n";
+  printMarkdownTable(plannerRows());
 }
 
-void printJson() {
+void printJson(const std::vector<Row>& rows) {
   nlohmann::json out = nlohmann::json::array();
-  for (const SettingDescription& setting : controllerSettingsDescription()) {
-    const std::vector<double> values = settingValue(ControllerSettings{}, setting);
+  for (const Row& row : rows) {
+    const SettingDescription& setting = row.setting;
+    const std::vector<double>& values = row.defaults;
     nlohmann::json value;
     if (setting.kind == SettingKind::flag) {
       value = values[0] != 0.0;
@@ -89,11 +145,11 @@ void printJson() {
     const auto bound = [](double number) {
       return std::isfinite(number) ? nlohmann::json(number) : nlohmann::json(nullptr);
     };
-    out.push_back({{"key", setting.key},
+    out.push_back({{"key", row.key},
                    {"kind", kindName(setting.kind)},
                    {"unit", setting.unit},
                    {"default", value},
-                   {"rule", setting.rule},
+                   {"rule", row.rule},
                    {"lower", bound(setting.lower)},
                    {"upper", bound(setting.upper)},
                    {"lower_open", setting.lower_open},
@@ -103,11 +159,12 @@ void printJson() {
   std::cout << out.dump(2) << "\n";
 }
 
-void printText() {
-  for (const SettingDescription& setting : controllerSettingsDescription()) {
-    std::cout << setting.key << "  " << kindName(setting.kind)
+void printText(const std::vector<Row>& rows) {
+  for (const Row& row : rows) {
+    const SettingDescription& setting = row.setting;
+    std::cout << row.key << "  " << kindName(setting.kind)
               << (setting.unit[0] != '\0' ? std::string("  ") + setting.unit : std::string())
-              << "  default " << defaultText(setting) << "  range " << setting.rule << "\n    "
+              << "  default " << defaultText(row) << "  range " << row.rule << "\n    "
               << setting.help << "\n";
   }
 }
@@ -117,20 +174,26 @@ void printText() {
 void addSettingsCommand(CLI::App& app, int& exit_code) {
   CLI::App* command = app.add_subcommand(
       "settings",
-      "list every controller setting (the keys of --set KEY=VALUE): kind, unit, default, range, "
-      "help");
+      "list every controller setting (the keys of --set KEY=VALUE), or with --planner every "
+      "planner setting: kind, unit, default, range, help");
   auto markdown = std::make_shared<bool>(false);
   auto json = std::make_shared<bool>(false);
   CLI::Option* markdown_flag =
       command->add_flag("--markdown", *markdown, "as a Markdown table (docs/settings.md)");
   command->add_flag("--json", *json, "as a JSON array of objects")->excludes(markdown_flag);
-  command->callback([markdown, json, &exit_code] {
+  auto planner = std::make_shared<bool>(false);
+  command
+      ->add_flag("--planner", *planner,
+                 "the planner's settings (a scenario file's planner: block) instead of the "
+                 "controller's")
+      ->excludes(markdown_flag);
+  command->callback([markdown, json, planner, &exit_code] {
     if (*markdown) {
       printMarkdown();
     } else if (*json) {
-      printJson();
+      printJson(*planner ? plannerRows() : controllerRows());
     } else {
-      printText();
+      printText(*planner ? plannerRows() : controllerRows());
     }
     exit_code = 0;
   });

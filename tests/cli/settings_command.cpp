@@ -12,6 +12,7 @@
 
 #include "cli/cli_test_support.hpp"
 #include "cmpcc/mpc/settings_description.hpp"
+#include "cmpcc/planning/global_planner.hpp"
 
 namespace cmpcc {
 namespace {
@@ -59,9 +60,36 @@ TEST(SettingsCommand, JsonAndMarkdownListEverySetting) {
   ASSERT_EQ(markdown.exit_code, 0) << markdown.err;
   EXPECT_TRUE(contains(markdown.out, "| `solver.max_iterations` | integer |  | 25 | [1, 1000] |"))
       << markdown.out;
+  EXPECT_TRUE(contains(markdown.out, "# Planner settings")) << markdown.out;
+  EXPECT_TRUE(contains(markdown.out, "| `planner.dt` | real | s | 0.02 | [0.005, 0.1] |"))
+      << markdown.out;
   const test::CommandRun text = runCmpcc("settings", scratch);
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_TRUE(contains(text.out, "mpc.jerk_limit  vector3  m/s^3  default 8,8,8")) << text.out;
+}
+
+TEST(SettingsCommand, PlannerListsEveryPlannerSetting) {
+  const auto scratch = scratchDirectory("settings_planner");
+  const test::CommandRun json = runCmpcc("settings --planner --json", scratch);
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const nlohmann::json table = nlohmann::json::parse(json.out);
+  const SettingFields<planning::PlannerSettings> fields = planning::plannerSettingFields();
+  ASSERT_EQ(table.size(), fields.size());
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const SettingDescription& setting = fields.first[i].description;
+    EXPECT_EQ(table[i].at("key").get<std::string>(), std::string("planner.") + setting.key);
+    EXPECT_EQ(table[i].at("rule").get<std::string>(), settingRuleText(setting));
+    EXPECT_EQ(table[i].at("lower").get<double>(), setting.lower);
+    EXPECT_EQ(table[i].at("upper").get<double>(), setting.upper);
+  }
+  EXPECT_EQ(table[5].at("key"), "planner.dt");
+  EXPECT_EQ(table[5].at("default"), 0.02);
+  const test::CommandRun text = runCmpcc("settings --planner", scratch);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_TRUE(contains(text.out, "planner.max_speed  real  m/s  default 4  range [0.5, 50]"))
+      << text.out;
+  EXPECT_FALSE(contains(text.out, "mpc.horizon")) << text.out;
+  EXPECT_NE(runCmpcc("settings --planner --markdown", scratch).exit_code, 0);
 }
 
 TEST(SettingsCommand, SetReachesTheSolversIterationCapInFly) {

@@ -104,6 +104,38 @@ const char* toString(ControllerKind kind) {
   return kind == ControllerKind::cmpcc ? "cmpcc" : "tracking";
 }
 
+namespace {
+
+using S = FlightSettings;
+
+// The log holds one tick per command, so its length is the flight's (at most duration, or laps
+// reference durations, or timeout_factor reference durations + 5 s) times command_rate: the
+// upper bounds keep it within memory (an hour at 100 Hz is 360000 ticks, far beyond a
+// battery's flight time).
+constexpr SettingField<S> kFlightFields[] = {
+    realSetting<S>(
+        "command_rate", &S::command_rate, "Hz", closedRange(1.0, 1000.0),
+        "Rate of the position command to the flight controller; its period must be a multiple of "
+        "the simulator step (1 ms by default, hence <= 1000 Hz); below 1 Hz the vehicle flies "
+        "open loop for seconds."),
+    realSetting<S>("laps", &S::laps, "", openBelowRange(0.0, kMaxLaps),
+                   "Closed reference: laps to fly (an open one ends at its end); at "
+                   "most 100 keeps the log within memory."),
+    realSetting<S>("duration", &S::duration, "s", closedRange(0.0, kMaxDuration),
+                   "> 0: fly exactly this long instead of until completion; at most an "
+                   "hour (360000 ticks at 100 Hz)."),
+    realSetting<S>(
+        "timeout_factor", &S::timeout_factor, "", closedRange(1.0, 10.0),
+        "A flight not completed by this factor times the reference's duration (+ 5 s) is stopped "
+        "and reported not completed; above 10 a stuck flight only fills the log."),
+};
+
+}  // namespace
+
+SettingFields<FlightSettings> flightSettingFields() {
+  return {kFlightFields, sizeof(kFlightFields) / sizeof(kFlightFields[0])};
+}
+
 void FlightSettings::validate() const {
   cmpcc.validate();
   simulator.validate();
@@ -113,14 +145,7 @@ void FlightSettings::validate() const {
                                   std::to_string(value) + ": must be " + rule);
     }
   };
-  require(std::isfinite(command_rate) && command_rate > 0.0, "command_rate", command_rate, "> 0");
-  // The upper bounds keep the log (one tick per command) within memory: an hour at 100 Hz is
-  // 360000 ticks, far beyond a battery's flight time.
-  require(std::isfinite(laps) && laps > 0.0 && laps <= kMaxLaps, "laps", laps, "in (0, 100]");
-  require(std::isfinite(duration) && duration >= 0.0 && duration <= kMaxDuration, "duration",
-          duration, "in [0, 3600] s");
-  require(std::isfinite(timeout_factor) && timeout_factor >= 1.0, "timeout_factor", timeout_factor,
-          ">= 1");
+  checkSettingFields(flightSettingFields(), *this, "FlightSettings.");
   for (int axis = 0; axis < 3; ++axis) {
     require(std::isfinite(initial_position_offset[axis]), "initial_position_offset",
             initial_position_offset[axis], "finite");

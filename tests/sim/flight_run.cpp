@@ -234,6 +234,27 @@ TEST(FlightRun, InvalidSettingsAreRejected) {
   settings = FlightSettings{};
   settings.laps = 0.0;
   EXPECT_THROW(runFlight(calm.reference, calm.corridor, settings), std::invalid_argument);
+  // The ranges of flightSettingFields(), named with the value in shortest round-trip form.
+  const auto message = [](const FlightSettings& bad) -> std::string {
+    try {
+      bad.validate();
+    } catch (const std::invalid_argument& error) {
+      return error.what();
+    }
+    return "";
+  };
+  settings = FlightSettings{};
+  settings.laps = 0.0;
+  EXPECT_EQ(message(settings), "FlightSettings.laps: 0 is not in (0, 100]");
+  settings = FlightSettings{};
+  settings.timeout_factor = 1e300;
+  EXPECT_EQ(message(settings), "FlightSettings.timeout_factor: 1e+300 is not in [1, 10]");
+  settings = FlightSettings{};
+  settings.command_rate = 1e-9;
+  EXPECT_EQ(message(settings), "FlightSettings.command_rate: 1e-09 is not in [1, 1000]");
+  settings = FlightSettings{};
+  settings.duration = 3600.5;
+  EXPECT_EQ(message(settings), "FlightSettings.duration: 3600.5 is not in [0, 3600]");
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cmpcc/core/setting_fields.hpp"
 #include "cmpcc/geometry/corridor.hpp"
 #include "cmpcc/mpc/controller.hpp"
 #include "cmpcc/mpc/controller_settings.hpp"
@@ -60,9 +61,15 @@ struct FlightSettings {
   /// (horizon x dt).
   FlightFaults faults;
 
-  /// Throws std::invalid_argument naming the field.
+  /// Throws std::invalid_argument naming the field: the controller's and simulator's settings,
+  /// the ranges of flightSettingFields() ("FlightSettings.laps: 0 is not in (0, 100]"), then
+  /// the rules between fields.
   void validate() const;
 };
+
+/// The numeric fields command_rate, laps, duration and timeout_factor with their ranges (what
+/// validate() checks; `cmpcc settings --markdown` lists them).
+SettingFields<FlightSettings> flightSettingFields();
 
 /// An open reference's end is reached when the vehicle is this close to its end point (m) and the
 /// re-timing has reached the end: the rule of runFlight and of every loop that flies like it

@@ -15,6 +15,7 @@
 #include "cmpcc/mpc/settings_description.hpp"
 #include "cmpcc/planning/global_planner.hpp"
 #include "cmpcc/planning/reference_optimizer.hpp"
+#include "cmpcc/sim/flight_run.hpp"
 #include "commands.hpp"
 
 namespace cmpcc::cli {
@@ -51,19 +52,23 @@ std::vector<Row> controllerRows() {
   return rows;
 }
 
-// The planner's table (planning::plannerSettingFields) with the scenario file's prefix.
-std::vector<Row> plannerRows() {
+// A part's own table (its field names) with `prefix`, the defaults those of `Settings{}`.
+template <class Settings>
+std::vector<Row> tableRows(const SettingFields<Settings>& fields, const char* prefix) {
   std::vector<Row> rows;
-  static const planning::PlannerSettings defaults{};
-  for (const SettingField<planning::PlannerSettings>& field : planning::plannerSettingFields()) {
+  static const Settings defaults{};
+  for (const SettingField<Settings>& field : fields) {
     double values[3];
     const int count = readSettingField(field, defaults, values);
-    rows.push_back({field.description, std::string("planner.") + field.description.key,
+    rows.push_back({field.description, std::string(prefix) + field.description.key,
                     settingRuleText(field.description),
                     std::vector<double>(values, values + count)});
   }
   return rows;
 }
+
+// The planner's table (planning::plannerSettingFields) with the scenario file's prefix.
+std::vector<Row> plannerRows() { return tableRows(planning::plannerSettingFields(), "planner."); }
 
 // The default as `--set` takes it: 0.05, 20, true, 8,8,8.
 std::string defaultText(const Row& row) {
@@ -125,6 +130,14 @@ void printMarkdown() {
             << " stages (duration / dt; `kMaxReferenceStages`, "
                "include/cmpcc/planning/reference_optimizer.hpp).\n\n";
   printMarkdownTable(plannerRows());
+  std::cout << "\n# Flight settings\n\n"
+               "The numeric fields of `sim::FlightSettings` (include/cmpcc/sim/flight_run.hpp) "
+               "with a range, as `flightSettingFields()` describes them: what `validate()` "
+               "accepts (the log holds one tick per command, so the upper bounds keep a flight's "
+               "log within memory). `cmpcc fly` sets `duration` and `laps` with `--duration` and "
+               "`--laps`, a scenario file `laps` with `laps:`. One rule joins fields: the command "
+               "period `1 / command_rate` is a multiple of the simulator step.\n\n";
+  printMarkdownTable(tableRows(sim::flightSettingFields(), ""));
 }
 
 void printJson(const std::vector<Row>& rows) {

@@ -21,6 +21,7 @@
 
 #include "cmpcc/core/number_text.hpp"
 #include "cmpcc/planning/global_planner.hpp"
+#include "support/build_kind.hpp"
 
 namespace cmpcc {
 namespace {
@@ -34,8 +35,13 @@ struct ChildRun {
   std::string err;
 };
 
+// A sanitizer build runs 5-20 times slower and keeps shadow memory: its bounds are scaled, and
+// its address space (reserved by the sanitizer in terabytes) is not limited.
+constexpr double kSlower = test::kSanitizedBuild ? 20.0 : 1.0;
+constexpr double kLarger = test::kSanitizedBuild ? 4.0 : 1.0;
+
 // Runs the cmpcc executable with `arguments` (no shell), stdout and stderr to files in
-// `scratch`, under a 3 GB address-space limit and a 120 s CPU limit.
+// `scratch`, under a 3 GB address-space limit (not in a sanitizer build) and a CPU limit.
 ChildRun runLimited(const std::vector<std::string>& arguments, const fs::path& scratch) {
   const fs::path out = scratch / "stdout.txt";
   const fs::path err = scratch / "stderr.txt";
@@ -48,8 +54,9 @@ ChildRun runLimited(const std::vector<std::string>& arguments, const fs::path& s
   const pid_t pid = fork();
   if (pid == 0) {
     const rlimit memory{3ul << 30, 3ul << 30};
-    const rlimit cpu{120, 120};
-    setrlimit(RLIMIT_AS, &memory);
+    const rlim_t seconds = static_cast<rlim_t>(120 * kSlower);
+    const rlimit cpu{seconds, seconds};
+    if (!test::kSanitizedBuild) setrlimit(RLIMIT_AS, &memory);
     setrlimit(RLIMIT_CPU, &cpu);
     const int out_fd = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int err_fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -138,8 +145,8 @@ TEST(PlannerSettingRanges, EachEndOfEachRangePlansWithinMemoryAndTime) {
           << run.err;
       // The bounds: a few times the largest measured (max_acceleration = 0.1: 93 MB, 0.8 s;
       // max_speed = 0.5: 80 MB, 0.3 s; the defaults: 20 MB, 0.13 s).
-      EXPECT_LT(run.peak_mb, 300.0) << setting.key << " = " << text;
-      EXPECT_LT(run.seconds, 4.0) << setting.key << " = " << text;
+      EXPECT_LT(run.peak_mb, 300.0 * kLarger) << setting.key << " = " << text;
+      EXPECT_LT(run.seconds, 4.0 * kSlower) << setting.key << " = " << text;
       // A value inside its range is never refused as out of range.
       EXPECT_EQ(run.err.find("is not in"), std::string::npos) << run.err;
     }
@@ -169,8 +176,8 @@ TEST(PlannerSettingRanges, TheValuesThatRanAwayAreRejectedBeforePlanning) {
     }
     EXPECT_FALSE(fs::exists(out)) << c.key << " = " << c.value;
     // Measured: 16 MB (reading the scenario), 0.05 s.
-    EXPECT_LT(run.seconds, 1.0) << c.key << " = " << c.value;
-    EXPECT_LT(run.peak_mb, 64.0) << c.key << " = " << c.value;
+    EXPECT_LT(run.seconds, 1.0 * kSlower) << c.key << " = " << c.value;
+    EXPECT_LT(run.peak_mb, 64.0 * kLarger) << c.key << " = " << c.value;
   }
 }
 

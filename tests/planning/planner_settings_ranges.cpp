@@ -79,8 +79,9 @@ ChildRun runLimited(const std::vector<std::string>& arguments, const fs::path& s
   return run;
 }
 
-fs::path scratchDirectory() {
-  const fs::path dir = fs::path(CMPCC_BINARY_DIR) / "test-scratch" / "planner_settings_ranges";
+// One folder per test: ctest runs the two at once.
+fs::path scratchDirectory(const std::string& name) {
+  const fs::path dir = fs::path(CMPCC_BINARY_DIR) / "test-scratch" / ("planner_settings_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -116,7 +117,7 @@ fs::path scenarioWith(const fs::path& scratch, const std::string& key, const std
 }
 
 TEST(PlannerSettingRanges, EachEndOfEachRangePlansWithinMemoryAndTime) {
-  const fs::path scratch = scratchDirectory();
+  const fs::path scratch = scratchDirectory("ends");
   // The defaults first: what the ends are compared with in the log.
   const fs::path defaults = scenarioWith(scratch, "dt", "0.02");
   const ChildRun reference = runLimited(
@@ -154,7 +155,7 @@ TEST(PlannerSettingRanges, EachEndOfEachRangePlansWithinMemoryAndTime) {
 }
 
 TEST(PlannerSettingRanges, TheValuesThatRanAwayAreRejectedBeforePlanning) {
-  const fs::path scratch = scratchDirectory();
+  const fs::path scratch = scratchDirectory("rejected");
   struct Case {
     const char* key;
     const char* value;

@@ -182,7 +182,9 @@ def test_settings_reach_the_flight_as_set_does(tmp_path, cli):
 def test_settings_description_is_the_table_of_docs_settings_md(root):
     table = cmpcc.settings_description()
     with open(root / "docs" / "settings.md", encoding="utf-8") as f:
-        documented = [line.split("`")[1] for line in f if line.startswith("| `")]
+        # The controller's table: the first section (the planner's and the flight's follow).
+        controller_section = f.read().split("\n# Planner settings")[0].splitlines()
+        documented = [line.split("`")[1] for line in controller_section if line.startswith("| `")]
     assert [entry["key"] for entry in table] == documented
     by_key = {entry["key"]: entry for entry in table}
     cap = by_key["solver.max_iterations"]

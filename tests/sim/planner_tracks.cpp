@@ -75,6 +75,10 @@ TEST(PlannerTracks, UndisturbedCmpccFliesEveryTrackInsideOnTimeAndToRest) {
     // flight completes within 0.25 m of the end point).
     EXPECT_NEAR(m.flight_time_s, m.reference_duration_s, 0.02 * m.reference_duration_s);
     EXPECT_LT(m.max_tracking_error_m, 0.1);
+    // The README's margin: the tube's 5 cm where the corridor has them; at the corners, where the
+    // planner pulls the reference to within 0.3 mm of the wall, at least 1 cm (measured minimum
+    // 1.17 cm, lap seed 2).
+    EXPECT_GT(m.min_clearance_m, 0.01);
     if (!track.reference.isClosed()) {
       // To rest: an open flight completes near the end point with the vehicle stopping there.
       ++open;

@@ -51,6 +51,9 @@ void addControllerFlags(CLI::App& command, ControllerFlags& flags) {
   command.add_flag("--no-lag-compensation", flags.no_lag_compensation,
                    "command the planned acceleration without leading it by the vehicle's "
                    "inner-loop lag (the paper)");
+  command.add_flag("--no-envelope", flags.no_envelope,
+                   "do not bound the command to the vehicle's tilt and thrust envelope, nor the "
+                   "plan's accelerations to what it leaves (the paper)");
   command
       .add_option("--tube-slack-weight", flags.tube_slack_weight,
                   "penalty per metre of tube violation per stage (default 100)")
@@ -72,6 +75,7 @@ run::ControllerOptions controllerOptionsFrom(const ControllerFlags& flags) {
   if (flags.tube_slack_weight > 0.0) options.tube_slack_weight = flags.tube_slack_weight;
   options.no_observer = flags.no_observer;
   options.no_lag_compensation = flags.no_lag_compensation;
+  options.no_envelope = flags.no_envelope;
   options.hard_tube = flags.hard_tube;
   options.no_tube = flags.no_tube;
   return options;

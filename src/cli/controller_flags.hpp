@@ -21,12 +21,14 @@ struct ControllerFlags {
   double tube_slack_weight = -1.0;
   bool no_observer = false;
   bool no_lag_compensation = false;
+  bool no_envelope = false;
   bool hard_tube = false;
   bool no_tube = false;
 };
 
 /// Adds --rho, --horizon, --vt-max, --jerk-limit, --observer-gain, --no-observer,
 /// --progress-rate-weight, --clock-weight, --tube-margin, --no-lag-compensation,
+/// --no-envelope,
 /// --tube-slack-weight, --hard-tube and --no-tube, each checked by the settings' validate().
 void addControllerFlags(CLI::App& command, ControllerFlags& flags);
 

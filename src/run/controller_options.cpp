@@ -36,6 +36,7 @@ struct SwitchOption {
 constexpr SwitchOption kSwitchOptions[] = {
     {"no_observer", "--no-observer", &ControllerOptions::no_observer},
     {"no_lag_compensation", "--no-lag-compensation", &ControllerOptions::no_lag_compensation},
+    {"no_envelope", "--no-envelope", &ControllerOptions::no_envelope},
     {"hard_tube", "--hard-tube", &ControllerOptions::hard_tube},
     {"no_tube", "--no-tube", &ControllerOptions::no_tube},
 };
@@ -53,6 +54,7 @@ void applyControllerOptions(const ControllerOptions& options, ControllerSettings
   if (options.observer_gain) settings.disturbance_observer.gain = *options.observer_gain;
   if (options.no_observer) settings.disturbance_observer.enabled = false;
   if (options.no_lag_compensation) settings.acceleration_lag.setZero();
+  if (options.no_envelope) settings.envelope.enabled = false;
   if (options.progress_rate_weight) mpc.progress_rate_weight = *options.progress_rate_weight;
   if (options.tube_margin) mpc.tube_margin = *options.tube_margin;
   if (options.clock_weight) mpc.clock_weight = *options.clock_weight;

@@ -1,6 +1,7 @@
 #include "cmpcc/scenario/scenario_flight.hpp"
 
 #include "cmpcc/sim/acceleration_lag.hpp"
+#include "cmpcc/sim/vehicle_envelope.hpp"
 
 namespace cmpcc::scenario {
 
@@ -11,6 +12,7 @@ sim::FlightSettings flightSettings(const Scenario& scenario, sim::ControllerKind
   settings.simulator.disturbances = scenario.disturbances;
   settings.faults = scenario.faults;
   settings.cmpcc.acceleration_lag = sim::accelerationLag(settings.simulator);
+  settings.cmpcc.envelope = sim::vehicleEnvelope(settings.simulator);
   settings.cmpcc.mpc.jerk_limit.setConstant(scenario.jerk_limit > 0.0 ? scenario.jerk_limit
                                                                       : kSimulatedVehicleJerkLimit);
   return settings;

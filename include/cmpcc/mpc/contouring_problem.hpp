@@ -57,6 +57,11 @@ class ContouringProblem {
               const std::vector<PolygonTube>& tubes, double time_lower, double time_upper,
               double clock_time = std::numeric_limits<double>::quiet_NaN());
 
+  /// Sets the acceleration bounds of x, y, z (m/s^2) of every stage k = 1..N, kept by later
+  /// updates; lower < 0 < upper per axis. The constructor sets the symmetric
+  /// MpcSettings::acceleration_limit. No allocation.
+  void setAccelerationBounds(const Eigen::Vector3d& lower, const Eigen::Vector3d& upper);
+
   /// Copies a QP solution into `plan`, adding t0 back to the re-timing states.
   void extractPlan(const std::vector<Eigen::VectorXd>& states,
                    const std::vector<Eigen::VectorXd>& inputs, TrajectoryPlan& plan) const;

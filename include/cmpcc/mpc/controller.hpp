@@ -206,6 +206,16 @@ class CmpccController {
   /// Builds and solves the QP from `initial`; on success plan_ holds the new plan.
   SolveOutcome solve(double time, const MpcState& initial, bool warm);
   void holdPosition(double time, const Eigen::Vector3d& position);
+  /// With the envelope enabled: sets the QP's acceleration bounds from the envelope and the
+  /// current disturbance estimate, and brings `initial`'s accelerations within them.
+  void applyEnvelope(MpcState& initial);
+  /// The current plan's planned acceleration minus its disturbance at `time`: what the thrust
+  /// gives the vehicle when it flies the plan.
+  Eigen::Vector3d thrustSideAcceleration(double time) const;
+  /// Advances the vehicle-lag model from vehicle_lag_time_ to `time` under the current plan and
+  /// returns the velocity (m/s) the vehicle did not gain meanwhile against the plan: the lagged
+  /// part of what the envelope cut off the command and of the steps between plans.
+  Eigen::Vector3d advanceVehicleLag(double time);
   /// FailureReason::none when `estimate` may be used at `time`, else why not.
   FailureReason checkEstimate(double time, const StateEstimate& estimate) const;
   double timeLower() const;
@@ -233,6 +243,11 @@ class CmpccController {
   // Reference time minus controller time at the first step (the reference's clock); NaN until
   // then and after reset(). Kept through the re-initialisation after repeated failures.
   double clock_offset_ = std::numeric_limits<double>::quiet_NaN();
+  /// With the envelope: the vehicle's thrust-side acceleration minus the plan's (m/s^2, per
+  /// axis), a first-order lag of acceleration_lag behind the bounded command, at
+  /// vehicle_lag_time_ (NaN: not started).
+  Eigen::Vector3d vehicle_lag_error_ = Eigen::Vector3d::Zero();
+  double vehicle_lag_time_ = std::numeric_limits<double>::quiet_NaN();
   /// The last estimate a step used (for the stale and frozen checks).
   StateEstimate last_estimate_;
   StepReport report_;

@@ -5,6 +5,7 @@
 #include "cmpcc/geometry/polygon_tube.hpp"
 #include "cmpcc/mpc/disturbance_observer.hpp"
 #include "cmpcc/mpc/mpc_settings.hpp"
+#include "cmpcc/mpc/vehicle_envelope.hpp"
 #include "cmpcc/qp/ipm_settings.hpp"
 #include "cmpcc/trajectory/closest_point.hpp"
 
@@ -33,6 +34,12 @@ struct ControllerSettings {
   /// acceleration follows the planned one (docs/decisions.md, "Inner-loop lag"). 0 (default) is
   /// the paper's command; `sim::accelerationLag` derives it for the simulated vehicle. [0, 0.5].
   Eigen::Vector3d acceleration_lag = Eigen::Vector3d::Zero();
+  /// The vehicle's tilt and thrust range. When enabled, the command's feed-forward
+  /// (PlanSample::feedforward_acceleration) is bounded to it, the MPC's acceleration bounds
+  /// follow from it and the disturbance estimate, and the observer is fed what the bounded
+  /// command achieves (docs/decisions.md, "Vehicle envelope"). Off by default (the paper's
+  /// command); `sim::vehicleEnvelope` derives it for the simulated vehicle.
+  VehicleEnvelope envelope;
   /// After this many failed solves in a row the controller resets and re-initialises
   /// (the authors' release: more than 3). >= 1.
   int max_consecutive_failures = 3;

@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "cmpcc/mpc/vehicle_envelope.hpp"
+
 namespace cmpcc {
 
 /// [x, vx, ax, y, vy, ay, z, vz, az, t, vt, at]; t is absolute reference time (s).
@@ -24,8 +26,11 @@ struct PlanSample {
   Eigen::Vector3d jerk = Eigen::Vector3d::Zero();
   /// The acceleration to command: the planned acceleration, led by the inner-loop lag times the
   /// planned jerk, minus the estimated external acceleration of the plan (see
-  /// DisturbanceObserver). Equal to `acceleration` without either.
+  /// DisturbanceObserver), bounded to the plan's vehicle envelope when it is enabled. Equal to
+  /// `acceleration` without any of these.
   Eigen::Vector3d feedforward_acceleration = Eigen::Vector3d::Zero();
+  /// True when the envelope changed the feed-forward (the vehicle cannot fly the plan there).
+  bool feedforward_limited = false;
   /// Re-timing t, its rate vt and acceleration at (reference time, unwrapped).
   double reference_time = 0.0;
   double progress_rate = 0.0;
@@ -55,6 +60,11 @@ class TrajectoryPlan {
   const Eigen::Vector3d& accelerationLag() const { return acceleration_lag_; }
   void setAccelerationLag(const Eigen::Vector3d& lag) { acceleration_lag_ = lag; }
 
+  /// The vehicle's envelope (ControllerSettings::envelope); when enabled, every sample's
+  /// feed-forward is bounded to it (VehicleEnvelope::limit).
+  const VehicleEnvelope& envelope() const { return envelope_; }
+  void setEnvelope(const VehicleEnvelope& envelope) { envelope_ = envelope; }
+
   /// Stage k = 0..N (state 0 is the initial state of the solve).
   MpcState& state(int k) { return states_[k]; }
   const MpcState& state(int k) const { return states_[k]; }
@@ -76,6 +86,7 @@ class TrajectoryPlan {
   double dt_ = 0.05;
   Eigen::Vector3d disturbance_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d acceleration_lag_ = Eigen::Vector3d::Zero();
+  VehicleEnvelope envelope_;
   std::vector<MpcState> states_;
   std::vector<MpcInput> inputs_;
 };

@@ -26,6 +26,7 @@ struct ControllerOptions {
   std::optional<double> tube_slack_weight;
   bool no_observer = false;
   bool no_lag_compensation = false;
+  bool no_envelope = false;  ///< ControllerSettings::envelope off (`--no-envelope`)
   bool hard_tube = false;
   bool no_tube = false;
 

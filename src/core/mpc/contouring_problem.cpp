@@ -185,6 +185,17 @@ void ContouringProblem::update(const MpcState& initial,
   }
 }
 
+void ContouringProblem::setAccelerationBounds(const Eigen::Vector3d& lower,
+                                              const Eigen::Vector3d& upper) {
+  for (int k = 1; k <= settings_.horizon; ++k) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const int acceleration = kBoundAccelerationX + 2 * axis;
+      qp_.lbx[k](acceleration) = lower(axis);
+      qp_.ubx[k](acceleration) = upper(axis);
+    }
+  }
+}
+
 void ContouringProblem::extractPlan(const std::vector<Eigen::VectorXd>& states,
                                     const std::vector<Eigen::VectorXd>& inputs,
                                     TrajectoryPlan& plan) const {

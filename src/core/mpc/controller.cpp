@@ -17,6 +17,10 @@ constexpr double kTangentFloor = 1e-9;
 // at the same position bit for bit: far above the double spacing of positions below 1e6 m
 // (2.3e-10 m), far below any motion that matters.
 constexpr double kFrozenMotion = 1e-9;
+// Step (s) of the midpoint rule that integrates what the envelope took off the command between
+// two steps: a fifth of the command period of the simulator (100 Hz), ten per planner step.
+constexpr double kDeficitStep = 0.005;
+constexpr int kMaxDeficitSamples = 200;
 
 int tubeCapacity(const Corridor& corridor) {
   if (corridor.empty()) {
@@ -94,6 +98,8 @@ CmpccController::CmpccController(const Trajectory& reference, const Corridor& co
   settings_.tube.wrap_window = reference.isClosed();
   plan_.setAccelerationLag(settings_.acceleration_lag);
   candidate_.setAccelerationLag(settings_.acceleration_lag);
+  plan_.setEnvelope(settings_.envelope);
+  candidate_.setEnvelope(settings_.envelope);
 }
 
 void CmpccController::reset() {
@@ -102,6 +108,8 @@ void CmpccController::reset() {
   clock_offset_ = std::numeric_limits<double>::quiet_NaN();
   warm_start_available_ = false;
   observer_.reset();
+  vehicle_lag_error_.setZero();
+  vehicle_lag_time_ = std::numeric_limits<double>::quiet_NaN();
 }
 
 double CmpccController::timeLower() const {
@@ -238,7 +246,8 @@ CmpccController::SolveOutcome CmpccController::solve(double time, const MpcState
 StepReport CmpccController::planStep(double time, const StateEstimate& estimate,
                                      const MpcState& predicted, bool warm) {
   StepReport attempt;
-  const MpcState initial = currentState(predicted, estimate, attempt.contouring_distance);
+  MpcState initial = currentState(predicted, estimate, attempt.contouring_distance);
+  if (settings_.envelope.enabled) applyEnvelope(initial);
   attempt.reference_time = initial(kAxisT);
   linearize(time, predicted(kAxisT), initial(kAxisT));
   const TubeSummary tubes = buildTubes();
@@ -252,6 +261,59 @@ StepReport CmpccController::planStep(double time, const StateEstimate& estimate,
     attempt.binding_tube_stages = problem_.bindingTubeStages(solution_);
   }
   return attempt;
+}
+
+void CmpccController::applyEnvelope(MpcState& initial) {
+  Eigen::Vector3d lower;
+  Eigen::Vector3d upper;
+  settings_.envelope.accelerationBounds(observer_.estimate(), settings_.mpc.acceleration_limit,
+                                        lower, upper);
+  problem_.setAccelerationBounds(lower, upper);
+  // The plan starts from an acceleration the vehicle can have: one outside the new bounds (a
+  // command the envelope cut, or bounds moved with the estimate) is brought to them, which also
+  // keeps stage 1 reachable under the jerk bound (lower < 0 < upper).
+  for (int axis = 0; axis < 3; ++axis) {
+    double& acceleration = initial(3 * axis + 2);
+    acceleration = std::clamp(acceleration, lower(axis), upper(axis));
+  }
+}
+
+Eigen::Vector3d CmpccController::thrustSideAcceleration(double time) const {
+  const PlanSample sample = plan_.sample(time);
+  return sample.acceleration - plan_.disturbanceAcceleration();
+}
+
+Eigen::Vector3d CmpccController::advanceVehicleLag(double time) {
+  Eigen::Vector3d deficit = Eigen::Vector3d::Zero();
+  const double span = time - vehicle_lag_time_;
+  if (!(span > 0.0)) return deficit;
+  const int samples =
+      std::clamp(static_cast<int>(std::ceil(span / kDeficitStep)), 1, kMaxDeficitSamples);
+  const double step = span / samples;
+  const Eigen::Vector3d& lag = settings_.acceleration_lag;
+  for (int i = 0; i < samples; ++i) {
+    // What the envelope took off the command over this sub-step (held at its midpoint).
+    const PlanSample sample = plan_.sample(vehicle_lag_time_ + (i + 0.5) * step);
+    Eigen::Vector3d cut = Eigen::Vector3d::Zero();
+    if (sample.feedforward_limited) {
+      cut = sample.feedforward_acceleration -
+            (sample.acceleration + lag.cwiseProduct(sample.jerk) - plan_.disturbanceAcceleration());
+    }
+    // e' = (cut - e) / T, exactly over the sub-step; its integral is the velocity lost.
+    for (int axis = 0; axis < 3; ++axis) {
+      double& error = vehicle_lag_error_(axis);
+      if (lag(axis) > 0.0) {
+        const double decay = std::exp(-step / lag(axis));
+        deficit(axis) += cut(axis) * step + (error - cut(axis)) * lag(axis) * (1.0 - decay);
+        error = cut(axis) + (error - cut(axis)) * decay;
+      } else {
+        deficit(axis) += cut(axis) * step;
+        error = cut(axis);
+      }
+    }
+  }
+  vehicle_lag_time_ = time;
+  return deficit;
 }
 
 void CmpccController::holdPosition(double time, const Eigen::Vector3d& position) {
@@ -291,6 +353,17 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
   ++statistics_.steps;
   StepReport report;
 
+  // With the envelope the vehicle is modelled as following the bounded command through its
+  // inner loop's lag (advanceVehicleLag): the velocity it could not gain under the plan flown
+  // since the last step is taken out of the observer's residual.
+  Eigen::Vector3d deficit = Eigen::Vector3d::Zero();
+  Eigen::Vector3d previous_thrust_side = Eigen::Vector3d::Zero();
+  const bool track_vehicle_lag =
+      settings_.envelope.enabled && initialized() && std::isfinite(vehicle_lag_time_);
+  if (track_vehicle_lag) {
+    deficit = advanceVehicleLag(time);
+    previous_thrust_side = thrustSideAcceleration(time);
+  }
   const FailureReason estimate_failure = checkEstimate(time, estimate);
   const bool estimate_valid = estimate_failure == FailureReason::none;
   if (!estimate_valid) {
@@ -307,8 +380,11 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
     if (phase_ == ControllerPhase::solved) {
       // The plan was solved from the previous measured state: where the vehicle's velocity
       // departs from its prediction measures the disturbance.
-      const Eigen::Vector3d predicted_velocity(predicted(kAxisX + 1), predicted(kAxisY + 1),
-                                               predicted(kAxisZ + 1));
+      Eigen::Vector3d predicted_velocity(predicted(kAxisX + 1), predicted(kAxisY + 1),
+                                         predicted(kAxisZ + 1));
+      // With the envelope: against what the vehicle could gain from the bounded command (zero
+      // otherwise), so neither what the envelope cut nor the lag is read as a push.
+      predicted_velocity += deficit;
       disturbance_updated =
           observer_.update(estimate.velocity, predicted_velocity, time - plan_.startTime());
     }
@@ -362,6 +438,16 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
   }
   report.consecutive_failures = consecutive_failures_;
   plan_.setDisturbanceAcceleration(observer_.estimate());
+  if (settings_.envelope.enabled && initialized()) {
+    // The vehicle's acceleration is continuous across plans: what the new plan starts from
+    // differs from what it had by the change of plan and of estimate.
+    if (track_vehicle_lag) {
+      vehicle_lag_error_ += previous_thrust_side - thrustSideAcceleration(time);
+    } else {
+      vehicle_lag_error_.setZero();
+    }
+    vehicle_lag_time_ = time;
+  }
   report.disturbance_estimate = observer_.estimate();
   report.step_time_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();

@@ -19,6 +19,7 @@ void ControllerSettings::validate() const {
   projection.validate();
   tube.validate();
   disturbance_observer.validate();
+  envelope.validate();
   for (int axis = 0; axis < 3; ++axis) {
     if (!(acceleration_lag(axis) >= 0.0 && acceleration_lag(axis) <= 0.5)) {
       throw std::invalid_argument("ControllerSettings.acceleration_lag[" + std::to_string(axis) +

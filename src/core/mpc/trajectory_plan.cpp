@@ -51,6 +51,10 @@ PlanSample TrajectoryPlan::sample(double time) const {
   }
   sample.feedforward_acceleration =
       sample.acceleration + acceleration_lag_.cwiseProduct(sample.jerk) - disturbance_;
+  if (envelope_.enabled) {
+    sample.feedforward_acceleration =
+        envelope_.limit(sample.feedforward_acceleration, &sample.feedforward_limited);
+  }
   sample.reference_time = state(kAxisT);
   sample.progress_rate = state(kAxisT + 1);
   sample.progress_acceleration = state(kAxisT + 2);

@@ -81,7 +81,8 @@ struct HitFlight {
   FlightMetrics metrics;
 };
 
-HitFlight flyHit(ControllerKind kind, const Eigen::Vector3d& force, bool compensate_lag) {
+HitFlight flyHit(ControllerKind kind, const Eigen::Vector3d& force, bool compensate_lag,
+                 bool envelope = true) {
   scenario::Scenario calm = scenario::builtinScenario("figure-eight-calm");
   ImpulseDisturbance hit;
   hit.start_time = 11.0;
@@ -90,6 +91,7 @@ HitFlight flyHit(ControllerKind kind, const Eigen::Vector3d& force, bool compens
   calm.disturbances.impulses.push_back(hit);
   FlightSettings settings = scenario::flightSettings(calm, kind);
   if (!compensate_lag) settings.cmpcc.acceleration_lag.setZero();
+  settings.cmpcc.envelope.enabled = envelope;
   HitFlight flight;
   flight.log = runFlight(calm.reference, calm.corridor, settings);
   flight.metrics = computeMetrics(flight.log);
@@ -153,10 +155,19 @@ TEST(HitRecovery, ThrownOutCmpccComesBackOnceAndSettles) {
 
 TEST(HitRecovery, WithoutTheLagCompensationTheVehicleSwingsFromWallToWall) {
   // The mechanism: the same hit with the paper's command (planned acceleration fed forward
-  // unchanged) gives repeated exits (13 measured) as the plan and the lagging vehicle swing.
-  const HitFlight uncompensated = flyHit(ControllerKind::cmpcc, {50.0, 0.0, 0.0}, false);
+  // unchanged, no vehicle envelope) gives repeated exits (13 measured) as the plan and the
+  // lagging vehicle swing.
+  const HitFlight uncompensated = flyHit(ControllerKind::cmpcc, {50.0, 0.0, 0.0}, false, false);
   EXPECT_GE(excursionsAfter(uncompensated.log, 11.0), 3);
   EXPECT_GT(maxErrorAfter(uncompensated.log, 14.0), 0.3);
+  // The envelope alone (no lead) stops the growing swing too: the command stays within the tilt
+  // the vehicle has and the observer is fed what the vehicle gets, so after the exits of the hit
+  // (3 measured) it settles (3 cm from 14 s on).
+  const HitFlight enveloped = flyHit(ControllerKind::cmpcc, {50.0, 0.0, 0.0}, false, true);
+  std::printf("no lead: %d excursions, %.3f m after 14 s without the envelope; %d, %.3f m with\n",
+              excursionsAfter(uncompensated.log, 11.0), maxErrorAfter(uncompensated.log, 14.0),
+              excursionsAfter(enveloped.log, 11.0), maxErrorAfter(enveloped.log, 14.0));
+  EXPECT_LT(maxErrorAfter(enveloped.log, 14.0), 0.1);
 }
 
 // Gusts of 8 m/s (per axis, 0.5 s correlation: peaks near 25 m/s, a storm for a 1 kg vehicle),

@@ -15,6 +15,7 @@
 
 #include "cmpcc/io/atomic_file.hpp"
 #include "cmpcc/io/number_text.hpp"
+#include "cmpcc/run/failure_cause.hpp"
 #include "cmpcc/run/run_output.hpp"
 #include "cmpcc/run/study_report.hpp"
 #include "cmpcc/run/study_statistics.hpp"
@@ -209,6 +210,20 @@ nlohmann::json controllerSummary(const std::vector<nlohmann::json>& runs, const 
   out["fallbacks"] = countJson(runs, controller, "fallbacks");
   out["resets"] = countJson(runs, controller, "resets");
   out["stops"] = countJson(runs, controller, "stops");
+  // Failed runs by cause (runs.jsonl's failure_cause; a study written before it has none).
+  nlohmann::json causes = nlohmann::json::object();
+  for (const FailureCause cause : {FailureCause::beyond_envelope, FailureCause::no_room,
+                                   FailureCause::fault, FailureCause::controller}) {
+    causes[toString(cause)] = 0;
+  }
+  for (const nlohmann::json& run : runs) {
+    const nlohmann::json& metrics = run.at(controller);
+    const auto found = metrics.find("failure_cause");
+    if (found != metrics.end() && found->is_string()) {
+      causes[found->get<std::string>()] = causes.value(found->get<std::string>(), 0) + 1;
+    }
+  }
+  out["failure_causes"] = causes;
   return out;
 }
 
@@ -479,9 +494,13 @@ StudyResult runStudy(const scenario::Scenario& scenario, const StudySpec& spec,
     for (const sim::ControllerKind kind :
          {sim::ControllerKind::cmpcc, sim::ControllerKind::tracking}) {
       settings.controller = kind;
-      const sim::FlightMetrics metrics =
-          sim::computeMetrics(sim::runFlight(scenario.reference, scenario.corridor, settings));
+      const sim::FlightLog log = sim::runFlight(scenario.reference, scenario.corridor, settings);
+      const sim::FlightMetrics metrics = sim::computeMetrics(log);
       run[sim::toString(kind)] = reproducibleMetricsJson(metrics);
+      const FailureCause cause =
+          classifyFailure(log, metrics, settings, scenario.reference, scenario.corridor);
+      run[sim::toString(kind)]["failure_cause"] =
+          cause == FailureCause::none ? nlohmann::json(nullptr) : nlohmann::json(toString(cause));
       timing[sim::toString(kind)] = wallClockMetricsJson(metrics);
     }
     run["replay"] = spec.replayCommand(index);

@@ -186,6 +186,16 @@ std::string summaryTable(const nlohmann::json& summary, const nlohmann::json& ti
   row("end not reached (timeout)", [](const nlohmann::json& s, const char*) {
     return std::to_string(s.at("not_reached_end").get<std::uint64_t>());
   });
+  row("failed runs by cause (docs/decisions.md, \"Failure causes\")", [](const nlohmann::json& s,
+                                                                         const char*) {
+    const auto found = s.find("failure_causes");
+    if (found == s.end()) return std::string("&ndash;");
+    std::string cell;
+    for (const auto& [cause, count] : found->items()) {
+      cell += (cell.empty() ? "" : ", ") + cause + " " + std::to_string(count.get<std::uint64_t>());
+    }
+    return cell;
+  });
   row("solve time p50 / p99 / max (us, wall clock)",
       [&timing](const nlohmann::json&, const char* name) {
         const nlohmann::json& t = timing.at("controllers").at(name).at("solve_us");

@@ -335,7 +335,8 @@ nlohmann::json withoutWallClock(nlohmann::json metrics) {
 }
 
 // Flies run's replay command (`cmpcc fly ...`) into dir / "replay": both controllers' metrics
-// must be the run's, bit for bit.
+// must be the run's, bit for bit (a study's run adds its failure_cause, which `cmpcc fly` does
+// not classify).
 void expectReplayFliesTheRun(const nlohmann::json& run, const std::filesystem::path& dir) {
   const std::string replay = run["replay"].get<std::string>();
   ASSERT_EQ(replay.rfind("cmpcc fly ", 0), 0u) << replay;
@@ -344,7 +345,10 @@ void expectReplayFliesTheRun(const nlohmann::json& run, const std::filesystem::p
   ASSERT_EQ(flown.exit_code, 0) << flown.err;
   const nlohmann::json summary = nlohmann::json::parse(readFile(dir / "replay" / "summary.json"));
   for (const char* controller : {"cmpcc", "tracking"}) {
-    EXPECT_EQ(withoutWallClock(summary[controller]).dump(), run[controller].dump()) << controller;
+    nlohmann::json flown_in_study = run[controller];
+    EXPECT_TRUE(flown_in_study.contains("failure_cause")) << controller;
+    flown_in_study.erase("failure_cause");
+    EXPECT_EQ(withoutWallClock(summary[controller]).dump(), flown_in_study.dump()) << controller;
   }
 }
 

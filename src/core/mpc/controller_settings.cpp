@@ -37,6 +37,7 @@ SettingFields<ControllerSettings> controllerTopLevelSettingFields() {
 void ControllerSettings::validate() const {
   validateControllerSettingRanges(*this);
   checkMpcSettingRelations(mpc, "setting mpc.");
+  envelope.validate();
 }
 
 }  // namespace cmpcc

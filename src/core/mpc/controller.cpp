@@ -17,8 +17,8 @@ constexpr double kTangentFloor = 1e-9;
 // at the same position bit for bit: far above the double spacing of positions below 1e6 m
 // (2.3e-10 m), far below any motion that matters.
 constexpr double kFrozenMotion = 1e-9;
-// Step (s) of the midpoint rule that integrates what the envelope took off the command between
-// two steps: a fifth of the command period of the simulator (100 Hz), ten per planner step.
+// Step (s) of the sub-steps that integrate the vehicle-lag model (advanceVehicleLag) between
+// two steps: half the command period of the simulator (100 Hz), ten per planner step.
 constexpr double kDeficitStep = 0.005;
 constexpr int kMaxDeficitSamples = 200;
 

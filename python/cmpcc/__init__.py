@@ -30,6 +30,7 @@ from ._cmpcc import (
     Scenario,
     Trajectory,
     TubeSettings,
+    VehicleEnvelope,
     builtin_scenarios,
     load_corridor,
     load_reference,
@@ -52,7 +53,7 @@ def _settings_repr(self):
 
 
 for _settings in (MpcSettings, DisturbanceObserverSettings, IpmSettings, ProjectionSettings,
-                  TubeSettings, ControllerSettings):
+                  TubeSettings, VehicleEnvelope, ControllerSettings):
     _settings.__repr__ = _settings_repr
     _settings.__str__ = _settings_repr
 
@@ -73,6 +74,7 @@ __all__ = [
     "SweepResult",
     "Trajectory",
     "TubeSettings",
+    "VehicleEnvelope",
     "builtin_scenarios",
     "fly",
     "load_corridor",

@@ -297,6 +297,14 @@ void bindSettings(py::module_& m) {
       .def("validate", &TubeSettings::validate, "Raises ValueError naming an invalid field.");
   bindFields(tube, tubeSettingFields());
 
+  py::class_<VehicleEnvelope> envelope(
+      m, "VehicleEnvelope",
+      "The vehicle's tilt and thrust envelope (C++ cmpcc::VehicleEnvelope), off by default; "
+      "documented defaults (docs/decisions.md, \"Vehicle envelope\").");
+  envelope.def(py::init<>())
+      .def("validate", &VehicleEnvelope::validate, "Raises ValueError naming an invalid field.");
+  bindFields(envelope, vehicleEnvelopeSettingFields());
+
   py::class_<ControllerSettings> controller(
       m, "ControllerSettings",
       "Settings of the CMPCC controller (C++ cmpcc::ControllerSettings): the QP's `mpc`, the "
@@ -313,10 +321,11 @@ void bindSettings(py::module_& m) {
       .def_readwrite("solver", &ControllerSettings::solver, "IpmSettings")
       .def_readwrite("projection", &ControllerSettings::projection, "ProjectionSettings")
       .def_readwrite("tube", &ControllerSettings::tube, "TubeSettings")
+      .def_readwrite("envelope", &ControllerSettings::envelope, "VehicleEnvelope")
       .def_readwrite("max_estimate_age", &ControllerSettings::max_estimate_age,
                      "older stamped estimates are rejected, 0.1 s")
       .def("validate", &ControllerSettings::validate, "Raises ValueError naming an invalid field.");
-  setFields(controller, {"mpc", "solver", "projection", "tube", "disturbance_observer",
+  setFields(controller, {"mpc", "solver", "projection", "tube", "disturbance_observer", "envelope",
                          "acceleration_lag", "max_consecutive_failures", "max_estimate_age"});
 }
 

@@ -103,6 +103,8 @@ void writeAroundSetSetting(ControllerSettings& settings, const std::string& key,
       : part == "tube"       ? writeIn(tubeSettingFields(), name, settings.tube, values)
       : part == "disturbance_observer"
           ? writeIn(disturbanceObserverSettingFields(), name, settings.disturbance_observer, values)
+      : part == "envelope"
+          ? writeIn(vehicleEnvelopeSettingFields(), name, settings.envelope, values)
       : name == "acceleration_lag"
           ? (settings.acceleration_lag = Eigen::Vector3d(values[0], values[1], values[2]), true)
       : name == "max_consecutive_failures"
@@ -120,7 +122,8 @@ TEST(SettingsDescription, ListsEveryFieldOnceInTheDocumentedOrder) {
   const std::vector<SettingDescription>& all = controllerSettingsDescription();
   EXPECT_EQ(all.size(), mpcSettingFields().size() + ipmSettingFields().size() +
                             projectionSettingFields().size() + tubeSettingFields().size() +
-                            disturbanceObserverSettingFields().size() + 3);
+                            disturbanceObserverSettingFields().size() +
+                            vehicleEnvelopeSettingFields().size() + 3);
   std::set<std::string> keys;
   for (const SettingDescription& setting : all) {
     EXPECT_TRUE(keys.insert(setting.key).second) << "twice: " << setting.key;

@@ -15,8 +15,8 @@ struct VehicleEnvelope {
   /// Off (default): the command and the MPC's bounds are the paper's (no envelope);
   /// `sim::vehicleEnvelope` gives the simulated vehicle's, which the scenarios switch on.
   bool enabled = false;
-  /// rad, largest angle between the thrust and world z, in (0, pi/2). Default 60 deg, a usual
-  /// limit of an agile flight controller (the simulator's So3ControllerSettings::max_tilt).
+  /// rad, largest angle between the thrust and world z, in (0, 1.15] (66 deg). Default 60 deg, a
+  /// usual limit of an agile flight controller (the simulator's So3ControllerSettings::max_tilt).
   double max_tilt = 1.0471975511965976;
   /// m/s^2, least vertical thrust per unit mass the command may ask for, in [0, gravity): the
   /// attitude loop needs thrust to turn the vehicle. Default 1 (the simulator's

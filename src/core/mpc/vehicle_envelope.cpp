@@ -10,7 +10,9 @@
 namespace cmpcc {
 namespace {
 
-constexpr double kHalfPi = 1.5707963267948966;
+// 66 degrees: with every other field inside its range (the thrust at least its default 2.5 g, at
+// most 9.84 of gravity) the vehicle still holds altitude at this tilt, g / cos(66 deg) = 24.2.
+constexpr double kMaxTilt = 1.15;
 
 }  // namespace
 
@@ -23,18 +25,20 @@ constexpr SettingField<E> kFields[] = {
                    "Bound the command to the vehicle's tilt and thrust range and the MPC's "
                    "accelerations to what is left of it after the disturbance estimate; off (the "
                    "default) is the paper's command (docs/decisions.md, \"Vehicle envelope\")."),
-    realSetting<E>("max_tilt", &E::max_tilt, "rad", openRange(0.0, kHalfPi),
-                   "Largest angle of the thrust from world z the command may ask for."),
+    realSetting<E>("max_tilt", &E::max_tilt, "rad", openBelowRange(0.0, kMaxTilt),
+                   "Largest angle of the thrust from world z the command may ask for (up to 66 "
+                   "degrees: the default thrust range holds altitude there)."),
     realSetting<E>("min_thrust_acceleration", &E::min_thrust_acceleration, "m/s^2",
-                   closedRange(0.0, 100.0),
+                   closedRange(0.0, 9.7),
                    "Least vertical thrust per unit mass the command may ask for (below gravity): "
                    "the attitude loop needs thrust to turn the vehicle."),
     realSetting<E>("max_thrust_acceleration", &E::max_thrust_acceleration, "m/s^2",
-                   closedRange(0.01, 1000.0),
+                   closedRange(20.0, 1000.0),
                    "Largest thrust per unit mass (above gravity / cos(max_tilt), so the vehicle "
                    "holds its altitude at the largest tilt)."),
-    realSetting<E>("gravity", &E::gravity, "m/s^2", closedRange(0.01, 100.0),
-                   "Gravity the thrust must carry."),
+    realSetting<E>("gravity", &E::gravity, "m/s^2", closedRange(9.76, 9.84),
+                   "Gravity the thrust must carry (Earth's, 9.76 to 9.84 from the equator to the "
+                   "poles and with height)."),
     realSetting<E>("min_acceleration_bound", &E::min_acceleration_bound, "m/s^2",
                    closedRange(0.01, 100.0),
                    "The MPC's acceleration bounds keep at least this much either way per axis, so "

@@ -10,7 +10,7 @@ namespace cmpcc {
 
 namespace {
 
-enum class Part { mpc, solver, projection, tube, disturbance_observer, top };
+enum class Part { mpc, solver, projection, tube, disturbance_observer, envelope, top };
 
 /// Where an entry of the description is: its part and its index in the part's table.
 struct Binding {
@@ -45,6 +45,7 @@ const Table& table() {
     append(t, Part::tube, "tube.", tubeSettingFields());
     append(t, Part::disturbance_observer, "disturbance_observer.",
            disturbanceObserverSettingFields());
+    append(t, Part::envelope, "envelope.", vehicleEnvelopeSettingFields());
     append(t, Part::top, "", controllerTopLevelSettingFields());
     // The strings are complete: point the descriptions at them.
     for (std::size_t i = 0; i < t.descriptions.size(); ++i) {
@@ -89,6 +90,9 @@ void visitField(ControllerSettingsType& settings, std::size_t index, Visit&& vis
       return;
     case Part::disturbance_observer:
       visit(disturbanceObserverSettingFields().first[binding.index], settings.disturbance_observer);
+      return;
+    case Part::envelope:
+      visit(vehicleEnvelopeSettingFields().first[binding.index], settings.envelope);
       return;
     case Part::top:
       visit(controllerTopLevelSettingFields().first[binding.index], settings);

@@ -143,7 +143,8 @@ void writeFlightBag(std::ostream& out, const FlightBagInput& input) {
   const sim::FlightLog& log = *input.log;
   const Trajectory& reference = *input.reference;
   io::RosbagWriter bag(out);
-  const std::uint32_t corridor = bag.addConnection("/corridor_markers", io::markerArrayType(), true);
+  const std::uint32_t corridor =
+      bag.addConnection("/corridor_markers", io::markerArrayType(), true);
   const std::uint32_t refer = bag.addConnection("/refer_path", io::pathType(), true);
   const std::uint32_t predict = bag.addConnection("/predict_path", io::pathType());
   const std::uint32_t odom = bag.addConnection("/odom", io::odometryType());

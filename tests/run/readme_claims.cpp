@@ -15,8 +15,8 @@ namespace {
 
 nlohmann::json fly(const std::string& arguments, const std::string& name) {
   const auto scratch = scratchDirectory(name);
-  const CommandRun run = runCmpcc("fly " + arguments + " --out '" + (scratch / "run").string() + "'",
-                                  scratch);
+  const CommandRun run =
+      runCmpcc("fly " + arguments + " --out '" + (scratch / "run").string() + "'", scratch);
   EXPECT_EQ(run.exit_code, 0) << run.err;
   return nlohmann::json::parse(readFile(scratch / "run" / "summary.json"));
 }
@@ -44,7 +44,8 @@ TEST(ReadmeClaims, TheDefaultRoom) {
   EXPECT_TRUE(both["cmpcc"]["completed"].get<bool>());
   EXPECT_NEAR(both["cmpcc"]["min_clearance_m"].get<double>(), 0.035, 0.0005);
   // "... and without its tube (--no-tube) it leaves too."
-  const nlohmann::json no_tube = fly("--scenario room --controller cmpcc --no-tube", "readme-room-no-tube");
+  const nlohmann::json no_tube =
+      fly("--scenario room --controller cmpcc --no-tube", "readme-room-no-tube");
   EXPECT_GE(no_tube["cmpcc"]["corridor_exits"].get<int>(), 1);
 }
 

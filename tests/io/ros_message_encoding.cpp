@@ -1,6 +1,7 @@
 // ROS 1 serialization against bytes worked out by hand from the message definitions.
 
 #include "cmpcc/io/ros_message_encoding.hpp"
+#include "support/hex_bytes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,20 +12,7 @@
 namespace cmpcc::io {
 namespace {
 
-// "01 02 ff" -> the bytes 0x01 0x02 0xff (spaces ignored).
-std::string hexBytes(const std::string& hex) {
-  std::string bytes;
-  std::string digits;
-  for (const char c : hex) {
-    if (std::isxdigit(static_cast<unsigned char>(c)) == 0) continue;
-    digits += c;
-    if (digits.size() == 2) {
-      bytes.push_back(static_cast<char>(std::stoi(digits, nullptr, 16)));
-      digits.clear();
-    }
-  }
-  return bytes;
-}
+using test::hexBytes;
 
 TEST(RosMessageEncoder, PrimitivesAreLittleEndianWithoutPadding) {
   RosMessageEncoder encoder;

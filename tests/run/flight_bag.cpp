@@ -8,24 +8,12 @@
 #include <string>
 
 #include "cmpcc/geometry/polyhedron.hpp"
+#include "support/hex_bytes.hpp"
 
 namespace cmpcc::run {
 namespace {
 
-// "01 02 ff" -> the bytes 0x01 0x02 0xff (spaces ignored).
-std::string hexBytes(const std::string& hex) {
-  std::string bytes;
-  std::string digits;
-  for (const char c : hex) {
-    if (std::isxdigit(static_cast<unsigned char>(c)) == 0) continue;
-    digits += c;
-    if (digits.size() == 2) {
-      bytes.push_back(static_cast<char>(std::stoi(digits, nullptr, 16)));
-      digits.clear();
-    }
-  }
-  return bytes;
-}
+using test::hexBytes;
 
 TEST(FlightBagMessages, PositionCommandIsTheAuthorsLayout) {
   // quadrotor_msgs/PositionCommand: Header, Point position, Vector3 velocity, Vector3

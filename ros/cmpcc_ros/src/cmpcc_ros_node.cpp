@@ -58,7 +58,7 @@ CmpccRosNode::CmpccRosNode(ros::NodeHandle& node, ros::NodeHandle& private_node)
     publishCorridor(scenario_->corridor);
     ROS_INFO("cmpcc_node: scenario '%s' (%zu polyhedra, %.2f s reference)", scenario_->name.c_str(),
              scenario_->corridor.size(), scenario_->reference.duration());
-    scenario_.reset();  // the controller holds its own copies
+    scenario_.reset();  // the node's logic holds its own copies
   }
   if (!parameters_.reference_file.empty()) {
     const cmpcc::Trajectory reference = cmpcc::io::loadTrajectory(parameters_.reference_file);
@@ -72,8 +72,8 @@ CmpccRosNode::CmpccRosNode(ros::NodeHandle& node, ros::NodeHandle& private_node)
   }
 
   const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-  // The odometry queue holds one planner period at 400 Hz: in lock-step every sample must be
-  // seen; in real time only the newest matters.
+  // The odometry queue holds a quarter second at 400 Hz: in lock-step every sample must be seen
+  // (each may run a tick); in real time only the newest matters.
   odometry_subscriber_ = node.subscribe("odom", 100, &CmpccRosNode::onOdometry, this, hints);
   reference_subscriber_ = node.subscribe("reference", 2, &CmpccRosNode::onReference, this);
   corridor_subscriber_ = node.subscribe("corridor", 2, &CmpccRosNode::onCorridor, this);

@@ -14,9 +14,7 @@ struct HasJerk<Message, std::void_t<decltype(std::declval<Message>().jerk)>> : s
 template <typename Message>
 void setJerk(Message& message, const Eigen::Vector3d& jerk) {
   if constexpr (HasJerk<Message>::value) {
-    message.jerk.x = jerk.x();
-    message.jerk.y = jerk.y();
-    message.jerk.z = jerk.z();
+    message.jerk = toVector3(jerk);
   } else {
     (void)message;
     (void)jerk;
@@ -61,18 +59,31 @@ std::vector<cmpcc::node::FacePolyhedron> facePolyhedra(
 
 bool commandHasJerk() { return HasJerk<quadrotor_msgs::PositionCommand>::value; }
 
+geometry_msgs::Vector3 toVector3(const Eigen::Vector3d& value) {
+  geometry_msgs::Vector3 out;
+  out.x = value.x();
+  out.y = value.y();
+  out.z = value.z();
+  return out;
+}
+
+geometry_msgs::Quaternion toQuaternion(const Eigen::Quaterniond& value) {
+  geometry_msgs::Quaternion out;
+  out.w = value.w();
+  out.x = value.x();
+  out.y = value.y();
+  out.z = value.z();
+  return out;
+}
+
 void fillCommand(const cmpcc::node::FlightCommand& command, const ros::Time& stamp,
                  const std::string& frame_id, std::uint32_t trajectory_id,
                  quadrotor_msgs::PositionCommand& out) {
   out.header.stamp = stamp;
   out.header.frame_id = frame_id;
   out.position = toPoint(command.position);
-  out.velocity.x = command.velocity.x();
-  out.velocity.y = command.velocity.y();
-  out.velocity.z = command.velocity.z();
-  out.acceleration.x = command.acceleration.x();
-  out.acceleration.y = command.acceleration.y();
-  out.acceleration.z = command.acceleration.z();
+  out.velocity = toVector3(command.velocity);
+  out.acceleration = toVector3(command.acceleration);
   setJerk(out, command.jerk);
   out.yaw = command.yaw;
   out.yaw_dot = command.yaw_rate;

@@ -6,6 +6,10 @@
 #include <nav_msgs/Path.h>
 #include <quadrotor_msgs/PositionCommand.h>
 
+#include <geometry_msgs/Quaternion.h>
+#include <geometry_msgs/Vector3.h>
+#include <Eigen/Geometry>
+
 #include <string>
 #include <vector>
 
@@ -18,6 +22,8 @@
 namespace cmpcc_ros {
 
 geometry_msgs::Point toPoint(const Eigen::Vector3d& value);
+geometry_msgs::Vector3 toVector3(const Eigen::Vector3d& value);
+geometry_msgs::Quaternion toQuaternion(const Eigen::Quaterniond& value);
 
 /// The poses' stamps (s) and positions; orientations are ignored (CMPCC plans position only).
 cmpcc::node::StampedPath stampedPath(const nav_msgs::Path& path);

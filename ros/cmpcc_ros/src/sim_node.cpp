@@ -17,7 +17,6 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include <fstream>
-#include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "cmpcc/run/scenario_argument.hpp"
@@ -26,6 +25,7 @@
 #include "cmpcc/sim/flight_run.hpp"
 #include "cmpcc/sim/simulator.hpp"
 #include "cmpcc/trajectory/closest_point.hpp"
+#include "conversions.hpp"
 
 namespace {
 
@@ -77,42 +77,31 @@ class SimNode {
     const double dt = settings_.simulator.dt;
     publishClock(0.0);
     publishOdometry(simulator_.odometry());  // the prior at t = 0, as sim::runFlight plans on it
-    ros::WallRate pace(parameters_.realtime_factor > 0.0 ? parameters_.realtime_factor / dt : 1e9);
-    for (long step = 0; ros::ok(); ++step) {
+    pace_ =
+        ros::WallRate(parameters_.realtime_factor > 0.0 ? parameters_.realtime_factor / dt : 1e9);
+    long step = 0;
+    for (; ros::ok(); ++step) {
       const double time = step * dt;
       if (step % command_steps_ == 0) {
         if (parameters_.lockstep) awaitCommand(time);
         ros::spinOnce();
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          if (has_command_) simulator_.setCommand(command_);
-        }
+        if (has_command_) simulator_.setCommand(command_);
         record(time);
         if (finished(time)) break;
       }
-      simulator_.step();
-      const double now = (step + 1) * dt;
-      publishClock(now);
-      if (simulator_.newOdometry()) publishOdometry(simulator_.odometry());
-      if (parameters_.realtime_factor > 0.0) pace.sleep();
+      advance(step);
     }
     summarize();
     if (parameters_.stop_at_end) {
       // The summary is latched: stay up (without simulating) so that a late subscriber gets it.
       ros::spin();
-    } else {
-      // Keep the clock running (hovering on the last command) so that the other nodes go on.
-      for (long step = std::lround(log_.flight_time / dt); ros::ok(); ++step) {
-        ros::spinOnce();
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          if (has_command_) simulator_.setCommand(command_);
-        }
-        simulator_.step();
-        publishClock((step + 1) * dt);
-        if (simulator_.newOdometry()) publishOdometry(simulator_.odometry());
-        pace.sleep();
-      }
+      return;
+    }
+    // Keep the clock running (hovering on the last command) so that the other nodes go on.
+    for (; ros::ok(); ++step) {
+      ros::spinOnce();
+      if (has_command_) simulator_.setCommand(command_);
+      advance(step);
     }
   }
 
@@ -136,7 +125,6 @@ class SimNode {
   }
 
   void onCommand(const quadrotor_msgs::PositionCommand::ConstPtr& message) {
-    std::lock_guard<std::mutex> lock(mutex_);
     cmpcc::sim::PositionCommand command;
     command.position = {message->position.x, message->position.y, message->position.z};
     command.velocity = {message->velocity.x, message->velocity.y, message->velocity.z};
@@ -161,7 +149,6 @@ class SimNode {
       ROS_WARN("cmpcc_sim_node: a non-finite wind was ignored");
       return;
     }
-    std::lock_guard<std::mutex> lock(mutex_);
     simulator_.setOperatorWind(wind);
   }
 
@@ -174,12 +161,8 @@ class SimNode {
     ros::WallTime offer = ros::WallTime::now() + ros::WallDuration(0.5);
     while (ros::ok()) {
       ros::spinOnce();
-      bool started = false;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (has_command_ && last_command_stamp_ >= tick) return;
-        started = has_command_;
-      }
+      if (has_command_ && last_command_stamp_ >= tick) return;
+      const bool started = has_command_;
       const ros::WallTime now = ros::WallTime::now();
       if (!started && now > offer) {
         publishOdometry(simulator_.odometry());
@@ -199,7 +182,6 @@ class SimNode {
   }
 
   void record(double time) {
-    std::lock_guard<std::mutex> lock(mutex_);
     const cmpcc::sim::QuadrotorState& state = simulator_.state();
     const cmpcc::Projection projection = path_.project(state.position, closest_time_);
     closest_time_ = projection.t;
@@ -223,14 +205,10 @@ class SimNode {
 
   bool finished(double time) {
     const cmpcc::Trajectory& reference = scenario_.reference;
-    bool done = false;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      const bool at_end =
-          (simulator_.state().position - reference.position(reference.endTime())).norm() <
-          cmpcc::sim::kEndReachedDistance;
-      done = !reference.isClosed() && completed_flag_ && at_end;
-    }
+    const bool at_end =
+        (simulator_.state().position - reference.position(reference.endTime())).norm() <
+        cmpcc::sim::kEndReachedDistance;
+    const bool done = !reference.isClosed() && completed_flag_ && at_end;
     if (done && !log_.reached_end) {
       log_.reached_end = true;
       log_.flight_time = time;
@@ -280,6 +258,14 @@ class SimNode {
     return largest;
   }
 
+  // One simulator step from `step` * dt: the clock, the odometry when a sample is new, the pace.
+  void advance(long step) {
+    simulator_.step();
+    publishClock((step + 1) * settings_.simulator.dt);
+    if (simulator_.newOdometry()) publishOdometry(simulator_.odometry());
+    if (parameters_.realtime_factor > 0.0) pace_.sleep();
+  }
+
   void publishClock(double time) {
     rosgraph_msgs::Clock clock;
     clock.clock = ros::Time(time);
@@ -291,27 +277,16 @@ class SimNode {
     odometry.header.stamp = ros::Time(sample.stamp);
     odometry.header.frame_id = parameters_.frame_id;
     odometry.child_frame_id = parameters_.child_frame_id;
-    odometry.pose.pose.position.x = sample.position.x();
-    odometry.pose.pose.position.y = sample.position.y();
-    odometry.pose.pose.position.z = sample.position.z();
-    odometry.pose.pose.orientation.w = sample.attitude.w();
-    odometry.pose.pose.orientation.x = sample.attitude.x();
-    odometry.pose.pose.orientation.y = sample.attitude.y();
-    odometry.pose.pose.orientation.z = sample.attitude.z();
-    odometry.twist.twist.linear.x = sample.velocity.x();
-    odometry.twist.twist.linear.y = sample.velocity.y();
-    odometry.twist.twist.linear.z = sample.velocity.z();
-    odometry.twist.twist.angular.x = sample.angular_velocity.x();
-    odometry.twist.twist.angular.y = sample.angular_velocity.y();
-    odometry.twist.twist.angular.z = sample.angular_velocity.z();
+    odometry.pose.pose.position = cmpcc_ros::toPoint(sample.position);
+    odometry.pose.pose.orientation = cmpcc_ros::toQuaternion(sample.attitude);
+    odometry.twist.twist.linear = cmpcc_ros::toVector3(sample.velocity);
+    odometry.twist.twist.angular = cmpcc_ros::toVector3(sample.angular_velocity);
     odometry_publisher_.publish(odometry);
     tf2_msgs::TFMessage tf;
     geometry_msgs::TransformStamped transform;
     transform.header = odometry.header;
     transform.child_frame_id = parameters_.child_frame_id;
-    transform.transform.translation.x = sample.position.x();
-    transform.transform.translation.y = sample.position.y();
-    transform.transform.translation.z = sample.position.z();
+    transform.transform.translation = cmpcc_ros::toVector3(sample.position);
     transform.transform.rotation = odometry.pose.pose.orientation;
     tf.transforms.push_back(transform);
     tf_publisher_.publish(tf);
@@ -329,7 +304,7 @@ class SimNode {
   ros::Subscriber command_subscriber_;
   ros::Subscriber wind_subscriber_;
   nav_msgs::Odometry odometry_message_;
-  std::mutex mutex_;
+  ros::WallRate pace_{1e9};
   cmpcc::sim::PositionCommand command_;
   bool has_command_ = false;
   bool completed_flag_ = false;

@@ -72,7 +72,8 @@ endif()
 
 # Layers, innermost first. Each layer's sources are globbed from its own folder so that adding a
 # file never needs an edit here; a layer may depend only on the layers listed before it.
-#   core   (src/core, include/cmpcc/{trajectory,geometry,qp,mpc,planning}): math only, no I/O
+#   core   (src/core, include/cmpcc/{core,trajectory,geometry,qp,mpc,planning}): math only, no I/O,
+#          five libraries (below) and the umbrella cmpcc::cmpcc over them
 #   io     (src/io, include/cmpcc/io): file formats, depends on core
 #   sim    (src/sim, include/cmpcc/sim): quadrotor simulator and flight runs, depends on core
 #   node   (src/node, include/cmpcc/node): a flight-stack node's logic (ROS-free), depends on core
@@ -80,20 +81,57 @@ endif()
 #   report (src/report, include/cmpcc/report): HTML report writer
 #   run    (src/run, include/cmpcc/run): a flight's output files, depends on scenario and report
 #   cli    (src/cli): the `cmpcc` executable
-file(GLOB_RECURSE CMPCC_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.cpp)
-add_library(cmpcc_core ${CMPCC_CORE_SOURCES})
-add_library(cmpcc::cmpcc ALIAS cmpcc_core)
-set_target_properties(cmpcc_core PROPERTIES EXPORT_NAME cmpcc OUTPUT_NAME cmpcc)
-target_include_directories(cmpcc_core PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(cmpcc_core PUBLIC Eigen3::Eigen)
 # PRIVATE: the precompiled header is a build detail, never part of what the package exports.
 set(CMPCC_LIBRARY_PCH_HEADERS <Eigen/Core> <Eigen/Dense> <Eigen/Geometry> <algorithm> <cmath>
   <limits> <memory> <optional> <sstream> <stdexcept> <string> <vector>)
-if(CMPCC_PRECOMPILED_HEADERS)
-  target_precompile_headers(cmpcc_core PRIVATE ${CMPCC_LIBRARY_PCH_HEADERS})
-endif()
+
+# The core's libraries, so that a user takes only the part they need (the solver without the MPC
+# or the planner): one per concept, each from the src/core folders it lists, linking the ones
+# named after them.
+#   cmpcc_base       (cmpcc::base)       core: the settings tables, the shortest number text
+#   cmpcc_qp         (cmpcc::qp)         qp: the OCP-QP and the interior-point solver; base
+#   cmpcc_geometry   (cmpcc::geometry)   trajectory, geometry: references and their projection,
+#                                        polyhedra, corridors, polygon tubes; base
+#   cmpcc_controller (cmpcc::controller) mpc: the CMPCC problem and controller; qp, geometry
+#   cmpcc_planner    (cmpcc::planner)    planning: the global planner; controller (its reference
+#                                        optimiser uses the controller's triple integrator)
+function(cmpcc_add_core_library target export_name)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "FOLDERS;LINKS")
+  set(sources "")
+  foreach(folder ${arg_FOLDERS})
+    if(folder STREQUAL "core")
+      file(GLOB folder_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.cpp)
+    else()
+      file(GLOB_RECURSE folder_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/${folder}/*.cpp)
+    endif()
+    list(APPEND sources ${folder_sources})
+  endforeach()
+  add_library(${target} ${sources})
+  add_library(cmpcc::${export_name} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen ${arg_LINKS})
+  if(CMPCC_PRECOMPILED_HEADERS)
+    if(target STREQUAL "cmpcc_base")
+      target_precompile_headers(${target} PRIVATE ${CMPCC_LIBRARY_PCH_HEADERS})
+    else()
+      target_precompile_headers(${target} REUSE_FROM cmpcc_base)
+    endif()
+  endif()
+endfunction()
+cmpcc_add_core_library(cmpcc_base base FOLDERS core)
+cmpcc_add_core_library(cmpcc_qp qp FOLDERS qp LINKS cmpcc_base)
+cmpcc_add_core_library(cmpcc_geometry geometry FOLDERS trajectory geometry LINKS cmpcc_base)
+cmpcc_add_core_library(cmpcc_controller controller FOLDERS mpc LINKS cmpcc_qp cmpcc_geometry)
+cmpcc_add_core_library(cmpcc_planner planner FOLDERS planning LINKS cmpcc_controller)
+set(CMPCC_CORE_LIBRARIES cmpcc_base cmpcc_qp cmpcc_geometry cmpcc_controller cmpcc_planner)
+# The umbrella of all of them, under the name the package has always had.
+add_library(cmpcc_core INTERFACE)
+add_library(cmpcc::cmpcc ALIAS cmpcc_core)
+set_target_properties(cmpcc_core PROPERTIES EXPORT_NAME cmpcc)
+target_link_libraries(cmpcc_core INTERFACE ${CMPCC_CORE_LIBRARIES})
 
 # A layer library from the sources under src/<folder>; an interface library while it has none.
 function(cmpcc_add_layer target folder)
@@ -102,7 +140,7 @@ function(cmpcc_add_layer target folder)
     add_library(${target} ${sources})
     target_link_libraries(${target} PUBLIC cmpcc_core ${ARGN})
     if(CMPCC_PRECOMPILED_HEADERS)
-      target_precompile_headers(${target} REUSE_FROM cmpcc_core)
+      target_precompile_headers(${target} REUSE_FROM cmpcc_base)
     endif()
   else()
     add_library(${target} INTERFACE)
@@ -135,10 +173,10 @@ target_link_libraries(cmpcc_cli PRIVATE cmpcc_core cmpcc_io cmpcc_sim cmpcc_scen
 # Which layer (target) each folder of include/cmpcc and src belongs to, and which layers each
 # target links: written for the layering test (cmake/check_layers.cmake), which fails when a
 # file includes a header of a layer its target does not link.
-set(CMPCC_LAYER_FOLDERS trajectory=cmpcc_core geometry=cmpcc_core qp=cmpcc_core mpc=cmpcc_core
-  planning=cmpcc_core core=cmpcc_core io=cmpcc_io sim=cmpcc_sim node=cmpcc_node scenario=cmpcc_scenario
+set(CMPCC_LAYER_FOLDERS trajectory=cmpcc_geometry geometry=cmpcc_geometry qp=cmpcc_qp
+  mpc=cmpcc_controller planning=cmpcc_planner core=cmpcc_base io=cmpcc_io sim=cmpcc_sim node=cmpcc_node scenario=cmpcc_scenario
   report=cmpcc_report run=cmpcc_run cli=cmpcc_cli)
-set(CMPCC_LAYER_TARGETS cmpcc_core cmpcc_io cmpcc_sim cmpcc_node cmpcc_scenario cmpcc_report cmpcc_run cmpcc_cli)
+set(CMPCC_LAYER_TARGETS ${CMPCC_CORE_LIBRARIES} cmpcc_core cmpcc_io cmpcc_sim cmpcc_node cmpcc_scenario cmpcc_report cmpcc_run cmpcc_cli)
 function(cmpcc_layer_links target out)
   set(found "")
   get_target_property(direct ${target} LINK_LIBRARIES)
@@ -172,7 +210,7 @@ file(WRITE ${PROJECT_BINARY_DIR}/cmpcc_layers.cmake "${CMPCC_LAYER_TABLE}")
 include(CMakePackageConfigHelpers)
 add_library(cmpcc::sim ALIAS cmpcc_sim)
 set_target_properties(cmpcc_sim PROPERTIES EXPORT_NAME sim)
-install(TARGETS cmpcc_core cmpcc_io cmpcc_sim cmpcc_node EXPORT cmpccTargets
+install(TARGETS ${CMPCC_CORE_LIBRARIES} cmpcc_core cmpcc_io cmpcc_sim cmpcc_node EXPORT cmpccTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -192,7 +230,7 @@ install(FILES ${PROJECT_BINARY_DIR}/cmpccConfig.cmake ${PROJECT_BINARY_DIR}/cmpc
 set_target_properties(cmpcc_scenario PROPERTIES EXPORT_NAME scenario)
 set_target_properties(cmpcc_report PROPERTIES EXPORT_NAME report)
 set_target_properties(cmpcc_run PROPERTIES EXPORT_NAME run)
-export(TARGETS cmpcc_core cmpcc_io cmpcc_sim cmpcc_node cmpcc_scenario cmpcc_report cmpcc_run NAMESPACE cmpcc::
+export(TARGETS ${CMPCC_CORE_LIBRARIES} cmpcc_core cmpcc_io cmpcc_sim cmpcc_node cmpcc_scenario cmpcc_report cmpcc_run NAMESPACE cmpcc::
   FILE ${PROJECT_BINARY_DIR}/cmpccBuildTreeTargets.cmake)
 
 if(CMPCC_BUILD_TESTS)

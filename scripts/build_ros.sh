@@ -13,7 +13,7 @@ fi
 jobs="$(nproc 2>/dev/null || echo 2)"
 export PATH="/usr/bin:$PATH"
 # The libraries the nodes link, up to date in build/ (a no-op after a full build).
-cmake --build build -j "$jobs" --target cmpcc_core cmpcc_io cmpcc_sim cmpcc_node cmpcc_scenario \
+cmake --build build -j "$jobs" --target cmpcc_planner cmpcc_io cmpcc_sim cmpcc_node cmpcc_scenario \
   cmpcc_report cmpcc_run
 cmake -S ros -B build-ros -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DCATKIN_DEVEL_PREFIX="$root/build-ros/devel" -DCMPCC_BUILD_DIR="$root/build" \

@@ -1,11 +1,15 @@
 #pragma once
 /// @file
-/// Template implementation of convexDistance (included by convex_distance.hpp only).
+/// Template implementation of convexDistance. convex_distance.hpp includes it at its end;
+/// included first, it brings in the declarations it implements (the include guard of each stops
+/// the cycle).
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "cmpcc/planning/convex_distance.hpp"
 
 namespace cmpcc::planning {
 namespace detail {

@@ -135,6 +135,28 @@ export function formatMetric(key, value) {
   return Number(text) === 0 ? text.replace('-', '') : text;  // no "-0.00"
 }
 
+/** The value at a dotted path of an object ("solve_us.p99"), undefined where there is none. */
+export function valueAtPath(object, path) {
+  let value = object;
+  for (const part of path.split('.')) {
+    if (value === null || typeof value !== 'object') return undefined;
+    value = value[part];
+  }
+  return value;
+}
+
+/**
+ * The text of a metric's cell by its description (report_data.json's `metrics`): a flag as
+ * yes / no, a count whole, a number to the description's decimals (never "-0.00").
+ */
+export function formatDescribed(metric, value) {
+  if (typeof value === 'boolean') return value ? 'yes' : 'no';
+  if (typeof value !== 'number') return formatValue(value);
+  if (metric.kind === 'count') return String(value);
+  const text = value.toFixed(metric.decimals);
+  return Number(text) === 0 ? text.replace('-', '') : text;
+}
+
 /** The outline (x, y) of a box seen from above: its 8 corners' hull. */
 export function boxFootprint(box) {
   return convexHull(boxCorners(box).map((c) => [c[0], c[1]]));

@@ -3,7 +3,7 @@
 
 import {
   COLORS, boxFootprint, controllerEntries, convexHull, cylinderFootprint, endTime, fanFootprint,
-  flagIntervals, flatten, formatMetric, formatValue, readEmbeddedData,
+  flagIntervals, flatten, formatDescribed, formatMetric, formatValue, readEmbeddedData, valueAtPath,
 } from './data.js';
 import { histogram, linePlot } from './plots.js';
 import { createScene } from './scene.js';
@@ -21,31 +21,57 @@ function h(tag, attributes = {}, ...children) {
   return node;
 }
 
-function metricsTable(summary) {
+// The metrics table. With the run's description of the metrics (report_data.json's `metrics`,
+// written from cmpcc's one description): grouped, labelled with units, rounded to each metric's
+// decimals, and "-" where a controller has no such figure. A run written before the description
+// existed gets the summary's keys as they are.
+function metricsTable(summary, description) {
   const controllers = Object.keys(summary);
-  const keys = [];
-  const values = {};
-  for (const name of controllers) {
-    values[name] = new Map(flatten(summary[name] || {}));
-    for (const key of values[name].keys()) if (!keys.includes(key)) keys.push(key);
-  }
   const head = h('tr', {}, h('th', { scope: 'col' }, 'metric'));
   for (const name of controllers) head.append(h('th', { scope: 'col', 'data-controller': name }, name));
   const body = h('tbody');
-  for (const key of keys) {
-    const row = h('tr', { 'data-key': key }, h('th', { scope: 'row' }, key));
-    for (const name of controllers) {
-      const has = values[name].has(key);
-      const value = values[name].get(key);
-      // Shown rounded to what the number means; the exact value stays in data-value and the tooltip.
-      const attributes = { 'data-controller': name, 'data-key': key };
-      if (has) Object.assign(attributes, { 'data-value': formatValue(value), title: formatValue(value) });
-      const cell = h('td', attributes, has ? formatMetric(key, value) : '');
-      if (typeof value === 'number') cell.className = 'number';
-      if (value === false && key === 'completed') cell.className = 'bad';
-      row.append(cell);
+  const cell = (name, key, has, value, text) => {
+    // Shown rounded to what the number means; the exact value stays in data-value and the tooltip.
+    const attributes = { 'data-controller': name, 'data-key': key };
+    if (has) Object.assign(attributes, { 'data-value': formatValue(value), title: formatValue(value) });
+    const td = h('td', attributes, text);
+    if (typeof value === 'number' || !has) td.className = 'number';
+    if (value === false && key === 'completed') td.className = 'bad';
+    return td;
+  };
+  if (Array.isArray(description)) {
+    let group = null;
+    for (const metric of description) {
+      const values = controllers.map((name) => valueAtPath(summary[name], metric.key));
+      if (values.every((value) => value === undefined)) continue;  // a long flight's only
+      if (metric.group !== group) {
+        group = metric.group;
+        body.append(h('tr', { class: 'group' }, h('th', { scope: 'rowgroup', colspan: String(controllers.length + 1) }, group)));
+      }
+      const label = metric.unit ? `${metric.label} (${metric.unit})` : metric.label;
+      const row = h('tr', { 'data-key': metric.key }, h('th', { scope: 'row', title: metric.key }, label));
+      controllers.forEach((name, i) => {
+        const has = values[i] !== undefined && metric.controllers.includes(name);
+        row.append(cell(name, metric.key, has, values[i], has ? formatDescribed(metric, values[i]) : '-'));
+      });
+      body.append(row);
     }
-    body.append(row);
+  } else {
+    const keys = [];
+    const values = {};
+    for (const name of controllers) {
+      values[name] = new Map(flatten(summary[name] || {}));
+      for (const key of values[name].keys()) if (!keys.includes(key)) keys.push(key);
+    }
+    for (const key of keys) {
+      const row = h('tr', { 'data-key': key }, h('th', { scope: 'row' }, key));
+      for (const name of controllers) {
+        const has = values[name].has(key);
+        const value = values[name].get(key);
+        row.append(cell(name, key, has, value, has ? formatMetric(key, value) : ''));
+      }
+      body.append(row);
+    }
   }
   return h('table', { id: 'metrics-table', class: 'metrics' }, h('thead', {}, head), body);
 }
@@ -253,7 +279,7 @@ function main() {
   const planOnly = controllers.length === 0;
   if (data.plan) root.append(h('section', { id: 'plan' }, h('h2', {}, 'Plan'), planTable(data.plan)));
   if (!planOnly) {
-    root.append(h('section', { id: 'metrics' }, h('h2', {}, 'Metrics'), metricsTable(embedded.summary)));
+    root.append(h('section', { id: 'metrics' }, h('h2', {}, 'Metrics'), metricsTable(embedded.summary, data.metrics)));
   }
 
   const viewer = h('div', { class: 'viewer', id: 'viewer' });

@@ -89,11 +89,26 @@ const DECIMALS = {
   ...Object.fromEntries(PERCENTILE_KEYS.flatMap((k) => [[`solve_us.${k}`, 1], [`step_us.${k}`, 1],
     [`step_cpu_us.${k}`, 1]])),
 };
-function expectedText(key, value) {
+// A `cmpcc fly` run carries cmpcc's description of the metrics (docs/report.md): flags as yes /
+// no, the decimals it states where they differ from the unit rule above, and "-" for the
+// baseline's figures of the planner, which it does not run (written out here, not read from it).
+const FLY_DECIMALS = { max_tube_slack_m: 4, real_time_factor: 1 };
+const FLY_CMPCC_ONLY = [...PERCENTILE_KEYS.map((k) => `solve_us.${k}`),
+  ...PERCENTILE_KEYS.map((k) => `step_us.${k}`), ...PERCENTILE_KEYS.map((k) => `step_cpu_us.${k}`),
+  'mean_iterations', 'planner_steps', 'fallbacks', 'resets', 'stops', 'max_tube_slack_m',
+  'failed_solves', 'cold_retries', 'rejected_estimates', 'faulted_odometry_steps',
+  'skipped_planner_steps'];
+const FLY_LABELS = { rms_tracking_error_m: 'rms tracking error (m)', 'solve_us.p99': 'solve p99 (us)',
+  completed: 'completed', max_acceleration_mps2: 'max acceleration (m/s^2)' };
+function expectedText(key, value, described) {
+  if (described && typeof value === 'boolean') return value ? 'yes' : 'no';
   if (typeof value !== 'number') return typeof value === 'string' ? value : JSON.stringify(value);
-  if (Number.isInteger(value)) return String(value);
-  assert(key in DECIMALS, `no decimals written down for the non-integer metric ${key}`);
-  const text = value.toFixed(DECIMALS[key]);
+  const decimals = described && key in FLY_DECIMALS ? FLY_DECIMALS[key] : DECIMALS[key];
+  // The description knows a real from a count, so a real that happens to be whole (a 60 s flight)
+  // keeps its decimals; without it, integers are shown whole.
+  if (Number.isInteger(value) && !(described && decimals !== undefined)) return String(value);
+  assert(decimals !== undefined, `no decimals written down for the non-integer metric ${key}`);
+  const text = value.toFixed(decimals);
   return Number(text) === 0 ? text.replace('-', '') : text;
 }
 function expectedMetricKeys(source, controller) {
@@ -416,9 +431,15 @@ async function main() {
       const columns = await tab.evaluate(() => [...document.querySelectorAll('#metrics-table thead th[data-controller]')].map((th) => th.dataset.controller));
       assert(isDeepStrictEqual(columns, Object.keys(summary)), `columns ${columns}`);
       // Expected: the hand-written key list, each value read from summary.json by its path.
+      const described = options.source === 'fly';
       const expected = new Map();
+      const dashes = new Set();
       for (const name of Object.keys(summary)) {
         for (const key of expectedMetricKeys(options.source, name)) {
+          if (described && name !== 'cmpcc' && FLY_CMPCC_ONLY.includes(key)) {
+            dashes.add(`${name} ${key}`);
+            continue;
+          }
           const value = valueAtPath(summary[name], key);
           assert(value !== undefined && value !== null && typeof value !== 'object',
             `summary.json has no scalar ${name}.${key}: the key list or the summary is wrong`);
@@ -428,6 +449,11 @@ async function main() {
       let compared = 0;
       for (const cell of cells) {
         const id = `${cell.controller} ${cell.key}`;
+        if (dashes.has(id)) {
+          assert(cell.text === '-' && cell.exact === undefined, `${id}: the baseline has no such figure, the table shows '${cell.text}'`);
+          dashes.delete(id);
+          continue;
+        }
         if (!expected.has(id)) {
           assert(cell.text === '', `cell ${id} shows '${cell.text}', which is not a metric of the list`);
           continue;
@@ -436,11 +462,19 @@ async function main() {
         // The exact value is kept (data-value, the tooltip); the text is rounded to its unit.
         const exact = typeof value === 'string' ? cell.exact : JSON.parse(cell.exact);
         assert(isDeepStrictEqual(exact, value), `${id}: data-value '${cell.exact}', summary.json has ${JSON.stringify(value)}`);
-        assert(cell.text === expectedText(cell.key, value), `${id}: table shows '${cell.text}', expected '${expectedText(cell.key, value)}' for ${JSON.stringify(value)}`);
+        assert(cell.text === expectedText(cell.key, value, described), `${id}: table shows '${cell.text}', expected '${expectedText(cell.key, value, described)}' for ${JSON.stringify(value)}`);
         expected.delete(id);
         ++compared;
       }
       assert(expected.size === 0, `not in the table: ${[...expected.keys()].join(', ')}`);
+      assert(dashes.size === 0, `no dash for: ${[...dashes].join(', ')}`);
+      if (described) {
+        const labels = await tab.evaluate(() => Object.fromEntries([...document.querySelectorAll('#metrics-table tbody tr[data-key]')]
+          .map((tr) => [tr.dataset.key, tr.querySelector('th').textContent])));
+        for (const [key, label] of Object.entries(FLY_LABELS)) assert(labels[key] === label, `row ${key} is labelled '${labels[key]}', expected '${label}'`);
+        const groups = await tab.locator('#metrics-table tbody tr.group').count();
+        assert(groups >= 5, `${groups} group headings`);
+      }
       console.log(`    ${compared} cells equal summary.json (exact in data-value, rounded in the text)`);
     });
     await tab.close();

@@ -20,6 +20,7 @@
 
 #include "cmpcc/run/flight_bag.hpp"
 #include "cmpcc/run/flight_request.hpp"
+#include "cmpcc/run/metrics_table.hpp"
 #include "cmpcc/run/monte_carlo_draw.hpp"
 #include "cmpcc/run/run_output.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
@@ -123,103 +124,7 @@ std::string defaultOutputDirectory() {
   return candidate;
 }
 
-void printTable(const run::RunResult& result) {
-  std::vector<std::string> names;
-  std::vector<const sim::FlightMetrics*> metrics;
-  for (const run::FlownController& flight : result.flights) {
-    names.push_back(sim::toString(flight.log.controller));
-    metrics.push_back(&flight.metrics);
-  }
-  const auto row = [&](const char* label, auto value) {
-    std::cout << std::left << std::setw(26) << label;
-    for (const sim::FlightMetrics* m : metrics)
-      std::cout << std::right << std::setw(14) << value(*m);
-    std::cout << "\n";
-  };
-  const auto fixed = [](double v, int digits) {
-    std::ostringstream out;
-    out << std::fixed << std::setprecision(digits) << v;
-    return out.str();
-  };
-  std::cout << std::left << std::setw(26) << "metric";
-  for (const std::string& name : names) std::cout << std::right << std::setw(14) << name;
-  std::cout << "\n";
-  row("completed", [](const sim::FlightMetrics& m) { return m.completed ? "yes" : "no"; });
-  row("flight time (s)", [&](const sim::FlightMetrics& m) { return fixed(m.flight_time_s, 2); });
-  row("reference duration (s)",
-      [&](const sim::FlightMetrics& m) { return fixed(m.reference_duration_s, 2); });
-  row("rms tracking error (m)",
-      [&](const sim::FlightMetrics& m) { return fixed(m.rms_tracking_error_m, 3); });
-  row("max tracking error (m)",
-      [&](const sim::FlightMetrics& m) { return fixed(m.max_tracking_error_m, 3); });
-  row("final time lag (s)",
-      [&](const sim::FlightMetrics& m) { return fixed(m.final_time_lag_s, 2); });
-  row("min clearance (m)",
-      [&](const sim::FlightMetrics& m) { return fixed(m.min_clearance_m, 3); });
-  row("corridor exits",
-      [](const sim::FlightMetrics& m) { return std::to_string(m.corridor_exits); });
-  row("time outside (s)", [&](const sim::FlightMetrics& m) { return fixed(m.time_outside_s, 2); });
-  row("max speed (m/s)", [&](const sim::FlightMetrics& m) { return fixed(m.max_speed_mps, 2); });
-  row("max acceleration (m/s2)",
-      [&](const sim::FlightMetrics& m) { return fixed(m.max_acceleration_mps2, 2); });
-  row("solve median (us)",
-      [&](const sim::FlightMetrics& m) { return fixed(m.solve_us.median, 1); });
-  row("solve p99 (us)", [&](const sim::FlightMetrics& m) { return fixed(m.solve_us.p99, 1); });
-  row("solve max (us)", [&](const sim::FlightMetrics& m) { return fixed(m.solve_us.max, 1); });
-  row("step median (us)", [&](const sim::FlightMetrics& m) { return fixed(m.step_us.median, 1); });
-  row("step CPU median (us)",
-      [&](const sim::FlightMetrics& m) { return fixed(m.step_cpu_us.median, 1); });
-  row("step CPU p99 (us)",
-      [&](const sim::FlightMetrics& m) { return fixed(m.step_cpu_us.p99, 1); });
-  row("step CPU max (us)",
-      [&](const sim::FlightMetrics& m) { return fixed(m.step_cpu_us.max, 1); });
-  row("mean iterations", [&](const sim::FlightMetrics& m) { return fixed(m.mean_iterations, 2); });
-  row("fallbacks", [](const sim::FlightMetrics& m) { return std::to_string(m.fallbacks); });
-  row("resets", [](const sim::FlightMetrics& m) { return std::to_string(m.resets); });
-  row("stops", [](const sim::FlightMetrics& m) { return std::to_string(m.stops); });
-  row("failed solves", [](const sim::FlightMetrics& m) { return std::to_string(m.failed_solves); });
-  row("rejected estimates",
-      [](const sim::FlightMetrics& m) { return std::to_string(m.rejected_estimates); });
-  bool any_faults = false;
-  bool any_minutes = false;
-  for (const sim::FlightMetrics* m : metrics) {
-    any_faults = any_faults || m->faulted_odometry_steps > 0 || m->skipped_planner_steps > 0;
-    any_minutes = any_minutes || m->has_minutes;
-  }
-  if (any_faults) {
-    row("faulted odometry steps",
-        [](const sim::FlightMetrics& m) { return std::to_string(m.faulted_odometry_steps); });
-    row("skipped planner steps",
-        [](const sim::FlightMetrics& m) { return std::to_string(m.skipped_planner_steps); });
-  }
-  if (any_minutes) {
-    // A long flight: is the last minute solved as the first one was?
-    row("1st min solve med (us)",
-        [&](const sim::FlightMetrics& m) { return fixed(m.first_minute_solve_us.median, 1); });
-    row("last min solve med (us)",
-        [&](const sim::FlightMetrics& m) { return fixed(m.last_minute_solve_us.median, 1); });
-    row("1st min solve p99 (us)",
-        [&](const sim::FlightMetrics& m) { return fixed(m.first_minute_solve_us.p99, 1); });
-    row("last min solve p99 (us)",
-        [&](const sim::FlightMetrics& m) { return fixed(m.last_minute_solve_us.p99, 1); });
-    row("1st min solve max (us)",
-        [&](const sim::FlightMetrics& m) { return fixed(m.first_minute_solve_us.max, 1); });
-    row("last min solve max (us)",
-        [&](const sim::FlightMetrics& m) { return fixed(m.last_minute_solve_us.max, 1); });
-    row("1st min mean iterations",
-        [&](const sim::FlightMetrics& m) { return fixed(m.first_minute_mean_iterations, 2); });
-    row("last min mean iterations",
-        [&](const sim::FlightMetrics& m) { return fixed(m.last_minute_mean_iterations, 2); });
-    row("1st min p99 iterations",
-        [&](const sim::FlightMetrics& m) { return fixed(m.first_minute_iterations.p99, 0); });
-    row("last min p99 iterations",
-        [&](const sim::FlightMetrics& m) { return fixed(m.last_minute_iterations.p99, 0); });
-  }
-  row("max tube slack (m)",
-      [&](const sim::FlightMetrics& m) { return fixed(m.max_tube_slack_m, 4); });
-  row("real-time factor",
-      [&](const sim::FlightMetrics& m) { return fixed(m.real_time_factor, 1); });
-}
+void printTable(const run::RunResult& result) { std::cout << run::metricsTable(result); }
 
 sim::OdometryFault parseOdometryFault(const std::string& text) {
   const std::size_t comma = text.find(',');

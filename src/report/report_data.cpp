@@ -377,6 +377,29 @@ void validateReportData(const json& data, const std::string& file) {
   const json& version = c.member(data, "", "version");
   if (version != 1) c.fail("version", "unsupported version (this cmpcc reads version 1)", &version);
   if (const json* title = c.optional(data, "title")) c.string(*title, "title");
+  // The description of the metrics the page builds its table from (cmpcc's own, written by the
+  // run layer): what the JavaScript reads of each entry.
+  if (const json* metrics = c.optional(data, "metrics")) {
+    if (!metrics->is_array())
+      c.fail("metrics", "expected an array of metric descriptions", metrics);
+    for (std::size_t i = 0; i < metrics->size(); ++i) {
+      const std::string at = index("metrics", i);
+      const json& metric = c.object((*metrics)[i], at);
+      for (const char* key : {"key", "label", "unit", "group", "kind"})
+        c.string(c.member(metric, at, key), dot(at, key));
+      const json& controllers = c.member(metric, at, "controllers");
+      if (!controllers.is_array())
+        c.fail(dot(at, "controllers"), "expected an array", &controllers);
+      for (std::size_t k = 0; k < controllers.size(); ++k)
+        c.string(controllers[k], index(dot(at, "controllers"), k));
+      const json& decimals = c.member(metric, at, "decimals");
+      // toFixed takes 0 to 100 digits; a table never needs more than a double's 17.
+      if (!decimals.is_number_integer() || decimals.get<long long>() < 0 ||
+          decimals.get<long long>() > 17) {
+        c.fail(dot(at, "decimals"), "expected an integer in [0, 17]", &decimals);
+      }
+    }
+  }
 
   const json& reference = c.object(c.member(data, "", "reference"), "reference");
   const std::size_t m = c.numbers(c.member(reference, "reference", "t"), "reference.t", 2);

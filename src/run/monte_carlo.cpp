@@ -20,6 +20,7 @@
 #include "cmpcc/run/study_report.hpp"
 #include "cmpcc/run/study_statistics.hpp"
 #include "cmpcc/scenario/scenario_flight.hpp"
+#include "cmpcc/sim/metric_description.hpp"
 
 namespace cmpcc::run {
 namespace {
@@ -175,8 +176,14 @@ nlohmann::json rateJson(std::uint64_t successes, std::uint64_t runs) {
   return out;
 }
 
+nlohmann::json::json_pointer metricPointer(const std::string& key) {
+  std::string pointer = "/" + key;
+  std::replace(pointer.begin(), pointer.end(), '.', '/');
+  return nlohmann::json::json_pointer(pointer);
+}
+
 nlohmann::json countJson(const std::vector<nlohmann::json>& runs, const char* controller,
-                         const char* key) {
+                         const nlohmann::json::json_pointer& key) {
   long total = 0;
   std::uint64_t with = 0;
   for (const nlohmann::json& run : runs) {
@@ -190,26 +197,32 @@ nlohmann::json countJson(const std::vector<nlohmann::json>& runs, const char* co
 nlohmann::json controllerSummary(const std::vector<nlohmann::json>& runs, const char* controller) {
   std::uint64_t successes = 0;
   std::uint64_t timeouts = 0;
-  std::vector<double> tracking;
-  std::vector<double> lag;
-  std::vector<double> clearance;
   for (const nlohmann::json& run : runs) {
     const nlohmann::json& metrics = run.at(controller);
     if (metrics.at("completed").get<bool>()) ++successes;
     if (!metrics.at("reached_end").get<bool>()) ++timeouts;
-    tracking.push_back(metrics.at("max_tracking_error_m").get<double>());
-    lag.push_back(metrics.at("max_time_lag_s").get<double>());
-    clearance.push_back(metrics.at("min_clearance_m").get<double>());
   }
   nlohmann::json out = rateJson(successes, runs.size());
   out["not_reached_end"] = timeouts;
-  out["max_tracking_error_m"] = percentilesJson(tracking);
-  out["max_time_lag_s"] = percentilesJson(lag);
-  out["min_clearance_m"] = lowTailJson(clearance);
-  out["corridor_exits"] = countJson(runs, controller, "corridor_exits");
-  out["fallbacks"] = countJson(runs, controller, "fallbacks");
-  out["resets"] = countJson(runs, controller, "resets");
-  out["stops"] = countJson(runs, controller, "stops");
+  // The metrics the description says a study summarises; one missing from a run (a study
+  // written before the metric existed) is left out rather than summarised over some runs.
+  for (const sim::MetricDescription& metric : sim::flightMetricDescription()) {
+    if (metric.study == sim::StudyStatistic::none) continue;
+    const nlohmann::json::json_pointer key = metricPointer(metric.key);
+    const bool everywhere = std::all_of(runs.begin(), runs.end(), [&](const nlohmann::json& run) {
+      return run.at(controller).contains(key);
+    });
+    if (!everywhere) continue;
+    if (metric.study == sim::StudyStatistic::total) {
+      out[key] = countJson(runs, controller, key);
+      continue;
+    }
+    std::vector<double> values;
+    for (const nlohmann::json& run : runs)
+      values.push_back(run.at(controller).at(key).get<double>());
+    out[key] = metric.study == sim::StudyStatistic::high_tail ? percentilesJson(values)
+                                                              : lowTailJson(values);
+  }
   // Failed runs by cause (runs.jsonl's failure_cause; a study written before it has none).
   nlohmann::json causes = nlohmann::json::object();
   for (const FailureCause cause : {FailureCause::beyond_envelope, FailureCause::no_room,

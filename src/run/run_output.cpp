@@ -17,6 +17,7 @@
 #include "cmpcc/io/output_directory.hpp"
 #include "cmpcc/io/trajectory_yaml.hpp"
 #include "cmpcc/report/report_writer.hpp"
+#include "cmpcc/sim/metric_description.hpp"
 
 namespace cmpcc::run {
 namespace {
@@ -33,10 +34,6 @@ std::string number(double value) {
     if (parsed == value) return shorter;
   }
   return buffer;
-}
-
-nlohmann::json percentilesJson(const sim::Percentiles& p) {
-  return {{"median", p.median}, {"p90", p.p90}, {"p99", p.p99}, {"max", p.max}};
 }
 
 nlohmann::json flatPoints(const std::vector<Eigen::Vector3d>& points) {
@@ -207,48 +204,45 @@ void writeTimingLog(std::ostream& out, const sim::FlightLog& log) {
 }
 
 nlohmann::json metricsToJson(const sim::FlightMetrics& m) {
-  nlohmann::json json = {{"completed", m.completed},
-                         {"reached_end", m.reached_end},
-                         {"flight_time_s", m.flight_time_s},
-                         {"reference_duration_s", m.reference_duration_s},
-                         {"rms_tracking_error_m", m.rms_tracking_error_m},
-                         {"max_tracking_error_m", m.max_tracking_error_m},
-                         {"final_time_lag_s", m.final_time_lag_s},
-                         {"max_time_lag_s", m.max_time_lag_s},
-                         {"min_clearance_m", m.min_clearance_m},
-                         {"corridor_exits", m.corridor_exits},
-                         {"time_outside_s", m.time_outside_s},
-                         {"max_speed_mps", m.max_speed_mps},
-                         {"max_acceleration_mps2", m.max_acceleration_mps2},
-                         {"solve_us", percentilesJson(m.solve_us)},
-                         {"step_us", percentilesJson(m.step_us)},
-                         {"step_cpu_us", percentilesJson(m.step_cpu_us)},
-                         {"mean_iterations", m.mean_iterations},
-                         {"planner_steps", m.planner_steps},
-                         {"fallbacks", m.fallbacks},
-                         {"resets", m.resets},
-                         {"stops", m.stops},
-                         {"failed_solves", m.failed_solves},
-                         {"cold_retries", m.cold_retries},
-                         {"rejected_estimates", m.rejected_estimates},
-                         {"faulted_odometry_steps", m.faulted_odometry_steps},
-                         {"skipped_planner_steps", m.skipped_planner_steps},
-                         {"max_tube_slack_m", m.max_tube_slack_m},
-                         {"wall_time_s", m.wall_time_s},
-                         {"real_time_factor", m.real_time_factor}};
-  if (m.has_minutes) {
-    const auto minute = [](const sim::Percentiles& solve, const sim::Percentiles& iterations,
-                           double mean_iterations) {
-      return nlohmann::json{{"solve_us", percentilesJson(solve)},
-                            {"iterations", percentilesJson(iterations)},
-                            {"mean_iterations", mean_iterations}};
-    };
-    json["first_minute"] =
-        minute(m.first_minute_solve_us, m.first_minute_iterations, m.first_minute_mean_iterations);
-    json["last_minute"] =
-        minute(m.last_minute_solve_us, m.last_minute_iterations, m.last_minute_mean_iterations);
+  nlohmann::json json = nlohmann::json::object();
+  for (const sim::MetricDescription& metric : sim::flightMetricDescription()) {
+    if (!sim::hasMetric(metric, m)) continue;
+    std::string pointer = "/" + metric.key;
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    nlohmann::json& slot = json[nlohmann::json::json_pointer(pointer)];
+    const double value = metric.value(m);
+    switch (metric.kind) {
+      case sim::MetricKind::flag:
+        slot = value != 0.0;
+        break;
+      case sim::MetricKind::count:
+        slot = static_cast<long>(value);
+        break;
+      case sim::MetricKind::real:
+        slot = value;
+        break;
+    }
   }
   return json;
+}
+
+nlohmann::json metricDescriptionJson() {
+  nlohmann::json out = nlohmann::json::array();
+  for (const sim::MetricDescription& metric : sim::flightMetricDescription()) {
+    nlohmann::json controllers = nlohmann::json::array();
+    for (const sim::ControllerKind kind :
+         {sim::ControllerKind::cmpcc, sim::ControllerKind::tracking}) {
+      if (sim::controllerHasMetric(metric, kind)) controllers.push_back(sim::toString(kind));
+    }
+    out.push_back({{"key", metric.key},
+                   {"label", metric.label},
+                   {"unit", metric.unit},
+                   {"group", sim::toString(metric.group)},
+                   {"controllers", controllers},
+                   {"kind", sim::toString(metric.kind)},
+                   {"decimals", metric.decimals}});
+  }
+  return out;
 }
 
 nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& result) {
@@ -369,6 +363,8 @@ nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& r
     controllers[sim::toString(flight.log.controller)] = entry;
   }
   data["controllers"] = controllers;
+  // The report's metrics table is built from the description, not from the summary's keys.
+  data["metrics"] = metricDescriptionJson();
 
   if (!result.undisturbed_cmpcc.empty()) {
     nlohmann::json undisturbed{{"time", nlohmann::json::array()},

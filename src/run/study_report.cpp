@@ -11,6 +11,7 @@
 #include "cmpcc/run/controller_options.hpp"
 #include "cmpcc/run/monte_carlo_draw.hpp"
 #include "cmpcc/run/study_statistics.hpp"
+#include "cmpcc/sim/metric_description.hpp"
 
 namespace cmpcc::run {
 namespace {
@@ -158,31 +159,31 @@ std::string summaryTable(const nlohmann::json& summary, const nlohmann::json& ti
     return percent(s.at("wilson_95").at(0).get<double>()) + " .. " +
            percent(s.at("wilson_95").at(1).get<double>());
   });
-  const auto distribution = [&](const std::string& label, const char* key, bool low_tail,
-                                int digits) {
-    row(label, [key, low_tail, digits](const nlohmann::json& s, const char*) {
-      const nlohmann::json& d = s.at(key);
+  // The per-run metrics a study summarises, as the description labels and rounds them; "-" for
+  // a controller without the figure (the baseline's fallbacks).
+  for (const sim::MetricDescription& metric : sim::flightMetricDescription()) {
+    if (metric.study == sim::StudyStatistic::none || !c.at("cmpcc").contains(metric.key)) continue;
+    row(report::escapeHtml(sim::labelWithUnit(metric)), [&metric](const nlohmann::json& s,
+                                                                  const char* name) {
+      const sim::ControllerKind kind =
+          std::string(name) == "cmpcc" ? sim::ControllerKind::cmpcc : sim::ControllerKind::tracking;
+      if (!sim::controllerHasMetric(metric, kind)) return std::string("&ndash;");
+      const nlohmann::json& d = s.at(metric.key);
+      if (metric.study == sim::StudyStatistic::total) {
+        return std::to_string(d.at("total").get<long>()) + " in " +
+               std::to_string(d.at("runs").get<std::uint64_t>()) + " runs";
+      }
       const char* const high_keys[] = {"p50", "p90", "p99", "max"};
       const char* const low_keys[] = {"p50", "p10", "p1", "min"};
       std::string cell;
-      for (const char* name : low_tail ? low_keys : high_keys) {
-        cell += (cell.empty() ? "" : ", ") + std::string(name) + " " + number(d.at(name), digits);
+      for (const char* part :
+           metric.study == sim::StudyStatistic::low_tail ? low_keys : high_keys) {
+        cell += (cell.empty() ? "" : ", ") + std::string(part) + " " +
+                number(d.at(part), metric.decimals);
       }
       return cell;
     });
-  };
-  distribution("max tracking error (m)", "max_tracking_error_m", false, 3);
-  distribution("min clearance (m)", "min_clearance_m", true, 3);
-  distribution("max time lag (s)", "max_time_lag_s", false, 2);
-  const auto counts = [&](const std::string& label, const char* key) {
-    row(label, [key](const nlohmann::json& s, const char*) {
-      return std::to_string(s.at(key).at("total").get<long>()) + " in " +
-             std::to_string(s.at(key).at("runs").get<std::uint64_t>()) + " runs";
-    });
-  };
-  counts("corridor exits", "corridor_exits");
-  counts("fallbacks", "fallbacks");
-  counts("resets", "resets");
+  }
   row("end not reached (timeout)", [](const nlohmann::json& s, const char*) {
     return std::to_string(s.at("not_reached_end").get<std::uint64_t>());
   });
@@ -258,9 +259,12 @@ std::string worstRuns(const std::vector<nlohmann::json>& runs, const char* contr
            b->at(controller).at("min_clearance_m").template get<double>();
   });
   if (order.size() > kWorstRuns) order.resize(kWorstRuns);
-  std::string html =
-      "<table class=\"runs\"><tr><th>run</th><th>completed</th><th>min clearance (m)</th><th>max "
-      "tracking error (m)</th><th>max time lag (s)</th><th>draw</th><th>replay</th></tr>\n";
+  const auto header = [](const char* key) {
+    return "<th>" + report::escapeHtml(sim::labelWithUnit(*sim::findMetric(key))) + "</th>";
+  };
+  std::string html = "<table class=\"runs\"><tr><th>run</th>" + header("completed") +
+                     header("min_clearance_m") + header("max_tracking_error_m") +
+                     header("max_time_lag_s") + "<th>draw</th><th>replay</th></tr>\n";
   for (const nlohmann::json* run : order) {
     const nlohmann::json& m = run->at(controller);
     std::string draw;
@@ -270,13 +274,15 @@ std::string worstRuns(const std::vector<nlohmann::json>& runs, const char* contr
       draw += (draw.empty() ? "" : ", ") + std::string(sweepName(quantity)) + " " +
               number(d.at(jsonKey(quantity)), 3);
     }
-    html += "<tr><td>" + std::to_string(run->at("index").get<std::uint64_t>()) + "</td><td>" +
-            (m.at("completed").get<bool>() ? "yes" : "<b>no</b>") + "</td><td>" +
-            number(m.at("min_clearance_m"), 3) + "</td><td>" +
-            number(m.at("max_tracking_error_m"), 3) + "</td><td>" +
-            number(m.at("max_time_lag_s"), 2) + "</td><td class=\"draw\">" + draw +
-            "</td><td><code>" + report::escapeHtml(run->at("replay").get<std::string>()) +
-            "</code></td></tr>\n";
+    html +=
+        "<tr><td>" + std::to_string(run->at("index").get<std::uint64_t>()) + "</td><td>" +
+        (m.at("completed").get<bool>() ? "yes" : "<b>no</b>") + "</td><td>" +
+        number(m.at("min_clearance_m"), sim::findMetric("min_clearance_m")->decimals) +
+        "</td><td>" +
+        number(m.at("max_tracking_error_m"), sim::findMetric("max_tracking_error_m")->decimals) +
+        "</td><td>" + number(m.at("max_time_lag_s"), sim::findMetric("max_time_lag_s")->decimals) +
+        "</td><td class=\"draw\">" + draw + "</td><td><code>" +
+        report::escapeHtml(run->at("replay").get<std::string>()) + "</code></td></tr>\n";
   }
   return html + "</table>\n";
 }

@@ -154,5 +154,33 @@ TEST(ReportLimits, RejectsUnusableLimits) {
   EXPECT_NO_THROW(ReportLimits{}.validate());
 }
 
+// The `metrics` description the page builds its table from: accepted as the run layer writes it,
+// refused with the entry and the field when one is malformed.
+TEST(ValidateReportData, MetricDescriptionIsCheckedEntryByEntry) {
+  json data = testing::reportDataOf(20);
+  const json metric = {{"key", "solve_us.p99"}, {"label", "solve p99"},     {"unit", "us"},
+                       {"group", "timing"},     {"controllers", {"cmpcc"}}, {"kind", "real"},
+                       {"decimals", 1}};
+  data["metrics"] = {metric, metric};
+  EXPECT_NO_THROW(validateReportData(data, "report_data.json"));
+  const auto message = [&data]() -> std::string {
+    try {
+      validateReportData(data, "report_data.json");
+    } catch (const std::exception& error) {
+      return error.what();
+    }
+    return "";
+  };
+  data["metrics"][1]["decimals"] = -1;
+  EXPECT_NE(message().find("metrics[1].decimals"), std::string::npos) << message();
+  data["metrics"][1]["decimals"] = 1;
+  data["metrics"][1]["controllers"] = "cmpcc";
+  EXPECT_NE(message().find("metrics[1].controllers"), std::string::npos) << message();
+  data["metrics"][1].erase("controllers");
+  EXPECT_NE(message().find("missing"), std::string::npos) << message();
+  data["metrics"] = json::object();
+  EXPECT_NE(message().find("report_data.json"), std::string::npos) << message();
+}
+
 }  // namespace
 }  // namespace cmpcc::report

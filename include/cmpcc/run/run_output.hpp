@@ -33,8 +33,12 @@ const std::vector<FlightLogColumn>& flightLogColumns();
 void writeFlightLog(std::ostream& out, const sim::FlightLog& log);
 /// The wall-clock timing CSV: one row per planner step.
 void writeTimingLog(std::ostream& out, const sim::FlightLog& log);
-/// The metrics of one controller as summary.json has them.
+/// The metrics of one controller as summary.json has them: every entry of
+/// sim::flightMetricDescription() the flight has (sim::hasMetric) at its dotted key.
 nlohmann::json metricsToJson(const sim::FlightMetrics& metrics);
+/// report_data.json's `metrics`: the description as data (key, label, unit, group, controllers,
+/// kind, decimals), in table order, for the report's metrics table (docs/report.md).
+nlohmann::json metricDescriptionJson();
 /// summary.json: per controller (by sim::toString name) its metricsToJson.
 nlohmann::json runSummary(const RunResult& result);
 /// report_data.json (format cmpcc-report-data, version 1; docs/report.md).

@@ -10,7 +10,6 @@
 #include <exception>
 #include <filesystem>
 #include <functional>
-#include <iomanip>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -24,7 +23,6 @@
 #include "cmpcc/run/monte_carlo_draw.hpp"
 #include "cmpcc/run/run_output.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
-#include "cmpcc/sim/flight_metrics.hpp"
 #include "commands.hpp"
 #include "controller_flags.hpp"
 #include "option_checks.hpp"

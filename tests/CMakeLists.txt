@@ -168,7 +168,7 @@ if(NOT CMPCC_SANITIZE)
       -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
       -DSCRATCH_DIR=${PROJECT_BINARY_DIR}/install-test
       -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
-  set_tests_properties(install_package_downstream PROPERTIES LABELS "install;slow" TIMEOUT 600) # 78 s
+  set_tests_properties(install_package_downstream PROPERTIES LABELS "install;slow" TIMEOUT 600) # 78 s, 176 s on a machine loaded by other builds
 endif()
 
 # ---- report: the HTML report in a real browser (docs/report.md) ----------------------------------

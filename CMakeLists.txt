@@ -72,7 +72,7 @@ endif()
 
 # Layers, innermost first. Each layer's sources are globbed from its own folder so that adding a
 # file never needs an edit here; a layer may depend only on the layers listed before it.
-#   core   (src/core, include/cmpcc/{trajectory,geometry,qp,mpc,planning}): math only, no I/O
+#   core   (src/core, include/cmpcc/{trajectory,geometry,qp,mpc,planning,local}): math only, no I/O
 #   io     (src/io, include/cmpcc/io): file formats, depends on core
 #   sim    (src/sim, include/cmpcc/sim): quadrotor simulator and flight runs, depends on core
 #   node   (src/node, include/cmpcc/node): a flight-stack node's logic (ROS-free), depends on core
@@ -136,7 +136,7 @@ target_link_libraries(cmpcc_cli PRIVATE cmpcc_core cmpcc_io cmpcc_sim cmpcc_scen
 # target links: written for the layering test (cmake/check_layers.cmake), which fails when a
 # file includes a header of a layer its target does not link.
 set(CMPCC_LAYER_FOLDERS trajectory=cmpcc_core geometry=cmpcc_core qp=cmpcc_core mpc=cmpcc_core
-  planning=cmpcc_core core=cmpcc_core io=cmpcc_io sim=cmpcc_sim node=cmpcc_node scenario=cmpcc_scenario
+  planning=cmpcc_core local=cmpcc_core core=cmpcc_core io=cmpcc_io sim=cmpcc_sim node=cmpcc_node scenario=cmpcc_scenario
   report=cmpcc_report run=cmpcc_run cli=cmpcc_cli)
 set(CMPCC_LAYER_TARGETS cmpcc_core cmpcc_io cmpcc_sim cmpcc_node cmpcc_scenario cmpcc_report cmpcc_run cmpcc_cli)
 function(cmpcc_layer_links target out)

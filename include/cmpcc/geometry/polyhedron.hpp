@@ -30,6 +30,11 @@ class Polyhedron {
   /// True when every face holds within `tolerance` (m): n_i . x <= d_i + tolerance.
   bool contains(const Eigen::Vector3d& point, double tolerance = 0.0) const;
 
+  /// Overwrites one existing face in place, normalising it like the constructor, without
+  /// allocating: polyhedra of a fixed face count refilled every control step. Returns false
+  /// (and changes nothing) for a face out of range, a non-finite or a zero normal.
+  bool setFace(Eigen::Index face, const Eigen::Vector3d& normal, double offset);
+
  private:
   Normals normals_;
   Eigen::VectorXd offsets_;

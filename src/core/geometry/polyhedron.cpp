@@ -50,4 +50,15 @@ bool Polyhedron::contains(const Eigen::Vector3d& point, double tolerance) const 
   return true;
 }
 
+bool Polyhedron::setFace(Eigen::Index face, const Eigen::Vector3d& normal, double offset) {
+  const double length = normal.norm();
+  if (face < 0 || face >= normals_.rows() || !std::isfinite(length) || !std::isfinite(offset) ||
+      length < 1e-12) {
+    return false;
+  }
+  normals_.row(face) = normal.transpose() / length;
+  offsets_(face) = offset / length;
+  return true;
+}
+
 }  // namespace cmpcc

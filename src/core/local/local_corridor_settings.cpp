@@ -1,0 +1,81 @@
+#include "cmpcc/local/local_corridor_settings.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "cmpcc/core/number_text.hpp"
+#include "cmpcc/geometry/polygon_tube.hpp"
+
+namespace cmpcc::local {
+namespace {
+
+using S = LocalCorridorSettings;
+
+// The ranges bound the memory set up once: the map's cells (each about 17 bytes of search and
+// point-index state), the points (24 bytes each, twice), the polyhedra (max_faces * 32 bytes
+// each, about max_stages + the map's edge cells of them) and the search heap (26 entries of
+// 8 bytes per expanded cell).
+constexpr SettingField<S> kFields[] = {
+    integerSetting<S>("max_stages", &S::max_stages, closedRange(1, 400),
+                      "Most stages a seed may have beyond the first: the controller's horizon "
+                      "(mpc.horizon is at most 400)."),
+    integerSetting<S>("max_points", &S::max_points, closedRange(1, 5e6),
+                      "Most points (cloud plus map points) one update may pass; more is "
+                      "reported as too_many_points and nothing is cut. 48 bytes a point are "
+                      "set up."),
+    realSetting<S>("voxel_size", &S::voxel_size, "m", closedRange(0.05, 2.0),
+                   "Cell edge of the local map: the path search's resolution around a blocked "
+                   "reference (a detour keeps half a cell diagonal more clearance) and the "
+                   "point index's cell."),
+    vector3Setting<S>("map_half_size", &S::map_half_size, "m", closedRange(0.5, 50.0),
+                      "Half size of the local map box around the seed's centre: points outside "
+                      "are ignored and the polyhedra stay inside it, so it must hold the horizon "
+                      "with room for a detour."),
+    realSetting<S>("robot_radius", &S::robot_radius, "m", closedRange(0.0, 5.0),
+                   "Every cloud point is kept at least this far from every polyhedron: the "
+                   "vehicle's size plus a margin."),
+    realSetting<S>("min_overlap", &S::min_overlap, "m", closedRange(0.01, 5.0),
+                   "Consecutive polyhedra share a ball of this radius around their common spine "
+                   "vertex; the spine keeps robot_radius + min_overlap from every point (a seed "
+                   "stage closer than that is not free)."),
+    realSetting<S>("max_half_size", &S::max_half_size, "m", closedRange(0.1, 50.0),
+                   "A polyhedron stays inside its piece of spine's bounding box grown by this: "
+                   "smaller is cheaper (fewer points to cut against), larger gives the plan "
+                   "more room."),
+    integerSetting<S>("stages_per_polyhedron", &S::stages_per_polyhedron, closedRange(1, 100),
+                      "Seed segments one polyhedron covers (a piece that cannot be cut in one "
+                      "is halved): fewer polyhedra are cheaper, shorter pieces follow a curved "
+                      "seed more closely."),
+    integerSetting<S>("max_faces", &S::max_faces, closedRange(8, PolygonTube::kMaxFaces),
+                      "Face capacity of each polyhedron (6 box faces and the cuts; unused ones "
+                      "repeat a box face); a piece needing more is halved. At most the polygon "
+                      "tube's capacity."),
+    integerSetting<S>("max_search_nodes", &S::max_search_nodes, closedRange(1, 1e6),
+                      "Cells the path search around a blocked reference may expand before the "
+                      "reference is reported blocked: bounds the time of one update."),
+};
+
+}  // namespace
+
+SettingFields<LocalCorridorSettings> localCorridorSettingFields() {
+  return {kFields, sizeof(kFields) / sizeof(kFields[0])};
+}
+
+void LocalCorridorSettings::validate() const {
+  checkSettingFields(localCorridorSettingFields(), *this, "LocalCorridorSettings.");
+  if (!(min_overlap < max_half_size)) {
+    throw std::invalid_argument(
+        "LocalCorridorSettings.min_overlap: " + shortestNumberText(min_overlap) +
+        " is not < max_half_size (" + shortestNumberText(max_half_size) + ")");
+  }
+  double cells = 1.0;
+  for (int axis = 0; axis < 3; ++axis) cells *= std::ceil(2.0 * map_half_size(axis) / voxel_size);
+  if (cells > 16e6) {
+    throw std::invalid_argument(
+        "LocalCorridorSettings.voxel_size: " + shortestNumberText(voxel_size) + " gives " +
+        shortestNumberText(cells) + " cells over map_half_size, more than 16 million");
+  }
+}
+
+}  // namespace cmpcc::local

@@ -133,6 +133,17 @@ class LocalCorridorCutter {
   void clearResult();
   void indexPoints(PointSpan cloud, PointSpan map_points);
   int cellOf(const Eigen::Vector3d& point) const;
+  /// The cell holding the point (-1 outside the map or non-finite); `inverse` = 1 / voxel_size.
+  int cellOfScaled(const Eigen::Vector3d& point, double inverse) const {
+    int index[3];
+    for (int axis = 0; axis < 3; ++axis) {
+      // Written so that a NaN fails the range test (and never reaches the conversion).
+      const double scaled = (point(axis) - map_lower_(axis)) * inverse;
+      if (!(scaled >= 0.0 && scaled < dims_(axis))) return -1;
+      index[axis] = static_cast<int>(scaled);
+    }
+    return (index[2] * dims_(1) + index[1]) * dims_(0) + index[0];
+  }
   Eigen::Vector3d cellCenter(int cell) const;
   /// Calls visit(point) for the points of the cells overlapping [lower, upper].
   template <class Visit>

@@ -119,15 +119,7 @@ void LocalCorridorCutter::clearResult() {
 }
 
 int LocalCorridorCutter::cellOf(const Eigen::Vector3d& point) const {
-  const double inverse = 1.0 / settings_.voxel_size;
-  int index[3];
-  for (int axis = 0; axis < 3; ++axis) {
-    // Written so that a NaN fails the range test (and never reaches the conversion).
-    const double scaled = (point(axis) - map_lower_(axis)) * inverse;
-    if (!(scaled >= 0.0 && scaled < dims_(axis))) return -1;
-    index[axis] = static_cast<int>(scaled);
-  }
-  return (index[2] * dims_(1) + index[1]) * dims_(0) + index[0];
+  return cellOfScaled(point, 1.0 / settings_.voxel_size);
 }
 
 Eigen::Vector3d LocalCorridorCutter::cellCenter(int cell) const {
@@ -141,9 +133,10 @@ void LocalCorridorCutter::indexPoints(PointSpan cloud, PointSpan map_points) {
   std::fill(cell_start_.begin(), cell_start_.end(), 0u);
   const PointSpan spans[2] = {cloud, map_points};
   std::size_t input = 0;
+  const double inverse = 1.0 / settings_.voxel_size;
   for (const PointSpan& span : spans) {
     for (std::size_t i = 0; i < span.count; ++i, ++input) {
-      const int cell = cellOf(span[i]);
+      const int cell = cellOfScaled(span[i], inverse);
       point_cell_[input] =
           cell < 0 ? static_cast<std::uint32_t>(cells_) : static_cast<std::uint32_t>(cell);
       if (cell >= 0) ++cell_start_[static_cast<std::size_t>(cell)];
@@ -433,13 +426,13 @@ LocalCorridorCutter::CutResult LocalCorridorCutter::cutPiece(int first, int last
   });
 
   const double clearance_squared = clearance_ * clearance_;
-  while (count > 0) {
-    std::size_t nearest_index = 0;
-    for (std::size_t i = 1; i < count; ++i) {
-      if (candidates_[i].distance_squared < candidates_[nearest_index].distance_squared) {
-        nearest_index = i;
-      }
+  std::size_t nearest_index = 0;
+  for (std::size_t i = 1; i < count; ++i) {
+    if (candidates_[i].distance_squared < candidates_[nearest_index].distance_squared) {
+      nearest_index = i;
     }
+  }
+  while (count > 0) {
     const Candidate nearest = candidates_[nearest_index];
     if (nearest.distance_squared < clearance_squared) return CutResult::blocked;
     if (faces == settings_.max_faces) return CutResult::split;
@@ -456,9 +449,17 @@ LocalCorridorCutter::CutResult LocalCorridorCutter::cutPiece(int first, int last
       }
     }
     polyhedron.setFace(faces++, normal, offset);
+    // Drop the points the plane keeps out, and find the next nearest in the same pass.
     std::size_t kept = 0;
+    nearest_index = 0;
     for (std::size_t i = 0; i < count; ++i) {
-      if (normal.dot(candidates_[i].point) - offset < radius) candidates_[kept++] = candidates_[i];
+      if (normal.dot(candidates_[i].point) - offset < radius) {
+        if (candidates_[i].distance_squared < candidates_[nearest_index].distance_squared ||
+            kept == 0) {
+          nearest_index = kept;
+        }
+        candidates_[kept++] = candidates_[i];
+      }
     }
     count = kept;
   }

@@ -1,7 +1,7 @@
 // `cmpcc settings [--markdown|--json] [--planner]`: every controller setting
 // (controllerSettingsDescription: key, kind, unit, default, valid range, help), the keys of
 // `--set KEY=VALUE`; with --planner the planner's (planning::plannerSettingFields, a scenario
-// file's planner: block). docs/settings.md is the --markdown output, both tables (the ctest
+// file's planner: block). docs/settings.md is the --markdown output, every table (the ctest
 // cli_settings_doc_current fails when it is stale).
 
 #include <cmath>
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cmpcc/core/number_text.hpp"
+#include "cmpcc/local/local_corridor_settings.hpp"
 #include "cmpcc/mpc/settings_description.hpp"
 #include "cmpcc/planning/global_planner.hpp"
 #include "cmpcc/planning/reference_optimizer.hpp"
@@ -138,6 +139,15 @@ void printMarkdown() {
                "`--laps`, a scenario file `laps` with `laps:`. One rule joins fields: the command "
                "period `1 / command_rate` is a multiple of the simulator step.\n\n";
   printMarkdownTable(tableRows(sim::flightSettingFields(), ""));
+  std::cout << "\n# Local corridor settings\n\n"
+               "The fields of `local::LocalCorridorSettings` "
+               "(include/cmpcc/local/local_corridor_settings.hpp), as "
+               "`localCorridorSettingFields()` describes them: what `validate()` accepts (the "
+               "capacities and the map's cells bound the memory the cutter sets up once). The "
+               "cutter is not yet part of the controller, so no command sets them. Two rules join "
+               "fields: `min_overlap < max_half_size`, and the map (`2 map_half_size / "
+               "voxel_size` cells a side) has at most 16 million cells.\n\n";
+  printMarkdownTable(tableRows(local::localCorridorSettingFields(), ""));
 }
 
 void printJson(const std::vector<Row>& rows) {

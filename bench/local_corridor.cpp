@@ -2,8 +2,9 @@
 // seeded cluttered world of boxes and vertical cylinders sampled into `points` surface points
 // (all inside the default 12 x 12 x 6 m local map), a gently curving seed of `stages` stages
 // 0.15 m apart (3 m/s at dt 0.05 s) kept free of them. BM_LocalCorridorDetour adds a box across
-// the seed's middle, so the update also searches and cuts a detour. Counters: polyhedra and
-// their distinct faces.
+// the seed's middle, so the update also searches and cuts a detour; BM_LocalCorridorBlocked a
+// wall across the whole map (the worst case: the search expands max_search_nodes cells).
+// Counters: polyhedra, their distinct faces, the points inside the map.
 
 #include <benchmark/benchmark.h>
 
@@ -93,7 +94,10 @@ std::vector<Eigen::Vector3d> benchCloud(const std::vector<Eigen::Vector3d>& seed
   return points;
 }
 
-void run(benchmark::State& state, bool detour) {
+enum class Case { free, detour, blocked };
+
+void run(benchmark::State& state, Case kind) {
+  const bool detour = kind == Case::detour;
   const int count = static_cast<int>(state.range(0));
   const int stages = static_cast<int>(state.range(1));
   const std::vector<Eigen::Vector3d> seed = benchSeed(stages);
@@ -109,11 +113,20 @@ void run(benchmark::State& state, bool detour) {
       cloud[static_cast<std::size_t>(i)] = middle + p;
     }
   }
+  if (kind == Case::blocked) {
+    // A wall of 10000 points across the whole map, 1.5 m ahead: the search gives up after
+    // max_search_nodes cells.
+    for (int i = 0; i < 10000; ++i) {
+      cloud[static_cast<std::size_t>(i)] =
+          Eigen::Vector3d(1.5, -8.0 + 16.0 * (i % 100) / 99.0, -3.0 + 9.0 * (i / 100) / 99.0);
+    }
+  }
   LocalCorridorSettings settings;
   settings.max_stages = std::max(settings.max_stages, stages);
   LocalCorridorCutter cutter(settings);
-  const auto expected =
-      detour ? cmpcc::local::LocalCorridorStatus::detoured : cmpcc::local::LocalCorridorStatus::ok;
+  const auto expected = kind == Case::free     ? cmpcc::local::LocalCorridorStatus::ok
+                        : kind == Case::detour ? cmpcc::local::LocalCorridorStatus::detoured
+                                               : cmpcc::local::LocalCorridorStatus::blocked;
   if (cutter.update(cloud, seed) != expected) {
     state.SkipWithError(cmpcc::local::toString(cutter.status()));
     return;
@@ -124,12 +137,15 @@ void run(benchmark::State& state, bool detour) {
   int faces = 0;
   for (int i = 0; i < cutter.polyhedronCount(); ++i) faces += cutter.faceCount(i);
   state.counters["polyhedra"] = cutter.polyhedronCount();
+  state.counters["blocked_stage"] = cutter.blockedStage();
+  state.counters["cause"] = static_cast<int>(cutter.blockCause());
   state.counters["faces"] = faces;
   state.counters["map_points"] = static_cast<double>(cutter.mapPointCount());
 }
 
-void BM_LocalCorridor(benchmark::State& state) { run(state, false); }
-void BM_LocalCorridorDetour(benchmark::State& state) { run(state, true); }
+void BM_LocalCorridor(benchmark::State& state) { run(state, Case::free); }
+void BM_LocalCorridorDetour(benchmark::State& state) { run(state, Case::detour); }
+void BM_LocalCorridorBlocked(benchmark::State& state) { run(state, Case::blocked); }
 
 BENCHMARK(BM_LocalCorridor)
     ->ArgNames({"points", "stages"})
@@ -140,6 +156,10 @@ BENCHMARK(BM_LocalCorridor)
     ->Args({100000, 40})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LocalCorridorDetour)
+    ->ArgNames({"points", "stages"})
+    ->Args({100000, 20})
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LocalCorridorBlocked)
     ->ArgNames({"points", "stages"})
     ->Args({100000, 20})
     ->Unit(benchmark::kMicrosecond);

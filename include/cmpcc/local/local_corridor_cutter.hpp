@@ -193,6 +193,9 @@ class LocalCorridorCutter {
     std::int32_t cell;
   };
   std::vector<HeapEntry> heap_;
+  /// Index offsets of the cells within a passability check's reach: wholly (a point there
+  /// blocks) or partly (its points are measured).
+  std::vector<int> sure_offsets_, maybe_offsets_;
   std::vector<std::int32_t> path_;
   int path_length_ = 0;
   std::vector<Eigen::Vector3d> detour_;

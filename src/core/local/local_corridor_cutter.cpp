@@ -88,6 +88,42 @@ LocalCorridorCutter::LocalCorridorCutter(const LocalCorridorSettings& settings)
   path_.resize(nodes + 2);
   detour_.resize(nodes + 4);
 
+  // The cells around a cell's centre its passability depends on: those wholly within the reach
+  // (any point in them blocks it) and those the reach's ball only cuts (their points are
+  // checked); nearest first, so a blocked cell is found early.
+  {
+    const double reach = clearance_ + half_diagonal_;
+    const double v = settings_.voxel_size;
+    const int span = static_cast<int>(std::ceil(reach / v + 0.5));
+    struct Offset {
+      double nearest;
+      int delta;
+      bool sure;
+    };
+    std::vector<Offset> offsets;
+    for (int dz = -span; dz <= span; ++dz) {
+      for (int dy = -span; dy <= span; ++dy) {
+        for (int dx = -span; dx <= span; ++dx) {
+          double nearest = 0.0, farthest = 0.0;
+          for (const int d : {dx, dy, dz}) {
+            const double gap = std::max(0.0, (std::abs(d) - 0.5) * v);
+            const double far = (std::abs(d) + 0.5) * v;
+            nearest += gap * gap;
+            farthest += far * far;
+          }
+          if (nearest >= reach * reach) continue;
+          offsets.push_back(
+              {nearest, (dz * dims_(1) + dy) * dims_(0) + dx, farthest < reach * reach});
+        }
+      }
+    }
+    std::stable_sort(offsets.begin(), offsets.end(),
+                     [](const Offset& a, const Offset& b) { return a.nearest < b.nearest; });
+    for (const Offset& offset : offsets) {
+      (offset.sure ? sure_offsets_ : maybe_offsets_).push_back(offset.delta);
+    }
+  }
+
   const auto stages = static_cast<std::size_t>(settings_.max_stages) + 1;
   const std::size_t spine_capacity = 2 * stages + 4 * static_cast<std::size_t>(dims_.sum());
   seed_arc_.resize(stages);
@@ -235,16 +271,23 @@ bool LocalCorridorCutter::cellPassable(int cell) {
   if (passable_stamp_[index] == update_id_) return passable_[index] != 0;
   // The centre keeps clearance + half a diagonal: every point of a segment between two
   // neighbouring centres (at most a diagonal long) is within half a diagonal of one of them.
+  // Inside the map shrunk by that reach, every cell the ball touches is a map cell.
   const Eigen::Vector3d center = cellCenter(cell);
   const double reach = clearance_ + half_diagonal_;
   bool passable = insideMap(center, reach);
-  if (passable) {
-    const double reach_squared = reach * reach;
-    const Eigen::Vector3d margin = Eigen::Vector3d::Constant(reach);
-    forEachPoint(center - margin, center + margin, [&](const Eigen::Vector3d& p) {
-      if ((p - center).squaredNorm() < reach_squared) passable = false;
-      return !passable;
-    });
+  for (std::size_t i = 0; passable && i < sure_offsets_.size(); ++i) {
+    const auto other = static_cast<std::size_t>(cell + sure_offsets_[i]);
+    passable = cell_start_[other] == cell_start_[other + 1];
+  }
+  const double reach_squared = reach * reach;
+  for (std::size_t i = 0; passable && i < maybe_offsets_.size(); ++i) {
+    const auto other = static_cast<std::size_t>(cell + maybe_offsets_[i]);
+    for (std::uint32_t p = cell_start_[other]; p < cell_start_[other + 1]; ++p) {
+      if ((points_[p] - center).squaredNorm() < reach_squared) {
+        passable = false;
+        break;
+      }
+    }
   }
   passable_stamp_[index] = update_id_;
   passable_[index] = passable ? 1 : 0;
@@ -261,10 +304,18 @@ bool LocalCorridorCutter::search(int start, int goal, bool* limit_hit) {
   const auto later = [](const HeapEntry& a, const HeapEntry& b) {
     return a.priority > b.priority || (a.priority == b.priority && a.cell > b.cell);
   };
-  const Eigen::Vector3d goal_center = cellCenter(goal);
-  const auto heuristic = [&](int cell) {
-    return static_cast<float>((cellCenter(cell) - goal_center).norm());
+  const double voxel = settings_.voxel_size;
+  const int goal_x = goal % dims_(0);
+  const int goal_y = (goal / dims_(0)) % dims_(1);
+  const int goal_z = goal / (dims_(0) * dims_(1));
+  const auto heuristic = [&](int x, int y, int z) {
+    const int dx = x - goal_x, dy = y - goal_y, dz = z - goal_z;
+    return static_cast<float>(voxel * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)));
   };
+  // The cost of a step by the number of axes it moves along.
+  const float step_cost[4] = {0.0f, static_cast<float>(voxel),
+                              static_cast<float>(voxel * std::sqrt(2.0)),
+                              static_cast<float>(voxel * std::sqrt(3.0))};
   std::size_t heap_size = 0;
   const auto push = [&](int cell, float priority) {
     if (heap_size == heap_.size()) return false;
@@ -276,9 +327,9 @@ bool LocalCorridorCutter::search(int start, int goal, bool* limit_hit) {
   open_stamp_[s] = search_id_;
   cost_[s] = 0.0f;
   parent_[s] = -1;
-  push(start, heuristic(start));
+  push(start,
+       heuristic(start % dims_(0), (start / dims_(0)) % dims_(1), start / (dims_(0) * dims_(1))));
   int expanded = 0;
-  const double step = settings_.voxel_size;
   while (heap_size > 0) {
     std::pop_heap(heap_.begin(), heap_.begin() + static_cast<std::ptrdiff_t>(heap_size), later);
     const int cell = heap_[--heap_size].cell;
@@ -312,14 +363,12 @@ bool LocalCorridorCutter::search(int start, int goal, bool* limit_hit) {
           const int next = (nz * dims_(1) + ny) * dims_(0) + nx;
           const auto n = static_cast<std::size_t>(next);
           if (closed_stamp_[n] == search_id_ || !cellPassable(next)) continue;
-          const float cost =
-              cost_[c] + static_cast<float>(
-                             step * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)));
+          const float cost = cost_[c] + step_cost[dx * dx + dy * dy + dz * dz];
           if (open_stamp_[n] == search_id_ && cost >= cost_[n]) continue;
           open_stamp_[n] = search_id_;
           cost_[n] = cost;
           parent_[n] = cell;
-          if (!push(next, cost + heuristic(next))) {
+          if (!push(next, cost + heuristic(nx, ny, nz))) {
             *limit_hit = true;
             return false;
           }

@@ -106,7 +106,10 @@ class LocalCorridorCutter {
   /// The seed stage a spine vertex is (-1 for a detour vertex).
   int spineStage(int v) const { return spine_stage_[static_cast<std::size_t>(v)]; }
   /// The polyhedron holding seed stage k on the spine (the piece starting at it; the last one
-  /// for the spine's end), -1 for a stage the spine skips (detoured around) or does not reach.
+  /// for the spine's end), -1 for a stage the spine skips or does not reach: the stages a
+  /// detour goes around, including free ones just before the obstacle when the detour has to
+  /// leave the seed earlier (the last free stage connects to no passable cell), and the stages
+  /// past a blocked one.
   int stagePolyhedron(int stage) const {
     return stage_polyhedron_[static_cast<std::size_t>(stage)];
   }

@@ -12,18 +12,18 @@ namespace {
 
 using S = LocalCorridorSettings;
 
-// The ranges bound the memory set up once: the map's cells (each about 17 bytes of search and
-// point-index state), the points (24 bytes each, twice), the polyhedra (max_faces * 32 bytes
-// each, about max_stages + the map's edge cells of them) and the search heap (26 entries of
-// 8 bytes per expanded cell).
+// The ranges bound the memory set up once: the map's cells (25 bytes each of search and
+// point-index state: at most 16 million cells), the points (60 bytes each: sorted copy, cell,
+// cut candidate), the polyhedra (max_faces * 32 bytes each, 2 (max_stages + 1) + 4 map sides
+// of them) and the search heap (26 entries of 8 bytes per expanded cell).
 constexpr SettingField<S> kFields[] = {
     integerSetting<S>("max_stages", &S::max_stages, closedRange(1, 400),
                       "Most stages a seed may have beyond the first: the controller's horizon "
                       "(mpc.horizon is at most 400)."),
     integerSetting<S>("max_points", &S::max_points, closedRange(1, 5e6),
                       "Most points (cloud plus map points) one update may pass; more is "
-                      "reported as too_many_points and nothing is cut. 48 bytes a point are "
-                      "set up."),
+                      "reported as too_many_points and nothing is cut. 60 bytes a point are "
+                      "set up (30 MB at the default)."),
     realSetting<S>("voxel_size", &S::voxel_size, "m", closedRange(0.05, 2.0),
                    "Cell edge of the local map: the path search's resolution around a blocked "
                    "reference (a detour keeps half a cell diagonal more clearance) and the "

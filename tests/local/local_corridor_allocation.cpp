@@ -50,6 +50,7 @@ TEST(LocalCorridorAllocation, UpdateDoesNotAllocateAfterSetUp) {
   for (int round = 0; round < 3; ++round) {
     ++counts[static_cast<int>(cutter.update(clutter_span, seed_span))];
     ++counts[static_cast<int>(cutter.update(blocked_span, seed_span))];
+    counts[0] += cutter.deepestPolyhedron(seed[10]) < 0 ? 100 : 0;  // a detour's polyhedron
     ++counts[static_cast<int>(cutter.update(wall_span, seed_span))];
     ++counts[static_cast<int>(cutter.update(nothing_span, one_stage, matrix_span))];
     ++counts[static_cast<int>(cutter.update(many_span, seed_span))];

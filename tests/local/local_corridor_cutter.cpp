@@ -226,6 +226,7 @@ TEST(LocalCorridorCutter, PointsExactlyOnTheSpine) {
   EXPECT_EQ(cutter.blockedStage(), 0);
   EXPECT_EQ(cutter.blockedArc(), 0.0);
   EXPECT_EQ(cutter.polyhedronCount(), 0);
+  EXPECT_EQ(cutter.deepestPolyhedron(seed[0]), -1);
 }
 
 TEST(LocalCorridorCutter, BadInputIsReportedAndNothingIsCut) {

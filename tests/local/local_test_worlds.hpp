@@ -138,6 +138,12 @@ inline void expectCorridorGuarantees(const LocalCorridorCutter& cutter,
       EXPECT_GE(ball.radius, s.min_overlap - depth_tolerance) << "polyhedra " << i << ", " << i + 1;
     }
   }
+  for (int v = 0; v < cutter.spineSize(); ++v) {
+    const int deepest = cutter.deepestPolyhedron(cutter.spineVertex(v));
+    ASSERT_GE(deepest, 0);
+    EXPECT_LE(cutter.polyhedron(deepest).signedDistance(cutter.spineVertex(v)),
+              -s.min_overlap + depth_tolerance);
+  }
   const double clearance = s.robot_radius + s.min_overlap;
   for (int v = 0; v + 1 < cutter.spineSize(); ++v) {
     for (const Eigen::Vector3d& p : points) {

@@ -113,6 +113,10 @@ class LocalCorridorCutter {
   int stagePolyhedron(int stage) const {
     return stage_polyhedron_[static_cast<std::size_t>(stage)];
   }
+  /// The polyhedron in which the point is deepest (least signed distance; ties to the lower
+  /// index), -1 when there is none: for points off the seed, such as a detoured stage's
+  /// reference point. Does not allocate.
+  int deepestPolyhedron(const Eigen::Vector3d& point) const;
   /// Detours in the latest update.
   int detourCount() const { return detour_count_; }
 

@@ -702,6 +702,19 @@ LocalCorridorStatus LocalCorridorCutter::update(PointSpan cloud, PointSpan seed,
   return status_;
 }
 
+int LocalCorridorCutter::deepestPolyhedron(const Eigen::Vector3d& point) const {
+  int best = -1;
+  double depth = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < polyhedron_count_; ++i) {
+    const double distance = polyhedra_[static_cast<std::size_t>(i)].signedDistance(point);
+    if (distance < depth) {
+      depth = distance;
+      best = i;
+    }
+  }
+  return best;
+}
+
 Corridor LocalCorridorCutter::corridor() const {
   std::vector<Polyhedron> polyhedra;
   polyhedra.reserve(static_cast<std::size_t>(polyhedron_count_));

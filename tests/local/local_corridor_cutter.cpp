@@ -317,6 +317,48 @@ TEST(LocalCorridorCutter, SameInputSameBitsAndNoStateCarriedOver) {
   }
 }
 
+// The guarantees hold at the ends of the ranges that change the cut: one stage a polyhedron,
+// the fewest faces (pieces halved, boxes shrunk, or the corridor ending for capacity), no
+// radius, a fine and a coarse map, small and large boxes.
+TEST(LocalCorridorCutter, SettingExtremesKeepTheGuarantees) {
+  std::vector<LocalCorridorSettings> variants(7);
+  variants[0].stages_per_polyhedron = 1;
+  variants[1].max_faces = 8;
+  variants[2].robot_radius = 0.0;
+  variants[3].voxel_size = 0.05;
+  variants[3].map_half_size = Eigen::Vector3d(4, 4, 2);
+  variants[4].voxel_size = 0.5;
+  variants[5].max_half_size = 0.15;
+  variants[5].min_overlap = 0.05;
+  variants[6].max_half_size = 8.0;
+  variants[6].stages_per_polyhedron = 20;
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    LocalCorridorCutter cutter(variants[v]);
+    for (int seed_number = 1; seed_number <= 4; ++seed_number) {
+      SCOPED_TRACE("variant " + std::to_string(v) + " seed " + std::to_string(seed_number));
+      std::mt19937 random(static_cast<unsigned>(300 + seed_number));
+      const std::vector<Eigen::Vector3d> seed =
+          arcSeed(Eigen::Vector3d(0, 0, 1), 0.2 * seed_number, 0.08, 0.15, 20);
+      std::vector<Eigen::Vector3d> cloud =
+          clutterAround(seed, clearanceOf(variants[v]) + 0.02, 0.08, 30, random);
+      // And one box on the seed for a detour.
+      sampleBox(seed[12] - Eigen::Vector3d(0.25, 0.25, 0.25),
+                seed[12] + Eigen::Vector3d(0.25, 0.25, 0.25), 0.08, cloud);
+      const LocalCorridorStatus status = cutter.update(cloud, seed);
+      EXPECT_TRUE(
+          status == LocalCorridorStatus::detoured ||
+          (status == LocalCorridorStatus::blocked && (cutter.blockCause() == BlockCause::capacity ||
+                                                      cutter.blockCause() == BlockCause::obstacle)))
+          << toString(status) << ", " << toString(cutter.blockCause());
+      EXPECT_GT(cutter.polyhedronCount(), 0);
+      for (int i = 0; i < cutter.polyhedronCount(); ++i) {
+        EXPECT_LE(cutter.faceCount(i), variants[v].max_faces);
+      }
+      expectCorridorGuarantees(cutter, cloud);
+    }
+  }
+}
+
 TEST(LocalCorridorCutter, MapPointsAreObstaclesLikeTheCloud) {
   const LocalCorridorSettings settings;
   LocalCorridorCutter cutter(settings);

@@ -351,6 +351,12 @@ TEST(LocalCorridorCutter, SettingExtremesKeepTheGuarantees) {
                                                       cutter.blockCause() == BlockCause::obstacle)))
           << toString(status) << ", " << toString(cutter.blockCause());
       EXPECT_GT(cutter.polyhedronCount(), 0);
+      if (status == LocalCorridorStatus::blocked) {
+        // The corridor reaches the stage it reports, and that stage ends the spine.
+        EXPECT_EQ(cutter.spineStage(cutter.spineSize() - 1), cutter.blockedStage());
+        EXPECT_EQ(cutter.pieceLast(cutter.polyhedronCount() - 1), cutter.spineSize() - 1);
+        EXPECT_GE(cutter.stagePolyhedron(cutter.blockedStage()), 0);
+      }
       for (int i = 0; i < cutter.polyhedronCount(); ++i) {
         EXPECT_LE(cutter.faceCount(i), variants[v].max_faces);
       }

@@ -544,18 +544,25 @@ void LocalCorridorCutter::cutPieces() {
       }
     }
     if (result != CutResult::ok) {
-      // The spine ends at the last stage before `first` (inclusive) that is a seed stage.
+      // The spine ends at the last seed stage at or before `first` that the kept pieces end on
+      // (pieces on a detour past that stage go with the spine beyond it).
       int end = first;
-      while (end > 0 && spine_stage_[static_cast<std::size_t>(end)] < 0) --end;
+      for (;;) {
+        while (end > 0 && spine_stage_[static_cast<std::size_t>(end)] < 0) --end;
+        while (polyhedron_count_ > 0 &&
+               piece_last_[static_cast<std::size_t>(polyhedron_count_ - 1)] > end) {
+          --polyhedron_count_;
+        }
+        const int covered = polyhedron_count_ > 0
+                                ? piece_last_[static_cast<std::size_t>(polyhedron_count_ - 1)]
+                                : 0;
+        if (covered == end) break;
+        end = covered;
+      }
       status_ = LocalCorridorStatus::blocked;
       cause_ = result == CutResult::blocked ? BlockCause::obstacle : BlockCause::capacity;
       blocked_stage_ = spine_stage_[static_cast<std::size_t>(end)];
       blocked_arc_ = seed_arc_[static_cast<std::size_t>(blocked_stage_)];
-      // Pieces cut past that stage (on a detour) go with the spine beyond it.
-      while (polyhedron_count_ > 0 &&
-             piece_last_[static_cast<std::size_t>(polyhedron_count_ - 1)] > end) {
-        --polyhedron_count_;
-      }
       spine_size_ = end + 1;
       break;
     }

@@ -185,7 +185,8 @@ class LocalCorridorCutter {
   std::vector<Eigen::Vector3d> points_;
   std::size_t point_count_ = 0;
   std::vector<std::uint32_t> cell_start_;
-  std::vector<std::uint32_t> point_cell_;  ///< per input point: its cell, or cells_ (outside)
+  std::vector<std::uint32_t> cell_cursor_;  ///< the scatter's write position per cell
+  std::vector<std::uint32_t> point_cell_;   ///< per input point: its cell, or cells_ (outside)
   std::vector<Candidate> candidates_;
 
   /// Search state, valid where the stamp is the current search's.

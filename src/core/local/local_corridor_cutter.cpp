@@ -74,6 +74,7 @@ LocalCorridorCutter::LocalCorridorCutter(const LocalCorridorSettings& settings)
   const auto max_points = static_cast<std::size_t>(settings_.max_points);
   points_.resize(max_points);
   cell_start_.resize(cells_ + 1);
+  cell_cursor_.resize(cells_);
   point_cell_.resize(max_points);
   candidates_.resize(max_points);
 
@@ -178,18 +179,24 @@ void LocalCorridorCutter::indexPoints(PointSpan cloud, PointSpan map_points) {
       if (cell >= 0) ++cell_start_[static_cast<std::size_t>(cell)];
     }
   }
-  // Inclusive prefix sums: cell_start_[c] is where cell c's run ends; the scatter below counts
-  // each one down to where it begins.
-  for (std::size_t c = 1; c <= cells_; ++c) cell_start_[c] += cell_start_[c - 1];
-  point_count_ = cell_start_[cells_ - 1];
-  cell_start_[cells_] = static_cast<std::uint32_t>(point_count_);
-  for (int s = 1; s >= 0; --s) {
-    const PointSpan& span = spans[s];
-    const std::size_t base = s == 0 ? 0 : cloud.count;
-    for (std::size_t i = span.count; i-- > 0;) {
-      const std::uint32_t cell = point_cell_[base + i];
+  // Exclusive prefix sums: cell_start_[c] is where cell c's run begins; the scatter fills the
+  // runs front to back through a copy of them, in input order (read forward, which the
+  // hardware prefetches).
+  std::uint32_t total = 0;
+  for (std::size_t c = 0; c < cells_; ++c) {
+    const std::uint32_t count = cell_start_[c];
+    cell_start_[c] = total;
+    cell_cursor_[c] = total;
+    total += count;
+  }
+  cell_start_[cells_] = total;
+  point_count_ = total;
+  input = 0;
+  for (const PointSpan& span : spans) {
+    for (std::size_t i = 0; i < span.count; ++i, ++input) {
+      const std::uint32_t cell = point_cell_[input];
       if (cell == cells_) continue;
-      points_[--cell_start_[cell]] = span[i];
+      points_[cell_cursor_[cell]++] = span[i];
     }
   }
 }

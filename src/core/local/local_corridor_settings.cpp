@@ -12,7 +12,7 @@ namespace {
 
 using S = LocalCorridorSettings;
 
-// The ranges bound the memory set up once: the map's cells (25 bytes each of search and
+// The ranges bound the memory set up once: the map's cells (29 bytes each of search and
 // point-index state: at most 16 million cells), the points (60 bytes each: sorted copy, cell,
 // cut candidate), the polyhedra (max_faces * 32 bytes each, 2 (max_stages + 1) + 4 map sides
 // of them) and the search heap (26 entries of 8 bytes per expanded cell).

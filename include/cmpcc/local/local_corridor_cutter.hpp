@@ -13,9 +13,11 @@
 ///     near the segment). Where a segment is blocked, an A* search on the map's cells (a cell is
 ///     passable when its centre keeps the clearance plus half a cell diagonal from every point,
 ///     so the straight line between neighbouring centres keeps the clearance) joins the last
-///     free stage before the obstacle to the first free stage after it; the detour's cells are
-///     shortened by line of sight (exact segment checks). When no detour exists in the map, the
-///     spine ends at the last free stage and the update reports blocked.
+///     free stage before the obstacle to the first free stage after it (each through the
+///     nearest passable cell within two cells in sight of it, backing off to earlier stages when
+///     none is); the detour's cells are shortened by line of sight (exact segment checks). When no
+///     detour exists in the map, the spine ends at the last free stage and the update reports
+///     blocked.
 ///  3. The polyhedra: the spine in pieces of stages_per_polyhedron segments. Each piece's
 ///     polyhedron is its bounding box grown by max_half_size (inside the map shrunk by the
 ///     radius), cut by one plane per point, nearest point first: the plane normal to the line
@@ -32,9 +34,9 @@
 /// plan's stages stay inside the new polyhedra.
 ///
 /// Real-time use: the constructor sets up all storage from the settings; update() and the
-/// accessors do not allocate (tests/local/local_corridor_allocation.cpp), never throw and are
-/// deterministic. Polyhedra have max_faces faces each (unused ones repeat face 0, which
-/// buildTube ignores as duplicates), so they are refilled in place.
+/// accessors (but corridor()) do not allocate (tests/local/local_corridor_allocation.cpp), never
+/// throw and are deterministic. Polyhedra have max_faces faces each (unused ones repeat face 0,
+/// which buildTube ignores as duplicates), so they are refilled in place.
 ///
 /// Units: metres; all points and the seed in one (world) frame.
 

@@ -190,6 +190,9 @@ class LocalCorridorCutter {
   std::vector<std::uint32_t> cell_cursor_;  ///< the scatter's write position per cell
   std::vector<std::uint32_t> point_cell_;   ///< per input point: its cell, or cells_ (outside)
   std::vector<Candidate> candidates_;
+  /// The segments of the piece being cut: direction and inverse squared length.
+  std::vector<Eigen::Vector3d> piece_direction_;
+  std::vector<double> piece_inverse_;
 
   /// Search state, valid where the stamp is the current search's.
   std::uint32_t search_id_ = 0;

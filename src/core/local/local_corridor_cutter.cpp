@@ -14,17 +14,6 @@ constexpr double kPlaneSlack = 1e-9;
 // The four halvings of max_half_size a single segment's polyhedron may take to fit max_faces.
 constexpr int kMaxShrinks = 4;
 
-double nearestOnSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                        const Eigen::Vector3d& point, Eigen::Vector3d* closest) {
-  const Eigen::Vector3d ab = b - a;
-  const double length_squared = ab.squaredNorm();
-  double t = 0.0;
-  if (length_squared > 1e-24) t = std::clamp((point - a).dot(ab) / length_squared, 0.0, 1.0);
-  const Eigen::Vector3d nearest = a + t * ab;
-  if (closest != nullptr) *closest = nearest;
-  return (point - nearest).squaredNorm();
-}
-
 }  // namespace
 
 const char* toString(LocalCorridorStatus status) {
@@ -128,6 +117,8 @@ LocalCorridorCutter::LocalCorridorCutter(const LocalCorridorSettings& settings)
   const auto stages = static_cast<std::size_t>(settings_.max_stages) + 1;
   const std::size_t spine_capacity = 2 * stages + 4 * static_cast<std::size_t>(dims_.sum());
   seed_arc_.resize(stages);
+  piece_direction_.resize(static_cast<std::size_t>(settings_.stages_per_polyhedron));
+  piece_inverse_.resize(static_cast<std::size_t>(settings_.stages_per_polyhedron));
   spine_.resize(spine_capacity);
   spine_stage_.resize(spine_capacity);
   Polyhedron::Normals normals(settings_.max_faces, 3);
@@ -452,19 +443,34 @@ LocalCorridorCutter::CutResult LocalCorridorCutter::cutPiece(int first, int last
     polyhedron.setFace(faces++, -Eigen::Vector3d::Unit(axis), -lower(axis));
   }
 
+  // Each segment's direction and inverse squared length once per piece: the distance below
+  // runs for every point near the piece.
+  const int segments = last - first;
+  for (int i = 0; i < segments; ++i) {
+    const auto v = static_cast<std::size_t>(first + i);
+    const Eigen::Vector3d ab = spine_[v + 1] - spine_[v];
+    const double length_squared = ab.squaredNorm();
+    piece_direction_[static_cast<std::size_t>(i)] = ab;
+    piece_inverse_[static_cast<std::size_t>(i)] =
+        length_squared > 1e-24 ? 1.0 / length_squared : 0.0;
+  }
   const auto distanceSquared = [&](const Eigen::Vector3d& point, Eigen::Vector3d* closest) {
-    if (first == last) {
+    const Eigen::Vector3d w0 = point - spine_[static_cast<std::size_t>(first)];
+    if (segments == 0) {
       if (closest != nullptr) *closest = spine_[static_cast<std::size_t>(first)];
-      return (point - spine_[static_cast<std::size_t>(first)]).squaredNorm();
+      return w0.squaredNorm();
     }
     double best = std::numeric_limits<double>::infinity();
-    Eigen::Vector3d nearest = Eigen::Vector3d::Zero();
-    for (int v = first; v < last; ++v) {
-      const double d = nearestOnSegment(spine_[static_cast<std::size_t>(v)],
-                                        spine_[static_cast<std::size_t>(v + 1)], point, &nearest);
+    for (int i = 0; i < segments; ++i) {
+      const auto v = static_cast<std::size_t>(first + i);
+      const Eigen::Vector3d w = point - spine_[v];
+      const Eigen::Vector3d& ab = piece_direction_[static_cast<std::size_t>(i)];
+      const double t =
+          std::clamp(w.dot(ab) * piece_inverse_[static_cast<std::size_t>(i)], 0.0, 1.0);
+      const double d = (w - t * ab).squaredNorm();
       if (d < best) {
         best = d;
-        if (closest != nullptr) *closest = nearest;
+        if (closest != nullptr) *closest = spine_[v] + t * ab;
       }
     }
     return best;

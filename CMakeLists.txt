@@ -72,8 +72,8 @@ endif()
 
 # Layers, innermost first. Each layer's sources are globbed from its own folder so that adding a
 # file never needs an edit here; a layer may depend only on the layers listed before it.
-#   core   (src/core, include/cmpcc/{core,trajectory,geometry,qp,mpc,planning}): math only, no I/O,
-#          five libraries (below) and the umbrella cmpcc::cmpcc over them
+#   core   (src/core, include/cmpcc/{core,trajectory,geometry,qp,mpc,planning,local}): math only, no I/O,
+#          six libraries (below) and the umbrella cmpcc::cmpcc over them
 #   io     (src/io, include/cmpcc/io): file formats, depends on core
 #   sim    (src/sim, include/cmpcc/sim): quadrotor simulator and flight runs, depends on core
 #   node   (src/node, include/cmpcc/node): a flight-stack node's logic (ROS-free), depends on core
@@ -92,6 +92,7 @@ set(CMPCC_LIBRARY_PCH_HEADERS <Eigen/Core> <Eigen/Dense> <Eigen/Geometry> <algor
 #   cmpcc_qp         (cmpcc::qp)         qp: the OCP-QP and the interior-point solver; base
 #   cmpcc_geometry   (cmpcc::geometry)   trajectory, geometry: references and their projection,
 #                                        polyhedra, corridors, polygon tubes; base
+#   cmpcc_local      (cmpcc::local)      local: the local corridor cut from a point cloud; geometry
 #   cmpcc_controller (cmpcc::controller) mpc: the CMPCC problem and controller; qp, geometry
 #   cmpcc_planner    (cmpcc::planner)    planning: the global planner; controller (its reference
 #                                        optimiser uses the controller's triple integrator)
@@ -124,9 +125,10 @@ endfunction()
 cmpcc_add_core_library(cmpcc_base base FOLDERS core)
 cmpcc_add_core_library(cmpcc_qp qp FOLDERS qp LINKS cmpcc_base)
 cmpcc_add_core_library(cmpcc_geometry geometry FOLDERS trajectory geometry LINKS cmpcc_base)
+cmpcc_add_core_library(cmpcc_local local FOLDERS local LINKS cmpcc_geometry)
 cmpcc_add_core_library(cmpcc_controller controller FOLDERS mpc LINKS cmpcc_qp cmpcc_geometry)
 cmpcc_add_core_library(cmpcc_planner planner FOLDERS planning LINKS cmpcc_controller)
-set(CMPCC_CORE_LIBRARIES cmpcc_base cmpcc_qp cmpcc_geometry cmpcc_controller cmpcc_planner)
+set(CMPCC_CORE_LIBRARIES cmpcc_base cmpcc_qp cmpcc_geometry cmpcc_local cmpcc_controller cmpcc_planner)
 # The umbrella of all of them, under the name the package has always had.
 add_library(cmpcc_core INTERFACE)
 add_library(cmpcc::cmpcc ALIAS cmpcc_core)
@@ -174,7 +176,7 @@ target_link_libraries(cmpcc_cli PRIVATE cmpcc_core cmpcc_io cmpcc_sim cmpcc_scen
 # target links: written for the layering test (cmake/check_layers.cmake), which fails when a
 # file includes a header of a layer its target does not link.
 set(CMPCC_LAYER_FOLDERS trajectory=cmpcc_geometry geometry=cmpcc_geometry qp=cmpcc_qp
-  mpc=cmpcc_controller planning=cmpcc_planner core=cmpcc_base io=cmpcc_io sim=cmpcc_sim node=cmpcc_node scenario=cmpcc_scenario
+  mpc=cmpcc_controller planning=cmpcc_planner local=cmpcc_local core=cmpcc_base io=cmpcc_io sim=cmpcc_sim node=cmpcc_node scenario=cmpcc_scenario
   report=cmpcc_report run=cmpcc_run cli=cmpcc_cli)
 set(CMPCC_LAYER_TARGETS ${CMPCC_CORE_LIBRARIES} cmpcc_core cmpcc_io cmpcc_sim cmpcc_node cmpcc_scenario cmpcc_report cmpcc_run cmpcc_cli)
 function(cmpcc_layer_links target out)

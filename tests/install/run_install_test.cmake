@@ -24,7 +24,7 @@ message(STATUS "${installed} installed headers include only installed headers")
 file(STRINGS ${SCRATCH_DIR}/prefix/include/cmpcc/cmpcc.hpp entry_includes REGEX "^#include \"cmpcc/")
 string(REGEX REPLACE "#include \"([^\"]+)\"" "\\1" entry_includes "${entry_includes}")
 foreach(header ${headers})
-  if(header MATCHES "^cmpcc/(core|trajectory|geometry|qp|mpc|planning)/" AND NOT header MATCHES "_impl\\.hpp$"
+  if(header MATCHES "^cmpcc/(core|trajectory|geometry|qp|mpc|planning|local)/" AND NOT header MATCHES "_impl\\.hpp$"
      AND NOT header IN_LIST entry_includes)
     message(FATAL_ERROR "cmpcc/cmpcc.hpp does not include ${header}")
   endif()

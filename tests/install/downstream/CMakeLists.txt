@@ -38,7 +38,7 @@ endif()
 # translation unit per header, warnings as errors. The folders and their targets as the package
 # documents them (docs/architecture.md); "." is the entry header cmpcc/cmpcc.hpp.
 set(header_targets core=cmpcc::base qp=cmpcc::qp trajectory=cmpcc::geometry
-  geometry=cmpcc::geometry mpc=cmpcc::controller planning=cmpcc::planner io=cmpcc::io
+  geometry=cmpcc::geometry mpc=cmpcc::controller planning=cmpcc::planner local=cmpcc::local io=cmpcc::io
   sim=cmpcc::sim node=cmpcc::node .=cmpcc::cmpcc)
 get_target_property(include_dirs cmpcc::base INTERFACE_INCLUDE_DIRECTORIES)
 list(GET include_dirs 0 include_dir)

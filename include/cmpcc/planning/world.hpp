@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// An obstacle world for the global planner: boxes (axis-aligned or rotated), vertical cylinders
-/// and point clouds inside a bounding box (floor and ceiling). Plain data; loading it from files
-/// is the io layer's job.
+/// and point clouds inside a bounding box (floor and ceiling), and the obstacles not in the
+/// planner's map (fixed or moving boxes, cylinders, spheres) that only the simulation sees.
+/// Plain data; loading it from files is the io layer's job.
 
 #include <Eigen/Core>
 #include <vector>
@@ -25,6 +26,37 @@ struct Cylinder {
   double z_max = 3.0;
 };
 
+struct Sphere {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.5;
+};
+
+/// How an obstacle moves: its shape is translated (never turned) by offset(t) from where it
+/// stands at t = 0 (the flight's start).
+struct ObstacleMotion {
+  enum class Kind {
+    fixed,              ///< does not move
+    constant_velocity,  ///< offset(t) = velocity t, for every t (also before 0)
+    waypoints  ///< offset(t) = the piecewise linear path through offsets[k] at times[k] (s,
+               ///< strictly increasing), held before the first and after the last
+  };
+  Kind kind = Kind::fixed;
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  std::vector<double> times;
+  std::vector<Eigen::Vector3d> offsets;
+};
+
+/// An obstacle that is not in the global map (the planner does not see it; a range sensor and
+/// the collision metric do): one shape, the member of `shape`'s kind, moved by `motion`.
+struct UnmappedObstacle {
+  enum class Shape { box, cylinder, sphere };
+  Shape shape = Shape::box;
+  OrientedBox box;
+  Cylinder cylinder;
+  Sphere sphere;
+  ObstacleMotion motion;
+};
+
 struct World {
   /// The free space is inside [bounds_min, bounds_max] (floor at bounds_min.z, ceiling at
   /// bounds_max.z).
@@ -34,6 +66,8 @@ struct World {
   std::vector<Cylinder> cylinders;
   /// Occupied points (a map's point cloud), each an obstacle of zero size before inflation.
   std::vector<Eigen::Vector3d> points;
+  /// Obstacles missing from the map above: the global planner ignores them.
+  std::vector<UnmappedObstacle> unmapped;
 };
 
 /// The path a user teaches: waypoints through free space, open (rest to rest) or closed (a lap).

@@ -159,6 +159,13 @@ void printTable(const run::RunResult& result) {
   row("corridor exits",
       [](const sim::FlightMetrics& m) { return std::to_string(m.corridor_exits); });
   row("time outside (s)", [&](const sim::FlightMetrics& m) { return fixed(m.time_outside_s, 2); });
+  // Scenarios without a world have no obstacles to measure against.
+  row("collisions", [](const sim::FlightMetrics& m) {
+    return m.has_obstacles ? std::to_string(m.collisions) : std::string("-");
+  });
+  row("min obstacle distance (m)", [&](const sim::FlightMetrics& m) {
+    return m.has_obstacles ? fixed(m.min_obstacle_distance_m, 3) : std::string("-");
+  });
   row("max speed (m/s)", [&](const sim::FlightMetrics& m) { return fixed(m.max_speed_mps, 2); });
   row("max acceleration (m/s2)",
       [&](const sim::FlightMetrics& m) { return fixed(m.max_acceleration_mps2, 2); });

@@ -134,6 +134,76 @@ planning::Cylinder readCylinder(const std::string& path, const YAML::Node& node,
   return cylinder;
 }
 
+// An entry of `unmapped`: one shape (box, cylinder or sphere, in the fields of boxes and
+// cylinders) and at most one motion (velocity, or waypoints of offsets at increasing times).
+planning::UnmappedObstacle readUnmapped(const std::string& path, const YAML::Node& node,
+                                        const std::string& field, const planning::World& world) {
+  requireMap(path, node, field);
+  checkKeys(path, node, field, {"box", "cylinder", "sphere", "velocity", "waypoints"});
+  planning::UnmappedObstacle obstacle;
+  int shapes = 0;
+  if (const YAML::Node box = node["box"]; box.IsDefined()) {
+    obstacle.shape = planning::UnmappedObstacle::Shape::box;
+    obstacle.box = readBox(path, box, field + ".box");
+    ++shapes;
+  }
+  if (const YAML::Node cylinder = node["cylinder"]; cylinder.IsDefined()) {
+    obstacle.shape = planning::UnmappedObstacle::Shape::cylinder;
+    obstacle.cylinder = readCylinder(path, cylinder, field + ".cylinder", world);
+    ++shapes;
+  }
+  if (const YAML::Node sphere = node["sphere"]; sphere.IsDefined()) {
+    const std::string sphere_field = field + ".sphere";
+    requireMap(path, sphere, sphere_field);
+    checkKeys(path, sphere, sphere_field, {"center", "radius"});
+    obstacle.shape = planning::UnmappedObstacle::Shape::sphere;
+    obstacle.sphere.center = readNumbers(path, requireChild(path, sphere, sphere_field, "center"),
+                                         sphere_field + ".center", 3, "[x, y, z]");
+    obstacle.sphere.radius = readPositive(path, requireChild(path, sphere, sphere_field, "radius"),
+                                          sphere_field + ".radius");
+    ++shapes;
+  }
+  if (shapes != 1) {
+    throw LoadError(path, locate(node, field), "give exactly one of box, cylinder, sphere",
+                    std::to_string(shapes) + " given");
+  }
+  const YAML::Node velocity = node["velocity"];
+  const YAML::Node waypoints = node["waypoints"];
+  if (velocity.IsDefined() && waypoints.IsDefined()) {
+    throw LoadError(path, locate(waypoints, field + ".waypoints"),
+                    "give either velocity or waypoints, not both");
+  }
+  if (velocity.IsDefined()) {
+    obstacle.motion.kind = planning::ObstacleMotion::Kind::constant_velocity;
+    obstacle.motion.velocity =
+        readNumbers(path, velocity, field + ".velocity", 3, "[vx, vy, vz] (m/s)");
+  }
+  if (waypoints.IsDefined()) {
+    const std::string list = field + ".waypoints";
+    requireSequence(path, waypoints, list);
+    if (waypoints.size() == 0) throw LoadError(path, locate(waypoints, list), "empty", "[]");
+    obstacle.motion.kind = planning::ObstacleMotion::Kind::waypoints;
+    for (std::size_t i = 0; i < waypoints.size(); ++i) {
+      const std::string entry = indexed(list, i);
+      requireMap(path, waypoints[i], entry);
+      checkKeys(path, waypoints[i], entry, {"t", "offset"});
+      const YAML::Node t = requireChild(path, waypoints[i], entry, "t");
+      const double time = readNumber(path, t, entry + ".t");
+      if (!obstacle.motion.times.empty() && !(time > obstacle.motion.times.back())) {
+        throw LoadError(path, locate(t, entry + ".t"),
+                        "must be greater than the previous waypoint's t (" +
+                            formatNumber(obstacle.motion.times.back()) + ")",
+                        t.Scalar());
+      }
+      obstacle.motion.times.push_back(time);
+      obstacle.motion.offsets.push_back(
+          readNumbers(path, requireChild(path, waypoints[i], entry, "offset"), entry + ".offset", 3,
+                      "[dx, dy, dz] (m)"));
+    }
+  }
+  return obstacle;
+}
+
 // ---- point clouds ------------------------------------------------------------------------
 
 std::string lowerCase(std::string text) {
@@ -481,7 +551,8 @@ std::string at(const std::string& prefix, const std::string& field) {
 planning::World readWorld(const std::string& path, const std::filesystem::path& base,
                           const YAML::Node& root, const std::string& prefix,
                           std::set<std::string> allowed) {
-  allowed.insert({"description", "bounds", "boxes", "cylinders", "points", "point_clouds"});
+  allowed.insert(
+      {"description", "bounds", "boxes", "cylinders", "points", "point_clouds", "unmapped"});
   checkKeys(path, root, prefix, allowed);
   planning::World world;
   const std::string bounds_field = at(prefix, "bounds");
@@ -514,6 +585,13 @@ planning::World readWorld(const std::string& path, const std::filesystem::path& 
     for (std::size_t i = 0; i < cylinders.size(); ++i) {
       world.cylinders.push_back(
           readCylinder(path, cylinders[i], indexed(at(prefix, "cylinders"), i), world));
+    }
+  }
+  if (const YAML::Node unmapped = root["unmapped"]; unmapped.IsDefined() && !unmapped.IsNull()) {
+    requireSequence(path, unmapped, at(prefix, "unmapped"));
+    for (std::size_t i = 0; i < unmapped.size(); ++i) {
+      world.unmapped.push_back(
+          readUnmapped(path, unmapped[i], indexed(at(prefix, "unmapped"), i), world));
     }
   }
   if (const YAML::Node points = root["points"]; points.IsDefined() && !points.IsNull()) {
@@ -557,6 +635,31 @@ std::string numberList(std::initializer_list<double> values) {
   return text + "]";
 }
 
+// A box as a flow mapping: centre, size and its yaw (a turn about z) or else a unit quaternion.
+std::string boxText(const planning::OrientedBox& box) {
+  const Eigen::Vector3d size = 2.0 * box.half_extent;
+  std::string entry = "{center: " + numberList({box.center.x(), box.center.y(), box.center.z()}) +
+                      ", size: " + numberList({size.x(), size.y(), size.z()});
+  const Eigen::Matrix3d& r = box.rotation;
+  if (r != Eigen::Matrix3d::Identity()) {
+    const bool about_z =
+        r(2, 2) == 1.0 && r(0, 2) == 0.0 && r(1, 2) == 0.0 && r(2, 0) == 0.0 && r(2, 1) == 0.0;
+    if (about_z) {
+      entry += ", yaw: " + shortestNumberText(std::atan2(r(1, 0), r(0, 0)));
+    } else {
+      const Eigen::Quaterniond q(r);
+      entry += ", rotation: " + numberList({q.w(), q.x(), q.y(), q.z()});
+    }
+  }
+  return entry + "}";
+}
+
+std::string cylinderText(const planning::Cylinder& cylinder) {
+  return "{center: " + numberList({cylinder.center.x(), cylinder.center.y()}) +
+         ", radius: " + shortestNumberText(cylinder.radius) +
+         ", z: " + numberList({cylinder.z_min, cylinder.z_max}) + "}";
+}
+
 // yaml-cpp's own exceptions while walking the tree (e.g. a key that is a mapping) as LoadError.
 template <class Read>
 planning::World readTree(const std::string& path, Read read) {
@@ -580,7 +683,7 @@ planning::World parseWorld(const std::string& text, const std::string& path,
   return readTree(path, [&] {
     checkKeys(path, root, "",
               {"format", "version", "description", "bounds", "boxes", "cylinders", "points",
-               "point_clouds"});
+               "point_clouds", "unmapped"});
     const YAML::Node format = requireChild(path, root, "", "format");
     if (!format.IsScalar() || format.Scalar() != "cmpcc-world") {
       throw LoadError(path, locate(format, "format"), "not a world file (expected 'cmpcc-world')",
@@ -622,32 +725,45 @@ std::string worldYaml(const planning::World& world, const std::string& indent) {
        ", max: " + numberList({hi.x(), hi.y(), hi.z()}) + "}");
   if (!world.boxes.empty()) {
     line("boxes:");
-    for (const planning::OrientedBox& box : world.boxes) {
-      const Eigen::Vector3d size = 2.0 * box.half_extent;
-      std::string entry =
-          "  - {center: " + numberList({box.center.x(), box.center.y(), box.center.z()}) +
-          ", size: " + numberList({size.x(), size.y(), size.z()});
-      const Eigen::Matrix3d& r = box.rotation;
-      if (r != Eigen::Matrix3d::Identity()) {
-        // A turn about z is written as its yaw; any other orientation as a unit quaternion.
-        const bool about_z =
-            r(2, 2) == 1.0 && r(0, 2) == 0.0 && r(1, 2) == 0.0 && r(2, 0) == 0.0 && r(2, 1) == 0.0;
-        if (about_z) {
-          entry += ", yaw: " + shortestNumberText(std::atan2(r(1, 0), r(0, 0)));
-        } else {
-          const Eigen::Quaterniond q(r);
-          entry += ", rotation: " + numberList({q.w(), q.x(), q.y(), q.z()});
-        }
-      }
-      line(entry + "}");
-    }
+    for (const planning::OrientedBox& box : world.boxes) line("  - " + boxText(box));
   }
   if (!world.cylinders.empty()) {
     line("cylinders:");
     for (const planning::Cylinder& cylinder : world.cylinders) {
-      line("  - {center: " + numberList({cylinder.center.x(), cylinder.center.y()}) +
-           ", radius: " + shortestNumberText(cylinder.radius) +
-           ", z: " + numberList({cylinder.z_min, cylinder.z_max}) + "}");
+      line("  - " + cylinderText(cylinder));
+    }
+  }
+  if (!world.unmapped.empty()) {
+    line("unmapped:");
+    for (const planning::UnmappedObstacle& obstacle : world.unmapped) {
+      std::string entry;
+      switch (obstacle.shape) {
+        case planning::UnmappedObstacle::Shape::box:
+          entry = "  - box: " + boxText(obstacle.box);
+          break;
+        case planning::UnmappedObstacle::Shape::cylinder:
+          entry = "  - cylinder: " + cylinderText(obstacle.cylinder);
+          break;
+        case planning::UnmappedObstacle::Shape::sphere: {
+          const Eigen::Vector3d& c = obstacle.sphere.center;
+          entry = "  - sphere: {center: " + numberList({c.x(), c.y(), c.z()}) +
+                  ", radius: " + shortestNumberText(obstacle.sphere.radius) + "}";
+          break;
+        }
+      }
+      line(entry);
+      const planning::ObstacleMotion& motion = obstacle.motion;
+      if (motion.kind == planning::ObstacleMotion::Kind::constant_velocity) {
+        const Eigen::Vector3d& v = motion.velocity;
+        line("    velocity: " + numberList({v.x(), v.y(), v.z()}));
+      } else if (motion.kind == planning::ObstacleMotion::Kind::waypoints) {
+        line("    waypoints:");
+        for (std::size_t k = 0; k < motion.times.size(); ++k) {
+          const Eigen::Vector3d& d = motion.offsets[k];
+          line("      - {t: " + shortestNumberText(motion.times[k]) +
+               ", offset: " + numberList({d.x(), d.y(), d.z()}) + "}");
+        }
+      }
     }
   }
   if (!world.points.empty()) {

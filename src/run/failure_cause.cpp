@@ -57,6 +57,8 @@ const char* toString(FailureCause cause) {
       return "no_room";
     case FailureCause::controller:
       return "controller";
+    case FailureCause::collision:
+      return "collision";
   }
   return "unknown";
 }
@@ -75,6 +77,8 @@ FailureCause classifyFailure(const sim::FlightLog& log, const sim::FlightMetrics
       break;
     }
   }
+  // In contact without leaving the corridor: an obstacle the corridor was not cut around.
+  if (exit == nullptr && metrics.collisions > 0) return FailureCause::collision;
   // Late without leaving (a timeout): nothing pushed it out.
   if (exit == nullptr) return FailureCause::controller;
 

@@ -180,7 +180,8 @@ nlohmann::json countJson(const std::vector<nlohmann::json>& runs, const char* co
   long total = 0;
   std::uint64_t with = 0;
   for (const nlohmann::json& run : runs) {
-    const long count = run.at(controller).at(key).get<long>();
+    // A run written before a count existed has none (collisions: runs.jsonl before the metric).
+    const long count = run.at(controller).value(key, 0L);
     total += count;
     if (count > 0) ++with;
   }
@@ -207,13 +208,15 @@ nlohmann::json controllerSummary(const std::vector<nlohmann::json>& runs, const 
   out["max_time_lag_s"] = percentilesJson(lag);
   out["min_clearance_m"] = lowTailJson(clearance);
   out["corridor_exits"] = countJson(runs, controller, "corridor_exits");
+  out["collisions"] = countJson(runs, controller, "collisions");
   out["fallbacks"] = countJson(runs, controller, "fallbacks");
   out["resets"] = countJson(runs, controller, "resets");
   out["stops"] = countJson(runs, controller, "stops");
   // Failed runs by cause (runs.jsonl's failure_cause; a study written before it has none).
   nlohmann::json causes = nlohmann::json::object();
-  for (const FailureCause cause : {FailureCause::beyond_envelope, FailureCause::no_room,
-                                   FailureCause::fault, FailureCause::controller}) {
+  for (const FailureCause cause :
+       {FailureCause::beyond_envelope, FailureCause::no_room, FailureCause::fault,
+        FailureCause::controller, FailureCause::collision}) {
     causes[toString(cause)] = 0;
   }
   for (const nlohmann::json& run : runs) {
@@ -607,7 +610,7 @@ nlohmann::json studySummary(const StudyResult& result) {
   summary["complete"] = result.complete;
   summary["success"] =
       "completed: reached the end (laps, or the open reference's end) with no corridor exit "
-      "before the timeout";
+      "and no collision with a true obstacle (scenarios with a world) before the timeout";
   nlohmann::json controllers;
   for (const char* controller : kControllers) {
     controllers[controller] = controllerSummary(result.runs, controller);

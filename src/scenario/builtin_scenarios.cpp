@@ -166,6 +166,47 @@ void addFanAndHit(Scenario& scenario, double wind, double force) {
 
 }  // namespace
 
+void addUnmappedObstacles(Scenario& scenario, double standing_fraction, double crossing_fraction) {
+  if (!scenario.world) {
+    throw std::invalid_argument("addUnmappedObstacles: scenario " + scenario.name +
+                                " has no world");
+  }
+  const Trajectory& reference = scenario.reference;
+  const double start = reference.startTime();
+  const double duration = reference.duration();
+  planning::World& world = *scenario.world;
+  // Where the reference is at a fraction of its duration, and its horizontal direction there.
+  const auto at = [&](double fraction, Eigen::Vector3d& position, Eigen::Vector3d& across) {
+    const TrajectorySample sample = reference.evaluate(start + fraction * duration);
+    position = sample.position;
+    const Eigen::Vector3d horizontal(sample.velocity.x(), sample.velocity.y(), 0.0);
+    const Eigen::Vector3d along = horizontal.norm() > 1e-9
+                                      ? Eigen::Vector3d(horizontal.normalized())
+                                      : Eigen::Vector3d::UnitX();
+    across = Eigen::Vector3d(-along.y(), along.x(), 0.0);
+  };
+  Eigen::Vector3d position;
+  Eigen::Vector3d across;
+  at(standing_fraction, position, across);
+  planning::UnmappedObstacle pillar;
+  pillar.shape = planning::UnmappedObstacle::Shape::cylinder;
+  pillar.cylinder.center = position.head<2>();
+  pillar.cylinder.radius = kUnmappedPillarRadius;
+  pillar.cylinder.z_min = world.bounds_min.z();
+  pillar.cylinder.z_max = world.bounds_max.z();
+  world.unmapped.push_back(pillar);
+
+  at(crossing_fraction, position, across);
+  planning::UnmappedObstacle ball;
+  ball.shape = planning::UnmappedObstacle::Shape::sphere;
+  ball.sphere.radius = kUnmappedBallRadius;
+  ball.motion.kind = planning::ObstacleMotion::Kind::constant_velocity;
+  ball.motion.velocity = kUnmappedBallSpeed * across;
+  // On the reference when a vehicle on time is there: flight time = reference time - start.
+  ball.sphere.center = position - ball.motion.velocity * (crossing_fraction * duration);
+  world.unmapped.push_back(ball);
+}
+
 Trajectory figureEightReference(int segments) {
   if (segments < 4) {
     throw std::invalid_argument("figureEightReference: segments = " + std::to_string(segments) +
@@ -212,7 +253,8 @@ std::vector<std::string> builtinScenarioNames() {
           "figure-eight-hit",
           "forest",
           "window",
-          "figure-eight-open"};
+          "figure-eight-open",
+          "forest-unmapped"};
 }
 
 Scenario builtinScenario(const std::string& name) {
@@ -236,6 +278,15 @@ Scenario builtinScenario(const std::string& name) {
                                kWindowSeed, planning::WorldKind::window);
   }
   if (name == "figure-eight-open") return openFigureEight();
+  if (name == "forest-unmapped") {
+    Scenario forest = randomWorldScenario(
+        name,
+        "the forest track with two obstacles not in the global map: a pillar standing on the "
+        "reference and a ball crossing it at 1 m/s",
+        kForestSeed, planning::WorldKind::forest);
+    addUnmappedObstacles(forest);
+    return forest;
+  }
   Scenario scenario{name, "", figureEightReference(), figureEightCorridor(), {}, 1.0};
   scenario.jerk_limit = kBuiltinJerkLimit;
   if (name == "figure-eight") {

@@ -1,5 +1,7 @@
 #include "cmpcc/scenario/scenario_flight.hpp"
 
+#include <memory>
+
 #include "cmpcc/sim/acceleration_lag.hpp"
 #include "cmpcc/sim/vehicle_envelope.hpp"
 
@@ -17,6 +19,10 @@ sim::FlightSettings flightSettings(const Scenario& scenario, sim::ControllerKind
   // (docs/decisions.md, "Vehicle envelope").
   settings.cmpcc.envelope = sim::vehicleEnvelope(settings.simulator);
   settings.cmpcc.envelope.enabled = false;
+  if (scenario.world) {
+    settings.obstacles = std::make_shared<const sim::ObstacleField>(*scenario.world);
+    if (scenario.planner) settings.vehicle_radius = scenario.planner->vehicle_radius;
+  }
   settings.cmpcc.mpc.jerk_limit.setConstant(scenario.jerk_limit > 0.0 ? scenario.jerk_limit
                                                                       : kSimulatedVehicleJerkLimit);
   return settings;

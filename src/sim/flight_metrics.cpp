@@ -33,6 +33,8 @@ FlightMetrics computeMetrics(const FlightLog& log) {
   metrics.min_clearance_m = log.ticks.empty() ? 0.0 : log.ticks.front().clearance;
   metrics.max_time_lag_s = -1e300;
   bool outside = false;
+  bool in_contact = false;
+  metrics.has_obstacles = log.has_obstacles;
   const double origin = log.ticks.empty() ? 0.0 : log.ticks.front().closest_time;
   for (std::size_t i = 0; i < log.ticks.size(); ++i) {
     const FlightTick& tick = log.ticks[i];
@@ -53,6 +55,12 @@ FlightMetrics computeMetrics(const FlightLog& log) {
     }
     if (tick.clearance < 0.0 && !outside) ++metrics.corridor_exits;
     outside = tick.clearance < 0.0;
+    const bool contact = tick.obstacle_distance < 0.0;
+    if (contact && !in_contact) ++metrics.collisions;
+    if (contact && i > 0) metrics.time_in_contact_s += tick.time - log.ticks[i - 1].time;
+    in_contact = contact;
+    metrics.min_obstacle_distance_m =
+        std::min(metrics.min_obstacle_distance_m, tick.obstacle_distance);
     metrics.max_tube_slack_m = std::max(metrics.max_tube_slack_m, tick.tube_slack);
   }
   if (!log.ticks.empty()) {

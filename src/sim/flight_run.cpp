@@ -128,6 +128,10 @@ constexpr SettingField<S> kFlightFields[] = {
         "timeout_factor", &S::timeout_factor, "", closedRange(1.0, 10.0),
         "A flight not completed by this factor times the reference's duration (+ 5 s) is stopped "
         "and reported not completed; above 10 a stuck flight only fills the log."),
+    realSetting<S>("vehicle_radius", &S::vehicle_radius, "m", closedRange(0.0, 5.0),
+                   "Radius of the ball the vehicle occupies for the collision metric (the "
+                   "distance to the true obstacles, unmapped ones included); the planner's "
+                   "default inflation radius."),
 };
 
 }  // namespace
@@ -337,6 +341,10 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
       tick.tracking_error = projection.distance;
       tick.clearance = corridorClearance(*flown_corridor, state.position, tick.polyhedron);
       if (controller) tick.polyhedron = last_planner_info.polyhedron;
+      if (settings.obstacles) {
+        tick.obstacle_distance =
+            settings.obstacles->distance(state.position, time) - settings.vehicle_radius;
+      }
       tick.disturbance_force = simulator.lastStep().disturbance_force;
       tick.wind = simulator.lastStep().wind;
       log.ticks.push_back(tick);
@@ -357,8 +365,13 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
   }
   if (!log.reached_end) log.flight_time = log.ticks.empty() ? 0.0 : log.ticks.back().time;
   bool exited = false;
-  for (const FlightTick& tick : log.ticks) exited = exited || tick.clearance < 0.0;
-  log.completed = log.reached_end && !exited;
+  bool collided = false;
+  for (const FlightTick& tick : log.ticks) {
+    exited = exited || tick.clearance < 0.0;
+    collided = collided || tick.obstacle_distance < 0.0;
+  }
+  log.has_obstacles = settings.obstacles != nullptr;
+  log.completed = log.reached_end && !exited && !collided;
   if (controller) log.statistics = controller->statistics();
   log.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

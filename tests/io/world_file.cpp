@@ -200,6 +200,30 @@ TEST(WorldFile, BadWorldsNameTheFileTheFieldAndTheValue) {
        "line 4, cylinders: expected a sequence, got a scalar (value: '3')"},
       {head + "point_clouds:\n  - {path: a.pcd}\n",
        "line 5, point_clouds[0].path: unknown field (value: 'path')"},
+      {head + "unmapped:\n  - {velocity: [1, 0, 0]}\n",
+       "line 5, unmapped[0]: give exactly one of box, cylinder, sphere (value: '0 given')"},
+      {head + "unmapped:\n  - sphere: {center: [1, 1, 1], radius: 0.5}\n    cylinder: {center: "
+              "[1, 1], radius: 0.5}\n",
+       "line 5, unmapped[0]: give exactly one of box, cylinder, sphere (value: '2 given')"},
+      {head + "unmapped:\n  - sphere: {center: [1, 1, 1], radius: 0}\n",
+       "line 5, unmapped[0].sphere.radius: must be positive (value: '0')"},
+      {head + "unmapped:\n  - sphere: {center: [1, 1], radius: 1}\n",
+       "line 5, unmapped[0].sphere.center: expected 3 numbers [x, y, z], got 2"},
+      {head + "unmapped:\n  - box: {center: [1, 1, 1], size: [1, -1, 1]}\n",
+       "line 5, unmapped[0].box.size[1]: must be positive (value: '-1')"},
+      {head + "unmapped:\n  - sphere: {center: [1, 1, 1], radius: 1}\n    velocity: [1, x, 0]\n",
+       "line 6, unmapped[0].velocity[1]: not a number (value: 'x')"},
+      {head + "unmapped:\n  - sphere: {center: [1, 1, 1], radius: 1}\n    velocity: [1, 0, 0]\n"
+              "    waypoints: [{t: 0, offset: [0, 0, 0]}]\n",
+       "line 7, unmapped[0].waypoints: give either velocity or waypoints, not both"},
+      {head + "unmapped:\n  - sphere: {center: [1, 1, 1], radius: 1}\n    waypoints: [{t: 1, "
+              "offset: [0, 0, 0]}, {t: 1, offset: [1, 0, 0]}]\n",
+       "line 6, unmapped[0].waypoints[1].t: must be greater than the previous waypoint's t (1) "
+       "(value: '1')"},
+      {head + "unmapped:\n  - sphere: {center: [1, 1, 1], radius: 1}\n    waypoints: []\n",
+       "line 6, unmapped[0].waypoints: empty (value: '[]')"},
+      {head + "unmapped:\n  - sphere: {center: [1, 1, 1], radius: 1}\n    speed: 3\n",
+       "line 6, unmapped[0].speed: unknown field (value: 'speed')"},
   };
   for (const Case& c : cases) {
     const std::string path = write("bad.yaml", c.body);

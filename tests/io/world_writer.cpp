@@ -64,6 +64,59 @@ TEST(WorldWriter, ASavedWorldLoadsBackTheSame) {
   EXPECT_EQ(worldYaml(loadWorld(path)).substr(0, 200), worldYaml(world).substr(0, 200));
 }
 
+// Unmapped obstacles of each shape and motion read back exactly, and a world without them
+// writes no `unmapped` (the files of existing worlds do not change).
+TEST(WorldWriter, UnmappedObstaclesLoadBackTheSame) {
+  planning::World world;
+  planning::UnmappedObstacle box;
+  box.box.center = Eigen::Vector3d(1.0 / 3.0, 2, 0.5);
+  box.box.half_extent = Eigen::Vector3d(0.25, 0.1, 0.7);
+  box.box.rotation = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  planning::UnmappedObstacle pillar;
+  pillar.shape = planning::UnmappedObstacle::Shape::cylinder;
+  pillar.cylinder.center = Eigen::Vector2d(-0.5, 7.1);
+  pillar.cylinder.radius = 0.3;
+  pillar.cylinder.z_min = 0.0;
+  pillar.cylinder.z_max = 2.5;
+  pillar.motion.kind = planning::ObstacleMotion::Kind::constant_velocity;
+  pillar.motion.velocity = Eigen::Vector3d(0.1, -1.0, 0.0);
+  planning::UnmappedObstacle ball;
+  ball.shape = planning::UnmappedObstacle::Shape::sphere;
+  ball.sphere.center = Eigen::Vector3d(3, 0.1, 1.5);
+  ball.sphere.radius = 0.45;
+  ball.motion.kind = planning::ObstacleMotion::Kind::waypoints;
+  ball.motion.times = {0.5, 2.0, 3.25};
+  ball.motion.offsets = {Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0),
+                         Eigen::Vector3d(1, 1.0 / 3.0, 0)};
+  world.unmapped = {box, pillar, ball};
+  const auto path = (testDirectory() / "w.yaml").string();
+  saveWorld(path, world);
+  const planning::World loaded = loadWorld(path);
+  ASSERT_EQ(loaded.unmapped.size(), 3u);
+  const auto& b = loaded.unmapped[0];
+  EXPECT_EQ(b.shape, planning::UnmappedObstacle::Shape::box);
+  EXPECT_EQ(b.box.center, box.box.center);
+  EXPECT_EQ(b.box.half_extent, box.box.half_extent);
+  EXPECT_LT((b.box.rotation - box.box.rotation).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_EQ(b.motion.kind, planning::ObstacleMotion::Kind::fixed);
+  const auto& c = loaded.unmapped[1];
+  EXPECT_EQ(c.shape, planning::UnmappedObstacle::Shape::cylinder);
+  EXPECT_EQ(c.cylinder.center, pillar.cylinder.center);
+  EXPECT_EQ(c.cylinder.radius, 0.3);
+  EXPECT_EQ(c.cylinder.z_max, 2.5);
+  EXPECT_EQ(c.motion.kind, planning::ObstacleMotion::Kind::constant_velocity);
+  EXPECT_EQ(c.motion.velocity, pillar.motion.velocity);
+  const auto& s = loaded.unmapped[2];
+  EXPECT_EQ(s.shape, planning::UnmappedObstacle::Shape::sphere);
+  EXPECT_EQ(s.sphere.center, ball.sphere.center);
+  EXPECT_EQ(s.sphere.radius, 0.45);
+  EXPECT_EQ(s.motion.kind, planning::ObstacleMotion::Kind::waypoints);
+  EXPECT_EQ(s.motion.times, ball.motion.times);
+  EXPECT_EQ(s.motion.offsets, ball.motion.offsets);
+  EXPECT_EQ(worldYaml(loaded), worldYaml(world));
+  EXPECT_EQ(worldYaml(planning::World()).find("unmapped"), std::string::npos);
+}
+
 TEST(WorldWriter, InlinePointsAndInlineWorldsNameTheirFields) {
   const auto dir = testDirectory();
   const auto bad = (dir / "points.yaml").string();

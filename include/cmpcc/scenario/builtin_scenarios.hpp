@@ -21,6 +21,21 @@ Trajectory figureEightReference(int segments = 80);
 /// loops of the track).
 Corridor figureEightCorridor(double half_width = 0.5);
 
+/// The obstacles addUnmappedObstacles places: a pillar (m), a ball (m) and the ball's speed
+/// (m/s).
+inline constexpr double kUnmappedPillarRadius = 0.3;
+inline constexpr double kUnmappedBallRadius = 0.4;
+inline constexpr double kUnmappedBallSpeed = 1.0;
+
+/// Adds two obstacles that are not in the global map (planning::World::unmapped) to a
+/// planner-made scenario: a pillar from floor to ceiling standing on the reference where it is at
+/// `standing_fraction` of its duration, and a ball crossing the reference horizontally at right
+/// angles at kUnmappedBallSpeed, at the reference's point of `crossing_fraction` exactly when a
+/// vehicle on time is there. The corridor is not changed: a controller flying it meets both.
+/// Throws std::invalid_argument when the scenario has no world.
+void addUnmappedObstacles(Scenario& scenario, double standing_fraction = 0.4,
+                          double crossing_fraction = 0.7);
+
 /// Names of the built-in scenarios; the first is the default of `cmpcc fly`.
 std::vector<std::string> builtinScenarioNames();
 
@@ -40,7 +55,10 @@ std::vector<std::string> builtinScenarioNames();
 ///   - "forest": pillars (randomWorld seed 1, kind forest), undisturbed;
 ///   - "window": a wall with a narrow window (randomWorld seed 1, kind window), undisturbed;
 ///   - "figure-eight-open": the figure-eight lap taught as an open path (16 waypoints) around
-///     two pillars, planned rest to rest, undisturbed.
+///     two pillars, planned rest to rest, undisturbed;
+///   - "forest-unmapped": "forest" with addUnmappedObstacles' pillar on the reference and ball
+///     crossing it at 1 m/s, neither in the map the track was planned on (both controllers
+///     collide: the global corridor does not know them).
 Scenario builtinScenario(const std::string& name);
 
 }  // namespace cmpcc::scenario

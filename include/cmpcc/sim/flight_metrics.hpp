@@ -2,6 +2,8 @@
 /// @file
 /// The numbers that judge a flight: completion, timing, tracking, safety, effort, solver.
 
+#include <limits>
+
 #include "cmpcc/sim/flight_run.hpp"
 
 namespace cmpcc::sim {
@@ -17,7 +19,7 @@ struct Percentiles {
 Percentiles percentiles(std::vector<double> samples);
 
 struct FlightMetrics {
-  bool completed = false;    ///< reached the end with no corridor exit
+  bool completed = false;    ///< reached the end with no corridor exit and no collision
   bool reached_end = false;  ///< reached the end (laps / the open end), exits or not
   double flight_time_s = 0.0;
   double reference_duration_s = 0.0;
@@ -32,6 +34,13 @@ struct FlightMetrics {
   double min_clearance_m = 0.0;
   int corridor_exits = 0;  ///< inside -> outside transitions (an exit is a collision)
   double time_outside_s = 0.0;
+  /// Collision metric (FlightLog::has_obstacles): contact episodes (ticks with
+  /// obstacle_distance < 0 entered from >= 0, the first tick counting when already in contact)
+  /// and the least obstacle_distance (m; +infinity without obstacles).
+  bool has_obstacles = false;
+  int collisions = 0;
+  double min_obstacle_distance_m = std::numeric_limits<double>::infinity();
+  double time_in_contact_s = 0.0;
   double max_speed_mps = 0.0;
   double max_acceleration_mps2 = 0.0;  ///< from the velocity at command ticks
   Percentiles solve_us;                ///< QP solve time per planner step (wall clock)

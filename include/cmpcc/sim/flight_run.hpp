@@ -11,6 +11,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <functional>
+#include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,6 +21,7 @@
 #include "cmpcc/mpc/controller.hpp"
 #include "cmpcc/mpc/controller_settings.hpp"
 #include "cmpcc/sim/flight_faults.hpp"
+#include "cmpcc/sim/obstacle_field.hpp"
 #include "cmpcc/sim/simulator.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
@@ -60,6 +63,15 @@ struct FlightSettings {
   /// not defined by the first reference), and solve_latency must be shorter than a plan
   /// (horizon x dt).
   FlightFaults faults;
+  /// The true solids (the scenario's world, unmapped obstacles included) the collision metric
+  /// measures against; null: no world, no collision metric (FlightTick::obstacle_distance is
+  /// +infinity). Shared, not copied, by the flights of a study.
+  std::shared_ptr<const ObstacleField> obstacles;
+  /// Radius of the ball the vehicle occupies for the collision metric (m). scenario::
+  /// flightSettings sets the radius the planner inflated the obstacles by (PlannerSettings::
+  /// vehicle_radius, default 0.2), so that a flight inside its corridor never counts a collision
+  /// with a mapped obstacle; docs/decisions.md, "Collision metric".
+  double vehicle_radius = 0.2;
 
   /// Throws std::invalid_argument naming the field: the controller's and simulator's settings,
   /// the ranges of flightSettingFields() ("FlightSettings.laps: 0 is not in (0, 100]"), then
@@ -67,7 +79,8 @@ struct FlightSettings {
   void validate() const;
 };
 
-/// The numeric fields command_rate, laps, duration and timeout_factor with their ranges (what
+/// The numeric fields command_rate, laps, duration, timeout_factor and vehicle_radius with their
+/// ranges (what
 /// validate() checks; `cmpcc settings --markdown` lists them).
 SettingFields<FlightSettings> flightSettingFields();
 
@@ -118,6 +131,9 @@ struct FlightTick {
   /// CMPCC: the latest step's estimate of the external acceleration (m/s^2, see
   /// DisturbanceObserver); zero for the baseline.
   Eigen::Vector3d disturbance_estimate = Eigen::Vector3d::Zero();
+  /// Distance from the vehicle's ball (FlightSettings::vehicle_radius) to the nearest true
+  /// obstacle surface at this time (m, < 0: in contact); +infinity without obstacles.
+  double obstacle_distance = std::numeric_limits<double>::infinity();
 };
 
 /// A plan kept for display: predicted positions and the tube slices of its stages.
@@ -144,7 +160,8 @@ struct FlightLog {
   std::vector<FlightTick> ticks;
   std::vector<PlannerTiming> timings;
   std::vector<PlanSnapshot> plans;
-  bool completed = false;           ///< reached the end (laps) with no corridor exit
+  /// Reached the end (laps) with no corridor exit and no collision (obstacle_distance < 0).
+  bool completed = false;
   bool reached_end = false;         ///< progress reached the end, exits or not
   double flight_time = 0.0;         ///< s until the end was reached (or the flight stopped)
   double reference_duration = 0.0;  ///< laps x lap time, or the open reference's duration
@@ -156,6 +173,8 @@ struct FlightLog {
   long faulted_odometry_steps = 0;
   /// Planner steps skipped because the previous plan was still pending (FlightFaults).
   long skipped_planner_steps = 0;
+  /// Whether the collision metric was measured (FlightSettings::obstacles set).
+  bool has_obstacles = false;
 };
 
 /// Called about once per simulated second with the simulated time (s) and the planned end (s).

@@ -1,0 +1,117 @@
+// Obstacles not in the global map: the planner does not see them, the collision metric does.
+// On planner-made tracks of seeded random worlds, a pillar standing on the reference and a ball
+// crossing it at 1 m/s are hit by both controllers flying the global corridor, and the flight
+// fails on the collision (a corridor exit is counted separately).
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <string>
+
+#include "cmpcc/planning/random_world.hpp"
+#include "cmpcc/run/failure_cause.hpp"
+#include "cmpcc/scenario/builtin_scenarios.hpp"
+#include "cmpcc/scenario/scenario_flight.hpp"
+#include "cmpcc/sim/flight_metrics.hpp"
+#include "cmpcc/sim/flight_run.hpp"
+
+namespace cmpcc::scenario {
+namespace {
+
+Scenario randomScenario(std::uint64_t seed, planning::WorldKind kind) {
+  const planning::PlannerSettings settings;
+  std::optional<planning::PlannedTrack> track;
+  const planning::RandomWorld random =
+      planning::randomWorld(seed, kind, settings.vehicle_radius, &track);
+  Scenario scenario = plannedTrackScenario("random", "", std::move(*track));
+  scenario.world = random.world;
+  scenario.path = random.path;
+  scenario.planner = settings;
+  return scenario;
+}
+
+// The least distance (m) of the vehicle's ball to one obstacle over a flight.
+double closestApproach(const sim::FlightLog& log, const planning::World& world,
+                       const planning::UnmappedObstacle& obstacle, double radius) {
+  planning::World alone;
+  alone.bounds_min = world.bounds_min;
+  alone.unmapped = {obstacle};
+  const sim::ObstacleField field(alone, false);
+  double closest = std::numeric_limits<double>::infinity();
+  for (const sim::FlightTick& tick : log.ticks) {
+    closest = std::min(closest, field.distance(tick.position, tick.time) - radius);
+  }
+  return closest;
+}
+
+void expectBothHitBoth(const Scenario& scenario, const std::string& name) {
+  for (const sim::ControllerKind kind :
+       {sim::ControllerKind::cmpcc, sim::ControllerKind::tracking}) {
+    const sim::FlightSettings settings = flightSettings(scenario, kind);
+    ASSERT_TRUE(settings.obstacles);
+    const sim::FlightLog log = sim::runFlight(scenario.reference, scenario.corridor, settings);
+    const sim::FlightMetrics metrics = sim::computeMetrics(log);
+    const std::string what = name + " " + sim::toString(kind);
+    EXPECT_TRUE(metrics.has_obstacles);
+    EXPECT_TRUE(metrics.reached_end) << what;
+    EXPECT_FALSE(metrics.completed) << what << ": a collision fails the flight";
+    EXPECT_GE(metrics.collisions, 2) << what;
+    // Both obstacles reach into the vehicle's ball: the pillar's axis is on the reference, so
+    // the tracking error (cm) leaves it at most 0.3 + 0.2 m - error deep.
+    EXPECT_LT(metrics.min_obstacle_distance_m, -0.2) << what;
+    for (const planning::UnmappedObstacle& obstacle : scenario.world->unmapped) {
+      EXPECT_LT(closestApproach(log, *scenario.world, obstacle, settings.vehicle_radius), -0.1)
+          << what;
+    }
+    if (metrics.corridor_exits == 0) {
+      EXPECT_EQ(run::classifyFailure(log, metrics, settings, scenario.reference, scenario.corridor),
+                run::FailureCause::collision)
+          << what;
+    }
+  }
+}
+
+TEST(UnmappedObstacles, BothControllersHitThemOnSeededForestTracks) {
+  for (const std::uint64_t seed : {2u, 3u}) {
+    Scenario scenario = randomScenario(seed, planning::WorldKind::forest);
+    // The same flight without them: no collision, the metric is measured and positive.
+    const sim::FlightSettings clean = flightSettings(scenario);
+    const sim::FlightMetrics before =
+        sim::computeMetrics(sim::runFlight(scenario.reference, scenario.corridor, clean));
+    EXPECT_EQ(before.collisions, 0) << seed;
+    EXPECT_GT(before.min_obstacle_distance_m, 0.0) << seed;
+    EXPECT_TRUE(before.completed) << seed;
+    addUnmappedObstacles(scenario);
+    expectBothHitBoth(scenario, "forest seed " + std::to_string(seed));
+  }
+}
+
+TEST(UnmappedObstacles, BuiltinScenarioCollidesWithTheGlobalCorridor) {
+  const Scenario scenario = builtinScenario("forest-unmapped");
+  const Scenario forest = builtinScenario("forest");
+  ASSERT_TRUE(scenario.world);
+  ASSERT_EQ(scenario.world->unmapped.size(), 2u);
+  // The planner did not see them: the same corridor and reference as "forest".
+  ASSERT_EQ(scenario.corridor.size(), forest.corridor.size());
+  for (std::size_t i = 0; i < forest.corridor.size(); ++i) {
+    EXPECT_EQ(scenario.corridor.polyhedron(i).normals(), forest.corridor.polyhedron(i).normals());
+  }
+  EXPECT_EQ(scenario.reference.position(scenario.reference.startTime() + 1.0),
+            forest.reference.position(forest.reference.startTime() + 1.0));
+  // The ball is on the reference at 70 % of its duration (flight time 0.7 T).
+  const planning::UnmappedObstacle& ball = scenario.world->unmapped[1];
+  const double crossing = 0.7 * scenario.reference.duration();
+  const Eigen::Vector3d at = ball.sphere.center + sim::obstacleOffset(ball.motion, crossing);
+  EXPECT_LT((at - scenario.reference.position(scenario.reference.startTime() + crossing)).norm(),
+            1e-9);
+  EXPECT_NEAR(ball.motion.velocity.norm(), 1.0, 1e-12);
+  expectBothHitBoth(scenario, "forest-unmapped");
+}
+
+TEST(UnmappedObstacles, NeedAWorld) {
+  Scenario scenario = builtinScenario("figure-eight-calm");
+  EXPECT_THROW(addUnmappedObstacles(scenario), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cmpcc::scenario

@@ -14,8 +14,31 @@ export const COLORS = {
   obstacle: '#8a6d4f',
   cloud: '#5a4632',
   taught: '#e6a100',
+  unmapped: '#e4572e',
 };
 const EXTRA_COLORS = ['#8c564b', '#bcbd22', '#7f7f7f', '#e377c2'];
+
+/**
+ * Where an unmapped obstacle's motion (world.unmapped[i].motion, docs/report.md) has moved it
+ * from its t = 0 position at flight time t: [dx, dy, dz]. Waypoint offsets are linear between
+ * their times and held outside them, as the simulator moves it.
+ */
+export function obstacleOffset(motion, t) {
+  if (!motion || motion.kind === 'fixed') return [0, 0, 0];
+  if (motion.kind === 'constant_velocity') return motion.velocity.map((v) => v * t);
+  const times = motion.times;
+  const at = (k) => [motion.offsets[3 * k], motion.offsets[3 * k + 1], motion.offsets[3 * k + 2]];
+  if (!times.length) return [0, 0, 0];
+  if (t <= times[0]) return at(0);
+  const last = times.length - 1;
+  if (t >= times[last]) return at(last);
+  let k = 1;
+  while (times[k] < t) ++k;
+  const f = (t - times[k - 1]) / (times[k] - times[k - 1]);
+  const a = at(k - 1);
+  const b = at(k);
+  return [0, 1, 2].map((i) => a[i] + f * (b[i] - a[i]));
+}
 
 /** Reads the JSON that the C++ writer put in <script type="application/json" id="cmpcc-report-data">. */
 export function readEmbeddedData(doc) {

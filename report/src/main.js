@@ -208,6 +208,7 @@ function legendFor(controllers, data) {
     ['corridor', COLORS.corridor],
   ];
   if (data.world) items.push(['obstacles (boxes, cylinders, point cloud)', COLORS.obstacle]);
+  if (data.world && (data.world.unmapped || []).length) items.push(['obstacles not in the global map (moving with the replay)', COLORS.unmapped]);
   if (data.taught_path) items.push(['taught path (dashed, waypoints)', COLORS.taught]);
   if (controllers.some((c) => c.plans)) items.push(['planned horizon', COLORS.horizon], ['polygon tubes', COLORS.tube]);
   const d = data.disturbances || {};
@@ -326,6 +327,7 @@ function main() {
   api.end = end;
   api.dronePosition = (name) => (scene ? scene.dronePosition(name) : null);
   api.droneScreen = (name) => (scene ? scene.droneScreen(name) : null);
+  api.unmappedPositions = () => (scene ? scene.unmappedPositions() : []);
   for (const [id, plot] of Object.entries(plots)) api.plots[id] = plot.points;
   api.buildMs = performance.now() - start;
   // From navigation start: parsing the page, the data and the bundle, and the first frame.

@@ -3,7 +3,7 @@
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { COLORS, boxCorners, lowerIndex, poseAt, unitVector, perpendicularBasis } from './data.js';
+import { COLORS, boxCorners, lowerIndex, obstacleOffset, poseAt, unitVector, perpendicularBasis } from './data.js';
 
 // One WebGL2 context (three.js needs WebGL2), made here rather than by three.js so that a browser
 // without it gets a message instead of an error in the console.
@@ -135,6 +135,38 @@ function worldObjects(world) {
       triangles: triangles.length / 9,
     },
   };
+}
+
+// The obstacles not in the global map (world.unmapped): one mesh each, in their own colour, at
+// their t = 0 place; setTime moves each by its motion.
+function unmappedObjects(list) {
+  const group = new THREE.Group();
+  const items = [];
+  const material = new THREE.MeshBasicMaterial({ color: COLORS.unmapped, transparent: true, opacity: 0.55, depthWrite: false });
+  for (const obstacle of list) {
+    let mesh;
+    let center;
+    if (obstacle.shape === 'box') {
+      const [hx, hy, hz] = obstacle.half_extent;
+      mesh = new THREE.Mesh(new THREE.BoxGeometry(2 * hx, 2 * hy, 2 * hz), material);
+      const [w, x, y, z] = obstacle.rotation;
+      mesh.quaternion.set(x, y, z, w);
+      center = obstacle.center;
+    } else if (obstacle.shape === 'cylinder') {
+      const [z0, z1] = obstacle.z;
+      mesh = new THREE.Mesh(new THREE.CylinderGeometry(obstacle.radius, obstacle.radius, z1 - z0, 24), material);
+      // three.js cylinders stand along y; the world's along z.
+      mesh.rotation.x = Math.PI / 2;
+      center = [obstacle.center[0], obstacle.center[1], (z0 + z1) / 2];
+    } else {
+      mesh = new THREE.Mesh(new THREE.SphereGeometry(obstacle.radius, 24, 16), material);
+      center = obstacle.center;
+    }
+    mesh.position.set(...center);
+    group.add(mesh);
+    items.push({ mesh, center, motion: obstacle.motion });
+  }
+  return { group, items };
 }
 
 // The taught path: a line through the waypoints (closed when the path is) and a dot on each.
@@ -302,6 +334,8 @@ export function createScene(container, data, controllers, timings = {}) {
   if (data.corridor && data.corridor.length) scene.add(corridorObjects(data.corridor));
   const world = data.world ? worldObjects(data.world) : null;
   if (world) scene.add(world.group);
+  const unmapped = unmappedObjects((data.world && data.world.unmapped) || []);
+  scene.add(unmapped.group);
   if (data.taught_path) scene.add(taughtPathObjects(data.taught_path));
 
   const bounds = new THREE.Box3().setFromObject(scene);
@@ -408,6 +442,10 @@ export function createScene(container, data, controllers, timings = {}) {
       const active = t >= hit.t && t <= hit.t + hit.duration + 0.5;
       marker.children[1].scale.setScalar(active ? 2.2 : 1);
     }
+    for (const { mesh, center, motion } of unmapped.items) {
+      const d = obstacleOffset(motion, t);
+      mesh.position.set(center[0] + d[0], center[1] + d[1], center[2] + d[2]);
+    }
     showPlan(t);
     render();
   }
@@ -420,10 +458,15 @@ export function createScene(container, data, controllers, timings = {}) {
     render,
     /** What the world layer drew: {boxes, cylinders, points, triangles}, or null without a world. */
     world: world ? world.drawn : null,
+    /** Positions of the unmapped obstacles' meshes (their centres at the time shown). */
+    unmappedPositions() {
+      return unmapped.items.map((item) => item.mesh.position.toArray());
+    },
     /** Shows or hides the obstacles (the legend's checkbox); renders. */
     setWorldVisible(visible) {
       if (!world) return;
       world.group.visible = visible;
+      unmapped.group.visible = visible;
       render();
     },
     dronePosition(name) {

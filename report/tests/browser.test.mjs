@@ -71,7 +71,8 @@ async function pollUntil(probe, what, deadlineMs = DEADLINE_MS) {
 const PERCENTILE_KEYS = ['median', 'p90', 'p99', 'max'];
 const FLY_METRICS = ['completed', 'reached_end', 'flight_time_s', 'reference_duration_s',
   'rms_tracking_error_m', 'max_tracking_error_m', 'final_time_lag_s', 'max_time_lag_s',
-  'min_clearance_m', 'corridor_exits', 'time_outside_s', 'max_speed_mps', 'max_acceleration_mps2',
+  'min_clearance_m', 'corridor_exits', 'time_outside_s', 'collisions', 'min_obstacle_distance_m',
+  'time_in_contact_s', 'max_speed_mps', 'max_acceleration_mps2',
   ...PERCENTILE_KEYS.map((k) => `solve_us.${k}`), ...PERCENTILE_KEYS.map((k) => `step_us.${k}`),
   ...PERCENTILE_KEYS.map((k) => `step_cpu_us.${k}`), 'mean_iterations', 'planner_steps', 'fallbacks', 'resets', 'stops', 'max_tube_slack_m',
   'failed_solves', 'cold_retries', 'rejected_estimates', 'faulted_odometry_steps',
@@ -83,6 +84,7 @@ const SAMPLE_METRICS = ['completed', 'flight_time_s', 'reference_duration_s', 'r
 // accelerations 0.01, microseconds 0.1 us, other non-integers 2 decimals), written out per key.
 const DECIMALS = {
   flight_time_s: 2, reference_duration_s: 2, final_time_lag_s: 2, max_time_lag_s: 2, time_outside_s: 2,
+  time_in_contact_s: 2, min_obstacle_distance_m: 3,
   wall_time_s: 2, rms_tracking_error_m: 3, max_tracking_error_m: 3, min_clearance_m: 3,
   max_tube_slack_m: 3, max_speed_mps: 2, mean_speed_mps: 2, max_acceleration_mps2: 2,
   mean_iterations: 2, real_time_factor: 2, 'iterations.median': 2, 'iterations.max': 2,
@@ -472,6 +474,7 @@ async function main() {
     await checkPlanReport('lap');
   } else {
     await checkDefaultFlight();
+    await checkUnmappedFlight();
   }
 }
 
@@ -499,6 +502,38 @@ async function checkDefaultFlight() {
       assert(bands === summary.tracking.corridor_exits, `the clearance plot marks ${bands} exits, summary.json has ${summary.tracking.corridor_exits}`);
       console.log(`    ${drawn.boxes} boxes, ${drawn.points} points; exits: CMPCC ${summary.cmpcc.corridor_exits}, baseline ${summary.tracking.corridor_exits}`);
       await tab.screenshot({ path: join(options.out, 'default-fly-report-full.png'), fullPage: true });
+    });
+  } finally {
+    await browser.close();
+  }
+}
+
+// Obstacles not in the global map (`forest-unmapped`): drawn, the crossing ball moves with the
+// replay's time as the simulator moved it (1 m/s), and both controllers collide.
+async function checkUnmappedFlight() {
+  const run = join(options.out, 'unmapped-fly');
+  rmSync(run, { recursive: true, force: true });
+  execFileSync(options.cmpcc, ['fly', '--scenario', 'forest-unmapped', '--out', run], { stdio: 'inherit' });
+  const summary = JSON.parse(readFileSync(join(run, 'summary.json'), 'utf8'));
+  const data = JSON.parse(readFileSync(join(run, 'report_data.json'), 'utf8'));
+  const browser = await launch(options);
+  try {
+    const { page: tab, problems, state } = await openReport(browser.context, pathToFileURL(join(run, 'report.html')).href);
+    await check('unmapped obstacles (forest-unmapped): drawn, the ball moves with the replay', async () => {
+      assert(state.ready && !state.error && state.webgl, `ready ${state.ready}, error ${state.error}, webgl ${state.webgl}`);
+      assert(problems.length === 0, problems.join('\n'));
+      const unmapped = data.world.unmapped;
+      assert(unmapped.length === 2, `${unmapped.length} unmapped obstacles in the data`);
+      const at = (t) => tab.evaluate((time) => { cmpccReport.setTime(time); return cmpccReport.unmappedPositions(); }, t);
+      const start = await at(0);
+      const later = await at(2);
+      assert(start.length === 2, `drew ${start.length} unmapped obstacles`);
+      const moved = Math.hypot(...[0, 1, 2].map((i) => later[1][i] - start[1][i]));
+      assert(Math.abs(moved - 2) < 1e-4, `the 1 m/s ball moved ${moved} m in 2 s`);
+      assert(Math.hypot(...[0, 1, 2].map((i) => later[0][i] - start[0][i])) === 0, 'the standing pillar moved');
+      for (const name of ['cmpcc', 'tracking']) {
+        assert(summary[name].collisions > 0 && summary[name].completed === false, `${name}: ${summary[name].collisions} collisions`);
+      }
     });
   } finally {
     await browser.close();

@@ -1,6 +1,6 @@
-// `cmpcc scenario random --seed S [--kind forest|room|window|lap] --out FILE`: writes a random
-// world + path scenario file (planning::randomWorld, the world inline) that `cmpcc plan`, `fly`
-// and `check --scenario` accept. The same seed and kind give the same bytes.
+// `cmpcc scenario random --seed S [--kind forest|room|window|lap|crossing] --out FILE`: writes a
+// random world + path scenario file (planning::randomWorld, the world inline) that `cmpcc plan`,
+// `fly` and `check --scenario` accept. The same seed and kind give the same bytes.
 
 #include <cerrno>
 #include <cstdint>
@@ -32,14 +32,19 @@ struct RandomOptions {
 
 int writeRandom(const RandomOptions& options) {
   const std::uint64_t seed = options.seed;
-  planning::WorldKind kind;
-  try {
-    kind = planning::parseWorldKind(options.kind);
-  } catch (const std::invalid_argument&) {
-    throw std::invalid_argument("--kind: expected forest, room, window or lap (value: '" +
-                                options.kind + "')");
+  std::string text;
+  if (options.kind == "crossing") {
+    text = scenario::randomCrossingScenarioYaml(seed);
+  } else {
+    planning::WorldKind kind;
+    try {
+      kind = planning::parseWorldKind(options.kind);
+    } catch (const std::invalid_argument&) {
+      throw std::invalid_argument(
+          "--kind: expected forest, room, window, lap or crossing (value: '" + options.kind + "')");
+    }
+    text = scenario::randomScenarioYaml(seed, kind);
   }
-  const std::string text = scenario::randomScenarioYaml(seed, kind);
   // Written to a temporary name and renamed: a failed write leaves no partial file.
   const std::filesystem::path target(options.out);
   const std::filesystem::path temporary = target.string() + ".partial";
@@ -78,7 +83,10 @@ void addScenarioCommand(CLI::App& app, int& exit_code) {
   random->add_option("--seed", options->seed, "seed, a non-negative integer")
       ->required()
       ->check(numberIn<std::uint64_t>(0, std::numeric_limits<std::uint64_t>::max()));
-  random->add_option("--kind", options->kind, "forest, room, window or lap (default room)");
+  random->add_option(
+      "--kind", options->kind,
+      "forest, room, window, lap or crossing (a forest with a ball not in the map crossing the "
+      "reference at a drawn time and speed; default room)");
   random->add_option("--out", options->out, "the scenario file to write")->required();
   random->callback([options, &exit_code] {
     try {

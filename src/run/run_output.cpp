@@ -123,6 +123,48 @@ nlohmann::json worldJson(const planning::World& world) {
   }
   out["cylinders"] = cylinders;
   out["points"] = flatPoints(world.points);
+  // Only a world with unmapped obstacles has the key: the data of other worlds is unchanged.
+  if (!world.unmapped.empty()) {
+    nlohmann::json unmapped = nlohmann::json::array();
+    for (const planning::UnmappedObstacle& obstacle : world.unmapped) {
+      nlohmann::json entry;
+      switch (obstacle.shape) {
+        case planning::UnmappedObstacle::Shape::box: {
+          const Eigen::Quaterniond q(obstacle.box.rotation);
+          entry = {{"shape", "box"},
+                   {"center", vectorJson(obstacle.box.center)},
+                   {"half_extent", vectorJson(obstacle.box.half_extent)},
+                   {"rotation", {q.w(), q.x(), q.y(), q.z()}}};
+          break;
+        }
+        case planning::UnmappedObstacle::Shape::cylinder: {
+          const planning::Cylinder& c = obstacle.cylinder;
+          entry = {{"shape", "cylinder"},
+                   {"center", {c.center.x(), c.center.y()}},
+                   {"radius", c.radius},
+                   {"z", {c.z_min, c.z_max}}};
+          break;
+        }
+        case planning::UnmappedObstacle::Shape::sphere:
+          entry = {{"shape", "sphere"},
+                   {"center", vectorJson(obstacle.sphere.center)},
+                   {"radius", obstacle.sphere.radius}};
+          break;
+      }
+      const planning::ObstacleMotion& motion = obstacle.motion;
+      nlohmann::json moving = {{"kind", "fixed"}};
+      if (motion.kind == planning::ObstacleMotion::Kind::constant_velocity) {
+        moving = {{"kind", "constant_velocity"}, {"velocity", vectorJson(motion.velocity)}};
+      } else if (motion.kind == planning::ObstacleMotion::Kind::waypoints) {
+        moving = {{"kind", "waypoints"},
+                  {"times", motion.times},
+                  {"offsets", flatPoints(motion.offsets)}};
+      }
+      entry["motion"] = moving;
+      unmapped.push_back(entry);
+    }
+    out["unmapped"] = unmapped;
+  }
   return out;
 }
 

@@ -166,28 +166,47 @@ void addFanAndHit(Scenario& scenario, double wind, double force) {
 
 }  // namespace
 
+namespace {
+
+// Where the reference is at `fraction` of its duration, and the horizontal direction at right
+// angles to it there (x when it moves vertically).
+void referenceAt(const Trajectory& reference, double fraction, Eigen::Vector3d& position,
+                 Eigen::Vector3d& across) {
+  const TrajectorySample sample =
+      reference.evaluate(reference.startTime() + fraction * reference.duration());
+  position = sample.position;
+  const Eigen::Vector3d horizontal(sample.velocity.x(), sample.velocity.y(), 0.0);
+  const Eigen::Vector3d along = horizontal.norm() > 1e-9 ? Eigen::Vector3d(horizontal.normalized())
+                                                         : Eigen::Vector3d::UnitX();
+  across = Eigen::Vector3d(-along.y(), along.x(), 0.0);
+}
+
+}  // namespace
+
+planning::UnmappedObstacle crossingBall(const Trajectory& reference, double fraction, double speed,
+                                        double radius) {
+  Eigen::Vector3d position;
+  Eigen::Vector3d across;
+  referenceAt(reference, fraction, position, across);
+  planning::UnmappedObstacle ball;
+  ball.shape = planning::UnmappedObstacle::Shape::sphere;
+  ball.sphere.radius = radius;
+  ball.motion.kind = planning::ObstacleMotion::Kind::constant_velocity;
+  ball.motion.velocity = speed * across;
+  // On the reference when a vehicle on time is there: flight time = reference time - start.
+  ball.sphere.center = position - ball.motion.velocity * (fraction * reference.duration());
+  return ball;
+}
+
 void addUnmappedObstacles(Scenario& scenario, double standing_fraction, double crossing_fraction) {
   if (!scenario.world) {
     throw std::invalid_argument("addUnmappedObstacles: scenario " + scenario.name +
                                 " has no world");
   }
-  const Trajectory& reference = scenario.reference;
-  const double start = reference.startTime();
-  const double duration = reference.duration();
   planning::World& world = *scenario.world;
-  // Where the reference is at a fraction of its duration, and its horizontal direction there.
-  const auto at = [&](double fraction, Eigen::Vector3d& position, Eigen::Vector3d& across) {
-    const TrajectorySample sample = reference.evaluate(start + fraction * duration);
-    position = sample.position;
-    const Eigen::Vector3d horizontal(sample.velocity.x(), sample.velocity.y(), 0.0);
-    const Eigen::Vector3d along = horizontal.norm() > 1e-9
-                                      ? Eigen::Vector3d(horizontal.normalized())
-                                      : Eigen::Vector3d::UnitX();
-    across = Eigen::Vector3d(-along.y(), along.x(), 0.0);
-  };
   Eigen::Vector3d position;
   Eigen::Vector3d across;
-  at(standing_fraction, position, across);
+  referenceAt(scenario.reference, standing_fraction, position, across);
   planning::UnmappedObstacle pillar;
   pillar.shape = planning::UnmappedObstacle::Shape::cylinder;
   pillar.cylinder.center = position.head<2>();
@@ -195,16 +214,8 @@ void addUnmappedObstacles(Scenario& scenario, double standing_fraction, double c
   pillar.cylinder.z_min = world.bounds_min.z();
   pillar.cylinder.z_max = world.bounds_max.z();
   world.unmapped.push_back(pillar);
-
-  at(crossing_fraction, position, across);
-  planning::UnmappedObstacle ball;
-  ball.shape = planning::UnmappedObstacle::Shape::sphere;
-  ball.sphere.radius = kUnmappedBallRadius;
-  ball.motion.kind = planning::ObstacleMotion::Kind::constant_velocity;
-  ball.motion.velocity = kUnmappedBallSpeed * across;
-  // On the reference when a vehicle on time is there: flight time = reference time - start.
-  ball.sphere.center = position - ball.motion.velocity * (crossing_fraction * duration);
-  world.unmapped.push_back(ball);
+  world.unmapped.push_back(
+      crossingBall(scenario.reference, crossing_fraction, kUnmappedBallSpeed, kUnmappedBallRadius));
 }
 
 Trajectory figureEightReference(int segments) {

@@ -7,10 +7,14 @@
 #include <string>
 #include <utility>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/io/load_error.hpp"
 #include "cmpcc/io/text_file.hpp"
 #include "cmpcc/planning/global_planner.hpp"
+#include "cmpcc/planning/random_world.hpp"
+#include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "cmpcc/scenario/scenario_file.hpp"
+#include "cmpcc/sim/random.hpp"
 
 namespace cmpcc::scenario {
 
@@ -63,6 +67,31 @@ std::string randomScenarioYaml(std::uint64_t seed, planning::WorldKind kind) {
          worldScenarioYaml(name,
                            "random " + kind_name + " world, seed " + std::to_string(seed) +
                                " (planning::randomWorld)",
+                           random.world, random.path, planner);
+}
+
+std::string randomCrossingScenarioYaml(std::uint64_t seed) {
+  const planning::PlannerSettings planner;
+  std::optional<planning::PlannedTrack> track;
+  planning::RandomWorld random =
+      planning::randomWorld(seed, planning::WorldKind::forest, planner.vehicle_radius, &track);
+  const Scenario planned = plannedTrackScenario("", "", std::move(*track));
+  // Its own stream of the seed, so the forest is the one `--kind forest` gives.
+  sim::GaussianSampler draw(sim::deriveSeed(seed, kCrossingStream));
+  const double fraction =
+      kCrossingFractions[0] + (kCrossingFractions[1] - kCrossingFractions[0]) * draw.uniform();
+  const double speed =
+      kCrossingSpeeds[0] + (kCrossingSpeeds[1] - kCrossingSpeeds[0]) * draw.uniform();
+  random.world.unmapped.push_back(
+      crossingBall(planned.reference, fraction, speed, kUnmappedBallRadius));
+  const std::string name = "random-crossing-" + std::to_string(seed);
+  return "# written by: cmpcc scenario random --seed " + std::to_string(seed) +
+         " --kind crossing\n" +
+         worldScenarioYaml(name,
+                           "random forest world, seed " + std::to_string(seed) +
+                               ", a ball not in the map crossing the reference at " +
+                               shortestNumberText(speed) + " m/s at " +
+                               shortestNumberText(fraction) + " of its duration",
                            random.world, random.path, planner);
 }
 

@@ -67,7 +67,7 @@ TEST(ScenarioRandom, BadSeedOrKindExits2AndWritesNothing) {
   }
   const CommandRun kind = runCmpcc("scenario random --seed 1 --kind cave --out " + quote(out), dir);
   EXPECT_EQ(kind.exit_code, 2);
-  EXPECT_NE(kind.err.find("--kind: expected forest, room, window or lap (value: 'cave')"),
+  EXPECT_NE(kind.err.find("--kind: expected forest, room, window, lap or crossing (value: 'cave')"),
             std::string::npos)
       << kind.err;
   EXPECT_EQ(runCmpcc("scenario random --seed 1", dir).exit_code, 2);  // no --out

@@ -11,6 +11,7 @@
 #include "cmpcc/planning/random_world.hpp"
 #include "cmpcc/run/failure_cause.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
+#include "cmpcc/scenario/scenario_file.hpp"
 #include "cmpcc/scenario/scenario_flight.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
 #include "cmpcc/sim/flight_run.hpp"
@@ -106,6 +107,48 @@ TEST(UnmappedObstacles, BuiltinScenarioCollidesWithTheGlobalCorridor) {
             1e-9);
   EXPECT_NEAR(ball.motion.velocity.norm(), 1.0, 1e-12);
   expectBothHitBoth(scenario, "forest-unmapped");
+}
+
+// `cmpcc scenario random --kind crossing`: the file plans the forest's track (the ball is not
+// in the map), the ball is on the reference at its drawn time, and both controllers hit it.
+TEST(UnmappedObstacles, RandomCrossingScenariosAreHitAtTheDrawnTime) {
+  for (const std::uint64_t seed : {1u, 4u}) {
+    const std::string text = randomCrossingScenarioYaml(seed);
+    EXPECT_EQ(text, randomCrossingScenarioYaml(seed)) << "same seed, same bytes";
+    const Scenario scenario =
+        planScenarioFile(parseScenarioFile(text, "crossing.yaml", ""), "crossing.yaml");
+    ASSERT_TRUE(scenario.world);
+    ASSERT_EQ(scenario.world->unmapped.size(), 1u);
+    const planning::UnmappedObstacle& ball = scenario.world->unmapped[0];
+    const double speed = ball.motion.velocity.norm();
+    EXPECT_GE(speed, kCrossingSpeeds[0]);
+    EXPECT_LE(speed, kCrossingSpeeds[1]);
+    // The crossing time: where the ball's path is nearest the reference's point, it is on it.
+    const Trajectory& reference = scenario.reference;
+    double best = std::numeric_limits<double>::infinity();
+    double fraction = 0.0;
+    for (double f = 0.0; f <= 1.0; f += 1e-4) {
+      const double t = f * reference.duration();
+      const double gap = (ball.sphere.center + sim::obstacleOffset(ball.motion, t) -
+                          reference.position(reference.startTime() + t))
+                             .norm();
+      if (gap < best) {
+        best = gap;
+        fraction = f;
+      }
+    }
+    // Within the 1e-4 grid: the vehicle's 4 m/s and the ball's 2 m/s at most over 1e-4 T.
+    EXPECT_LT(best, 6.0 * 1e-4 * reference.duration()) << seed;
+    EXPECT_GE(fraction, kCrossingFractions[0] - 1e-3);
+    EXPECT_LE(fraction, kCrossingFractions[1] + 1e-3);
+    for (const sim::ControllerKind kind :
+         {sim::ControllerKind::cmpcc, sim::ControllerKind::tracking}) {
+      const sim::FlightMetrics metrics = sim::computeMetrics(
+          sim::runFlight(scenario.reference, scenario.corridor, flightSettings(scenario, kind)));
+      EXPECT_GE(metrics.collisions, 1) << seed << " " << sim::toString(kind);
+      EXPECT_FALSE(metrics.completed);
+    }
+  }
 }
 
 TEST(UnmappedObstacles, NeedAWorld) {

@@ -27,6 +27,12 @@ inline constexpr double kUnmappedPillarRadius = 0.3;
 inline constexpr double kUnmappedBallRadius = 0.4;
 inline constexpr double kUnmappedBallSpeed = 1.0;
 
+/// A ball of `radius` (m) not in the global map crossing `reference` horizontally at right angles
+/// at `speed` (m/s, constant velocity), at the reference's point of `fraction` of its duration
+/// exactly when a vehicle on time is there (flight time fraction x duration).
+planning::UnmappedObstacle crossingBall(const Trajectory& reference, double fraction, double speed,
+                                        double radius);
+
 /// Adds two obstacles that are not in the global map (planning::World::unmapped) to a
 /// planner-made scenario: a pillar from floor to ceiling standing on the reference where it is at
 /// `standing_fraction` of its duration, and a ball crossing the reference horizontally at right

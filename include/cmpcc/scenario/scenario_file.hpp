@@ -59,4 +59,17 @@ std::string worldScenarioYaml(const std::string& name, const std::string& descri
 /// plannable (randomWorld checks it); the same seed and kind give the same bytes.
 std::string randomScenarioYaml(std::uint64_t seed, planning::WorldKind kind);
 
+/// The ranges `cmpcc scenario random --kind crossing` draws from (uniformly): when the ball
+/// crosses (fraction of the reference's duration) and its speed (m/s).
+inline constexpr double kCrossingFractions[2] = {0.3, 0.8};
+inline constexpr double kCrossingSpeeds[2] = {0.5, 2.0};
+/// The stream of the seed (sim::deriveSeed) the crossing is drawn from.
+inline constexpr std::uint64_t kCrossingStream = 25;
+
+/// `cmpcc scenario random --kind crossing`: the random forest of `seed` (as --kind forest) with a
+/// ball (scenario::kUnmappedBallRadius) not in its map crossing the planned reference
+/// (scenario::crossingBall) at a time and speed drawn from the seed, named
+/// "random-crossing-SEED". The same seed gives the same bytes.
+std::string randomCrossingScenarioYaml(std::uint64_t seed);
+
 }  // namespace cmpcc::scenario

@@ -77,6 +77,7 @@ const FLY_METRICS = ['completed', 'reached_end', 'flight_time_s', 'reference_dur
   ...PERCENTILE_KEYS.map((k) => `step_cpu_us.${k}`), 'mean_iterations', 'planner_steps', 'fallbacks', 'resets', 'stops', 'max_tube_slack_m',
   'failed_solves', 'cold_retries', 'rejected_estimates', 'faulted_odometry_steps',
   'skipped_planner_steps', 'wall_time_s', 'real_time_factor'];
+const NULLABLE_METRICS = new Set(['min_obstacle_distance_m']);
 const SAMPLE_METRICS = ['completed', 'flight_time_s', 'reference_duration_s', 'rms_tracking_error_m',
   'max_tracking_error_m', 'min_clearance_m', 'corridor_exits', 'time_outside_s', 'solve_us.median',
   'solve_us.p99', 'solve_us.max', 'fallbacks', 'mean_speed_mps'];
@@ -422,8 +423,9 @@ async function main() {
       for (const name of Object.keys(summary)) {
         for (const key of expectedMetricKeys(options.source, name)) {
           const value = valueAtPath(summary[name], key);
-          assert(value !== undefined && value !== null && typeof value !== 'object',
-            `summary.json has no scalar ${name}.${key}: the key list or the summary is wrong`);
+          // min_obstacle_distance_m is null for a scenario without a world (the figure-eight).
+          const scalar = value === null ? NULLABLE_METRICS.has(key) : value !== undefined && typeof value !== 'object';
+          assert(scalar, `summary.json has no scalar ${name}.${key}: the key list or the summary is wrong`);
           expected.set(`${name} ${key}`, value);
         }
       }

@@ -16,6 +16,7 @@
 #include "cmpcc/planning/global_planner.hpp"
 #include "cmpcc/planning/reference_optimizer.hpp"
 #include "cmpcc/sim/flight_run.hpp"
+#include "cmpcc/sim/range_sensor.hpp"
 #include "commands.hpp"
 
 namespace cmpcc::cli {
@@ -138,6 +139,15 @@ void printMarkdown() {
                "`--laps`, a scenario file `laps` with `laps:`. One rule joins fields: the command "
                "period `1 / command_rate` is a multiple of the simulator step.\n\n";
   printMarkdownTable(tableRows(sim::flightSettingFields(), ""));
+  std::cout << "\n# Range sensor settings\n\n"
+               "The numeric fields of `sim::RangeSensorSettings` "
+               "(include/cmpcc/sim/range_sensor.hpp), the simulated LiDAR / depth camera, as "
+               "`rangeSensorSettingFields()` describes them (defaults: a Livox Mid-360-like "
+               "LiDAR, docs/decisions.md, \"Range sensor\"); its `seed` (64-bit) is not in the "
+               "table. Rules joining fields: `min_range < max_range`, `vertical_min <= "
+               "vertical_max`, and at most "
+            << sim::kMaxRangeSensorRays << " rays per scan.\n\n";
+  printMarkdownTable(tableRows(sim::rangeSensorSettingFields(), "range_sensor."));
 }
 
 void printJson(const std::vector<Row>& rows) {

@@ -158,6 +158,7 @@ void FlightSettings::validate() const {
   stepsPer(1.0 / command_rate, simulator.dt, "command_rate");
   stepsPer(cmpcc.mpc.dt, simulator.dt, "cmpcc.mpc.dt");
   faults.validate();
+  if (range_sensor_enabled) range_sensor.validate();
   const double plan_length = cmpcc.mpc.horizon * cmpcc.mpc.dt;
   if (faults.solve_latency >= plan_length) {
     throw std::invalid_argument(
@@ -212,6 +213,11 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
     active = TrajectoryPlan(settings.cmpcc.mpc.horizon, settings.cmpcc.mpc.dt);
     pending = active;
   }
+
+  std::unique_ptr<RangeSensor> sensor;
+  const ObstacleField nothing;
+  const ObstacleField& seen = settings.obstacles ? *settings.obstacles : nothing;
+  if (settings.range_sensor_enabled) sensor = std::make_unique<RangeSensor>(settings.range_sensor);
 
   double closest_time = reference.startTime();
   FlightTick last_planner_info;
@@ -359,6 +365,15 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
         log.reached_end = true;
         log.flight_time = time;
         if (settings.duration <= 0.0) break;
+      }
+    }
+    if (sensor) {
+      const QuadrotorState& state = simulator.state();
+      sensor->update(seen, time, state.position, state.attitude);
+      for (const RangeScan& scan : sensor->takeDelivered(time)) {
+        ++log.range_scans;
+        log.range_points += static_cast<long>(scan.points.size());
+        if (settings.range_scans) settings.range_scans(scan);
       }
     }
     simulator.step();

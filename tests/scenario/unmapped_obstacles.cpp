@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "cmpcc/planning/random_world.hpp"
 #include "cmpcc/run/failure_cause.hpp"
@@ -149,6 +151,49 @@ TEST(UnmappedObstacles, RandomCrossingScenariosAreHitAtTheDrawnTime) {
       EXPECT_FALSE(metrics.completed);
     }
   }
+}
+
+// The range sensor flown on the vehicle: scans at its rate, each delivered a latency after its
+// instant, every return on a true surface at that instant (the ball where it then was), and
+// the flight itself unchanged by it.
+TEST(UnmappedObstacles, RangeSensorInAFlightSeesThemWhereTheyAre) {
+  const Scenario scenario = builtinScenario("forest-unmapped");
+  sim::FlightSettings settings = flightSettings(scenario, sim::ControllerKind::tracking);
+  const sim::FlightLog plain = sim::runFlight(scenario.reference, scenario.corridor, settings);
+  settings.range_sensor_enabled = true;
+  settings.range_sensor.rate = 10.0;
+  settings.range_sensor.range_noise_std = 0.0;
+  settings.range_sensor.horizontal_resolution = 4.0;
+  std::vector<sim::RangeScan> scans;
+  settings.range_scans = [&scans](const sim::RangeScan& scan) { scans.push_back(scan); };
+  const sim::FlightLog log = sim::runFlight(scenario.reference, scenario.corridor, settings);
+  ASSERT_EQ(log.ticks.size(), plain.ticks.size());
+  for (std::size_t i = 0; i < log.ticks.size(); ++i) {
+    ASSERT_EQ(log.ticks[i].position, plain.ticks[i].position) << "the sensor changed the flight";
+  }
+  ASSERT_EQ(log.range_scans, static_cast<long>(scans.size()));
+  // Scans k / 10 delivered by the last step before the end (flight_time): about
+  // (flight_time - latency) x rate of them, in order.
+  EXPECT_NEAR(static_cast<double>(scans.size()),
+              (log.flight_time - settings.range_sensor.latency) * settings.range_sensor.rate, 1.5);
+  planning::World ball_only;
+  ball_only.unmapped = {scenario.world->unmapped[1]};
+  const sim::ObstacleField ball(ball_only, false);
+  long on_ball = 0;
+  long points = 0;
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    const sim::RangeScan& scan = scans[k];
+    ASSERT_EQ(scan.index, static_cast<long>(k));
+    ASSERT_DOUBLE_EQ(scan.time, static_cast<double>(k) / settings.range_sensor.rate);
+    ASSERT_LE(scan.available_at, log.flight_time + 1e-9);
+    for (const Eigen::Vector3d& point : scan.points) {
+      ASSERT_NEAR(settings.obstacles->distance(point, scan.time), 0.0, 1e-9);
+      if (std::abs(ball.distance(point, scan.time)) < 1e-9) ++on_ball;
+    }
+    points += static_cast<long>(scan.points.size());
+  }
+  EXPECT_EQ(log.range_points, points);
+  EXPECT_GT(on_ball, 20) << "the crossing ball is seen";
 }
 
 TEST(UnmappedObstacles, NeedAWorld) {

@@ -22,6 +22,7 @@
 #include "cmpcc/mpc/controller_settings.hpp"
 #include "cmpcc/sim/flight_faults.hpp"
 #include "cmpcc/sim/obstacle_field.hpp"
+#include "cmpcc/sim/range_sensor.hpp"
 #include "cmpcc/sim/simulator.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
@@ -72,6 +73,13 @@ struct FlightSettings {
   /// vehicle_radius, default 0.2), so that a flight inside its corridor never counts a collision
   /// with a mapped obstacle; docs/decisions.md, "Collision metric".
   double vehicle_radius = 0.2;
+  /// The simulated range sensor on the vehicle, off by default: when on, it scans `obstacles`
+  /// (nothing without them) at its rate from the true pose at the simulator's step and hands each
+  /// cloud, once its latency has passed, to `range_scans` (if set). Nothing in the flight uses the
+  /// clouds yet (the local corridor mode will), so the flight is the same with it on or off.
+  bool range_sensor_enabled = false;
+  RangeSensorSettings range_sensor;
+  std::function<void(const RangeScan& scan)> range_scans;
 
   /// Throws std::invalid_argument naming the field: the controller's and simulator's settings,
   /// the ranges of flightSettingFields() ("FlightSettings.laps: 0 is not in (0, 100]"), then
@@ -175,6 +183,9 @@ struct FlightLog {
   long skipped_planner_steps = 0;
   /// Whether the collision metric was measured (FlightSettings::obstacles set).
   bool has_obstacles = false;
+  /// Range sensor (FlightSettings::range_sensor_enabled): scans delivered and their points.
+  long range_scans = 0;
+  long range_points = 0;
 };
 
 /// Called about once per simulated second with the simulated time (s) and the planned end (s).

@@ -84,6 +84,22 @@ void BM_Scan100kRays(benchmark::State& state) {
       static_cast<double>(state.iterations() * sensor.rays().cols()), benchmark::Counter::kIsRate);
 }
 
+// The default sensor (Livox Mid-360-like, 21600 rays) in the same room.
+void BM_DefaultScan(benchmark::State& state) {
+  const cmpcc::sim::ObstacleField field(room(static_cast<int>(state.range(0))));
+  const cmpcc::sim::RangeSensor sensor;
+  long index = 0;
+  for (auto _ : state) {
+    const cmpcc::sim::RangeScan scan =
+        sensor.scan(field, 0.1 * static_cast<double>(index), index, Eigen::Vector3d(0.0, 0.0, 1.5),
+                    Eigen::Quaterniond::Identity());
+    ++index;
+    benchmark::DoNotOptimize(scan.points.data());
+  }
+  state.counters["rays"] = static_cast<double>(sensor.rays().cols());
+}
+
 }  // namespace
 
+BENCHMARK(BM_DefaultScan)->Arg(40)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Scan100kRays)->Arg(0)->Arg(40)->Arg(200)->Unit(benchmark::kMillisecond);

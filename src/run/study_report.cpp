@@ -181,6 +181,13 @@ std::string summaryTable(const nlohmann::json& summary, const nlohmann::json& ti
     });
   };
   counts("corridor exits", "corridor_exits");
+  // A summary written before the collision metric has no collisions.
+  row("collisions with true obstacles", [](const nlohmann::json& s, const char*) {
+    const auto found = s.find("collisions");
+    if (found == s.end()) return std::string("&ndash;");
+    return std::to_string(found->at("total").get<long>()) + " in " +
+           std::to_string(found->at("runs").get<std::uint64_t>()) + " runs";
+  });
   counts("fallbacks", "fallbacks");
   counts("resets", "resets");
   row("end not reached (timeout)", [](const nlohmann::json& s, const char*) {

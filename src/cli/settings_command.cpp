@@ -17,6 +17,7 @@
 #include "cmpcc/planning/global_planner.hpp"
 #include "cmpcc/planning/reference_optimizer.hpp"
 #include "cmpcc/sim/flight_run.hpp"
+#include "cmpcc/sim/range_sensor.hpp"
 #include "commands.hpp"
 
 namespace cmpcc::cli {
@@ -148,6 +149,15 @@ void printMarkdown() {
                "fields: `min_overlap < max_half_size`, and the map (`2 map_half_size / "
                "voxel_size` cells a side) has at most 16 million cells.\n\n";
   printMarkdownTable(tableRows(local::localCorridorSettingFields(), ""));
+  std::cout << "\n# Range sensor settings\n\n"
+               "The numeric fields of `sim::RangeSensorSettings` "
+               "(include/cmpcc/sim/range_sensor.hpp), the simulated LiDAR / depth camera, as "
+               "`rangeSensorSettingFields()` describes them (defaults: a Livox Mid-360-like "
+               "LiDAR, docs/decisions.md, \"Range sensor\"); its `seed` (64-bit) is not in the "
+               "table. Rules joining fields: `min_range < max_range`, `vertical_min <= "
+               "vertical_max`, and at most "
+            << sim::kMaxRangeSensorRays << " rays per scan.\n\n";
+  printMarkdownTable(tableRows(sim::rangeSensorSettingFields(), "range_sensor."));
 }
 
 void printJson(const std::vector<Row>& rows) {

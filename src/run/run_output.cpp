@@ -120,6 +120,48 @@ nlohmann::json worldJson(const planning::World& world) {
   }
   out["cylinders"] = cylinders;
   out["points"] = flatPoints(world.points);
+  // Only a world with unmapped obstacles has the key: the data of other worlds is unchanged.
+  if (!world.unmapped.empty()) {
+    nlohmann::json unmapped = nlohmann::json::array();
+    for (const planning::UnmappedObstacle& obstacle : world.unmapped) {
+      nlohmann::json entry;
+      switch (obstacle.shape) {
+        case planning::UnmappedObstacle::Shape::box: {
+          const Eigen::Quaterniond q(obstacle.box.rotation);
+          entry = {{"shape", "box"},
+                   {"center", vectorJson(obstacle.box.center)},
+                   {"half_extent", vectorJson(obstacle.box.half_extent)},
+                   {"rotation", {q.w(), q.x(), q.y(), q.z()}}};
+          break;
+        }
+        case planning::UnmappedObstacle::Shape::cylinder: {
+          const planning::Cylinder& c = obstacle.cylinder;
+          entry = {{"shape", "cylinder"},
+                   {"center", {c.center.x(), c.center.y()}},
+                   {"radius", c.radius},
+                   {"z", {c.z_min, c.z_max}}};
+          break;
+        }
+        case planning::UnmappedObstacle::Shape::sphere:
+          entry = {{"shape", "sphere"},
+                   {"center", vectorJson(obstacle.sphere.center)},
+                   {"radius", obstacle.sphere.radius}};
+          break;
+      }
+      const planning::ObstacleMotion& motion = obstacle.motion;
+      nlohmann::json moving = {{"kind", "fixed"}};
+      if (motion.kind == planning::ObstacleMotion::Kind::constant_velocity) {
+        moving = {{"kind", "constant_velocity"}, {"velocity", vectorJson(motion.velocity)}};
+      } else if (motion.kind == planning::ObstacleMotion::Kind::waypoints) {
+        moving = {{"kind", "waypoints"},
+                  {"times", motion.times},
+                  {"offsets", flatPoints(motion.offsets)}};
+      }
+      entry["motion"] = moving;
+      unmapped.push_back(entry);
+    }
+    out["unmapped"] = unmapped;
+  }
   return out;
 }
 
@@ -172,6 +214,7 @@ const std::vector<FlightLogColumn>& flightLogColumns() {
       {"disturbance_estimate_y", [](const Tick& t) { return t.disturbance_estimate.y(); }, false},
       {"disturbance_estimate_z", [](const Tick& t) { return t.disturbance_estimate.z(); }, false},
       {"failure", [](const Tick& t) { return static_cast<double>(t.failure); }, true},
+      {"obstacle_distance", [](const Tick& t) { return t.obstacle_distance; }, false},
   };
   return columns;
 }
@@ -206,10 +249,16 @@ void writeTimingLog(std::ostream& out, const sim::FlightLog& log) {
 nlohmann::json metricsToJson(const sim::FlightMetrics& m) {
   nlohmann::json json = nlohmann::json::object();
   for (const sim::MetricDescription& metric : sim::flightMetricDescription()) {
-    if (!sim::hasMetric(metric, m)) continue;
+    const bool has = sim::hasMetric(metric, m);
+    // A figure that needs obstacles keeps its key (null) in a flight without them.
+    if (!has && !metric.needs_obstacles) continue;
     std::string pointer = "/" + metric.key;
     std::replace(pointer.begin(), pointer.end(), '.', '/');
     nlohmann::json& slot = json[nlohmann::json::json_pointer(pointer)];
+    if (!has) {
+      slot = nullptr;
+      continue;
+    }
     const double value = metric.value(m);
     switch (metric.kind) {
       case sim::MetricKind::flag:

@@ -166,6 +166,58 @@ void addFanAndHit(Scenario& scenario, double wind, double force) {
 
 }  // namespace
 
+namespace {
+
+// Where the reference is at `fraction` of its duration, and the horizontal direction at right
+// angles to it there (x when it moves vertically).
+void referenceAt(const Trajectory& reference, double fraction, Eigen::Vector3d& position,
+                 Eigen::Vector3d& across) {
+  const TrajectorySample sample =
+      reference.evaluate(reference.startTime() + fraction * reference.duration());
+  position = sample.position;
+  const Eigen::Vector3d horizontal(sample.velocity.x(), sample.velocity.y(), 0.0);
+  const Eigen::Vector3d along = horizontal.norm() > 1e-9 ? Eigen::Vector3d(horizontal.normalized())
+                                                         : Eigen::Vector3d::UnitX();
+  across = Eigen::Vector3d(-along.y(), along.x(), 0.0);
+}
+
+}  // namespace
+
+planning::UnmappedObstacle crossingBall(const Trajectory& reference, double fraction, double speed,
+                                        double radius) {
+  Eigen::Vector3d position;
+  Eigen::Vector3d across;
+  referenceAt(reference, fraction, position, across);
+  planning::UnmappedObstacle ball;
+  ball.shape = planning::UnmappedObstacle::Shape::sphere;
+  ball.sphere.radius = radius;
+  ball.motion.kind = planning::ObstacleMotion::Kind::constant_velocity;
+  ball.motion.velocity = speed * across;
+  // On the reference when a vehicle on time is there: flight time = reference time - start.
+  ball.sphere.center = position - ball.motion.velocity * (fraction * reference.duration());
+  return ball;
+}
+
+void addUnmappedObstacles(Scenario& scenario, double standing_fraction, double crossing_fraction) {
+  if (!scenario.world) {
+    throw std::invalid_argument("addUnmappedObstacles: scenario " + scenario.name +
+                                " has no world");
+  }
+  planning::World& world = *scenario.world;
+  Eigen::Vector3d position;
+  Eigen::Vector3d across;
+  referenceAt(scenario.reference, standing_fraction, position, across);
+  planning::UnmappedObstacle pillar;
+  pillar.shape = planning::UnmappedObstacle::Shape::cylinder;
+  pillar.cylinder.center = position.head<2>();
+  pillar.cylinder.radius = kUnmappedPillarRadius;
+  pillar.cylinder.z_min = world.bounds_min.z();
+  pillar.cylinder.z_max = world.bounds_max.z();
+  world.unmapped.push_back(pillar);
+  world.unmapped.push_back(
+      crossingBall(scenario.reference, crossing_fraction, kUnmappedBallSpeed, kUnmappedBallRadius));
+}
+
 Trajectory figureEightReference(int segments) {
   if (segments < 4) {
     throw std::invalid_argument("figureEightReference: segments = " + std::to_string(segments) +
@@ -212,7 +264,8 @@ std::vector<std::string> builtinScenarioNames() {
           "figure-eight-hit",
           "forest",
           "window",
-          "figure-eight-open"};
+          "figure-eight-open",
+          "forest-unmapped"};
 }
 
 Scenario builtinScenario(const std::string& name) {
@@ -236,6 +289,15 @@ Scenario builtinScenario(const std::string& name) {
                                kWindowSeed, planning::WorldKind::window);
   }
   if (name == "figure-eight-open") return openFigureEight();
+  if (name == "forest-unmapped") {
+    Scenario forest = randomWorldScenario(
+        name,
+        "the forest track with two obstacles not in the global map: a pillar standing on the "
+        "reference and a ball crossing it at 1 m/s",
+        kForestSeed, planning::WorldKind::forest);
+    addUnmappedObstacles(forest);
+    return forest;
+  }
   Scenario scenario{name, "", figureEightReference(), figureEightCorridor(), {}, 1.0};
   scenario.jerk_limit = kBuiltinJerkLimit;
   if (name == "figure-eight") {

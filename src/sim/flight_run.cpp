@@ -128,6 +128,10 @@ constexpr SettingField<S> kFlightFields[] = {
         "timeout_factor", &S::timeout_factor, "", closedRange(1.0, 10.0),
         "A flight not completed by this factor times the reference's duration (+ 5 s) is stopped "
         "and reported not completed; above 10 a stuck flight only fills the log."),
+    realSetting<S>("vehicle_radius", &S::vehicle_radius, "m", closedRange(0.0, 5.0),
+                   "Radius of the ball the vehicle occupies for the collision metric (the "
+                   "distance to the true obstacles, unmapped ones included); the planner's "
+                   "default inflation radius."),
 };
 
 }  // namespace
@@ -154,6 +158,7 @@ void FlightSettings::validate() const {
   stepsPer(1.0 / command_rate, simulator.dt, "command_rate");
   stepsPer(cmpcc.mpc.dt, simulator.dt, "cmpcc.mpc.dt");
   faults.validate();
+  if (range_sensor_enabled) range_sensor.validate();
   const double plan_length = cmpcc.mpc.horizon * cmpcc.mpc.dt;
   if (faults.solve_latency >= plan_length) {
     throw std::invalid_argument(
@@ -208,6 +213,11 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
     active = TrajectoryPlan(settings.cmpcc.mpc.horizon, settings.cmpcc.mpc.dt);
     pending = active;
   }
+
+  std::unique_ptr<RangeSensor> sensor;
+  const ObstacleField nothing;
+  const ObstacleField& seen = settings.obstacles ? *settings.obstacles : nothing;
+  if (settings.range_sensor_enabled) sensor = std::make_unique<RangeSensor>(settings.range_sensor);
 
   double closest_time = reference.startTime();
   FlightTick last_planner_info;
@@ -337,6 +347,10 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
       tick.tracking_error = projection.distance;
       tick.clearance = corridorClearance(*flown_corridor, state.position, tick.polyhedron);
       if (controller) tick.polyhedron = last_planner_info.polyhedron;
+      if (settings.obstacles) {
+        tick.obstacle_distance =
+            settings.obstacles->distance(state.position, time) - settings.vehicle_radius;
+      }
       tick.disturbance_force = simulator.lastStep().disturbance_force;
       tick.wind = simulator.lastStep().wind;
       log.ticks.push_back(tick);
@@ -353,12 +367,26 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
         if (settings.duration <= 0.0) break;
       }
     }
+    if (sensor) {
+      const QuadrotorState& state = simulator.state();
+      sensor->update(seen, time, state.position, state.attitude);
+      for (const RangeScan& scan : sensor->takeDelivered(time)) {
+        ++log.range_scans;
+        log.range_points += static_cast<long>(scan.points.size());
+        if (settings.range_scans) settings.range_scans(scan);
+      }
+    }
     simulator.step();
   }
   if (!log.reached_end) log.flight_time = log.ticks.empty() ? 0.0 : log.ticks.back().time;
   bool exited = false;
-  for (const FlightTick& tick : log.ticks) exited = exited || tick.clearance < 0.0;
-  log.completed = log.reached_end && !exited;
+  bool collided = false;
+  for (const FlightTick& tick : log.ticks) {
+    exited = exited || tick.clearance < 0.0;
+    collided = collided || tick.obstacle_distance < 0.0;
+  }
+  log.has_obstacles = settings.obstacles != nullptr;
+  log.completed = log.reached_end && !exited && !collided;
   if (controller) log.statistics = controller->statistics();
   log.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

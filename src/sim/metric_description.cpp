@@ -81,6 +81,11 @@ std::vector<MetricDescription> describe() {
   b.count("corridor_exits", "corridor exits", &FlightMetrics::corridor_exits).study =
       StudyStatistic::total;
   b.real("time_outside_s", "time outside", "s", 2, &FlightMetrics::time_outside_s);
+  b.count("collisions", "collisions", &FlightMetrics::collisions).study = StudyStatistic::total;
+  b.real("min_obstacle_distance_m", "min obstacle distance", "m", 3,
+         &FlightMetrics::min_obstacle_distance_m)
+      .needs_obstacles = true;
+  b.real("time_in_contact_s", "time in contact", "s", 2, &FlightMetrics::time_in_contact_s);
   b.real("max_tube_slack_m", "max tube slack", "m", 4, &FlightMetrics::max_tube_slack_m)
       .controllers = cmpcc;
 
@@ -161,6 +166,7 @@ const MetricDescription* findMetric(const std::string& key) {
 }
 
 bool hasMetric(const MetricDescription& metric, const FlightMetrics& metrics) {
+  if (metric.needs_obstacles && !metrics.has_obstacles) return false;
   return metric.group != MetricGroup::long_flight || metrics.has_minutes;
 }
 

@@ -65,6 +65,10 @@ sim::FlightMetrics distinctMetrics(bool long_flight) {
   m.min_clearance_m = -real();
   m.corridor_exits = static_cast<int>(count());
   m.time_outside_s = real();
+  m.has_obstacles = true;
+  m.collisions = static_cast<int>(count());
+  m.min_obstacle_distance_m = -real();
+  m.time_in_contact_s = real();
   m.max_speed_mps = real();
   m.max_acceleration_mps2 = real();
   m.solve_us = percentiles();
@@ -93,12 +97,13 @@ sim::FlightMetrics distinctMetrics(bool long_flight) {
   return m;
 }
 
-// The figures of FlightMetrics (every member but has_minutes, a Percentiles counting four): 2
-// flags, 11 outcome, tracking, safety and motion numbers, 3 Percentiles of the steps, 10
+// The figures of FlightMetrics (every member but has_minutes and has_obstacles, a Percentiles
+// counting four): 2 flags, 11 outcome, tracking, safety and motion numbers, 3 collision figures,
+// 3 Percentiles of the steps, 10
 // controller numbers, 4 Percentiles and 2 means of the minutes, tube slack, wall time and
 // real-time factor. Counted by hand from flight_metrics.hpp: a new member needs its description
 // line and one more here.
-constexpr std::size_t kFlightMetricsFigures = 2 + 11 + 3 * 4 + 10 + 4 * 4 + 2 + 3;
+constexpr std::size_t kFlightMetricsFigures = 2 + 11 + 3 + 3 * 4 + 10 + 4 * 4 + 2 + 3;
 
 TEST(MetricDescription, KeysUniqueLabelledGroupedAndEveryFigureDescribedOnce) {
   std::set<std::string> keys;
@@ -171,6 +176,9 @@ TEST(MetricDescription, SummaryJsonHasExactlyTheDescribedKeysWithTheirTypes) {
                                             "min_clearance_m",
                                             "corridor_exits",
                                             "time_outside_s",
+                                            "collisions",
+                                            "min_obstacle_distance_m",
+                                            "time_in_contact_s",
                                             "max_speed_mps",
                                             "max_acceleration_mps2",
                                             "solve_us",

@@ -43,6 +43,9 @@ struct MetricDescription {
   /// Digits after the point a table shows (real only).
   int decimals = 2;
   StudyStatistic study = StudyStatistic::none;
+  /// Only a flight among true obstacles (FlightMetrics::has_obstacles) has the figure; without
+  /// them summary.json writes null and the tables "-".
+  bool needs_obstacles = false;
   /// The value as a double: a flag is 0 or 1, a count exact (every count is far below 2^53).
   std::function<double(const FlightMetrics&)> value;
 };
@@ -55,7 +58,7 @@ const std::vector<MetricDescription>& flightMetricDescription();
 const MetricDescription* findMetric(const std::string& key);
 
 /// Whether `metrics` has the figure: the group long_flight only for a flight of two minutes or
-/// more (has_minutes).
+/// more (has_minutes), a figure that needs obstacles only among them (has_obstacles).
 bool hasMetric(const MetricDescription& metric, const FlightMetrics& metrics);
 
 /// Whether `controller` has the figure.

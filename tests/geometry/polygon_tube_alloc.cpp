@@ -17,6 +17,7 @@
 #include "cmpcc/geometry/polygon_tube.hpp"
 #include "cmpcc/geometry/polyhedron.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/face_corridors.hpp"
 
 namespace cmpcc {
 namespace {
@@ -95,6 +96,31 @@ TEST(PolygonTubeAllocation, BuildTubeDoesNotAllocateAfterSetUp) {
   // The measured region exercised the intended paths.
   EXPECT_GT(ok, 600);
   EXPECT_EQ(outside, 1);
+}
+
+// Corridors with face-only hand-overs: the bridges are found at set-up; slicing them per stage
+// does not allocate (boxes and general polyhedra, along the reference across the shared faces).
+TEST(PolygonTubeAllocation, BuildTubeWithFaceHandoversDoesNotAllocateAfterSetUp) {
+  for (bool boxes : {true, false}) {
+    const test::FaceTrack track = test::faceTrack(3, boxes);
+    const FaceHandovers handovers = findFaceHandovers(track.corridor);
+    ASSERT_FALSE(handovers.empty());
+    PolygonTube tube;
+    int hint = kNoTubeHint;
+    int bridged = 0;
+    const long before = gAllocations.load();
+    for (double t = 0.0; t < track.reference.endTime(); t += 0.01) {
+      const Eigen::Vector3d v = track.reference.velocity(t);
+      if (v.norm() < 1e-6) continue;
+      buildTube(track.corridor, handovers, track.reference.position(t), v, tube, TubeSettings(),
+                hint, 0.05);
+      bridged += tube.handover >= 0;
+      hint = tube.polyhedron;
+    }
+    EXPECT_EQ(gAllocations.load() - before, 0);
+    // The measured region used bridges.
+    EXPECT_GT(bridged, 0);
+  }
 }
 
 }  // namespace

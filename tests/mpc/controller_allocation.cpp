@@ -13,6 +13,7 @@
 #include "cmpcc/mpc/controller.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/face_corridors.hpp"
 
 namespace cmpcc {
 namespace {
@@ -65,6 +66,31 @@ TEST(ControllerAllocation, StepsAfterSetUpDoNotAllocate) {
               fly(3);
             }),
             0);
+}
+
+// A corridor whose polyhedra only touch: the stages near the shared faces slice the bridges.
+TEST(ControllerAllocation, StepsOnFaceOnlyHandOversDoNotAllocate) {
+  const test::FaceTrack track = test::faceTrack(2, false);
+  CmpccController controller(track.reference, track.corridor);
+  ASSERT_FALSE(controller.faceHandovers().empty());
+  const double dt = controller.settings().mpc.dt;
+  StateEstimate estimate{track.reference.position(0.0), Eigen::Vector3d::Zero()};
+  double time = 0.0;
+  int bridged = 0;
+  const auto fly = [&](int steps) {
+    for (int step = 0; step < steps; ++step) {
+      const TrajectoryPlan& plan = controller.step(time, estimate);
+      for (int k = 1; k <= controller.settings().mpc.horizon; ++k) {
+        bridged += controller.tube(k).handover >= 0;
+      }
+      time += dt;
+      const PlanSample next = plan.sample(time);
+      estimate = {next.position, next.velocity};
+    }
+  };
+  fly(5);
+  EXPECT_EQ(allocationsDuring([&] { fly(80); }), 0);
+  EXPECT_GT(bridged, 0);
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 
 #include "cmpcc/core/setting_fields.hpp"
 #include "cmpcc/geometry/corridor.hpp"
+#include "cmpcc/geometry/face_handover.hpp"
 #include "cmpcc/geometry/polyhedron.hpp"
 
 namespace cmpcc {
@@ -60,6 +61,10 @@ struct TubeSettings {
   /// Corridor: when p is outside every polyhedron, return the tube of the nearest one (by
   /// signed distance) with status outside instead of no rows.
   bool fallback_to_nearest = true;
+  /// Corridor with face-only hand-overs (face_handover.hpp): near one, also try the bridge
+  /// through the shared face and keep the slice that leaves p the most of the margin
+  /// (buildTube with FaceHandovers). Off: the polyhedra alone, as on corridors with overlaps.
+  bool face_handovers = true;
 
   /// The first field that breaks its rule, or nullptr: the check of validate() without a throw
   /// (buildTube runs it on every call and answers invalid_settings).
@@ -103,8 +108,12 @@ struct PolygonTube {
   /// max_i (n_i . p - d_i) of the chosen polyhedron (m): negative inside.
   double signed_distance = 0.0;
   /// Corridor: index of the chosen polyhedron; with outside the nearest one (least signed
-  /// distance). -1 for single polyhedra and for input errors.
+  /// distance). -1 for single polyhedra and for input errors. With a bridge: the polyhedron
+  /// of its pair that holds p (the first one when both do).
   int polyhedron = -1;
+  /// Index into FaceHandovers::handovers of the bridge whose slice this is; -1 otherwise.
+  /// `faces` then index the bridge's faces.
+  int handover = -1;
 
   int rowCount() const { return static_cast<int>(C.rows()); }
   int vertexCount() const { return static_cast<int>(vertices.rows()); }
@@ -133,5 +142,20 @@ TubeStatus buildTube(const Polyhedron& polyhedron, const Eigen::Vector3d& point,
 TubeStatus buildTube(const Corridor& corridor, const Eigen::Vector3d& point,
                      const Eigen::Vector3d& tangent, PolygonTube& out,
                      const TubeSettings& settings = TubeSettings(), int hint = kNoTubeHint);
+
+/// The tube of a corridor with face-only hand-overs (`handovers` = findFaceHandovers(corridor)).
+/// First the polyhedron of the rule above. Then, with face_handovers on, each bridge of a pair
+/// that polyhedron belongs to and that holds p (within containment_tolerance) is sliced too, and
+/// the slice kept is the one whose room at p, min(distance from p to the slice's nearest edge,
+/// margin), is largest; on a tie the larger area, then the polyhedron's. A slice that keeps p the
+/// full margin is as good as any, so away from the shared face nothing changes; next to it the
+/// polyhedron's slice ends on the shared plane (a row the margin would push the plan away from,
+/// although the union goes on there) and the bridge's does not. Without hand-overs (no pair
+/// touches, e.g. every corridor with overlaps), or with face_handovers off, this is exactly the
+/// overload above. `margin` (m, >= 0): the one the tube's rows are moved in by. Never allocates,
+/// never throws.
+TubeStatus buildTube(const Corridor& corridor, const FaceHandovers& handovers,
+                     const Eigen::Vector3d& point, const Eigen::Vector3d& tangent, PolygonTube& out,
+                     const TubeSettings& settings, int hint, double margin);
 
 }  // namespace cmpcc

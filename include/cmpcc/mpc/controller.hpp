@@ -168,6 +168,7 @@ class CmpccController {
   const ControllerSettings& settings() const { return settings_; }
   const Trajectory& reference() const { return projector_.trajectory(); }
   const Corridor& corridor() const { return corridor_; }
+  const FaceHandovers& faceHandovers() const { return handovers_; }
   /// False until a step has used an estimate (and after reset()): until then the returned plan
   /// is not made from any measurement and must not be flown.
   bool initialized() const { return phase_ != ControllerPhase::waiting_for_estimate; }
@@ -223,6 +224,8 @@ class CmpccController {
 
   ControllerSettings settings_;
   Corridor corridor_;
+  /// The corridor's face-only hand-overs and their bridges (found at set-up).
+  FaceHandovers handovers_;
   ClosestPointProjector projector_;
   ContouringProblem problem_;
   IpmWorkspace workspace_;

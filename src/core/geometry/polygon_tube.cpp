@@ -35,6 +35,7 @@ void reset(PolygonTube& out, TubeStatus status) {
   out.status = status;
   out.signed_distance = 0.0;
   out.polyhedron = -1;
+  out.handover = -1;
 }
 
 /// Checks the inputs and builds the frame; on failure returns the status to report.
@@ -148,6 +149,7 @@ TubeStatus sliceInto(const Polyhedron& polyhedron, const Frame& frame, const Tub
   }
 
   clearRows(out);
+  out.handover = -1;
   out.signed_distance = distance;
   out.point = frame.p;
   out.tangent = frame.tau;
@@ -314,6 +316,10 @@ constexpr SettingField<S> kTubeFields[] = {
     flagSetting<S>("fallback_to_nearest", &S::fallback_to_nearest,
                    "When the point is outside every polyhedron, use the tube of the nearest "
                    "one (status outside) instead of no rows."),
+    flagSetting<S>("face_handovers", &S::face_handovers,
+                   "Where consecutive polyhedra only touch (a shared face, no overlap), also "
+                   "try the bridge through the shared face and keep the slice that leaves the "
+                   "reference the most of the margin; off: the polyhedra's slices alone."),
 };
 
 }  // namespace
@@ -482,6 +488,65 @@ TubeStatus buildTube(const Corridor& corridor, const Eigen::Vector3d& point,
   }
   out.status = TubeStatus::outside;
   out.polyhedron = nearest;
+  return out.status;
+}
+
+namespace {
+
+/// Room the slice leaves p: the distance to its nearest edge (negative outside), at most
+/// `margin`. -inf without a usable slice.
+double roomAt(const PolygonTube& tube, double margin) {
+  if (tube.status != TubeStatus::ok || !tube.hasRows()) return -kInf;
+  double room = margin;
+  for (int row = 0; row < tube.rowCount(); ++row) {
+    const double distance = tube.b(row) - tube.C.row(row).dot(tube.point);
+    room = distance < room ? distance : room;
+  }
+  return room;
+}
+
+}  // namespace
+
+TubeStatus buildTube(const Corridor& corridor, const FaceHandovers& handovers,
+                     const Eigen::Vector3d& point, const Eigen::Vector3d& tangent, PolygonTube& out,
+                     const TubeSettings& settings, int hint, double margin) {
+  buildTube(corridor, point, tangent, out, settings, hint);
+  out.handover = -1;
+  const int chosen = out.polyhedron;
+  if (!settings.face_handovers || handovers.empty() || chosen < 0 ||
+      out.status == TubeStatus::outside) {
+    return out.status;
+  }
+  const double cap = margin > 0.0 ? margin : 0.0;
+  double best_room = roomAt(out, cap);
+  double best_area = out.area;
+  // Needed only once a bridge holds p: the frame of the chosen slice is the same for all.
+  PolygonTube bridge_tube;
+  PolygonTube best_bridge;
+  int best = -1;
+  Frame frame{out.point, out.tangent, out.e1, out.e2};
+  for (int index = 0; index < static_cast<int>(handovers.handovers.size()); ++index) {
+    const FaceHandover& handover = handovers.handovers[static_cast<std::size_t>(index)];
+    if (handover.first != chosen && handover.second != chosen) continue;
+    if (!(signedDistanceOf(handover.bridge, frame.p) <= settings.containment_tolerance)) continue;
+    if (handover.bridge.faceCount() > kMaxFaces) continue;
+    sliceInto(handover.bridge, frame, settings, bridge_tube);
+    const double room = roomAt(bridge_tube, cap);
+    if (room > best_room || (room == best_room && bridge_tube.area > best_area)) {
+      best_room = room;
+      best_area = bridge_tube.area;
+      best = index;
+      best_bridge = bridge_tube;
+    }
+  }
+  if (best < 0) return out.status;
+  const FaceHandover& handover = handovers.handovers[static_cast<std::size_t>(best)];
+  out = best_bridge;
+  out.handover = best;
+  const Polyhedron& first = corridor.polyhedron(static_cast<std::size_t>(handover.first));
+  out.polyhedron = signedDistanceOf(first, frame.p) <= settings.containment_tolerance
+                       ? handover.first
+                       : handover.second;
   return out.status;
 }
 

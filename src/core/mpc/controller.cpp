@@ -22,11 +22,23 @@ constexpr double kFrozenMotion = 1e-9;
 constexpr double kDeficitStep = 0.005;
 constexpr int kMaxDeficitSamples = 200;
 
-int tubeCapacity(const Corridor& corridor) {
+const Corridor& nonEmpty(const Corridor& corridor) {
   if (corridor.empty()) {
     throw std::invalid_argument("CmpccController: the corridor has no polyhedra");
   }
-  return static_cast<int>(std::min<Eigen::Index>(corridor.maxFaceCount(), PolygonTube::kMaxFaces));
+  return corridor;
+}
+
+// Tube rows per stage: the largest polyhedron's faces, or a bridge's where one has more.
+int tubeCapacity(const Corridor& corridor, const FaceHandovers& handovers) {
+  const Eigen::Index faces = std::max(corridor.maxFaceCount(), handovers.maxFaceCount());
+  return static_cast<int>(std::min<Eigen::Index>(faces, PolygonTube::kMaxFaces));
+}
+
+// With tube.face_handovers off the corridor is used as one without hand-overs: no bridges, and
+// the QP sized by the polyhedra alone (the controller as before face-only hand-overs).
+FaceHandovers handoversOf(const Corridor& corridor, const ControllerSettings& settings) {
+  return settings.tube.face_handovers ? findFaceHandovers(corridor) : FaceHandovers{};
 }
 
 const ControllerSettings& validated(const ControllerSettings& settings) {
@@ -85,9 +97,10 @@ const char* toString(FailureReason reason) {
 CmpccController::CmpccController(const Trajectory& reference, const Corridor& corridor,
                                  const ControllerSettings& settings)
     : settings_(validated(settings)),
-      corridor_(corridor),
+      corridor_(nonEmpty(corridor)),
+      handovers_(handoversOf(corridor_, settings_)),
       projector_(reference, settings.projection),
-      problem_(settings.mpc, tubeCapacity(corridor)),
+      problem_(settings.mpc, tubeCapacity(corridor_, handovers_)),
       workspace_(problem_.qp().dims),
       solution_(problem_.qp().dims),
       observer_(settings.disturbance_observer),
@@ -202,7 +215,8 @@ CmpccController::TubeSummary CmpccController::buildTubes() {
     const StageLinearization& stage = stages_[static_cast<std::size_t>(k)];
     if (stage.tangent.norm() > kTangentFloor) direction = stage.tangent;
     PolygonTube& tube = tubes_[static_cast<std::size_t>(k)];
-    buildTube(corridor_, stage.position, direction, tube, settings_.tube, hint);
+    buildTube(corridor_, handovers_, stage.position, direction, tube, settings_.tube, hint,
+              settings_.mpc.tube_margin);
     if (!tube.hasRows()) ++summary.stages_without_tube;
     if (tube.polyhedron >= 0) hint = tube.polyhedron;
   }
@@ -474,8 +488,10 @@ void CmpccController::replaceReference(const Trajectory& reference) {
 }
 
 void CmpccController::replaceCorridor(const Corridor& corridor) {
-  const int capacity = tubeCapacity(corridor);
+  FaceHandovers handovers = handoversOf(nonEmpty(corridor), settings_);
+  const int capacity = tubeCapacity(corridor, handovers);
   corridor_ = corridor;
+  handovers_ = std::move(handovers);
   if (capacity > problem_.tubeRowCapacity()) {
     problem_ = ContouringProblem(settings_.mpc, capacity);
     workspace_ = IpmWorkspace(problem_.qp().dims);

@@ -363,7 +363,7 @@ planning::PlannerSettings readPlanner(const Reader& reader, const YAML::Node& no
   reader.requireMap(node, "planner");
   reader.checkKeys(node, "planner",
                    {"vehicle_radius", "corridor", "max_half_size", "min_overlap", "max_speed",
-                    "max_acceleration", "dt", "time_profile"});
+                    "max_acceleration", "dt", "time_profile", "face_handovers"});
   // The numeric fields by their PlannerSettings table (the same keys): a value out of its range
   // fails at its line with the field and the value.
   for (const SettingField<planning::PlannerSettings>& entry : planning::plannerSettingFields()) {
@@ -391,6 +391,9 @@ planning::PlannerSettings readPlanner(const Reader& reader, const YAML::Node& no
   }
   if (node["time_profile"].IsDefined()) {
     settings.separate_time_profile = reader.boolean(node["time_profile"], "planner.time_profile");
+  }
+  if (node["face_handovers"].IsDefined()) {
+    settings.face_handovers = reader.boolean(node["face_handovers"], "planner.face_handovers");
   }
   try {
     settings.validate();
@@ -517,6 +520,8 @@ std::string worldScenarioYaml(const std::string& name, const std::string& descri
   out += "  dt: " + io::shortestNumberText(planner.dt) + "\n";
   out +=
       std::string("  time_profile: ") + (planner.separate_time_profile ? "true" : "false") + "\n";
+  // Written only when set, so that the files of overlapping corridors stay as they were.
+  if (planner.face_handovers) out += "  face_handovers: true\n";
   out += "path:\n";
   out += std::string("  closed: ") + (path.closed ? "true" : "false") + "\n";
   out += "  waypoints:\n";

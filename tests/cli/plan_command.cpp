@@ -164,6 +164,34 @@ TEST(PlanCommand, WithATimeProfileWritesThePathTheProfileAndTheRetimedReference)
   EXPECT_EQ(plan["path_duration_s"].get<double>(), path.duration());
 }
 
+// `planner: face_handovers: true`: the planned corridor's consecutive boxes only touch, `check`
+// says so (and that the reference is covered), and `fly --reference --corridor` flies it.
+TEST(PlanCommand, FaceHandoversMakeTouchingBoxesThatCheckAndFly) {
+  const auto dir = scratch();
+  std::string text = cmpcc::scenario::randomScenarioYaml(4, cmpcc::planning::WorldKind::window);
+  const std::size_t at = text.find("time_profile: false");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at, "face_handovers: true\n  ");
+  writeText(dir / "s.yaml", text);
+  const auto out = dir / "plan";
+  const CommandRun run =
+      runCmpcc("plan --scenario " + quote(dir / "s.yaml") + " --out " + quote(out), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const cmpcc::Corridor corridor = cmpcc::io::loadCorridor((out / "corridor.yaml").string());
+  ASSERT_GE(corridor.size(), 2u);
+  const std::string files = " --reference " + quote(out / "reference.yaml") + " --corridor " +
+                            quote(out / "corridor.yaml");
+  const CommandRun check = runCmpcc("check --json" + files, dir);
+  ASSERT_EQ(check.exit_code, 0) << check.err;
+  const nlohmann::json report = nlohmann::json::parse(check.out);
+  EXPECT_TRUE(report["covered"].get<bool>()) << check.out;
+  EXPECT_EQ(report["non_overlapping"].size(), corridor.size() - 1) << check.out;
+  const CommandRun fly = runCmpcc("fly" + files + " --out " + quote(dir / "flight"), dir);
+  EXPECT_EQ(fly.exit_code, 0) << fly.err;
+  const nlohmann::json summary = nlohmann::json::parse(readFile(dir / "flight" / "summary.json"));
+  EXPECT_EQ(summary["cmpcc"]["corridor_exits"].get<int>(), 0) << summary.dump();
+}
+
 TEST(PlanCommand, BadInputExits2AndWritesNothing) {
   const auto dir = scratch();
   const auto out = dir / "plan";

@@ -37,6 +37,11 @@ struct PlannerSettings {
   /// d2s/dt2, time_profile.hpp), as the authors' planner hands over; returned in
   /// PlannedTrack::time_profile. The reference itself keeps the optimiser's own (C2) timing.
   bool separate_time_profile = false;
+  /// Hand over face to face: after planning, each consecutive pair is cut along one plane
+  /// through the reference's hand-over point so that the two only touch (a shared face, zero
+  /// overlap), as box-inflation planners hand corridors over (planning/face_cut.hpp). For
+  /// flying the controller on such corridors. Default false (overlapping polyhedra).
+  bool face_handovers = false;
 
   /// Throws std::invalid_argument naming the first bad field and its value ("PlannerSettings.dt:
   /// 1e-07 is not in [0.005, 0.1]"): corridor_kind, the ranges of plannerSettingFields(), then

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cmpcc/planning/face_cut.hpp"
 #include "cmpcc/planning/obstacle_inflation.hpp"
 #include "cmpcc/planning/path_corridor.hpp"
 #include "cmpcc/planning/reference_optimizer.hpp"
@@ -46,6 +47,10 @@ PlannedTrack planTrack(const World& world, const TaughtPath& path,
   reference_settings.dt = settings.dt;
   PlannedTrack planned{corridor.corridor, optimizeReference(corridor, polyline, reference_settings),
                        std::nullopt};
+  if (settings.face_handovers) {
+    planned.corridor =
+        cutToFaceHandovers(planned.corridor, planned.reference, settings.corridor_kind);
+  }
   if (settings.separate_time_profile) {
     TimeProfileSettings profile_settings;
     profile_settings.max_speed = settings.max_speed;

@@ -54,6 +54,10 @@ constexpr SettingField<S> kFields[] = {
                    "Also optimise a separate time profile along the reference's path "
                    "(piecewise-constant d2s/dt2), as the authors' planner hands over; the "
                    "reference keeps its own timing."),
+    flagSetting<S>("face_handovers", &S::face_handovers,
+                   "Hand over face to face: cut each consecutive pair of polyhedra along one "
+                   "plane through the reference's hand-over point, so that they only touch "
+                   "(zero overlap), as box-inflation planners hand corridors over."),
 };
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include "cmpcc/geometry/corridor.hpp"
 #include "cmpcc/sim/random.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
+#include "geometry/test_trajectories.hpp"
 
 namespace cmpcc::test {
 
@@ -39,31 +40,6 @@ struct FaceTrack {
 };
 
 namespace face_detail {
-
-inline PolynomialSegment quinticSegment(double T, const Eigen::Vector3d& p0,
-                                        const Eigen::Vector3d& v0, const Eigen::Vector3d& p1,
-                                        const Eigen::Vector3d& v1) {
-  // Zero accelerations at both ends: C2 at every joint.
-  Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
-  for (int k = 0; k < 6; ++k) {
-    M(3, k) = std::pow(T, k);
-    if (k >= 1) M(4, k) = k * std::pow(T, k - 1);
-    if (k >= 2) M(5, k) = k * (k - 1) * std::pow(T, k - 2);
-  }
-  M(0, 0) = 1.0;
-  M(1, 1) = 1.0;
-  M(2, 2) = 2.0;
-  PolynomialSegment segment;
-  segment.duration = T;
-  segment.coefficients.resize(3, 6);
-  const auto lu = M.fullPivLu();
-  for (int axis = 0; axis < 3; ++axis) {
-    Eigen::Matrix<double, 6, 1> rhs;
-    rhs << p0(axis), v0(axis), 0.0, p1(axis), v1(axis), 0.0;
-    segment.coefficients.row(axis) = lu.solve(rhs).transpose();
-  }
-  return segment;
-}
 
 struct Draw {
   sim::GaussianSampler random;
@@ -89,8 +65,8 @@ inline FaceTrack faceTrack(std::uint64_t seed, bool boxes) {
     const double z0 = 1.0;
     const double climb = draw.in(-0.15, 0.15);  // z drifts a little too
     for (int i = 0; i <= kCells; ++i) {
-      const double xi = i == 0 ? 0.0 : (i == kCells ? x.back() : x[static_cast<std::size_t>(i)]);
-      points.emplace_back(xi, lift[static_cast<std::size_t>(i)], z0 + climb * i);
+      const std::size_t k = static_cast<std::size_t>(i);
+      points.emplace_back(x[k], lift[k], z0 + climb * i);
     }
     std::vector<Vector3d> velocities(points.size(), Vector3d::Zero());
     for (int i = 1; i < kCells; ++i) {
@@ -105,8 +81,9 @@ inline FaceTrack faceTrack(std::uint64_t seed, bool boxes) {
       // Rest-to-rest ends take twice as long as cruising (half the mean speed).
       const bool end = i == 0 || i == kCells - 1;
       const double duration = (end ? 1.9 : 1.0) * length / speed;
-      segments.push_back(face_detail::quinticSegment(duration, points[a], velocities[a],
-                                                     points[a + 1], velocities[a + 1]));
+      // Zero accelerations at the joints: C2 throughout.
+      segments.push_back(quintic(duration, points[a], velocities[a], Vector3d::Zero(),
+                                 points[a + 1], velocities[a + 1], Vector3d::Zero()));
     }
     Trajectory reference(0.0, segments, TrajectoryTopology::open);
 

@@ -520,7 +520,7 @@ TubeStatus buildTube(const Corridor& corridor, const FaceHandovers& handovers,
   const double cap = margin > 0.0 ? margin : 0.0;
   double best_room = roomAt(out, cap);
   double best_area = out.area;
-  // Needed only once a bridge holds p: the frame of the chosen slice is the same for all.
+  // The bridges are cut by the same normal plane: the chosen slice's frame.
   PolygonTube bridge_tube;
   PolygonTube best_bridge;
   int best = -1;

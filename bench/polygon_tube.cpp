@@ -1,5 +1,6 @@
-// Polygon tube timings: one 12-face polyhedron (goal: median under 2 us), a 60-face one, and a
-// 30-polyhedron corridor with and without the hint.
+// Polygon tube timings: one 12-face polyhedron (goal: median under 2 us), a 60-face one, a
+// 30-polyhedron corridor with and without the hint, and a corridor of boxes that only touch
+// (face-only hand-overs) with and without their bridges.
 //
 //   bench_polygon_tube --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "cmpcc/geometry/corridor.hpp"
+#include "cmpcc/geometry/face_handover.hpp"
 #include "cmpcc/geometry/polygon_tube.hpp"
 #include "cmpcc/geometry/polyhedron.hpp"
 
@@ -165,5 +167,57 @@ void horizonOf20WithHints(benchmark::State& state) {
   }
 }
 BENCHMARK(horizonOf20WithHints);
+
+// 30 boxes 1 m long meeting face to face on x = 0, 1, ..., 30, each 0.25 m higher in y than
+// the one before (shared faces 0.55 m wide), and the horizon's 20 stages along a line rising
+// through them: every stage near a shared plane also slices a bridge.
+struct TouchingCase {
+  Corridor corridor;
+  cmpcc::FaceHandovers handovers;
+};
+
+const TouchingCase& touchingCase() {
+  static const TouchingCase c = [] {
+    std::vector<Polyhedron> boxes;
+    for (int i = 0; i < 30; ++i) {
+      Polyhedron::Normals normals(6, 3);
+      normals << -1, 0, 0, 1, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, -1, 0, 0, 1;
+      Eigen::VectorXd offsets(6);
+      offsets << -i, i + 1.0, 0.4 - 0.25 * i, 0.4 + 0.25 * i, 0.5, 0.5;
+      boxes.emplace_back(normals, offsets);
+    }
+    TouchingCase made{Corridor(boxes), {}};
+    made.handovers = cmpcc::findFaceHandovers(made.corridor);
+    return made;
+  }();
+  return c;
+}
+
+void touchingHorizonOf20(benchmark::State& state) {
+  const TouchingCase& c = touchingCase();
+  const bool bridges = state.range(0) != 0;
+  cmpcc::TubeSettings settings;
+  settings.face_handovers = bridges;
+  PolygonTube tubes[20];
+  std::size_t k = 0;
+  long bridged = 0;
+  for (auto _ : state) {
+    int hint = static_cast<int>(k % 25);
+    for (int stage = 0; stage < 20; ++stage) {
+      const double s = static_cast<double>(k % 25) + 0.05 * stage + 0.013 * (k % 7);
+      const Eigen::Vector3d p(s, 0.25 * s - 0.05, 0.1);
+      const Eigen::Vector3d tau(1.0, 0.25, 0.0);
+      buildTube(c.corridor, c.handovers, p, tau, tubes[stage], settings, hint, 0.05);
+      hint = tubes[stage].polyhedron;
+      bridged += tubes[stage].handover >= 0;
+    }
+    benchmark::DoNotOptimize(tubes[19].area);
+    benchmark::ClobberMemory();
+    k = (k + 1) & (kSamples - 1);
+  }
+  state.counters["bridged_stages"] =
+      benchmark::Counter(static_cast<double>(bridged), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(touchingHorizonOf20)->Arg(0)->Arg(1);
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <utility>
 #include <vector>
 
 #include "cmpcc/geometry/corridor.hpp"
@@ -101,8 +102,10 @@ TEST(PolygonTubeAllocation, BuildTubeDoesNotAllocateAfterSetUp) {
 // Corridors with face-only hand-overs: the bridges are found at set-up; slicing them per stage
 // does not allocate (boxes and general polyhedra, along the reference across the shared faces).
 TEST(PolygonTubeAllocation, BuildTubeWithFaceHandoversDoesNotAllocateAfterSetUp) {
-  for (bool boxes : {true, false}) {
-    const test::FaceTrack track = test::faceTrack(3, boxes);
+  // Tracks 10 and 17 of the flight test (tests/sim/face_handovers.cpp): crossings near a face's
+  // edge, where bridges are chosen.
+  for (const auto& [seed, boxes] : {std::pair<std::uint64_t, bool>{6, true}, {9, false}}) {
+    const test::FaceTrack track = test::faceTrack(seed, boxes);
     const FaceHandovers handovers = findFaceHandovers(track.corridor);
     ASSERT_FALSE(handovers.empty());
     PolygonTube tube;

@@ -144,13 +144,14 @@ TubeStatus buildTube(const Corridor& corridor, const Eigen::Vector3d& point,
                      const TubeSettings& settings = TubeSettings(), int hint = kNoTubeHint);
 
 /// The tube of a corridor with face-only hand-overs (`handovers` = findFaceHandovers(corridor)).
-/// First the polyhedron of the rule above. Then, with face_handovers on, each bridge of a pair
-/// that polyhedron belongs to and that holds p (within containment_tolerance) is sliced too, and
-/// the slice kept is the one whose room at p, min(distance from p to the slice's nearest edge,
-/// margin), is largest; on a tie the larger area, then the polyhedron's. A slice that keeps p the
-/// full margin is as good as any, so away from the shared face nothing changes; next to it the
-/// polyhedron's slice ends on the shared plane (a row the margin would push the plan away from,
-/// although the union goes on there) and the bridge's does not. Without hand-overs (no pair
+/// First the polyhedron of the rule above. If its slice leaves p less than the margin and
+/// face_handovers is on, each bridge of a pair that polyhedron belongs to and that holds p
+/// (within containment_tolerance) is sliced too, and the slice kept is the one whose room at p,
+/// min(distance from p to the slice's nearest edge, margin), is largest; on a tie the larger
+/// area, then the polyhedron's. A slice that keeps p the full margin is as good as any, so away
+/// from the shared face nothing changes; next to it the polyhedron's slice ends on the shared
+/// plane (a row the margin would push the plan away from, although the union goes on there) and
+/// the bridge's does not. Without hand-overs (no pair
 /// touches, e.g. every corridor with overlaps), or with face_handovers off, this is exactly the
 /// overload above. `margin` (m, >= 0): the one the tube's rows are moved in by. Never allocates,
 /// never throws.

@@ -519,6 +519,8 @@ TubeStatus buildTube(const Corridor& corridor, const FaceHandovers& handovers,
   }
   const double cap = margin > 0.0 ? margin : 0.0;
   double best_room = roomAt(out, cap);
+  // A slice that leaves p the whole margin is as good as any: no bridge is needed (nor sliced).
+  if (best_room >= cap) return out.status;
   double best_area = out.area;
   // The bridges are cut by the same normal plane: the chosen slice's frame.
   PolygonTube bridge_tube;

@@ -1,6 +1,8 @@
 #include "controller_flags.hpp"
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/mpc/controller_settings.hpp"
+#include "cmpcc/mpc/settings_description.hpp"
 #include "option_checks.hpp"
 
 namespace cmpcc::cli {
@@ -57,6 +59,29 @@ void addControllerFlags(CLI::App& command, ControllerFlags& flags) {
       ->check(mpcField<double>([](MpcSettings& s, double v) { s.tube_slack_weight = v; }));
   command.add_flag("--hard-tube", flags.hard_tube, "no slacks on the tube (the paper's QP)");
   command.add_flag("--no-tube", flags.no_tube, "no tube constraints at all");
+  for (const SettingDescription& setting : controllerSettingsDescription()) {
+    if (setting.option == nullptr) continue;
+    const std::string key = setting.key;
+    std::string values;
+    for (const double value : settingValue(ControllerSettings{}, setting)) {
+      values += (values.empty() ? "" : ",") + shortestNumberText(value);
+    }
+    const std::string unit = *setting.unit == '\0' ? "" : std::string(setting.unit) + ", ";
+    command
+        .add_option(std::string("--") + setting.option, flags.named[key],
+                    std::string(setting.help) + " (" + unit + "default " + values + ", " +
+                        setting.rule + "; the setting " + key + ")")
+        ->check(CLI::Validator(
+            [key](std::string& text) -> std::string {
+              try {
+                run::parseSettingAssignment(key + "=" + text);
+              } catch (const std::invalid_argument& error) {
+                return "value '" + text + "' rejected: " + error.what();
+              }
+              return {};
+            },
+            "VALUE"));
+  }
   command
       .add_option("--set", flags.set,
                   "KEY=VALUE: any controller setting (`cmpcc settings` lists the keys and "
@@ -91,6 +116,9 @@ run::ControllerOptions controllerOptionsFrom(const ControllerFlags& flags) {
   options.no_lag_compensation = flags.no_lag_compensation;
   options.hard_tube = flags.hard_tube;
   options.no_tube = flags.no_tube;
+  for (const auto& [key, text] : flags.named) {
+    if (!text.empty()) run::addSetting(options, run::parseSettingAssignment(key + "=" + text));
+  }
   for (const std::string& text : flags.set) {
     run::addSetting(options, run::parseSettingAssignment(text));
   }

@@ -3,6 +3,7 @@
 // registration for both commands so that their names, help and checks cannot drift apart.
 
 #include <CLI/CLI.hpp>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,12 +28,17 @@ struct ControllerFlags {
   bool no_tube = false;
   /// `--set KEY=VALUE`, each checked by run::parseSettingAssignment.
   std::vector<std::string> set;
+  /// The value text of each setting's own option (SettingDescription::option) by setting key;
+  /// empty: not given.
+  std::map<std::string, std::string> named;
 };
 
 /// Adds --rho, --horizon, --vt-max, --jerk-limit, --observer-gain, --no-observer,
 /// --progress-rate-weight, --clock-weight, --tube-margin, --no-lag-compensation,
-/// --tube-slack-weight, --hard-tube and --no-tube, each checked by the settings' validate(), and
-/// the generic --set KEY=VALUE (repeatable) for any setting of controllerSettingsDescription().
+/// --tube-slack-weight, --hard-tube and --no-tube, each checked by the settings' validate(), an
+/// option for every setting of controllerSettingsDescription() that names one (its help, unit,
+/// default and range from the description), and the generic --set KEY=VALUE (repeatable) for any
+/// setting.
 void addControllerFlags(CLI::App& command, ControllerFlags& flags);
 
 run::ControllerOptions controllerOptionsFrom(const ControllerFlags& flags);

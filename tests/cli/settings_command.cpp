@@ -107,6 +107,57 @@ TEST(SettingsCommand, SetReachesTheSolversIterationCapInFly) {
   EXPECT_LE(largestIterations(readFile(scratch / "capped" / "timing_cmpcc.csv")), 2);
 }
 
+// A setting whose table entry names an option (withOption) is that option on both commands, with
+// the description's help, and flies as its --set does: the iteration cap is one such entry.
+TEST(SettingsCommand, ANamedSettingIsAnOptionOfFlyAndMontecarloThatFliesAsItsSet) {
+  const auto scratch = scratchDirectory("settings_named");
+  int named = 0;
+  for (const char* command : {"fly", "montecarlo"}) {
+    const test::CommandRun help = runCmpcc(std::string(command) + " --help", scratch);
+    ASSERT_EQ(help.exit_code, 0) << help.err;
+    for (const SettingDescription& setting : controllerSettingsDescription()) {
+      if (setting.option == nullptr) continue;
+      ++named;
+      EXPECT_TRUE(contains(help.out, std::string("--") + setting.option)) << command;
+      EXPECT_TRUE(contains(help.out, std::string("the setting ") + setting.key)) << command;
+    }
+  }
+  EXPECT_GE(named, 2);  // --max-iterations on both
+  const std::string fly =
+      "fly --scenario figure-eight-calm --controller cmpcc --no-undisturbed --duration 2 ";
+  const test::CommandRun by_option =
+      runCmpcc(fly + "--max-iterations 1 --out '" + (scratch / "option").string() + "'", scratch);
+  ASSERT_EQ(by_option.exit_code, 0) << by_option.err;
+  const test::CommandRun by_set = runCmpcc(
+      fly + "--set solver.max_iterations=1 --out '" + (scratch / "set").string() + "'", scratch);
+  ASSERT_EQ(by_set.exit_code, 0) << by_set.err;
+  EXPECT_LE(largestIterations(readFile(scratch / "option" / "timing_cmpcc.csv")), 2);
+  EXPECT_EQ(readFile(scratch / "option" / "log_cmpcc.csv"),
+            readFile(scratch / "set" / "log_cmpcc.csv"));
+  // A later --set of the same key wins over the option.
+  const test::CommandRun both =
+      runCmpcc(fly + "--max-iterations 1 --set solver.max_iterations=25 --out '" +
+                   (scratch / "both").string() + "'",
+               scratch);
+  ASSERT_EQ(both.exit_code, 0) << both.err;
+  EXPECT_GT(largestIterations(readFile(scratch / "both" / "timing_cmpcc.csv")), 2);
+  // Bad values: exit 2 naming the option, the setting and the value, nothing written.
+  for (const char* command :
+       {"fly --scenario figure-eight-calm --duration 0.1", "montecarlo --runs 1 --duration 0.1"}) {
+    for (const char* value : {"0", "2.5", "many"}) {
+      const auto out = scratch / "bad";
+      const test::CommandRun run = runCmpcc(
+          std::string(command) + " --max-iterations " + value + " --out '" + out.string() + "'",
+          scratch);
+      EXPECT_EQ(run.exit_code, 2) << command << " " << value;
+      EXPECT_TRUE(contains(run.err, "--max-iterations")) << run.err;
+      EXPECT_TRUE(contains(run.err, "solver.max_iterations")) << run.err;
+      EXPECT_TRUE(contains(run.err, value)) << run.err;
+      EXPECT_FALSE(std::filesystem::exists(out));
+    }
+  }
+}
+
 TEST(SettingsCommand, MontecarloRecordsSetAndItsReplayRepeatsIt) {
   const auto scratch = scratchDirectory("settings_montecarlo");
   const auto out = scratch / "study";

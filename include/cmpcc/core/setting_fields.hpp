@@ -32,6 +32,9 @@ struct SettingDescription {
   /// values are also integral.
   double lower, upper;
   bool lower_open, upper_open;
+  /// The name of the setting's own option on `cmpcc fly` and `cmpcc montecarlo` (`--NAME`), or
+  /// null: reached by `--set KEY=VALUE` only. Given by withOption() in the part's table.
+  const char* option;
 };
 
 /// A range of SettingDescription: the numbers, see the helpers below.
@@ -70,7 +73,7 @@ constexpr SettingField<Settings> realSetting(const char* name, double Settings::
                                              const char* unit, SettingRange range,
                                              const char* help) {
   return {{name, SettingKind::real, unit, help, nullptr, range.lower, range.upper, range.lower_open,
-           range.upper_open},
+           range.upper_open, nullptr},
           field,
           nullptr,
           nullptr,
@@ -80,7 +83,7 @@ template <class Settings>
 constexpr SettingField<Settings> integerSetting(const char* name, int Settings::*field,
                                                 SettingRange range, const char* help) {
   return {{name, SettingKind::integer, "", help, nullptr, range.lower, range.upper,
-           range.lower_open, range.upper_open},
+           range.lower_open, range.upper_open, nullptr},
           nullptr,
           field,
           nullptr,
@@ -89,7 +92,7 @@ constexpr SettingField<Settings> integerSetting(const char* name, int Settings::
 template <class Settings>
 constexpr SettingField<Settings> flagSetting(const char* name, bool Settings::*field,
                                              const char* help) {
-  return {{name, SettingKind::flag, "", help, nullptr, 0.0, 1.0, false, false},
+  return {{name, SettingKind::flag, "", help, nullptr, 0.0, 1.0, false, false, nullptr},
           nullptr,
           nullptr,
           field,
@@ -100,11 +103,20 @@ constexpr SettingField<Settings> vector3Setting(const char* name, Eigen::Vector3
                                                 const char* unit, SettingRange range,
                                                 const char* help) {
   return {{name, SettingKind::vector3, unit, help, nullptr, range.lower, range.upper,
-           range.lower_open, range.upper_open},
+           range.lower_open, range.upper_open, nullptr},
           nullptr,
           nullptr,
           nullptr,
           field};
+}
+
+/// `field` with its own command-line option `--option` (SettingDescription::option): the CLI
+/// registers one for every such setting of the controller's description, with its help, unit,
+/// default and range, so that a setting becomes a named option by this one word in its table.
+template <class Settings>
+constexpr SettingField<Settings> withOption(const char* option, SettingField<Settings> field) {
+  field.description.option = option;
+  return field;
 }
 
 /// The fields of one settings struct, in declaration order (a view of a static table).

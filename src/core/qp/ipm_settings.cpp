@@ -18,9 +18,11 @@ constexpr SettingField<S> kFields[] = {
                    "Scaled inf-norm of the inequality residual at which a solve is converged."),
     realSetting<S>("tol_complementarity", &S::tol_complementarity, "", openBelowRange(0.0, 1.0),
                    "Mean complementarity mu at which a solve is converged."),
-    integerSetting<S>("max_iterations", &S::max_iterations, closedRange(1, 1000),
-                      "Cap on Newton iterations per solve (each one factorisation and two "
-                      "solves): bounds the time of a step."),
+    withOption(
+        "max-iterations",
+        integerSetting<S>("max_iterations", &S::max_iterations, closedRange(1, 1000),
+                          "Cap on Newton iterations per solve (each one factorisation and two "
+                          "solves): bounds the time of a step.")),
     realSetting<S>("mu0", &S::mu0, "", closedRange(1e-8, 1e8),
                    "Initial complementarity target of a cold start."),
     realSetting<S>("fraction_to_boundary", &S::fraction_to_boundary, "", openRange(0.0, 1.0),

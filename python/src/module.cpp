@@ -130,6 +130,8 @@ const char* failureName(FailureReason reason) {
       return "stale_estimate";
     case FailureReason::frozen_estimate:
       return "frozen_estimate";
+    case FailureReason::no_local_corridor:
+      return "no_local_corridor";
   }
   return "unknown";
 }

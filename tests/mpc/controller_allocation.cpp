@@ -12,6 +12,7 @@
 
 #include "cmpcc/mpc/controller.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
+#include "mpc/local_corridor_world.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace cmpcc {
@@ -65,6 +66,63 @@ TEST(ControllerAllocation, StepsAfterSetUpDoNotAllocate) {
               fly(3);
             }),
             0);
+}
+
+// The local corridor modes: the cut, the local tubes (intersected: with the global corridor's),
+// a detour around a column on the reference, a stop in front of a wall, and a cloud too large.
+TEST(ControllerAllocation, LocalCorridorStepsAfterSetUpDoNotAllocate) {
+  const Trajectory reference = scenario::figureEightReference();
+  const Corridor corridor = scenario::figureEightCorridor();
+  for (const CorridorSource source : {CorridorSource::local, CorridorSource::intersected}) {
+    SCOPED_TRACE(toString(source));
+    ControllerSettings settings;
+    settings.corridor_source = static_cast<int>(source);
+    settings.local_corridor.max_points = 20000;
+    planning::OrientedBox column;
+    column.center = reference.position(3.0);
+    column.half_extent = Eigen::Vector3d(0.2, 0.2, 2.0);
+    std::vector<Eigen::Vector3d> detour_cloud;
+    test::sampleOrientedBox(column, 0.1, detour_cloud);
+    planning::OrientedBox wall;
+    wall.center = reference.position(7.0);
+    const Eigen::Vector3d across = reference.velocity(7.0).normalized();
+    wall.rotation.col(0) = across;
+    wall.rotation.col(1) = Eigen::Vector3d::UnitZ().cross(across).normalized();
+    wall.rotation.col(2) = across.cross(wall.rotation.col(1));
+    wall.half_extent = Eigen::Vector3d(0.1, 8.0, 4.0);
+    std::vector<Eigen::Vector3d> wall_cloud;
+    test::sampleOrientedBox(wall, 0.15, wall_cloud);
+    const std::vector<Eigen::Vector3d> too_many(20001, Eigen::Vector3d::Zero());
+
+    CmpccController controller(reference, corridor, settings);
+    controller.setPointCloud(detour_cloud, 0.0);
+    const double dt = controller.settings().mpc.dt;
+    StateEstimate estimate{reference.position(0.0), Eigen::Vector3d::Zero()};
+    double time = 0.0;
+    const auto fly = [&](int steps) {
+      for (int step = 0; step < steps; ++step) {
+        const TrajectoryPlan& plan = controller.step(time, estimate);
+        time += dt;
+        const PlanSample next = plan.sample(time);
+        estimate = {next.position, next.velocity};
+      }
+    };
+    fly(5);
+    EXPECT_EQ(allocationsDuring([&] { fly(100); }), 0);
+    EXPECT_GT(controller.statistics().local_detoured_steps, 0);
+    EXPECT_EQ(allocationsDuring([&] {
+                controller.setPointCloud(wall_cloud, time);
+                fly(100);
+              }),
+              0);
+    EXPECT_GT(controller.statistics().local_blocked_steps, 0);
+    EXPECT_EQ(allocationsDuring([&] {
+                controller.setPointCloud(too_many, time);
+                fly(3);
+              }),
+              0);
+    EXPECT_GT(controller.statistics().local_corridor_failures, 0);
+  }
 }
 
 }  // namespace

@@ -105,12 +105,17 @@ void writeAroundSetSetting(ControllerSettings& settings, const std::string& key,
           ? writeIn(disturbanceObserverSettingFields(), name, settings.disturbance_observer, values)
       : part == "envelope"
           ? writeIn(vehicleEnvelopeSettingFields(), name, settings.envelope, values)
+      : part == "local_corridor"
+          ? writeIn(local::localCorridorSettingFields(), name, settings.local_corridor, values)
       : name == "acceleration_lag"
           ? (settings.acceleration_lag = Eigen::Vector3d(values[0], values[1], values[2]), true)
       : name == "max_consecutive_failures"
           ? (settings.max_consecutive_failures = static_cast<int>(values[0]), true)
       : name == "max_estimate_age" ? (settings.max_estimate_age = values[0], true)
-                                   : false;
+      : name == "corridor_source"  ? (settings.corridor_source = static_cast<int>(values[0]), true)
+      : name == "local_stop_distance" ? (settings.local_stop_distance = values[0], true)
+      : name == "local_seed_length"   ? (settings.local_seed_length = values[0], true)
+                                      : false;
   ASSERT_TRUE(written) << key;
 }
 
@@ -123,7 +128,8 @@ TEST(SettingsDescription, ListsEveryFieldOnceInTheDocumentedOrder) {
   EXPECT_EQ(all.size(), mpcSettingFields().size() + ipmSettingFields().size() +
                             projectionSettingFields().size() + tubeSettingFields().size() +
                             disturbanceObserverSettingFields().size() +
-                            vehicleEnvelopeSettingFields().size() + 3);
+                            vehicleEnvelopeSettingFields().size() +
+                            local::localCorridorSettingFields().size() + 6);
   std::set<std::string> keys;
   for (const SettingDescription& setting : all) {
     EXPECT_TRUE(keys.insert(setting.key).second) << "twice: " << setting.key;
@@ -140,11 +146,12 @@ TEST(SettingsDescription, ListsEveryFieldOnceInTheDocumentedOrder) {
   }
   for (const char* key : {"mpc.horizon", "mpc.jerk_limit", "solver.max_iterations", "tube.window",
                           "projection.lost_distance", "disturbance_observer.gain",
-                          "acceleration_lag", "max_consecutive_failures", "max_estimate_age"}) {
+                          "acceleration_lag", "max_consecutive_failures", "max_estimate_age",
+                          "corridor_source", "local_stop_distance", "local_corridor.voxel_size"}) {
     EXPECT_NE(findSetting(key), nullptr) << key;
   }
   EXPECT_EQ(std::string(all.front().key), "mpc.dt");
-  EXPECT_EQ(std::string(all.back().key), "max_estimate_age");
+  EXPECT_EQ(std::string(all.back().key), "local_seed_length");
   EXPECT_EQ(findSetting("mpc.nothing"), nullptr);
   EXPECT_EQ(findSetting(""), nullptr);
   EXPECT_EQ(std::string(findSetting("mpc.horizon")->rule), "[5, 400]");

@@ -16,10 +16,13 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "cmpcc/geometry/corridor.hpp"
 #include "cmpcc/geometry/polygon_tube.hpp"
+#include "cmpcc/local/local_corridor_cutter.hpp"
+#include "cmpcc/local/point_span.hpp"
 #include "cmpcc/mpc/contouring_problem.hpp"
 #include "cmpcc/mpc/controller_settings.hpp"
 #include "cmpcc/mpc/disturbance_observer.hpp"
@@ -65,6 +68,10 @@ enum class FailureReason {
   /// The position is bit for bit the last one used although its velocity says the vehicle moved
   /// (a stuck estimator repeating its output). It was not used.
   frozen_estimate,
+  /// Local corridor modes: no corridor to plan in (no point cloud set yet, more points than
+  /// local_corridor.max_points, an invalid seed, or a point within the clearance of the
+  /// vehicle: StepReport::local says which). Not solved; the controller stops at once.
+  no_local_corridor,
 };
 const char* toString(FailureReason reason);
 
@@ -88,6 +95,26 @@ enum class ControllerPhase {
   stopped,                  ///< nothing usable: the plan holds a stop point
 };
 const char* toString(ControllerPhase phase);
+
+/// The local corridor of one step (corridor_source local or intersected).
+struct LocalCorridorStep {
+  /// False in global mode, and when the step did not reach the cut (a rejected estimate).
+  bool used = false;
+  /// The cutter's status; with blocked, `cause` says why and the plan stops at `stop_time`.
+  local::LocalCorridorStatus status = local::LocalCorridorStatus::ok;
+  local::BlockCause cause = local::BlockCause::none;
+  /// No point cloud had been set: nothing was cut (status and cause are not the cutter's).
+  bool no_cloud = false;
+  int polyhedra = 0;
+  /// blocked: arc length (m) along the seed to where it first comes too close to a point.
+  double blocked_arc = std::numeric_limits<double>::infinity();
+  /// blocked: the reference time (s) the progress is capped at, stop_distance short of
+  /// blocked_arc; infinite otherwise.
+  double stop_time = std::numeric_limits<double>::infinity();
+  /// The seed was the re-timed reference (no solved plan, or the previous step was blocked),
+  /// not the previous plan.
+  bool reference_seed = false;
+};
 
 /// Report of the latest step: output only (the controller keeps its memory elsewhere).
 struct StepReport {
@@ -117,6 +144,8 @@ struct StepReport {
   bool disturbance_updated = false;
   /// Wall time of the whole step (projection, tubes, QP build, solve), microseconds.
   double step_time_us = 0.0;
+  /// Local corridor modes: this step's cut.
+  LocalCorridorStep local;
 };
 
 /// Counts over the controller's life.
@@ -132,6 +161,11 @@ struct ControllerStatistics {
   /// Warm-started solves that failed and were repeated from cold in the same step.
   std::int64_t cold_retries = 0;
   std::int64_t iterations = 0;
+  /// Local corridor modes: steps whose corridor detoured around points on the seed, steps that
+  /// stopped short of a blocked reference, and steps without a corridor (no_local_corridor).
+  std::int64_t local_detoured_steps = 0;
+  std::int64_t local_blocked_steps = 0;
+  std::int64_t local_corridor_failures = 0;
 };
 
 class CmpccController {
@@ -154,6 +188,13 @@ class CmpccController {
   void replaceReference(const Trajectory& reference);
   /// Replaces the corridor between steps; re-sizes the QP if it has more faces. Allocates.
   void replaceCorridor(const Corridor& corridor);
+  /// Local corridor modes: the obstacle points (world frame, m) the following steps cut their
+  /// corridor from, measured at `stamp` (s, reported only). A view, not a copy: the caller keeps
+  /// the buffer alive and unchanged until the next call or the controller's end (the sensor's
+  /// double buffer); the cutter indexes it anew in each step. Non-finite points are ignored.
+  /// Until the first call a local step has no corridor (FailureReason::no_local_corridor). No
+  /// allocation; ignored in global mode.
+  void setPointCloud(local::PointSpan cloud, double stamp);
 
   const TrajectoryPlan& plan() const { return plan_; }
   /// Tube of stage k = 1..N used by the latest solve attempt.
@@ -168,6 +209,8 @@ class CmpccController {
   const ControllerSettings& settings() const { return settings_; }
   const Trajectory& reference() const { return projector_.trajectory(); }
   const Corridor& corridor() const { return corridor_; }
+  /// The local corridor cutter (local modes, else nullptr): the latest step's polyhedra.
+  const local::LocalCorridorCutter* localCutter() const { return cutter_ ? &*cutter_ : nullptr; }
   /// False until a step has used an estimate (and after reset()): until then the returned plan
   /// is not made from any measurement and must not be flown.
   bool initialized() const { return phase_ != ControllerPhase::waiting_for_estimate; }
@@ -203,6 +246,21 @@ class CmpccController {
   /// `predicted_t`: the current plan's t at the step's time; `reference_time`: this step's t0.
   void linearize(double time, double predicted_t, double reference_time);
   TubeSummary buildTubes();
+  /// Local modes: cuts the corridor around this step's seed (stage 0 at `position`) and, when
+  /// blocked, sets the stop point and marks the stages past it. False: no corridor (the report
+  /// says why).
+  bool cutLocalCorridor(double time, const Eigen::Vector3d& position, LocalCorridorStep& report);
+  /// Local modes: the tubes of stages 1..N from the cutter's polyhedra (intersected: with the
+  /// global corridor's rows), the stop row on the capped stages.
+  TubeSummary buildLocalTubes();
+  /// The cutter's polyhedron whose piece of spine crosses the plane through `point` normal to
+  /// the unit `normal` nearest to `anchor`, and that crossing (without one: the spine's end on
+  /// the plane's side).
+  int spineCrossing(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
+                    const Eigen::Vector3d& anchor, Eigen::Vector3d* crossing) const;
+  /// The tube of the cutter's polyhedron best for stage k's point (preferred first).
+  void localTube(int preferred, const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
+                 PolygonTube& tube);
   /// Builds and solves the QP from `initial`; on success plan_ holds the new plan.
   SolveOutcome solve(double time, const MpcState& initial, bool warm);
   void holdPosition(double time, const Eigen::Vector3d& position);
@@ -252,6 +310,33 @@ class CmpccController {
   StateEstimate last_estimate_;
   StepReport report_;
   ControllerStatistics statistics_;
+
+  /// Local corridor modes (empty in global mode: the cutter's storage is sized at set-up).
+  std::optional<local::LocalCorridorCutter> cutter_;
+  local::PointSpan cloud_;
+  bool cloud_set_ = false;
+  double cloud_stamp_ = std::numeric_limits<double>::quiet_NaN();
+  /// plan_ is a solve's (its stage positions can seed the cutter), not initialize()'s or a stop.
+  bool plan_solved_ = false;
+  /// The latest step's corridor was blocked: the next seed is the reference, not the stopping
+  /// plan (a plan at rest in front of the points would look free).
+  bool last_blocked_ = false;
+  /// The clock term is off while a blocked reference holds the plan (the clock would pull the
+  /// re-timing past the stop); the next free step restarts the clock from the plan's t.
+  bool clock_suspended_ = false;
+  /// This step's seed: stage positions, the reference time each stands for, arc length.
+  std::vector<Eigen::Vector3d> seed_;
+  bool seed_from_plan_ = false;
+  std::vector<double> seed_theta_;
+  std::vector<double> seed_arc_;
+  /// Per stage: the linearisation is capped at the stop point (a stop row in its tube).
+  std::vector<char> capped_;
+  Eigen::Vector3d stop_point_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d stop_normal_ = Eigen::Vector3d::Zero();
+  PolygonTube scratch_tube_;
+  PolygonTube global_tube_;
+  /// Intersected mode: the global corridor's polyhedron of each stage's tube (search hints).
+  std::vector<int> global_hints_;
   StepProfiler profiler_;
 };
 

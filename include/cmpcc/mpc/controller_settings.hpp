@@ -3,6 +3,7 @@
 /// Settings of the receding-horizon CMPCC controller.
 
 #include "cmpcc/geometry/polygon_tube.hpp"
+#include "cmpcc/local/local_corridor_settings.hpp"
 #include "cmpcc/mpc/disturbance_observer.hpp"
 #include "cmpcc/mpc/mpc_settings.hpp"
 #include "cmpcc/mpc/vehicle_envelope.hpp"
@@ -17,6 +18,19 @@ namespace cmpcc {
 /// every scaled residual within 100 times its tolerance: a slightly inexact plan is safer than an
 /// old one.
 IpmSettings controllerSolverSettings();
+
+/// Where the stage tubes come from (ControllerSettings::corridor_source).
+enum class CorridorSource : int {
+  /// The corridor handed to the controller (the global planner's): the paper's controller.
+  global = 0,
+  /// The polyhedra the local corridor cutter cuts every step from the latest point cloud
+  /// (CmpccController::setPointCloud) around the previous plan; the global corridor is unused.
+  local = 1,
+  /// Both: each stage's tube is the local polyhedron's slice with the rows of the global
+  /// corridor's slice that cut it (the intersection of the two prisms).
+  intersected = 2,
+};
+const char* toString(CorridorSource source);
 
 struct ControllerSettings {
   MpcSettings mpc;
@@ -48,6 +62,25 @@ struct ControllerSettings {
   /// default, far above the odometry's sampling and delay (400 Hz, 0 ms in the simulator).
   /// [0.001, 100].
   double max_estimate_age = 0.1;
+  /// Where the stage tubes come from: 0 global (default: the corridor given to the controller,
+  /// today's controller bit for bit), 1 local (the local corridor cutter's polyhedra from the
+  /// point cloud), 2 intersected (both). An integer so that the settings table, `--set`, Python
+  /// and ROS carry it; corridorSource() names it. docs/decisions.md, "Local corridor mode".
+  int corridor_source = 0;
+  /// Local corridor modes, blocked reference: the plan stops this far (m, along the seed) short
+  /// of where the seed first comes within local_corridor.robot_radius + min_overlap of a point
+  /// (and no later than the last stage the corridor reaches). [0, 10].
+  double local_stop_distance = 0.3;
+  /// Local corridor modes: when the seed is the reference (no solved plan yet, or the previous
+  /// step was blocked), its stages are stretched along it to span at least this far (m): a
+  /// horizon on a slow stretch of reference can end inside an obstacle, which leaves the cut no
+  /// stage past it to detour to (it would stay blocked). [0, 20].
+  double local_seed_length = 3.0;
+  /// The local corridor cutter's settings (local modes only; the cutter is not built in global
+  /// mode). max_stages is ignored: the controller sets it to mpc.horizon.
+  local::LocalCorridorSettings local_corridor;
+
+  CorridorSource corridorSource() const { return static_cast<CorridorSource>(corridor_source); }
 
   /// Checks every field against its range in controllerSettingsDescription()
   /// (settings_description.hpp), then the rules between fields; throws std::invalid_argument

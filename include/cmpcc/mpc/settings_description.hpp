@@ -18,8 +18,9 @@
 namespace cmpcc {
 
 /// Every field of ControllerSettings, in a fixed order: "mpc.*", "solver.*", "projection.*",
-/// "tube.*", "disturbance_observer.*" (each in its struct's declaration order), then
-/// "acceleration_lag", "max_consecutive_failures", "max_estimate_age". Built on first use,
+/// "tube.*", "disturbance_observer.*", "envelope.*", "local_corridor.*" (each in its struct's
+/// declaration order), then "acceleration_lag", "max_consecutive_failures", "max_estimate_age",
+/// "corridor_source", "local_stop_distance", "local_seed_length". Built on first use,
 /// static afterwards (the references and pointers stay valid).
 const std::vector<SettingDescription>& controllerSettingsDescription();
 

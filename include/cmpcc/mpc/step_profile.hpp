@@ -13,10 +13,11 @@ namespace cmpcc {
 /// re-initialisation after repeated failures) is summed.
 struct StepProfile {
   double projection_us =
-      0.0;                   ///< from the step's start: estimate checks, projection, linearisation
-  double tubes_us = 0.0;     ///< tube slicing of the stages 1..N
-  double qp_build_us = 0.0;  ///< the QP's data (ContouringProblem::update)
-  double solve_us = 0.0;     ///< the solve, with a cold retry (and the warm-start shift)
+      0.0;  ///< from the step's start: estimate checks, projection, linearisation
+  double local_corridor_us = 0.0;  ///< local corridor modes: the seed and the cutter's update
+  double tubes_us = 0.0;           ///< tube slicing of the stages 1..N
+  double qp_build_us = 0.0;        ///< the QP's data (ContouringProblem::update)
+  double solve_us = 0.0;           ///< the solve, with a cold retry (and the warm-start shift)
 };
 
 /// The controller's side of a StepProfile: start() at the step's start, lap(field) at the end of

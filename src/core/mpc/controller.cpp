@@ -21,12 +21,74 @@ constexpr double kFrozenMotion = 1e-9;
 // two steps: half the command period of the simulator (100 Hz), ten per planner step.
 constexpr double kDeficitStep = 0.005;
 constexpr int kMaxDeficitSamples = 200;
+// A reference seed spans at most this many horizons of reference time: where the reference
+// rests (its start), no stretch reaches further.
+constexpr double kMaxSeedStretch = 4.0;
 
 int tubeCapacity(const Corridor& corridor) {
   if (corridor.empty()) {
     throw std::invalid_argument("CmpccController: the corridor has no polyhedra");
   }
   return static_cast<int>(std::min<Eigen::Index>(corridor.maxFaceCount(), PolygonTube::kMaxFaces));
+}
+
+// Tube rows a stage may need: the global corridor's faces; in the local modes the cutter's
+// polyhedron's (intersected: both slices' rows) plus the stop row of a blocked reference.
+int tubeCapacity(const Corridor& corridor, const ControllerSettings& settings) {
+  const int global = tubeCapacity(corridor);
+  const int local = settings.local_corridor.max_faces;
+  switch (settings.corridorSource()) {
+    case CorridorSource::global:
+      return global;
+    case CorridorSource::local:
+      return std::min(PolygonTube::kMaxFaces, local + 1);
+    case CorridorSource::intersected:
+      return std::min(PolygonTube::kMaxFaces, global + local + 1);
+  }
+  return global;
+}
+
+std::optional<local::LocalCorridorCutter> makeCutter(const ControllerSettings& settings) {
+  if (settings.corridorSource() == CorridorSource::global) return std::nullopt;
+  local::LocalCorridorSettings cutter = settings.local_corridor;
+  cutter.max_stages = settings.mpc.horizon;
+  return local::LocalCorridorCutter(cutter);
+}
+
+// A vertex of a slice being clipped and the row of the edge that starts at it.
+struct LabelledVertex {
+  Eigen::Vector3d point;
+  int row;
+};
+constexpr int kClipCapacity = 2 * PolygonTube::kMaxFaces + 2;
+
+// Clips the convex polygon `in` (edge i from vertex i to i + 1 along row in[i].row) by the
+// half-plane row . x <= offset, whose edge gets the label `label`. Returns the vertex count of
+// `out`; `cut` tells whether the half-plane removed anything (false: it is redundant).
+int clipPolygon(const LabelledVertex* in, int count, const Eigen::Vector3d& row, double offset,
+                int label, LabelledVertex* out, bool* cut) {
+  // Within this (m) of the line a vertex counts as on it: far below any clearance, far above
+  // the rounding of the slice's vertices.
+  constexpr double kOnLine = 1e-10;
+  int written = 0;
+  *cut = false;
+  for (int i = 0; i < count && written + 2 <= kClipCapacity; ++i) {
+    const LabelledVertex& a = in[i];
+    const LabelledVertex& b = in[(i + 1) % count];
+    const double sa = row.dot(a.point) - offset;
+    const double sb = row.dot(b.point) - offset;
+    const bool a_in = sa <= kOnLine;
+    const bool b_in = sb <= kOnLine;
+    if (!a_in) *cut = true;
+    if (a_in) out[written++] = a;
+    if (a_in != b_in) {
+      const double t = sa / (sa - sb);
+      const Eigen::Vector3d crossing = a.point + t * (b.point - a.point);
+      // Leaving: the new edge runs along the half-plane; entering: along a's edge again.
+      out[written++] = {crossing, a_in ? label : a.row};
+    }
+  }
+  return written;
 }
 
 const ControllerSettings& validated(const ControllerSettings& settings) {
@@ -78,6 +140,9 @@ const char* toString(FailureReason reason) {
       return "the state estimate is not new (no measurement since the last step, or too old)";
     case FailureReason::frozen_estimate:
       return "the state estimate repeats the last position although the vehicle moves";
+    case FailureReason::no_local_corridor:
+      return "no local corridor (no point cloud, too many points, an invalid seed, or a point "
+             "within the clearance of the vehicle): stopping";
   }
   return "unknown";
 }
@@ -87,23 +152,41 @@ CmpccController::CmpccController(const Trajectory& reference, const Corridor& co
     : settings_(validated(settings)),
       corridor_(corridor),
       projector_(reference, settings.projection),
-      problem_(settings.mpc, tubeCapacity(corridor)),
+      problem_(settings.mpc, tubeCapacity(corridor, settings)),
       workspace_(problem_.qp().dims),
       solution_(problem_.qp().dims),
       observer_(settings.disturbance_observer),
       stages_(static_cast<std::size_t>(settings.mpc.horizon) + 1),
       tubes_(static_cast<std::size_t>(settings.mpc.horizon) + 1),
       plan_(settings.mpc.horizon, settings.mpc.dt),
-      candidate_(settings.mpc.horizon, settings.mpc.dt) {
+      candidate_(settings.mpc.horizon, settings.mpc.dt),
+      cutter_(makeCutter(settings)) {
   settings_.tube.wrap_window = reference.isClosed();
+  if (cutter_) {
+    const std::size_t stages = static_cast<std::size_t>(settings.mpc.horizon) + 1;
+    seed_.assign(stages, Eigen::Vector3d::Zero());
+    seed_theta_.assign(stages, 0.0);
+    seed_arc_.assign(stages, 0.0);
+    capped_.assign(stages, 0);
+    global_hints_.assign(stages, -1);
+  }
   plan_.setAccelerationLag(settings_.acceleration_lag);
   candidate_.setAccelerationLag(settings_.acceleration_lag);
   plan_.setEnvelope(settings_.envelope);
   candidate_.setEnvelope(settings_.envelope);
 }
 
+void CmpccController::setPointCloud(local::PointSpan cloud, double stamp) {
+  cloud_ = cloud;
+  cloud_stamp_ = stamp;
+  cloud_set_ = true;
+}
+
 void CmpccController::reset() {
   phase_ = ControllerPhase::waiting_for_estimate;
+  plan_solved_ = false;
+  last_blocked_ = false;
+  clock_suspended_ = false;
   last_estimate_ = StateEstimate{};
   clock_offset_ = std::numeric_limits<double>::quiet_NaN();
   warm_start_available_ = false;
@@ -154,6 +237,7 @@ void CmpccController::initialize(double time, const StateEstimate& estimate) {
   }
   for (int k = 0; k < plan_.horizon(); ++k) plan_.input(k).setZero();
   warm_start_available_ = false;
+  plan_solved_ = false;
 }
 
 MpcState CmpccController::currentState(const MpcState& predicted, const StateEstimate& estimate,
@@ -211,9 +295,312 @@ CmpccController::TubeSummary CmpccController::buildTubes() {
   return summary;
 }
 
+bool CmpccController::cutLocalCorridor(double time, const Eigen::Vector3d& position,
+                                       LocalCorridorStep& report) {
+  const int horizon = settings_.mpc.horizon;
+  const double dt = settings_.mpc.dt;
+  const Trajectory& reference = projector_.trajectory();
+  report.used = true;
+  std::fill(capped_.begin(), capped_.end(), 0);
+  if (!cloud_set_) {
+    report.no_cloud = true;
+    profiler_.lap(&StepProfile::local_corridor_us);
+    return false;
+  }
+  // The previous plan where it is a solve: a free plan is then the spine itself, so it stays
+  // inside the new polyhedra. The reference on its own clock otherwise: an initial plan holds
+  // the position, and a plan stopping in front of points would look free.
+  const bool from_plan = plan_solved_ && !last_blocked_;
+  report.reference_seed = !from_plan;
+  seed_from_plan_ = from_plan;
+  const double theta0 = stages_[0].theta;
+  seed_[0] = position;
+  seed_theta_[0] = theta0;
+  const auto fill = [&](double rate) {
+    double length = 0.0;
+    for (int k = 1; k <= horizon; ++k) {
+      const std::size_t i = static_cast<std::size_t>(k);
+      if (from_plan) {
+        const MpcState state = plan_.stateAt(time + dt * k);
+        seed_[i] = Eigen::Vector3d(state(kAxisX), state(kAxisY), state(kAxisZ));
+        seed_theta_[i] = stages_[i].theta;
+      } else {
+        seed_theta_[i] = theta0 + rate * dt * k;
+        seed_[i] = reference.position(reference.normalizeTime(seed_theta_[i]));
+      }
+      length += (seed_[i] - seed_[i - 1]).norm();
+    }
+    return length;
+  };
+  const double length = fill(1.0);
+  // The reference's clock, stretched where the horizon spans less than local_seed_length: on a
+  // slow stretch the horizon can end inside an obstacle, and the cut then has no stage past it
+  // to detour to.
+  if (!from_plan && length < settings_.local_seed_length) {
+    fill(std::min(kMaxSeedStretch, settings_.local_seed_length / std::max(length, 1e-3)));
+  }
+  const local::LocalCorridorStatus status = cutter_->update(cloud_, seed_);
+  report.status = status;
+  report.cause = cutter_->blockCause();
+  report.polyhedra = cutter_->polyhedronCount();
+  profiler_.lap(&StepProfile::local_corridor_us);
+  if (status == local::LocalCorridorStatus::too_many_points ||
+      status == local::LocalCorridorStatus::invalid_seed || cutter_->polyhedronCount() == 0) {
+    return false;
+  }
+  if (status != local::LocalCorridorStatus::blocked) return true;
+
+  // Stop short of the blocking point, and no later than the last stage the corridor reaches
+  // (inside the last polyhedron with min_overlap to spare).
+  report.blocked_arc = cutter_->blockedArc();
+  seed_arc_[0] = 0.0;
+  for (int k = 1; k <= horizon; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    seed_arc_[i] = seed_arc_[i - 1] + (seed_[i] - seed_[i - 1]).norm();
+  }
+  const int last = std::max(cutter_->blockedStage(), 0);
+  const double stop_arc =
+      std::max(0.0, std::min(cutter_->blockedArc() - settings_.local_stop_distance,
+                             seed_arc_[static_cast<std::size_t>(last)]));
+  // The stop on the seed (inside the corridor) and the reference time it stands for.
+  double stop_theta = theta0;
+  stop_point_ = seed_[0];
+  for (int k = 0; k < horizon; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    if (seed_arc_[i + 1] < stop_arc) continue;
+    const double length = seed_arc_[i + 1] - seed_arc_[i];
+    const double fraction = length > 0.0 ? (stop_arc - seed_arc_[i]) / length : 0.0;
+    stop_theta = seed_theta_[i] + fraction * (seed_theta_[i + 1] - seed_theta_[i]);
+    stop_point_ = seed_[i] + fraction * (seed_[i + 1] - seed_[i]);
+    break;
+  }
+  report.stop_time = stop_theta;
+  const TrajectorySample stop = reference.evaluate(reference.normalizeTime(stop_theta));
+  stop_normal_ =
+      stop.velocity.norm() > kTangentFloor ? stop.velocity.normalized() : Eigen::Vector3d::Zero();
+  // The stages at or past the stop: their tubes are sliced at the stop point and get the stop
+  // row. Their contouring cost keeps the reference: held at the stop row, a re-timing past it
+  // costs |p'|^2 per s^2, which keeps t at the stop.
+  for (int k = 1; k <= horizon; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    capped_[i] = stages_[i].theta >= stop_theta ? 1 : 0;
+  }
+  return true;
+}
+
+void CmpccController::localTube(int preferred, const Eigen::Vector3d& point,
+                                const Eigen::Vector3d& direction, PolygonTube& tube) {
+  const local::LocalCorridorCutter& cutter = *cutter_;
+  buildTube(cutter.polyhedron(preferred), point, direction, tube, settings_.tube);
+  tube.polyhedron = preferred;
+  if (tube.status == TubeStatus::ok) return;
+  // The point is outside its stage's polyhedron (the reference beside a detour, or past the
+  // corridor's end): the polyhedron whose slice holds it with the largest area, else the one
+  // nearest to it whose slice is a polygon (buildTube's corridor rule on the local polyhedra).
+  bool best_inside = false;
+  bool best_rows = tube.hasRows();
+  for (int i = 0; i < cutter.polyhedronCount(); ++i) {
+    if (i == preferred) continue;
+    buildTube(cutter.polyhedron(i), point, direction, scratch_tube_, settings_.tube);
+    if (!scratch_tube_.hasRows()) continue;
+    const bool inside = scratch_tube_.status == TubeStatus::ok;
+    const bool better =
+        inside
+            ? !best_inside || scratch_tube_.area > tube.area
+            : !best_inside && (!best_rows || scratch_tube_.signed_distance < tube.signed_distance);
+    if (!better) continue;
+    std::swap(tube, scratch_tube_);
+    tube.polyhedron = i;
+    best_inside = inside;
+    best_rows = true;
+  }
+}
+
+// The intersection of the tube's slice with the slice of `other` at the same point and
+// tangent: the rows of `other` that cut the slice are added, and the slice's vertices, rows and
+// area become those of the intersection. Rows beyond `capacity` are left out. An empty
+// intersection leaves the tube as it was (the local polyhedron alone keeps the points out).
+void intersectTube(PolygonTube& tube, const PolygonTube& other, int capacity) {
+  if (!other.hasRows()) return;
+  if (!tube.hasRows()) {
+    tube = other;
+    return;
+  }
+  LabelledVertex buffers[2][kClipCapacity];
+  int count = tube.vertexCount();
+  for (int i = 0; i < count; ++i) buffers[0][i] = {tube.vertices.row(i).transpose(), i};
+  const int own_rows = tube.rowCount();
+  int current = 0;
+  for (int j = 0; j < other.rowCount(); ++j) {
+    bool cut = false;
+    const int clipped = clipPolygon(buffers[current], count, other.C.row(j).transpose(), other.b(j),
+                                    own_rows + j, buffers[1 - current], &cut);
+    if (!cut) continue;
+    if (clipped < 3) return;
+    current = 1 - current;
+    count = clipped;
+  }
+  if (count == tube.vertexCount()) {
+    bool unchanged = true;
+    for (int i = 0; i < count && unchanged; ++i) unchanged = buffers[current][i].row == i;
+    if (unchanged) return;
+  }
+  // Rebuild the tube from the labelled polygon, dropping edges of no length.
+  const int kept_capacity = std::min(capacity, PolygonTube::kMaxFaces);
+  PolygonTube::Rows c(kept_capacity, 3);
+  PolygonTube::Offsets offsets(kept_capacity);
+  PolygonTube::Indices faces(kept_capacity);
+  PolygonTube::Rows vertices(kept_capacity, 3);
+  int written = 0;
+  for (int i = 0; i < count && written < kept_capacity; ++i) {
+    const LabelledVertex& a = buffers[current][i];
+    const LabelledVertex& b = buffers[current][(i + 1) % count];
+    if ((b.point - a.point).norm() <= 1e-9) continue;
+    const bool own = a.row < own_rows;
+    const int row = own ? a.row : a.row - own_rows;
+    if (own) {
+      c.row(written) = tube.C.row(row);
+    } else {
+      c.row(written) = other.C.row(row);
+    }
+    offsets(written) = own ? tube.b(row) : other.b(row);
+    // A global face is numbered -1 - face, apart from the local polyhedron's.
+    faces(written) = own ? tube.faces(row) : -1 - other.faces(row);
+    vertices.row(written) = a.point.transpose();
+    ++written;
+  }
+  c.conservativeResize(written, 3);
+  offsets.conservativeResize(written);
+  faces.conservativeResize(written);
+  vertices.conservativeResize(written, 3);
+  tube.C = c;
+  tube.b = offsets;
+  tube.faces = faces;
+  tube.vertices = vertices;
+  tube.vertices2.resize(written, 2);
+  double twice_area = 0.0;
+  for (int i = 0; i < written; ++i) {
+    const Eigen::Vector3d offset = vertices.row(i).transpose() - tube.point;
+    tube.vertices2(i, 0) = offset.dot(tube.e1);
+    tube.vertices2(i, 1) = offset.dot(tube.e2);
+  }
+  for (int i = 0; i < written; ++i) {
+    const int next = (i + 1) % written;
+    twice_area += tube.vertices2(i, 0) * tube.vertices2(next, 1) -
+                  tube.vertices2(next, 0) * tube.vertices2(i, 1);
+  }
+  tube.area = 0.5 * std::abs(twice_area);
+}
+
+int CmpccController::spineCrossing(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
+                                   const Eigen::Vector3d& anchor, Eigen::Vector3d* crossing) const {
+  const local::LocalCorridorCutter& cutter = *cutter_;
+  // Where the spine crosses the plane through `point` normal to `normal`, nearest to `anchor`;
+  // without a crossing, the spine's end nearest to the plane's side it stays on.
+  int best_piece = -1;
+  double best_distance = kInfinity;
+  for (int i = 0; i < cutter.polyhedronCount(); ++i) {
+    for (int v = cutter.pieceFirst(i); v < cutter.pieceLast(i); ++v) {
+      const Eigen::Vector3d& a = cutter.spineVertex(v);
+      const Eigen::Vector3d& b = cutter.spineVertex(v + 1);
+      const double sa = normal.dot(a - point);
+      const double sb = normal.dot(b - point);
+      if ((sa > 0.0 && sb > 0.0) || (sa < 0.0 && sb < 0.0) || sa == sb) continue;
+      const Eigen::Vector3d x = a + (sa / (sa - sb)) * (b - a);
+      const double distance = (x - anchor).squaredNorm();
+      if (distance < best_distance) {
+        best_distance = distance;
+        best_piece = i;
+        *crossing = x;
+      }
+    }
+  }
+  if (best_piece >= 0) return best_piece;
+  const int last = cutter.polyhedronCount() - 1;
+  const Eigen::Vector3d& start = cutter.spineVertex(cutter.pieceFirst(0));
+  const Eigen::Vector3d& end = cutter.spineVertex(cutter.pieceLast(last));
+  if (normal.dot(end - point) < 0.0) {
+    *crossing = end;
+    return last;
+  }
+  *crossing = start;
+  return 0;
+}
+
+CmpccController::TubeSummary CmpccController::buildLocalTubes() {
+  const int horizon = settings_.mpc.horizon;
+  const local::LocalCorridorCutter& cutter = *cutter_;
+  const bool intersected = settings_.corridorSource() == CorridorSource::intersected;
+  const int capacity = problem_.tubeRowCapacity();
+  TubeSummary summary;
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
+  for (int k = horizon; k >= 1; --k) {
+    const Eigen::Vector3d& tangent = stages_[static_cast<std::size_t>(k)].tangent;
+    if (tangent.norm() > kTangentFloor) direction = tangent;
+  }
+  int hint = tubes_[static_cast<std::size_t>(std::min(2, horizon))].polyhedron;
+  // The previous step's stage 2 is this step's stage 1: the global search starts there.
+  int global_hint = global_hints_[static_cast<std::size_t>(std::min(2, horizon))];
+  const int last_polyhedron = cutter.polyhedronCount() - 1;
+  for (int k = 1; k <= horizon; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    const StageLinearization& stage = stages_[i];
+    if (stage.tangent.norm() > kTangentFloor) direction = stage.tangent;
+    // The paper's slice, in the normal plane of the stage's reference point, of the
+    // polyhedron whose piece of spine crosses that plane (nearest to the plan's stage): the
+    // crossing is inside it, so the slice is a polygon even where the reference point is not
+    // (beside a detour, inside the points it goes around). A stage past the spine's end slices
+    // the last polyhedron through the end.
+    const bool capped = capped_[i] != 0;
+    Eigen::Vector3d point = stage.position;
+    int preferred = -1;
+    if (capped) {
+      point = stop_point_;
+      preferred = cutter.deepestPolyhedron(point);
+    } else {
+      // Nearest to where the previous plan is at this stage: a detour's side is kept.
+      const Eigen::Vector3d& anchor = seed_from_plan_ ? seed_[i] : stage.position;
+      preferred = spineCrossing(stage.position, direction.normalized(), anchor, &point);
+    }
+    const Eigen::Vector3d slice_direction =
+        capped && stop_normal_.squaredNorm() > 0.0 ? stop_normal_ : direction;
+    PolygonTube& tube = tubes_[i];
+    if (preferred < 0) preferred = std::clamp(hint, 0, last_polyhedron);
+    localTube(preferred, point, slice_direction, tube);
+    if (intersected) {
+      buildTube(corridor_, point, slice_direction, global_tube_, settings_.tube, global_hint);
+      global_hints_[i] = global_tube_.polyhedron;
+      if (global_tube_.polyhedron >= 0) global_hint = global_tube_.polyhedron;
+      intersectTube(tube, global_tube_, capacity - 1);
+    }
+    // The stop row: across the reference at the stop point. It lies beyond the slice's centroid
+    // by the tube margin, so the QP's margin puts the bound on the stop point itself.
+    // Without a slice there is no margin to make up for: the bound is the stop point.
+    if (cutter.status() == local::LocalCorridorStatus::blocked &&
+        stop_normal_.squaredNorm() > 0.0 && (point - stop_point_).dot(stop_normal_) <= 0.0 &&
+        tube.rowCount() < capacity) {
+      const double margin = tube.vertexCount() > 0 ? settings_.mpc.tube_margin : 0.0;
+      const int row = tube.rowCount();
+      tube.C.conservativeResize(row + 1, 3);
+      tube.b.conservativeResize(row + 1);
+      tube.faces.conservativeResize(row + 1);
+      tube.C.row(row) = stop_normal_.transpose();
+      tube.b(row) = stop_normal_.dot(stop_point_) + margin;
+      tube.faces(row) = -1;
+    }
+    if (!tube.hasRows()) ++summary.stages_without_tube;
+    if (tube.polyhedron >= 0) hint = tube.polyhedron;
+  }
+  summary.polyhedron = tubes_[1].polyhedron;
+  profiler_.lap(&StepProfile::tubes_us);
+  return summary;
+}
+
 CmpccController::SolveOutcome CmpccController::solve(double time, const MpcState& initial,
                                                      bool warm) {
-  problem_.update(initial, stages_, tubes_, timeLower(), timeUpper(), time + clock_offset_);
+  const double clock_time =
+      clock_suspended_ ? std::numeric_limits<double>::quiet_NaN() : time + clock_offset_;
+  problem_.update(initial, stages_, tubes_, timeLower(), timeUpper(), clock_time);
   profiler_.lap(&StepProfile::qp_build_us);
   IpmSettings solver_settings = settings_.solver;
   const bool warm_start = warm && warm_start_available_ && solver_settings.warm_start;
@@ -240,6 +627,7 @@ CmpccController::SolveOutcome CmpccController::solve(double time, const MpcState
   candidate_.setStartTime(time);
   std::swap(plan_, candidate_);
   warm_start_available_ = true;
+  plan_solved_ = true;
   return outcome;
 }
 
@@ -250,7 +638,21 @@ StepReport CmpccController::planStep(double time, const StateEstimate& estimate,
   if (settings_.envelope.enabled) applyEnvelope(initial);
   attempt.reference_time = initial(kAxisT);
   linearize(time, predicted(kAxisT), initial(kAxisT));
-  const TubeSummary tubes = buildTubes();
+  TubeSummary tubes;
+  if (cutter_) {
+    if (!cutLocalCorridor(time, estimate.position, attempt.local)) {
+      attempt.failure = FailureReason::no_local_corridor;
+      return attempt;
+    }
+    const bool blocked = attempt.local.status == local::LocalCorridorStatus::blocked;
+    // The clock restarts from the plan's t once the reference is free again: the time spent
+    // stopped is not made up.
+    if (clock_suspended_ && !blocked) clock_offset_ = initial(kAxisT) - time;
+    clock_suspended_ = blocked;
+    tubes = buildLocalTubes();
+  } else {
+    tubes = buildTubes();
+  }
   attempt.stages_without_tube = tubes.stages_without_tube;
   attempt.polyhedron = tubes.polyhedron;
   const SolveOutcome outcome = solve(time, initial, warm);
@@ -326,6 +728,7 @@ void CmpccController::holdPosition(double time, const Eigen::Vector3d& position)
     state(kAxisT) = reference_time;
   }
   for (int k = 0; k < plan_.horizon(); ++k) plan_.input(k).setZero();
+  plan_solved_ = false;
 }
 
 FailureReason CmpccController::checkEstimate(double time, const StateEstimate& estimate) const {
@@ -397,7 +800,9 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
     phase_ = ControllerPhase::solved;
     consecutive_failures_ = 0;
   } else {
-    if (estimate_valid) ++statistics_.failed_solves;
+    if (estimate_valid && report.failure != FailureReason::no_local_corridor) {
+      ++statistics_.failed_solves;
+    }
     ++statistics_.fallbacks;
     ++consecutive_failures_;
     // Once stopped, keep the stop point: holding wherever the vehicle is at each failing step
@@ -406,7 +811,13 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
     const Eigen::Vector3d stop_point =
         stopped || !estimate_valid ? plan_.sample(time).position : estimate.position;
     report.source = PlanSource::previous_plan;
-    if (estimate_valid && consecutive_failures_ > settings_.max_consecutive_failures) {
+    if (report.failure == FailureReason::no_local_corridor) {
+      // Nothing says where the points are: the previous plan may run into them.
+      ++statistics_.stops;
+      holdPosition(time, stop_point);
+      report.source = PlanSource::stop;
+      phase_ = ControllerPhase::stopped;
+    } else if (estimate_valid && consecutive_failures_ > settings_.max_consecutive_failures) {
       // Re-initialise from the estimate alone: zero accelerations, t re-projected, cold start.
       ++statistics_.resets;
       const FailureReason first_failure = report.failure;
@@ -437,6 +848,16 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
     }
   }
   report.consecutive_failures = consecutive_failures_;
+  if (report.local.used) {
+    last_blocked_ = report.local.status == local::LocalCorridorStatus::blocked;
+    if (report.failure == FailureReason::no_local_corridor) {
+      ++statistics_.local_corridor_failures;
+    } else if (report.local.status == local::LocalCorridorStatus::detoured) {
+      ++statistics_.local_detoured_steps;
+    } else if (last_blocked_) {
+      ++statistics_.local_blocked_steps;
+    }
+  }
   plan_.setDisturbanceAcceleration(observer_.estimate());
   if (settings_.envelope.enabled && initialized()) {
     // The vehicle's acceleration is continuous across plans: what the new plan starts from
@@ -474,7 +895,7 @@ void CmpccController::replaceReference(const Trajectory& reference) {
 }
 
 void CmpccController::replaceCorridor(const Corridor& corridor) {
-  const int capacity = tubeCapacity(corridor);
+  const int capacity = tubeCapacity(corridor, settings_);
   corridor_ = corridor;
   if (capacity > problem_.tubeRowCapacity()) {
     problem_ = ContouringProblem(settings_.mpc, capacity);
@@ -483,6 +904,7 @@ void CmpccController::replaceCorridor(const Corridor& corridor) {
     warm_start_available_ = false;
   }
   for (PolygonTube& tube : tubes_) tube.polyhedron = -1;
+  std::fill(global_hints_.begin(), global_hints_.end(), -1);
 }
 
 }  // namespace cmpcc

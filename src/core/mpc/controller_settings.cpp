@@ -26,6 +26,15 @@ constexpr SettingField<S> kTopLevelFields[] = {
     realSetting<S>("max_estimate_age", &S::max_estimate_age, "s", closedRange(1e-3, 100.0),
                    "An estimate whose stamp is older than this at its step is not used (the "
                    "plan would start where the vehicle was, not where it is)."),
+    integerSetting<S>("corridor_source", &S::corridor_source, closedRange(0, 2),
+                      "Where the stage tubes come from: 0 the global corridor, 1 the local "
+                      "corridor cut each step from the point cloud, 2 both intersected."),
+    realSetting<S>("local_stop_distance", &S::local_stop_distance, "m", closedRange(0.0, 10.0),
+                   "Local corridor modes: a blocked reference is stopped this far short of "
+                   "where the seed first comes too close to a point."),
+    realSetting<S>("local_seed_length", &S::local_seed_length, "m", closedRange(0.0, 20.0),
+                   "Local corridor modes: a seed taken from the reference (no plan yet, or "
+                   "after a blocked step) spans at least this far along it."),
 };
 
 }  // namespace
@@ -38,6 +47,25 @@ void ControllerSettings::validate() const {
   validateControllerSettingRanges(*this);
   checkMpcSettingRelations(mpc, "setting mpc.");
   envelope.validate();
+  // The rules between the cutter's fields (its ranges are in the table above), where a cutter is
+  // built; max_stages is the horizon in the controller.
+  if (corridorSource() != CorridorSource::global) {
+    local::LocalCorridorSettings cutter = local_corridor;
+    cutter.max_stages = mpc.horizon;
+    cutter.validate();
+  }
+}
+
+const char* toString(CorridorSource source) {
+  switch (source) {
+    case CorridorSource::global:
+      return "global";
+    case CorridorSource::local:
+      return "local";
+    case CorridorSource::intersected:
+      return "intersected";
+  }
+  return "unknown";
 }
 
 }  // namespace cmpcc

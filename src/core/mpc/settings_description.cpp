@@ -10,7 +10,7 @@ namespace cmpcc {
 
 namespace {
 
-enum class Part { mpc, solver, projection, tube, disturbance_observer, envelope, top };
+enum class Part { mpc, solver, projection, tube, disturbance_observer, envelope, local, top };
 
 /// Where an entry of the description is: its part and its index in the part's table.
 struct Binding {
@@ -46,6 +46,7 @@ const Table& table() {
     append(t, Part::disturbance_observer, "disturbance_observer.",
            disturbanceObserverSettingFields());
     append(t, Part::envelope, "envelope.", vehicleEnvelopeSettingFields());
+    append(t, Part::local, "local_corridor.", local::localCorridorSettingFields());
     append(t, Part::top, "", controllerTopLevelSettingFields());
     // The strings are complete: point the descriptions at them.
     for (std::size_t i = 0; i < t.descriptions.size(); ++i) {
@@ -93,6 +94,9 @@ void visitField(ControllerSettingsType& settings, std::size_t index, Visit&& vis
       return;
     case Part::envelope:
       visit(vehicleEnvelopeSettingFields().first[binding.index], settings.envelope);
+      return;
+    case Part::local:
+      visit(local::localCorridorSettingFields().first[binding.index], settings.local_corridor);
       return;
     case Part::top:
       visit(controllerTopLevelSettingFields().first[binding.index], settings);

@@ -1,0 +1,294 @@
+// The controller's local corridor mode in perfect-tracking closed loops (the next estimate is the
+// plan one step on) on planner-made tracks, with the world's obstacles sampled into the point
+// cloud: an obstacle the global corridor does not know is flown around, a filled passage is
+// stopped short of, and undisturbed tracks keep their pace.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "cmpcc/mpc/controller.hpp"
+#include "cmpcc/mpc/settings_description.hpp"
+#include "mpc/local_corridor_world.hpp"
+#include "support/planner_tracks.hpp"
+
+namespace cmpcc {
+namespace {
+
+using test::leastDistance;
+using test::worldCloud;
+
+// The planner inflates the obstacles by 0.2 m, so its references keep 0.2 m from them, and the
+// plans 0.15 m (the tube margin): the cutter's clearance (radius + min_overlap = 0.15 m) leaves
+// such a seed free.
+constexpr double kRadius = 0.12;
+constexpr double kOverlap = 0.03;
+constexpr double kSpacing = 0.1;
+
+ControllerSettings localSettings(CorridorSource source, int horizon = 20) {
+  ControllerSettings settings;
+  settings.mpc.horizon = horizon;
+  settings.corridor_source = static_cast<int>(source);
+  settings.local_corridor.robot_radius = kRadius;
+  settings.local_corridor.min_overlap = kOverlap;
+  return settings;
+}
+
+struct Flight {
+  /// The flown path: the plan sampled 5 times a step.
+  std::vector<Eigen::Vector3d> path;
+  /// Flight time (s) at which the re-timing first reached the reference's end (NaN: never).
+  double completion_time = std::numeric_limits<double>::quiet_NaN();
+  double final_speed = 0.0;
+  Eigen::Vector3d final_position = Eigen::Vector3d::Zero();
+  StepReport last;
+  ControllerStatistics statistics;
+  int unsolved_steps = 0;
+  int blocked_steps = 0;
+  bool finite = true;
+};
+
+Flight fly(const Trajectory& reference, const Corridor& corridor,
+           const ControllerSettings& settings, const std::vector<Eigen::Vector3d>& cloud,
+           double flight_time) {
+  CmpccController controller(reference, corridor, settings);
+  controller.setPointCloud(cloud, 0.0);
+  const double dt = controller.settings().mpc.dt;
+  StateEstimate estimate{reference.position(reference.startTime()), Eigen::Vector3d::Zero()};
+  Flight flight;
+  const int steps = static_cast<int>(std::ceil(flight_time / dt));
+  double time = 0.0;
+  for (int step = 0; step < steps; ++step) {
+    const TrajectoryPlan& plan = controller.step(time, estimate);
+    const StepReport& report = controller.lastStep();
+    flight.finite = flight.finite && plan.isFinite();
+    if (report.source != PlanSource::solved) ++flight.unsolved_steps;
+    if (report.local.status == local::LocalCorridorStatus::blocked) ++flight.blocked_steps;
+    if (std::isnan(flight.completion_time) &&
+        report.reference_time >= reference.startTime() + reference.duration()) {
+      flight.completion_time = time;
+    }
+    for (int i = 0; i < 5; ++i) flight.path.push_back(plan.sample(time + 0.2 * i * dt).position);
+    time += dt;
+    const PlanSample next = plan.sample(time);
+    estimate = {next.position, next.velocity};
+    flight.last = report;
+  }
+  flight.final_speed = estimate.velocity.norm();
+  flight.final_position = estimate.position;
+  flight.statistics = controller.statistics();
+  return flight;
+}
+
+// Where along the middle of the reference the world leaves the most room (reference time, s).
+double roomiestTime(const Trajectory& reference, const std::vector<Eigen::Vector3d>& cloud,
+                    double* room) {
+  double best_time = reference.startTime() + 0.5 * reference.duration();
+  *room = -1.0;
+  for (double fraction = 0.35; fraction <= 0.65; fraction += 0.01) {
+    const double t = reference.startTime() + fraction * reference.duration();
+    const double clearance = leastDistance({reference.position(t)}, cloud);
+    if (clearance > *room) {
+      *room = clearance;
+      best_time = t;
+    }
+  }
+  return best_time;
+}
+
+bool insideBox(const planning::OrientedBox& box, const Eigen::Vector3d& point) {
+  const Eigen::Vector3d local = box.rotation.transpose() * (point - box.center);
+  return (local.cwiseAbs() - box.half_extent).maxCoeff() < 0.0;
+}
+
+// The obstacle tests' horizon (stages of 0.05 s): the cutter sees an obstacle when the seed
+// (the plan over the horizon) reaches it, and a side step of 0.6 m under the jerk bound of
+// 8 m/s^3 takes 0.77 s (j t^3 / 6) plus the braking that a detour found late needs: 1 s at up
+// to 4 m/s is too short (room seed 1 then ends within the clearance of the column), 2 s is not.
+constexpr int kLookAhead = 40;
+
+// The planner tracks the obstacle tests run on: forests and rooms, seeds 1 to 3.
+const std::size_t kObstacleTracks[] = {0, 1, 4, 5, 8, 9};
+
+// (1) A column on the reference that the global corridor does not know: the global corridor
+// flies through it, the local corridor around it, keeping the radius from every cloud point, and
+// completes the track.
+TEST(ControllerLocalCorridor, FliesAroundAnObstacleTheGlobalCorridorDoesNotKnow) {
+  int tracks_flown = 0;
+  for (const std::size_t index : kObstacleTracks) {
+    const test::PlannerTrack& track = test::plannerTrack(index);
+    SCOPED_TRACE(track.name());
+    std::vector<Eigen::Vector3d> cloud = worldCloud(track.world.world, kSpacing);
+    double room = 0.0;
+    const double t_obstacle = roomiestTime(track.reference, cloud, &room);
+    // A detour needs the column's half diagonal, its clearance and the tube margin on one side.
+    if (room < 1.2) continue;
+    ++tracks_flown;
+    planning::OrientedBox column;
+    column.center = track.reference.position(t_obstacle);
+    column.center.z() = 0.5 * (track.world.world.bounds_min.z() + track.world.world.bounds_max.z());
+    column.half_extent = Eigen::Vector3d(
+        0.25, 0.25, 0.5 * (track.world.world.bounds_max.z() - track.world.world.bounds_min.z()));
+    std::vector<Eigen::Vector3d> column_points;
+    test::sampleOrientedBox(column, kSpacing, column_points);
+    cloud.insert(cloud.end(), column_points.begin(), column_points.end());
+    const double flight_time = track.reference.duration() + 4.0;
+
+    const Flight global =
+        fly(track.reference, track.corridor, localSettings(CorridorSource::global, kLookAhead),
+            cloud, flight_time);
+    int global_inside = 0;
+    for (const Eigen::Vector3d& p : global.path) global_inside += insideBox(column, p) ? 1 : 0;
+    EXPECT_GT(global_inside, 0) << "the global corridor's flight should cross the column";
+
+    const Flight local = fly(track.reference, track.corridor,
+                             localSettings(CorridorSource::local, kLookAhead), cloud, flight_time);
+    EXPECT_TRUE(local.finite);
+    for (const Eigen::Vector3d& p : local.path) ASSERT_FALSE(insideBox(column, p));
+    EXPECT_GE(leastDistance(local.path, cloud), kRadius);
+    EXPECT_GT(local.statistics.local_detoured_steps, 0);
+    EXPECT_EQ(local.statistics.local_corridor_failures, 0);
+    EXPECT_FALSE(std::isnan(local.completion_time)) << "the local flight did not complete";
+    EXPECT_LT((local.final_position -
+               track.reference.position(track.reference.startTime() + track.reference.duration()))
+                  .norm(),
+              0.1);
+  }
+  EXPECT_GE(tracks_flown, 3) << "too few tracks with room for the column";
+}
+
+// (2) A wall across the whole passage (floor to ceiling, wall to wall): the local corridor is
+// blocked, the vehicle slows down along the reference and stops short of the wall, never closer
+// than the radius to a point, and the step reports why.
+TEST(ControllerLocalCorridor, StopsShortOfAFilledPassageAndSaysWhy) {
+  for (const std::size_t index : kObstacleTracks) {
+    const test::PlannerTrack& track = test::plannerTrack(index);
+    SCOPED_TRACE(track.name());
+    std::vector<Eigen::Vector3d> cloud = worldCloud(track.world.world, kSpacing);
+    const double t_wall = track.reference.startTime() + 0.5 * track.reference.duration();
+    Eigen::Vector3d across = track.reference.velocity(t_wall);
+    across.z() = 0.0;
+    ASSERT_GT(across.norm(), 0.1);
+    across.normalize();
+    planning::OrientedBox wall;
+    wall.center = track.reference.position(t_wall);
+    wall.center.z() = 0.5 * (track.world.world.bounds_min.z() + track.world.world.bounds_max.z());
+    wall.rotation.col(0) = across;
+    wall.rotation.col(1) = Eigen::Vector3d::UnitZ().cross(across);
+    wall.rotation.col(2) = Eigen::Vector3d::UnitZ();
+    // Wider than the world's diagonal, as high as the world: nothing passes.
+    wall.half_extent = Eigen::Vector3d(
+        0.1, 16.0, 0.5 * (track.world.world.bounds_max.z() - track.world.world.bounds_min.z()));
+    std::vector<Eigen::Vector3d> wall_points;
+    test::sampleOrientedBox(wall, 0.15, wall_points);
+    cloud.insert(cloud.end(), wall_points.begin(), wall_points.end());
+
+    // Far past the time the reference reaches the wall: the stop must hold.
+    const double flight_time = 0.5 * track.reference.duration() + 6.0;
+    const Flight local = fly(track.reference, track.corridor, localSettings(CorridorSource::local),
+                             cloud, flight_time);
+    EXPECT_TRUE(local.finite);
+    const double least = leastDistance(local.path, cloud);
+    EXPECT_GE(least, kRadius);
+    // The wall divides the world: the path stays on the side it starts on (a curved reference
+    // may meet the wall before its middle).
+    const double start_side = (local.path.front() - wall.center).dot(across);
+    for (const Eigen::Vector3d& p : local.path) {
+      ASSERT_GT((p - wall.center).dot(across) * start_side, 0.0)
+          << "passed the wall at " << p.transpose();
+    }
+    // At rest (the perfect tracking's state is the plan's: 1 cm/s is the solver's tolerance on a
+    // plan at rest) and short of the wall: no farther than where the seed first comes within the
+    // clearance plus the stop distance, with 0.3 m for the tube margin and the braking's
+    // last metres.
+    EXPECT_LT(local.final_speed, 0.01);
+    const double to_wall = leastDistance({local.final_position}, wall_points);
+    EXPECT_GE(to_wall, kRadius + kOverlap);
+    EXPECT_LE(to_wall,
+              kRadius + kOverlap + localSettings(CorridorSource::local).local_stop_distance + 0.3);
+    EXPECT_EQ(local.last.local.status, local::LocalCorridorStatus::blocked);
+    EXPECT_NE(local.last.local.cause, local::BlockCause::none);
+    EXPECT_TRUE(std::isfinite(local.last.local.stop_time));
+    EXPECT_LT(local.last.local.stop_time, t_wall);
+    EXPECT_GT(local.statistics.local_blocked_steps, 0);
+    EXPECT_EQ(local.statistics.local_blocked_steps, local.blocked_steps);
+    EXPECT_TRUE(std::isnan(local.completion_time));
+  }
+}
+
+// (3) Undisturbed planner tracks (every kind, seeds 1 and 2) with the world as the cloud: the
+// local corridor keeps the radius from every point and the flight the reference's pace (within
+// 2 % of its duration; the global corridor's flights complete on the reference's clock).
+TEST(ControllerLocalCorridor, UndisturbedPlannerTracksKeepTheRadiusAndThePace) {
+  for (std::size_t index = 0; index < 8; ++index) {
+    const test::PlannerTrack& track = test::plannerTrack(index);
+    SCOPED_TRACE(track.name());
+    const std::vector<Eigen::Vector3d> cloud = worldCloud(track.world.world, kSpacing);
+    const double duration = track.reference.duration();
+    for (const CorridorSource source : {CorridorSource::local, CorridorSource::intersected}) {
+      SCOPED_TRACE(toString(source));
+      const Flight flight =
+          fly(track.reference, track.corridor, localSettings(source), cloud, duration + 3.0);
+      EXPECT_TRUE(flight.finite);
+      EXPECT_EQ(flight.unsolved_steps, 0);
+      EXPECT_EQ(flight.statistics.local_corridor_failures, 0);
+      EXPECT_GE(leastDistance(flight.path, cloud), kRadius);
+      ASSERT_FALSE(std::isnan(flight.completion_time));
+      EXPECT_LE(flight.completion_time, 1.02 * duration);
+    }
+  }
+}
+
+// No cloud yet, or more points than the cutter holds: no corridor, a stop at once, the reason
+// reported and counted; never a NaN.
+TEST(ControllerLocalCorridor, NoCorridorStopsAndSaysWhy) {
+  const test::PlannerTrack& track = test::plannerTrack(0);
+  ControllerSettings settings = localSettings(CorridorSource::local);
+  settings.local_corridor.max_points = 1000;
+  CmpccController controller(track.reference, track.corridor, settings);
+  const StateEstimate estimate{track.reference.position(track.reference.startTime()),
+                               Eigen::Vector3d::Zero()};
+  const TrajectoryPlan& first = controller.step(0.0, estimate);
+  EXPECT_TRUE(first.isFinite());
+  EXPECT_EQ(controller.lastStep().failure, FailureReason::no_local_corridor);
+  EXPECT_TRUE(controller.lastStep().local.no_cloud);
+  EXPECT_EQ(controller.lastStep().source, PlanSource::stop);
+
+  const std::vector<Eigen::Vector3d> cloud(1001, Eigen::Vector3d(50.0, 50.0, 50.0));
+  controller.setPointCloud(cloud, 0.05);
+  const TrajectoryPlan& second = controller.step(0.05, estimate);
+  EXPECT_TRUE(second.isFinite());
+  EXPECT_EQ(controller.lastStep().failure, FailureReason::no_local_corridor);
+  EXPECT_EQ(controller.lastStep().local.status, local::LocalCorridorStatus::too_many_points);
+  EXPECT_EQ(controller.lastStep().source, PlanSource::stop);
+  EXPECT_EQ(controller.statistics().local_corridor_failures, 2);
+  EXPECT_EQ(controller.statistics().failed_solves, 0);
+
+  // A cloud the cutter can hold: the controller plans again.
+  const std::vector<Eigen::Vector3d> few(10, Eigen::Vector3d(50.0, 50.0, 50.0));
+  controller.setPointCloud(few, 0.1);
+  controller.step(0.1, estimate);
+  EXPECT_EQ(controller.lastStep().failure, FailureReason::none);
+  EXPECT_EQ(controller.lastStep().local.status, local::LocalCorridorStatus::ok);
+}
+
+// The settings reach the table: `--set`, Python and ROS see them; the cutter is validated with
+// the controller.
+TEST(ControllerLocalCorridor, SettingsAreInTheTable) {
+  ControllerSettings settings;
+  setSetting(settings, "corridor_source", {2.0});
+  setSetting(settings, "local_corridor.robot_radius", {0.25});
+  setSetting(settings, "local_stop_distance", {0.5});
+  EXPECT_EQ(settings.corridorSource(), CorridorSource::intersected);
+  EXPECT_EQ(settings.local_corridor.robot_radius, 0.25);
+  EXPECT_EQ(settings.local_stop_distance, 0.5);
+  EXPECT_THROW(setSetting(settings, "corridor_source", {3.0}), std::invalid_argument);
+  settings.local_corridor.min_overlap = 3.0;  // not below max_half_size (2 m)
+  EXPECT_THROW(settings.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cmpcc

@@ -12,6 +12,7 @@
 
 #include "cmpcc/mpc/controller.hpp"
 #include "cmpcc/mpc/settings_description.hpp"
+#include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "mpc/local_corridor_world.hpp"
 #include "support/planner_tracks.hpp"
 
@@ -240,6 +241,65 @@ TEST(ControllerLocalCorridor, UndisturbedPlannerTracksKeepTheRadiusAndThePace) {
       EXPECT_LE(flight.completion_time, 1.02 * duration);
     }
   }
+}
+
+// Intersected: every stage's tube is the intersection of the local polyhedron's slice and the
+// global corridor's at the same point: its vertices satisfy both slices' rows (1e-9 m: the
+// clipping's rounding) and its area is at most either's (where no global row is left the
+// global slice was redundant or disjoint), and the global rows do cut the local slices.
+TEST(ControllerLocalCorridor, IntersectedTubesAreBothSlices) {
+  const Trajectory reference = scenario::figureEightReference();
+  const Corridor corridor = scenario::figureEightCorridor();
+  ControllerSettings settings = localSettings(CorridorSource::intersected);
+  planning::OrientedBox column;
+  // Beside the track (the figure-eight's corridor leaves no room to go around an obstacle on
+  // it): the local polyhedra are then cut by it and by the map, and the global corridor's
+  // narrower boxes cut them.
+  column.center = reference.position(6.0) + Eigen::Vector3d(0.0, 0.0, 2.5);
+  column.half_extent = Eigen::Vector3d(1.0, 1.0, 0.5);
+  std::vector<Eigen::Vector3d> cloud;
+  test::sampleOrientedBox(column, kSpacing, cloud);
+  CmpccController controller(reference, corridor, settings);
+  controller.setPointCloud(cloud, 0.0);
+  StateEstimate estimate{reference.position(0.0), Eigen::Vector3d::Zero()};
+  double time = 0.0;
+  int global_rows = 0;
+  for (int step = 0; step < 200; ++step) {
+    const TrajectoryPlan& plan = controller.step(time, estimate);
+    ASSERT_EQ(controller.lastStep().failure, FailureReason::none) << "step " << step;
+    const local::LocalCorridorCutter& cutter = *controller.localCutter();
+    for (int k = 1; k <= settings.mpc.horizon; ++k) {
+      const PolygonTube& tube = controller.tube(k);
+      ASSERT_TRUE(tube.hasRows()) << "step " << step << " stage " << k;
+      const auto inside = [&](const PolygonTube& slice) {
+        for (int v = 0; v < tube.vertexCount(); ++v) {
+          for (int r = 0; r < slice.rowCount(); ++r) {
+            if (slice.C.row(r).dot(tube.vertices.row(v).transpose()) > slice.b(r) + 1e-9) {
+              return false;
+            }
+          }
+        }
+        return slice.hasRows() && tube.area <= slice.area + 1e-9;
+      };
+      PolygonTube slice;
+      buildTube(cutter.polyhedron(tube.polyhedron), tube.point, tube.tangent, slice);
+      ASSERT_TRUE(inside(slice)) << "step " << step << " stage " << k;
+      // The global polyhedron is the controller's search's (with its hint): one of them.
+      bool has_global = false;
+      for (int r = 0; r < tube.rowCount(); ++r) has_global = has_global || tube.faces(r) <= -2;
+      bool in_global = false;
+      for (std::size_t j = 0; j < corridor.size() && has_global && !in_global; ++j) {
+        buildTube(corridor.polyhedron(j), tube.point, tube.tangent, slice);
+        in_global = inside(slice);
+      }
+      ASSERT_TRUE(in_global || !has_global) << "step " << step << " stage " << k;
+      for (int r = 0; r < tube.rowCount(); ++r) global_rows += tube.faces(r) <= -2 ? 1 : 0;
+    }
+    time += settings.mpc.dt;
+    const PlanSample next = plan.sample(time);
+    estimate = {next.position, next.velocity};
+  }
+  EXPECT_GT(global_rows, 0);
 }
 
 // No cloud yet, or more points than the cutter holds: no corridor, a stop at once, the reason

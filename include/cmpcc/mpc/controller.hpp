@@ -197,7 +197,9 @@ class CmpccController {
   void setPointCloud(local::PointSpan cloud, double stamp);
 
   const TrajectoryPlan& plan() const { return plan_; }
-  /// Tube of stage k = 1..N used by the latest solve attempt.
+  /// Tube of stage k = 1..N used by the latest solve attempt. Local modes: `polyhedron` is the
+  /// cutter's; intersected, a row from the global corridor's face f has faces() = -2 - f; a
+  /// blocked reference's stop row (last, across the tangent) has faces() = -1.
   const PolygonTube& tube(int stage) const { return tubes_[static_cast<std::size_t>(stage)]; }
   const StepReport& lastStep() const { return report_; }
   /// The QP of the latest solve attempt and its solution (relative re-timing, see

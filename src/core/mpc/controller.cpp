@@ -423,7 +423,10 @@ void CmpccController::localTube(int preferred, const Eigen::Vector3d& point,
 void intersectTube(PolygonTube& tube, const PolygonTube& other, int capacity) {
   if (!other.hasRows()) return;
   if (!tube.hasRows()) {
+    const int own = tube.polyhedron;
     tube = other;
+    tube.polyhedron = own;
+    for (int i = 0; i < tube.rowCount(); ++i) tube.faces(i) = -2 - other.faces(i);
     return;
   }
   LabelledVertex buffers[2][kClipCapacity];
@@ -464,8 +467,8 @@ void intersectTube(PolygonTube& tube, const PolygonTube& other, int capacity) {
       c.row(written) = other.C.row(row);
     }
     offsets(written) = own ? tube.b(row) : other.b(row);
-    // A global face is numbered -1 - face, apart from the local polyhedron's.
-    faces(written) = own ? tube.faces(row) : -1 - other.faces(row);
+    // A global face is numbered -2 - face (-1 is the stop row), apart from the local ones.
+    faces(written) = own ? tube.faces(row) : -2 - other.faces(row);
     vertices.row(written) = a.point.transpose();
     ++written;
   }

@@ -52,6 +52,7 @@ set(CMPCC_SLOW_TESTS
   "test_cli_plan_command|PlanRoundTrip.*|90"                           # 8-11 s each
   "test_qp_ipm_alglib|IpmAlglib.CmpccShapedRandomProblems|60"          # 7 s
   "test_sim_planner_tracks|*|60"                                       # 4-7 s each
+  "test_mpc_controller_local_corridor|ControllerLocalCorridor.FliesAround*:ControllerLocalCorridor.StopsShort*:ControllerLocalCorridor.Undisturbed*|90" # 4-10 s each
   "test_planning_path_corridor|PathCorridor.RandomWorldsAreFreeOverlappingAndCovering|60" # 5 s
   "test_sim_hit_recovery|HitRecovery.UnderStrongGusts*|60"             # 4 s
   "test_planning_global_planner|RandomWorld.SameSeedSameBits|30"       # 3 s

@@ -323,6 +323,7 @@ TEST(ControllerLocalCorridor, NoCorridorStopsAndSaysWhy) {
   EXPECT_TRUE(second.isFinite());
   EXPECT_EQ(controller.lastStep().failure, FailureReason::no_local_corridor);
   EXPECT_EQ(controller.lastStep().local.status, local::LocalCorridorStatus::too_many_points);
+  EXPECT_EQ(controller.lastStep().local.cloud_stamp, 0.05);
   EXPECT_EQ(controller.lastStep().source, PlanSource::stop);
   EXPECT_EQ(controller.statistics().local_corridor_failures, 2);
   EXPECT_EQ(controller.statistics().failed_solves, 0);

@@ -108,9 +108,12 @@ struct LocalCorridorStep {
   int polyhedra = 0;
   /// blocked: arc length (m) along the seed to where it first comes too close to a point.
   double blocked_arc = std::numeric_limits<double>::infinity();
-  /// blocked: the reference time (s) the progress is capped at, stop_distance short of
-  /// blocked_arc; infinite otherwise.
+  /// blocked: the reference time (s) of the stop point, local_stop_distance short of
+  /// blocked_arc; the stages at or past it are held behind it by the stop row. Infinite
+  /// otherwise.
   double stop_time = std::numeric_limits<double>::infinity();
+  /// The stamp given with the cloud the step used (NaN: none).
+  double cloud_stamp = std::numeric_limits<double>::quiet_NaN();
   /// The seed was the re-timed reference (no solved plan, or the previous step was blocked),
   /// not the previous plan.
   bool reference_seed = false;
@@ -189,11 +192,11 @@ class CmpccController {
   /// Replaces the corridor between steps; re-sizes the QP if it has more faces. Allocates.
   void replaceCorridor(const Corridor& corridor);
   /// Local corridor modes: the obstacle points (world frame, m) the following steps cut their
-  /// corridor from, measured at `stamp` (s, reported only). A view, not a copy: the caller keeps
-  /// the buffer alive and unchanged until the next call or the controller's end (the sensor's
-  /// double buffer); the cutter indexes it anew in each step. Non-finite points are ignored.
-  /// Until the first call a local step has no corridor (FailureReason::no_local_corridor). No
-  /// allocation; ignored in global mode.
+  /// corridor from, measured at `stamp` (s, reported in StepReport::local). A view, not a copy: the
+  /// caller keeps the buffer alive and unchanged until the next call or the controller's end (the
+  /// sensor's double buffer); the cutter indexes it anew in each step. Non-finite points are
+  /// ignored. Until the first call a local step has no corridor (FailureReason::no_local_corridor).
+  /// No allocation; ignored in global mode.
   void setPointCloud(local::PointSpan cloud, double stamp);
 
   const TrajectoryPlan& plan() const { return plan_; }
@@ -331,7 +334,7 @@ class CmpccController {
   bool seed_from_plan_ = false;
   std::vector<double> seed_theta_;
   std::vector<double> seed_arc_;
-  /// Per stage: the linearisation is capped at the stop point (a stop row in its tube).
+  /// Per stage: its theta is at or past the stop (sliced at the stop point, a stop row).
   std::vector<char> capped_;
   Eigen::Vector3d stop_point_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d stop_normal_ = Eigen::Vector3d::Zero();

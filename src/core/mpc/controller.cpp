@@ -310,6 +310,7 @@ bool CmpccController::cutLocalCorridor(double time, const Eigen::Vector3d& posit
   // The previous plan where it is a solve: a free plan is then the spine itself, so it stays
   // inside the new polyhedra. The reference on its own clock otherwise: an initial plan holds
   // the position, and a plan stopping in front of points would look free.
+  report.cloud_stamp = cloud_stamp_;
   const bool from_plan = plan_solved_ && !last_blocked_;
   report.reference_seed = !from_plan;
   seed_from_plan_ = from_plan;

@@ -170,6 +170,16 @@ py::dict stepReport(const StepReport& report) {
   out["disturbance_estimate"] = report.disturbance_estimate;
   out["disturbance_updated"] = report.disturbance_updated;
   out["step_time_us"] = report.step_time_us;
+  py::dict local;
+  local["used"] = report.local.used;
+  local["status"] = toString(report.local.status);
+  local["cause"] = toString(report.local.cause);
+  local["no_cloud"] = report.local.no_cloud;
+  local["polyhedra"] = report.local.polyhedra;
+  local["blocked_arc"] = report.local.blocked_arc;
+  local["stop_time"] = report.local.stop_time;
+  local["reference_seed"] = report.local.reference_seed;
+  out["local"] = local;
   return out;
 }
 
@@ -307,6 +317,15 @@ void bindSettings(py::module_& m) {
       .def("validate", &VehicleEnvelope::validate, "Raises ValueError naming an invalid field.");
   bindFields(envelope, vehicleEnvelopeSettingFields());
 
+  py::class_<local::LocalCorridorSettings> local_corridor(
+      m, "LocalCorridorSettings",
+      "Settings of the local corridor cutter (C++ cmpcc::local::LocalCorridorSettings), used by "
+      "the controller when corridor_source is 1 or 2; documented defaults.");
+  local_corridor.def(py::init<>())
+      .def("validate", &local::LocalCorridorSettings::validate,
+           "Raises ValueError naming an invalid field.");
+  bindFields(local_corridor, local::localCorridorSettingFields());
+
   py::class_<ControllerSettings> controller(
       m, "ControllerSettings",
       "Settings of the CMPCC controller (C++ cmpcc::ControllerSettings): the QP's `mpc`, the "
@@ -326,9 +345,18 @@ void bindSettings(py::module_& m) {
       .def_readwrite("envelope", &ControllerSettings::envelope, "VehicleEnvelope")
       .def_readwrite("max_estimate_age", &ControllerSettings::max_estimate_age,
                      "older stamped estimates are rejected, 0.1 s")
+      .def_readwrite("corridor_source", &ControllerSettings::corridor_source,
+                     "tubes from 0 the global corridor, 1 the local corridor, 2 both, 0")
+      .def_readwrite("local_stop_distance", &ControllerSettings::local_stop_distance,
+                     "a blocked reference is stopped this far short, 0.3 m")
+      .def_readwrite("local_seed_length", &ControllerSettings::local_seed_length,
+                     "a seed from the reference spans at least this far, 3 m")
+      .def_readwrite("local_corridor", &ControllerSettings::local_corridor, "LocalCorridorSettings")
       .def("validate", &ControllerSettings::validate, "Raises ValueError naming an invalid field.");
-  setFields(controller, {"mpc", "solver", "projection", "tube", "disturbance_observer", "envelope",
-                         "acceleration_lag", "max_consecutive_failures", "max_estimate_age"});
+  setFields(controller,
+            {"mpc", "solver", "projection", "tube", "disturbance_observer", "envelope",
+             "acceleration_lag", "max_consecutive_failures", "max_estimate_age", "corridor_source",
+             "local_stop_distance", "local_seed_length", "local_corridor"});
 }
 
 void bindStepResult(py::module_& m) {

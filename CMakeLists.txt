@@ -93,7 +93,7 @@ set(CMPCC_LIBRARY_PCH_HEADERS <Eigen/Core> <Eigen/Dense> <Eigen/Geometry> <algor
 #   cmpcc_geometry   (cmpcc::geometry)   trajectory, geometry: references and their projection,
 #                                        polyhedra, corridors, polygon tubes; base
 #   cmpcc_local      (cmpcc::local)      local: the local corridor cut from a point cloud; geometry
-#   cmpcc_controller (cmpcc::controller) mpc: the CMPCC problem and controller; qp, geometry
+#   cmpcc_controller (cmpcc::controller) mpc: the CMPCC problem and controller; qp, geometry, local
 #   cmpcc_planner    (cmpcc::planner)    planning: the global planner; controller (its reference
 #                                        optimiser uses the controller's triple integrator)
 function(cmpcc_add_core_library target export_name)
@@ -126,7 +126,7 @@ cmpcc_add_core_library(cmpcc_base base FOLDERS core)
 cmpcc_add_core_library(cmpcc_qp qp FOLDERS qp LINKS cmpcc_base)
 cmpcc_add_core_library(cmpcc_geometry geometry FOLDERS trajectory geometry LINKS cmpcc_base)
 cmpcc_add_core_library(cmpcc_local local FOLDERS local LINKS cmpcc_geometry)
-cmpcc_add_core_library(cmpcc_controller controller FOLDERS mpc LINKS cmpcc_qp cmpcc_geometry)
+cmpcc_add_core_library(cmpcc_controller controller FOLDERS mpc LINKS cmpcc_qp cmpcc_geometry cmpcc_local)
 cmpcc_add_core_library(cmpcc_planner planner FOLDERS planning LINKS cmpcc_controller)
 set(CMPCC_CORE_LIBRARIES cmpcc_base cmpcc_qp cmpcc_geometry cmpcc_local cmpcc_controller cmpcc_planner)
 # The umbrella of all of them, under the name the package has always had.

@@ -217,7 +217,14 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
   std::unique_ptr<RangeSensor> sensor;
   const ObstacleField nothing;
   const ObstacleField& seen = settings.obstacles ? *settings.obstacles : nothing;
-  if (settings.range_sensor_enabled) sensor = std::make_unique<RangeSensor>(settings.range_sensor);
+  // A controller cutting its corridor from a point cloud sees the range sensor's scans: the
+  // latest delivered one, kept here for as long as the controller holds a view of it.
+  const bool local_corridor =
+      controller && settings.cmpcc.corridorSource() != CorridorSource::global;
+  std::vector<Eigen::Vector3d> controller_cloud;
+  if (settings.range_sensor_enabled || local_corridor) {
+    sensor = std::make_unique<RangeSensor>(settings.range_sensor);
+  }
 
   double closest_time = reference.startTime();
   FlightTick last_planner_info;
@@ -370,10 +377,14 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
     if (sensor) {
       const QuadrotorState& state = simulator.state();
       sensor->update(seen, time, state.position, state.attitude);
-      for (const RangeScan& scan : sensor->takeDelivered(time)) {
+      for (RangeScan& scan : sensor->takeDelivered(time)) {
         ++log.range_scans;
         log.range_points += static_cast<long>(scan.points.size());
         if (settings.range_scans) settings.range_scans(scan);
+        if (local_corridor) {
+          controller_cloud = std::move(scan.points);
+          controller->setPointCloud(local::PointSpan(controller_cloud), scan.time);
+        }
       }
     }
     simulator.step();

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cmpcc/mpc/controller_settings.hpp"
 #include "cmpcc/planning/random_world.hpp"
 #include "cmpcc/run/failure_cause.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
@@ -199,6 +200,29 @@ TEST(UnmappedObstacles, RangeSensorInAFlightSeesThemWhereTheyAre) {
 TEST(UnmappedObstacles, NeedAWorld) {
   Scenario scenario = builtinScenario("figure-eight-calm");
   EXPECT_THROW(addUnmappedObstacles(scenario), std::invalid_argument);
+}
+
+// A controller whose tubes come from the local corridor gets the range sensor's clouds in the
+// flight (the sensor is on for it): steps after the first delivered scan have a corridor. Without
+// a cloud every local step has none (FailureReason::no_local_corridor) and the vehicle holds.
+TEST(UnmappedObstacles, ALocalCorridorControllerIsFedTheRangeSensorsClouds) {
+  const Scenario scenario = builtinScenario("forest-unmapped");
+  sim::FlightSettings settings = flightSettings(scenario, sim::ControllerKind::cmpcc);
+  settings.cmpcc.corridor_source = static_cast<int>(CorridorSource::local);
+  ASSERT_FALSE(settings.range_sensor_enabled);
+  settings.duration = 2.0;
+  const sim::FlightLog log = sim::runFlight(scenario.reference, scenario.corridor, settings);
+  // 10 Hz, delivered 50 ms after each instant: scans at 0.05, 0.15, ... within 2 s.
+  EXPECT_GE(log.range_scans, 19);
+  const ControllerStatistics& statistics = log.statistics;
+  ASSERT_GT(statistics.steps, 30);
+  // The first step (t = 0) precedes the first scan; later steps are cut from a cloud.
+  EXPECT_LT(statistics.local_corridor_failures, statistics.steps / 2);
+  for (const sim::FlightTick& tick : log.ticks) {
+    ASSERT_TRUE(tick.command_position.allFinite() && tick.command_velocity.allFinite() &&
+                tick.command_acceleration.allFinite())
+        << tick.time;
+  }
 }
 
 }  // namespace

@@ -75,8 +75,10 @@ struct FlightSettings {
   double vehicle_radius = 0.2;
   /// The simulated range sensor on the vehicle, off by default: when on, it scans `obstacles`
   /// (nothing without them) at its rate from the true pose at the simulator's step and hands each
-  /// cloud, once its latency has passed, to `range_scans` (if set). Nothing in the flight uses the
-  /// clouds yet (the local corridor mode will), so the flight is the same with it on or off.
+  /// cloud, once its latency has passed, to `range_scans` (if set). A CMPCC controller whose
+  /// tubes come from a local corridor (ControllerSettings::corridor_source 1 or 2) gets each
+  /// delivered cloud (CmpccController::setPointCloud), and the sensor is on for it whatever this
+  /// says; for the global corridor the flight is the same with the sensor on or off.
   bool range_sensor_enabled = false;
   RangeSensorSettings range_sensor;
   std::function<void(const RangeScan& scan)> range_scans;

@@ -26,9 +26,11 @@ constexpr SettingField<S> kTopLevelFields[] = {
     realSetting<S>("max_estimate_age", &S::max_estimate_age, "s", closedRange(1e-3, 100.0),
                    "An estimate whose stamp is older than this at its step is not used (the "
                    "plan would start where the vehicle was, not where it is)."),
-    integerSetting<S>("corridor_source", &S::corridor_source, closedRange(0, 2),
-                      "Where the stage tubes come from: 0 the global corridor, 1 the local "
-                      "corridor cut each step from the point cloud, 2 both intersected."),
+    withOption("corridor-source",
+               integerSetting<S>("corridor_source", &S::corridor_source, closedRange(0, 2),
+                                 "Where the stage tubes come from: 0 the global corridor, 1 the "
+                                 "local corridor cut each step from the point cloud (in the "
+                                 "simulator: the range sensor's), 2 both intersected.")),
     realSetting<S>("local_stop_distance", &S::local_stop_distance, "m", closedRange(0.0, 10.0),
                    "Local corridor modes: a blocked reference is stopped this far short of "
                    "where the seed first comes too close to a point."),

@@ -583,7 +583,9 @@ CmpccController::TubeSummary CmpccController::buildLocalTubes() {
     if (preferred < 0) preferred = std::clamp(hint, 0, last_polyhedron);
     localTube(preferred, point, slice_direction, tube);
     if (intersected) {
-      buildTube(corridor_, point, slice_direction, global_tube_, settings_.tube, global_hint);
+      // The global slice as the global mode takes it: a face-only hand-over's bridge included.
+      buildTube(corridor_, handovers_, point, slice_direction, global_tube_, settings_.tube,
+                global_hint, settings_.mpc.tube_margin);
       global_hints_[i] = global_tube_.polyhedron;
       if (global_tube_.polyhedron >= 0) global_hint = global_tube_.polyhedron;
       intersectTube(tube, global_tube_, capacity - 1);

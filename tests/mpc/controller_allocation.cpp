@@ -41,21 +41,31 @@ TEST(ControllerAllocation, TheCounterSeesVectorsAndEigenBuffers) {
   }
 }
 
+// `steps` controller steps in a perfect-tracking loop (the vehicle is where the plan says one
+// step later), calling `after_step` after each.
+template <class AfterStep>
+void flyOnThePlan(CmpccController& controller, double& time, StateEstimate& estimate, int steps,
+                  AfterStep&& after_step) {
+  const double dt = controller.settings().mpc.dt;
+  for (int step = 0; step < steps; ++step) {
+    const TrajectoryPlan& plan = controller.step(time, estimate);
+    after_step();
+    time += dt;
+    const PlanSample next = plan.sample(time);
+    estimate = {next.position, next.velocity};
+  }
+}
+void flyOnThePlan(CmpccController& controller, double& time, StateEstimate& estimate, int steps) {
+  flyOnThePlan(controller, time, estimate, steps, [] {});
+}
+
 TEST(ControllerAllocation, StepsAfterSetUpDoNotAllocate) {
   const Trajectory reference = scenario::figureEightReference();
   const Corridor corridor = scenario::figureEightCorridor();
   CmpccController controller(reference, corridor);
-  const double dt = controller.settings().mpc.dt;
   StateEstimate estimate{reference.position(0.0), Eigen::Vector3d::Zero()};
   double time = 0.0;
-  const auto fly = [&](int steps) {
-    for (int step = 0; step < steps; ++step) {
-      const TrajectoryPlan& plan = controller.step(time, estimate);
-      time += dt;
-      const PlanSample next = plan.sample(time);
-      estimate = {next.position, next.velocity};
-    }
-  };
+  const auto fly = [&](int steps) { flyOnThePlan(controller, time, estimate, steps); };
   fly(5);
   EXPECT_EQ(allocationsDuring([&] { fly(200); }), 0);
   // Failure paths too: a non-finite estimate, then a reset.
@@ -74,20 +84,15 @@ TEST(ControllerAllocation, StepsOnFaceOnlyHandOversDoNotAllocate) {
   const test::FaceTrack track = test::faceTrack(2, false);
   CmpccController controller(track.reference, track.corridor);
   ASSERT_FALSE(controller.faceHandovers().empty());
-  const double dt = controller.settings().mpc.dt;
   StateEstimate estimate{track.reference.position(0.0), Eigen::Vector3d::Zero()};
   double time = 0.0;
   int bridged = 0;
   const auto fly = [&](int steps) {
-    for (int step = 0; step < steps; ++step) {
-      const TrajectoryPlan& plan = controller.step(time, estimate);
+    flyOnThePlan(controller, time, estimate, steps, [&] {
       for (int k = 1; k <= controller.settings().mpc.horizon; ++k) {
         bridged += controller.tube(k).handover >= 0;
       }
-      time += dt;
-      const PlanSample next = plan.sample(time);
-      estimate = {next.position, next.velocity};
-    }
+    });
   };
   fly(5);
   EXPECT_EQ(allocationsDuring([&] { fly(80); }), 0);
@@ -122,17 +127,9 @@ TEST(ControllerAllocation, LocalCorridorStepsAfterSetUpDoNotAllocate) {
 
     CmpccController controller(reference, corridor, settings);
     controller.setPointCloud(detour_cloud, 0.0);
-    const double dt = controller.settings().mpc.dt;
     StateEstimate estimate{reference.position(0.0), Eigen::Vector3d::Zero()};
     double time = 0.0;
-    const auto fly = [&](int steps) {
-      for (int step = 0; step < steps; ++step) {
-        const TrajectoryPlan& plan = controller.step(time, estimate);
-        time += dt;
-        const PlanSample next = plan.sample(time);
-        estimate = {next.position, next.velocity};
-      }
-    };
+    const auto fly = [&](int steps) { flyOnThePlan(controller, time, estimate, steps); };
     fly(5);
     EXPECT_EQ(allocationsDuring([&] { fly(100); }), 0);
     EXPECT_GT(controller.statistics().local_detoured_steps, 0);

@@ -1,7 +1,7 @@
 # The report layer. Its front-end bundle (report/dist) is built by npm in the set-up script; the
 # files there are embedded into the library at build time so that a report needs no files at run
 # time. Owned by the report work; see docs/report.md.
-cmpcc_add_layer(cmpcc_report report cmpcc_io nlohmann_json::nlohmann_json)
+cmpcc_add_layer(cmpcc_report report cmpcc_io cmpcc_sim nlohmann_json::nlohmann_json)
 
 # The embedding step runs on every build (cheap: it compares the bundle's hashes with a stamp) so
 # that a bundle built, rebuilt or removed after configuring is picked up without re-configuring.

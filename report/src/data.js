@@ -259,28 +259,43 @@ export function convexHull(points) {
   return lower.concat(upper);
 }
 
+/**
+ * A fan's region as the scenario file spells it (`box: {min, max}` or `cylinder: {point,
+ * direction, radius, length}`), as drawn: a box's corners, or a cylinder's start-disc centre
+ * `start`, its axis vector `axis` (start to end, length long) and `radius`.
+ */
+export function fanRegion(fan) {
+  if (fan.cylinder) {
+    const c = fan.cylinder;
+    const direction = unitVector(c.direction);
+    return { shape: 'cylinder', start: c.point, axis: direction.map((v) => v * c.length), radius: c.radius };
+  }
+  return { shape: 'box', min: fan.box.min, max: fan.box.max };
+}
+
 /** Outline points (x, y) of a fan region seen from above. */
 export function fanFootprint(fan) {
-  if (fan.shape === 'cylinder') {
+  const region = fanRegion(fan);
+  if (region.shape === 'cylinder') {
     const points = [];
-    for (const end of [fan.center, [fan.center[0] + fan.axis[0], fan.center[1] + fan.axis[1], fan.center[2] + fan.axis[2]]]) {
-      const axis = unitVector(fan.axis);
-      const [u, v] = perpendicularBasis(axis);
+    const axis = unitVector(region.axis);
+    const [u, v] = perpendicularBasis(axis);
+    for (const end of [region.start, region.start.map((p, k) => p + region.axis[k])]) {
       for (let k = 0; k < 24; ++k) {
         const a = (2 * Math.PI * k) / 24;
         points.push([
-          end[0] + fan.radius * (Math.cos(a) * u[0] + Math.sin(a) * v[0]),
-          end[1] + fan.radius * (Math.cos(a) * u[1] + Math.sin(a) * v[1]),
+          end[0] + region.radius * (Math.cos(a) * u[0] + Math.sin(a) * v[0]),
+          end[1] + region.radius * (Math.cos(a) * u[1] + Math.sin(a) * v[1]),
         ]);
       }
     }
     return convexHull(points);
   }
   return [
-    [fan.min[0], fan.min[1]],
-    [fan.max[0], fan.min[1]],
-    [fan.max[0], fan.max[1]],
-    [fan.min[0], fan.max[1]],
+    [region.min[0], region.min[1]],
+    [region.max[0], region.min[1]],
+    [region.max[0], region.max[1]],
+    [region.min[0], region.max[1]],
   ];
 }
 

@@ -107,7 +107,7 @@ function buildPlots(grid, data, controllers) {
     .filter((c) => Array.isArray(c.series.outside) && c.series.outside.some((v) => v))
     .map((c) => ({ label: `outside corridor (${c.label})`, color: c.color, band: true }));
   const impulses = (data.disturbances && data.disturbances.impulses) || [];
-  const hitLines = impulses.map((hit) => ({ x: hit.t, color: COLORS.impulse, label: 'hit' }));
+  const hitLines = impulses.map((hit) => ({ x: hit.start, color: COLORS.impulse, label: 'hit' }));
 
   // Spatial profile, seen from above (the paper's spatial-profile figure).
   const spatial = figure('spatial', 'Spatial profile (top-down, x-y)');
@@ -131,7 +131,7 @@ function buildPlots(grid, data, controllers) {
   const obstaclePolygons = polygons.length - corridorPolygons - fanPolygons;
   const markers = impulses.map((hit) => {
     const n = Math.hypot(hit.force[0], hit.force[1]) || 1;
-    return { x: hit.point[0], y: hit.point[1], dx: (0.8 * hit.force[0]) / n, dy: (0.8 * hit.force[1]) / n, color: COLORS.impulse, label: `hit ${hit.t} s` };
+    return { x: hit.point[0], y: hit.point[1], dx: (0.8 * hit.force[0]) / n, dy: (0.8 * hit.force[1]) / n, color: COLORS.impulse, label: `hit ${hit.start} s` };
   });
   plots.spatial = linePlot(spatial, {
     xLabel: 'x (m)', yLabel: 'y (m)', equalAspect: true, polygons, markers,
@@ -247,10 +247,10 @@ function legendFor(controllers, data) {
     list.append(h('li', {}, swatch, label));
   }
   const notes = [];
-  if (Array.isArray(d.wind)) notes.push(`constant wind (${d.wind.join(', ')}) m/s (grey arrow)`);
-  if (d.gusts) notes.push(`gusts: ${Object.entries(d.gusts).map(([k, v]) => `${k} ${v}`).join(', ')}`);
+  if (Array.isArray(d.constant_wind)) notes.push(`constant wind (${d.constant_wind.join(', ')}) m/s (grey arrow)`);
+  for (const gust of d.gusts || []) notes.push(`gusts: ${gust.intensity} m/s per axis, correlation time ${gust.correlation_time} s`);
   for (const hit of d.impulses || []) {
-    notes.push(`hit at ${hit.t} s for ${hit.duration} s, force (${hit.force.join(', ')}) N`);
+    notes.push(`hit at ${hit.start} s for ${hit.duration} s, force (${hit.force.join(', ')}) N`);
   }
   if (data.world && data.world.points_total > (data.world.points || []).length / 3) {
     notes.push(`point cloud: ${(data.world.points || []).length / 3} of ${data.world.points_total} points shown`);

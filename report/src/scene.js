@@ -3,7 +3,7 @@
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { COLORS, boxCorners, lowerIndex, obstacleOffset, poseAt, unitVector, perpendicularBasis } from './data.js';
+import { COLORS, boxCorners, fanRegion, lowerIndex, obstacleOffset, poseAt, unitVector, perpendicularBasis } from './data.js';
 
 // One WebGL2 context (three.js needs WebGL2), made here rather than by three.js so that a browser
 // without it gets a message instead of an error in the console.
@@ -259,14 +259,15 @@ function disturbanceObjects(disturbances, bounds) {
     impulses.push({ hit, marker });
   }
   for (const fan of disturbances.fans || []) {
+    const region = fanRegion(fan);
     const material = new THREE.MeshBasicMaterial({ color: COLORS.fan, transparent: true, opacity: 0.1, depthWrite: false, side: THREE.DoubleSide });
     const edgeMaterial = new THREE.LineBasicMaterial({ color: COLORS.fan });
     let geometry;
     let center;
-    if (fan.shape === 'cylinder') {
-      const axis = new THREE.Vector3(...fan.axis);
-      geometry = new THREE.CylinderGeometry(fan.radius, fan.radius, axis.length(), 24, 1, true);
-      center = new THREE.Vector3(...fan.center).addScaledVector(axis, 0.5);
+    if (region.shape === 'cylinder') {
+      const axis = new THREE.Vector3(...region.axis);
+      geometry = new THREE.CylinderGeometry(region.radius, region.radius, axis.length(), 24, 1, true);
+      center = new THREE.Vector3(...region.start).addScaledVector(axis, 0.5);
       const mesh = new THREE.Mesh(geometry, material);
       mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), axis.clone().normalize());
       mesh.position.copy(center);
@@ -276,9 +277,9 @@ function disturbanceObjects(disturbances, bounds) {
       edges.position.copy(center);
       group.add(edges);
     } else {
-      const size = fan.max.map((v, a) => v - fan.min[a]);
+      const size = region.max.map((v, a) => v - region.min[a]);
       geometry = new THREE.BoxGeometry(...size);
-      center = new THREE.Vector3(...fan.min.map((v, a) => v + size[a] / 2));
+      center = new THREE.Vector3(...region.min.map((v, a) => v + size[a] / 2));
       const mesh = new THREE.Mesh(geometry, material);
       mesh.position.copy(center);
       group.add(mesh);
@@ -289,15 +290,15 @@ function disturbanceObjects(disturbances, bounds) {
     // Wind arrows through the region's centre and two offsets across it.
     const wind = unitVector(fan.wind);
     const [u, v] = perpendicularBasis(wind);
-    const reach = fan.shape === 'cylinder' ? fan.radius : 0.25 * Math.min(...fan.max.map((m, a) => m - fan.min[a]));
+    const reach = region.shape === 'cylinder' ? region.radius : 0.25 * Math.min(...region.max.map((m, a) => m - region.min[a]));
     for (const [a, b] of [[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1]]) {
       const start = [0, 1, 2].map((k) => center.getComponent(k) + reach * (a * u[k] + b * v[k]) - 0.5 * wind[k]);
       group.add(arrow(start, wind, 1.0, COLORS.fan));
     }
   }
-  if (Array.isArray(disturbances.wind) && Math.hypot(...disturbances.wind) > 0) {
+  if (Array.isArray(disturbances.constant_wind) && Math.hypot(...disturbances.constant_wind) > 0) {
     const corner = [bounds.min.x, bounds.max.y, bounds.max.z];
-    group.add(arrow(corner, disturbances.wind, 1.2, 0x555555));
+    group.add(arrow(corner, disturbances.constant_wind, 1.2, 0x555555));
   }
   return { group, impulses };
 }
@@ -439,7 +440,7 @@ export function createScene(container, data, controllers, timings = {}) {
     }
     for (const { hit, marker } of disturbances.impulses) {
       // The hit's marker grows while the force acts and for a moment after.
-      const active = t >= hit.t && t <= hit.t + hit.duration + 0.5;
+      const active = t >= hit.start && t <= hit.start + hit.duration + 0.5;
       marker.children[1].scale.setScalar(active ? 2.2 : 1);
     }
     for (const { mesh, center, motion } of unmapped.items) {

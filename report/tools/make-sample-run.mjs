@@ -346,15 +346,15 @@ function main() {
   const hitPoint = [cmpcc.series.x[hitIndex], cmpcc.series.y[hitIndex], cmpcc.series.z[hitIndex]];
   const data = {
     format: 'cmpcc-report-data',
-    version: 1,
+    version: 2,
     title: `Sample run: figure-eight, ${options.laps} lap(s), hit at ${HIT.t} s and a fan`,
     reference: referenceSamples,
     corridor: boxes.map(boxFaces),
     disturbances: {
-      impulses: [{ t: HIT.t, duration: HIT.duration, point: hitPoint, force: HIT.force }],
-      fans: [{ shape: 'box', min: FAN.min, max: FAN.max, wind: FAN.wind }],
-      wind: [0.3, 0, 0],
-      gusts: { intensity: 0.4, length_scale_m: 5 },
+      impulses: [{ start: HIT.t, duration: HIT.duration, point: hitPoint, force: HIT.force }],
+      fans: [{ box: { min: FAN.min, max: FAN.max }, wind: FAN.wind }],
+      constant_wind: [0.3, 0, 0],
+      gusts: [{ intensity: 0.4, correlation_time: 0.5 }],
     },
     controllers: {
       cmpcc: { label: 'CMPCC', series: cmpcc.series, plans: makePlans(cmpcc, boxes, options.planRate, cmpcc.series.time.at(-1)) },

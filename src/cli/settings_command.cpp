@@ -16,6 +16,7 @@
 #include "cmpcc/mpc/settings_description.hpp"
 #include "cmpcc/planning/global_planner.hpp"
 #include "cmpcc/planning/reference_optimizer.hpp"
+#include "cmpcc/sim/disturbance_fields.hpp"
 #include "cmpcc/sim/flight_run.hpp"
 #include "cmpcc/sim/range_sensor.hpp"
 #include "commands.hpp"
@@ -74,6 +75,7 @@ std::vector<Row> plannerRows() { return tableRows(planning::plannerSettingFields
 
 // The default as `--set` takes it: 0.05, 20, true, 8,8,8.
 std::string defaultText(const Row& row) {
+  if (row.setting.required) return "required";
   if (row.setting.kind == SettingKind::flag) return row.defaults[0] != 0.0 ? "true" : "false";
   std::string text;
   for (std::size_t i = 0; i < row.defaults.size(); ++i) {
@@ -158,6 +160,30 @@ void printMarkdown() {
                "vertical_max`, and at most "
             << sim::kMaxRangeSensorRays << " rays per scan.\n\n";
   printMarkdownTable(tableRows(sim::rangeSensorSettingFields(), "range_sensor."));
+  std::cout << "\n# Disturbance and fault specs\n\n"
+               "The fields of a scenario file's `disturbances:` and `faults:` blocks "
+               "(docs/formats.md), as the tables of include/cmpcc/sim/disturbance_fields.hpp "
+               "describe them: the scenario reader, `DisturbanceSpec::validate()` and "
+               "`FlightFaults::validate()`, the run's report_data.json (docs/report.md spells "
+               "its `disturbances` the same way) and the report's check of it iterate them. "
+               "`[]` stands for an entry of a list; a required field has no default. Not in the "
+               "tables: a fan's region is `box:` or `cylinder:` (one of them), `max` is not "
+               "below `min` on any axis and a cylinder's `direction` is not zero; an odometry "
+               "fault's `kind` is nan, inf, dropout or frozen; `disturbances.seed` is an "
+               "unsigned 64-bit integer (default 1).\n\n";
+  std::vector<Row> spec_rows = tableRows(sim::disturbanceSpecFields(), "disturbances.");
+  const auto append = [&spec_rows](std::vector<Row> rows) {
+    spec_rows.insert(spec_rows.end(), rows.begin(), rows.end());
+  };
+  append(tableRows(sim::impulseFields(), "disturbances.impulses[]."));
+  append(tableRows(sim::fanFields(), "disturbances.fans[]."));
+  append(tableRows(sim::boxRegionFields(), "disturbances.fans[].box."));
+  append(tableRows(sim::cylinderRegionFields(), "disturbances.fans[].cylinder."));
+  append(tableRows(sim::gustFields(), "disturbances.gusts[]."));
+  append(tableRows(sim::mismatchFields(), "disturbances.mismatch."));
+  append(tableRows(sim::flightFaultFields(), "faults."));
+  append(tableRows(sim::odometryFaultFields(), "faults.odometry[]."));
+  printMarkdownTable(spec_rows);
 }
 
 void printJson(const std::vector<Row>& rows) {

@@ -4,10 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 #include <stdexcept>
 #include <vector>
 
+#include "cmpcc/core/setting_fields.hpp"
 #include "cmpcc/io/load_error.hpp"
+#include "cmpcc/sim/disturbance_fields.hpp"
 
 namespace cmpcc::report {
 
@@ -176,60 +179,88 @@ void checkPlans(const Checker& c, const json& plans, const std::string& path) {
   }
 }
 
+// The entry `value` at `path` spelt by the table `fields` (disturbance_fields.hpp): each field
+// of the right type and in its range, the required ones present, no key outside the table and
+// `other_keys`.
+template <class Spec>
+void checkFields(const Checker& c, const json& value, const std::string& path,
+                 const SettingFields<Spec>& fields,
+                 std::initializer_list<const char*> other_keys = {}) {
+  c.object(value, path);
+  for (const auto& [key, member] : value.items()) {
+    bool known = std::find_if(fields.begin(), fields.end(), [&](const SettingField<Spec>& field) {
+                   return key == field.description.key;
+                 }) != fields.end();
+    for (const char* other : other_keys) known = known || key == other;
+    if (!known) c.fail(dot(path, key), "unknown field", &member);
+  }
+  for (const SettingField<Spec>& field : fields) {
+    const SettingDescription& setting = field.description;
+    const std::string at = dot(path, setting.key);
+    const json* member = c.optional(value, setting.key);
+    if (member == nullptr) {
+      if (setting.required) c.fail(at, "missing field");
+      continue;
+    }
+    double values[3] = {0.0, 0.0, 0.0};
+    const int count = settingValueCount(setting.kind);
+    if (setting.kind == SettingKind::flag) {
+      if (!member->is_boolean()) c.fail(at, "expected true or false", member);
+      values[0] = member->get<bool>() ? 1.0 : 0.0;
+    } else if (setting.kind == SettingKind::vector3) {
+      c.vec3(*member, at);
+      for (int i = 0; i < 3; ++i) values[i] = (*member)[i].get<double>();
+    } else {
+      values[0] = c.number(*member, at);
+    }
+    const std::string problem = settingValueProblem("", setting, values, count);
+    if (!problem.empty()) c.fail(at, problem.substr(2), member);
+  }
+}
+
 void checkDisturbances(const Checker& c, const json& d) {
   const std::string path = "disturbances";
-  c.object(d, path);
-  if (const json* impulses = c.optional(d, "impulses")) {
-    if (!impulses->is_array()) c.fail(dot(path, "impulses"), "expected an array", impulses);
-    for (std::size_t i = 0; i < impulses->size(); ++i) {
-      const std::string at = index(dot(path, "impulses"), i);
-      const json& hit = c.object((*impulses)[i], at);
-      c.number(c.member(hit, at, "t"), dot(at, "t"));
-      if (c.number(c.member(hit, at, "duration"), dot(at, "duration")) < 0.0) {
-        c.fail(dot(at, "duration"), "must not be negative", &hit["duration"]);
-      }
-      c.vec3(c.member(hit, at, "point"), dot(at, "point"));
-      c.vec3(c.member(hit, at, "force"), dot(at, "force"));
+  checkFields(c, d, path, sim::disturbanceSpecFields(), {"impulses", "fans", "gusts", "mismatch"});
+  // Each entry of the list `key` checked by `check`.
+  const auto list = [&](const char* key, const auto& check) {
+    const json* entries = c.optional(d, key);
+    if (entries == nullptr) return;
+    if (!entries->is_array()) c.fail(dot(path, key), "expected an array", entries);
+    for (std::size_t i = 0; i < entries->size(); ++i)
+      check((*entries)[i], index(dot(path, key), i));
+  };
+  list("impulses", [&](const json& hit, const std::string& at) {
+    checkFields(c, hit, at, sim::impulseFields(), {"point"});
+    c.vec3(c.member(hit, at, "point"), dot(at, "point"));
+  });
+  list("fans", [&](const json& fan, const std::string& at) {
+    checkFields(c, fan, at, sim::fanFields(), {"box", "cylinder"});
+    const json* box = c.optional(fan, "box");
+    const json* cylinder = c.optional(fan, "cylinder");
+    if ((box == nullptr) == (cylinder == nullptr)) {
+      c.fail(at, "expected one region: \"box\" or \"cylinder\"", &fan);
     }
-  }
-  if (const json* fans = c.optional(d, "fans")) {
-    if (!fans->is_array()) c.fail(dot(path, "fans"), "expected an array", fans);
-    for (std::size_t i = 0; i < fans->size(); ++i) {
-      const std::string at = index(dot(path, "fans"), i);
-      const json& fan = c.object((*fans)[i], at);
-      const json& shape = c.member(fan, at, "shape");
-      c.vec3(c.member(fan, at, "wind"), dot(at, "wind"));
-      if (shape == "box") {
-        c.vec3(c.member(fan, at, "min"), dot(at, "min"));
-        c.vec3(c.member(fan, at, "max"), dot(at, "max"));
-        for (int a = 0; a < 3; ++a) {
-          if (fan["min"][a].get<double>() > fan["max"][a].get<double>()) {
-            c.fail(dot(at, "max"), "must not be below min on any axis", &fan["max"]);
-          }
+    if (box != nullptr) {
+      checkFields(c, *box, dot(at, "box"), sim::boxRegionFields());
+      for (int a = 0; a < 3; ++a) {
+        if ((*box)["min"][a].get<double>() > (*box)["max"][a].get<double>()) {
+          c.fail(dot(dot(at, "box"), "max"), "must not be below min on any axis", &(*box)["max"]);
         }
-      } else if (shape == "cylinder") {
-        c.vec3(c.member(fan, at, "center"), dot(at, "center"));
-        c.vec3(c.member(fan, at, "axis"), dot(at, "axis"));
-        const json& axis = fan["axis"];
-        if (std::hypot(axis[0].get<double>(), axis[1].get<double>(), axis[2].get<double>()) <=
-            0.0) {
-          c.fail(dot(at, "axis"), "must not be zero", &axis);
-        }
-        if (c.number(c.member(fan, at, "radius"), dot(at, "radius")) <= 0.0) {
-          c.fail(dot(at, "radius"), "must be positive", &fan["radius"]);
-        }
-      } else {
-        c.fail(dot(at, "shape"), "expected \"box\" or \"cylinder\"", &shape);
+      }
+    } else {
+      checkFields(c, *cylinder, dot(at, "cylinder"), sim::cylinderRegionFields());
+      const json& direction = (*cylinder)["direction"];
+      if (std::hypot(direction[0].get<double>(), direction[1].get<double>(),
+                     direction[2].get<double>()) <= 0.0) {
+        c.fail(dot(dot(at, "cylinder"), "direction"), "must not be zero", &direction);
       }
     }
-  }
-  if (const json* wind = c.optional(d, "wind")) c.vec3(*wind, dot(path, "wind"));
-  if (const json* gusts = c.optional(d, "gusts")) {
-    c.object(*gusts, dot(path, "gusts"));
-    for (const auto& [key, value] : gusts->items()) {
-      if (value.is_structured())
-        c.fail(dot(dot(path, "gusts"), key), "expected a number or a string", &value);
-    }
+  });
+  list("gusts", [&](const json& gust, const std::string& at) {
+    checkFields(c, gust, at, sim::gustFields());
+  });
+  if (const json* mismatch = c.optional(d, "mismatch")) {
+    checkFields(c, *mismatch, dot(path, "mismatch"), sim::mismatchFields());
   }
 }
 
@@ -375,7 +406,7 @@ void validateReportData(const json& data, const std::string& file) {
   const json& format = c.member(data, "", "format");
   if (format != "cmpcc-report-data") c.fail("format", "expected \"cmpcc-report-data\"", &format);
   const json& version = c.member(data, "", "version");
-  if (version != 1) c.fail("version", "unsupported version (this cmpcc reads version 1)", &version);
+  if (version != 2) c.fail("version", "unsupported version (this cmpcc reads version 2)", &version);
   if (const json* title = c.optional(data, "title")) c.string(*title, "title");
   // The description of the metrics the page builds its table from (cmpcc's own, written by the
   // run layer): what the JavaScript reads of each entry.

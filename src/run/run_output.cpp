@@ -16,10 +16,14 @@
 #include "cmpcc/io/corridor_file.hpp"
 #include "cmpcc/io/output_directory.hpp"
 #include "cmpcc/io/trajectory_yaml.hpp"
+#include "cmpcc/report/fields_json.hpp"
 #include "cmpcc/report/report_writer.hpp"
+#include "cmpcc/sim/disturbance_fields.hpp"
 #include "cmpcc/sim/metric_description.hpp"
 
 namespace cmpcc::run {
+
+using report::fieldsJson;
 namespace {
 
 // Shortest round-trip text of a double: the same value gives the same characters everywhere.
@@ -297,7 +301,7 @@ nlohmann::json metricDescriptionJson() {
 nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& result) {
   nlohmann::json data;
   data["format"] = "cmpcc-report-data";
-  data["version"] = 1;
+  data["version"] = 2;
   data["title"] = scenario.name + (scenario.description.empty() ? "" : ": " + scenario.description);
 
   const Trajectory& reference = scenario.reference;
@@ -330,61 +334,41 @@ nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& r
 
   nlohmann::json disturbances = nlohmann::json::object();
   const sim::DisturbanceSpec& spec = scenario.disturbances;
-  if (!spec.impulses.empty()) {
-    disturbances["impulses"] = nlohmann::json::array();
-    for (const sim::ImpulseDisturbance& impulse : spec.impulses) {
-      // Where the hit landed: the CMPCC vehicle's position at the hit's start.
-      Eigen::Vector3d point = reference.position(reference.normalizeTime(impulse.start_time));
-      for (const FlownController& flight : result.flights) {
-        if (flight.log.controller != sim::ControllerKind::cmpcc) continue;
-        for (const sim::FlightTick& tick : flight.log.ticks) {
-          if (tick.time >= impulse.start_time) {
-            point = tick.position;
-            break;
-          }
+  // Spelt as the scenario file spells them (the tables of disturbance_fields.hpp), each hit with
+  // the point where it landed.
+  for (const sim::ImpulseDisturbance& impulse : spec.impulses) {
+    // Where the hit landed: the CMPCC vehicle's position at the hit's start.
+    Eigen::Vector3d point = reference.position(reference.normalizeTime(impulse.start_time));
+    for (const FlownController& flight : result.flights) {
+      if (flight.log.controller != sim::ControllerKind::cmpcc) continue;
+      for (const sim::FlightTick& tick : flight.log.ticks) {
+        if (tick.time >= impulse.start_time) {
+          point = tick.position;
+          break;
         }
       }
-      disturbances["impulses"].push_back(
-          {{"t", impulse.start_time},
-           {"duration", impulse.duration},
-           {"point", {point.x(), point.y(), point.z()}},
-           {"force", {impulse.force.x(), impulse.force.y(), impulse.force.z()}}});
     }
+    nlohmann::json entry = fieldsJson(sim::impulseFields(), impulse);
+    entry["point"] = {point.x(), point.y(), point.z()};
+    disturbances["impulses"].push_back(entry);
   }
-  if (!spec.fans.empty()) {
-    disturbances["fans"] = nlohmann::json::array();
-    for (const sim::FanDisturbance& fan : spec.fans) {
-      nlohmann::json entry{{"wind", {fan.wind.x(), fan.wind.y(), fan.wind.z()}}};
-      if (fan.region.shape == sim::RegionShape::box) {
-        entry["shape"] = "box";
-        const Eigen::Vector3d& lo = fan.region.box_min;
-        const Eigen::Vector3d& hi = fan.region.box_max;
-        entry["min"] = {lo.x(), lo.y(), lo.z()};
-        entry["max"] = {hi.x(), hi.y(), hi.z()};
-      } else {
-        entry["shape"] = "cylinder";
-        const Eigen::Vector3d axis = fan.region.axis_direction.normalized();
-        const Eigen::Vector3d centre = fan.region.axis_point + 0.5 * fan.region.length * axis;
-        entry["center"] = {centre.x(), centre.y(), centre.z()};
-        entry["axis"] = {axis.x() * fan.region.length, axis.y() * fan.region.length,
-                         axis.z() * fan.region.length};
-        entry["radius"] = fan.region.radius;
-      }
-      disturbances["fans"].push_back(entry);
+  for (const sim::FanDisturbance& fan : spec.fans) {
+    nlohmann::json entry = fieldsJson(sim::fanFields(), fan);
+    if (fan.region.shape == sim::RegionShape::box) {
+      entry["box"] = fieldsJson(sim::boxRegionFields(), fan.region);
+    } else {
+      entry["cylinder"] = fieldsJson(sim::cylinderRegionFields(), fan.region);
     }
+    disturbances["fans"].push_back(entry);
   }
-  if (spec.constant_wind.norm() > 0.0) {
-    disturbances["wind"] = {spec.constant_wind.x(), spec.constant_wind.y(), spec.constant_wind.z()};
-  }
-  if (!spec.gusts.empty()) {
-    disturbances["gusts"] = {{"intensity_mps", spec.gusts.front().intensity},
-                             {"correlation_time_s", spec.gusts.front().correlation_time}};
+  if (spec.constant_wind.norm() > 0.0)
+    disturbances.update(fieldsJson(sim::disturbanceSpecFields(), spec));
+  for (const sim::GustDisturbance& gust : spec.gusts) {
+    disturbances["gusts"].push_back(fieldsJson(sim::gustFields(), gust));
   }
   if (spec.mismatch.mass_factor != 1.0 || spec.mismatch.drag_factor != 1.0 ||
       spec.mismatch.motor_factor != 1.0) {
-    disturbances["mismatch"] = {{"mass_factor", spec.mismatch.mass_factor},
-                                {"drag_factor", spec.mismatch.drag_factor},
-                                {"motor_factor", spec.mismatch.motor_factor}};
+    disturbances["mismatch"] = fieldsJson(sim::mismatchFields(), spec.mismatch);
   }
   data["disturbances"] = disturbances;
 

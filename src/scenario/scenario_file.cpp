@@ -19,6 +19,7 @@
 #include "cmpcc/io/number_text.hpp"
 #include "cmpcc/io/trajectory_file.hpp"
 #include "cmpcc/io/world_file.hpp"
+#include "cmpcc/sim/disturbance_fields.hpp"
 
 namespace cmpcc::scenario {
 namespace {
@@ -113,22 +114,52 @@ class Reader {
   std::string file_;
 };
 
+// Reads the fields a table describes from the mapping `node` (at `path`) into `spec`: a field
+// the file leaves out keeps the struct's default unless the table requires it, a value outside
+// its range fails at its line, and a key neither in the table nor in `other_keys` is an error.
+template <class Spec>
+void readFields(const Reader& reader, const YAML::Node& node, const std::string& path,
+                const SettingFields<Spec>& fields, Spec& spec,
+                std::vector<std::string> other_keys = {}) {
+  reader.requireMap(node, path);
+  for (const SettingField<Spec>& field : fields) other_keys.push_back(field.description.key);
+  reader.checkKeys(node, path, other_keys);
+  for (const SettingField<Spec>& field : fields) {
+    const SettingDescription& setting = field.description;
+    const std::string name = path + "." + setting.key;
+    const YAML::Node value = node[setting.key];
+    if (!value.IsDefined() || value.IsNull()) {
+      if (setting.required) {
+        reader.fail(name,
+                    setting.kind == SettingKind::vector3 ? "missing [x, y, z]" : "missing number");
+      }
+      continue;
+    }
+    double values[3] = {0.0, 0.0, 0.0};
+    if (setting.kind == SettingKind::vector3) {
+      const Eigen::Vector3d vector = reader.vector(value, name);
+      for (int axis = 0; axis < 3; ++axis) values[axis] = vector(axis);
+    } else if (setting.kind == SettingKind::flag) {
+      values[0] = reader.boolean(value, name) ? 1.0 : 0.0;
+    } else {
+      values[0] = reader.number(value, name);
+    }
+    const std::string problem =
+        settingValueProblem("", setting, values, settingValueCount(setting.kind));
+    // settingValueProblem's message starts with the name given it (here none) and ": ".
+    if (!problem.empty()) reader.failAt(value, name, problem.substr(2), Reader::text(value));
+    writeSettingField(field, spec, values);
+  }
+}
+
 sim::Region readRegion(const Reader& reader, const YAML::Node& node, const std::string& field) {
   sim::Region region;
   if (node["box"].IsDefined()) {
-    const YAML::Node box = node["box"];
-    reader.requireMap(box, field + ".box");
     region.shape = sim::RegionShape::box;
-    region.box_min = reader.vector(box["min"], field + ".box.min");
-    region.box_max = reader.vector(box["max"], field + ".box.max");
+    readFields(reader, node["box"], field + ".box", sim::boxRegionFields(), region);
   } else if (node["cylinder"].IsDefined()) {
-    const YAML::Node cylinder = node["cylinder"];
-    reader.requireMap(cylinder, field + ".cylinder");
     region.shape = sim::RegionShape::cylinder;
-    region.axis_point = reader.vector(cylinder["point"], field + ".cylinder.point");
-    region.axis_direction = reader.vector(cylinder["direction"], field + ".cylinder.direction");
-    region.radius = reader.number(cylinder["radius"], field + ".cylinder.radius");
-    region.length = reader.number(cylinder["length"], field + ".cylinder.length");
+    readFields(reader, node["cylinder"], field + ".cylinder", sim::cylinderRegionFields(), region);
   } else {
     reader.fail(field, "a fan needs a region: 'box' or 'cylinder'");
   }
@@ -143,36 +174,22 @@ sim::Region readRegion(const Reader& reader, const YAML::Node& node, const std::
 sim::FlightFaults readFaults(const Reader& reader, const YAML::Node& node) {
   sim::FlightFaults faults;
   if (!node.IsDefined() || node.IsNull()) return faults;
-  reader.requireMap(node, "faults");
-  reader.checkKeys(node, "faults", {"odometry", "solve_latency"});
+  readFields(reader, node, "faults", sim::flightFaultFields(), faults, {"odometry"});
   const YAML::Node odometry = node["odometry"];
   if (odometry.IsDefined() && !odometry.IsNull() && !odometry.IsSequence()) {
     reader.fail("faults.odometry", "expected a list", Reader::text(odometry));
   }
   for (std::size_t i = 0; odometry.IsDefined() && i < odometry.size(); ++i) {
     const std::string field = "faults.odometry[" + std::to_string(i) + "]";
-    reader.requireMap(odometry[i], field);
-    reader.checkKeys(odometry[i], field, {"kind", "start", "duration"});
     sim::OdometryFault fault;
+    readFields(reader, odometry[i], field, sim::odometryFaultFields(), fault, {"kind"});
     const std::string kind = reader.string(odometry[i]["kind"], field + ".kind");
     try {
       fault.kind = sim::odometryFaultKindFrom(kind);
     } catch (const std::invalid_argument&) {
       reader.fail(field + ".kind", "must be nan, inf, dropout or frozen", kind);
     }
-    fault.start_time = reader.number(odometry[i]["start"], field + ".start");
-    fault.duration = reader.number(odometry[i], "duration", field + ".duration", 0.0);
-    if (fault.start_time < 0.0) {
-      reader.fail(field + ".start", "must be >= 0 s", std::to_string(fault.start_time));
-    }
-    if (fault.duration < 0.0) {
-      reader.fail(field + ".duration", "must be >= 0 s", std::to_string(fault.duration));
-    }
     faults.odometry.push_back(fault);
-  }
-  faults.solve_latency = reader.number(node, "solve_latency", "faults.solve_latency", 0.0);
-  if (faults.solve_latency < 0.0) {
-    reader.fail("faults.solve_latency", "must be >= 0 s", std::to_string(faults.solve_latency));
   }
   return faults;
 }
@@ -200,59 +217,36 @@ std::uint64_t readSeed(const Reader& reader, const YAML::Node& node) {
 sim::DisturbanceSpec readDisturbances(const Reader& reader, const YAML::Node& node) {
   sim::DisturbanceSpec spec;
   if (!node.IsDefined() || node.IsNull()) return spec;
-  reader.requireMap(node, "disturbances");
-  reader.checkKeys(node, "disturbances",
-                   {"seed", "constant_wind", "impulses", "fans", "gusts", "mismatch"});
+  readFields(reader, node, "disturbances", sim::disturbanceSpecFields(), spec,
+             {"seed", "impulses", "fans", "gusts", "mismatch"});
   if (node["seed"].IsDefined()) spec.seed = readSeed(reader, node["seed"]);
-  if (node["constant_wind"].IsDefined()) {
-    spec.constant_wind = reader.vector(node["constant_wind"], "disturbances.constant_wind");
-  }
-  const auto sequence = [&](const char* key) {
-    const YAML::Node list = node[key];
+  // Each entry of the list `key` read by `read` into a new element of `list`.
+  const auto readList = [&](const char* key, auto& list, const auto& read) {
+    const YAML::Node entries = node[key];
     const std::string field = std::string("disturbances.") + key;
-    if (list.IsDefined() && !list.IsNull() && !list.IsSequence()) {
-      reader.fail(field, "expected a list", Reader::text(list));
+    if (!entries.IsDefined() || entries.IsNull()) return;
+    if (!entries.IsSequence()) reader.fail(field, "expected a list", Reader::text(entries));
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      list.emplace_back();
+      read(entries[i], field + "[" + std::to_string(i) + "]", list.back());
     }
-    return list;
   };
-  const YAML::Node impulses = sequence("impulses");
-  for (std::size_t i = 0; impulses.IsDefined() && i < impulses.size(); ++i) {
-    const std::string field = "disturbances.impulses[" + std::to_string(i) + "]";
-    reader.requireMap(impulses[i], field);
-    sim::ImpulseDisturbance impulse;
-    impulse.force = reader.vector(impulses[i]["force"], field + ".force");
-    impulse.start_time = reader.number(impulses[i]["start"], field + ".start");
-    impulse.duration = reader.number(impulses[i]["duration"], field + ".duration");
-    spec.impulses.push_back(impulse);
-  }
-  const YAML::Node fans = sequence("fans");
-  for (std::size_t i = 0; fans.IsDefined() && i < fans.size(); ++i) {
-    const std::string field = "disturbances.fans[" + std::to_string(i) + "]";
-    reader.requireMap(fans[i], field);
-    sim::FanDisturbance fan;
-    fan.region = readRegion(reader, fans[i], field);
-    fan.wind = reader.vector(fans[i]["wind"], field + ".wind");
-    spec.fans.push_back(fan);
-  }
-  const YAML::Node gusts = sequence("gusts");
-  for (std::size_t i = 0; gusts.IsDefined() && i < gusts.size(); ++i) {
-    const std::string field = "disturbances.gusts[" + std::to_string(i) + "]";
-    reader.requireMap(gusts[i], field);
-    sim::GustDisturbance gust;
-    gust.intensity = reader.number(gusts[i]["intensity"], field + ".intensity");
-    gust.correlation_time =
-        reader.number(gusts[i], "correlation_time", field + ".correlation_time", 0.5);
-    spec.gusts.push_back(gust);
-  }
+  readList("impulses", spec.impulses,
+           [&](const YAML::Node& entry, const std::string& field, sim::ImpulseDisturbance& hit) {
+             readFields(reader, entry, field, sim::impulseFields(), hit);
+           });
+  readList("fans", spec.fans,
+           [&](const YAML::Node& entry, const std::string& field, sim::FanDisturbance& fan) {
+             readFields(reader, entry, field, sim::fanFields(), fan, {"box", "cylinder"});
+             fan.region = readRegion(reader, entry, field);
+           });
+  readList("gusts", spec.gusts,
+           [&](const YAML::Node& entry, const std::string& field, sim::GustDisturbance& gust) {
+             readFields(reader, entry, field, sim::gustFields(), gust);
+           });
   if (node["mismatch"].IsDefined()) {
-    const YAML::Node mismatch = node["mismatch"];
-    reader.requireMap(mismatch, "disturbances.mismatch");
-    spec.mismatch.mass_factor =
-        reader.number(mismatch, "mass_factor", "disturbances.mismatch.mass_factor", 1.0);
-    spec.mismatch.drag_factor =
-        reader.number(mismatch, "drag_factor", "disturbances.mismatch.drag_factor", 1.0);
-    spec.mismatch.motor_factor =
-        reader.number(mismatch, "motor_factor", "disturbances.mismatch.motor_factor", 1.0);
+    readFields(reader, node["mismatch"], "disturbances.mismatch", sim::mismatchFields(),
+               spec.mismatch);
   }
   try {
     spec.validate();

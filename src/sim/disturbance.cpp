@@ -1,5 +1,8 @@
 #include "cmpcc/sim/disturbance.hpp"
 
+#include "cmpcc/core/number_text.hpp"
+#include "cmpcc/sim/disturbance_fields.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -10,53 +13,27 @@
 namespace cmpcc::sim {
 namespace {
 
-[[noreturn]] void fail(const std::string& field, const std::string& requirement, double value) {
-  std::ostringstream message;
-  message << "DisturbanceSpec." << field << " " << requirement << ", got " << value;
-  throw std::invalid_argument(message.str());
+template <class Spec>
+void check(const SettingFields<Spec>& fields, const Spec& spec, const std::string& prefix) {
+  checkSettingFields(fields, spec, ("DisturbanceSpec." + prefix).c_str());
 }
 
-void requireFinite(const std::string& field, const Eigen::Vector3d& v) {
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(v[i])) fail(field + "[" + std::to_string(i) + "]", "must be finite", v[i]);
-  }
-}
-
-// Far beyond anything a quadrotor flies in (a 12-Beaufort hurricane is 33 m/s; the built-in
-// scenarios use up to 16 m/s and 30 N); the bounds keep a typo such as 1e9 from turning the
-// simulation into overflow.
-constexpr double kMaxWind = 100.0;    // m/s, per axis and gust intensity
-constexpr double kMaxForce = 1000.0;  // N, per axis
-
-void requireBounded(const std::string& field, const Eigen::Vector3d& v, double bound,
-                    const char* rule) {
-  requireFinite(field, v);
-  for (int i = 0; i < 3; ++i) {
-    if (std::abs(v[i]) > bound) fail(field + "[" + std::to_string(i) + "]", rule, v[i]);
-  }
-}
-
+// The table checks each field; the rules between fields stay here.
 void validateRegion(const std::string& field, const Region& region) {
   if (region.shape == RegionShape::box) {
-    requireFinite(field + ".box_min", region.box_min);
-    requireFinite(field + ".box_max", region.box_max);
+    check(boxRegionFields(), region, field + ".box.");
     for (int i = 0; i < 3; ++i) {
       if (region.box_min[i] > region.box_max[i]) {
-        fail(field + ".box_max[" + std::to_string(i) + "]",
-             "must be >= box_min (" + std::to_string(region.box_min[i]) + ")", region.box_max[i]);
+        throw std::invalid_argument(
+            "DisturbanceSpec." + field + ".box.max: " + shortestNumberText(region.box_max[i]) +
+            " is below min (" + shortestNumberText(region.box_min[i]) + ") on axis " + "xyz"[i]);
       }
     }
   } else {
-    requireFinite(field + ".axis_point", region.axis_point);
-    requireFinite(field + ".axis_direction", region.axis_direction);
+    check(cylinderRegionFields(), region, field + ".cylinder.");
     if (region.axis_direction.norm() <= 0.0) {
-      fail(field + ".axis_direction", "must be non-zero (norm)", region.axis_direction.norm());
-    }
-    if (!std::isfinite(region.radius) || region.radius <= 0.0) {
-      fail(field + ".radius", "must be finite and > 0", region.radius);
-    }
-    if (!std::isfinite(region.length) || region.length <= 0.0) {
-      fail(field + ".length", "must be finite and > 0", region.length);
+      throw std::invalid_argument("DisturbanceSpec." + field +
+                                  ".cylinder.direction: must not be zero");
     }
   }
 }
@@ -77,41 +54,19 @@ bool Region::contains(const Eigen::Vector3d& p) const {
 }
 
 void DisturbanceSpec::validate() const {
+  const auto entry = [](const char* list, std::size_t index) {
+    return std::string(list) + "[" + std::to_string(index) + "].";
+  };
   for (std::size_t i = 0; i < impulses.size(); ++i) {
-    const std::string field = "impulses[" + std::to_string(i) + "]";
-    requireBounded(field + ".force", impulses[i].force, kMaxForce, "must be within +-1000 N");
-    if (!std::isfinite(impulses[i].start_time)) {
-      fail(field + ".start_time", "must be finite", impulses[i].start_time);
-    }
-    if (!std::isfinite(impulses[i].duration) || impulses[i].duration < 0.0) {
-      fail(field + ".duration", "must be finite and >= 0", impulses[i].duration);
-    }
+    check(impulseFields(), impulses[i], entry("impulses", i));
   }
-  requireBounded("constant_wind", constant_wind, kMaxWind, "must be within +-100 m/s");
+  check(disturbanceSpecFields(), *this, "");
   for (std::size_t i = 0; i < fans.size(); ++i) {
-    const std::string field = "fans[" + std::to_string(i) + "]";
-    validateRegion(field + ".region", fans[i].region);
-    requireBounded(field + ".wind", fans[i].wind, kMaxWind, "must be within +-100 m/s");
+    validateRegion("fans[" + std::to_string(i) + "]", fans[i].region);
+    check(fanFields(), fans[i], entry("fans", i));
   }
-  for (std::size_t i = 0; i < gusts.size(); ++i) {
-    const std::string field = "gusts[" + std::to_string(i) + "]";
-    if (!std::isfinite(gusts[i].intensity) || gusts[i].intensity < 0.0 ||
-        gusts[i].intensity > kMaxWind) {
-      fail(field + ".intensity", "must be in [0, 100] m/s", gusts[i].intensity);
-    }
-    if (!std::isfinite(gusts[i].correlation_time) || gusts[i].correlation_time <= 0.0) {
-      fail(field + ".correlation_time", "must be finite and > 0", gusts[i].correlation_time);
-    }
-  }
-  if (!std::isfinite(mismatch.mass_factor) || mismatch.mass_factor <= 0.0) {
-    fail("mismatch.mass_factor", "must be finite and > 0", mismatch.mass_factor);
-  }
-  if (!std::isfinite(mismatch.drag_factor) || mismatch.drag_factor < 0.0) {
-    fail("mismatch.drag_factor", "must be finite and >= 0", mismatch.drag_factor);
-  }
-  if (!std::isfinite(mismatch.motor_factor) || mismatch.motor_factor <= 0.0) {
-    fail("mismatch.motor_factor", "must be finite and > 0", mismatch.motor_factor);
-  }
+  for (std::size_t i = 0; i < gusts.size(); ++i) check(gustFields(), gusts[i], entry("gusts", i));
+  check(mismatchFields(), mismatch, "mismatch.");
 }
 
 QuadrotorParams applyMismatch(const QuadrotorParams& nominal, const ModelMismatch& mismatch) {

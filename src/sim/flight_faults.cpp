@@ -1,5 +1,7 @@
 #include "cmpcc/sim/flight_faults.hpp"
 
+#include "cmpcc/sim/disturbance_fields.hpp"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -46,8 +48,8 @@ OdometryFaultKind odometryFaultKindFrom(const std::string& text) {
 
 void FlightFaults::validate() const {
   for (std::size_t i = 0; i < odometry.size(); ++i) {
-    requireTime(entry("odometry", i, "start_time"), odometry[i].start_time);
-    requireTime(entry("odometry", i, "duration"), odometry[i].duration);
+    checkSettingFields(odometryFaultFields(), odometry[i],
+                       ("FlightSettings.faults." + entry("odometry", i, "")).c_str());
   }
   for (std::size_t i = 0; i < corridor_swaps.size(); ++i) {
     requireTime(entry("corridor_swaps", i, "time"), corridor_swaps[i].time);
@@ -60,7 +62,7 @@ void FlightFaults::validate() const {
   for (std::size_t i = 0; i < reference_swaps.size(); ++i) {
     requireTime(entry("reference_swaps", i, "time"), reference_swaps[i].time);
   }
-  requireTime("solve_latency", solve_latency);
+  checkSettingFields(flightFaultFields(), *this, "FlightSettings.faults.");
 }
 
 }  // namespace cmpcc::sim

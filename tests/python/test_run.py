@@ -51,7 +51,7 @@ def test_fly_writes_the_files_of_cmpcc_fly(flown_pair):
     assert (mpc.progress_weight, mpc.horizon, list(mpc.jerk_limit)) == (0.01, 15, [20.0] * 3)
     assert run.summary["cmpcc"]["faulted_odometry_steps"] > 0
     hits = run.report_data["disturbances"]["impulses"]
-    assert any(h["t"] == 2.0 and h["force"] == [1.0, 0.5, 0.0] for h in hits)
+    assert any(h["start"] == 2.0 and h["force"] == [1.0, 0.5, 0.0] for h in hits)
     # --wind 1,0,0 adds 1 m/s to the drawn wind and the gust (same seeds, same gust).
     no_wind = dict(PY_OPTIONS, duration=0.5, controller="tracking")
     no_wind.pop("wind")

@@ -208,15 +208,30 @@ TEST_F(ReportWriter, PlanCountsMustAgree) {
   expectError({"controllers.cmpcc.plans.tubes", "has 1 entries"});
 }
 
-TEST_F(ReportWriter, UnknownFanShape) {
-  data_["disturbances"]["fans"][0]["shape"] = "cone";
-  expectError({"disturbances.fans[0].shape", "\"box\" or \"cylinder\""});
+TEST_F(ReportWriter, FanRegionAndDisturbanceFieldsAreCheckedByTheirDescription) {
+  data_["disturbances"]["fans"][0]["cone"] = data_["disturbances"]["fans"][0]["box"];
+  expectError({"disturbances.fans[0].cone", "unknown field"});
+  data_["disturbances"]["fans"][0].erase("cone");
+  data_["disturbances"]["fans"][0].erase("box");
+  expectError({"disturbances.fans[0]", "\"box\" or \"cylinder\""});
+  data_["disturbances"]["fans"][0]["cylinder"] = {
+      {"point", {0, 0, 0}}, {"direction", {0, 0, 1}}, {"radius", 0.5}, {"length", 0.0}};
+  expectError({"disturbances.fans[0].cylinder.length", "0 is not > 0"});
+  data_["disturbances"]["fans"][0]["cylinder"]["length"] = 2.0;
+  data_["disturbances"]["impulses"][0]["force"] = {0, -2000, 0};
+  expectError({"disturbances.impulses[0].force", "0,-2000,0 is not in [-1000, 1000] (y)"});
+  data_["disturbances"]["impulses"][0]["force"] = {0, -10, 0};
+  data_["disturbances"]["impulses"][0].erase("start");
+  expectError({"disturbances.impulses[0].start", "missing field"});
+  data_["disturbances"]["impulses"][0]["start"] = 0.5;
+  data_["disturbances"]["gusts"] = {{{"intensity", 0.4}, {"correlation_time", -1}}};
+  expectError({"disturbances.gusts[0].correlation_time", "-1 is not > 0"});
 }
 
 TEST_F(ReportWriter, WrongFormatOrVersion) {
-  data_["version"] = 2;
-  expectError({"report_data.json: version", "unsupported version"});
   data_["version"] = 1;
+  expectError({"report_data.json: version", "unsupported version"});
+  data_["version"] = 2;
   data_["format"] = "something-else";
   expectError({"report_data.json: format"});
 }

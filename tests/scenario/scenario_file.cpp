@@ -101,6 +101,55 @@ TEST(ScenarioFile, FaultsParseAndBadOnesNameTheField) {
   expectError("faults:\n  latency: 0.1\n", "faults.latency", "latency");
 }
 
+// The entries are read by their descriptions (sim/disturbance_fields.hpp): every field of an
+// entry is known (a misspelt optional one was silently left at its default before), a required
+// one is missing by name, and a value out of range fails at its line with the range.
+TEST(ScenarioFile, DisturbanceEntriesAreReadByTheirDescription) {
+  expectError("disturbances:\n  gusts:\n    - {intensity: 1, correlation_tme: 2}\n",
+              "disturbances.gusts[0].correlation_tme", "unknown field");
+  expectError("disturbances:\n  impulses:\n    - {force: [1, 0, 0], duration: 1}\n",
+              "disturbances.impulses[0].start", "missing number");
+  expectError("disturbances:\n  impulses:\n    - {force: [1, 0, 0], start: 1, duration: -0.5}\n",
+              "line 7, disturbances.impulses[0].duration", "-0.5 is not >= 0");
+  expectError(
+      "disturbances:\n  fans:\n    - cylinder: {point: [0, 0, 0], direction: [0, 0, 1], "
+      "radius: 0, length: 1}\n      wind: [1, 0, 0]\n",
+      "disturbances.fans[0].cylinder.radius", "0 is not > 0");
+  expectError(
+      "disturbances:\n  fans:\n    - box: {min: [0, 0, 0], max: [1, 1, 1], mid: 1}\n"
+      "      wind: [1, 0, 0]\n",
+      "disturbances.fans[0].box.mid", "unknown field");
+  expectError("disturbances:\n  constant_wind: [0, 100.5, 0]\n", "disturbances.constant_wind",
+              "0,100.5,0 is not in [-100, 100] (y)");
+  expectError("disturbances:\n  mismatch: {mass_factor: 1, drag: 2}\n",
+              "disturbances.mismatch.drag", "unknown field");
+  expectError("faults:\n  solve_latency: -1e-9\n", "faults.solve_latency", "-1e-09 is not >= 0");
+  expectError("faults:\n  odometry:\n    - {kind: nan, start: 1, durration: 2}\n",
+              "faults.odometry[0].durration", "unknown field");
+  const Scenario scenario = loadScenario(writeScenario(
+      "every.yaml",
+      "disturbances:\n  constant_wind: [1, 2, 3]\n"
+      "  impulses:\n    - {force: [4, 5, 6], start: 7, duration: 0.25}\n"
+      "  fans:\n    - cylinder: {point: [1, 1, 0], direction: [0, 0, 2], radius: 0.5, length: 3}\n"
+      "      wind: [0, 0, -4]\n"
+      "  gusts:\n    - {intensity: 0.5}\n  mismatch: {drag_factor: 0}\n"));
+  const sim::DisturbanceSpec& spec = scenario.disturbances;
+  EXPECT_EQ(spec.constant_wind, Eigen::Vector3d(1, 2, 3));
+  ASSERT_EQ(spec.impulses.size(), 1u);
+  EXPECT_EQ(spec.impulses[0].force, Eigen::Vector3d(4, 5, 6));
+  EXPECT_EQ(spec.impulses[0].start_time, 7.0);
+  EXPECT_EQ(spec.impulses[0].duration, 0.25);
+  ASSERT_EQ(spec.fans.size(), 1u);
+  EXPECT_EQ(spec.fans[0].region.shape, sim::RegionShape::cylinder);
+  EXPECT_EQ(spec.fans[0].region.axis_direction, Eigen::Vector3d(0, 0, 2));
+  EXPECT_EQ(spec.fans[0].region.length, 3.0);
+  EXPECT_EQ(spec.fans[0].wind, Eigen::Vector3d(0, 0, -4));
+  ASSERT_EQ(spec.gusts.size(), 1u);
+  EXPECT_EQ(spec.gusts[0].correlation_time, 0.5);  // the struct's default
+  EXPECT_EQ(spec.mismatch.drag_factor, 0.0);
+  EXPECT_EQ(spec.mismatch.mass_factor, 1.0);
+}
+
 // Found by the scenario fuzz target (fuzz/corpus/scenario/huge_seed.yaml): a seed beyond 2^64
 // was cast from double to std::uint64_t (undefined behaviour); a misspelt disturbance was
 // silently ignored.

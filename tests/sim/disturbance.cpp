@@ -265,29 +265,48 @@ TEST(Gusts, CombineWithConstantWindAndHoldWithinAStep) {
   EXPECT_NE(set.gustWind(), first);
 }
 
+// The messages are the description's (disturbance_fields.hpp): the entry as the scenario file
+// spells it, the value in the shortest round-trip form and the range.
+std::string validationMessage(const DisturbanceSpec& spec) {
+  try {
+    spec.validate();
+  } catch (const std::invalid_argument& error) {
+    return error.what();
+  }
+  return "accepted";
+}
+
 TEST(DisturbanceSpec, ValidateNamesTheEntry) {
   DisturbanceSpec spec;
   spec.fans.push_back({cylinder(), Eigen::Vector3d::Zero()});
   spec.fans.push_back({cylinder(), Eigen::Vector3d::Zero()});
   spec.fans[1].region.radius = -2.0;
-  try {
-    DisturbanceSet set(spec);
-    FAIL() << "negative radius accepted";
-  } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("fans[1].region.radius"), std::string::npos)
-        << error.what();
-  }
+  EXPECT_THROW(DisturbanceSet{spec}, std::invalid_argument);
+  EXPECT_EQ(validationMessage(spec), "DisturbanceSpec.fans[1].cylinder.radius: -2 is not > 0");
   spec = DisturbanceSpec();
   spec.gusts.push_back({1.0, 0.0});
-  EXPECT_THROW(spec.validate(), std::invalid_argument);
+  EXPECT_EQ(validationMessage(spec), "DisturbanceSpec.gusts[0].correlation_time: 0 is not > 0");
   spec = DisturbanceSpec();
   Region inverted = box();
   std::swap(inverted.box_min, inverted.box_max);
   spec.fans.push_back({inverted, Eigen::Vector3d::Zero()});
-  EXPECT_THROW(spec.validate(), std::invalid_argument);
+  EXPECT_NE(validationMessage(spec).find("DisturbanceSpec.fans[0].box.max: "), std::string::npos)
+      << validationMessage(spec);
   spec = DisturbanceSpec();
   spec.impulses.push_back({Eigen::Vector3d(std::nan(""), 0, 0), 0.0, 1.0});
-  EXPECT_THROW(spec.validate(), std::invalid_argument);
+  EXPECT_EQ(validationMessage(spec),
+            "DisturbanceSpec.impulses[0].force: nan,0,0 is not a finite number (x)");
+  // 1e-9 N s over a negative duration: the number as it was given, not 0.000000.
+  spec.impulses[0] = {Eigen::Vector3d(1e-9, 0, 0), 0.0, -1e-9};
+  EXPECT_EQ(validationMessage(spec), "DisturbanceSpec.impulses[0].duration: -1e-09 is not >= 0");
+  spec.impulses[0] = {Eigen::Vector3d(0, 1000.5, 0), 0.0, 0.1};
+  EXPECT_EQ(validationMessage(spec),
+            "DisturbanceSpec.impulses[0].force: 0,1000.5,0 is not in [-1000, 1000] (y)");
+  spec.impulses[0].force.y() = 1000.0;  // the bound itself is allowed
+  EXPECT_EQ(validationMessage(spec), "accepted");
+  spec.mismatch.drag_factor = 0.0;  // no drag: allowed; no mass: not
+  spec.mismatch.mass_factor = 0.0;
+  EXPECT_EQ(validationMessage(spec), "DisturbanceSpec.mismatch.mass_factor: 0 is not > 0");
 }
 
 }  // namespace

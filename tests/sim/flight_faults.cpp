@@ -423,7 +423,8 @@ TEST(FlightFaults, InvalidFaultSpecsAreRejectedNamingTheField) {
     setup.fly();
     FAIL() << "a negative start time was accepted";
   } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("faults.odometry[0].start_time"), std::string::npos)
+    EXPECT_NE(std::string(error.what()).find("faults.odometry[0].start: -1 is not >= 0"),
+              std::string::npos)
         << error.what();
   }
   FaultFlight latency(4.0);

@@ -35,6 +35,10 @@ struct SettingDescription {
   /// The name of the setting's own option on `cmpcc fly` and `cmpcc montecarlo` (`--NAME`), or
   /// null: reached by `--set KEY=VALUE` only. Given by withOption() in the part's table.
   const char* option;
+  /// A file that gives the entry must give this field (a spec's entry such as a hit has no
+  /// meaningful default force); false: an absent field keeps the struct's default. Given by
+  /// requiredField() in the table.
+  bool required = false;
 };
 
 /// A range of SettingDescription: the numbers, see the helpers below.
@@ -73,7 +77,7 @@ constexpr SettingField<Settings> realSetting(const char* name, double Settings::
                                              const char* unit, SettingRange range,
                                              const char* help) {
   return {{name, SettingKind::real, unit, help, nullptr, range.lower, range.upper, range.lower_open,
-           range.upper_open, nullptr},
+           range.upper_open, nullptr, false},
           field,
           nullptr,
           nullptr,
@@ -83,7 +87,7 @@ template <class Settings>
 constexpr SettingField<Settings> integerSetting(const char* name, int Settings::*field,
                                                 SettingRange range, const char* help) {
   return {{name, SettingKind::integer, "", help, nullptr, range.lower, range.upper,
-           range.lower_open, range.upper_open, nullptr},
+           range.lower_open, range.upper_open, nullptr, false},
           nullptr,
           field,
           nullptr,
@@ -92,7 +96,7 @@ constexpr SettingField<Settings> integerSetting(const char* name, int Settings::
 template <class Settings>
 constexpr SettingField<Settings> flagSetting(const char* name, bool Settings::*field,
                                              const char* help) {
-  return {{name, SettingKind::flag, "", help, nullptr, 0.0, 1.0, false, false, nullptr},
+  return {{name, SettingKind::flag, "", help, nullptr, 0.0, 1.0, false, false, nullptr, false},
           nullptr,
           nullptr,
           field,
@@ -103,7 +107,7 @@ constexpr SettingField<Settings> vector3Setting(const char* name, Eigen::Vector3
                                                 const char* unit, SettingRange range,
                                                 const char* help) {
   return {{name, SettingKind::vector3, unit, help, nullptr, range.lower, range.upper,
-           range.lower_open, range.upper_open, nullptr},
+           range.lower_open, range.upper_open, nullptr, false},
           nullptr,
           nullptr,
           nullptr,
@@ -116,6 +120,13 @@ constexpr SettingField<Settings> vector3Setting(const char* name, Eigen::Vector3
 template <class Settings>
 constexpr SettingField<Settings> withOption(const char* option, SettingField<Settings> field) {
   field.description.option = option;
+  return field;
+}
+
+/// `field` that a file must give whenever it gives the entry (SettingDescription::required).
+template <class Settings>
+constexpr SettingField<Settings> requiredField(SettingField<Settings> field) {
+  field.description.required = true;
   return field;
 }
 
@@ -161,7 +172,17 @@ int readSettingField(const SettingField<Settings>& field, const Settings& settin
       out[0] = settings.*field.flag ? 1.0 : 0.0;
       return 1;
     case SettingKind::vector3:
+// For a struct smaller than a vector3 (a table without one), GCC 12 inlines this into a caller
+// whose object it knows and warns of the read it cannot prove unreachable: a vector3 field's
+// pointer is set only in tables of structs that hold one (vector3Setting's member type).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Warray-bounds"
+#endif
       for (int axis = 0; axis < 3; ++axis) out[axis] = (settings.*field.vector3)(axis);
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
       return 3;
   }
   return 0;

@@ -41,7 +41,7 @@ nlohmann::json metricsToJson(const sim::FlightMetrics& metrics);
 nlohmann::json metricDescriptionJson();
 /// summary.json: per controller (by sim::toString name) its metricsToJson.
 nlohmann::json runSummary(const RunResult& result);
-/// report_data.json (format cmpcc-report-data, version 1; docs/report.md).
+/// report_data.json (format cmpcc-report-data, version 2; docs/report.md).
 nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& result);
 
 /// report_data.json's `world` section: bounds, boxes (centre, half extents, rotation as a unit

@@ -22,9 +22,12 @@
 #include "bindings.hpp"
 #include "cmpcc/report/report_writer.hpp"
 #include "cmpcc/run/flight_request.hpp"
-#include "cmpcc/run/monte_carlo.hpp"
 #include "cmpcc/run/run_output.hpp"
 #include "cmpcc/run/scenario_argument.hpp"
+#include "cmpcc/run/study_files.hpp"
+#include "cmpcc/run/study_merge.hpp"
+#include "cmpcc/run/study_runner.hpp"
+#include "cmpcc/run/study_summary.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 
 namespace py = pybind11;
@@ -97,24 +100,12 @@ run::StudySpec studySpec(const scenario::Scenario& scenario, const std::string& 
   return spec;
 }
 
-std::vector<std::string> jsonLines(const std::vector<nlohmann::json>& lines) {
+// The runs' lines of runs.jsonl or timing.jsonl (run::runLine, run::timingLine).
+std::vector<std::string> jsonLines(const std::vector<run::RunRecord>& runs,
+                                   std::string (*line)(const run::RunRecord&)) {
   std::vector<std::string> out;
-  out.reserve(lines.size());
-  for (const nlohmann::json& line : lines) out.push_back(line.dump());
-  return out;
-}
-
-std::vector<nlohmann::json> parseLines(const std::vector<std::string>& lines, const char* what) {
-  std::vector<nlohmann::json> out;
-  out.reserve(lines.size());
-  for (std::size_t k = 0; k < lines.size(); ++k) {
-    try {
-      out.push_back(nlohmann::json::parse(lines[k]));
-    } catch (const nlohmann::json::exception& error) {
-      throw std::invalid_argument(std::string(what) + " line " + std::to_string(k + 1) +
-                                  ": not valid JSON (" + error.what() + ")");
-    }
-  }
+  out.reserve(runs.size());
+  for (const run::RunRecord& record : runs) out.push_back(line(record));
   return out;
 }
 
@@ -389,8 +380,9 @@ void bindStudy(py::module_& m) {
       .def_property_readonly("complete", [](const Study& s) { return s.result.complete; })
       .def_property_readonly("wall_time_s", [](const Study& s) { return s.result.wall_time_s; })
       .def_property_readonly("jobs", [](const Study& s) { return s.result.jobs; })
-      .def("runs_jsonl", [](const Study& s) { return jsonLines(s.result.runs); })
-      .def("timings_jsonl", [](const Study& s) { return jsonLines(s.result.timings); })
+      .def("runs_jsonl", [](const Study& s) { return jsonLines(s.result.runs, run::runLine); })
+      .def("timings_jsonl",
+           [](const Study& s) { return jsonLines(s.result.runs, run::timingLine); })
       .def("summary_json", [](const Study& s) { return run::studySummary(s.result).dump(); })
       .def("timing_json", [](const Study& s) { return run::studyTiming(s.result).dump(); })
       .def("write", [](const Study& s, const std::string& directory) {
@@ -432,8 +424,8 @@ void bindStudy(py::module_& m) {
          double wall_time_s, unsigned jobs) {
         const run::StudySpec spec = studySpec(scenario, scenario_argument, seed, runs, sweep, laps,
                                               duration, controller_json, 0, 1);
-        return Study{run::assembleStudy(spec, parseLines(run_lines, "runs"),
-                                        parseLines(timing_lines, "timings"), wall_time_s, jobs)};
+        return Study{run::assembleStudy(spec, run::parseRunsAndTimings(run_lines, timing_lines),
+                                        wall_time_s, jobs)};
       },
       py::arg("scenario"), py::arg("scenario_argument"), py::arg("seed"), py::arg("runs"),
       py::arg("sweep"), py::arg("laps"), py::arg("duration"), py::arg("controller_json"),

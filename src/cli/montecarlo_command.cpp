@@ -14,8 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "cmpcc/run/monte_carlo.hpp"
-#include "cmpcc/run/study_statistics.hpp"
+#include "cmpcc/run/study_files.hpp"
+#include "cmpcc/run/study_merge.hpp"
+#include "cmpcc/run/study_runner.hpp"
+#include "cmpcc/run/study_summary.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "commands.hpp"
 #include "controller_flags.hpp"

@@ -10,6 +10,7 @@
 #include "cmpcc/report/html_escape.hpp"
 #include "cmpcc/run/controller_options.hpp"
 #include "cmpcc/run/monte_carlo_draw.hpp"
+#include "cmpcc/run/run_record.hpp"
 #include "cmpcc/run/study_statistics.hpp"
 #include "cmpcc/sim/metric_description.hpp"
 
@@ -29,6 +30,10 @@ std::string fixed(double value, int digits) {
 
 std::string number(const nlohmann::json& value, int digits) {
   return value.is_number() ? fixed(value.get<double>(), digits) : std::string("&ndash;");
+}
+
+std::string number(double value, int digits) {
+  return std::isfinite(value) ? fixed(value, digits) : std::string("&ndash;");
 }
 
 std::string percent(double rate) { return fixed(100.0 * rate, 1) + " %"; }
@@ -106,7 +111,7 @@ std::string axisLabel(DrawQuantity quantity) {
   return std::string(jsonKey(quantity)) + (u.empty() ? "" : " (" + u + ")");
 }
 
-std::string binnedCharts(const nlohmann::json& study, const std::vector<nlohmann::json>& runs) {
+std::string binnedCharts(const nlohmann::json& study, const std::vector<RunRecord>& runs) {
   std::string html;
   const nlohmann::json& ranges = study.at("montecarlo");
   const std::string swept =
@@ -119,13 +124,13 @@ std::string binnedCharts(const nlohmann::json& study, const std::vector<nlohmann
     const double high = range.at(1).get<double>();
     if (!(high > low)) continue;
     std::vector<std::array<Tally, 2>> tallies(kBins);
-    for (const nlohmann::json& run : runs) {
-      const double value = run.at("draw").at(jsonKey(quantity)).get<double>();
+    for (const RunRecord& run : runs) {
+      const double value = run.draw.value(quantity);
       const int bin = std::clamp(static_cast<int>(std::floor((value - low) / (high - low) * kBins)),
                                  0, kBins - 1);
       for (int k = 0; k < 2; ++k) {
         ++tallies[bin][k].runs;
-        if (run.at(kControllers[k]).at("completed").get<bool>()) ++tallies[bin][k].successes;
+        if (run.controllers[k].metrics.completed) ++tallies[bin][k].successes;
       }
     }
     std::vector<std::string> labels;
@@ -251,12 +256,12 @@ std::string sweepSection(const nlohmann::json& sweep) {
          rateChart("success rate by " + axis, axis, labels, tallies) + "</figure>\n" + table;
 }
 
-std::string worstRuns(const std::vector<nlohmann::json>& runs, const char* controller) {
-  std::vector<const nlohmann::json*> order;
-  for (const nlohmann::json& run : runs) order.push_back(&run);
+std::string worstRuns(const std::vector<RunRecord>& runs, sim::ControllerKind controller) {
+  std::vector<const RunRecord*> order;
+  for (const RunRecord& run : runs) order.push_back(&run);
   std::stable_sort(order.begin(), order.end(), [controller](const auto* a, const auto* b) {
-    return a->at(controller).at("min_clearance_m").template get<double>() <
-           b->at(controller).at("min_clearance_m").template get<double>();
+    return a->controller(controller).metrics.min_clearance_m <
+           b->controller(controller).metrics.min_clearance_m;
   });
   if (order.size() > kWorstRuns) order.resize(kWorstRuns);
   const auto header = [](const char* key) {
@@ -265,31 +270,28 @@ std::string worstRuns(const std::vector<nlohmann::json>& runs, const char* contr
   std::string html = "<table class=\"runs\"><tr><th>run</th>" + header("completed") +
                      header("min_clearance_m") + header("max_tracking_error_m") +
                      header("max_time_lag_s") + "<th>draw</th><th>replay</th></tr>\n";
-  for (const nlohmann::json* run : order) {
-    const nlohmann::json& m = run->at(controller);
+  for (const RunRecord* run : order) {
+    const sim::FlightMetrics& m = run->controller(controller).metrics;
     std::string draw;
     for (const DrawQuantity quantity : drawQuantities()) {
-      const nlohmann::json& d = run->at("draw");
-      if (!d.contains(jsonKey(quantity))) continue;
+      if (!run->draw.isApplied(quantity)) continue;
       draw += (draw.empty() ? "" : ", ") + std::string(sweepName(quantity)) + " " +
-              number(d.at(jsonKey(quantity)), 3);
+              number(run->draw.value(quantity), 3);
     }
-    html +=
-        "<tr><td>" + std::to_string(run->at("index").get<std::uint64_t>()) + "</td><td>" +
-        (m.at("completed").get<bool>() ? "yes" : "<b>no</b>") + "</td><td>" +
-        number(m.at("min_clearance_m"), sim::findMetric("min_clearance_m")->decimals) +
-        "</td><td>" +
-        number(m.at("max_tracking_error_m"), sim::findMetric("max_tracking_error_m")->decimals) +
-        "</td><td>" + number(m.at("max_time_lag_s"), sim::findMetric("max_time_lag_s")->decimals) +
-        "</td><td class=\"draw\">" + draw + "</td><td><code>" +
-        report::escapeHtml(run->at("replay").get<std::string>()) + "</code></td></tr>\n";
+    html += "<tr><td>" + std::to_string(run->index) + "</td><td>" +
+            (m.completed ? "yes" : "<b>no</b>") + "</td><td>" +
+            number(m.min_clearance_m, sim::findMetric("min_clearance_m")->decimals) + "</td><td>" +
+            number(m.max_tracking_error_m, sim::findMetric("max_tracking_error_m")->decimals) +
+            "</td><td>" + number(m.max_time_lag_s, sim::findMetric("max_time_lag_s")->decimals) +
+            "</td><td class=\"draw\">" + draw + "</td><td><code>" +
+            report::escapeHtml(run->replay) + "</code></td></tr>\n";
   }
   return html + "</table>\n";
 }
 
 }  // namespace
 
-std::string studyReportHtml(const nlohmann::json& summary, const std::vector<nlohmann::json>& runs,
+std::string studyReportHtml(const nlohmann::json& summary, const std::vector<RunRecord>& runs,
                             const nlohmann::json& timing) {
   const nlohmann::json& study = summary.at("study");
   const std::string title = "Monte Carlo study: " + study.at("scenario").get<std::string>();
@@ -352,9 +354,10 @@ std::string studyReportHtml(const nlohmann::json& summary, const std::vector<nlo
   }
   const std::string charts = binnedCharts(study, runs);
   html += charts.empty() ? "<p>No range varies.</p>\n" : charts;
-  html += "<h2>Worst runs of CMPCC (smallest clearance)</h2>\n" + worstRuns(runs, "cmpcc");
-  html +=
-      "<h2>Worst runs of the baseline (smallest clearance)</h2>\n" + worstRuns(runs, "tracking");
+  html += "<h2>Worst runs of CMPCC (smallest clearance)</h2>\n" +
+          worstRuns(runs, sim::ControllerKind::cmpcc);
+  html += "<h2>Worst runs of the baseline (smallest clearance)</h2>\n" +
+          worstRuns(runs, sim::ControllerKind::tracking);
   html += "</body></html>\n";
   return html;
 }

@@ -8,13 +8,14 @@ namespace cmpcc::sim {
 namespace {
 
 using Value = std::function<double(const FlightMetrics&)>;
+using Set = std::function<void(FlightMetrics&, double)>;
 
 struct Builder {
   std::vector<MetricDescription> metrics;
   MetricGroup group = MetricGroup::outcome;
 
   MetricDescription& add(std::string key, std::string label, std::string unit, MetricKind kind,
-                         int decimals, Value value) {
+                         int decimals, Value value, Set set) {
     MetricDescription metric;
     metric.key = std::move(key);
     metric.label = std::move(label);
@@ -23,22 +24,29 @@ struct Builder {
     metric.kind = kind;
     metric.decimals = decimals;
     metric.value = std::move(value);
+    metric.set = std::move(set);
     metrics.push_back(std::move(metric));
     return metrics.back();
   }
   MetricDescription& flag(std::string key, std::string label, bool FlightMetrics::*member) {
-    return add(std::move(key), std::move(label), "", MetricKind::flag, 0,
-               [member](const FlightMetrics& m) { return m.*member ? 1.0 : 0.0; });
+    return add(
+        std::move(key), std::move(label), "", MetricKind::flag, 0,
+        [member](const FlightMetrics& m) { return m.*member ? 1.0 : 0.0; },
+        [member](FlightMetrics& m, double value) { m.*member = value != 0.0; });
   }
   template <class Integer>
   MetricDescription& count(std::string key, std::string label, Integer FlightMetrics::*member) {
-    return add(std::move(key), std::move(label), "", MetricKind::count, 0,
-               [member](const FlightMetrics& m) { return static_cast<double>(m.*member); });
+    return add(
+        std::move(key), std::move(label), "", MetricKind::count, 0,
+        [member](const FlightMetrics& m) { return static_cast<double>(m.*member); },
+        [member](FlightMetrics& m, double value) { m.*member = static_cast<Integer>(value); });
   }
   MetricDescription& real(std::string key, std::string label, std::string unit, int decimals,
                           double FlightMetrics::*member) {
-    return add(std::move(key), std::move(label), std::move(unit), MetricKind::real, decimals,
-               [member](const FlightMetrics& m) { return m.*member; });
+    return add(
+        std::move(key), std::move(label), std::move(unit), MetricKind::real, decimals,
+        [member](const FlightMetrics& m) { return m.*member; },
+        [member](FlightMetrics& m, double value) { m.*member = value; });
   }
   /// The four entries of a Percentiles member: KEY.median, KEY.p90, KEY.p99, KEY.max.
   void percentiles(const std::string& key, const std::string& label, const std::string& unit,
@@ -49,8 +57,10 @@ struct Builder {
                                                                    {"p99", &Percentiles::p99},
                                                                    {"max", &Percentiles::max}};
     for (const auto& [name, part] : parts) {
-      add(key + "." + name, label + " " + name, unit, MetricKind::real, decimals,
-          [member, part = part](const FlightMetrics& m) { return (m.*member).*part; })
+      add(
+          key + "." + name, label + " " + name, unit, MetricKind::real, decimals,
+          [member, part = part](const FlightMetrics& m) { return (m.*member).*part; },
+          [member, part = part](FlightMetrics& m, double value) { (m.*member).*part = value; })
           .controllers = controllers;
     }
   }

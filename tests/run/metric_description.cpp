@@ -14,7 +14,9 @@
 #include "cmpcc/run/monte_carlo.hpp"
 #include "cmpcc/run/monte_carlo_draw.hpp"
 #include "cmpcc/run/run_output.hpp"
+#include "cmpcc/run/run_record.hpp"
 #include "cmpcc/run/study_report.hpp"
+#include "cmpcc/run/study_summary.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "cmpcc/sim/metric_description.hpp"
 
@@ -134,6 +136,25 @@ TEST(MetricDescription, KeysUniqueLabelledGroupedAndEveryFigureDescribedOnce) {
   EXPECT_EQ(description().size(), kFlightMetricsFigures);
   EXPECT_EQ(std::set<double>(values.begin(), values.end()).size(), values.size())
       << "two entries read the same member";
+}
+
+TEST(MetricDescription, SetWritesTheMemberValueReads) {
+  // Every figure distinct: an entry whose set wrote another member, or none, would leave a
+  // figure of the copy at its default or give two of them the same value.
+  for (const bool long_flight : {false, true}) {
+    const sim::FlightMetrics m = distinctMetrics(long_flight);
+    sim::FlightMetrics copy;
+    for (const MetricDescription& metric : description()) metric.set(copy, metric.value(m));
+    for (const MetricDescription& metric : description()) {
+      EXPECT_EQ(metric.value(copy), metric.value(m)) << metric.key;
+    }
+  }
+  // A flag from 0 and 1.
+  sim::FlightMetrics flags;
+  sim::findMetric("completed")->set(flags, 1.0);
+  EXPECT_TRUE(flags.completed);
+  sim::findMetric("completed")->set(flags, 0.0);
+  EXPECT_FALSE(flags.completed);
 }
 
 TEST(MetricDescription, SummaryJsonHasExactlyTheDescribedKeysWithTheirTypes) {
@@ -297,13 +318,13 @@ TEST(MetricDescription, StudySummaryAndReportListExactlyTheMetricsTheDescription
     sim::FlightMetrics m = distinctMetrics(false);
     m.min_clearance_m = 0.1 * static_cast<double>(i) - 0.05;
     m.completed = i > 0;
-    result.runs.push_back({{"index", i},
-                           {"draw", drawJson(studyDraw(result.spec, i, 20.0))},
-                           {"replay", result.spec.replayCommand(i)},
-                           {"cmpcc", reproducibleMetricsJson(m)},
-                           {"tracking", reproducibleMetricsJson(m)}});
-    result.timings.push_back(
-        {{"index", i}, {"cmpcc", wallClockMetricsJson(m)}, {"tracking", wallClockMetricsJson(m)}});
+    RunRecord run;
+    run.index = i;
+    run.draw = recordedDraw(studyDraw(result.spec, i, 20.0));
+    run.replay = result.spec.replayCommand(i);
+    run.controllers[0].metrics = m;
+    run.controllers[1].metrics = m;
+    result.runs.push_back(run);
   }
   result.complete = true;
   const nlohmann::json summary = studySummary(result);

@@ -15,7 +15,10 @@
 #include <vector>
 
 #include "cli/cli_test_support.hpp"
+#include "cmpcc/run/study_files.hpp"
+#include "cmpcc/run/study_runner.hpp"
 #include "cmpcc/run/study_statistics.hpp"
+#include "cmpcc/run/study_summary.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "cmpcc/scenario/scenario_flight.hpp"
 #include "support/build_kind.hpp"
@@ -190,16 +193,15 @@ TEST(StudyStatistics, LargestPassingValueStopsAtTheFirstFailingStep) {
   EXPECT_EQ(largestPassingValue({{1.0, 0, 0}}, 0.95, PassCriterion::point_estimate), std::nullopt);
 }
 
-nlohmann::json syntheticMetrics(bool completed, double clearance) {
-  return {{"completed", completed},
-          {"reached_end", true},
-          {"max_tracking_error_m", 0.1},
-          {"max_time_lag_s", 0.2},
-          {"min_clearance_m", clearance},
-          {"corridor_exits", completed ? 0 : 1},
-          {"fallbacks", 0},
-          {"resets", 0},
-          {"stops", 0}};
+ControllerRecord syntheticFlight(bool completed, double clearance) {
+  ControllerRecord record;
+  record.metrics.completed = completed;
+  record.metrics.reached_end = true;
+  record.metrics.max_tracking_error_m = 0.1;
+  record.metrics.max_time_lag_s = 0.2;
+  record.metrics.min_clearance_m = clearance;
+  record.metrics.corridor_exits = completed ? 0 : 1;
+  return record;
 }
 
 TEST(StudyStatistics, SummaryOfASyntheticSweepTable) {
@@ -213,9 +215,11 @@ TEST(StudyStatistics, SummaryOfASyntheticSweepTable) {
   for (std::uint64_t i = 0; i < result.spec.totalRuns(); ++i) {
     const int step = static_cast<int>(i / 20);
     const int j = static_cast<int>(i % 20);
-    result.runs.push_back({{"index", i},
-                           {"cmpcc", syntheticMetrics(j < cmpcc_successes[step], 0.01 * j - 0.05)},
-                           {"tracking", syntheticMetrics(j < tracking_successes[step], -0.1)}});
+    RunRecord run;
+    run.index = i;
+    run.controllers = {syntheticFlight(j < cmpcc_successes[step], 0.01 * j - 0.05),
+                       syntheticFlight(j < tracking_successes[step], -0.1)};
+    result.runs.push_back(run);
   }
   result.complete = true;
   const nlohmann::json summary = studySummary(result);
@@ -261,9 +265,10 @@ TEST(MonteCarloStudy, OneOrTwoThreadsGiveTheSameBytes) {
   EXPECT_EQ(written, readFile(dir / "two" / "runs.jsonl"));
   EXPECT_EQ(readFile(dir / "one" / "summary.json"), readFile(dir / "two" / "summary.json"));
   // The draws really differ between runs, and so do the flights.
-  EXPECT_NE(a.runs[0]["draw"], a.runs[1]["draw"]);
-  EXPECT_NE(a.runs[0]["cmpcc"]["max_tracking_error_m"], a.runs[1]["cmpcc"]["max_tracking_error_m"]);
-  EXPECT_EQ(a.runs[2]["index"], 2);
+  EXPECT_FALSE(a.runs[0].draw == a.runs[1].draw);
+  EXPECT_NE(a.runs[0].controllers[0].metrics.max_tracking_error_m,
+            a.runs[1].controllers[0].metrics.max_tracking_error_m);
+  EXPECT_EQ(a.runs[2].index, 2u);
 }
 
 TEST(MonteCarloStudy, CancellingKeepsTheFinishedRunsAsAPartialResult) {
@@ -281,7 +286,7 @@ TEST(MonteCarloStudy, CancellingKeepsTheFinishedRunsAsAPartialResult) {
   EXPECT_EQ(calls, 3u);
   EXPECT_FALSE(result.complete);
   ASSERT_EQ(result.runs.size(), 3u);
-  EXPECT_EQ(result.runs[2]["index"], 2);
+  EXPECT_EQ(result.runs[2].index, 2u);
   const auto dir = scratchDirectory("montecarlo_cancel");
   writeStudyDirectory(dir.string(), result);
   const nlohmann::json summary = nlohmann::json::parse(readFile(dir / "summary.json"));

@@ -9,10 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "cmpcc/run/run_record.hpp"
+
 namespace cmpcc::run {
 
-/// The page for a study's summary.json, runs.jsonl objects and timing.json.
-std::string studyReportHtml(const nlohmann::json& summary, const std::vector<nlohmann::json>& runs,
+/// The page for a study's summary.json (studySummary), its runs and timing.json (studyTiming).
+std::string studyReportHtml(const nlohmann::json& summary, const std::vector<RunRecord>& runs,
                             const nlohmann::json& timing);
 
 }  // namespace cmpcc::run

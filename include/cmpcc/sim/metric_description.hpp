@@ -48,6 +48,9 @@ struct MetricDescription {
   bool needs_obstacles = false;
   /// The value as a double: a flag is 0 or 1, a count exact (every count is far below 2^53).
   std::function<double(const FlightMetrics&)> value;
+  /// The inverse of `value`: stores a double `value` gave (0 or 1 for a flag, a count's exact
+  /// value), for readers of metrics written as numbers (a study's runs.jsonl).
+  std::function<void(FlightMetrics&, double)> set;
 };
 
 /// Every flight metric, grouped (MetricGroup order) and in table order within a group. The keys

@@ -25,7 +25,7 @@ enum class MetricControllers { both, cmpcc_only };
 /// Table sections, in the order they are shown.
 enum class MetricGroup { outcome, tracking, safety, motion, controller, timing, long_flight };
 
-/// How a Monte Carlo study summarises the metric over its runs (run::controllerSummary):
+/// How a Monte Carlo study summarises the metric over its runs (run::studySummary):
 /// not at all, the high tail (p50, p90, p99, max: large is bad), the low tail (p50, p10, p1, min:
 /// small is bad) or the total and the number of runs with any (counts).
 enum class StudyStatistic { none, high_tail, low_tail, total };

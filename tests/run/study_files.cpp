@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <string>
@@ -262,8 +264,7 @@ std::vector<std::string> writeShards(const StudyResult& whole, std::uint64_t cou
 
 TEST(StudyMerge, PartialResultsGiveTheFilesOfTheStudyWrittenWhole) {
   const auto dir = scratchDirectory("study_merge");
-  // Two shards and three; the last three-way split of 2 x 2 runs leaves the third shard empty
-  // only for the 2-run study (indices 0, 1).
+  // Two shards, three of a sweep, and three of a two-run study (the third shard has no run).
   const struct {
     std::uint64_t seed;
     std::uint64_t runs;

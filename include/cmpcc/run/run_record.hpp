@@ -39,7 +39,7 @@ struct ControllerRecord {
 };
 
 struct RunRecord {
-  /// Index in the study (sweep step index / spec.runs, draw index % spec.runs).
+  /// Index in the study; with a sweep, of step index / spec.runs and draw index % spec.runs.
   std::uint64_t index = 0;
   /// The swept quantity's value of the run's step (studies with a sweep only).
   std::optional<double> sweep_value;

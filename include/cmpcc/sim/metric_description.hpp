@@ -25,7 +25,7 @@ enum class MetricControllers { both, cmpcc_only };
 /// Table sections, in the order they are shown.
 enum class MetricGroup { outcome, tracking, safety, motion, controller, timing, long_flight };
 
-/// How a Monte Carlo study summarises the metric over its runs (run::controllerSummary):
+/// How a Monte Carlo study summarises the metric over its runs (run::studySummary):
 /// not at all, the high tail (p50, p90, p99, max: large is bad), the low tail (p50, p10, p1, min:
 /// small is bad) or the total and the number of runs with any (counts).
 enum class StudyStatistic { none, high_tail, low_tail, total };
@@ -48,6 +48,9 @@ struct MetricDescription {
   bool needs_obstacles = false;
   /// The value as a double: a flag is 0 or 1, a count exact (every count is far below 2^53).
   std::function<double(const FlightMetrics&)> value;
+  /// The inverse of `value`: stores a double `value` gave (0 or 1 for a flag, a count's exact
+  /// value), for readers of metrics written as numbers (a study's runs.jsonl).
+  std::function<void(FlightMetrics&, double)> set;
 };
 
 /// Every flight metric, grouped (MetricGroup order) and in table order within a group. The keys

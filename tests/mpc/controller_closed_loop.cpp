@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "cmpcc/mpc/controller.hpp"
+#include "cmpcc/mpc/settings_description.hpp"
 #include "support/measured.hpp"
 #include "test_track.hpp"
 
@@ -63,6 +64,33 @@ TEST(ControllerClosedLoop, PerfectTrackingFliesTwoLapsInsideTheCorridorAtFullPro
   // It completed (almost) two laps of reference time in two laps of flight time.
   EXPECT_GT(controller.lastStep().reference_time, 2.0 * test::kLapTime - 1.0);
   EXPECT_EQ(controller.statistics().fallbacks, 0);
+}
+
+// The controller derives the corridor search's wrap-around from its reference into its own state:
+// the settings it returns are those it was given, for a closed reference (whose window it wraps)
+// and after a new reference, whatever tube.wrap_window said.
+TEST(ControllerClosedLoop, SettingsAreWhatItWasGivenForAClosedReference) {
+  const Trajectory reference = scenario::figureEightReference();
+  ASSERT_TRUE(reference.isClosed());
+  const Corridor corridor = scenario::figureEightCorridor();
+  for (const bool wrap_window : {false, true}) {
+    ControllerSettings given;
+    given.tube.wrap_window = wrap_window;
+    given.mpc.horizon = 12;
+    CmpccController controller(reference, corridor, given);
+    const auto expectGiven = [&](const char* when) {
+      for (const SettingDescription& setting : controllerSettingsDescription()) {
+        EXPECT_EQ(settingValue(controller.settings(), setting), settingValue(given, setting))
+            << setting.key << " " << when << " (given wrap_window " << wrap_window << ")";
+      }
+    };
+    expectGiven("after construction");
+    StateEstimate estimate{reference.position(0.0), reference.velocity(0.0)};
+    controller.step(0.0, estimate);
+    expectGiven("after a step");
+    controller.replaceReference(reference);
+    expectGiven("after replaceReference");
+  }
 }
 
 }  // namespace

@@ -211,6 +211,8 @@ class CmpccController {
   const OcpQpSolution& lastSolution() const { return solution_; }
   const ControllerStatistics& statistics() const { return statistics_; }
   const DisturbanceObserver& disturbanceObserver() const { return observer_; }
+  /// The settings as given at construction; what the controller derives from them (such as
+  /// tube.wrap_window from whether the reference is closed) is its private state.
   const ControllerSettings& settings() const { return settings_; }
   const Trajectory& reference() const { return projector_.trajectory(); }
   const Corridor& corridor() const { return corridor_; }
@@ -285,7 +287,11 @@ class CmpccController {
   double timeLower() const;
   double timeUpper() const;
 
+  /// As given (settings() returns them unchanged).
   ControllerSettings settings_;
+  /// settings_.tube with what the controller derives from its reference: the corridor search's
+  /// window wraps around the ends for a closed one (set again by replaceReference).
+  TubeSettings tube_settings_;
   Corridor corridor_;
   /// The corridor's face-only hand-overs and their bridges (found at set-up).
   FaceHandovers handovers_;

@@ -171,7 +171,8 @@ CmpccController::CmpccController(const Trajectory& reference, const Corridor& co
       plan_(settings.mpc.horizon, settings.mpc.dt),
       candidate_(settings.mpc.horizon, settings.mpc.dt),
       cutter_(makeCutter(settings)) {
-  settings_.tube.wrap_window = reference.isClosed();
+  tube_settings_ = settings_.tube;
+  tube_settings_.wrap_window = reference.isClosed();
   if (cutter_) {
     const std::size_t stages = static_cast<std::size_t>(settings.mpc.horizon) + 1;
     seed_.assign(stages, Eigen::Vector3d::Zero());
@@ -296,7 +297,7 @@ CmpccController::TubeSummary CmpccController::buildTubes() {
     const StageLinearization& stage = stages_[static_cast<std::size_t>(k)];
     if (stage.tangent.norm() > kTangentFloor) direction = stage.tangent;
     PolygonTube& tube = tubes_[static_cast<std::size_t>(k)];
-    buildTube(corridor_, handovers_, stage.position, direction, tube, settings_.tube, hint,
+    buildTube(corridor_, handovers_, stage.position, direction, tube, tube_settings_, hint,
               settings_.mpc.tube_margin);
     if (!tube.hasRows()) ++summary.stages_without_tube;
     if (tube.polyhedron >= 0) hint = tube.polyhedron;
@@ -403,7 +404,7 @@ bool CmpccController::cutLocalCorridor(double time, const Eigen::Vector3d& posit
 void CmpccController::localTube(int preferred, const Eigen::Vector3d& point,
                                 const Eigen::Vector3d& direction, PolygonTube& tube) {
   const local::LocalCorridorCutter& cutter = *cutter_;
-  buildTube(cutter.polyhedron(preferred), point, direction, tube, settings_.tube);
+  buildTube(cutter.polyhedron(preferred), point, direction, tube, tube_settings_);
   tube.polyhedron = preferred;
   if (tube.status == TubeStatus::ok) return;
   // The point is outside its stage's polyhedron (the reference beside a detour, or past the
@@ -413,7 +414,7 @@ void CmpccController::localTube(int preferred, const Eigen::Vector3d& point,
   bool best_rows = tube.hasRows();
   for (int i = 0; i < cutter.polyhedronCount(); ++i) {
     if (i == preferred) continue;
-    buildTube(cutter.polyhedron(i), point, direction, scratch_tube_, settings_.tube);
+    buildTube(cutter.polyhedron(i), point, direction, scratch_tube_, tube_settings_);
     if (!scratch_tube_.hasRows()) continue;
     const bool inside = scratch_tube_.status == TubeStatus::ok;
     const bool better =
@@ -584,7 +585,7 @@ CmpccController::TubeSummary CmpccController::buildLocalTubes() {
     localTube(preferred, point, slice_direction, tube);
     if (intersected) {
       // The global slice as the global mode takes it: a face-only hand-over's bridge included.
-      buildTube(corridor_, handovers_, point, slice_direction, global_tube_, settings_.tube,
+      buildTube(corridor_, handovers_, point, slice_direction, global_tube_, tube_settings_,
                 global_hint, settings_.mpc.tube_margin);
       global_hints_[i] = global_tube_.polyhedron;
       if (global_tube_.polyhedron >= 0) global_hint = global_tube_.polyhedron;
@@ -895,7 +896,7 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
 
 void CmpccController::replaceReference(const Trajectory& reference) {
   projector_ = ClosestPointProjector(reference, settings_.projection);
-  settings_.tube.wrap_window = reference.isClosed();
+  tube_settings_.wrap_window = reference.isClosed();
   for (PolygonTube& tube : tubes_) tube.polyhedron = -1;
   warm_start_available_ = false;
   if (phase_ == ControllerPhase::waiting_for_estimate) return;

@@ -1,34 +1,67 @@
 #include "cmpcc/scenario/monte_carlo_settings.hpp"
 
-#include <cmath>
-#include <sstream>
+#include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "cmpcc/core/number_text.hpp"
 
 namespace cmpcc::scenario {
 namespace {
 
-[[noreturn]] void fail(const std::string& field, const std::string& rule, double value) {
-  std::ostringstream message;
-  message << "MonteCarloSettings." << field << " = " << value << ": must be " << rule;
-  throw std::invalid_argument(message.str());
+using S = MonteCarloSettings;
+
+constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+
+constexpr DrawRangeField range(const char* name, DrawRange S::*field, const char* unit,
+                               SettingRange bounds, const char* help) {
+  return {realSetting<S>(name, nullptr, unit, bounds, help).description, field};
 }
 
-// lowest: the smallest allowed value; strict: the bound itself is excluded.
-void checkRange(const char* name, const DrawRange& range, double lowest, bool strict) {
-  if (!range.enabled) return;
-  const std::string field(name);
-  if (!std::isfinite(range.min)) fail(field + ".min", "finite", range.min);
-  if (!std::isfinite(range.max)) fail(field + ".max", "finite", range.max);
-  const bool ok = strict ? range.min > lowest : range.min >= lowest;
-  if (!ok) {
-    std::ostringstream rule;
-    rule << (strict ? "> " : ">= ") << lowest;
-    fail(field + ".min", rule.str(), range.min);
-  }
-  if (range.max < range.min) {
-    fail(field + ".max", ">= min (" + std::to_string(range.min) + ")", range.max);
-  }
+// The bounds are what the draw can apply (magnitudes >= 0, factors > 0, the hit's start a
+// fraction of the flight); their sizes are the scenario's business (docs/formats.md).
+constexpr DrawRangeField kRanges[] = {
+    range("hit_impulse", &S::hit_impulse, "N s", closedRange(0.0, kUnbounded),
+          "Impulse of one hit, delivered as a constant force over hit_duration in a drawn "
+          "direction (hit_direction)."),
+    range("hit_time", &S::hit_time, "", closedRange(0.0, 1.0),
+          "Start of the hit as a fraction of the flight's nominal length (the reference's "
+          "duration times the laps, or the duration); cannot be off (turn hit_impulse off)."),
+    range("wind_speed", &S::wind_speed, "m/s", closedRange(0.0, kUnbounded),
+          "Constant wind speed in a drawn direction (wind_direction), added to the scenario's."),
+    range("gust_intensity", &S::gust_intensity, "m/s", closedRange(0.0, kUnbounded),
+          "Gust intensity: the stationary standard deviation per axis of a gust process."),
+    range("position_noise", &S::position_noise, "m", closedRange(0.0, kUnbounded),
+          "Standard deviation per axis of the odometry's position noise."),
+    range("velocity_noise", &S::velocity_noise, "m/s", closedRange(0.0, kUnbounded),
+          "Standard deviation per axis of the odometry's velocity noise."),
+    range("odometry_delay", &S::odometry_delay, "s", closedRange(0.0, kUnbounded),
+          "Delay of the odometry's samples."),
+    range("mass_factor", &S::mass_factor, "", openRange(0.0, kUnbounded),
+          "True mass / nominal, multiplying the scenario's own mismatch."),
+    range("drag_factor", &S::drag_factor, "", closedRange(0.0, kUnbounded),
+          "True drag coefficient / nominal, multiplying the scenario's own mismatch."),
+    range("motor_factor", &S::motor_factor, "", openRange(0.0, kUnbounded),
+          "True thrust coefficient / nominal, multiplying the scenario's own mismatch."),
+    range("start_offset", &S::start_offset, "m", closedRange(0.0, kUnbounded),
+          "Distance of the initial position from the reference's start, in a direction uniform "
+          "on the sphere."),
+};
+
+constexpr SettingField<S> kFields[] = {
+    realSetting<S>("hit_duration", &S::hit_duration, "s", openRange(0.0, kUnbounded),
+                   "Duration of a hit's constant force."),
+    realSetting<S>("gust_correlation_time", &S::gust_correlation_time, "s",
+                   openRange(0.0, kUnbounded), "Correlation time of the drawn gust process."),
+    flagSetting<S>("keep_scenario_disturbances", &S::keep_scenario_disturbances,
+                   "Keep the scenario's own disturbances (fans, hits, wind, gusts, mismatch) "
+                   "under the drawn ones; off flies the drawn ones alone (the scenario file's "
+                   "`scenario_disturbances`)."),
+};
+
+[[noreturn]] void failBound(const DrawRangeField& field, const char* bound, double value) {
+  const std::string name = std::string("MonteCarloSettings.") + field.description.key + bound;
+  throw std::invalid_argument(settingValueProblem(name, field.description, &value, 1));
 }
 
 }  // namespace
@@ -37,26 +70,30 @@ const char* toString(DirectionDistribution distribution) {
   return distribution == DirectionDistribution::horizontal ? "horizontal" : "sphere";
 }
 
+DrawRangeFields monteCarloRangeFields() { return {kRanges, sizeof(kRanges) / sizeof(kRanges[0])}; }
+
+SettingFields<MonteCarloSettings> monteCarloSettingFields() {
+  return {kFields, sizeof(kFields) / sizeof(kFields[0])};
+}
+
 void MonteCarloSettings::validate() const {
-  checkRange("hit_impulse", hit_impulse, 0.0, false);
-  if (!std::isfinite(hit_duration) || hit_duration <= 0.0) {
-    fail("hit_duration", "finite and > 0", hit_duration);
+  if (!hit_time.enabled) {
+    throw std::invalid_argument(
+        "MonteCarloSettings.hit_time: off is not allowed: a range in [0, 1] (turn hit_impulse "
+        "off instead)");
   }
-  if (!hit_time.enabled) fail("hit_time", "a range in [0, 1] (turn hit_impulse off instead)", 0);
-  checkRange("hit_time", hit_time, 0.0, false);
-  if (hit_time.max > 1.0) fail("hit_time.max", "<= 1 (a fraction of the flight)", hit_time.max);
-  checkRange("wind_speed", wind_speed, 0.0, false);
-  checkRange("gust_intensity", gust_intensity, 0.0, false);
-  if (!std::isfinite(gust_correlation_time) || gust_correlation_time <= 0.0) {
-    fail("gust_correlation_time", "finite and > 0", gust_correlation_time);
+  for (const DrawRangeField& field : monteCarloRangeFields()) {
+    const DrawRange& range = this->*field.range;
+    if (!range.enabled) continue;
+    if (!settingValueAllowed(field.description, range.min)) failBound(field, ".min", range.min);
+    if (!settingValueAllowed(field.description, range.max)) failBound(field, ".max", range.max);
+    if (range.max < range.min) {
+      throw std::invalid_argument(std::string("MonteCarloSettings.") + field.description.key +
+                                  ".max: " + shortestNumberText(range.max) + " is not >= min (" +
+                                  shortestNumberText(range.min) + ")");
+    }
   }
-  checkRange("position_noise", position_noise, 0.0, false);
-  checkRange("velocity_noise", velocity_noise, 0.0, false);
-  checkRange("odometry_delay", odometry_delay, 0.0, false);
-  checkRange("mass_factor", mass_factor, 0.0, true);
-  checkRange("drag_factor", drag_factor, 0.0, false);
-  checkRange("motor_factor", motor_factor, 0.0, true);
-  checkRange("start_offset", start_offset, 0.0, false);
+  checkSettingFields(monteCarloSettingFields(), *this, "MonteCarloSettings.");
 }
 
 }  // namespace cmpcc::scenario

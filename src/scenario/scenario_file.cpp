@@ -293,20 +293,16 @@ MonteCarloSettings readMonteCarlo(const Reader& reader, const YAML::Node& node) 
   MonteCarloSettings settings;
   if (!node.IsDefined() || node.IsNull()) return settings;
   reader.requireMap(node, "montecarlo");
-  const std::vector<std::pair<const char*, DrawRange*>> ranges = {
-      {"hit_impulse", &settings.hit_impulse},       {"hit_time", &settings.hit_time},
-      {"wind_speed", &settings.wind_speed},         {"gust_intensity", &settings.gust_intensity},
-      {"position_noise", &settings.position_noise}, {"velocity_noise", &settings.velocity_noise},
-      {"odometry_delay", &settings.odometry_delay}, {"mass_factor", &settings.mass_factor},
-      {"drag_factor", &settings.drag_factor},       {"motor_factor", &settings.motor_factor},
-      {"start_offset", &settings.start_offset}};
   std::vector<std::string> allowed = {"hit_duration", "hit_direction", "wind_direction",
                                       "gust_correlation_time", "scenario_disturbances"};
-  for (const auto& entry : ranges) allowed.emplace_back(entry.first);
+  for (const DrawRangeField& field : monteCarloRangeFields()) {
+    allowed.emplace_back(field.description.key);
+  }
   reader.checkKeys(node, "montecarlo", allowed);
-  for (const auto& [key, range] : ranges) {
+  for (const DrawRangeField& field : monteCarloRangeFields()) {
+    const char* key = field.description.key;
     if (node[key].IsDefined()) {
-      *range = readRange(reader, node[key], std::string("montecarlo.") + key);
+      settings.*field.range = readRange(reader, node[key], std::string("montecarlo.") + key);
     }
   }
   settings.hit_duration =

@@ -11,27 +11,36 @@ namespace {
 // Absorbs the rounding of accumulated simulation time against the k / rate schedule.
 constexpr double kTimeTolerance = 1e-9;
 
-void requireNonNegative(const char* name, double value) {
-  if (!std::isfinite(value) || value < 0.0) {
-    std::ostringstream message;
-    message << "OdometrySettings." << name << " must be finite and >= 0, got " << value;
-    throw std::invalid_argument(message.str());
-  }
-}
+using S = OdometrySettings;
+
+// The upper bounds keep the buffer of pending samples (2 delay * rate + 2 of them) under a few
+// hundred thousand; the noises' bounds are far beyond any odometry worth simulating.
+constexpr SettingField<S> kFields[] = {
+    realSetting<S>("rate", &S::rate, "Hz", openBelowRange(0.0, 1e4),
+                   "Samples per second (taken on the simulator's steps at or after each due "
+                   "time)."),
+    realSetting<S>("delay", &S::delay, "s", closedRange(0.0, 10.0),
+                   "A sample stamped t becomes available at t + delay."),
+    realSetting<S>("position_noise_std", &S::position_noise_std, "m", closedRange(0.0, 100.0),
+                   "Standard deviation of the white Gaussian noise per axis of the position."),
+    realSetting<S>("velocity_noise_std", &S::velocity_noise_std, "m/s", closedRange(0.0, 100.0),
+                   "Standard deviation of the noise per axis of the velocity."),
+    realSetting<S>("attitude_noise_std", &S::attitude_noise_std, "rad", closedRange(0.0, 1.0),
+                   "Standard deviation per body axis of a small rotation applied to the "
+                   "attitude."),
+    realSetting<S>("angular_velocity_noise_std", &S::angular_velocity_noise_std, "rad/s",
+                   closedRange(0.0, 100.0),
+                   "Standard deviation of the noise per axis of the angular velocity."),
+};
 
 }  // namespace
 
+SettingFields<OdometrySettings> odometrySettingFields() {
+  return {kFields, sizeof(kFields) / sizeof(kFields[0])};
+}
+
 void OdometrySettings::validate() const {
-  if (!std::isfinite(rate) || rate <= 0.0) {
-    std::ostringstream message;
-    message << "OdometrySettings.rate must be finite and > 0 Hz, got " << rate;
-    throw std::invalid_argument(message.str());
-  }
-  requireNonNegative("delay", delay);
-  requireNonNegative("position_noise_std", position_noise_std);
-  requireNonNegative("velocity_noise_std", velocity_noise_std);
-  requireNonNegative("attitude_noise_std", attitude_noise_std);
-  requireNonNegative("angular_velocity_noise_std", angular_velocity_noise_std);
+  checkSettingFields(odometrySettingFields(), *this, "OdometrySettings.");
 }
 
 Odometry::Odometry(const OdometrySettings& settings, double start_time,

@@ -174,6 +174,22 @@ TEST(ScenarioFile, BadMonteCarloRangesNameTheField) {
               "expected [min, max]");
 }
 
+// The montecarlo: keys are the drawn quantities of monteCarloRangeFields(), each read into its
+// range and checked against the table's bounds (all of them start at 0).
+TEST(ScenarioFile, EveryDrawnRangeOfTheTableIsAKeyCheckedByItsBounds) {
+  ASSERT_EQ(monteCarloRangeFields().size(), 11u);
+  for (const DrawRangeField& field : monteCarloRangeFields()) {
+    const std::string key = field.description.key;
+    ASSERT_EQ(field.description.lower, 0.0) << key;
+    expectError("montecarlo:\n  " + key + ": [-1, 0.5]\n", "MonteCarloSettings." + key + ".min",
+                "-1");
+    const Scenario loaded =
+        loadScenario(writeScenario("good.yaml", "montecarlo:\n  " + key + ": [0.25, 0.5]\n"));
+    EXPECT_EQ((loaded.montecarlo.*field.range).min, 0.25) << key;
+    EXPECT_EQ((loaded.montecarlo.*field.range).max, 0.5) << key;
+  }
+}
+
 TEST(BuiltinScenarios, NamesResolveAndUnknownNamesAreListed) {
   // The hand-made laps (the planner-made ones: tests/scenario/world_scenario.cpp).
   for (const std::string name :

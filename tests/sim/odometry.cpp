@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "cmpcc/sim/odometry.hpp"
@@ -142,6 +144,47 @@ TEST(OdometrySettings, Validate) {
   settings = OdometrySettings();
   settings.delay = -0.1;
   EXPECT_THROW(Odometry(settings, 0.0, QuadrotorState()), std::invalid_argument);
+}
+
+// validate() is the table's ranges: each field just outside its range (and not finite) is named
+// with its value, at its bounds it is accepted.
+TEST(OdometrySettings, ValidateChecksEveryFieldOfItsTable) {
+  const cmpcc::SettingFields<OdometrySettings> fields = cmpcc::sim::odometrySettingFields();
+  ASSERT_EQ(fields.size(), 6u);
+  EXPECT_NO_THROW(OdometrySettings().validate());
+  for (const cmpcc::SettingField<OdometrySettings>& field : fields) {
+    const cmpcc::SettingDescription& d = field.description;
+    const std::string name = std::string("OdometrySettings.") + d.key;
+    for (const double bad :
+         {d.lower_open ? d.lower : d.lower - 1e-3, d.upper_open ? d.upper : d.upper * 1.001,
+          std::numeric_limits<double>::quiet_NaN()}) {
+      OdometrySettings settings;
+      settings.*field.real = bad;
+      try {
+        settings.validate();
+        ADD_FAILURE() << name << " = " << bad << " accepted";
+      } catch (const std::invalid_argument& error) {
+        EXPECT_EQ(std::string(error.what()).rfind(name + ": ", 0), 0u) << error.what();
+      }
+    }
+    for (const double good : {d.lower_open ? d.lower + 1e-9 : d.lower, d.upper}) {
+      OdometrySettings settings;
+      settings.*field.real = good;
+      EXPECT_NO_THROW(settings.validate()) << name << " = " << good;
+    }
+  }
+  OdometrySettings settings;
+  settings.delay = -1.0;
+  EXPECT_THROW(
+      {
+        try {
+          settings.validate();
+        } catch (const std::invalid_argument& error) {
+          EXPECT_STREQ(error.what(), "OdometrySettings.delay: -1 is not in [0, 10]");
+          throw;
+        }
+      },
+      std::invalid_argument);
 }
 
 }  // namespace

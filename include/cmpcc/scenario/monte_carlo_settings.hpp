@@ -4,6 +4,10 @@
 /// scenario file's optional `montecarlo:` section (docs/formats.md), else these defaults, chosen
 /// for a 4 m/s indoor drone of about 1 kg (docs/formats.md says why each range).
 
+#include <cstddef>
+
+#include "cmpcc/core/setting_fields.hpp"
+
 namespace cmpcc::scenario {
 
 /// One drawn quantity: uniform on [min, max] (fixed when min == max), or off (not applied: no
@@ -51,10 +55,32 @@ struct MonteCarloSettings {
   /// ones (true), or fly the drawn ones alone (false).
   bool keep_scenario_disturbances = true;
 
-  /// Throws std::invalid_argument naming the field and the value: non-finite numbers,
-  /// min > max, negative magnitudes, factors <= 0 (drag < 0), hit_time outside [0, 1] or off,
-  /// hit_duration or gust_correlation_time <= 0.
+  /// Throws std::invalid_argument naming the field and the value: a bound of an enabled range
+  /// outside its monteCarloRangeFields() range ("MonteCarloSettings.wind_speed.min: -1 is not
+  /// in [0, 100]"), min > max, hit_time off, a field outside its monteCarloSettingFields() range.
   void validate() const;
 };
+
+/// The description of one drawn quantity (a DrawRange of MonteCarloSettings): its key (the
+/// field's name, the scenario file's key under `montecarlo:`), unit, help and the range both
+/// its min and its max must lie in (kind real), and where it is.
+struct DrawRangeField {
+  SettingDescription description;
+  DrawRange MonteCarloSettings::*range;
+};
+
+/// The drawn quantities, in declaration order (a view of a static table).
+struct DrawRangeFields {
+  const DrawRangeField* first;
+  std::size_t count;
+  const DrawRangeField* begin() const { return first; }
+  const DrawRangeField* end() const { return first + count; }
+  std::size_t size() const { return count; }
+};
+DrawRangeFields monteCarloRangeFields();
+
+/// The numeric fields besides the ranges (hit_duration, gust_correlation_time,
+/// keep_scenario_disturbances; the directions are enums).
+SettingFields<MonteCarloSettings> monteCarloSettingFields();
 
 }  // namespace cmpcc::scenario

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cmpcc/core/setting_fields.hpp"
 #include "cmpcc/sim/quadrotor.hpp"
 #include "cmpcc/sim/random.hpp"
 
@@ -22,17 +23,22 @@ struct OdometrySample {
 };
 
 struct OdometrySettings {
-  double rate = 400.0;              ///< Hz, > 0
-  double delay = 0.0;               ///< s, >= 0: a sample stamped t becomes available at t + delay
+  double rate = 400.0;              ///< Hz: a sample every 1 / rate
+  double delay = 0.0;               ///< s: a sample stamped t becomes available at t + delay
   double position_noise_std = 0.0;  ///< m, per axis, white Gaussian
   double velocity_noise_std = 0.0;  ///< m/s, per axis
   double attitude_noise_std = 0.0;  ///< rad, per body axis of a small rotation
   double angular_velocity_noise_std = 0.0;  ///< rad/s, per axis
-  std::uint64_t seed = 7;
+  std::uint64_t seed = 7;                   ///< not in the table (64-bit)
 
-  /// Throws std::invalid_argument naming the field and the value.
+  /// Throws std::invalid_argument naming the field and the value (odometrySettingFields'
+  /// ranges: "OdometrySettings.delay: -1 is not in [0, 10]").
   void validate() const;
 };
+
+/// The description of OdometrySettings' numeric fields: the ranges validate() checks (the
+/// pending samples' buffer holds 2 delay * rate + 2, so the bounds keep it within memory).
+SettingFields<OdometrySettings> odometrySettingFields();
 
 /// Samples the true state on the schedule start + k / rate: sample k is taken at the first
 /// update() time at or after its due time (so with a 1 kHz simulation the stamps sit on the

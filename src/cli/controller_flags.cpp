@@ -3,78 +3,56 @@
 #include "cmpcc/core/number_text.hpp"
 #include "cmpcc/mpc/controller_settings.hpp"
 #include "cmpcc/mpc/settings_description.hpp"
-#include "option_checks.hpp"
+#include "cmpcc/scenario/scenario_flight.hpp"
 
 namespace cmpcc::cli {
 
 namespace {
 
-template <class Value>
-CLI::Validator mpcField(std::function<void(MpcSettings&, Value)> assign) {
-  return validatedBy<MpcSettings, Value>(std::move(assign));
+// "8,8,8" for a vector3, "0.005" else.
+std::string valuesText(const std::vector<double>& values) {
+  std::string text;
+  for (const double value : values) text += (text.empty() ? "" : ",") + shortestNumberText(value);
+  return text;
 }
 
 }  // namespace
 
 void addControllerFlags(CLI::App& command, ControllerFlags& flags) {
-  command.add_option("--rho", flags.rho, "progress weight (default 0.005)")
-      ->check(mpcField<double>([](MpcSettings& s, double v) { s.progress_weight = v; }));
-  command.add_option("--horizon", flags.horizon, "MPC stages N (default 20)")
-      ->check(mpcField<int>([](MpcSettings& s, int v) { s.horizon = v; }));
-  command
-      .add_option("--vt-max", flags.progress_rate_max,
-                  "upper bound of the progress rate vt (default 1.1; the authors' 1)")
-      ->check(mpcField<double>([](MpcSettings& s, double v) { s.progress_rate_max = v; }));
-  command
-      .add_option("--jerk-limit", flags.jerk_limit,
-                  "jerk bound of x, y, z (m/s^3; default: the scenario's, else 8)")
-      ->check(mpcField<double>([](MpcSettings& s, double v) { s.jerk_limit.setConstant(v); }));
-  command
-      .add_option("--observer-gain", flags.observer_gain,
-                  "gain of the disturbance observer per step, in (0, 1] (default 0.5)")
-      ->check(validatedBy<DisturbanceObserverSettings, double>(
-          [](DisturbanceObserverSettings& s, double v) { s.gain = v; }));
-  command.add_flag("--no-observer", flags.no_observer,
-                   "no disturbance estimate: feed-forward the planned acceleration (the paper)");
-  command
-      .add_option("--progress-rate-weight", flags.progress_rate_weight,
-                  "weight of (vt - 1)^2 per stage: keep the reference's clock (default 0.1; 0: "
-                  "the paper's linear progress term alone)")
-      ->check(mpcField<double>([](MpcSettings& s, double v) { s.progress_rate_weight = v; }));
-  command
-      .add_option("--clock-weight", flags.clock_weight,
-                  "weight of (t - reference clock)^2 per stage: make up a lag (default 0.5; 0: "
-                  "off)")
-      ->check(mpcField<double>([](MpcSettings& s, double v) { s.clock_weight = v; }));
-  command
-      .add_option("--tube-margin", flags.tube_margin,
-                  "safety margin the plan keeps inside the corridor (m, default 0.05)")
-      ->check(mpcField<double>([](MpcSettings& s, double v) { s.tube_margin = v; }));
-  command.add_flag("--no-lag-compensation", flags.no_lag_compensation,
-                   "command the planned acceleration without leading it by the vehicle's "
-                   "inner-loop lag (the paper)");
-  command
-      .add_option("--tube-slack-weight", flags.tube_slack_weight,
-                  "penalty per metre of tube violation per stage (default 100)")
-      ->check(mpcField<double>([](MpcSettings& s, double v) { s.tube_slack_weight = v; }));
-  command.add_flag("--hard-tube", flags.hard_tube, "no slacks on the tube (the paper's QP)");
-  command.add_flag("--no-tube", flags.no_tube, "no tube constraints at all");
+  // A flight's default is not always the library's (ControllerSettings{}): the defaults shown are
+  // those of a flight whose scenario states nothing (scenario::simulatedFlightDefaults), the
+  // library's added where they differ.
+  const ControllerSettings library;
+  const ControllerSettings flight = scenario::simulatedFlightDefaults().cmpcc;
   for (const SettingDescription& setting : controllerSettingsDescription()) {
     if (setting.option == nullptr) continue;
     const std::string key = setting.key;
-    std::string values;
-    for (const double value : settingValue(ControllerSettings{}, setting)) {
-      values += (values.empty() ? "" : ",") + shortestNumberText(value);
+    const std::string option = std::string("--") + setting.option;
+    const std::string flight_default = valuesText(settingValue(flight, setting));
+    const std::string library_default = valuesText(settingValue(library, setting));
+    const std::string defaults = flight_default == library_default
+                                     ? "default " + flight_default
+                                     : "default " + flight_default +
+                                           " unless the scenario states its own, " +
+                                           library_default + " in ControllerSettings";
+    if (setting.option_is_switch) {
+      const run::SettingAssignment written = run::optionAssignment(setting, "");
+      command.add_flag(
+          option, flags.switches[key],
+          "sets " + run::settingAssignmentText(written) + " (the setting: " + setting.help + ")");
+      continue;
     }
     const std::string unit = *setting.unit == '\0' ? "" : std::string(setting.unit) + ", ";
+    const std::string values =
+        setting.kind == SettingKind::vector3 ? "; one number for x, y, z or x,y,z" : "";
     command
-        .add_option(std::string("--") + setting.option, flags.named[key],
-                    std::string(setting.help) + " (" + unit + "default " + values + ", " +
-                        setting.rule + "; the setting " + key + ")")
+        .add_option(option, flags.named[key],
+                    std::string(setting.help) + " (" + unit + defaults + ", " + setting.rule +
+                        values + "; the setting " + key + ")")
         ->check(CLI::Validator(
-            [key](std::string& text) -> std::string {
+            [&setting](std::string& text) -> std::string {
               try {
-                run::parseSettingAssignment(key + "=" + text);
+                run::optionAssignment(setting, text);
               } catch (const std::invalid_argument& error) {
                 return "value '" + text + "' rejected: " + error.what();
               }
@@ -103,21 +81,11 @@ void addControllerFlags(CLI::App& command, ControllerFlags& flags) {
 
 run::ControllerOptions controllerOptionsFrom(const ControllerFlags& flags) {
   run::ControllerOptions options;
-  if (flags.rho >= 0.0) options.rho = flags.rho;
-  if (flags.horizon > 0) options.horizon = flags.horizon;
-  if (flags.progress_rate_max > 0.0) options.progress_rate_max = flags.progress_rate_max;
-  if (flags.jerk_limit > 0.0) options.jerk_limit = flags.jerk_limit;
-  if (flags.observer_gain > 0.0) options.observer_gain = flags.observer_gain;
-  if (flags.progress_rate_weight >= 0.0) options.progress_rate_weight = flags.progress_rate_weight;
-  if (flags.clock_weight >= 0.0) options.clock_weight = flags.clock_weight;
-  if (flags.tube_margin >= 0.0) options.tube_margin = flags.tube_margin;
-  if (flags.tube_slack_weight > 0.0) options.tube_slack_weight = flags.tube_slack_weight;
-  options.no_observer = flags.no_observer;
-  options.no_lag_compensation = flags.no_lag_compensation;
-  options.hard_tube = flags.hard_tube;
-  options.no_tube = flags.no_tube;
+  for (const auto& [key, given] : flags.switches) {
+    if (given) run::addSetting(options, run::optionAssignment(*findSetting(key), ""));
+  }
   for (const auto& [key, text] : flags.named) {
-    if (!text.empty()) run::addSetting(options, run::parseSettingAssignment(key + "=" + text));
+    if (!text.empty()) run::addSetting(options, run::optionAssignment(*findSetting(key), text));
   }
   for (const std::string& text : flags.set) {
     run::addSetting(options, run::parseSettingAssignment(text));

@@ -11,36 +11,24 @@
 
 namespace cmpcc::cli {
 
-/// The options as CLI11 reads them: a number below its range (or 0 for --horizon) is "not given".
+/// The options as CLI11 reads them.
 struct ControllerFlags {
-  double rho = -1.0;
-  int horizon = 0;
-  double progress_rate_max = -1.0;
-  double jerk_limit = -1.0;
-  double observer_gain = -1.0;
-  double progress_rate_weight = -1.0;
-  double clock_weight = -1.0;
-  double tube_margin = -1.0;
-  double tube_slack_weight = -1.0;
-  bool no_observer = false;
-  bool no_lag_compensation = false;
-  bool hard_tube = false;
-  bool no_tube = false;
   /// `--set KEY=VALUE`, each checked by run::parseSettingAssignment.
   std::vector<std::string> set;
   /// The value text of each setting's own option (SettingDescription::option) by setting key;
   /// empty: not given.
   std::map<std::string, std::string> named;
+  /// Whether each setting's own switch (SettingDescription::option_is_switch) was given.
+  std::map<std::string, bool> switches;
 };
 
-/// Adds --rho, --horizon, --vt-max, --jerk-limit, --observer-gain, --no-observer,
-/// --progress-rate-weight, --clock-weight, --tube-margin, --no-lag-compensation,
-/// --tube-slack-weight, --hard-tube and --no-tube, each checked by the settings' validate(), an
-/// option for every setting of controllerSettingsDescription() that names one (its help, unit,
-/// default and range from the description), and the generic --set KEY=VALUE (repeatable) for any
-/// setting.
+/// Adds an option for every setting of controllerSettingsDescription() that names one (--rho,
+/// --horizon, --no-tube, --max-iterations, ...: its help, unit, default and range from the
+/// description), and the generic --set KEY=VALUE (repeatable) for any setting.
 void addControllerFlags(CLI::App& command, ControllerFlags& flags);
 
+/// The named options first, then the --set assignments in the order given (the last of a key
+/// wins).
 run::ControllerOptions controllerOptionsFrom(const ControllerFlags& flags);
 
 }  // namespace cmpcc::cli

@@ -16,7 +16,10 @@
 #include "cmpcc/mpc/settings_description.hpp"
 #include "cmpcc/planning/global_planner.hpp"
 #include "cmpcc/planning/reference_optimizer.hpp"
+#include "cmpcc/scenario/monte_carlo_settings.hpp"
+#include "cmpcc/scenario/scenario_flight.hpp"
 #include "cmpcc/sim/flight_run.hpp"
+#include "cmpcc/sim/odometry.hpp"
 #include "cmpcc/sim/range_sensor.hpp"
 #include "commands.hpp"
 
@@ -43,13 +46,51 @@ struct Row {
   std::string key;
   std::string rule;
   std::vector<double> defaults;
+  /// A controller setting: its values in a flight whose scenario states none
+  /// (scenario::simulatedFlightDefaults), listed where they differ from `defaults`.
+  std::vector<double> flight_defaults = {};
+  /// Instead of the kind's name ("range" for a Monte Carlo range, min,max as its default).
+  std::string kind_text = {};
 };
 
 std::vector<Row> controllerRows() {
   std::vector<Row> rows;
+  const ControllerSettings flight = scenario::simulatedFlightDefaults().cmpcc;
   for (const SettingDescription& setting : controllerSettingsDescription()) {
+    rows.push_back({setting, setting.key, setting.rule, settingValue(ControllerSettings{}, setting),
+                    settingValue(flight, setting)});
+  }
+  return rows;
+}
+
+// A drawn range's rule: "min <= max, each in [0, 1]", "min <= max, each >= 0".
+std::string rangeRule(const SettingDescription& setting) {
+  const std::string rule = settingRuleText(setting);
+  const bool interval = rule.front() == '[' || rule.front() == '(';
+  return "min <= max, each " + std::string(interval ? "in " : "") + rule;
+}
+
+// The drawn quantities' ranges (their min and max in the rule) and the other numeric fields.
+std::vector<Row> monteCarloRows() {
+  std::vector<Row> rows;
+  static const scenario::MonteCarloSettings defaults{};
+  for (const scenario::DrawRangeField& field : scenario::monteCarloRangeFields()) {
+    const scenario::DrawRange& range = defaults.*field.range;
     rows.push_back(
-        {setting, setting.key, setting.rule, settingValue(ControllerSettings{}, setting)});
+        {field.description,
+         std::string("montecarlo.") + field.description.key,
+         rangeRule(field.description),
+         range.enabled ? std::vector<double>{range.min, range.max} : std::vector<double>{},
+         {},
+         "range"});
+  }
+  for (const SettingField<scenario::MonteCarloSettings>& field :
+       scenario::monteCarloSettingFields()) {
+    double values[3];
+    const int count = readSettingField(field, defaults, values);
+    rows.push_back({field.description, std::string("montecarlo.") + field.description.key,
+                    settingRuleText(field.description),
+                    std::vector<double>(values, values + count)});
   }
   return rows;
 }
@@ -72,14 +113,42 @@ std::vector<Row> tableRows(const SettingFields<Settings>& fields, const char* pr
 // The planner's table (planning::plannerSettingFields) with the scenario file's prefix.
 std::vector<Row> plannerRows() { return tableRows(planning::plannerSettingFields(), "planner."); }
 
-// The default as `--set` takes it: 0.05, 20, true, 8,8,8.
-std::string defaultText(const Row& row) {
-  if (row.setting.kind == SettingKind::flag) return row.defaults[0] != 0.0 ? "true" : "false";
+// Values as `--set` takes them: 0.05, 20, true, 8,8,8 (a range: min,max, or off).
+std::string valuesText(const Row& row, const std::vector<double>& values) {
+  if (values.empty()) return "off";
+  if (row.setting.kind == SettingKind::flag) return values[0] != 0.0 ? "true" : "false";
   std::string text;
-  for (std::size_t i = 0; i < row.defaults.size(); ++i) {
-    text += (i == 0 ? "" : ",") + shortestNumberText(row.defaults[i]);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    text += (i == 0 ? "" : ",") + shortestNumberText(values[i]);
   }
   return text;
+}
+
+// The default, and a flight's where it differs.
+std::string defaultText(const Row& row) {
+  std::string text = valuesText(row, row.defaults);
+  if (!row.flight_defaults.empty() && row.flight_defaults != row.defaults) {
+    text += " (a flight: " + valuesText(row, row.flight_defaults) + ")";
+  }
+  return text;
+}
+
+// The key, and the setting's own option of `cmpcc fly` and `cmpcc montecarlo`.
+std::string keyText(const Row& row) {
+  std::string text = "`" + row.key + "`";
+  if (row.setting.option != nullptr) {
+    text += " (`--" + std::string(row.setting.option) + "`";
+    if (row.setting.option_is_switch) {
+      text += " sets " +
+              valuesText(row, std::vector<double>(row.defaults.size(), row.setting.switch_value));
+    }
+    text += ")";
+  }
+  return text;
+}
+
+std::string kindText(const Row& row) {
+  return row.kind_text.empty() ? kindName(row.setting.kind) : row.kind_text;
 }
 
 std::string markdownCell(const std::string& text) {
@@ -95,7 +164,7 @@ void printMarkdownTable(const std::vector<Row>& rows) {
   std::cout << "| key | kind | unit | default | range | help |\n"
                "|---|---|---|---|---|---|\n";
   for (const Row& row : rows) {
-    std::cout << "| `" << row.key << "` | " << kindName(row.setting.kind) << " | "
+    std::cout << "| " << keyText(row) << " | " << kindText(row) << " | "
               << markdownCell(row.setting.unit) << " | " << defaultText(row) << " | "
               << markdownCell(row.rule) << " | " << markdownCell(row.setting.help) << " |\n";
   }
@@ -107,11 +176,18 @@ void printMarkdown() {
                "as `controllerSettingsDescription()` (include/cmpcc/mpc/settings_description.hpp) "
                "describes it: the key is the field's dotted path, the range is what `validate()` "
                "accepts (for a vector3, every component), and the default is that of "
-               "`ControllerSettings{}` (a scenario may change some: its jerk bound, the simulated "
-               "vehicle's inner-loop lag; the controller sets `tube.wrap_window` from its "
-               "reference). `cmpcc fly` and `cmpcc montecarlo` set any of them with "
-               "`--set KEY=VALUE` (a number, `x,y,z` for a vector3, `true`/`false` for a flag), "
-               "the Python package with `settings={KEY: VALUE}`.\n\n"
+               "`ControllerSettings{}`, the library's. A flight (`cmpcc fly`, `cmpcc montecarlo`, "
+               "the Python package) starts from the simulated vehicle's where they differ, shown "
+               "as \"a flight: ...\" (`scenario::simulatedFlightDefaults`: its inner-loop lag and "
+               "envelope, the jerk bound `scenario::kSimulatedVehicleJerkLimit`), then takes what "
+               "its scenario states (its `jerk_limit`), then the options; the controller derives "
+               "the corridor search's wrap-around from its reference, whatever "
+               "`tube.wrap_window` says. `cmpcc fly` and `cmpcc montecarlo` set any setting with "
+               "`--set KEY=VALUE` (a number, `x,y,z` for a vector3, `true`/`false` for a flag) "
+               "and those with an option (after the key) with it too: `--NAME VALUE` (a vector3: "
+               "one number for every axis, or `x,y,z`), or a switch `--NAME` that writes one "
+               "value (its help says which); the Python package with `settings={KEY: VALUE}` and "
+               "the options as keywords (`-` as `_`: `rho=0.01`, `no_tube=True`).\n\n"
                "This file is generated: `cmpcc settings --markdown > docs/settings.md` (the "
                "ctest `cli_settings_doc_current` fails when it is stale).\n\n";
   printMarkdownTable(controllerRows());
@@ -158,6 +234,24 @@ void printMarkdown() {
                "vertical_max`, and at most "
             << sim::kMaxRangeSensorRays << " rays per scan.\n\n";
   printMarkdownTable(tableRows(sim::rangeSensorSettingFields(), "range_sensor."));
+  std::cout << "\n# Odometry settings\n\n"
+               "The numeric fields of `sim::OdometrySettings` (include/cmpcc/sim/odometry.hpp), "
+               "the simulated odometry, as `odometrySettingFields()` describes them: what "
+               "`validate()` accepts (the buffer of pending samples holds 2 delay * rate + 2). "
+               "Its `seed` (64-bit) is not in the table. A flight's are the defaults; a Monte "
+               "Carlo run draws the noises and the delay (below).\n\n";
+  printMarkdownTable(tableRows(sim::odometrySettingFields(), "odometry."));
+  std::cout << "\n# Monte Carlo settings\n\n"
+               "The fields of `scenario::MonteCarloSettings` "
+               "(include/cmpcc/scenario/monte_carlo_settings.hpp), the ranges `cmpcc montecarlo` "
+               "draws each run from, as `monteCarloRangeFields()` and `monteCarloSettingFields()` "
+               "describe them: what `validate()` accepts. A scenario file sets them in its "
+               "`montecarlo:` block under the key without the `montecarlo.` prefix (a range as "
+               "`[min, max]`, a number, or `off`; `keep_scenario_disturbances` is "
+               "`scenario_disturbances` there; docs/formats.md says why each default). "
+               "`hit_time` cannot be off; the directions `hit_direction` and `wind_direction` "
+               "(`horizontal` or `sphere`, default horizontal) are not numbers.\n\n";
+  printMarkdownTable(monteCarloRows());
 }
 
 void printJson(const std::vector<Row>& rows) {
@@ -187,7 +281,10 @@ void printJson(const std::vector<Row>& rows) {
                    {"upper", bound(setting.upper)},
                    {"lower_open", setting.lower_open},
                    {"upper_open", setting.upper_open},
-                   {"help", setting.help}});
+                   {"help", setting.help},
+                   {"option", setting.option == nullptr ? nlohmann::json(nullptr)
+                                                        : nlohmann::json(setting.option)},
+                   {"option_is_switch", setting.option_is_switch}});
   }
   std::cout << out.dump(2) << "\n";
 }
@@ -195,7 +292,9 @@ void printJson(const std::vector<Row>& rows) {
 void printText(const std::vector<Row>& rows) {
   for (const Row& row : rows) {
     const SettingDescription& setting = row.setting;
-    std::cout << row.key << "  " << kindName(setting.kind)
+    std::cout << row.key
+              << (setting.option != nullptr ? std::string("  --") + setting.option : std::string())
+              << "  " << kindName(setting.kind)
               << (setting.unit[0] != '\0' ? std::string("  ") + setting.unit : std::string())
               << "  default " << defaultText(row) << "  range " << row.rule << "\n    "
               << setting.help << "\n";

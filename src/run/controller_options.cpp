@@ -2,6 +2,7 @@
 
 #include "cmpcc/io/number_text.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -12,38 +13,6 @@
 namespace cmpcc::run {
 
 namespace {
-
-/// One table of the numeric options: their JSON key, their `cmpcc fly` option and their field,
-/// so that the arguments, the JSON and its inverse cannot disagree.
-struct NumericOption {
-  const char* key;
-  const char* flag;
-  std::optional<double> ControllerOptions::*field;
-};
-
-constexpr NumericOption kNumericOptions[] = {
-    {"rho", "--rho", &ControllerOptions::rho},
-    {"progress_rate_max", "--vt-max", &ControllerOptions::progress_rate_max},
-    {"jerk_limit", "--jerk-limit", &ControllerOptions::jerk_limit},
-    {"observer_gain", "--observer-gain", &ControllerOptions::observer_gain},
-    {"progress_rate_weight", "--progress-rate-weight", &ControllerOptions::progress_rate_weight},
-    {"clock_weight", "--clock-weight", &ControllerOptions::clock_weight},
-    {"tube_margin", "--tube-margin", &ControllerOptions::tube_margin},
-    {"tube_slack_weight", "--tube-slack-weight", &ControllerOptions::tube_slack_weight},
-};
-
-struct SwitchOption {
-  const char* key;
-  const char* flag;
-  bool ControllerOptions::*field;
-};
-
-constexpr SwitchOption kSwitchOptions[] = {
-    {"no_observer", "--no-observer", &ControllerOptions::no_observer},
-    {"no_lag_compensation", "--no-lag-compensation", &ControllerOptions::no_lag_compensation},
-    {"hard_tube", "--hard-tube", &ControllerOptions::hard_tube},
-    {"no_tube", "--no-tube", &ControllerOptions::no_tube},
-};
 
 /// `text` as a finite number (the whole text), else nothing.
 std::optional<double> strictNumber(const std::string& text) {
@@ -63,6 +32,19 @@ std::size_t descriptionIndex(const std::string& key) {
                                 ": unknown setting (`cmpcc settings` lists them)");
   }
   return static_cast<std::size_t>(setting - controllerSettingsDescription().data());
+}
+
+/// The setting of a key of the JSON written before the options were assignments: the name of
+/// the setting's option with '_' for '-'; --vt-max's key was the field's name.
+const SettingDescription* legacyOptionSetting(const std::string& key) {
+  if (key == "progress_rate_max") return findSetting("mpc.progress_rate_max");
+  for (const SettingDescription& setting : controllerSettingsDescription()) {
+    if (setting.option == nullptr) continue;
+    std::string name = setting.option;
+    std::replace(name.begin(), name.end(), '-', '_');
+    if (name == key) return &setting;
+  }
+  return nullptr;
 }
 
 }  // namespace
@@ -140,23 +122,20 @@ void addSetting(ControllerOptions& options, const SettingAssignment& assignment)
   }
 }
 
-bool ControllerOptions::empty() const { return controllerArguments(*this).empty(); }
+SettingAssignment optionAssignment(const SettingDescription& setting, const std::string& text) {
+  if (setting.option_is_switch) {
+    return {setting.key,
+            std::vector<double>(static_cast<std::size_t>(settingValueCount(setting.kind)),
+                                setting.switch_value)};
+  }
+  // One number for every axis of a vector3 (`--jerk-limit 30`), else the --set text.
+  if (setting.kind == SettingKind::vector3 && text.find(',') == std::string::npos) {
+    return parseSettingAssignment(std::string(setting.key) + "=" + text + "," + text + "," + text);
+  }
+  return parseSettingAssignment(std::string(setting.key) + "=" + text);
+}
 
 void applyControllerOptions(const ControllerOptions& options, ControllerSettings& settings) {
-  MpcSettings& mpc = settings.mpc;
-  if (options.rho) mpc.progress_weight = *options.rho;
-  if (options.horizon) mpc.horizon = *options.horizon;
-  if (options.progress_rate_max) mpc.progress_rate_max = *options.progress_rate_max;
-  if (options.jerk_limit) mpc.jerk_limit.setConstant(*options.jerk_limit);
-  if (options.observer_gain) settings.disturbance_observer.gain = *options.observer_gain;
-  if (options.no_observer) settings.disturbance_observer.enabled = false;
-  if (options.no_lag_compensation) settings.acceleration_lag.setZero();
-  if (options.progress_rate_weight) mpc.progress_rate_weight = *options.progress_rate_weight;
-  if (options.tube_margin) mpc.tube_margin = *options.tube_margin;
-  if (options.clock_weight) mpc.clock_weight = *options.clock_weight;
-  if (options.tube_slack_weight) mpc.tube_slack_weight = *options.tube_slack_weight;
-  if (options.hard_tube) mpc.soft_tube = false;
-  if (options.no_tube) mpc.tube_constraints = false;
   for (const SettingAssignment& assignment : options.settings) {
     setSetting(settings, assignment.key, assignment.values);
   }
@@ -175,20 +154,27 @@ void validateControllerOptions(const ControllerOptions& options) {
 
 std::vector<std::string> controllerArguments(const ControllerOptions& options) {
   std::vector<std::string> arguments;
-  if (options.horizon) {
-    arguments.push_back("--horizon");
-    arguments.push_back(std::to_string(*options.horizon));
-  }
-  for (const NumericOption& option : kNumericOptions) {
-    if (const std::optional<double>& value = options.*option.field) {
-      arguments.push_back(option.flag);
-      arguments.push_back(io::shortestNumberText(*value));
-    }
-  }
-  for (const SwitchOption& option : kSwitchOptions) {
-    if (options.*option.field) arguments.push_back(option.flag);
-  }
   for (const SettingAssignment& assignment : options.settings) {
+    const SettingDescription* setting = findSetting(assignment.key);
+    const bool all_equal =
+        std::all_of(assignment.values.begin(), assignment.values.end(),
+                    [&](double value) { return value == assignment.values.front(); });
+    if (setting != nullptr && setting->option != nullptr && !assignment.values.empty()) {
+      const std::string option = std::string("--") + setting->option;
+      if (setting->option_is_switch) {
+        if (all_equal && assignment.values.front() == setting->switch_value) {
+          arguments.push_back(option);
+          continue;
+        }
+      } else {
+        arguments.push_back(option);
+        const std::string text = settingAssignmentText(assignment);
+        arguments.push_back(setting->kind == SettingKind::vector3 && all_equal
+                                ? io::shortestNumberText(assignment.values.front())
+                                : text.substr(text.find('=') + 1));
+        continue;
+      }
+    }
     arguments.push_back("--set");
     arguments.push_back(settingAssignmentText(assignment));
   }
@@ -205,29 +191,21 @@ std::string controllerArgumentsText(const ControllerOptions& options) {
 
 nlohmann::json controllerOptionsJson(const ControllerOptions& options) {
   nlohmann::json out = nlohmann::json::object();
-  if (options.horizon) out["horizon"] = *options.horizon;
-  for (const NumericOption& option : kNumericOptions) {
-    if (const std::optional<double>& value = options.*option.field) out[option.key] = *value;
-  }
-  for (const SwitchOption& option : kSwitchOptions) {
-    if (options.*option.field) out[option.key] = true;
-  }
-  if (!options.settings.empty()) {
-    nlohmann::json& set = out["set"];
-    set = nlohmann::json::object();
-    for (const SettingAssignment& assignment : options.settings) {
-      const SettingDescription* setting = findSetting(assignment.key);
-      const SettingKind kind = setting != nullptr ? setting->kind : SettingKind::real;
-      nlohmann::json& entry = set[assignment.key];
-      if (assignment.values.size() != 1) {
-        entry = assignment.values;
-      } else if (kind == SettingKind::flag) {
-        entry = assignment.values[0] != 0.0;
-      } else if (kind == SettingKind::integer) {
-        entry = static_cast<long long>(assignment.values[0]);
-      } else {
-        entry = assignment.values[0];
-      }
+  if (options.settings.empty()) return out;
+  nlohmann::json& set = out["set"];
+  set = nlohmann::json::object();
+  for (const SettingAssignment& assignment : options.settings) {
+    const SettingDescription* setting = findSetting(assignment.key);
+    const SettingKind kind = setting != nullptr ? setting->kind : SettingKind::real;
+    nlohmann::json& entry = set[assignment.key];
+    if (assignment.values.size() != 1) {
+      entry = assignment.values;
+    } else if (kind == SettingKind::flag) {
+      entry = assignment.values[0] != 0.0;
+    } else if (kind == SettingKind::integer) {
+      entry = static_cast<long long>(assignment.values[0]);
+    } else {
+      entry = assignment.values[0];
     }
   }
   return out;
@@ -235,42 +213,38 @@ nlohmann::json controllerOptionsJson(const ControllerOptions& options) {
 
 ControllerOptions controllerOptionsFromJson(const nlohmann::json& value) {
   ControllerOptions options;
+  // The older keys first, so that "set" wins on the same setting as `--set` did.
   for (const auto& [key, entry] : value.items()) {
-    if (key == "horizon") {
-      options.horizon = entry.get<int>();
-      continue;
+    if (key == "set") continue;
+    const SettingDescription* setting = legacyOptionSetting(key);
+    if (setting == nullptr) throw std::invalid_argument("controller: unknown option '" + key + "'");
+    if (setting->option_is_switch) {
+      if (entry.get<bool>()) addSetting(options, optionAssignment(*setting, ""));
+    } else if (setting->kind == SettingKind::integer) {
+      addSetting(options, {setting->key, {static_cast<double>(entry.get<int>())}});
+    } else {
+      addSetting(options,
+                 {setting->key,
+                  std::vector<double>(static_cast<std::size_t>(settingValueCount(setting->kind)),
+                                      entry.get<double>())});
     }
-    if (key == "set") {
-      if (!entry.is_object()) {
-        throw std::invalid_argument("controller: 'set' must be an object {KEY: VALUE}");
-      }
-      for (const auto& [setting_key, setting_value] : entry.items()) {
-        SettingAssignment assignment{setting_key, {}};
-        if (setting_value.is_boolean()) {
-          assignment.values = {setting_value.get<bool>() ? 1.0 : 0.0};
-        } else if (setting_value.is_array()) {
-          assignment.values = setting_value.get<std::vector<double>>();
-        } else {
-          assignment.values = {setting_value.get<double>()};
-        }
-        addSetting(options, assignment);
-      }
-      continue;
+  }
+  if (value.contains("set")) {
+    const nlohmann::json& entry = value.at("set");
+    if (!entry.is_object()) {
+      throw std::invalid_argument("controller: 'set' must be an object {KEY: VALUE}");
     }
-    bool known = false;
-    for (const NumericOption& option : kNumericOptions) {
-      if (key == option.key) {
-        options.*option.field = entry.get<double>();
-        known = true;
+    for (const auto& [setting_key, setting_value] : entry.items()) {
+      SettingAssignment assignment{setting_key, {}};
+      if (setting_value.is_boolean()) {
+        assignment.values = {setting_value.get<bool>() ? 1.0 : 0.0};
+      } else if (setting_value.is_array()) {
+        assignment.values = setting_value.get<std::vector<double>>();
+      } else {
+        assignment.values = {setting_value.get<double>()};
       }
+      addSetting(options, assignment);
     }
-    for (const SwitchOption& option : kSwitchOptions) {
-      if (key == option.key) {
-        options.*option.field = entry.get<bool>();
-        known = true;
-      }
-    }
-    if (!known) throw std::invalid_argument("controller: unknown option '" + key + "'");
   }
   return options;
 }

@@ -7,9 +7,9 @@
 #include "cmpcc/io/corridor_file.hpp"
 #include "cmpcc/io/trajectory_file.hpp"
 #include "cmpcc/run/monte_carlo.hpp"
+#include "cmpcc/run/resolve_flight_settings.hpp"
 #include "cmpcc/run/scenario_argument.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
-#include "cmpcc/scenario/scenario_flight.hpp"
 
 namespace cmpcc::run {
 namespace {
@@ -49,10 +49,21 @@ void applyDisturbanceOptions(const FlightRequest& request, sim::DisturbanceSpec&
   spec.validate();
 }
 
+FlightOverrides flightOverrides(const FlightRequest& request) {
+  FlightOverrides overrides;
+  overrides.laps = request.laps;
+  overrides.duration = request.duration;
+  overrides.apply_solve_latency = request.solve_latency;
+  overrides.injected_latency = request.injected_latency;
+  overrides.odometry_faults = request.odometry_faults;
+  overrides.controller = request.controller;
+  return overrides;
+}
+
 // Run I of a `cmpcc montecarlo` study: the same draw on the same settings, so the same flight.
-MonteCarloDraw applyMonteCarloReplay(const FlightRequest& request,
-                                     const scenario::Scenario& scenario,
-                                     sim::FlightSettings& settings) {
+MonteCarloDraw monteCarloReplayDraw(const FlightRequest& request,
+                                    const scenario::Scenario& scenario,
+                                    const sim::FlightSettings& undrawn) {
   if (!request.reference.empty()) {
     throw std::invalid_argument("--montecarlo-run needs --scenario (the study's scenario)");
   }
@@ -71,10 +82,7 @@ MonteCarloDraw applyMonteCarloReplay(const FlightRequest& request,
   }
   spec.ranges = scenario.montecarlo;
   spec.validate();
-  const MonteCarloDraw draw =
-      studyDraw(spec, replay.run, nominalFlightDuration(scenario.reference, settings));
-  applyDraw(draw, spec.ranges, settings);
-  return draw;
+  return studyDraw(spec, replay.run, nominalFlightDuration(scenario.reference, undrawn));
 }
 
 }  // namespace
@@ -85,18 +93,14 @@ PreparedFlight prepareFlight(const FlightRequest& request) {
 
 PreparedFlight prepareFlight(const FlightRequest& request, scenario::Scenario scenario) {
   applyDisturbanceOptions(request, scenario.disturbances);
-
-  sim::FlightSettings settings = scenario::flightSettings(scenario);
-  if (request.laps > 0.0) settings.laps = request.laps;
-  settings.duration = request.duration;
-  settings.apply_solve_latency = request.solve_latency;
-  settings.faults.solve_latency = request.injected_latency;
-  for (const sim::OdometryFault& fault : request.odometry_faults) {
-    settings.faults.odometry.push_back(fault);
-  }
-  applyControllerOptions(request.controller, settings.cmpcc);
+  const FlightOverrides overrides = flightOverrides(request);
+  sim::FlightSettings settings = resolveFlightSettings(scenario, overrides);
   std::optional<MonteCarloDraw> draw;
-  if (request.montecarlo) draw = applyMonteCarloReplay(request, scenario, settings);
+  if (request.montecarlo) {
+    draw = monteCarloReplayDraw(request, scenario, settings);
+    const DrawStep step{*draw, scenario.montecarlo};
+    settings = resolveFlightSettings(scenario, overrides, &step);
+  }
   settings.validate();
   return PreparedFlight{std::move(scenario), std::move(settings), request.controllers,
                         request.undisturbed_companion, draw};

@@ -16,10 +16,10 @@
 #include "cmpcc/io/atomic_file.hpp"
 #include "cmpcc/io/number_text.hpp"
 #include "cmpcc/run/failure_cause.hpp"
+#include "cmpcc/run/resolve_flight_settings.hpp"
 #include "cmpcc/run/run_output.hpp"
 #include "cmpcc/run/study_report.hpp"
 #include "cmpcc/run/study_statistics.hpp"
-#include "cmpcc/scenario/scenario_flight.hpp"
 #include "cmpcc/sim/metric_description.hpp"
 
 namespace cmpcc::run {
@@ -441,13 +441,16 @@ std::string StudySpec::replayCommand(std::uint64_t index) const {
   return command;
 }
 
-sim::FlightSettings studyFlightSettings(const scenario::Scenario& scenario, const StudySpec& spec) {
-  sim::FlightSettings settings = scenario::flightSettings(scenario);
-  if (spec.laps > 0.0) settings.laps = spec.laps;
-  settings.duration = spec.duration;
-  applyControllerOptions(spec.controller, settings.cmpcc);
-  settings.plan_snapshot_every = 0;
-  return settings;
+sim::FlightSettings studyFlightSettings(const scenario::Scenario& scenario, const StudySpec& spec,
+                                        const MonteCarloDraw* draw) {
+  FlightOverrides overrides;
+  overrides.laps = spec.laps;
+  overrides.duration = spec.duration;
+  overrides.plan_snapshot_every = 0;
+  overrides.controller = spec.controller;
+  if (draw == nullptr) return resolveFlightSettings(scenario, overrides);
+  const DrawStep step{*draw, spec.ranges};
+  return resolveFlightSettings(scenario, overrides, &step);
 }
 
 MonteCarloDraw studyDraw(const StudySpec& spec, std::uint64_t index, double nominal_duration_s) {
@@ -498,8 +501,7 @@ StudyResult runStudy(const scenario::Scenario& scenario, const StudySpec& spec,
   const auto flyOne = [&](std::size_t k) {
     const std::uint64_t index = indices[k];
     const MonteCarloDraw draw = studyDraw(spec, index, nominal);
-    sim::FlightSettings settings = base;
-    applyDraw(draw, spec.ranges, settings);
+    sim::FlightSettings settings = studyFlightSettings(scenario, spec, &draw);
     nlohmann::json run;
     nlohmann::json timing;
     run["index"] = index;

@@ -7,24 +7,29 @@
 
 namespace cmpcc::scenario {
 
-sim::FlightSettings flightSettings(const Scenario& scenario, sim::ControllerKind controller) {
+sim::FlightSettings simulatedFlightDefaults(sim::ControllerKind controller) {
   sim::FlightSettings settings;
   settings.controller = controller;
-  settings.laps = scenario.laps;
-  settings.simulator.disturbances = scenario.disturbances;
-  settings.faults = scenario.faults;
   settings.cmpcc.acceleration_lag = sim::accelerationLag(settings.simulator);
   // The simulated vehicle's envelope, opt-in (`--set envelope.enabled=true`): it stops the flips
   // but, with the observer's gain tuned without it, does not raise the studies' success rates
   // (docs/decisions.md, "Vehicle envelope").
   settings.cmpcc.envelope = sim::vehicleEnvelope(settings.simulator);
   settings.cmpcc.envelope.enabled = false;
+  settings.cmpcc.mpc.jerk_limit.setConstant(kSimulatedVehicleJerkLimit);
+  return settings;
+}
+
+sim::FlightSettings flightSettings(const Scenario& scenario, sim::ControllerKind controller) {
+  sim::FlightSettings settings = simulatedFlightDefaults(controller);
+  settings.laps = scenario.laps;
+  settings.simulator.disturbances = scenario.disturbances;
+  settings.faults = scenario.faults;
   if (scenario.world) {
     settings.obstacles = std::make_shared<const sim::ObstacleField>(*scenario.world);
     if (scenario.planner) settings.vehicle_radius = scenario.planner->vehicle_radius;
   }
-  settings.cmpcc.mpc.jerk_limit.setConstant(scenario.jerk_limit > 0.0 ? scenario.jerk_limit
-                                                                      : kSimulatedVehicleJerkLimit);
+  if (scenario.jerk_limit > 0.0) settings.cmpcc.mpc.jerk_limit.setConstant(scenario.jerk_limit);
   return settings;
 }
 

@@ -178,7 +178,7 @@ void checkNumericOptions(bool of_fly) {
   // The message says why: the settings' rule, or what the text is not.
   for (std::size_t i = 0; i < cases.size(); ++i) {
     if (cases[i].arguments.find("--rho=-0.001") != std::string::npos) {
-      EXPECT_NE(results[i].err.find("MpcSettings.progress_weight"), std::string::npos)
+      EXPECT_NE(results[i].err.find("setting mpc.progress_weight"), std::string::npos)
           << results[i].err;
     }
     if (cases[i].arguments.find("--rho=nan") != std::string::npos) {

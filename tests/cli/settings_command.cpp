@@ -58,14 +58,30 @@ TEST(SettingsCommand, JsonAndMarkdownListEverySetting) {
   EXPECT_EQ(table[1].at("default"), 20);
   const test::CommandRun markdown = runCmpcc("settings --markdown", scratch);
   ASSERT_EQ(markdown.exit_code, 0) << markdown.err;
-  EXPECT_TRUE(contains(markdown.out, "| `solver.max_iterations` | integer |  | 25 | [1, 1000] |"))
+  EXPECT_TRUE(
+      contains(markdown.out,
+               "| `solver.max_iterations` (`--max-iterations`) | integer |  | 25 | [1, 1000] |"))
+      << markdown.out;
+  // A flight's default where it is not the library's: the simulated vehicle's jerk bound.
+  EXPECT_TRUE(contains(markdown.out,
+                       "| `mpc.jerk_limit` (`--jerk-limit`) | vector3 | m/s^3 | "
+                       "8,8,8 (a flight: 30,30,30) | [0.01, 1000] |"))
+      << markdown.out;
+  EXPECT_TRUE(contains(markdown.out, "| `odometry.delay` | real | s | 0 | [0, 10] |"))
+      << markdown.out;
+  EXPECT_TRUE(contains(markdown.out,
+                       "| `montecarlo.wind_speed` | range | m/s | 0,4 | min <= max, "
+                       "each >= 0 |"))
       << markdown.out;
   EXPECT_TRUE(contains(markdown.out, "# Planner settings")) << markdown.out;
   EXPECT_TRUE(contains(markdown.out, "| `planner.dt` | real | s | 0.02 | [0.005, 0.1] |"))
       << markdown.out;
   const test::CommandRun text = runCmpcc("settings", scratch);
   ASSERT_EQ(text.exit_code, 0) << text.err;
-  EXPECT_TRUE(contains(text.out, "mpc.jerk_limit  vector3  m/s^3  default 8,8,8")) << text.out;
+  EXPECT_TRUE(contains(text.out,
+                       "mpc.jerk_limit  --jerk-limit  vector3  m/s^3  default 8,8,8 (a flight: "
+                       "30,30,30)"))
+      << text.out;
 }
 
 TEST(SettingsCommand, PlannerListsEveryPlannerSetting) {
@@ -119,10 +135,18 @@ TEST(SettingsCommand, ANamedSettingIsAnOptionOfFlyAndMontecarloThatFliesAsItsSet
       if (setting.option == nullptr) continue;
       ++named;
       EXPECT_TRUE(contains(help.out, std::string("--") + setting.option)) << command;
-      EXPECT_TRUE(contains(help.out, std::string("the setting ") + setting.key)) << command;
+      EXPECT_TRUE(contains(
+          help.out, std::string(setting.option_is_switch ? "sets " : "the setting ") + setting.key))
+          << command;
     }
   }
-  EXPECT_GE(named, 2);  // --max-iterations on both
+  EXPECT_GE(named, 2 * 15);  // the 13 options older than the description's, and 2 more
+  // The --jerk-limit help says what a flight uses: 30 unless the scenario states its own.
+  const test::CommandRun fly_help = runCmpcc("fly --help", scratch);
+  EXPECT_TRUE(contains(fly_help.out,
+                       "default 30,30,30 unless the scenario states its own, "
+                       "8,8,8 in ControllerSettings"))
+      << fly_help.out;
   const std::string fly =
       "fly --scenario figure-eight-calm --controller cmpcc --no-undisturbed --duration 2 ";
   const test::CommandRun by_option =
@@ -134,6 +158,30 @@ TEST(SettingsCommand, ANamedSettingIsAnOptionOfFlyAndMontecarloThatFliesAsItsSet
   EXPECT_LE(largestIterations(readFile(scratch / "option" / "timing_cmpcc.csv")), 2);
   EXPECT_EQ(readFile(scratch / "option" / "log_cmpcc.csv"),
             readFile(scratch / "set" / "log_cmpcc.csv"));
+  // Each option the commands had before it was a description entry flies as its setting: all of
+  // them at once (values that change the flight, each its own), by option and by --set.
+  const test::CommandRun by_options = runCmpcc(
+      fly +
+          "--rho 0.02 --horizon 16 --vt-max 1.05 --jerk-limit 12 --observer-gain 0.3 "
+          "--progress-rate-weight 0.2 --clock-weight 0.7 --tube-margin 0.08 "
+          "--tube-slack-weight 300 --no-observer --no-lag-compensation --hard-tube --no-tube "
+          "--out '" +
+          (scratch / "legacy_options").string() + "'",
+      scratch);
+  ASSERT_EQ(by_options.exit_code, 0) << by_options.err;
+  const test::CommandRun by_sets = runCmpcc(
+      fly +
+          "--set mpc.progress_weight=0.02 --set mpc.horizon=16 --set mpc.progress_rate_max=1.05 "
+          "--set mpc.jerk_limit=12,12,12 --set disturbance_observer.gain=0.3 "
+          "--set mpc.progress_rate_weight=0.2 --set mpc.clock_weight=0.7 "
+          "--set mpc.tube_margin=0.08 --set mpc.tube_slack_weight=300 "
+          "--set disturbance_observer.enabled=false --set acceleration_lag=0,0,0 "
+          "--set mpc.soft_tube=false --set mpc.tube_constraints=false --out '" +
+          (scratch / "legacy_sets").string() + "'",
+      scratch);
+  ASSERT_EQ(by_sets.exit_code, 0) << by_sets.err;
+  EXPECT_EQ(readFile(scratch / "legacy_options" / "log_cmpcc.csv"),
+            readFile(scratch / "legacy_sets" / "log_cmpcc.csv"));
   // A later --set of the same key wins over the option.
   const test::CommandRun both =
       runCmpcc(fly + "--max-iterations 1 --set solver.max_iterations=25 --out '" +
@@ -141,6 +189,9 @@ TEST(SettingsCommand, ANamedSettingIsAnOptionOfFlyAndMontecarloThatFliesAsItsSet
                scratch);
   ASSERT_EQ(both.exit_code, 0) << both.err;
   EXPECT_GT(largestIterations(readFile(scratch / "both" / "timing_cmpcc.csv")), 2);
+  // With none of them (the cap back at its default) the flight is another.
+  EXPECT_NE(readFile(scratch / "legacy_options" / "log_cmpcc.csv"),
+            readFile(scratch / "both" / "log_cmpcc.csv"));
   // Bad values: exit 2 naming the option, the setting and the value, nothing written.
   for (const char* command :
        {"fly --scenario figure-eight-calm --duration 0.1", "montecarlo --runs 1 --duration 0.1"}) {
@@ -175,8 +226,8 @@ TEST(SettingsCommand, MontecarloRecordsSetAndItsReplayRepeatsIt) {
   ASSERT_TRUE(static_cast<bool>(std::getline(runs, line)));
   const nlohmann::json first = nlohmann::json::parse(line);
   const std::string replay = first.at("replay").get<std::string>();
-  EXPECT_TRUE(contains(replay, " --set mpc.jerk_limit=20,20,10 --set solver.max_iterations=30"))
-      << replay;
+  // Each assignment by the setting's own option where it has one.
+  EXPECT_TRUE(contains(replay, " --jerk-limit 20,20,10 --max-iterations 30")) << replay;
   ASSERT_EQ(replay.rfind("cmpcc ", 0), 0u) << replay;
   const auto replayed = scratch / "replay";
   const test::CommandRun again = runCmpcc(

@@ -29,7 +29,7 @@ struct FirstStep {
 FirstStep firstRoomStep(int horizon) {
   run::FlightRequest request;
   request.scenario = "room";
-  request.controller.horizon = horizon;
+  run::addSetting(request.controller, {"mpc.horizon", {static_cast<double>(horizon)}});
   const run::PreparedFlight prepared = run::prepareFlight(request);
   const Trajectory& reference = prepared.scenario.reference;
   CmpccController controller(reference, prepared.scenario.corridor, prepared.settings.cmpcc);

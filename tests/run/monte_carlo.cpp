@@ -435,8 +435,11 @@ TEST(MonteCarloCommand, ControllerOptionsFlyEveryRunAndTheReplay) {
             std::string::npos);
   EXPECT_EQ(readFile(dir / "without" / "report.html").find("controller options"),
             std::string::npos);
+  // The settings the options assign (a study written before recorded the options' names,
+  // {"horizon": 12, "tube_margin": 0.08, "no_observer": true}, which reads as the same).
   EXPECT_EQ(summary["study"]["controller"],
-            nlohmann::json::parse(R"({"horizon": 12, "tube_margin": 0.08, "no_observer": true})"));
+            nlohmann::json::parse(R"({"set": {"disturbance_observer.enabled": false,
+                                              "mpc.horizon": 12, "mpc.tube_margin": 0.08}})"));
   EXPECT_EQ(
       nlohmann::json::parse(readFile(dir / "without" / "summary.json"))["study"]["controller"],
       nlohmann::json::object());

@@ -33,8 +33,15 @@ struct SettingDescription {
   double lower, upper;
   bool lower_open, upper_open;
   /// The name of the setting's own option on `cmpcc fly` and `cmpcc montecarlo` (`--NAME`), or
-  /// null: reached by `--set KEY=VALUE` only. Given by withOption() in the part's table.
+  /// null: reached by `--set KEY=VALUE` only. Given by withOption() or withSwitch() in the
+  /// part's table.
   const char* option;
+  /// With `option`: true when the option takes no value and writes `switch_value` (withSwitch);
+  /// false when it takes the setting's value (withOption; a vector3's one number for every
+  /// axis, or x,y,z).
+  bool option_is_switch;
+  /// What a switch writes: every component of a vector3, a flag as 0 or 1.
+  double switch_value;
 };
 
 /// A range of SettingDescription: the numbers, see the helpers below.
@@ -73,7 +80,7 @@ constexpr SettingField<Settings> realSetting(const char* name, double Settings::
                                              const char* unit, SettingRange range,
                                              const char* help) {
   return {{name, SettingKind::real, unit, help, nullptr, range.lower, range.upper, range.lower_open,
-           range.upper_open, nullptr},
+           range.upper_open, nullptr, false, 0.0},
           field,
           nullptr,
           nullptr,
@@ -83,7 +90,7 @@ template <class Settings>
 constexpr SettingField<Settings> integerSetting(const char* name, int Settings::*field,
                                                 SettingRange range, const char* help) {
   return {{name, SettingKind::integer, "", help, nullptr, range.lower, range.upper,
-           range.lower_open, range.upper_open, nullptr},
+           range.lower_open, range.upper_open, nullptr, false, 0.0},
           nullptr,
           field,
           nullptr,
@@ -92,7 +99,7 @@ constexpr SettingField<Settings> integerSetting(const char* name, int Settings::
 template <class Settings>
 constexpr SettingField<Settings> flagSetting(const char* name, bool Settings::*field,
                                              const char* help) {
-  return {{name, SettingKind::flag, "", help, nullptr, 0.0, 1.0, false, false, nullptr},
+  return {{name, SettingKind::flag, "", help, nullptr, 0.0, 1.0, false, false, nullptr, false, 0.0},
           nullptr,
           nullptr,
           field,
@@ -103,7 +110,7 @@ constexpr SettingField<Settings> vector3Setting(const char* name, Eigen::Vector3
                                                 const char* unit, SettingRange range,
                                                 const char* help) {
   return {{name, SettingKind::vector3, unit, help, nullptr, range.lower, range.upper,
-           range.lower_open, range.upper_open, nullptr},
+           range.lower_open, range.upper_open, nullptr, false, 0.0},
           nullptr,
           nullptr,
           nullptr,
@@ -116,6 +123,18 @@ constexpr SettingField<Settings> vector3Setting(const char* name, Eigen::Vector3
 template <class Settings>
 constexpr SettingField<Settings> withOption(const char* option, SettingField<Settings> field) {
   field.description.option = option;
+  return field;
+}
+
+/// `field` with its own command-line switch `--option`, which takes no value and writes `value`
+/// (a flag: 0 for false, 1 for true; a vector3: every component), like `--no-tube` for
+/// mpc.tube_constraints = false. Not giving the switch leaves the setting as it is.
+template <class Settings>
+constexpr SettingField<Settings> withSwitch(const char* option, double value,
+                                            SettingField<Settings> field) {
+  field.description.option = option;
+  field.description.option_is_switch = true;
+  field.description.switch_value = value;
   return field;
 }
 

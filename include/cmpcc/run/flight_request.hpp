@@ -60,9 +60,9 @@ struct FlightRequest {
   /// Controller settings (MpcSettings, ControllerSettings).
   ControllerOptions controller;
 
-  /// Timing and faults (sim::FlightSettings, sim::FlightFaults).
+  /// Timing and faults (sim::FlightSettings, sim::FlightFaults; run::FlightOverrides).
   bool solve_latency = false;
-  double injected_latency = 0.0;
+  double injected_latency = 0.0;  ///< > 0: instead of the scenario's faults.solve_latency
   std::vector<sim::OdometryFault> odometry_faults;
 
   std::optional<MonteCarloReplay> montecarlo;
@@ -81,7 +81,8 @@ struct PreparedFlight {
   std::optional<MonteCarloDraw> montecarlo_draw;
 };
 
-/// Loads the inputs and applies the options. Throws std::invalid_argument naming the option or
+/// Loads the inputs and resolves the settings (resolveFlightSettings: the scenario's, the options,
+/// a replay's draw). Throws std::invalid_argument naming the option or
 /// the field (settings' validate()), io::LoadError naming the file.
 PreparedFlight prepareFlight(const FlightRequest& request);
 /// As above on a scenario loaded before (request.scenario, .reference and .corridor are not

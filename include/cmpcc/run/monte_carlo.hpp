@@ -80,9 +80,10 @@ struct StudySpec {
   std::string replayCommand(std::uint64_t index) const;
 };
 
-/// The flight settings of every run before its draw: the scenario's (scenario::flightSettings),
-/// with the spec's laps, duration and controller options and no plan snapshots.
-sim::FlightSettings studyFlightSettings(const scenario::Scenario& scenario, const StudySpec& spec);
+/// The flight settings of a run (resolveFlightSettings): the scenario's with the spec's laps,
+/// duration and controller options, no plan snapshots, then `draw` (none: before the draw).
+sim::FlightSettings studyFlightSettings(const scenario::Scenario& scenario, const StudySpec& spec,
+                                        const MonteCarloDraw* draw = nullptr);
 /// Run `index`'s draw (drawRun with the spec's seed, sweep step and ranges).
 MonteCarloDraw studyDraw(const StudySpec& spec, std::uint64_t index, double nominal_duration_s);
 

@@ -25,9 +25,8 @@ struct Scenario {
   sim::DisturbanceSpec disturbances;
   /// Laps of a closed reference (ignored for an open one).
   double laps = 1.0;
-  /// Jerk bound of x, y, z (m/s^3) the scenario is tuned for; 0 keeps MpcSettings' default (the
-  /// authors' 8). The built-in disturbed scenarios use 30: the simulated vehicle turns its thrust
-  /// that fast, and recovering a velocity error dv takes 2 sqrt(dv / j) (docs/decisions.md).
+  /// Jerk bound of x, y, z (m/s^3) the scenario is tuned for; 0: none stated, a flight uses the
+  /// simulated vehicle's (kSimulatedVehicleJerkLimit, scenario_flight.hpp).
   double jerk_limit = 0.0;
   /// Injected faults (scenario files: odometry faults and the solve latency; docs/formats.md).
   sim::FlightFaults faults = {};

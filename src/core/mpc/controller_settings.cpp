@@ -16,9 +16,11 @@ namespace {
 using S = ControllerSettings;
 
 constexpr SettingField<S> kTopLevelFields[] = {
-    vector3Setting<S>("acceleration_lag", &S::acceleration_lag, "s", closedRange(0.0, 0.5),
-                      "Lag from the commanded acceleration to the vehicle's per axis x, y, z: "
-                      "the feed-forward leads the plan by it (0 is the paper's command)."),
+    withSwitch(
+        "no-lag-compensation", 0.0,
+        vector3Setting<S>("acceleration_lag", &S::acceleration_lag, "s", closedRange(0.0, 0.5),
+                          "Lag from the commanded acceleration to the vehicle's per axis x, y, z: "
+                          "the feed-forward leads the plan by it (0 is the paper's command).")),
     integerSetting<S>("max_consecutive_failures", &S::max_consecutive_failures,
                       closedRange(1, 1000),
                       "After this many failed solves in a row the controller resets and "

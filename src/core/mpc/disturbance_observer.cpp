@@ -7,12 +7,16 @@ namespace {
 using S = DisturbanceObserverSettings;
 
 constexpr SettingField<S> kFields[] = {
-    flagSetting<S>("enabled", &S::enabled,
-                   "Estimate the external acceleration and subtract it from the feed-forward; "
-                   "off is the paper's controller."),
-    realSetting<S>("gain", &S::gain, "", openBelowRange(0.0, 1.0),
-                   "Fraction of the residual acceleration added per update: larger converges "
-                   "faster and follows noise more."),
+    withSwitch(
+        "no-observer", 0.0,
+        flagSetting<S>("enabled", &S::enabled,
+                       "Estimate the external acceleration and subtract it from the feed-forward; "
+                       "off is the paper's controller.")),
+    withOption(
+        "observer-gain",
+        realSetting<S>("gain", &S::gain, "", openBelowRange(0.0, 1.0),
+                       "Fraction of the residual acceleration added per update: larger converges "
+                       "faster and follows noise more.")),
     realSetting<S>("max_acceleration", &S::max_acceleration, "m/s^2", closedRange(0.0, 100.0),
                    "Bound on the norm of the estimate: a wrong estimate can push at most this "
                    "hard."),

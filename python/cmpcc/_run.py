@@ -1,9 +1,9 @@
 """``fly`` and ``Run``: one flight of a scenario, as ``cmpcc fly`` runs it."""
 
+import functools
 import json
 import math
 import numbers
-import operator
 import os
 import shutil
 
@@ -13,35 +13,46 @@ from ._logs import parse_csv
 _CONTROLLERS = {"both": ["cmpcc", "tracking"], "cmpcc": ["cmpcc"], "tracking": ["tracking"]}
 
 
-def _controller_json(rho=None, progress_rate_weight=None, clock_weight=None, vt_max=None,
-                     tube_margin=None, horizon=None, jerk_limit=None, observer_gain=None,
-                     tube_slack_weight=None, no_observer=False, no_lag_compensation=False,
-                     hard_tube=False, no_tube=False, settings=None):
+@functools.lru_cache(maxsize=1)
+def _named_options():
+    """{keyword: setting} of every setting with its own option (``settings_description()``'s
+    ``option`` with ``_`` for ``-``: ``rho``, ``horizon``, ``no_tube``, ``max_iterations``...)."""
+    return {entry["option"].replace("-", "_"): entry
+            for entry in _cmpcc.settings_description() if entry["option"]}
+
+
+def _controller_json(settings=None, **options):
     """The controller options as the JSON of run::ControllerOptions (only those given).
 
-    ``settings``: {key: value} of ``cmpcc settings`` (``settings_description()``), the command's
-    ``--set KEY=VALUE``: a number, ``(x, y, z)`` for a vector3, a bool for a flag.
+    ``options``: the settings' own options by keyword (``_named_options()``): a value (None: not
+    given; one number for every axis of a vector3, or ``(x, y, z)``), or for a switch
+    (``no_tube``) True (False: not given). ``settings``: {key: value} of ``cmpcc settings``
+    (``settings_description()``), the command's ``--set KEY=VALUE``: a number, ``(x, y, z)``
+    for a vector3, a bool for a flag; it wins over an option of the same setting.
     """
-    options = {}
-    for key, value in (("rho", rho), ("progress_rate_weight", progress_rate_weight),
-                       ("clock_weight", clock_weight), ("progress_rate_max", vt_max),
-                       ("tube_margin", tube_margin), ("jerk_limit", jerk_limit),
-                       ("observer_gain", observer_gain), ("tube_slack_weight", tube_slack_weight)):
-        if value is not None:
-            number = float(value)
-            if not math.isfinite(number):
-                raise ValueError(f"{key} = {value!r}: must be a finite number")
-            options[key] = number
-    if horizon is not None:
-        options["horizon"] = operator.index(horizon)
-    for key, flag in (("no_observer", no_observer), ("no_lag_compensation", no_lag_compensation),
-                      ("hard_tube", hard_tube), ("no_tube", no_tube)):
-        if flag:
-            options[key] = True
+    named = _named_options()
+    assignments = {}
+    for name, value in options.items():
+        entry = named.get(name)
+        if entry is None:
+            raise TypeError(f"_controller_json() got an unexpected keyword argument '{name}'")
+        key = entry["key"]
+        if entry["option_is_switch"]:
+            if value:
+                written = entry["switch_value"]
+                assignments[key] = (written != 0.0 if entry["kind"] == "flag" else
+                                    [written] * 3 if entry["kind"] == "vector3" else written)
+            continue
+        if value is None:
+            continue
+        if (entry["kind"] == "vector3" and isinstance(value, numbers.Real)
+                and not isinstance(value, bool)):
+            value = (value,) * 3
+        assignments[key] = _setting_json(key, value)
     if settings:
-        options["set"] = {str(key): _setting_json(str(key), value)
-                          for key, value in dict(settings).items()}
-    return json.dumps(options)
+        for key, value in dict(settings).items():
+            assignments[str(key)] = _setting_json(str(key), value)
+    return json.dumps({"set": assignments} if assignments else {})
 
 
 def _setting_json(key, value):
@@ -72,13 +83,9 @@ def _setting_json(key, value):
 
 def _request(scenario=None, reference=None, corridor=None, controller="both", laps=None,
              duration=None, wind=None, hit=None, gust=None, no_disturbance=False, seed=None,
-             rho=None, progress_rate_weight=None, clock_weight=None, vt_max=None,
-             tube_margin=None, horizon=None, jerk_limit=None, observer_gain=None,
-             tube_slack_weight=None, no_observer=False, no_lag_compensation=False,
-             hard_tube=False, no_tube=False, settings=None, solve_latency=False,
-             injected_latency=0.0,
-             odometry_faults=(), montecarlo_run=None, montecarlo_seed=1, montecarlo_runs=0,
-             montecarlo_sweep=None, undisturbed=True):
+             settings=None, solve_latency=False, injected_latency=0.0, odometry_faults=(),
+             montecarlo_run=None, montecarlo_seed=1, montecarlo_runs=0, montecarlo_sweep=None,
+             undisturbed=True, **controller_options):
     request = _cmpcc.FlightRequest()
     request.scenario = "" if scenario is None else str(scenario)
     request.reference = "" if reference is None else os.fspath(reference)
@@ -96,12 +103,7 @@ def _request(scenario=None, reference=None, corridor=None, controller="both", la
     request.wind = None if wind is None else [float(v) for v in wind]
     request.hit = None if hit is None else [float(v) for v in hit]
     request.gust = gust
-    request.controller_json = _controller_json(
-        rho=rho, progress_rate_weight=progress_rate_weight, clock_weight=clock_weight,
-        vt_max=vt_max, tube_margin=tube_margin, horizon=horizon, jerk_limit=jerk_limit,
-        observer_gain=observer_gain, tube_slack_weight=tube_slack_weight,
-        no_observer=no_observer, no_lag_compensation=no_lag_compensation, hard_tube=hard_tube,
-        no_tube=no_tube, settings=settings)
+    request.controller_json = _controller_json(settings=settings, **controller_options)
     request.solve_latency = bool(solve_latency)
     request.injected_latency = float(injected_latency)
     request.odometry_faults = [(str(k), float(s), float(d)) for k, s, d in odometry_faults]
@@ -120,9 +122,9 @@ def fly(scenario=None, *, out=None, progress=None, **options):
     many flights); or give ``reference=`` and ``corridor=`` files instead. The keyword arguments are the command's
     options with ``-`` as ``_``: ``controller`` ('cmpcc', 'tracking' or 'both'), ``laps``,
     ``duration``, ``wind=(vx, vy, vz)``, ``hit=(t, fx, fy, fz, duration)``, ``gust``,
-    ``no_disturbance``, ``seed``, ``rho``, ``progress_rate_weight``, ``clock_weight``,
-    ``vt_max``, ``tube_margin``, ``horizon``, ``jerk_limit``, ``observer_gain``,
-    ``tube_slack_weight``, ``no_observer``, ``no_lag_compensation``, ``hard_tube``, ``no_tube``,
+    ``no_disturbance``, ``seed``, every controller setting's own option (the ``option`` of
+    ``cmpcc.settings_description()`` with ``_`` for ``-``: ``rho``, ``horizon``, ``vt_max``,
+    ``jerk_limit`` (one number for x, y, z), ``no_tube=True``, ``max_iterations``, ...),
     ``settings={key: value}`` (any controller setting, the command's ``--set KEY=VALUE``: the
     keys and ranges of ``cmpcc.settings_description()``; a number, ``(x, y, z)`` for a vector3,
     a bool for a flag; e.g. ``settings={"solver.max_iterations": 30}``), ``solve_latency``, ``injected_latency``, ``odometry_faults=[(kind, start, duration), ...]``,

@@ -136,11 +136,9 @@ def montecarlo(scenario="room", runs=100, seed=1, *, sweep=None, laps=None, dura
     SCENARIO --runs RUNS --seed SEED [--sweep SWEEP] [--laps L] [--duration S]`` (its runs,
     summary and files are the same, run for run).
 
-    ``controller``: the controller options of :func:`fly` (``horizon``, ``rho``, ``vt_max``,
-    ``jerk_limit``, ``observer_gain``, ``progress_rate_weight``, ``clock_weight``,
-    ``tube_margin``, ``tube_slack_weight``, ``no_observer``, ``no_lag_compensation``,
-    ``hard_tube``, ``no_tube``, ``settings={key: value}`` for ``--set KEY=VALUE``), the
-    command's options of those names: CMPCC flies every run with them, and every run's replay
+    ``controller``: the controller options of :func:`fly` (each setting's own option by its
+    keyword, ``rho``, ``horizon``, ``no_tube=True``, ...: ``cmpcc.settings_description()``; and
+    ``settings={key: value}`` for ``--set KEY=VALUE``), the command's options of those names: CMPCC flies every run with them, and every run's replay
     command repeats them.
 
     Without ``client`` the study runs on ``jobs`` threads (default: the cores; the GIL is

@@ -655,6 +655,10 @@ void bindCore(py::module_& m) {
           entry["lower_open"] = setting.lower_open;
           entry["upper_open"] = setting.upper_open;
           entry["help"] = setting.help;
+          entry["option"] = setting.option == nullptr ? py::object(py::none())
+                                                      : py::object(py::str(setting.option));
+          entry["option_is_switch"] = setting.option_is_switch;
+          entry["switch_value"] = setting.switch_value;
           out.append(entry);
         }
         return out;
@@ -663,7 +667,10 @@ void bindCore(py::module_& m) {
       "docs/settings.md), in its fixed order: a list of dicts with key (the dotted path, the key "
       "of fly's and montecarlo's settings={key: value}), kind ('real', 'integer', 'flag', "
       "'vector3'), unit, default (of ControllerSettings()), rule (the range as text), lower, "
-      "upper, lower_open, upper_open (the range as numbers, infinite where unbounded) and help.");
+      "upper, lower_open, upper_open (the range as numbers, infinite where unbounded), help, "
+      "option (the name of its own option of `cmpcc fly`, as a keyword of fly and montecarlo "
+      "with '_' for '-'; None), option_is_switch (the option takes no value and writes "
+      "switch_value, every component of a vector3).");
   bindStepResult(m);
   bindController(m);
 }

@@ -252,7 +252,8 @@ void bindFlight(py::module_& m) {
           [](run::FlightRequest& r, const std::string& text) {
             r.controller = controllerOptions(text);
           },
-          "the controller options (run::ControllerOptions) as JSON, {\"horizon\": 40, ...}")
+          "the controller options (run::ControllerOptions) as JSON, {\"set\": "
+          "{\"mpc.horizon\": 40, ...}}")
       .def_readwrite("solve_latency", &run::FlightRequest::solve_latency)
       .def_readwrite("injected_latency", &run::FlightRequest::injected_latency)
       .def_property(

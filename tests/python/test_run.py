@@ -221,3 +221,31 @@ def test_ipm_settings_document_their_defaults_and_the_controllers():
         if parts:
             assert entry["help"] in getattr(type(owner), name).__doc__, entry["key"]
     assert "Range [5, 400]; default 20." in cmpcc.MpcSettings.horizon.__doc__
+
+
+def test_every_option_of_the_settings_description_is_a_keyword_of_fly():
+    # The keywords come from the description: each setting's own option with '_' for '-'.
+    from cmpcc import _run
+    named = [entry for entry in cmpcc.settings_description() if entry["option"]]
+    assert {"rho", "horizon", "vt_max", "jerk_limit", "no_tube", "no_lag_compensation",
+            "max_iterations"} <= {entry["option"].replace("-", "_") for entry in named}
+    for entry in named:
+        keyword = entry["option"].replace("-", "_")
+        if entry["option_is_switch"]:
+            value = True
+        elif entry["kind"] == "vector3":
+            value = entry["default"][0]  # one number for x, y, z
+        else:
+            value = entry["default"]
+        written = json.loads(_run._controller_json(**{keyword: value}))["set"]
+        assert list(written) == [entry["key"]], keyword
+        assert json.loads(_run._controller_json(**{keyword: None if not entry["option_is_switch"]
+                                                   else False})) == {}, keyword
+    run = cmpcc.fly("figure-eight-calm", controller="cmpcc", duration=0.2, undisturbed=False,
+                    no_tube=True, no_lag_compensation=True, vt_max=1.05, jerk_limit=12,
+                    no_observer=True, settings={"mpc.progress_rate_max": 1.07})
+    flown = run.controller_settings
+    assert not flown.mpc.tube_constraints and not flown.disturbance_observer.enabled
+    assert list(flown.acceleration_lag) == [0.0] * 3 and list(flown.mpc.jerk_limit) == [12.0] * 3
+    # settings= wins over the option of the same setting, as --set does.
+    assert flown.mpc.progress_rate_max == 1.07

@@ -41,7 +41,8 @@ def test_montecarlo_settings_are_set_in_the_summary_and_every_replay(tmp_path, c
     study = cmpcc.montecarlo("room", runs=2, seed=5, duration=1, jobs=2,
                              settings={"solver.max_iterations": 30})
     assert study.summary["study"]["controller"] == {"set": {"solver.max_iterations": 30}}
-    assert all(run["replay"].endswith(" --set solver.max_iterations=30") for run in study.runs)
+    # The replay spells the assignment by the setting's own option.
+    assert all(run["replay"].endswith(" --max-iterations 30") for run in study.runs)
     cli("montecarlo", "--scenario", "room", "--runs", 2, "--seed", 5, "--duration", 1,
         "--set", "solver.max_iterations=30", "--out", tmp_path / "cli")
     study.write(tmp_path / "python")
@@ -67,7 +68,8 @@ def test_controller_options_reach_every_run_the_cli_and_the_cluster(serial, clie
                                                                      cli):
     # Without its tube CMPCC flies other flights on the same draws; the baseline is unchanged.
     study = cmpcc.montecarlo(**STUDY, jobs=2, no_tube=True, horizon=16)
-    assert study.summary["study"]["controller"] == {"horizon": 16, "no_tube": True}
+    assert study.summary["study"]["controller"] == {
+        "set": {"mpc.horizon": 16, "mpc.tube_constraints": False}}
     assert all(run["replay"].endswith(" --horizon 16 --no-tube") for run in study.runs)
     assert [run["tracking"] for run in study.runs] == [run["tracking"] for run in serial.runs]
     assert [run["cmpcc"] for run in study.runs] != [run["cmpcc"] for run in serial.runs]

@@ -4,17 +4,20 @@
 #include <stdexcept>
 #include <string>
 
-#include "cmpcc/scenario/scenario_flight.hpp"
+#include "cmpcc/run/resolve_flight_settings.hpp"
 
 namespace cmpcc::run {
 
-sim::FlightSettings studyFlightSettings(const scenario::Scenario& scenario, const StudySpec& spec) {
-  sim::FlightSettings settings = scenario::flightSettings(scenario);
-  if (spec.laps > 0.0) settings.laps = spec.laps;
-  settings.duration = spec.duration;
-  applyControllerOptions(spec.controller, settings.cmpcc);
-  settings.plan_snapshot_every = 0;
-  return settings;
+sim::FlightSettings studyFlightSettings(const scenario::Scenario& scenario, const StudySpec& spec,
+                                        const MonteCarloDraw* draw) {
+  FlightOverrides overrides;
+  overrides.laps = spec.laps;
+  overrides.duration = spec.duration;
+  overrides.plan_snapshot_every = 0;
+  overrides.controller = spec.controller;
+  if (draw == nullptr) return resolveFlightSettings(scenario, overrides);
+  const DrawStep step{*draw, spec.ranges};
+  return resolveFlightSettings(scenario, overrides, &step);
 }
 
 MonteCarloDraw studyDraw(const StudySpec& spec, std::uint64_t index, double nominal_duration_s) {

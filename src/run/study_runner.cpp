@@ -8,16 +8,13 @@
 
 #include "cmpcc/run/failure_cause.hpp"
 #include "cmpcc/run/monte_carlo.hpp"
-#include "cmpcc/scenario/scenario_flight.hpp"
 
 namespace cmpcc::run {
 
 RunRecord flyStudyRun(const scenario::Scenario& scenario, const StudySpec& spec,
-                      const sim::FlightSettings& base, double nominal_duration_s,
-                      std::uint64_t index) {
+                      double nominal_duration_s, std::uint64_t index) {
   const MonteCarloDraw draw = studyDraw(spec, index, nominal_duration_s);
-  sim::FlightSettings settings = base;
-  applyDraw(draw, spec.ranges, settings);
+  sim::FlightSettings settings = studyFlightSettings(scenario, spec, &draw);
   RunRecord run;
   run.index = index;
   if (spec.sweep) run.sweep_value = spec.sweep->value(static_cast<int>(index / spec.runs));
@@ -56,7 +53,7 @@ StudyResult runStudy(const scenario::Scenario& scenario, const StudySpec& spec,
       const std::size_t k = next.fetch_add(1);
       if (k >= indices.size()) return;
       try {
-        runs[k] = flyStudyRun(scenario, spec, base, nominal, indices[k]);
+        runs[k] = flyStudyRun(scenario, spec, nominal, indices[k]);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(mutex);
         if (!error) error = std::current_exception();

@@ -33,8 +33,15 @@ struct SettingDescription {
   double lower, upper;
   bool lower_open, upper_open;
   /// The name of the setting's own option on `cmpcc fly` and `cmpcc montecarlo` (`--NAME`), or
-  /// null: reached by `--set KEY=VALUE` only. Given by withOption() in the part's table.
+  /// null: reached by `--set KEY=VALUE` only. Given by withOption() or withSwitch() in the
+  /// part's table.
   const char* option;
+  /// With `option`: true when the option takes no value and writes `switch_value` (withSwitch);
+  /// false when it takes the setting's value (withOption; a vector3's one number for every
+  /// axis, or x,y,z).
+  bool option_is_switch;
+  /// What a switch writes: every component of a vector3, a flag as 0 or 1.
+  double switch_value;
   /// A file that gives the entry must give this field (a spec's entry such as a hit has no
   /// meaningful default force); false: an absent field keeps the struct's default. Given by
   /// requiredField() in the table.
@@ -77,7 +84,7 @@ constexpr SettingField<Settings> realSetting(const char* name, double Settings::
                                              const char* unit, SettingRange range,
                                              const char* help) {
   return {{name, SettingKind::real, unit, help, nullptr, range.lower, range.upper, range.lower_open,
-           range.upper_open, nullptr, false},
+           range.upper_open, nullptr, false, 0.0, false},
           field,
           nullptr,
           nullptr,
@@ -87,7 +94,7 @@ template <class Settings>
 constexpr SettingField<Settings> integerSetting(const char* name, int Settings::*field,
                                                 SettingRange range, const char* help) {
   return {{name, SettingKind::integer, "", help, nullptr, range.lower, range.upper,
-           range.lower_open, range.upper_open, nullptr, false},
+           range.lower_open, range.upper_open, nullptr, false, 0.0, false},
           nullptr,
           field,
           nullptr,
@@ -96,7 +103,7 @@ constexpr SettingField<Settings> integerSetting(const char* name, int Settings::
 template <class Settings>
 constexpr SettingField<Settings> flagSetting(const char* name, bool Settings::*field,
                                              const char* help) {
-  return {{name, SettingKind::flag, "", help, nullptr, 0.0, 1.0, false, false, nullptr, false},
+  return {{name, SettingKind::flag, "", help, nullptr, 0.0, 1.0, false, false, nullptr, false, 0.0, false},
           nullptr,
           nullptr,
           field,
@@ -107,7 +114,7 @@ constexpr SettingField<Settings> vector3Setting(const char* name, Eigen::Vector3
                                                 const char* unit, SettingRange range,
                                                 const char* help) {
   return {{name, SettingKind::vector3, unit, help, nullptr, range.lower, range.upper,
-           range.lower_open, range.upper_open, nullptr, false},
+           range.lower_open, range.upper_open, nullptr, false, 0.0, false},
           nullptr,
           nullptr,
           nullptr,
@@ -127,6 +134,18 @@ constexpr SettingField<Settings> withOption(const char* option, SettingField<Set
 template <class Settings>
 constexpr SettingField<Settings> requiredField(SettingField<Settings> field) {
   field.description.required = true;
+  return field;
+}
+
+/// `field` with its own command-line switch `--option`, which takes no value and writes `value`
+/// (a flag: 0 for false, 1 for true; a vector3: every component), like `--no-tube` for
+/// mpc.tube_constraints = false. Not giving the switch leaves the setting as it is.
+template <class Settings>
+constexpr SettingField<Settings> withSwitch(const char* option, double value,
+                                            SettingField<Settings> field) {
+  field.description.option = option;
+  field.description.option_is_switch = true;
+  field.description.switch_value = value;
   return field;
 }
 

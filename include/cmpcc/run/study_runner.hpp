@@ -29,12 +29,11 @@ struct StudyOptions {
   std::function<void(const StudyProgress&)> progress;
 };
 
-/// Flies run `index` of the study: its draw (studyDraw) on top of `base` (studyFlightSettings of
-/// the spec), both controllers, their metrics and failure causes, and the replay command.
-/// `nominal_duration_s` is the base's nominalFlightDuration.
+/// Flies run `index` of the study: its draw (studyDraw) resolved with the spec's settings
+/// (studyFlightSettings), both controllers, their metrics and failure causes, and the replay
+/// command. `nominal_duration_s` is nominalFlightDuration of the settings before the draw.
 RunRecord flyStudyRun(const scenario::Scenario& scenario, const StudySpec& spec,
-                      const sim::FlightSettings& base, double nominal_duration_s,
-                      std::uint64_t index);
+                      double nominal_duration_s, std::uint64_t index);
 
 /// Runs the spec's shard of the study. Deterministic: the same scenario and spec give the same
 /// runs whatever the jobs. Throws std::invalid_argument on an invalid spec, and rethrows the

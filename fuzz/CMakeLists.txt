@@ -20,6 +20,7 @@ add_library(cmpcc_fuzz_loaders STATIC
   ${src}/sim/quadrotor_params.cpp
   ${src}/sim/random.cpp
   ${src}/core/planning/planner_settings.cpp
+  ${src}/core/number_text.cpp
   ${src}/core/setting_fields.cpp
   ${src}/core/trajectory/trajectory.cpp
   ${src}/core/trajectory/interpolation.cpp

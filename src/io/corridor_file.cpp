@@ -1,61 +1,56 @@
 #include "cmpcc/io/corridor_file.hpp"
 
-#include <cstdio>
 #include <fstream>
 #include <ostream>
 #include <stdexcept>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/io/load_error.hpp"
 #include "cmpcc/io/text_file.hpp"
+#include "cmpcc/io/yaml_reader.hpp"
 #include "corridor_yaml.hpp"
 
 namespace cmpcc::io {
 
 namespace detail {
 
-Corridor loadCmpccCorridor(const std::string& path, const YAML::Node& root,
-                           const CleanupSettings& cleanup, CorridorLoadReport* report) {
-  const YAML::Node version = requireChild(path, root, "", "version");
-  if (!version.IsScalar() || version.Scalar() != "1") {
-    throw LoadError(path, locate(version, "version"), "unsupported version (this reader knows 1)",
-                    version.IsScalar() ? version.Scalar() : std::string("not a scalar"));
+Corridor loadCmpccCorridor(const YamlField& root, const CleanupSettings& cleanup,
+                           CorridorLoadReport* report) {
+  const YamlField version = root.require("version");
+  if (!version.isScalar() || version.node().Scalar() != "1") {
+    version.fail("unsupported version (this reader knows 1)");
   }
-  const YAML::Node list = requireChild(path, root, "", "polyhedra");
-  requireSequence(path, list, "polyhedra");
-  if (list.size() == 0) throw LoadError(path, locate(list, "polyhedra"), "no polyhedra");
+  const YamlField list = root.require("polyhedra");
+  list.requireSequence();
+  if (list.size() == 0) list.fail("no polyhedra", "");
   std::vector<Polyhedron> polyhedra;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string field = "polyhedra[" + std::to_string(i) + "]";
-    const YAML::Node entry = list[i];
-    requireMap(path, entry, field);
-    const YAML::Node faces = requireChild(path, entry, field, "faces");
-    requireSequence(path, faces, field + ".faces");
+    const YamlField entry = list[i];
+    entry.requireMap();
+    const YamlField faces = entry.require("faces");
+    faces.requireSequence();
     Polyhedron::Normals normals(static_cast<Eigen::Index>(faces.size()), 3);
     Eigen::VectorXd offsets(normals.rows());
-    std::vector<std::string> face_fields;
-    std::vector<YAML::Node> face_nodes;
+    std::vector<YamlField> face_fields;
     for (std::size_t j = 0; j < faces.size(); ++j) {
-      const std::string face_field = field + ".faces[" + std::to_string(j) + "]";
-      const YAML::Node face = faces[j];
-      requireSequence(path, face, face_field);
+      const YamlField face = faces[j];
+      face.requireSequence();
       if (face.size() != 4) {
-        throw LoadError(path, locate(face, face_field),
-                        "expected 4 numbers [nx, ny, nz, d], got " + std::to_string(face.size()));
+        face.fail("expected 4 numbers [nx, ny, nz, d], got " + std::to_string(face.size()));
       }
       for (std::size_t k = 0; k < 4; ++k) {
-        const double value = readNumber(path, face[k], face_field + "[" + std::to_string(k) + "]");
+        const double value = face[k].number();
         if (k < 3) {
           normals(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(k)) = value;
         } else {
           offsets(static_cast<Eigen::Index>(j)) = value;
         }
       }
-      face_fields.push_back(face_field);
-      face_nodes.push_back(face);
+      face_fields.push_back(face);
     }
     CleanupReport cleanup_report;
-    polyhedra.push_back(buildPolyhedron(path, entry, field, face_fields, face_nodes, normals,
-                                        offsets, cleanup, &cleanup_report));
+    polyhedra.push_back(
+        buildPolyhedron(entry, face_fields, normals, offsets, cleanup, &cleanup_report));
     if (report != nullptr) report->polyhedra.push_back(cleanup_report);
   }
   if (report != nullptr) report->format = CorridorFormat::cmpcc_yaml;
@@ -72,28 +67,24 @@ Corridor parseCorridor(const std::string& text, const std::string& path,
     throw LoadError(path, "", error.what());
   }
   if (report != nullptr) *report = CorridorLoadReport{};
-  const YAML::Node root = detail::parseYamlDocument(text, path);
-  try {
-    if (root["polyhedrons"].IsDefined()) {
-      return detail::loadAuthorsCorridor(path, root, cleanup, report);
-    }
-    const YAML::Node format = root["format"];
-    if (format.IsDefined()) {
-      if (format.IsScalar() && format.Scalar() == "cmpcc-corridor") {
-        return detail::loadCmpccCorridor(path, root, cleanup, report);
+  const YamlReader reader(text, path);
+  return YamlReader::guard(path, [&] {
+    const YamlField root = reader.root();
+    root.requireMap("a mapping of keys");
+    if (root["polyhedrons"].node().IsDefined())
+      return detail::loadAuthorsCorridor(root, cleanup, report);
+    const YamlField format = root["format"];
+    if (format.node().IsDefined()) {
+      if (!format.isScalar() || format.node().Scalar() != "cmpcc-corridor") {
+        format.fail("not a corridor format this reader knows (expected 'cmpcc-corridor')");
       }
-      throw LoadError(path, detail::locate(format, "format"),
-                      "not a corridor format this reader knows (expected 'cmpcc-corridor')",
-                      format.IsScalar() ? format.Scalar() : std::string("not a scalar"));
+      return detail::loadCmpccCorridor(root, cleanup, report);
     }
-  } catch (const YAML::Exception& error) {
-    // Structural surprises yaml-cpp reports itself (e.g. a key that is a mapping).
-    throw LoadError(path, "line " + std::to_string(error.mark.line + 1),
-                    "unexpected structure: " + error.msg);
-  }
-  throw LoadError(path, "top level",
-                  "unknown corridor format: expected the key 'polyhedrons' (authors' "
-                  "corridor.yaml) or 'format: cmpcc-corridor'");
+    root.fail(
+        "unknown corridor format: expected the key 'polyhedrons' (authors' corridor.yaml) or "
+        "'format: cmpcc-corridor'",
+        "");
+  });
 }
 
 Corridor loadCorridor(const std::string& path, const CleanupSettings& cleanup,
@@ -105,17 +96,6 @@ Corridor loadCorridor(const std::string& path, const CleanupSettings& cleanup,
   }
   return parseCorridor(readTextFile(path), path, cleanup, report);
 }
-
-namespace {
-
-std::string number(double value) {
-  if (value == 0.0) value = 0.0;  // no "-0"
-  char text[40];
-  std::snprintf(text, sizeof text, "%.17g", value);
-  return text;
-}
-
-}  // namespace
 
 void writeCorridor(std::ostream& out, const Corridor& corridor, const std::string& description) {
   out << "# cmpcc corridor: polyhedron i is { x : n . x <= d } for every face [nx, ny, nz, d]\n"
@@ -134,9 +114,10 @@ void writeCorridor(std::ostream& out, const Corridor& corridor, const std::strin
     const Polyhedron& polyhedron = corridor.polyhedron(i);
     out << "  - faces:  # " << i << "\n";
     for (Eigen::Index face = 0; face < polyhedron.faceCount(); ++face) {
-      out << "      - [" << number(polyhedron.normals()(face, 0)) << ", "
-          << number(polyhedron.normals()(face, 1)) << ", " << number(polyhedron.normals()(face, 2))
-          << ", " << number(polyhedron.offset(face)) << "]\n";
+      out << "      - [" << fullPrecisionNumberText(polyhedron.normals()(face, 0)) << ", "
+          << fullPrecisionNumberText(polyhedron.normals()(face, 1)) << ", "
+          << fullPrecisionNumberText(polyhedron.normals()(face, 2)) << ", "
+          << fullPrecisionNumberText(polyhedron.offset(face)) << "]\n";
     }
   }
 }

@@ -2,25 +2,20 @@
 
 #include <cmath>
 #include <fstream>
-#include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/io/load_error.hpp"
 #include "cmpcc/io/text_file.hpp"
 
 namespace cmpcc::io {
 namespace {
 
-void writeNumber(std::ostream& out, double v) {
-  if (std::isinf(v)) {
-    out << (v > 0 ? "inf" : "-inf");
-  } else {
-    out << v;
-  }
-}
+// 17 significant digits (%.17g), the notation QP exports have always had; inf and -inf.
+std::string number(double v) { return fullPrecisionNumberText(v); }
 
 /// Line-oriented reader of text in memory that names the source and line in every error.
 class Reader {
@@ -52,24 +47,18 @@ class Reader {
   double number(std::istringstream& s, const std::string& what) {
     std::string token;
     if (!(s >> token)) fail("missing " + what);
+    // The writer's spellings of the unbounded sides only; every other number finite.
     if (token == "inf") return std::numeric_limits<double>::infinity();
     if (token == "-inf") return -std::numeric_limits<double>::infinity();
-    std::size_t used = 0;
     double v = 0.0;
-    try {
-      v = std::stod(token, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != token.size() || !std::isfinite(v)) fail("bad " + what + " '" + token + "'", token);
+    if (parseNumber(token, v) != NumberParse::ok) fail("bad " + what + " '" + token + "'", token);
     return v;
   }
   int integer(std::istringstream& s, const std::string& what, int lo, int hi) {
     const double v = number(s, what);
     if (v != std::floor(v) || v < lo || v > hi) {
-      std::ostringstream value;
-      value << std::setprecision(17) << v;
-      fail(what + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", value.str());
+      fail(what + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
+           shortestNumberText(v));
     }
     return static_cast<int>(v);
   }
@@ -92,28 +81,24 @@ class Reader {
 void writeQp(const std::string& path, const ExportedQp& data) {
   const StandardFormQp& qp = data.qp;
   std::ostringstream out;
-  out << std::setprecision(17);
   out << "# cmpcc standard-form QP: min 1/2 x'Px + q'x + constant s.t. l <= Ax <= u\n";
   out << "cmpcc_qp 1\n";
   out << "n " << qp.n << " m " << qp.m << " nnz_P " << qp.P.size() << " nnz_A " << qp.A.size()
       << "\n";
-  out << "constant " << qp.constant << "\n";
+  out << "constant " << number(qp.constant) << "\n";
   out << "# P upper triangle: row col value\n";
-  for (const Triplet& t : qp.P) out << t.row << ' ' << t.col << ' ' << t.value << '\n';
+  for (const Triplet& t : qp.P) out << t.row << ' ' << t.col << ' ' << number(t.value) << '\n';
   out << "# q\n";
-  for (int i = 0; i < qp.n; ++i) out << qp.q(i) << '\n';
+  for (int i = 0; i < qp.n; ++i) out << number(qp.q(i)) << '\n';
   out << "# A: row col value\n";
-  for (const Triplet& t : qp.A) out << t.row << ' ' << t.col << ' ' << t.value << '\n';
+  for (const Triplet& t : qp.A) out << t.row << ' ' << t.col << ' ' << number(t.value) << '\n';
   out << "# l u\n";
   for (int i = 0; i < qp.m; ++i) {
-    writeNumber(out, qp.l(i));
-    out << ' ';
-    writeNumber(out, qp.u(i));
-    out << '\n';
+    out << number(qp.l(i)) << ' ' << number(qp.u(i)) << '\n';
   }
   out << "# x*\n";
-  for (int i = 0; i < data.solution.size(); ++i) out << data.solution(i) << '\n';
-  out << "objective " << data.objective << "\n";
+  for (int i = 0; i < data.solution.size(); ++i) out << number(data.solution(i)) << '\n';
+  out << "objective " << number(data.objective) << "\n";
   std::ofstream file(path);
   if (!file) throw std::runtime_error("qp file " + path + ": cannot open for writing");
   file << out.str();

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "cmpcc/io/number_text.hpp"
+#include "cmpcc/core/number_text.hpp"
 
 namespace cmpcc::io {
 

@@ -1,5 +1,4 @@
 #include "cmpcc/io/trajectory_csv.hpp"
-#include "cmpcc/io/number_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,14 +7,13 @@
 #include <string_view>
 #include <vector>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/io/load_error.hpp"
 #include "trajectory_text.hpp"
 
 namespace cmpcc::io {
 
 namespace {
-
-using trajectory_text::NumberStatus;
 
 const char* const kColumns[10] = {"t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"};
 
@@ -115,12 +113,12 @@ Trajectory parseTrajectoryCsv(const std::string& text, const std::string& file,
     double values[10];
     for (std::size_t i = 0; i < columns; ++i) {
       const std::string location = lineName(line_number) + ", column " + kColumns[i];
-      switch (trajectory_text::parseNumber(fields[i], values[i])) {
-        case NumberStatus::ok:
+      switch (parseNumber(fields[i], values[i])) {
+        case NumberParse::ok:
           break;
-        case NumberStatus::not_finite:
+        case NumberParse::not_finite:
           throw LoadError(file, location, "value is not finite", std::string(fields[i]));
-        case NumberStatus::not_a_number:
+        case NumberParse::not_a_number:
           throw LoadError(file, location, "not a number", std::string(fields[i]));
       }
     }

@@ -3,130 +3,71 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <set>
 #include <sstream>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/io/load_error.hpp"
-#include "cmpcc/io/number_text.hpp"
 #include "cmpcc/io/text_file.hpp"
-#include "corridor_yaml.hpp"
+#include "cmpcc/io/yaml_reader.hpp"
 
 namespace cmpcc::io {
 
 namespace {
 
-using detail::locate;
-using detail::readNumber;
-using detail::requireChild;
-using detail::requireMap;
-using detail::requireSequence;
-
-std::string indexed(const std::string& field, std::size_t index) {
-  return field + "[" + std::to_string(index) + "]";
-}
-
-std::string formatNumber(double value) {
-  std::ostringstream text;
-  text.precision(17);
-  text << value;
-  return text.str();
-}
-
-// Every key of the mapping `node` (at `field`) must be one of `allowed`.
-void checkKeys(const std::string& path, const YAML::Node& node, const std::string& field,
-               const std::set<std::string>& allowed) {
-  for (const auto& entry : node) {
-    const std::string key = entry.first.Scalar();
-    if (allowed.count(key) == 0) {
-      throw LoadError(path, locate(entry.first, field.empty() ? key : field + "." + key),
-                      "unknown field", key);
-    }
-  }
-}
-
-// A sequence of exactly `count` finite numbers.
-Eigen::VectorXd readNumbers(const std::string& path, const YAML::Node& node,
-                            const std::string& field, int count, const char* shape) {
-  requireSequence(path, node, field);
-  if (static_cast<int>(node.size()) != count) {
-    throw LoadError(path, locate(node, field),
-                    "expected " + std::to_string(count) + " numbers " + shape + ", got " +
-                        std::to_string(node.size()));
-  }
-  Eigen::VectorXd values(count);
-  for (int i = 0; i < count; ++i) {
-    values(i) = readNumber(path, node[static_cast<std::size_t>(i)],
-                           indexed(field, static_cast<std::size_t>(i)));
-  }
-  return values;
-}
-
-double readPositive(const std::string& path, const YAML::Node& node, const std::string& field) {
-  const double value = readNumber(path, node, field);
-  if (!(value > 0.0)) throw LoadError(path, locate(node, field), "must be positive", node.Scalar());
+double readPositive(const YamlField& field) {
+  const double value = field.number();
+  if (!(value > 0.0)) field.fail("must be positive");
   return value;
 }
 
-planning::OrientedBox readBox(const std::string& path, const YAML::Node& node,
-                              const std::string& field) {
-  requireMap(path, node, field);
-  checkKeys(path, node, field, {"center", "size", "yaw", "rotation"});
+planning::OrientedBox readBox(const YamlField& field) {
+  field.requireMap();
+  field.checkKeys({"center", "size", "yaw", "rotation"});
   planning::OrientedBox box;
-  box.center = readNumbers(path, requireChild(path, node, field, "center"), field + ".center", 3,
-                           "[x, y, z]");
-  const YAML::Node size = requireChild(path, node, field, "size");
-  readNumbers(path, size, field + ".size", 3, "[sx, sy, sz]");
+  box.center = field.require("center").vector3();
+  const YamlField size = field.require("size");
+  size.numbers(3, "[sx, sy, sz]");
   for (std::size_t i = 0; i < 3; ++i) {
-    box.half_extent(static_cast<Eigen::Index>(i)) =
-        0.5 * readPositive(path, size[i], indexed(field + ".size", i));
+    box.half_extent(static_cast<Eigen::Index>(i)) = 0.5 * readPositive(size[i]);
   }
-  const YAML::Node yaw = node["yaw"];
-  const YAML::Node rotation = node["rotation"];
-  if (yaw.IsDefined() && rotation.IsDefined()) {
-    throw LoadError(path, locate(rotation, field + ".rotation"),
-                    "give either yaw or rotation, not both");
+  const YamlField yaw = field["yaw"];
+  const YamlField rotation = field["rotation"];
+  if (yaw.node().IsDefined() && rotation.node().IsDefined()) {
+    rotation.fail("give either yaw or rotation, not both", "");
   }
-  if (yaw.IsDefined()) {
-    const double angle = readNumber(path, yaw, field + ".yaw");
-    box.rotation = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  if (yaw.node().IsDefined()) {
+    box.rotation = Eigen::AngleAxisd(yaw.number(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   }
-  if (rotation.IsDefined()) {
-    const Eigen::VectorXd q =
-        readNumbers(path, rotation, field + ".rotation", 4, "[w, x, y, z] (a unit quaternion)");
+  if (rotation.node().IsDefined()) {
+    const Eigen::VectorXd q = rotation.numbers(4, "[w, x, y, z] (a unit quaternion)");
     const double norm = q.norm();
     // Hand-written quaternions carry 4-5 digits: accept them and normalise.
     if (std::abs(norm - 1.0) > 1e-3) {
-      throw LoadError(path, locate(rotation, field + ".rotation"),
-                      "not a unit quaternion [w, x, y, z] (norm " + formatNumber(norm) + ")",
-                      formatNumber(q(0)) + ", " + formatNumber(q(1)) + ", " + formatNumber(q(2)) +
-                          ", " + formatNumber(q(3)));
+      rotation.fail("not a unit quaternion [w, x, y, z] (norm " + shortestNumberText(norm) + ")",
+                    shortestNumberText(q(0)) + ", " + shortestNumberText(q(1)) + ", " +
+                        shortestNumberText(q(2)) + ", " + shortestNumberText(q(3)));
     }
     box.rotation = Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized().toRotationMatrix();
   }
   return box;
 }
 
-planning::Cylinder readCylinder(const std::string& path, const YAML::Node& node,
-                                const std::string& field, const planning::World& world) {
-  requireMap(path, node, field);
-  checkKeys(path, node, field, {"center", "radius", "z"});
+planning::Cylinder readCylinder(const YamlField& field, const planning::World& world) {
+  field.requireMap();
+  field.checkKeys({"center", "radius", "z"});
   planning::Cylinder cylinder;
-  cylinder.center =
-      readNumbers(path, requireChild(path, node, field, "center"), field + ".center", 2, "[x, y]");
-  cylinder.radius =
-      readPositive(path, requireChild(path, node, field, "radius"), field + ".radius");
+  cylinder.center = field.require("center").numbers(2, "[x, y]");
+  cylinder.radius = readPositive(field.require("radius"));
   cylinder.z_min = world.bounds_min.z();
   cylinder.z_max = world.bounds_max.z();
-  if (const YAML::Node z = node["z"]; z.IsDefined()) {
-    const Eigen::VectorXd range = readNumbers(path, z, field + ".z", 2, "[z_min, z_max]");
+  if (const YamlField z = field["z"]; z.node().IsDefined()) {
+    const Eigen::VectorXd range = z.numbers(2, "[z_min, z_max]");
     if (!(range(0) < range(1))) {
-      throw LoadError(path, locate(z, field + ".z"), "z_min must be below z_max",
-                      formatNumber(range(0)) + ", " + formatNumber(range(1)));
+      z.fail("z_min must be below z_max",
+             shortestNumberText(range(0)) + ", " + shortestNumberText(range(1)));
     }
     cylinder.z_min = range(0);
     cylinder.z_max = range(1);
@@ -136,69 +77,57 @@ planning::Cylinder readCylinder(const std::string& path, const YAML::Node& node,
 
 // An entry of `unmapped`: one shape (box, cylinder or sphere, in the fields of boxes and
 // cylinders) and at most one motion (velocity, or waypoints of offsets at increasing times).
-planning::UnmappedObstacle readUnmapped(const std::string& path, const YAML::Node& node,
-                                        const std::string& field, const planning::World& world) {
-  requireMap(path, node, field);
-  checkKeys(path, node, field, {"box", "cylinder", "sphere", "velocity", "waypoints"});
+planning::UnmappedObstacle readUnmapped(const YamlField& field, const planning::World& world) {
+  field.requireMap();
+  field.checkKeys({"box", "cylinder", "sphere", "velocity", "waypoints"});
   planning::UnmappedObstacle obstacle;
   int shapes = 0;
-  if (const YAML::Node box = node["box"]; box.IsDefined()) {
+  if (const YamlField box = field["box"]; box.node().IsDefined()) {
     obstacle.shape = planning::UnmappedObstacle::Shape::box;
-    obstacle.box = readBox(path, box, field + ".box");
+    obstacle.box = readBox(box);
     ++shapes;
   }
-  if (const YAML::Node cylinder = node["cylinder"]; cylinder.IsDefined()) {
+  if (const YamlField cylinder = field["cylinder"]; cylinder.node().IsDefined()) {
     obstacle.shape = planning::UnmappedObstacle::Shape::cylinder;
-    obstacle.cylinder = readCylinder(path, cylinder, field + ".cylinder", world);
+    obstacle.cylinder = readCylinder(cylinder, world);
     ++shapes;
   }
-  if (const YAML::Node sphere = node["sphere"]; sphere.IsDefined()) {
-    const std::string sphere_field = field + ".sphere";
-    requireMap(path, sphere, sphere_field);
-    checkKeys(path, sphere, sphere_field, {"center", "radius"});
+  if (const YamlField sphere = field["sphere"]; sphere.node().IsDefined()) {
+    sphere.requireMap();
+    sphere.checkKeys({"center", "radius"});
     obstacle.shape = planning::UnmappedObstacle::Shape::sphere;
-    obstacle.sphere.center = readNumbers(path, requireChild(path, sphere, sphere_field, "center"),
-                                         sphere_field + ".center", 3, "[x, y, z]");
-    obstacle.sphere.radius = readPositive(path, requireChild(path, sphere, sphere_field, "radius"),
-                                          sphere_field + ".radius");
+    obstacle.sphere.center = sphere.require("center").vector3();
+    obstacle.sphere.radius = readPositive(sphere.require("radius"));
     ++shapes;
   }
   if (shapes != 1) {
-    throw LoadError(path, locate(node, field), "give exactly one of box, cylinder, sphere",
-                    std::to_string(shapes) + " given");
+    field.fail("give exactly one of box, cylinder, sphere", std::to_string(shapes) + " given");
   }
-  const YAML::Node velocity = node["velocity"];
-  const YAML::Node waypoints = node["waypoints"];
-  if (velocity.IsDefined() && waypoints.IsDefined()) {
-    throw LoadError(path, locate(waypoints, field + ".waypoints"),
-                    "give either velocity or waypoints, not both");
+  const YamlField velocity = field["velocity"];
+  const YamlField waypoints = field["waypoints"];
+  if (velocity.node().IsDefined() && waypoints.node().IsDefined()) {
+    waypoints.fail("give either velocity or waypoints, not both", "");
   }
-  if (velocity.IsDefined()) {
+  if (velocity.node().IsDefined()) {
     obstacle.motion.kind = planning::ObstacleMotion::Kind::constant_velocity;
-    obstacle.motion.velocity =
-        readNumbers(path, velocity, field + ".velocity", 3, "[vx, vy, vz] (m/s)");
+    obstacle.motion.velocity = velocity.numbers(3, "[vx, vy, vz] (m/s)");
   }
-  if (waypoints.IsDefined()) {
-    const std::string list = field + ".waypoints";
-    requireSequence(path, waypoints, list);
-    if (waypoints.size() == 0) throw LoadError(path, locate(waypoints, list), "empty", "[]");
+  if (waypoints.node().IsDefined()) {
+    waypoints.requireSequence();
+    if (waypoints.size() == 0) waypoints.fail("empty", "[]");
     obstacle.motion.kind = planning::ObstacleMotion::Kind::waypoints;
     for (std::size_t i = 0; i < waypoints.size(); ++i) {
-      const std::string entry = indexed(list, i);
-      requireMap(path, waypoints[i], entry);
-      checkKeys(path, waypoints[i], entry, {"t", "offset"});
-      const YAML::Node t = requireChild(path, waypoints[i], entry, "t");
-      const double time = readNumber(path, t, entry + ".t");
+      const YamlField entry = waypoints[i];
+      entry.requireMap();
+      entry.checkKeys({"t", "offset"});
+      const YamlField t = entry.require("t");
+      const double time = t.number();
       if (!obstacle.motion.times.empty() && !(time > obstacle.motion.times.back())) {
-        throw LoadError(path, locate(t, entry + ".t"),
-                        "must be greater than the previous waypoint's t (" +
-                            formatNumber(obstacle.motion.times.back()) + ")",
-                        t.Scalar());
+        t.fail("must be greater than the previous waypoint's t (" +
+               shortestNumberText(obstacle.motion.times.back()) + ")");
       }
       obstacle.motion.times.push_back(time);
-      obstacle.motion.offsets.push_back(
-          readNumbers(path, requireChild(path, waypoints[i], entry, "offset"), entry + ".offset", 3,
-                      "[dx, dy, dz] (m)"));
+      obstacle.motion.offsets.push_back(entry.require("offset").numbers(3, "[dx, dy, dz] (m)"));
     }
   }
   return obstacle;
@@ -252,18 +181,18 @@ bool blank(const std::string& line) { return line.find_first_not_of(" \t") == st
 // A coordinate: a finite number, or NaN when `nan_skips` (then `skip` is set).
 double readCoordinate(const LineReader& reader, const std::string& text, const std::string& column,
                       bool nan_skips, bool& skip) {
-  errno = 0;
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size()) {
-    throw LoadError(reader.path(), reader.where(column), "not a number", text);
+  double value = 0.0;
+  switch (parseNumber(text, value, {false, nan_skips})) {
+    case NumberParse::ok:
+      break;
+    case NumberParse::not_a_number:
+      throw LoadError(reader.path(), reader.where(column), "not a number", text);
+    case NumberParse::not_finite:
+      throw LoadError(reader.path(), reader.where(column), "not a finite number", text);
   }
-  if (std::isnan(value) && nan_skips) {
+  if (std::isnan(value)) {
     skip = true;
     return 0.0;
-  }
-  if (!std::isfinite(value)) {
-    throw LoadError(reader.path(), reader.where(column), "not a finite number", text);
   }
   return value;
 }
@@ -273,17 +202,15 @@ double readCoordinate(const LineReader& reader, const std::string& text, const s
 constexpr long kMaxCount = 1000000000;
 
 long readCount(const LineReader& reader, const std::string& text, const std::string& what) {
-  char* end = nullptr;
-  errno = 0;
-  const long value = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || end != text.c_str() + text.size() || errno != 0 || value < 0) {
+  std::int64_t value = 0;
+  if (!parseInteger(text, value) || value < 0) {
     throw LoadError(reader.path(), reader.where(), what + ": expected a non-negative integer",
                     text);
   }
   if (value > kMaxCount) {
     throw LoadError(reader.path(), reader.where(), what + ": more than 1e9 is not supported", text);
   }
-  return value;
+  return static_cast<long>(value);
 }
 
 std::vector<Eigen::Vector3d> loadXyz(const std::string& text, const std::string& path) {
@@ -541,83 +468,63 @@ std::vector<Eigen::Vector3d> loadPointCloud(const std::string& path) {
 
 namespace {
 
-std::string at(const std::string& prefix, const std::string& field) {
-  return prefix.empty() ? field : prefix + "." + field;
-}
-
 // The body of a world (bounds, boxes, cylinders, points, point clouds) from the mapping `root`
-// of `path`; fields are named `prefix.field` (prefix empty: a world file), point cloud files are
-// relative to `path`'s folder.
-planning::World readWorld(const std::string& path, const std::filesystem::path& base,
-                          const YAML::Node& root, const std::string& prefix,
-                          std::set<std::string> allowed) {
-  allowed.insert(
-      {"description", "bounds", "boxes", "cylinders", "points", "point_clouds", "unmapped"});
-  checkKeys(path, root, prefix, allowed);
+// (a world file's document, or a scenario's `world:`); point cloud files are relative to `base`.
+planning::World readWorld(const std::filesystem::path& base, const YamlField& root,
+                          std::vector<std::string> allowed) {
+  allowed.insert(allowed.end(), {"description", "bounds", "boxes", "cylinders", "points",
+                                 "point_clouds", "unmapped"});
+  root.checkKeys(allowed);
   planning::World world;
-  const std::string bounds_field = at(prefix, "bounds");
-  const YAML::Node bounds = requireChild(path, root, prefix, "bounds");
-  requireMap(path, bounds, bounds_field);
-  checkKeys(path, bounds, bounds_field, {"min", "max"});
-  world.bounds_min = readNumbers(path, requireChild(path, bounds, bounds_field, "min"),
-                                 bounds_field + ".min", 3, "[x, y, z]");
-  const YAML::Node max = requireChild(path, bounds, bounds_field, "max");
-  world.bounds_max = readNumbers(path, max, bounds_field + ".max", 3, "[x, y, z]");
+  const YamlField bounds = root.require("bounds");
+  bounds.requireMap();
+  bounds.checkKeys({"min", "max"});
+  world.bounds_min = bounds.require("min").vector3();
+  const YamlField max = bounds.require("max");
+  world.bounds_max = max.vector3();
   for (std::size_t axis = 0; axis < 3; ++axis) {
     const auto i = static_cast<Eigen::Index>(axis);
     if (!(world.bounds_max(i) > world.bounds_min(i))) {
-      throw LoadError(path, locate(max[axis], indexed(bounds_field + ".max", axis)),
-                      "must be greater than " + bounds_field + ".min[" + std::to_string(axis) +
-                          "] (" + formatNumber(world.bounds_min(i)) + ")",
-                      max[axis].Scalar());
+      max[axis].fail("must be greater than " + bounds.path() + ".min[" + std::to_string(axis) +
+                     "] (" + shortestNumberText(world.bounds_min(i)) + ")");
     }
   }
 
-  if (const YAML::Node boxes = root["boxes"]; boxes.IsDefined() && !boxes.IsNull()) {
-    requireSequence(path, boxes, at(prefix, "boxes"));
-    for (std::size_t i = 0; i < boxes.size(); ++i) {
-      world.boxes.push_back(readBox(path, boxes[i], indexed(at(prefix, "boxes"), i)));
-    }
+  if (const YamlField boxes = root["boxes"]; boxes.present()) {
+    boxes.requireSequence();
+    for (std::size_t i = 0; i < boxes.size(); ++i) world.boxes.push_back(readBox(boxes[i]));
   }
-  if (const YAML::Node cylinders = root["cylinders"];
-      cylinders.IsDefined() && !cylinders.IsNull()) {
-    requireSequence(path, cylinders, at(prefix, "cylinders"));
+  if (const YamlField cylinders = root["cylinders"]; cylinders.present()) {
+    cylinders.requireSequence();
     for (std::size_t i = 0; i < cylinders.size(); ++i) {
-      world.cylinders.push_back(
-          readCylinder(path, cylinders[i], indexed(at(prefix, "cylinders"), i), world));
+      world.cylinders.push_back(readCylinder(cylinders[i], world));
     }
   }
-  if (const YAML::Node unmapped = root["unmapped"]; unmapped.IsDefined() && !unmapped.IsNull()) {
-    requireSequence(path, unmapped, at(prefix, "unmapped"));
+  if (const YamlField unmapped = root["unmapped"]; unmapped.present()) {
+    unmapped.requireSequence();
     for (std::size_t i = 0; i < unmapped.size(); ++i) {
-      world.unmapped.push_back(
-          readUnmapped(path, unmapped[i], indexed(at(prefix, "unmapped"), i), world));
+      world.unmapped.push_back(readUnmapped(unmapped[i], world));
     }
   }
-  if (const YAML::Node points = root["points"]; points.IsDefined() && !points.IsNull()) {
-    requireSequence(path, points, at(prefix, "points"));
+  if (const YamlField points = root["points"]; points.present()) {
+    points.requireSequence();
     world.points.reserve(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      world.points.push_back(
-          readNumbers(path, points[i], indexed(at(prefix, "points"), i), 3, "[x, y, z]"));
-    }
+    for (std::size_t i = 0; i < points.size(); ++i) world.points.push_back(points[i].vector3());
   }
-  if (const YAML::Node clouds = root["point_clouds"]; clouds.IsDefined() && !clouds.IsNull()) {
-    requireSequence(path, clouds, at(prefix, "point_clouds"));
+  if (const YamlField clouds = root["point_clouds"]; clouds.present()) {
+    clouds.requireSequence();
     for (std::size_t i = 0; i < clouds.size(); ++i) {
-      const std::string field = indexed(at(prefix, "point_clouds"), i);
-      requireMap(path, clouds[i], field);
-      checkKeys(path, clouds[i], field, {"file"});
-      const YAML::Node file = requireChild(path, clouds[i], field, "file");
-      if (!file.IsScalar() || file.Scalar().empty()) {
-        throw LoadError(path, locate(file, field + ".file"), "expected a file name",
-                        file.IsScalar() ? file.Scalar() : std::string("not a scalar"));
+      const YamlField cloud = clouds[i];
+      cloud.requireMap();
+      cloud.checkKeys({"file"});
+      const YamlField file = cloud.require("file");
+      if (!file.isScalar() || file.node().Scalar().empty()) {
+        file.fail("expected a file name", file.isScalar() ? file.text() : "not a scalar");
       }
-      const std::filesystem::path written(file.Scalar());
+      const std::filesystem::path written(file.node().Scalar());
       const std::string resolved = (written.is_absolute() ? written : base / written).string();
       if (!std::ifstream(resolved, std::ios::binary)) {
-        throw LoadError(path, locate(file, field + ".file"),
-                        "cannot open the point cloud file " + resolved, file.Scalar());
+        file.fail("cannot open the point cloud file " + resolved);
       }
       const std::vector<Eigen::Vector3d> points = loadPointCloud(resolved);
       world.points.insert(world.points.end(), points.begin(), points.end());
@@ -660,17 +567,6 @@ std::string cylinderText(const planning::Cylinder& cylinder) {
          ", z: " + numberList({cylinder.z_min, cylinder.z_max}) + "}";
 }
 
-// yaml-cpp's own exceptions while walking the tree (e.g. a key that is a mapping) as LoadError.
-template <class Read>
-planning::World readTree(const std::string& path, Read read) {
-  try {
-    return read();
-  } catch (const YAML::Exception& error) {
-    throw LoadError(path, "line " + std::to_string(error.mark.line + 1),
-                    "unexpected structure: " + error.msg);
-  }
-}
-
 std::filesystem::path folderOf(const std::string& path) {
   return std::filesystem::path(path).parent_path();
 }
@@ -679,22 +575,23 @@ std::filesystem::path folderOf(const std::string& path) {
 
 planning::World parseWorld(const std::string& text, const std::string& path,
                            const std::string& base_directory) {
-  const YAML::Node root = detail::parseYamlDocument(text, path);
-  return readTree(path, [&] {
-    checkKeys(path, root, "",
-              {"format", "version", "description", "bounds", "boxes", "cylinders", "points",
-               "point_clouds", "unmapped"});
-    const YAML::Node format = requireChild(path, root, "", "format");
-    if (!format.IsScalar() || format.Scalar() != "cmpcc-world") {
-      throw LoadError(path, locate(format, "format"), "not a world file (expected 'cmpcc-world')",
-                      format.IsScalar() ? format.Scalar() : std::string("not a scalar"));
+  const YamlReader reader(text, path);
+  return YamlReader::guard(path, [&] {
+    const YamlField root = reader.root();
+    root.requireMap("a mapping of keys");
+    root.checkKeys({"format", "version", "description", "bounds", "boxes", "cylinders", "points",
+                    "point_clouds", "unmapped"});
+    const YamlField format = root.require("format");
+    if (!format.isScalar() || format.node().Scalar() != "cmpcc-world") {
+      format.fail("not a world file (expected 'cmpcc-world')",
+                  format.isScalar() ? format.text() : "not a scalar");
     }
-    const YAML::Node version = requireChild(path, root, "", "version");
-    if (!version.IsScalar() || version.Scalar() != "1") {
-      throw LoadError(path, locate(version, "version"), "unsupported version (this reader knows 1)",
-                      version.IsScalar() ? version.Scalar() : std::string("not a scalar"));
+    const YamlField version = root.require("version");
+    if (!version.isScalar() || version.node().Scalar() != "1") {
+      version.fail("unsupported version (this reader knows 1)",
+                   version.isScalar() ? version.text() : "not a scalar");
     }
-    return readWorld(path, base_directory, root, "", {"format", "version"});
+    return readWorld(base_directory, root, {"format", "version"});
   });
 }
 
@@ -704,11 +601,13 @@ planning::World loadWorld(const std::string& path) {
 
 planning::World parseInlineWorld(const std::string& text, const std::string& path,
                                  const std::string& key, const std::string& base_directory) {
-  const YAML::Node root = detail::parseYamlDocument(text, path);
-  return readTree(path, [&] {
-    const YAML::Node world = requireChild(path, root, "", key);
-    requireMap(path, world, key);
-    return readWorld(path, base_directory, world, key, {});
+  const YamlReader reader(text, path);
+  return YamlReader::guard(path, [&] {
+    const YamlField root = reader.root();
+    root.requireMap("a mapping of keys");
+    const YamlField world = root.require(key);
+    world.requireMap();
+    return readWorld(base_directory, world, {});
   });
 }
 

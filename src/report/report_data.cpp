@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/io/load_error.hpp"
 
 namespace cmpcc::report {
@@ -354,9 +355,10 @@ json shrinkPlans(const json& plans, std::size_t max_numbers) {
 }
 
 double roundSignificant(double value, int digits) {
-  char text[40];
-  std::snprintf(text, sizeof text, "%.*g", digits, value);
-  return std::strtod(text, nullptr);
+  // The value read back from its %.*g text: the nearest double with that many digits.
+  double rounded = value;
+  parseNumber(generalNumberText(value, digits), rounded, {true, true});
+  return rounded;
 }
 
 void roundAll(json& value, int digits) {

@@ -5,12 +5,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "cmpcc/core/number_text.hpp"
+
 namespace cmpcc::scenario {
 namespace {
 
 [[noreturn]] void fail(const std::string& field, const std::string& rule, double value) {
   std::ostringstream message;
-  message << "MonteCarloSettings." << field << " = " << value << ": must be " << rule;
+  message << "MonteCarloSettings." << field << " = " << shortestNumberText(value) << ": must be "
+          << rule;
   throw std::invalid_argument(message.str());
 }
 
@@ -27,7 +30,7 @@ void checkRange(const char* name, const DrawRange& range, double lowest, bool st
     fail(field + ".min", rule.str(), range.min);
   }
   if (range.max < range.min) {
-    fail(field + ".max", ">= min (" + std::to_string(range.min) + ")", range.max);
+    fail(field + ".max", ">= min (" + shortestNumberText(range.min) + ")", range.max);
   }
 }
 

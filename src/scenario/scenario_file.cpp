@@ -2,297 +2,188 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 #include <vector>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/io/corridor_file.hpp"
 #include "cmpcc/io/load_error.hpp"
-#include "cmpcc/io/number_text.hpp"
 #include "cmpcc/io/trajectory_file.hpp"
 #include "cmpcc/io/world_file.hpp"
+#include "cmpcc/io/yaml_reader.hpp"
 
 namespace cmpcc::scenario {
 namespace {
 
 using io::LoadError;
+using io::YamlField;
 
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const std::string& field, const std::string& message,
-                         const std::string& value = {}) const {
-    throw LoadError(file_, field, message, value);
-  }
-
-  /// As fail(), with the node's line ("line 7, planner.dt").
-  [[noreturn]] void failAt(const YAML::Node& node, const std::string& field,
-                           const std::string& message, const std::string& value = {}) const {
-    const YAML::Mark mark = node.Mark();
-    const std::string where =
-        mark.line >= 0 ? "line " + std::to_string(mark.line + 1) + ", " + field : field;
-    throw LoadError(file_, where, message, value);
-  }
-
-  bool boolean(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) failAt(node, field, "expected true or false", text(node));
-    const std::string& value = node.Scalar();
-    if (value == "true") return true;
-    if (value == "false") return false;
-    failAt(node, field, "expected true or false", value);
-  }
-
-  /// Every key of the mapping `node` must be one of `allowed` (a misspelt field is an error).
-  void checkKeys(const YAML::Node& node, const std::string& prefix,
-                 const std::vector<std::string>& allowed) const {
-    for (const auto& entry : node) {
-      const std::string key = entry.first.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        failAt(entry.first, prefix.empty() ? key : prefix + "." + key, "unknown field", key);
-      }
-    }
-  }
-
-  static std::string text(const YAML::Node& node) {
-    if (!node.IsDefined() || node.IsNull()) return "";
-    if (node.IsScalar()) return node.Scalar();
-    std::ostringstream out;
-    out << node;
-    return out.str();
-  }
-
-  double number(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsDefined() || node.IsNull()) fail(field, "missing number");
-    if (!node.IsScalar()) fail(field, "expected a number", text(node));
-    double value = 0.0;
-    try {
-      value = node.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(field, "expected a number", node.Scalar());
-    }
-    if (!std::isfinite(value)) fail(field, "must be finite", node.Scalar());
-    return value;
-  }
-
-  double number(const YAML::Node& parent, const std::string& key, const std::string& field,
-                double fallback) const {
-    const YAML::Node node = parent[key];
-    if (!node.IsDefined() || node.IsNull()) return fallback;
-    return number(node, field);
-  }
-
-  Eigen::Vector3d vector(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsDefined() || node.IsNull()) fail(field, "missing [x, y, z]");
-    if (!node.IsSequence() || node.size() != 3) fail(field, "expected [x, y, z]", text(node));
-    return {number(node[0], field + "[0]"), number(node[1], field + "[1]"),
-            number(node[2], field + "[2]")};
-  }
-
-  std::string string(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsDefined() || node.IsNull()) fail(field, "missing");
-    if (!node.IsScalar()) fail(field, "expected a string", text(node));
-    return node.Scalar();
-  }
-
-  void requireMap(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsMap()) fail(field, "expected a mapping", text(node));
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-};
-
-sim::Region readRegion(const Reader& reader, const YAML::Node& node, const std::string& field) {
+sim::Region readRegion(const YamlField& node) {
   sim::Region region;
-  if (node["box"].IsDefined()) {
-    const YAML::Node box = node["box"];
-    reader.requireMap(box, field + ".box");
+  if (node["box"].node().IsDefined()) {
+    const YamlField box = node["box"];
+    box.requireMap();
     region.shape = sim::RegionShape::box;
-    region.box_min = reader.vector(box["min"], field + ".box.min");
-    region.box_max = reader.vector(box["max"], field + ".box.max");
-  } else if (node["cylinder"].IsDefined()) {
-    const YAML::Node cylinder = node["cylinder"];
-    reader.requireMap(cylinder, field + ".cylinder");
+    region.box_min = box.require("min").vector3();
+    region.box_max = box.require("max").vector3();
+  } else if (node["cylinder"].node().IsDefined()) {
+    const YamlField cylinder = node["cylinder"];
+    cylinder.requireMap();
     region.shape = sim::RegionShape::cylinder;
-    region.axis_point = reader.vector(cylinder["point"], field + ".cylinder.point");
-    region.axis_direction = reader.vector(cylinder["direction"], field + ".cylinder.direction");
-    region.radius = reader.number(cylinder["radius"], field + ".cylinder.radius");
-    region.length = reader.number(cylinder["length"], field + ".cylinder.length");
+    region.axis_point = cylinder.require("point").vector3();
+    region.axis_direction = cylinder.require("direction").vector3();
+    region.radius = cylinder.require("radius").number();
+    region.length = cylinder.require("length").number();
   } else {
-    reader.fail(field, "a fan needs a region: 'box' or 'cylinder'");
+    node.fail("a fan needs a region: 'box' or 'cylinder'", "");
   }
   try {
     region.validate();
   } catch (const std::invalid_argument& error) {
-    reader.fail(field, error.what());
+    node.fail(error.what(), "");
   }
   return region;
 }
 
-sim::FlightFaults readFaults(const Reader& reader, const YAML::Node& node) {
+// A list field that may be absent (then empty).
+void requireListIfPresent(const YamlField& list) {
+  if (list.present()) list.requireSequence("a list");
+}
+
+sim::FlightFaults readFaults(const YamlField& node) {
   sim::FlightFaults faults;
-  if (!node.IsDefined() || node.IsNull()) return faults;
-  reader.requireMap(node, "faults");
-  reader.checkKeys(node, "faults", {"odometry", "solve_latency"});
-  const YAML::Node odometry = node["odometry"];
-  if (odometry.IsDefined() && !odometry.IsNull() && !odometry.IsSequence()) {
-    reader.fail("faults.odometry", "expected a list", Reader::text(odometry));
-  }
-  for (std::size_t i = 0; odometry.IsDefined() && i < odometry.size(); ++i) {
-    const std::string field = "faults.odometry[" + std::to_string(i) + "]";
-    reader.requireMap(odometry[i], field);
-    reader.checkKeys(odometry[i], field, {"kind", "start", "duration"});
+  if (!node.present()) return faults;
+  node.requireMap();
+  node.checkKeys({"odometry", "solve_latency"});
+  const YamlField odometry = node["odometry"];
+  requireListIfPresent(odometry);
+  for (std::size_t i = 0; i < odometry.size(); ++i) {
+    const YamlField entry = odometry[i];
+    entry.requireMap();
+    entry.checkKeys({"kind", "start", "duration"});
     sim::OdometryFault fault;
-    const std::string kind = reader.string(odometry[i]["kind"], field + ".kind");
+    const YamlField kind = entry.require("kind");
     try {
-      fault.kind = sim::odometryFaultKindFrom(kind);
+      fault.kind = sim::odometryFaultKindFrom(kind.string());
     } catch (const std::invalid_argument&) {
-      reader.fail(field + ".kind", "must be nan, inf, dropout or frozen", kind);
+      kind.fail("must be nan, inf, dropout or frozen");
     }
-    fault.start_time = reader.number(odometry[i]["start"], field + ".start");
-    fault.duration = reader.number(odometry[i], "duration", field + ".duration", 0.0);
-    if (fault.start_time < 0.0) {
-      reader.fail(field + ".start", "must be >= 0 s", std::to_string(fault.start_time));
-    }
-    if (fault.duration < 0.0) {
-      reader.fail(field + ".duration", "must be >= 0 s", std::to_string(fault.duration));
-    }
+    const YamlField start = entry.require("start");
+    fault.start_time = start.number();
+    fault.duration = entry.number("duration", 0.0);
+    if (fault.start_time < 0.0) start.fail("must be >= 0 s");
+    if (fault.duration < 0.0) entry["duration"].fail("must be >= 0 s");
     faults.odometry.push_back(fault);
   }
-  faults.solve_latency = reader.number(node, "solve_latency", "faults.solve_latency", 0.0);
-  if (faults.solve_latency < 0.0) {
-    reader.fail("faults.solve_latency", "must be >= 0 s", std::to_string(faults.solve_latency));
-  }
+  faults.solve_latency = node.number("solve_latency", 0.0);
+  if (faults.solve_latency < 0.0) node["solve_latency"].fail("must be >= 0 s");
   return faults;
 }
 
 // A seed: decimal digits, read exactly up to 2^64 - 1; or a number such as 1e3 that is an
 // integer below 2^53 (where a double holds every integer, so the cast is exact and defined).
-std::uint64_t readSeed(const Reader& reader, const YAML::Node& node) {
-  const std::string field = "disturbances.seed";
-  const double seed = reader.number(node, field);
-  const std::string& text = node.Scalar();
+std::uint64_t readSeed(const YamlField& node) {
+  const double seed = node.number();
+  const std::string& text = node.node().Scalar();
   if (text.find_first_not_of("0123456789") == std::string::npos) {
-    errno = 0;
-    const unsigned long long exact = std::strtoull(text.c_str(), nullptr, 10);
-    if (errno == ERANGE) reader.fail(field, "must be an integer in [0, 2^64)", text);
+    std::uint64_t exact = 0;
+    if (!parseUnsigned(text, exact)) node.fail("must be an integer in [0, 2^64)");
     return exact;
   }
   constexpr double kExactIntegers = 9007199254740992.0;  // 2^53
   if (!(seed >= 0.0 && seed < kExactIntegers && seed == std::floor(seed))) {
-    reader.fail(field, "must be a non-negative integer (below 2^53 unless written in digits)",
-                text);
+    node.fail("must be a non-negative integer (below 2^53 unless written in digits)");
   }
   return static_cast<std::uint64_t>(seed);
 }
 
-sim::DisturbanceSpec readDisturbances(const Reader& reader, const YAML::Node& node) {
+sim::DisturbanceSpec readDisturbances(const YamlField& node) {
   sim::DisturbanceSpec spec;
-  if (!node.IsDefined() || node.IsNull()) return spec;
-  reader.requireMap(node, "disturbances");
-  reader.checkKeys(node, "disturbances",
-                   {"seed", "constant_wind", "impulses", "fans", "gusts", "mismatch"});
-  if (node["seed"].IsDefined()) spec.seed = readSeed(reader, node["seed"]);
-  if (node["constant_wind"].IsDefined()) {
-    spec.constant_wind = reader.vector(node["constant_wind"], "disturbances.constant_wind");
+  if (!node.present()) return spec;
+  node.requireMap();
+  node.checkKeys({"seed", "constant_wind", "impulses", "fans", "gusts", "mismatch"});
+  if (node["seed"].node().IsDefined()) spec.seed = readSeed(node["seed"]);
+  if (node["constant_wind"].node().IsDefined()) {
+    spec.constant_wind = node["constant_wind"].vector3();
   }
-  const auto sequence = [&](const char* key) {
-    const YAML::Node list = node[key];
-    const std::string field = std::string("disturbances.") + key;
-    if (list.IsDefined() && !list.IsNull() && !list.IsSequence()) {
-      reader.fail(field, "expected a list", Reader::text(list));
-    }
-    return list;
-  };
-  const YAML::Node impulses = sequence("impulses");
-  for (std::size_t i = 0; impulses.IsDefined() && i < impulses.size(); ++i) {
-    const std::string field = "disturbances.impulses[" + std::to_string(i) + "]";
-    reader.requireMap(impulses[i], field);
+  const YamlField impulses = node["impulses"];
+  requireListIfPresent(impulses);
+  for (std::size_t i = 0; i < impulses.size(); ++i) {
+    const YamlField entry = impulses[i];
+    entry.requireMap();
     sim::ImpulseDisturbance impulse;
-    impulse.force = reader.vector(impulses[i]["force"], field + ".force");
-    impulse.start_time = reader.number(impulses[i]["start"], field + ".start");
-    impulse.duration = reader.number(impulses[i]["duration"], field + ".duration");
+    impulse.force = entry.require("force").vector3();
+    impulse.start_time = entry.require("start").number();
+    impulse.duration = entry.require("duration").number();
     spec.impulses.push_back(impulse);
   }
-  const YAML::Node fans = sequence("fans");
-  for (std::size_t i = 0; fans.IsDefined() && i < fans.size(); ++i) {
-    const std::string field = "disturbances.fans[" + std::to_string(i) + "]";
-    reader.requireMap(fans[i], field);
+  const YamlField fans = node["fans"];
+  requireListIfPresent(fans);
+  for (std::size_t i = 0; i < fans.size(); ++i) {
+    const YamlField entry = fans[i];
+    entry.requireMap();
     sim::FanDisturbance fan;
-    fan.region = readRegion(reader, fans[i], field);
-    fan.wind = reader.vector(fans[i]["wind"], field + ".wind");
+    fan.region = readRegion(entry);
+    fan.wind = entry.require("wind").vector3();
     spec.fans.push_back(fan);
   }
-  const YAML::Node gusts = sequence("gusts");
-  for (std::size_t i = 0; gusts.IsDefined() && i < gusts.size(); ++i) {
-    const std::string field = "disturbances.gusts[" + std::to_string(i) + "]";
-    reader.requireMap(gusts[i], field);
+  const YamlField gusts = node["gusts"];
+  requireListIfPresent(gusts);
+  for (std::size_t i = 0; i < gusts.size(); ++i) {
+    const YamlField entry = gusts[i];
+    entry.requireMap();
     sim::GustDisturbance gust;
-    gust.intensity = reader.number(gusts[i]["intensity"], field + ".intensity");
-    gust.correlation_time =
-        reader.number(gusts[i], "correlation_time", field + ".correlation_time", 0.5);
+    gust.intensity = entry.require("intensity").number();
+    gust.correlation_time = entry.number("correlation_time", 0.5);
     spec.gusts.push_back(gust);
   }
-  if (node["mismatch"].IsDefined()) {
-    const YAML::Node mismatch = node["mismatch"];
-    reader.requireMap(mismatch, "disturbances.mismatch");
-    spec.mismatch.mass_factor =
-        reader.number(mismatch, "mass_factor", "disturbances.mismatch.mass_factor", 1.0);
-    spec.mismatch.drag_factor =
-        reader.number(mismatch, "drag_factor", "disturbances.mismatch.drag_factor", 1.0);
-    spec.mismatch.motor_factor =
-        reader.number(mismatch, "motor_factor", "disturbances.mismatch.motor_factor", 1.0);
+  if (node["mismatch"].node().IsDefined()) {
+    const YamlField mismatch = node["mismatch"];
+    mismatch.requireMap();
+    spec.mismatch.mass_factor = mismatch.number("mass_factor", 1.0);
+    spec.mismatch.drag_factor = mismatch.number("drag_factor", 1.0);
+    spec.mismatch.motor_factor = mismatch.number("motor_factor", 1.0);
   }
   try {
     spec.validate();
   } catch (const std::invalid_argument& error) {
-    reader.fail("disturbances", error.what());
+    node.fail(error.what(), "");
   }
   return spec;
 }
 
-DirectionDistribution readDirection(const Reader& reader, const YAML::Node& node,
-                                    const std::string& field) {
-  const std::string value = reader.string(node, field);
+DirectionDistribution readDirection(const YamlField& node) {
+  const std::string value = node.string();
   if (value == "horizontal") return DirectionDistribution::horizontal;
   if (value == "sphere") return DirectionDistribution::sphere;
-  reader.failAt(node, field, "expected horizontal or sphere", value);
+  node.fail("expected horizontal or sphere");
 }
 
 // A range is [min, max], one number (fixed) or `off`.
-DrawRange readRange(const Reader& reader, const YAML::Node& node, const std::string& field) {
+DrawRange readRange(const YamlField& node) {
   DrawRange range;
-  if (node.IsScalar() && node.Scalar() == "off") {
+  if (node.isScalar() && node.node().Scalar() == "off") {
     range.enabled = false;
     return range;
   }
-  if (node.IsScalar()) {
-    range.min = range.max = reader.number(node, field);
+  if (node.isScalar()) {
+    range.min = range.max = node.number();
     return range;
   }
-  if (!node.IsSequence() || node.size() != 2) {
-    reader.failAt(node, field, "expected [min, max], a number or off", Reader::text(node));
-  }
-  range.min = reader.number(node[0], field + "[0]");
-  range.max = reader.number(node[1], field + "[1]");
+  if (!node.isSequence() || node.size() != 2) node.fail("expected [min, max], a number or off");
+  range.min = node[std::size_t{0}].number();
+  range.max = node[std::size_t{1}].number();
   return range;
 }
 
-MonteCarloSettings readMonteCarlo(const Reader& reader, const YAML::Node& node) {
+MonteCarloSettings readMonteCarlo(const YamlField& node) {
   MonteCarloSettings settings;
-  if (!node.IsDefined() || node.IsNull()) return settings;
-  reader.requireMap(node, "montecarlo");
+  if (!node.present()) return settings;
+  node.requireMap();
   const std::vector<std::pair<const char*, DrawRange*>> ranges = {
       {"hit_impulse", &settings.hit_impulse},       {"hit_time", &settings.hit_time},
       {"wind_speed", &settings.wind_speed},         {"gust_intensity", &settings.gust_intensity},
@@ -303,179 +194,151 @@ MonteCarloSettings readMonteCarlo(const Reader& reader, const YAML::Node& node) 
   std::vector<std::string> allowed = {"hit_duration", "hit_direction", "wind_direction",
                                       "gust_correlation_time", "scenario_disturbances"};
   for (const auto& entry : ranges) allowed.emplace_back(entry.first);
-  reader.checkKeys(node, "montecarlo", allowed);
+  node.checkKeys(allowed);
   for (const auto& [key, range] : ranges) {
-    if (node[key].IsDefined()) {
-      *range = readRange(reader, node[key], std::string("montecarlo.") + key);
-    }
+    if (node[key].node().IsDefined()) *range = readRange(node[key]);
   }
-  settings.hit_duration =
-      reader.number(node, "hit_duration", "montecarlo.hit_duration", settings.hit_duration);
+  settings.hit_duration = node.number("hit_duration", settings.hit_duration);
   settings.gust_correlation_time =
-      reader.number(node, "gust_correlation_time", "montecarlo.gust_correlation_time",
-                    settings.gust_correlation_time);
-  if (node["hit_direction"].IsDefined()) {
-    settings.hit_direction =
-        readDirection(reader, node["hit_direction"], "montecarlo.hit_direction");
+      node.number("gust_correlation_time", settings.gust_correlation_time);
+  if (node["hit_direction"].node().IsDefined()) {
+    settings.hit_direction = readDirection(node["hit_direction"]);
   }
-  if (node["wind_direction"].IsDefined()) {
-    settings.wind_direction =
-        readDirection(reader, node["wind_direction"], "montecarlo.wind_direction");
+  if (node["wind_direction"].node().IsDefined()) {
+    settings.wind_direction = readDirection(node["wind_direction"]);
   }
-  if (node["scenario_disturbances"].IsDefined()) {
-    settings.keep_scenario_disturbances =
-        reader.boolean(node["scenario_disturbances"], "montecarlo.scenario_disturbances");
+  if (node["scenario_disturbances"].node().IsDefined()) {
+    settings.keep_scenario_disturbances = node["scenario_disturbances"].boolean();
   }
   try {
     settings.validate();
   } catch (const std::invalid_argument& error) {
-    reader.fail("montecarlo", error.what());
+    node.fail(error.what(), "");
   }
   return settings;
 }
 
-planning::TaughtPath readPath(const Reader& reader, const YAML::Node& node) {
-  if (!node.IsDefined() || node.IsNull()) reader.fail("path", "missing (a world needs a path)");
-  reader.requireMap(node, "path");
-  reader.checkKeys(node, "path", {"waypoints", "closed"});
+planning::TaughtPath readPath(const YamlField& node) {
+  if (!node.present()) node.fail("missing (a world needs a path)", "");
+  node.requireMap();
+  node.checkKeys({"waypoints", "closed"});
   planning::TaughtPath path;
-  const YAML::Node waypoints = node["waypoints"];
-  if (!waypoints.IsDefined() || waypoints.IsNull()) reader.fail("path.waypoints", "missing");
-  if (!waypoints.IsSequence()) {
-    reader.failAt(waypoints, "path.waypoints", "expected a list of [x, y, z]",
-                  Reader::text(waypoints));
-  }
+  const YamlField waypoints = node.require("waypoints");
+  waypoints.requireSequence("a list of [x, y, z]");
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
-    path.waypoints.push_back(
-        reader.vector(waypoints[i], "path.waypoints[" + std::to_string(i) + "]"));
+    path.waypoints.push_back(waypoints[i].vector3());
   }
   if (path.waypoints.size() < 2) {
-    reader.failAt(waypoints, "path.waypoints", "needs at least 2 waypoints",
-                  std::to_string(path.waypoints.size()));
+    waypoints.fail("needs at least 2 waypoints", std::to_string(path.waypoints.size()));
   }
-  if (node["closed"].IsDefined()) path.closed = reader.boolean(node["closed"], "path.closed");
+  if (node["closed"].node().IsDefined()) path.closed = node["closed"].boolean();
   return path;
 }
 
-planning::PlannerSettings readPlanner(const Reader& reader, const YAML::Node& node) {
+planning::PlannerSettings readPlanner(const YamlField& node) {
   planning::PlannerSettings settings;
-  if (!node.IsDefined() || node.IsNull()) return settings;
-  reader.requireMap(node, "planner");
-  reader.checkKeys(node, "planner",
-                   {"vehicle_radius", "corridor", "max_half_size", "min_overlap", "max_speed",
-                    "max_acceleration", "dt", "time_profile", "face_handovers"});
+  if (!node.present()) return settings;
+  node.requireMap();
+  node.checkKeys({"vehicle_radius", "corridor", "max_half_size", "min_overlap", "max_speed",
+                  "max_acceleration", "dt", "time_profile", "face_handovers"});
   // The numeric fields by their PlannerSettings table (the same keys): a value out of its range
   // fails at its line with the field and the value.
   for (const SettingField<planning::PlannerSettings>& entry : planning::plannerSettingFields()) {
     const SettingDescription& setting = entry.description;
-    if (setting.kind != SettingKind::real || !node[setting.key].IsDefined()) continue;
-    const std::string field = std::string("planner.") + setting.key;
-    const double value = reader.number(node[setting.key], field);
+    const YamlField field = node[setting.key];
+    if (setting.kind != SettingKind::real || !field.node().IsDefined()) continue;
+    const double value = field.number();
     if (!settingValueAllowed(setting, value)) {
-      reader.failAt(node[setting.key], field,
-                    io::shortestNumberText(value) + " is not in " + settingRuleText(setting) +
-                        " (`cmpcc settings --planner`)",
-                    node[setting.key].Scalar());
+      field.fail(shortestNumberText(value) + " is not in " + settingRuleText(setting) +
+                 " (`cmpcc settings --planner`)");
     }
     settings.*entry.real = value;
   }
-  if (node["corridor"].IsDefined()) {
-    const std::string kind = reader.string(node["corridor"], "planner.corridor");
+  if (const YamlField corridor = node["corridor"]; corridor.node().IsDefined()) {
+    const std::string kind = corridor.string();
     if (kind == "box") {
       settings.corridor_kind = planning::CorridorKind::box;
     } else if (kind == "polyhedron") {
       settings.corridor_kind = planning::CorridorKind::polyhedron;
     } else {
-      reader.failAt(node["corridor"], "planner.corridor", "expected box or polyhedron", kind);
+      corridor.fail("expected box or polyhedron");
     }
   }
-  if (node["time_profile"].IsDefined()) {
-    settings.separate_time_profile = reader.boolean(node["time_profile"], "planner.time_profile");
+  if (node["time_profile"].node().IsDefined()) {
+    settings.separate_time_profile = node["time_profile"].boolean();
   }
-  if (node["face_handovers"].IsDefined()) {
-    settings.face_handovers = reader.boolean(node["face_handovers"], "planner.face_handovers");
+  if (node["face_handovers"].node().IsDefined()) {
+    settings.face_handovers = node["face_handovers"].boolean();
   }
   try {
     settings.validate();
   } catch (const std::invalid_argument& error) {
-    reader.fail("planner", error.what());
+    node.fail(error.what(), "");
   }
   return settings;
 }
 
 ScenarioFileContents readScenario(const std::string& text, const std::string& path,
                                   const std::string& base_directory) {
-  const Reader reader(path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& error) {
-    throw LoadError(path, "line " + std::to_string(error.mark.line + 1), "not valid YAML",
-                    error.msg);
-  }
-  if (!root.IsDefined() || root.IsNull()) throw LoadError(path, "", "empty file");
-  reader.requireMap(root, "(top level)");
-  const std::string format = reader.string(root["format"], "format");
-  if (format != "cmpcc-scenario") {
-    reader.fail("format", "expected 'cmpcc-scenario'", format);
-  }
-  const double version = reader.number(root["version"], "version");
-  if (version != 1.0) reader.fail("version", "only version 1 is known", root["version"].Scalar());
+  const io::YamlReader reader(text, path);
+  const YamlField root = reader.root();
+  root.requireMap();
+  const YamlField format = root.require("format");
+  if (format.string() != "cmpcc-scenario") format.fail("expected 'cmpcc-scenario'");
+  const YamlField version = root.require("version");
+  if (version.number() != 1.0) version.fail("only version 1 is known");
 
-  reader.checkKeys(
-      root, "",
-      {"format", "version", "name", "description", "reference", "corridor", "world", "path",
-       "planner", "laps", "jerk_limit", "disturbances", "montecarlo", "faults"});
+  root.checkKeys({"format", "version", "name", "description", "reference", "corridor", "world",
+                  "path", "planner", "laps", "jerk_limit", "disturbances", "montecarlo", "faults"});
 
   const std::filesystem::path base(base_directory);
-  const auto resolve = [&](const std::string& field) {
-    const std::filesystem::path file(reader.string(root[field], field));
+  const auto resolve = [&](const YamlField& field) {
+    const std::filesystem::path file(field.string());
     return (file.is_absolute() ? file : base / file).string();
   };
   ScenarioFileContents contents;
-  contents.name = root["name"].IsDefined() ? reader.string(root["name"], "name")
-                                           : std::filesystem::path(path).stem().string();
-  contents.description =
-      root["description"].IsDefined() ? reader.string(root["description"], "description") : "";
-  const bool has_files = root["reference"].IsDefined() || root["corridor"].IsDefined();
-  const bool has_world = root["world"].IsDefined() || root["path"].IsDefined();
+  contents.name = root["name"].node().IsDefined() ? root["name"].string()
+                                                  : std::filesystem::path(path).stem().string();
+  contents.description = root["description"].node().IsDefined() ? root["description"].string() : "";
+  const bool has_files =
+      root["reference"].node().IsDefined() || root["corridor"].node().IsDefined();
+  const bool has_world = root["world"].node().IsDefined() || root["path"].node().IsDefined();
   if (has_files && has_world) {
-    reader.fail("world", "give either reference + corridor or world + path, not both");
+    root["world"].fail("give either reference + corridor or world + path, not both", "");
   }
   if (has_world) {
-    const YAML::Node node = root["world"];
-    if (!node.IsDefined() || node.IsNull()) reader.fail("world", "missing (a path needs a world)");
+    const YamlField world = root["world"];
+    if (!world.present()) world.fail("missing (a path needs a world)", "");
     // A file name, or the world's fields inline.
-    if (node.IsMap()) {
+    if (world.isMap()) {
       contents.world = io::parseInlineWorld(text, path, "world", base_directory);
     } else {
-      const std::string file = resolve("world");
+      const std::string file = resolve(world);
       if (!std::ifstream(file, std::ios::binary)) {
-        reader.failAt(node, "world", "cannot open the world file " + file, node.Scalar());
+        world.fail("cannot open the world file " + file);
       }
       contents.world = io::loadWorld(file);
     }
-    contents.path = readPath(reader, root["path"]);
-    contents.planner = readPlanner(reader, root["planner"]);
+    contents.path = readPath(root["path"]);
+    contents.planner = readPlanner(root["planner"]);
   } else {
-    if (root["planner"].IsDefined()) {
-      reader.fail("planner", "planner settings need a world and a path");
+    if (root["planner"].node().IsDefined()) {
+      root["planner"].fail("planner settings need a world and a path", "");
     }
-    if (!root["reference"].IsDefined()) {
-      reader.fail("reference", "missing: give reference + corridor files, or world + path");
+    if (!root["reference"].node().IsDefined()) {
+      root["reference"].fail("missing: give reference + corridor files, or world + path", "");
     }
-    contents.reference = io::loadTrajectory(resolve("reference"));
-    contents.corridor = io::loadCorridor(resolve("corridor"));
+    contents.reference = io::loadTrajectory(resolve(root["reference"]));
+    contents.corridor = io::loadCorridor(resolve(root["corridor"]));
   }
-  contents.disturbances = readDisturbances(reader, root["disturbances"]);
-  contents.montecarlo = readMonteCarlo(reader, root["montecarlo"]);
-  contents.faults = readFaults(reader, root["faults"]);
-  contents.laps = reader.number(root, "laps", "laps", 1.0);
-  if (!(contents.laps > 0.0)) reader.fail("laps", "must be > 0", std::to_string(contents.laps));
-  contents.jerk_limit = reader.number(root, "jerk_limit", "jerk_limit", 0.0);
-  if (!(std::isfinite(contents.jerk_limit) && contents.jerk_limit >= 0.0)) {
-    reader.fail("jerk_limit", "must be a finite number >= 0 (0: the default)",
-                root["jerk_limit"].Scalar());
+  contents.disturbances = readDisturbances(root["disturbances"]);
+  contents.montecarlo = readMonteCarlo(root["montecarlo"]);
+  contents.faults = readFaults(root["faults"]);
+  contents.laps = root.number("laps", 1.0);
+  if (!(contents.laps > 0.0)) root["laps"].fail("must be > 0");
+  contents.jerk_limit = root.number("jerk_limit", 0.0);
+  if (!(contents.jerk_limit >= 0.0)) {
+    root["jerk_limit"].fail("must be a finite number >= 0 (0: the default)");
   }
   return contents;
 }
@@ -484,13 +347,7 @@ ScenarioFileContents readScenario(const std::string& text, const std::string& pa
 
 ScenarioFileContents parseScenarioFile(const std::string& text, const std::string& path,
                                        const std::string& base_directory) {
-  try {
-    return readScenario(text, path, base_directory);
-  } catch (const YAML::Exception& error) {
-    // Structural surprises yaml-cpp reports itself (e.g. a key that is a mapping).
-    throw LoadError(path, "line " + std::to_string(error.mark.line + 1),
-                    "unexpected structure: " + error.msg);
-  }
+  return io::YamlReader::guard(path, [&] { return readScenario(text, path, base_directory); });
 }
 
 namespace {
@@ -510,14 +367,14 @@ std::string worldScenarioYaml(const std::string& name, const std::string& descri
   out += "name: " + quoted(name) + "\n";
   if (!description.empty()) out += "description: " + quoted(description) + "\n";
   out += "planner:\n";
-  out += "  vehicle_radius: " + io::shortestNumberText(planner.vehicle_radius) + "\n";
+  out += "  vehicle_radius: " + shortestNumberText(planner.vehicle_radius) + "\n";
   out += std::string("  corridor: ") +
          (planner.corridor_kind == planning::CorridorKind::box ? "box" : "polyhedron") + "\n";
-  out += "  max_half_size: " + io::shortestNumberText(planner.max_half_size) + "\n";
-  out += "  min_overlap: " + io::shortestNumberText(planner.min_overlap) + "\n";
-  out += "  max_speed: " + io::shortestNumberText(planner.max_speed) + "\n";
-  out += "  max_acceleration: " + io::shortestNumberText(planner.max_acceleration) + "\n";
-  out += "  dt: " + io::shortestNumberText(planner.dt) + "\n";
+  out += "  max_half_size: " + shortestNumberText(planner.max_half_size) + "\n";
+  out += "  min_overlap: " + shortestNumberText(planner.min_overlap) + "\n";
+  out += "  max_speed: " + shortestNumberText(planner.max_speed) + "\n";
+  out += "  max_acceleration: " + shortestNumberText(planner.max_acceleration) + "\n";
+  out += "  dt: " + shortestNumberText(planner.dt) + "\n";
   out +=
       std::string("  time_profile: ") + (planner.separate_time_profile ? "true" : "false") + "\n";
   // Written only when set, so that the files of overlapping corridors stay as they were.
@@ -526,8 +383,8 @@ std::string worldScenarioYaml(const std::string& name, const std::string& descri
   out += std::string("  closed: ") + (path.closed ? "true" : "false") + "\n";
   out += "  waypoints:\n";
   for (const Eigen::Vector3d& p : path.waypoints) {
-    out += "    - [" + io::shortestNumberText(p.x()) + ", " + io::shortestNumberText(p.y()) + ", " +
-           io::shortestNumberText(p.z()) + "]\n";
+    out += "    - [" + shortestNumberText(p.x()) + ", " + shortestNumberText(p.y()) + ", " +
+           shortestNumberText(p.z()) + "]\n";
   }
   out += "world:\n" + io::worldYaml(world, "  ");
   return out;

@@ -7,12 +7,15 @@
 #include <string>
 #include <utility>
 
+#include "cmpcc/core/number_text.hpp"
+
 namespace cmpcc::sim {
 namespace {
 
 [[noreturn]] void fail(const std::string& field, const std::string& requirement, double value) {
   std::ostringstream message;
-  message << "DisturbanceSpec." << field << " " << requirement << ", got " << value;
+  message << "DisturbanceSpec." << field << " " << requirement << ", got "
+          << shortestNumberText(value);
   throw std::invalid_argument(message.str());
 }
 
@@ -43,7 +46,8 @@ void validateRegion(const std::string& field, const Region& region) {
     for (int i = 0; i < 3; ++i) {
       if (region.box_min[i] > region.box_max[i]) {
         fail(field + ".box_max[" + std::to_string(i) + "]",
-             "must be >= box_min (" + std::to_string(region.box_min[i]) + ")", region.box_max[i]);
+             "must be >= box_min (" + shortestNumberText(region.box_min[i]) + ")",
+             region.box_max[i]);
       }
     }
   } else {

@@ -4,13 +4,16 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cmpcc/core/number_text.hpp"
+
 namespace cmpcc::sim {
 namespace {
 
 void requireTime(const std::string& field, double value) {
   if (!std::isfinite(value) || value < 0.0) {
     std::ostringstream message;
-    message << "FlightSettings.faults." << field << " = " << value << ": must be finite and >= 0 s";
+    message << "FlightSettings.faults." << field << " = " << shortestNumberText(value)
+            << ": must be finite and >= 0 s";
     throw std::invalid_argument(message.str());
   }
 }

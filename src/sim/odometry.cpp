@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "cmpcc/core/number_text.hpp"
+
 namespace cmpcc::sim {
 namespace {
 
@@ -14,7 +16,8 @@ constexpr double kTimeTolerance = 1e-9;
 void requireNonNegative(const char* name, double value) {
   if (!std::isfinite(value) || value < 0.0) {
     std::ostringstream message;
-    message << "OdometrySettings." << name << " must be finite and >= 0, got " << value;
+    message << "OdometrySettings." << name << " must be finite and >= 0, got "
+            << shortestNumberText(value);
     throw std::invalid_argument(message.str());
   }
 }
@@ -24,7 +27,7 @@ void requireNonNegative(const char* name, double value) {
 void OdometrySettings::validate() const {
   if (!std::isfinite(rate) || rate <= 0.0) {
     std::ostringstream message;
-    message << "OdometrySettings.rate must be finite and > 0 Hz, got " << rate;
+    message << "OdometrySettings.rate must be finite and > 0 Hz, got " << shortestNumberText(rate);
     throw std::invalid_argument(message.str());
   }
   requireNonNegative("delay", delay);

@@ -5,13 +5,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "cmpcc/core/number_text.hpp"
+
 namespace cmpcc::sim {
 namespace {
 
 void requirePositive(const char* name, double value) {
   if (!std::isfinite(value) || value <= 0.0) {
     std::ostringstream message;
-    message << "QuadrotorParams." << name << " must be finite and > 0, got " << value;
+    message << "QuadrotorParams." << name << " must be finite and > 0, got "
+            << shortestNumberText(value);
     throw std::invalid_argument(message.str());
   }
 }
@@ -32,13 +35,14 @@ void QuadrotorParams::validate() const {
   requirePositive("gravity", gravity);
   if (!std::isfinite(min_rpm) || min_rpm < 0.0 || min_rpm >= max_rpm) {
     std::ostringstream message;
-    message << "QuadrotorParams.min_rpm must be finite, >= 0 and < max_rpm (" << max_rpm
-            << "), got " << min_rpm;
+    message << "QuadrotorParams.min_rpm must be finite, >= 0 and < max_rpm ("
+            << shortestNumberText(max_rpm) << "), got " << shortestNumberText(min_rpm);
     throw std::invalid_argument(message.str());
   }
   if (!std::isfinite(drag_coefficient) || drag_coefficient < 0.0) {
     std::ostringstream message;
-    message << "QuadrotorParams.drag_coefficient must be finite and >= 0, got " << drag_coefficient;
+    message << "QuadrotorParams.drag_coefficient must be finite and >= 0, got "
+            << shortestNumberText(drag_coefficient);
     throw std::invalid_argument(message.str());
   }
 }

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/sim/random.hpp"
 
 namespace cmpcc::sim {
@@ -67,13 +68,14 @@ int rangeSensorRings(const RangeSensorSettings& settings) {
 void RangeSensorSettings::validate() const {
   checkSettingFields(rangeSensorSettingFields(), *this, "RangeSensorSettings.");
   if (!(min_range < max_range)) {
-    throw std::invalid_argument("RangeSensorSettings.min_range = " + std::to_string(min_range) +
-                                ": must be below max_range (" + std::to_string(max_range) + ")");
+    throw std::invalid_argument("RangeSensorSettings.min_range = " + shortestNumberText(min_range) +
+                                ": must be below max_range (" + shortestNumberText(max_range) +
+                                ")");
   }
   if (!(vertical_min <= vertical_max)) {
     throw std::invalid_argument(
-        "RangeSensorSettings.vertical_min = " + std::to_string(vertical_min) +
-        ": must not be above vertical_max (" + std::to_string(vertical_max) + ")");
+        "RangeSensorSettings.vertical_min = " + shortestNumberText(vertical_min) +
+        ": must not be above vertical_max (" + shortestNumberText(vertical_max) + ")");
   }
   const long rays =
       static_cast<long>(rangeSensorColumns(*this)) * static_cast<long>(rangeSensorRings(*this));

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cmpcc/core/number_text.hpp"
+
 namespace cmpcc::sim {
 namespace {
 
@@ -32,7 +34,7 @@ double headingOf(const Eigen::Quaterniond& attitude) {
 void SimulatorSettings::validate() const {
   if (!std::isfinite(dt) || dt <= 0.0) {
     std::ostringstream message;
-    message << "SimulatorSettings.dt must be finite and > 0 s, got " << dt;
+    message << "SimulatorSettings.dt must be finite and > 0 s, got " << shortestNumberText(dt);
     throw std::invalid_argument(message.str());
   }
   vehicle.validate();
@@ -67,7 +69,7 @@ void Simulator::setCommand(const PositionCommand& command) {
 void Simulator::step(double dt) {
   if (!std::isfinite(dt) || dt <= 0.0) {
     std::ostringstream message;
-    message << "Simulator::step: dt must be finite and > 0 s, got " << dt;
+    message << "Simulator::step: dt must be finite and > 0 s, got " << shortestNumberText(dt);
     throw std::invalid_argument(message.str());
   }
   const QuadrotorState& truth = vehicle_.state();

@@ -6,12 +6,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "cmpcc/core/number_text.hpp"
+
 namespace cmpcc::sim {
 namespace {
 
 [[noreturn]] void fail(const std::string& field, const std::string& requirement, double value) {
   std::ostringstream message;
-  message << "So3ControllerSettings." << field << " " << requirement << ", got " << value;
+  message << "So3ControllerSettings." << field << " " << requirement << ", got "
+          << shortestNumberText(value);
   throw std::invalid_argument(message.str());
 }
 

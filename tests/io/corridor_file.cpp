@@ -161,7 +161,7 @@ TEST(AuthorsCorridor, CountMismatchAndZeroNormal) {
   std::string text = authorsCube();
   text.replace(text.find("{x: 0.0, y: 3.0, z: 0.0}"), 24, "{x: 0.0, y: -0.0, z: 0.0}");
   expectLoadError(writeFile("zero.yaml", text),
-                  {"line 13, polyhedrons[0].normals[2]", "zero normal", "0, -0, 0"});
+                  {"line 13, polyhedrons[0].normals[2]", "zero normal", "0, 0, 0"});
 }
 
 TEST(AuthorsCorridor, EmptyFlatAndUnboundedPolyhedraNameTheirIndex) {
@@ -231,7 +231,7 @@ TEST(CmpccCorridor, BadInputNamesFieldAndValue) {
   std::string three = cube;
   three.replace(three.find("[0, 1, 0, 1]"), 12, "[0, 1, 1]");
   expectLoadError(writeFile("three.yaml", head + cube + three),
-                  {"line 14, polyhedra[1].faces[2]", "expected 4 numbers", ""});
+                  {"line 14, polyhedra[1].faces[2]", "expected 4 numbers", "[0, 1, 1]"});
   std::string inf = cube;
   inf.replace(inf.find("[0, 0, 1, 1]"), 12, "[0, 0, 1, .Inf]");
   expectLoadError(writeFile("inf.yaml", head + inf),

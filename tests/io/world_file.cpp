@@ -172,7 +172,7 @@ TEST(WorldFile, BadWorldsNameTheFileTheFieldAndTheValue) {
       {"format: cmpcc-world\nversion: 1\nbounds: {min: [0, 0, 0], max: [4, 4, 0]}\n",
        "line 3, bounds.max[2]: must be greater than bounds.min[2] (0) (value: '0')"},
       {"format: cmpcc-world\nversion: 1\nbounds: {min: [0, 0], max: [4, 4, 2]}\n",
-       "line 3, bounds.min: expected 3 numbers [x, y, z], got 2"},
+       "line 3, bounds.min: expected 3 numbers [x, y, z], got 2 (value: '[0, 0]')"},
       {head + "boxs: []\n", "line 4, boxs: unknown field (value: 'boxs')"},
       {head + "boxes:\n  - {center: [1, 1, 1], size: [1, 1, 1]}\n  - {center: [1, 1, 1], size: [1, "
               "1, 0]}\n",
@@ -193,7 +193,7 @@ TEST(WorldFile, BadWorldsNameTheFileTheFieldAndTheValue) {
       {head + "cylinders:\n  - {center: [1, 1], radius: -0.5}\n",
        "line 5, cylinders[0].radius: must be positive (value: '-0.5')"},
       {head + "cylinders:\n  - {center: [1, 1, 1], radius: 0.5}\n",
-       "line 5, cylinders[0].center: expected 2 numbers [x, y], got 3"},
+       "line 5, cylinders[0].center: expected 2 numbers [x, y], got 3 (value: '[1, 1, 1]')"},
       {head + "cylinders:\n  - {center: [1, 1], radius: 0.5, z: [2, 1]}\n",
        "line 5, cylinders[0].z: z_min must be below z_max (value: '2, 1')"},
       {head + "cylinders: 3\n",
@@ -208,7 +208,8 @@ TEST(WorldFile, BadWorldsNameTheFileTheFieldAndTheValue) {
       {head + "unmapped:\n  - sphere: {center: [1, 1, 1], radius: 0}\n",
        "line 5, unmapped[0].sphere.radius: must be positive (value: '0')"},
       {head + "unmapped:\n  - sphere: {center: [1, 1], radius: 1}\n",
-       "line 5, unmapped[0].sphere.center: expected 3 numbers [x, y, z], got 2"},
+       "line 5, unmapped[0].sphere.center: expected 3 numbers [x, y, z], got 2 "
+       "(value: '[1, 1]')"},
       {head + "unmapped:\n  - box: {center: [1, 1, 1], size: [1, -1, 1]}\n",
        "line 5, unmapped[0].box.size[1]: must be positive (value: '-1')"},
       {head + "unmapped:\n  - sphere: {center: [1, 1, 1], radius: 1}\n    velocity: [1, x, 0]\n",

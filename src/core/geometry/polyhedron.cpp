@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "cmpcc/core/number_text.hpp"
+
 namespace cmpcc {
 
 Polyhedron::Polyhedron(const Normals& normals, const Eigen::VectorXd& offsets)
@@ -21,7 +23,7 @@ Polyhedron::Polyhedron(const Normals& normals, const Eigen::VectorXd& offsets)
     }
     if (length < 1e-12) {
       throw std::invalid_argument("polyhedron: face " + std::to_string(face) +
-                                  " has a zero normal (length " + std::to_string(length) + ")");
+                                  " has a zero normal (length " + shortestNumberText(length) + ")");
     }
     normals_.row(face) /= length;
     offsets_(face) /= length;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/mpc/triple_integrator.hpp"
 
 namespace cmpcc {
@@ -15,7 +16,7 @@ TrajectoryPlan::TrajectoryPlan(int horizon, double dt)
       inputs_(static_cast<std::size_t>(horizon), MpcInput::Zero()) {
   if (horizon < 1 || !(dt > 0.0)) {
     throw std::invalid_argument("TrajectoryPlan: horizon " + std::to_string(horizon) + " and dt " +
-                                std::to_string(dt) + " must be >= 1 and > 0");
+                                shortestNumberText(dt) + " must be >= 1 and > 0");
   }
 }
 

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/planning/face_cut.hpp"
 #include "cmpcc/planning/obstacle_inflation.hpp"
 #include "cmpcc/planning/path_corridor.hpp"
@@ -27,12 +28,12 @@ PlannedTrack planTrack(const World& world, const TaughtPath& path,
     if (!obstacles.freeBounds().contains(waypoint)) {
       throw std::invalid_argument(where.str() +
                                   " is outside the world bounds shrunk by vehicle_radius = " +
-                                  std::to_string(settings.vehicle_radius) + " m");
+                                  shortestNumberText(settings.vehicle_radius) + " m");
     }
     if (!obstacles.isPointFree(waypoint)) {
       throw std::invalid_argument(
           where.str() + " is inside " + obstacles.nearestObstacle(waypoint) +
-          " inflated by vehicle_radius = " + std::to_string(settings.vehicle_radius) + " m");
+          " inflated by vehicle_radius = " + shortestNumberText(settings.vehicle_radius) + " m");
     }
   }
   const TaughtPolyline polyline(path);

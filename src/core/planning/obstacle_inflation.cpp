@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/geometry/polyhedron_vertices.hpp"
 #include "cmpcc/planning/convex_distance.hpp"
 
@@ -127,12 +128,12 @@ void validateWorld(const World& world) {
            "must be finite");
     }
     if (!(cylinder.radius > 0.0) || !std::isfinite(cylinder.radius)) {
-      fail(field + ".radius", std::to_string(cylinder.radius), "must be positive and finite");
+      fail(field + ".radius", shortestNumberText(cylinder.radius), "must be positive and finite");
     }
     if (!std::isfinite(cylinder.z_min) || !std::isfinite(cylinder.z_max) ||
         !(cylinder.z_min < cylinder.z_max)) {
-      fail(field + ".z_max", std::to_string(cylinder.z_max),
-           "must be finite and exceed z_min = " + std::to_string(cylinder.z_min));
+      fail(field + ".z_max", shortestNumberText(cylinder.z_max),
+           "must be finite and exceed z_min = " + shortestNumberText(cylinder.z_min));
     }
   }
   for (std::size_t i = 0; i < world.points.size(); ++i) {
@@ -147,12 +148,12 @@ InflatedObstacles::InflatedObstacles(const World& world, double radius)
     : world_(world), radius_(radius) {
   validateWorld(world_);
   if (!(radius >= 0.0) || !std::isfinite(radius)) {
-    fail("vehicle_radius", std::to_string(radius), "must be finite and >= 0");
+    fail("vehicle_radius", shortestNumberText(radius), "must be finite and >= 0");
   }
   free_bounds_ = {world_.bounds_min + Eigen::Vector3d::Constant(radius),
                   world_.bounds_max - Eigen::Vector3d::Constant(radius)};
   if (!(free_bounds_.lower.array() < free_bounds_.upper.array()).all()) {
-    fail("vehicle_radius", std::to_string(radius),
+    fail("vehicle_radius", shortestNumberText(radius),
          "leaves no free space inside the world bounds (the bounds are walls inflated by it)");
   }
   // Cells about a few radii wide: a growth slab (step + 2 radii thick) touches a few layers.

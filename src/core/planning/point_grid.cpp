@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "cmpcc/core/number_text.hpp"
+
 namespace cmpcc::planning {
 
 namespace {
@@ -13,7 +15,7 @@ constexpr double kMaxCells = 4.0e6;
 
 PointGrid::PointGrid(const std::vector<Eigen::Vector3d>& points, double cell_size) {
   if (!(cell_size > 0.0) || !std::isfinite(cell_size)) {
-    throw std::invalid_argument("PointGrid: cell_size = " + std::to_string(cell_size) +
+    throw std::invalid_argument("PointGrid: cell_size = " + shortestNumberText(cell_size) +
                                 ": must be positive and finite");
   }
   if (points.empty()) return;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/trajectory/interpolation.hpp"
 
 namespace cmpcc::planning {
@@ -12,8 +13,8 @@ namespace cmpcc::planning {
 Trajectory retimedReference(const Trajectory& path, const TimeProfile& profile,
                             double sample_step) {
   if (!(std::isfinite(sample_step) && sample_step > 0.0)) {
-    throw std::invalid_argument("retimedReference: sample_step = " + std::to_string(sample_step) +
-                                ": must be positive and finite");
+    throw std::invalid_argument("retimedReference: sample_step = " +
+                                shortestNumberText(sample_step) + ": must be positive and finite");
   }
   if (profile.time.size() < 2 || profile.acceleration.empty()) {
     throw std::invalid_argument("retimedReference: the time profile has " +

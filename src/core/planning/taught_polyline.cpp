@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "cmpcc/core/number_text.hpp"
+
 namespace cmpcc::planning {
 
 TaughtPolyline::TaughtPolyline(const TaughtPath& path) : closed_(path.closed) {
@@ -71,7 +73,7 @@ Eigen::Vector3d TaughtPolyline::direction(double s) const {
 
 std::vector<double> TaughtPolyline::sampleArcs(double step) const {
   if (!(step > 0.0) || !std::isfinite(step)) {
-    throw std::invalid_argument("TaughtPolyline::sampleArcs: step = " + std::to_string(step) +
+    throw std::invalid_argument("TaughtPolyline::sampleArcs: step = " + shortestNumberText(step) +
                                 ": must be positive and finite");
   }
   std::vector<double> arcs;

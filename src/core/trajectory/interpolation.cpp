@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "cmpcc/core/number_text.hpp"
+
 namespace cmpcc {
 
 namespace {
@@ -214,7 +216,7 @@ void checkSamples(const TrajectorySamples& samples, TrajectoryTopology topology)
       throw std::invalid_argument(at + " has a non-finite value");
     }
     if (i > 0 && !(samples.times[i] > samples.times[i - 1])) {
-      throw std::invalid_argument(at + ": time " + std::to_string(samples.times[i]) +
+      throw std::invalid_argument(at + ": time " + shortestNumberText(samples.times[i]) +
                                   " does not increase");
     }
   }

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "cmpcc/core/number_text.hpp"
 
 namespace cmpcc {
 
@@ -33,10 +34,8 @@ void hornerDerivatives(const Eigen::Matrix<double, 3, Eigen::Dynamic>& c, double
 }
 
 std::string vectorText(const Eigen::Vector3d& v) {
-  std::ostringstream text;
-  text.precision(17);
-  text << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
-  return text.str();
+  return "(" + shortestNumberText(v.x()) + ", " + shortestNumberText(v.y()) + ", " +
+         shortestNumberText(v.z()) + ")";
 }
 
 }  // namespace
@@ -60,7 +59,7 @@ Trajectory::Trajectory(double start_time, std::vector<PolynomialSegment> segment
     const std::string name = "trajectory: segment " + std::to_string(k);
     if (!std::isfinite(piece.duration) || piece.duration <= 0.0) {
       throw std::invalid_argument(name + " has a non-positive or non-finite duration (" +
-                                  std::to_string(piece.duration) + ")");
+                                  shortestNumberText(piece.duration) + ")");
     }
     if (piece.coefficients.cols() == 0) {
       throw std::invalid_argument(name + " has no coefficients");
@@ -73,7 +72,7 @@ Trajectory::Trajectory(double start_time, std::vector<PolynomialSegment> segment
     // a piece that no time maps to.
     if (!(next > breakpoints_.back()) || !std::isfinite(next)) {
       throw std::invalid_argument(name + " is too short to be represented at time " +
-                                  std::to_string(breakpoints_.back()));
+                                  shortestNumberText(breakpoints_.back()));
     }
     breakpoints_.push_back(next);
   }

@@ -61,9 +61,8 @@ std::vector<double> parseNumbers(const std::string& text, std::size_t count, con
   std::stringstream stream(text);
   std::string item;
   while (std::getline(stream, item, ',')) {
-    char* end = nullptr;
-    const double value = std::strtod(item.c_str(), &end);
-    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(value)) {
+    double value = 0.0;
+    if (parseNumber(item, value) != NumberParse::ok) {
       throw std::invalid_argument(std::string(option) + ": '" + item + "' is not a number (in '" +
                                   text + "')");
     }

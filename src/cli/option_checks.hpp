@@ -6,11 +6,8 @@
 // value, and the command exits with code 2 (main.cpp).
 
 #include <CLI/CLI.hpp>
-#include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -18,6 +15,8 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+
+#include "cmpcc/core/number_text.hpp"
 
 namespace cmpcc::cli {
 
@@ -27,26 +26,21 @@ template <class Value>
 std::optional<Value> parseStrictly(const std::string& text) {
   static_assert(std::is_same_v<Value, double> || std::is_same_v<Value, int> ||
                 std::is_same_v<Value, std::uint64_t>);
-  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front()))) return std::nullopt;
-  char* end = nullptr;
-  errno = 0;
   if constexpr (std::is_same_v<Value, double>) {
-    const double value = std::strtod(text.c_str(), &end);
-    if (end != text.c_str() + text.size() || !std::isfinite(value)) return std::nullopt;
+    double value = 0.0;
+    if (parseNumber(text, value) != NumberParse::ok) return std::nullopt;
     return value;
   } else if constexpr (std::is_same_v<Value, int>) {
-    const long value = std::strtol(text.c_str(), &end, 10);
-    if (end != text.c_str() + text.size() || errno != 0 ||
-        value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
+    std::int64_t value = 0;
+    if (!parseInteger(text, value) || value < std::numeric_limits<int>::min() ||
+        value > std::numeric_limits<int>::max()) {
       return std::nullopt;
     }
     return static_cast<int>(value);
   } else {
-    // strtoull takes "-1" as 2^64 - 1: a sign is refused here.
-    if (!std::isdigit(static_cast<unsigned char>(text.front()))) return std::nullopt;
-    const unsigned long long value = std::strtoull(text.c_str(), &end, 10);
-    if (end != text.c_str() + text.size() || errno != 0) return std::nullopt;
-    return static_cast<std::uint64_t>(value);
+    std::uint64_t value = 0;
+    if (!parseUnsigned(text, value)) return std::nullopt;
+    return value;
   }
 }
 

@@ -1,11 +1,8 @@
 #include "cmpcc/run/controller_options.hpp"
 
-#include "cmpcc/io/number_text.hpp"
+#include "cmpcc/core/number_text.hpp"
 
-#include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <optional>
 #include <stdexcept>
 
@@ -47,11 +44,8 @@ constexpr SwitchOption kSwitchOptions[] = {
 
 /// `text` as a finite number (the whole text), else nothing.
 std::optional<double> strictNumber(const std::string& text) {
-  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front()))) return std::nullopt;
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size() || !std::isfinite(value)) return std::nullopt;
+  double value = 0.0;
+  if (parseNumber(text, value) != NumberParse::ok) return std::nullopt;
   return value;
 }
 
@@ -121,7 +115,7 @@ std::string settingAssignmentText(const SettingAssignment& assignment) {
     return text + (assignment.values[0] != 0.0 ? "true" : "false");
   }
   for (std::size_t i = 0; i < assignment.values.size(); ++i) {
-    text += (i == 0 ? "" : ",") + io::shortestNumberText(assignment.values[i]);
+    text += (i == 0 ? "" : ",") + shortestNumberText(assignment.values[i]);
   }
   return text;
 }
@@ -182,7 +176,7 @@ std::vector<std::string> controllerArguments(const ControllerOptions& options) {
   for (const NumericOption& option : kNumericOptions) {
     if (const std::optional<double>& value = options.*option.field) {
       arguments.push_back(option.flag);
-      arguments.push_back(io::shortestNumberText(*value));
+      arguments.push_back(shortestNumberText(*value));
     }
   }
   for (const SwitchOption& option : kSwitchOptions) {

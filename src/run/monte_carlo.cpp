@@ -1,7 +1,6 @@
 #include "cmpcc/run/monte_carlo.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -13,8 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/io/atomic_file.hpp"
-#include "cmpcc/io/number_text.hpp"
 #include "cmpcc/run/failure_cause.hpp"
 #include "cmpcc/run/run_output.hpp"
 #include "cmpcc/run/study_report.hpp"
@@ -30,16 +29,7 @@ const char* const kWallClockKeys[] = {"solve_us", "step_us", "step_cpu_us", "wal
                                       "real_time_factor"};
 
 bool parseDouble(const std::string& text, double& value) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  value = std::strtod(text.c_str(), &end);
-  return end != text.c_str() && *end == '\0' && std::isfinite(value);
-}
-
-bool parseUnsigned(const std::string& text, std::uint64_t& value) {
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) return false;
-  const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
-  return result.ec == std::errc() && result.ptr == text.data() + text.size();
+  return parseNumber(text, value) == NumberParse::ok;
 }
 
 std::vector<std::string> split(const std::string& text, char separator) {
@@ -325,8 +315,8 @@ double Sweep::value(int k) const {
 }
 
 std::string Sweep::text() const {
-  return std::string(sweepName(quantity)) + ":" + io::shortestNumberText(min) + ":" +
-         io::shortestNumberText(max) + ":" + std::to_string(steps);
+  return std::string(sweepName(quantity)) + ":" + shortestNumberText(min) + ":" +
+         shortestNumberText(max) + ":" + std::to_string(steps);
 }
 
 void Sweep::validate() const {
@@ -335,8 +325,8 @@ void Sweep::validate() const {
     throw std::invalid_argument("sweep " + name + ": MIN and MAX must be finite numbers");
   }
   if (min > max) {
-    throw std::invalid_argument("sweep " + name + ": MIN " + io::shortestNumberText(min) +
-                                " > MAX " + io::shortestNumberText(max));
+    throw std::invalid_argument("sweep " + name + ": MIN " + shortestNumberText(min) + " > MAX " +
+                                shortestNumberText(max));
   }
   if (steps < 1) {
     throw std::invalid_argument("sweep " + name + ": STEPS " + std::to_string(steps) +
@@ -344,8 +334,7 @@ void Sweep::validate() const {
   }
   if (isFactor(quantity) ? !(min > 0.0 || (quantity == DrawQuantity::drag && min == 0.0))
                          : min < 0.0) {
-    throw std::invalid_argument("sweep " + name + ": MIN " + io::shortestNumberText(min) +
-                                " must be " +
+    throw std::invalid_argument("sweep " + name + ": MIN " + shortestNumberText(min) + " must be " +
                                 (isFactor(quantity) ? "> 0 (a factor)" : ">= 0 (a magnitude)"));
   }
 }
@@ -410,11 +399,10 @@ void StudySpec::validate() const {
                                 std::to_string(shard.count) + ": need 0 <= index < count");
   }
   if (!std::isfinite(laps) || laps < 0.0) {
-    throw std::invalid_argument("StudySpec.laps = " + io::shortestNumberText(laps) +
-                                ": must be >= 0");
+    throw std::invalid_argument("StudySpec.laps = " + shortestNumberText(laps) + ": must be >= 0");
   }
   if (!std::isfinite(duration) || duration < 0.0) {
-    throw std::invalid_argument("StudySpec.duration = " + io::shortestNumberText(duration) +
+    throw std::invalid_argument("StudySpec.duration = " + shortestNumberText(duration) +
                                 ": must be >= 0");
   }
   validateControllerOptions(controller);
@@ -435,8 +423,8 @@ std::string StudySpec::replayCommand(std::uint64_t index) const {
     command +=
         " --montecarlo-runs " + std::to_string(runs) + " --montecarlo-sweep " + sweep->text();
   }
-  if (laps > 0.0) command += " --laps " + io::shortestNumberText(laps);
-  if (duration > 0.0) command += " --duration " + io::shortestNumberText(duration);
+  if (laps > 0.0) command += " --laps " + shortestNumberText(laps);
+  if (duration > 0.0) command += " --duration " + shortestNumberText(duration);
   if (!controller.empty()) command += " " + controllerArgumentsText(controller);
   return command;
 }

@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/geometry/polyhedron_vertices.hpp"
 #include "cmpcc/io/atomic_file.hpp"
 #include "cmpcc/io/corridor_file.hpp"
@@ -22,19 +23,9 @@
 namespace cmpcc::run {
 namespace {
 
-// Shortest round-trip text of a double: the same value gives the same characters everywhere.
-std::string number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  double parsed = 0.0;
-  for (int digits = 6; digits < 17; ++digits) {
-    char shorter[32];
-    std::snprintf(shorter, sizeof shorter, "%.*g", digits, value);
-    parsed = std::strtod(shorter, nullptr);
-    if (parsed == value) return shorter;
-  }
-  return buffer;
-}
+// The logs' round-trip text of a double (core logNumberText): the same value gives the same
+// characters everywhere, and a negative zero is 0.
+std::string number(double value) { return logNumberText(value); }
 
 nlohmann::json flatPoints(const std::vector<Eigen::Vector3d>& points) {
   nlohmann::json flat = nlohmann::json::array();
@@ -469,11 +460,13 @@ std::string writeRunDirectory(const std::string& directory, const scenario::Scen
 
 std::string timeProfileCsv(const planning::TimeProfile& profile) {
   std::ostringstream out;
-  out << std::setprecision(17);
   out << "time_s,parameter_s,rate,d2s_dt2\n";
   for (std::size_t k = 0; k < profile.time.size(); ++k) {
-    out << profile.time[k] << ',' << profile.parameter[k] << ',' << profile.rate[k] << ','
-        << (k < profile.acceleration.size() ? profile.acceleration[k] : 0.0) << '\n';
+    out << fullPrecisionNumberText(profile.time[k]) << ','
+        << fullPrecisionNumberText(profile.parameter[k]) << ','
+        << fullPrecisionNumberText(profile.rate[k]) << ','
+        << fullPrecisionNumberText(k < profile.acceleration.size() ? profile.acceleration[k] : 0.0)
+        << '\n';
   }
   return out.str();
 }

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/trajectory/closest_point.hpp"
 
 namespace cmpcc::sim {
@@ -27,9 +28,9 @@ int stepsPer(double period, double dt, const char* field) {
   const double ratio = period / dt;
   const long rounded = std::lround(ratio);
   if (rounded < 1 || std::abs(ratio - static_cast<double>(rounded)) > 1e-6 * ratio) {
-    throw std::invalid_argument(std::string("FlightSettings.") + field + ": period " +
-                                std::to_string(period) +
-                                " s is not a multiple of the simulator step " + std::to_string(dt));
+    throw std::invalid_argument(
+        std::string("FlightSettings.") + field + ": period " + shortestNumberText(period) +
+        " s is not a multiple of the simulator step " + shortestNumberText(dt));
   }
   return static_cast<int>(rounded);
 }
@@ -146,7 +147,7 @@ void FlightSettings::validate() const {
   auto require = [](bool ok, const char* field, double value, const char* rule) {
     if (!ok) {
       throw std::invalid_argument(std::string("FlightSettings.") + field + " = " +
-                                  std::to_string(value) + ": must be " + rule);
+                                  shortestNumberText(value) + ": must be " + rule);
     }
   };
   checkSettingFields(flightSettingFields(), *this, "FlightSettings.");
@@ -162,8 +163,8 @@ void FlightSettings::validate() const {
   const double plan_length = cmpcc.mpc.horizon * cmpcc.mpc.dt;
   if (faults.solve_latency >= plan_length) {
     throw std::invalid_argument(
-        "FlightSettings.faults.solve_latency = " + std::to_string(faults.solve_latency) +
-        ": must be shorter than a plan (horizon x dt = " + std::to_string(plan_length) + " s)");
+        "FlightSettings.faults.solve_latency = " + shortestNumberText(faults.solve_latency) +
+        ": must be shorter than a plan (horizon x dt = " + shortestNumberText(plan_length) + " s)");
   }
   if ((!faults.corridor_swaps.empty() || !faults.reference_swaps.empty()) && duration <= 0.0) {
     throw std::invalid_argument(

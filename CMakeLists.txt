@@ -88,7 +88,7 @@ set(CMPCC_LIBRARY_PCH_HEADERS <Eigen/Core> <Eigen/Dense> <Eigen/Geometry> <algor
 # The core's libraries, so that a user takes only the part they need (the solver without the MPC
 # or the planner): one per concept, each from the src/core folders it lists, linking the ones
 # named after them.
-#   cmpcc_base       (cmpcc::base)       core: the settings tables, the shortest number text
+#   cmpcc_base       (cmpcc::base)       core: the settings tables, the one number text (parse, format)
 #   cmpcc_qp         (cmpcc::qp)         qp: the OCP-QP and the interior-point solver; base
 #   cmpcc_geometry   (cmpcc::geometry)   trajectory, geometry: references and their projection,
 #                                        polyhedra, corridors, polygon tubes; base

@@ -1,9 +1,10 @@
 #include "cmpcc/node/path_reference.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+#include <string>
 
+#include "cmpcc/core/number_text.hpp"
 #include "cmpcc/trajectory/interpolation.hpp"
 
 namespace cmpcc::node {
@@ -20,12 +21,7 @@ constexpr double kClosedTolerance = 1e-6;
   throw std::invalid_argument("reference path: " + what);
 }
 
-std::string number(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
-}
+std::string number(double value) { return shortestNumberText(value); }
 
 }  // namespace
 

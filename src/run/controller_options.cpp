@@ -1,12 +1,9 @@
 #include "cmpcc/run/controller_options.hpp"
 
-#include "cmpcc/io/number_text.hpp"
+#include "cmpcc/core/number_text.hpp"
 
 #include <algorithm>
-#include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <optional>
 #include <stdexcept>
 
@@ -16,11 +13,8 @@ namespace {
 
 /// `text` as a finite number (the whole text), else nothing.
 std::optional<double> strictNumber(const std::string& text) {
-  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front()))) return std::nullopt;
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size() || !std::isfinite(value)) return std::nullopt;
+  double value = 0.0;
+  if (parseNumber(text, value) != NumberParse::ok) return std::nullopt;
   return value;
 }
 
@@ -103,7 +97,7 @@ std::string settingAssignmentText(const SettingAssignment& assignment) {
     return text + (assignment.values[0] != 0.0 ? "true" : "false");
   }
   for (std::size_t i = 0; i < assignment.values.size(); ++i) {
-    text += (i == 0 ? "" : ",") + io::shortestNumberText(assignment.values[i]);
+    text += (i == 0 ? "" : ",") + shortestNumberText(assignment.values[i]);
   }
   return text;
 }
@@ -170,7 +164,7 @@ std::vector<std::string> controllerArguments(const ControllerOptions& options) {
         arguments.push_back(option);
         const std::string text = settingAssignmentText(assignment);
         arguments.push_back(setting->kind == SettingKind::vector3 && all_equal
-                                ? io::shortestNumberText(assignment.values.front())
+                                ? shortestNumberText(assignment.values.front())
                                 : text.substr(text.find('=') + 1));
         continue;
       }

@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+
 namespace cmpcc::sim {
 namespace {
 

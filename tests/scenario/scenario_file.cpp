@@ -108,7 +108,7 @@ TEST(ScenarioFile, DisturbanceEntriesAreReadByTheirDescription) {
   expectError("disturbances:\n  gusts:\n    - {intensity: 1, correlation_tme: 2}\n",
               "disturbances.gusts[0].correlation_tme", "unknown field");
   expectError("disturbances:\n  impulses:\n    - {force: [1, 0, 0], duration: 1}\n",
-              "disturbances.impulses[0].start", "missing number");
+              "disturbances.impulses[0]", "missing field 'start'");
   expectError("disturbances:\n  impulses:\n    - {force: [1, 0, 0], start: 1, duration: -0.5}\n",
               "line 7, disturbances.impulses[0].duration", "-0.5 is not >= 0");
   expectError(

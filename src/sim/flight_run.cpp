@@ -1,27 +1,26 @@
 #include "cmpcc/sim/flight_run.hpp"
-#include "cmpcc/sim/thread_cpu_clock.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
-#include "cmpcc/trajectory/closest_point.hpp"
+#include "cmpcc/sim/cmpcc_flight_controller.hpp"
+#include "cmpcc/sim/fault_injector.hpp"
+#include "cmpcc/sim/flight_controller.hpp"
+#include "cmpcc/sim/flight_end.hpp"
+#include "cmpcc/sim/flight_recorder.hpp"
+#include "cmpcc/sim/tracking_flight_controller.hpp"
 
 namespace cmpcc::sim {
 namespace {
 
 constexpr double kMaxLaps = 100.0;
 constexpr double kMaxDuration = 3600.0;  // s
-
-// Keeps a projected (wrapped) time continuous with the previous unwrapped one on a closed lap.
-double unwrapNear(const Trajectory& reference, double wrapped, double previous_unwrapped) {
-  if (!reference.isClosed()) return wrapped;
-  return previous_unwrapped + reference.lapOffset(wrapped, previous_unwrapped);
-}
 
 int stepsPer(double period, double dt, const char* field) {
   const double ratio = period / dt;
@@ -32,46 +31,6 @@ int stepsPer(double period, double dt, const char* field) {
                                 " s is not a multiple of the simulator step " + std::to_string(dt));
   }
   return static_cast<int>(rounded);
-}
-
-bool faultActive(const OdometryFault& fault, double time, double planner_period) {
-  const double length = fault.duration > 0.0 ? fault.duration : planner_period;
-  return time >= fault.start_time && time < fault.start_time + length;
-}
-
-// The sample the planner receives at `time`: the odometry's newest, changed by the faults active
-// then. `previous` is what the planner received at its previous step (a dropout keeps it, a
-// frozen estimator repeats its values). Returns true when a fault changed the sample.
-bool faultedSample(const std::vector<OdometryFault>& faults, double time, double planner_period,
-                   const OdometrySample& previous, OdometrySample& sample) {
-  bool faulted = false;
-  for (const OdometryFault& fault : faults) {
-    if (!faultActive(fault, time, planner_period)) continue;
-    faulted = true;
-    switch (fault.kind) {
-      case OdometryFaultKind::nan:
-      case OdometryFaultKind::inf: {
-        const double value = fault.kind == OdometryFaultKind::nan
-                                 ? std::numeric_limits<double>::quiet_NaN()
-                                 : std::numeric_limits<double>::infinity();
-        sample.position.setConstant(value);
-        sample.velocity.setConstant(value);
-        sample.attitude.coeffs().setConstant(value);
-        sample.angular_velocity.setConstant(value);
-        break;
-      }
-      case OdometryFaultKind::dropout:
-        sample = previous;
-        break;
-      case OdometryFaultKind::frozen: {
-        const double stamp = sample.stamp;
-        sample = previous;
-        sample.stamp = stamp;
-        break;
-      }
-    }
-  }
-  return faulted;
 }
 
 }  // namespace
@@ -172,233 +131,132 @@ void FlightSettings::validate() const {
   }
 }
 
+namespace {
+
+// The flight's rates as simulator steps, and its length.
+struct FlightClock {
+  double dt = 0.0;
+  int command_steps = 1;
+  int planner_steps = 1;
+  long progress_steps = 1;
+  double reference_duration = 0.0;  // laps x lap time, or the open reference's duration
+  double end_time = 0.0;            // s: the duration asked for, or the timeout
+  long total_steps = 0;
+};
+
+FlightClock flightClock(const Trajectory& reference, const FlightSettings& settings) {
+  FlightClock clock;
+  clock.dt = settings.simulator.dt;
+  clock.command_steps = stepsPer(1.0 / settings.command_rate, clock.dt, "command_rate");
+  clock.planner_steps = stepsPer(settings.cmpcc.mpc.dt, clock.dt, "cmpcc.mpc.dt");
+  clock.progress_steps = std::lround(1.0 / clock.dt);
+  const double laps = reference.isClosed() ? settings.laps : 1.0;
+  clock.reference_duration = laps * reference.duration();
+  clock.end_time = settings.duration > 0.0
+                       ? settings.duration
+                       : settings.timeout_factor * clock.reference_duration + 5.0;
+  clock.total_steps = std::lround(clock.end_time / clock.dt);
+  return clock;
+}
+
+std::unique_ptr<FlightController> makeFlightController(const Trajectory& reference,
+                                                       const Corridor& corridor,
+                                                       const FlightSettings& settings) {
+  if (settings.controller == ControllerKind::tracking) {
+    return std::make_unique<TrackingFlightController>(reference);
+  }
+  return std::make_unique<CmpccFlightController>(reference, corridor, settings);
+}
+
+// The swaps whose time has come, to the controller and to what the recorder measures against.
+void applySwaps(double time, FaultInjector& faults, const Simulator& simulator,
+                FlightController& controller, FlightRecorder& recorder) {
+  while (const CorridorSwap* swap = faults.corridorSwapDue(time)) {
+    controller.replaceCorridor(swap->corridor);
+    recorder.replaceCorridor(swap->corridor);
+  }
+  while (const ReferenceSwap* swap = faults.referenceSwapDue(time)) {
+    controller.replaceReference(swap->reference);
+    recorder.replaceReference(swap->reference, simulator.state().position);
+  }
+}
+
+// The simulated range sensor, on when asked for or when the controller cuts its corridor from
+// scans: it scans the true solids from the true pose, and each scan it delivers is counted,
+// handed to the settings' callback and then to the controller.
+class ScanFeed {
+ public:
+  ScanFeed(const FlightSettings& settings, bool controller_needs_scans)
+      : seen_(settings.obstacles ? *settings.obstacles : nothing_),
+        callback_(settings.range_scans) {
+    if (settings.range_sensor_enabled || controller_needs_scans) {
+      sensor_ = std::make_unique<RangeSensor>(settings.range_sensor);
+    }
+  }
+
+  void update(double time, const QuadrotorState& state, FlightController& controller,
+              FlightRecorder& recorder) {
+    if (!sensor_) return;
+    sensor_->update(seen_, time, state.position, state.attitude);
+    for (RangeScan& scan : sensor_->takeDelivered(time)) {
+      recorder.scanDelivered(scan);
+      if (callback_) callback_(scan);
+      controller.receiveScan(scan);
+    }
+  }
+
+ private:
+  const ObstacleField nothing_;
+  const ObstacleField& seen_;
+  const std::function<void(const RangeScan&)>& callback_;
+  std::unique_ptr<RangeSensor> sensor_;
+};
+
+}  // namespace
+
 FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
                     const FlightSettings& settings, const FlightProgress& progress) {
   settings.validate();
   if (corridor.empty()) throw std::invalid_argument("runFlight: the corridor has no polyhedra");
   const auto wall_start = std::chrono::steady_clock::now();
-  const double sim_dt = settings.simulator.dt;
-  const int command_steps = stepsPer(1.0 / settings.command_rate, sim_dt, "command_rate");
-  const int planner_steps = stepsPer(settings.cmpcc.mpc.dt, sim_dt, "cmpcc.mpc.dt");
-
-  FlightLog log;
-  log.controller = settings.controller;
-  const double laps = reference.isClosed() ? settings.laps : 1.0;
-  log.reference_duration = laps * reference.duration();
-  log.vehicle_mass = settings.simulator.vehicle.mass;
-  // Progress is counted from where the controller starts (a closed lap's seam is both 0 and T).
-  double progress_origin = reference.startTime();
-  bool origin_known = settings.controller == ControllerKind::tracking;
-  const double end_time = settings.duration > 0.0
-                              ? settings.duration
-                              : settings.timeout_factor * log.reference_duration + 5.0;
-  const long total_steps = std::lround(end_time / sim_dt);
-  log.ticks.reserve(static_cast<std::size_t>(total_steps / command_steps + 2));
-  log.timings.reserve(static_cast<std::size_t>(total_steps / planner_steps + 2));
-
+  const FlightClock clock = flightClock(reference, settings);
   Simulator simulator(settings.simulator, initialFlightState(reference, settings));
-  const Trajectory* flown_reference = &reference;
-  const Corridor* flown_corridor = &corridor;
-  std::vector<bool> corridor_swapped(settings.faults.corridor_swaps.size(), false);
-  std::vector<bool> reference_swapped(settings.faults.reference_swaps.size(), false);
-  ClosestPointProjector path(reference, settings.cmpcc.projection);
-  std::unique_ptr<CmpccController> controller;
-  TrajectoryPlan active;
-  TrajectoryPlan pending;
-  double pending_ready = 0.0;
-  bool has_pending = false;
-  bool has_active = false;
-  if (settings.controller == ControllerKind::cmpcc) {
-    controller = std::make_unique<CmpccController>(reference, corridor, settings.cmpcc);
-    active = TrajectoryPlan(settings.cmpcc.mpc.horizon, settings.cmpcc.mpc.dt);
-    pending = active;
-  }
+  const std::unique_ptr<FlightController> controller =
+      makeFlightController(reference, corridor, settings);
+  FaultInjector faults(settings.faults, settings.cmpcc.mpc.dt, simulator.odometry());
+  FlightRecorder recorder(reference, corridor, settings, clock.reference_duration,
+                          static_cast<std::size_t>(clock.total_steps / clock.command_steps + 2),
+                          static_cast<std::size_t>(clock.total_steps / clock.planner_steps + 2));
+  ScanFeed scans(settings, controller->needsScans());
 
-  std::unique_ptr<RangeSensor> sensor;
-  const ObstacleField nothing;
-  const ObstacleField& seen = settings.obstacles ? *settings.obstacles : nothing;
-  // A controller cutting its corridor from a point cloud sees the range sensor's scans: the
-  // latest delivered one, kept here for as long as the controller holds a view of it.
-  const bool local_corridor =
-      controller && settings.cmpcc.corridorSource() != CorridorSource::global;
-  std::vector<Eigen::Vector3d> controller_cloud;
-  if (settings.range_sensor_enabled || local_corridor) {
-    sensor = std::make_unique<RangeSensor>(settings.range_sensor);
-  }
-
-  double closest_time = reference.startTime();
-  FlightTick last_planner_info;
-  long planner_count = 0;
-  OdometrySample planner_odometry = simulator.odometry();
-  const long progress_steps = std::lround(1.0 / sim_dt);
-  for (long step = 0; step <= total_steps; ++step) {
-    const double time = step * sim_dt;
-    if (progress && step % progress_steps == 0) progress(time, end_time);
-    for (std::size_t i = 0; i < corridor_swapped.size(); ++i) {
-      const CorridorSwap& swap = settings.faults.corridor_swaps[i];
-      if (corridor_swapped[i] || time < swap.time) continue;
-      corridor_swapped[i] = true;
-      flown_corridor = &swap.corridor;
-      if (controller) controller->replaceCorridor(swap.corridor);
+  for (long step = 0; step <= clock.total_steps; ++step) {
+    const double time = step * clock.dt;
+    if (progress && step % clock.progress_steps == 0) progress(time, clock.end_time);
+    applySwaps(time, faults, simulator, *controller, recorder);
+    if (step % clock.planner_steps == 0 && controller->hasPlanner()) {
+      if (controller->plannerBusy()) {
+        recorder.skippedPlannerStep();
+      } else {
+        const OdometrySample odometry = faults.plannerOdometry(time, simulator.odometry());
+        recorder.plannerStep(controller->plan(time, odometry, faults.solveLatency()), *controller);
+      }
     }
-    for (std::size_t i = 0; i < reference_swapped.size(); ++i) {
-      const ReferenceSwap& swap = settings.faults.reference_swaps[i];
-      if (reference_swapped[i] || time < swap.time) continue;
-      reference_swapped[i] = true;
-      flown_reference = &swap.reference;
-      if (controller) controller->replaceReference(swap.reference);
-      path = ClosestPointProjector(swap.reference, settings.cmpcc.projection);
-      closest_time = path.projectGlobal(simulator.state().position).t;
-    }
-    if (controller && step % planner_steps == 0 && has_pending) {
-      // The planner is still busy with the previous (slow) solve: this step does not start.
-      ++log.skipped_planner_steps;
-    } else if (controller && step % planner_steps == 0) {
-      OdometrySample odometry = simulator.odometry();
-      if (faultedSample(settings.faults.odometry, time, settings.cmpcc.mpc.dt, planner_odometry,
-                        odometry)) {
-        ++log.faulted_odometry_steps;
-      }
-      planner_odometry = odometry;
-      const StateEstimate estimate{odometry.position, odometry.velocity, odometry.stamp};
-      const double cpu_start = threadCpuTimeUs();
-      pending = controller->step(time, estimate);
-      const double step_cpu_us = threadCpuTimeUs() - cpu_start;
-      const StepReport& report = controller->lastStep();
-      pending_ready = time + settings.faults.solve_latency +
-                      (settings.apply_solve_latency ? 1e-6 * report.step_time_us : 0.0);
-      // A controller that has used no estimate yet has no plan to fly: the vehicle keeps the
-      // simulator's initial hold command.
-      has_pending = controller->initialized();
-      last_planner_info.reference_time = report.reference_time;
-      if (!origin_known) {
-        progress_origin = report.reference_time;
-        origin_known = true;
-      }
-      last_planner_info.polyhedron = report.polyhedron;
-      last_planner_info.solve_status = static_cast<int>(report.solver.status);
-      last_planner_info.plan_source = static_cast<int>(report.source);
-      last_planner_info.failure = static_cast<int>(report.failure);
-      last_planner_info.iterations = report.solver.iterations;
-      last_planner_info.tube_slack = report.max_tube_slack;
-      last_planner_info.binding_tube_stages = report.binding_tube_stages;
-      last_planner_info.disturbance_estimate = report.disturbance_estimate;
-      log.timings.push_back({time, report.solver.solve_time_us, report.step_time_us,
-                             report.solver.iterations, step_cpu_us});
-      if (settings.plan_snapshot_every > 0 && planner_count % settings.plan_snapshot_every == 0) {
-        PlanSnapshot snapshot;
-        snapshot.time = time;
-        for (int k = 0; k <= pending.horizon(); ++k) {
-          const MpcState& state = pending.state(k);
-          snapshot.positions.emplace_back(state(kAxisX), state(kAxisY), state(kAxisZ));
-        }
-        for (int k = 1; k <= pending.horizon(); ++k) {
-          const PolygonTube& tube = controller->tube(k);
-          std::vector<Eigen::Vector3d> polygon;
-          for (int v = 0; v < tube.vertexCount(); ++v) {
-            polygon.emplace_back(tube.vertices.row(v).transpose());
-          }
-          snapshot.tube_polygons.push_back(std::move(polygon));
-        }
-        log.plans.push_back(std::move(snapshot));
-      }
-      ++planner_count;
-    }
-    // The first plan is flown at once: before it there is no plan to keep flying (the empty
-    // one would command the origin), and at its start it is the measured state.
-    if (has_pending && (time >= pending_ready || !has_active)) {
-      std::swap(active, pending);
-      has_pending = false;
-      has_active = true;
-    }
-
-    if (step % command_steps == 0) {
-      PositionCommand command = simulator.command();
-      double reference_time = 0.0;
-      double progress_rate = 1.0;
-      if (controller && has_active) {
-        const PlanSample sample = active.sample(time);
-        command.position = sample.position;
-        command.velocity = sample.velocity;
-        command.acceleration = sample.feedforward_acceleration;
-        reference_time = sample.reference_time;
-        progress_rate = sample.progress_rate;
-      } else if (!controller) {
-        const Trajectory& flown = *flown_reference;
-        reference_time = flown.startTime() + time;
-        const TrajectorySample sample = flown.evaluate(flown.normalizeTime(reference_time));
-        command.position = sample.position;
-        command.velocity = sample.velocity;
-        command.acceleration = sample.acceleration;
-        if (!flown.isClosed() && reference_time > flown.endTime()) {
-          command.velocity.setZero();
-          command.acceleration.setZero();
-        }
-      }
-      simulator.setCommand(command);
-
-      const QuadrotorState& state = simulator.state();
-      const Projection projection = path.project(state.position, closest_time);
-      closest_time = unwrapNear(*flown_reference, projection.t, closest_time);
-      FlightTick tick = last_planner_info;
-      tick.time = time;
-      tick.position = state.position;
-      tick.velocity = state.velocity;
-      tick.attitude = state.attitude;
-      tick.command_position = command.position;
-      tick.command_velocity = command.velocity;
-      tick.command_acceleration = command.acceleration;
-      tick.reference_time = reference_time;
-      tick.progress_rate = progress_rate;
-      tick.closest_time = closest_time;
-      tick.tracking_error = projection.distance;
-      tick.clearance = corridorClearance(*flown_corridor, state.position, tick.polyhedron);
-      if (controller) tick.polyhedron = last_planner_info.polyhedron;
-      if (settings.obstacles) {
-        tick.obstacle_distance =
-            settings.obstacles->distance(state.position, time) - settings.vehicle_radius;
-      }
-      tick.disturbance_force = simulator.lastStep().disturbance_force;
-      tick.wind = simulator.lastStep().wind;
-      log.ticks.push_back(tick);
-
-      // Progress: the baseline's clock, CMPCC's re-timing. The open reference is reached when
-      // the vehicle itself is at its end.
-      const bool progressed = reference_time - progress_origin >= log.reference_duration - 1e-9;
-      const bool at_end =
-          reference.isClosed() ||
-          (state.position - reference.position(reference.endTime())).norm() < kEndReachedDistance;
-      if (!log.reached_end && progressed && at_end) {
-        log.reached_end = true;
-        log.flight_time = time;
+    controller->releasePlan(time);
+    if (step % clock.command_steps == 0) {
+      const FlightCommand command = controller->command(time, simulator.command());
+      simulator.setCommand(command.setpoint);
+      recorder.recordTick(time, simulator, command, *controller);
+      const double covered = command.reference_time - controller->progressOrigin();
+      if (!recorder.reachedEnd() && flightEndReached(reference, covered, clock.reference_duration,
+                                                     simulator.state().position)) {
+        recorder.markEnd(time);
         if (settings.duration <= 0.0) break;
       }
     }
-    if (sensor) {
-      const QuadrotorState& state = simulator.state();
-      sensor->update(seen, time, state.position, state.attitude);
-      for (RangeScan& scan : sensor->takeDelivered(time)) {
-        ++log.range_scans;
-        log.range_points += static_cast<long>(scan.points.size());
-        if (settings.range_scans) settings.range_scans(scan);
-        if (local_corridor) {
-          controller_cloud = std::move(scan.points);
-          controller->setPointCloud(local::PointSpan(controller_cloud), scan.time);
-        }
-      }
-    }
+    scans.update(time, simulator.state(), *controller, recorder);
     simulator.step();
   }
-  if (!log.reached_end) log.flight_time = log.ticks.empty() ? 0.0 : log.ticks.back().time;
-  bool exited = false;
-  bool collided = false;
-  for (const FlightTick& tick : log.ticks) {
-    exited = exited || tick.clearance < 0.0;
-    collided = collided || tick.obstacle_distance < 0.0;
-  }
-  log.has_obstacles = settings.obstacles != nullptr;
-  log.completed = log.reached_end && !exited && !collided;
-  if (controller) log.statistics = controller->statistics();
+  FlightLog log = recorder.finish(*controller, faults.faultedOdometrySteps());
   log.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return log;

@@ -20,6 +20,7 @@
 #include "cmpcc/geometry/corridor.hpp"
 #include "cmpcc/mpc/controller.hpp"
 #include "cmpcc/mpc/controller_settings.hpp"
+#include "cmpcc/sim/flight_end.hpp"
 #include "cmpcc/sim/flight_faults.hpp"
 #include "cmpcc/sim/obstacle_field.hpp"
 #include "cmpcc/sim/range_sensor.hpp"
@@ -93,11 +94,6 @@ struct FlightSettings {
 /// ranges (what
 /// validate() checks; `cmpcc settings --markdown` lists them).
 SettingFields<FlightSettings> flightSettingFields();
-
-/// An open reference's end is reached when the vehicle is this close to its end point (m) and the
-/// re-timing has reached the end: the rule of runFlight and of every loop that flies like it
-/// (cmpcc_sim_node, cmpcc::node::ControllerNode's completed flag).
-inline constexpr double kEndReachedDistance = 0.25;
 
 /// Signed clearance of `point` to the corridor (m, > 0 inside): the largest over the polyhedra of
 /// the distance to their boundary; `polyhedron` receives the index of that polyhedron.

@@ -63,6 +63,10 @@ void ControllerNode::refuseInput(const char* reason) {
 void ControllerNode::onOdometry(const StateEstimate& estimate, double yaw) {
   ++status_.odometry_received;
   latest_ = estimate;
+  // The disturbance observer at odometry rate (disturbance_observer.odometry_rate): each message
+  // is a sample, measured at its stamp; the commands sample the controller's own plan, which
+  // carries the new estimate.
+  if (controller_ && planned_) controller_->observe(estimate.stamp, estimate);
   const bool usable = estimate.position.allFinite() && estimate.velocity.allFinite();
   if (!has_odometry_ && usable) {
     has_odometry_ = true;

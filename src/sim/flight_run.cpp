@@ -230,6 +230,7 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
   FlightTick last_planner_info;
   long planner_count = 0;
   OdometrySample planner_odometry = simulator.odometry();
+  OdometrySample observed_odometry = planner_odometry;
   const long progress_steps = std::lround(1.0 / sim_dt);
   for (long step = 0; step <= total_steps; ++step) {
     const double time = step * sim_dt;
@@ -249,6 +250,18 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
       if (controller) controller->replaceReference(swap.reference);
       path = ClosestPointProjector(swap.reference, settings.cmpcc.projection);
       closest_time = path.projectGlobal(simulator.state().position).t;
+    }
+    if (controller && simulator.newOdometry()) {
+      // The disturbance observer at odometry rate (disturbance_observer.odometry_rate; otherwise
+      // observe() does nothing): the same faults as the planner's samples.
+      OdometrySample odometry = simulator.odometry();
+      faultedSample(settings.faults.odometry, time, settings.cmpcc.mpc.dt, observed_odometry,
+                    odometry);
+      observed_odometry = odometry;
+      if (controller->observe(time, {odometry.position, odometry.velocity, odometry.stamp})) {
+        active.setDisturbanceAcceleration(controller->plan().disturbanceAcceleration());
+        pending.setDisturbanceAcceleration(controller->plan().disturbanceAcceleration());
+      }
     }
     if (controller && step % planner_steps == 0 && has_pending) {
       // The planner is still busy with the previous (slow) solve: this step does not start.

@@ -79,6 +79,41 @@ TEST(ControllerAllocation, StepsAfterSetUpDoNotAllocate) {
             0);
 }
 
+// The observer at odometry rate: samples between the steps (pushed off the plan, so every one
+// updates the estimate), a non-finite one, a repeated one, and the steps that rebase on them.
+TEST(ControllerAllocation, OdometryRateSamplesBetweenStepsDoNotAllocate) {
+  const Trajectory reference = scenario::figureEightReference();
+  const Corridor corridor = scenario::figureEightCorridor();
+  ControllerSettings settings;
+  settings.disturbance_observer.odometry_rate = true;
+  settings.acceleration_lag = Eigen::Vector3d::Constant(0.04);
+  CmpccController controller(reference, corridor, settings);
+  StateEstimate estimate{reference.position(0.0), Eigen::Vector3d::Zero(), 0.0};
+  double time = 0.0;
+  int updates = 0;
+  const double dt = settings.mpc.dt;
+  const auto fly = [&](int steps) {
+    for (int step = 0; step < steps; ++step) {
+      controller.step(time, estimate);
+      for (int sample = 1; sample <= 20; ++sample) {
+        const double at = time + sample * dt / 20.0;
+        const PlanSample planned = controller.plan().sample(at);
+        estimate = {planned.position, planned.velocity + Eigen::Vector3d(1e-3 * sample, 0, 0), at};
+        updates += controller.observe(at, estimate);
+        StateEstimate broken = estimate;
+        broken.velocity.z() = std::numeric_limits<double>::quiet_NaN();
+        updates += controller.observe(at, broken);
+        updates += controller.observe(at, estimate);
+      }
+      time += dt;
+    }
+  };
+  fly(5);
+  EXPECT_EQ(allocationsDuring([&] { fly(100); }), 0);
+  EXPECT_EQ(updates, 105 * 20);
+  EXPECT_TRUE(controller.disturbanceObserver().estimate().allFinite());
+}
+
 // A corridor whose polyhedra only touch: the stages near the shared faces slice the bridges.
 TEST(ControllerAllocation, StepsOnFaceOnlyHandOversDoNotAllocate) {
   const test::FaceTrack track = test::faceTrack(2, false);

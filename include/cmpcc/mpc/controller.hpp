@@ -143,7 +143,9 @@ struct StepReport {
   int consecutive_failures = 0;
   /// External acceleration estimated at this step (m/s^2); the plan's feed-forward subtracts it.
   Eigen::Vector3d disturbance_estimate = Eigen::Vector3d::Zero();
-  /// True when this step updated the estimate (the previous step's plan was a fresh solve).
+  /// True when this step updated the estimate (the previous step's plan was a fresh solve);
+  /// with disturbance_observer.odometry_rate: when an odometry sample (observe(), or this
+  /// step's own estimate) updated it since the previous step.
   bool disturbance_updated = false;
   /// Wall time of the whole step (projection, tubes, QP build, solve), microseconds.
   double step_time_us = 0.0;
@@ -182,6 +184,19 @@ class CmpccController {
   /// to sample until the next step. Never allocates, never throws, never returns NaN.
   const TrajectoryPlan& step(double time, const StateEstimate& estimate);
 
+  /// The disturbance observer at odometry rate (disturbance_observer.odometry_rate; otherwise
+  /// this does nothing and returns false): call it with every odometry sample between steps
+  /// (the sample given to step() may be observed too: it is used once). The sample is measured
+  /// at its stamp, or at `time` (s, the flight clock) when it has none. The velocity the vehicle
+  /// gained since the previous sample beyond the current plan, the lag of its response to the
+  /// bounded command and to the estimate's own changes taken out, updates the estimate
+  /// (DisturbanceObserver::updateSample). Only a plan solved from a measured state predicts the
+  /// motion: under another plan the sample only becomes the next one's base. A sample that is not
+  /// finite, not newer than the previous one or frozen is ignored. Returns true when the
+  /// estimate changed: the plan's disturbance (plan().disturbanceAcceleration()) is then the new
+  /// estimate, and a flight stack that flies a copy of the plan sets it there. Never allocates,
+  /// never throws.
+  bool observe(double time, const StateEstimate& sample);
   /// Forgets the plan and the disturbance estimate: the next step initialises from the state
   /// estimate alone.
   void reset();
@@ -280,6 +295,12 @@ class CmpccController {
   /// returns the velocity (m/s) the vehicle did not gain meanwhile against the plan: the lagged
   /// part of what the envelope cut off the command and of the steps between plans.
   Eigen::Vector3d advanceVehicleLag(double time);
+  /// The vehicle-lag model runs: with the envelope, or with the observer at odometry rate (whose
+  /// residual must not read the lagged response to the estimate's own steps as a push).
+  bool modelsVehicleLag() const;
+  bool odometryRateObserver() const;
+  /// odometry_rate: after a step, the plan's start becomes the base of the next sample.
+  void rebaseObservedSample(double time, const StateEstimate& estimate, bool plan_from_estimate);
   /// FailureReason::none when `estimate` may be used at `time`, else why not.
   FailureReason checkEstimate(double time, const StateEstimate& estimate) const;
   double timeLower() const;
@@ -314,6 +335,25 @@ class CmpccController {
   /// vehicle_lag_time_ (NaN: not started).
   Eigen::Vector3d vehicle_lag_error_ = Eigen::Vector3d::Zero();
   double vehicle_lag_time_ = std::numeric_limits<double>::quiet_NaN();
+  /// odometry_rate: the previous odometry sample, measured at `time` (its stamp or the clock),
+  /// and its velocity error against the current plan (`error`, valid with error_valid: the plan
+  /// predicts from a measured state and the sample was compared with it).
+  struct ObservedSample {
+    bool valid = false;
+    bool error_valid = false;
+    double time = 0.0;
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+    Eigen::Vector3d error = Eigen::Vector3d::Zero();
+  };
+  ObservedSample observed_;
+  /// odometry_rate: the vehicle-lag model's velocity deficit since the current plan's start.
+  Eigen::Vector3d observed_deficit_ = Eigen::Vector3d::Zero();
+  /// odometry_rate: the plan's clock minus the measurement time of the estimate it started from
+  /// (the odometry's delay; 0 without a stamp): a sample measured at m is compared with the plan
+  /// at m + offset.
+  double observed_clock_offset_ = 0.0;
+  bool observed_since_step_ = false;
   /// The last estimate a step used (for the stale and frozen checks).
   StateEstimate last_estimate_;
   StepReport report_;

@@ -26,8 +26,15 @@ struct DisturbanceObserverSettings {
   double gain = 0.5;
   /// Bound on the norm of the estimate (m/s^2): a wrong estimate can push at most this hard.
   double max_acceleration = 10.0;
-  /// An update needs a plan no older than this (s); older predictions are skipped.
+  /// An update needs a plan no older than this (s); older predictions are skipped. Per sample:
+  /// two samples further apart than this are not compared (the later one starts anew).
   double max_interval = 0.25;
+  /// Update at every odometry sample (CmpccController::observe), not once per step: each
+  /// sample's residual against the plan flown since the previous one, at the gain per sample
+  /// updateSample() derives from `gain`, so the time constant is the per-step one's while the
+  /// estimate reacts within one sample instead of one step (docs/decisions.md, "Disturbance
+  /// observer at odometry rate").
+  bool odometry_rate = false;
 
   /// Throws std::invalid_argument naming the field and the value (the ranges of
   /// disturbanceObserverSettingFields()).
@@ -48,12 +55,25 @@ class DisturbanceObserver {
   /// inputs are not finite.
   bool update(const Eigen::Vector3d& measured_velocity, const Eigen::Vector3d& predicted_velocity,
               double interval);
+  /// One update from one odometry sample: `gained` is the velocity (m/s) the vehicle gained
+  /// beyond the prediction over the `interval` (s) since the previous sample, the prediction
+  /// already containing the current estimate's compensation. The residual gained / interval
+  /// enters at the gain per sample g_s = 1 - (1 - gain)^(interval / period), `period` (s) being
+  /// the step the per-step gain is meant for: against a constant disturbance d whose residual is
+  /// d - estimate the error decays as exp(-t / tau), tau = -period / ln(1 - gain), whatever the
+  /// samples' spacing (72 ms at gain 0.5 and 50 ms steps). Returns false (and keeps the
+  /// estimate) under update()'s conditions or a period that is not positive and finite.
+  bool updateSample(const Eigen::Vector3d& gained, double interval, double period);
+  /// The time constant (s) of updateSample() for `period` (0 at gain 1).
+  double timeConstant(double period) const;
   /// Estimated external acceleration, m/s^2, world frame.
   const Eigen::Vector3d& estimate() const { return estimate_; }
   void reset() { estimate_.setZero(); }
   const DisturbanceObserverSettings& settings() const { return settings_; }
 
  private:
+  void add(const Eigen::Vector3d& increment);
+
   DisturbanceObserverSettings settings_;
   Eigen::Vector3d estimate_ = Eigen::Vector3d::Zero();
 };

@@ -50,7 +50,8 @@ class ControllerNode {
 
   /// The latest state estimate (its stamp on the clock of plan()'s `time`) and the measured
   /// heading (rad). Used at the next plan(); the controller rejects it there when it is not
-  /// finite, not new or frozen.
+  /// finite, not new or frozen. With disturbance_observer.odometry_rate each message also updates
+  /// the disturbance estimate at once (CmpccController::observe at its stamp).
   void onOdometry(const StateEstimate& estimate, double yaw);
   /// Odometry dropped before the controller (for example in the wrong frame): counted, reported.
   void rejectOdometry(const char* reason);

@@ -203,6 +203,10 @@ void CmpccController::reset() {
   observer_.reset();
   vehicle_lag_error_.setZero();
   vehicle_lag_time_ = std::numeric_limits<double>::quiet_NaN();
+  observed_ = ObservedSample{};
+  observed_deficit_.setZero();
+  observed_clock_offset_ = 0.0;
+  observed_since_step_ = false;
 }
 
 double CmpccController::timeLower() const {
@@ -748,6 +752,80 @@ void CmpccController::holdPosition(double time, const Eigen::Vector3d& position)
   plan_solved_ = false;
 }
 
+bool CmpccController::odometryRateObserver() const {
+  return settings_.disturbance_observer.enabled && settings_.disturbance_observer.odometry_rate;
+}
+
+bool CmpccController::modelsVehicleLag() const {
+  return settings_.envelope.enabled || odometryRateObserver();
+}
+
+bool CmpccController::observe(double time, const StateEstimate& sample) {
+  if (!odometryRateObserver()) return false;
+  const double measured = std::isnan(sample.stamp) ? time : sample.stamp;
+  if (!std::isfinite(measured) || !sample.position.allFinite() || !sample.velocity.allFinite()) {
+    return false;
+  }
+  if (observed_.valid) {
+    if (!(measured > observed_.time)) return false;
+    if (sample.position == observed_.position &&
+        observed_.velocity.norm() * (measured - observed_.time) > kFrozenMotion) {
+      return false;
+    }
+  }
+  ObservedSample next;
+  next.valid = true;
+  next.time = measured;
+  next.position = sample.position;
+  next.velocity = sample.velocity;
+  bool updated = false;
+  if (phase_ == ControllerPhase::solved) {
+    const double plan_time = measured + observed_clock_offset_;
+    const bool lag = initialized() && std::isfinite(vehicle_lag_time_);
+    if (lag) observed_deficit_ += advanceVehicleLag(plan_time);
+    const MpcState predicted = plan_.stateAt(plan_time);
+    const Eigen::Vector3d predicted_velocity(predicted(kAxisX + 1), predicted(kAxisY + 1),
+                                             predicted(kAxisZ + 1));
+    next.error = sample.velocity - predicted_velocity - observed_deficit_;
+    next.error_valid = true;
+    if (observed_.error_valid) {
+      const Eigen::Vector3d before = observer_.estimate();
+      updated = observer_.updateSample(next.error - observed_.error, measured - observed_.time,
+                                       settings_.mpc.dt);
+      if (updated) {
+        plan_.setDisturbanceAcceleration(observer_.estimate());
+        // The thrust-side acceleration is continuous: the plan's a - d steps by the estimate's
+        // change, the vehicle follows it through the lag.
+        if (lag) vehicle_lag_error_ += observer_.estimate() - before;
+      }
+    }
+  }
+  observed_ = next;
+  observed_since_step_ = observed_since_step_ || updated;
+  return updated;
+}
+
+void CmpccController::rebaseObservedSample(double time, const StateEstimate& estimate,
+                                           bool plan_from_estimate) {
+  observed_since_step_ = false;
+  if (!plan_from_estimate) {
+    observed_.error_valid = false;
+    return;
+  }
+  // The new plan starts at this estimate: the next sample's velocity error is counted from it.
+  const bool stamped = std::isfinite(estimate.stamp);
+  observed_clock_offset_ = stamped ? time - estimate.stamp : 0.0;
+  observed_deficit_.setZero();
+  const MpcState start = plan_.stateAt(time);
+  observed_.valid = true;
+  observed_.error_valid = true;
+  observed_.time = stamped ? estimate.stamp : time;
+  observed_.position = estimate.position;
+  observed_.velocity = estimate.velocity;
+  observed_.error =
+      estimate.velocity - Eigen::Vector3d(start(kAxisX + 1), start(kAxisY + 1), start(kAxisZ + 1));
+}
+
 FailureReason CmpccController::checkEstimate(double time, const StateEstimate& estimate) const {
   if (!estimate.position.allFinite() || !estimate.velocity.allFinite() || !std::isfinite(time) ||
       std::isinf(estimate.stamp)) {
@@ -778,8 +856,12 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
   // since the last step is taken out of the observer's residual.
   Eigen::Vector3d deficit = Eigen::Vector3d::Zero();
   Eigen::Vector3d previous_thrust_side = Eigen::Vector3d::Zero();
+  // At odometry rate this step's estimate is one more sample (ignored when the flight stack
+  // observed it already), taken before the lag model's bookkeeping of the step.
+  const bool odometry_rate = odometryRateObserver();
+  if (odometry_rate) observe(time, estimate);
   const bool track_vehicle_lag =
-      settings_.envelope.enabled && initialized() && std::isfinite(vehicle_lag_time_);
+      modelsVehicleLag() && initialized() && std::isfinite(vehicle_lag_time_);
   if (track_vehicle_lag) {
     deficit = advanceVehicleLag(time);
     previous_thrust_side = thrustSideAcceleration(time);
@@ -797,7 +879,7 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
     }
     const MpcState predicted = plan_.stateAt(time);
     bool disturbance_updated = false;
-    if (phase_ == ControllerPhase::solved) {
+    if (phase_ == ControllerPhase::solved && !odometry_rate) {
       // The plan was solved from the previous measured state: where the vehicle's velocity
       // departs from its prediction measures the disturbance.
       Eigen::Vector3d predicted_velocity(predicted(kAxisX + 1), predicted(kAxisY + 1),
@@ -876,7 +958,7 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
     }
   }
   plan_.setDisturbanceAcceleration(observer_.estimate());
-  if (settings_.envelope.enabled && initialized()) {
+  if (modelsVehicleLag() && initialized()) {
     // The vehicle's acceleration is continuous across plans: what the new plan starts from
     // differs from what it had by the change of plan and of estimate.
     if (track_vehicle_lag) {
@@ -885,6 +967,10 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
       vehicle_lag_error_.setZero();
     }
     vehicle_lag_time_ = time;
+  }
+  if (odometry_rate) {
+    report.disturbance_updated = observed_since_step_;
+    rebaseObservedSample(time, estimate, estimate_valid && phase_ == ControllerPhase::solved);
   }
   report.disturbance_estimate = observer_.estimate();
   report.step_time_us =

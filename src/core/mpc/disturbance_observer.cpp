@@ -1,5 +1,7 @@
 #include "cmpcc/mpc/disturbance_observer.hpp"
 
+#include <cmath>
+
 namespace cmpcc {
 
 namespace {
@@ -18,6 +20,9 @@ constexpr SettingField<S> kFields[] = {
                    "hard."),
     realSetting<S>("max_interval", &S::max_interval, "s", closedRange(1e-3, 10.0),
                    "An update needs a plan no older than this; older predictions are skipped."),
+    flagSetting<S>("odometry_rate", &S::odometry_rate,
+                   "Update at every odometry sample (the flight stack calls observe()), at the "
+                   "gain per sample with the per-step gain's time constant; off: once per step."),
 };
 
 }  // namespace
@@ -41,10 +46,30 @@ bool DisturbanceObserver::update(const Eigen::Vector3d& measured_velocity,
   if (!(interval > 0.0 && interval <= settings_.max_interval)) return false;
   if (!measured_velocity.allFinite() || !predicted_velocity.allFinite()) return false;
   const Eigen::Vector3d residual = (measured_velocity - predicted_velocity) / interval;
-  estimate_ += settings_.gain * residual;
+  add(settings_.gain * residual);
+  return true;
+}
+
+bool DisturbanceObserver::updateSample(const Eigen::Vector3d& gained, double interval,
+                                       double period) {
+  if (!settings_.enabled) return false;
+  if (!(interval > 0.0 && interval <= settings_.max_interval)) return false;
+  if (!(period > 0.0 && std::isfinite(period)) || !gained.allFinite()) return false;
+  // (1 - g)^(interval / period) per sample compounds to (1 - g) per period for any spacing.
+  const double sample_gain = 1.0 - std::pow(1.0 - settings_.gain, interval / period);
+  add(sample_gain * (gained / interval));
+  return true;
+}
+
+double DisturbanceObserver::timeConstant(double period) const {
+  if (settings_.gain >= 1.0) return 0.0;
+  return -period / std::log(1.0 - settings_.gain);
+}
+
+void DisturbanceObserver::add(const Eigen::Vector3d& increment) {
+  estimate_ += increment;
   const double norm = estimate_.norm();
   if (norm > settings_.max_acceleration) estimate_ *= settings_.max_acceleration / norm;
-  return true;
 }
 
 }  // namespace cmpcc

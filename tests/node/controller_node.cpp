@@ -120,6 +120,38 @@ TEST(ControllerNode, StepsAndCommandsDoNotAllocateAfterSetUp) {
   EXPECT_EQ(test::allocationCount() - before_faults, 0);
 }
 
+// disturbance_observer.odometry_rate: a message between two plans updates the estimate the
+// next command subtracts (without it the command waits for the next plan), without allocating.
+TEST(ControllerNode, AtOdometryRateEachMessageMovesTheCommandsFeedForward) {
+  const Trajectory reference = scenario::figureEightReference();
+  for (const bool odometry_rate : {true, false}) {
+    SCOPED_TRACE(odometry_rate ? "odometry rate" : "per step");
+    NodeSettings settings;
+    settings.controller.disturbance_observer.odometry_rate = odometry_rate;
+    ControllerNode node(settings);
+    node.setReference(reference);
+    node.setCorridor(scenario::figureEightCorridor());
+    PerfectLoop loop{node, 0.0, reference.position(0.0)};
+    loop.run(22);
+    const double time = loop.time + 0.005;
+    const FlightCommand before = *node.command(time);
+    const long allocations = test::allocationCount();
+    // 0.1 m/s faster along x than the plan, between two planner steps.
+    node.onOdometry({before.position, before.velocity + Eigen::Vector3d(0.1, 0.0, 0.0), time}, 0.0);
+    const FlightCommand after = *node.command(time);
+    EXPECT_EQ(test::allocationCount() - allocations, 0);
+    ASSERT_TRUE(after.acceleration.allFinite());
+    if (odometry_rate) {
+      // 0.1 m/s in 5 ms beyond the plan is 20 m/s^2 of residual along x, at the gain per
+      // sample 1 - 0.5^(0.005 / 0.05) = 0.067: the estimate rises by about 1.3 m/s^2. The loop's
+      // previous message lags the plan by one tick (-0.01 a), which moves that by 0.13 a at most.
+      EXPECT_LT(after.acceleration.x(), before.acceleration.x() - 0.5);
+    } else {
+      EXPECT_EQ(after.acceleration, before.acceleration);
+    }
+  }
+}
+
 TEST(ControllerNode, BadOdometryIsReportedAndTheCommandStaysFinite) {
   const Trajectory reference = scenario::figureEightReference();
   ControllerNode node(NodeSettings{});

@@ -4,6 +4,8 @@
 /// sample the returned plan at controller rate and send the flight controller the sample's
 /// position, velocity and feedforward_acceleration (the planned acceleration minus the estimated
 /// external acceleration, see DisturbanceObserver).
+/// With disturbance_observer.odometry_rate, also call observe() with every odometry sample
+/// between steps: the estimate, and the plan's feed-forward with it, follow each sample.
 ///
 /// Every buffer is sized in the constructor (and again only when the reference or the corridor
 /// is replaced); step() does not allocate. step() never returns a plan with NaN: when a solve

@@ -10,6 +10,10 @@
 /// feed-forward (PlanSample::feedforward_acceleration), so the planned motion is flown while the
 /// commanded thrust absorbs the disturbance. The MPC keeps planning the vehicle's motion, which
 /// its jerk and acceleration bounds limit; the compensation is not rate-limited by them.
+///
+/// At odometry rate (DisturbanceObserverSettings::odometry_rate, CmpccController::observe) the
+/// same residual is taken per odometry sample, over the interval since the previous one, and
+/// enters at a gain per sample that keeps the per-step gain's time constant (updateSample).
 
 #include <Eigen/Core>
 

@@ -476,6 +476,24 @@ void bindController(py::module_& m) {
           "each, m and m/s; stamp: when it was measured, NaN unknown). Returns the Plan. Never "
           "raises for a failed solve: the plan falls back and report['source'] says how.")
       .def(
+          "observe",
+          [](CmpccController& controller, double time,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& position,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& velocity,
+             double stamp) {
+            StateEstimate sample;
+            sample.position = vector3(position, "position");
+            sample.velocity = vector3(velocity, "velocity");
+            sample.stamp = stamp;
+            return controller.observe(time, sample);
+          },
+          py::arg("time"), py::arg("position"), py::arg("velocity"),
+          py::arg("stamp") = std::numeric_limits<double>::quiet_NaN(),
+          "With settings.disturbance_observer.odometry_rate: one odometry sample between steps "
+          "(arguments as for step). Returns True when it updated the disturbance estimate, "
+          "which the current plan's feed-forward then subtracts; False otherwise (the setting "
+          "off, no solved plan yet, or a sample not finite, not newer or frozen).")
+      .def(
           "sample",
           [](const CmpccController& controller, const Times& times) {
             return samplePlan(controller.plan(), times);

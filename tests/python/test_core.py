@@ -122,6 +122,29 @@ def test_controller_step_returns_the_plan_in_its_tubes(lap):
         controller.step(0.1, [1.0, 2.0], velocity)
 
 
+def test_the_observer_at_odometry_rate_takes_samples_between_steps(lap):
+    reference, corridor = lap
+    settings = cmpcc.ControllerSettings()
+    settings.disturbance_observer.odometry_rate = True
+    controller = cmpcc.Controller(reference, corridor, settings)
+    t0 = reference.start_time
+    position = reference.position(t0)[0]
+    velocity = reference.velocity(t0)[0]
+    assert not controller.observe(0.0, position, velocity, 0.0)  # no plan yet
+    controller.step(0.0, position, velocity, 0.0)
+    planned = controller.sample([0.01])
+    before = planned["feedforward_acceleration"][0].copy()
+    # 0.1 m/s faster along x than the plan: the estimate rises along x, the command drops.
+    assert controller.observe(0.01, planned["position"][0],
+                              planned["velocity"][0] + [0.1, 0.0, 0.0], 0.01)
+    after = controller.sample([0.01])["feedforward_acceleration"][0]
+    assert after[0] < before[0]
+    assert not controller.observe(0.02, [np.nan, 0.0, 0.0], velocity, 0.02)
+    assert not controller.observe(0.01, planned["position"][0], velocity, 0.01)  # not newer
+    with pytest.raises(ValueError, match="velocity"):
+        controller.observe(0.03, position, [1.0], 0.03)
+
+
 def test_public_api_is_documented():
     for name in cmpcc.__all__:
         assert getattr(cmpcc, name).__doc__, name

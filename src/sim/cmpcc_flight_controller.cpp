@@ -53,6 +53,15 @@ void CmpccFlightController::releasePlan(double time) {
   }
 }
 
+void CmpccFlightController::observe(double time, const OdometrySample& odometry) {
+  // Without disturbance_observer.odometry_rate observe() does nothing and returns false. The
+  // new estimate moves the feed-forward of the plans being flown and waiting, at once.
+  if (controller_.observe(time, {odometry.position, odometry.velocity, odometry.stamp})) {
+    active_.setDisturbanceAcceleration(controller_.plan().disturbanceAcceleration());
+    pending_.setDisturbanceAcceleration(controller_.plan().disturbanceAcceleration());
+  }
+}
+
 FlightCommand CmpccFlightController::command(double time, const PositionCommand& held) const {
   FlightCommand command;
   command.setpoint = held;

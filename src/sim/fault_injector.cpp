@@ -14,11 +14,12 @@ FaultInjector::FaultInjector(const FlightFaults& faults, double planner_period,
     : faults_(faults),
       planner_period_(planner_period),
       received_(initial),
+      observed_(initial),
       corridor_swapped_(faults.corridor_swaps.size(), false),
       reference_swapped_(faults.reference_swaps.size(), false) {}
 
-OdometrySample FaultInjector::plannerOdometry(double time, const OdometrySample& newest) {
-  OdometrySample sample = newest;
+bool FaultInjector::applyFaults(double time, const OdometrySample& previous,
+                                OdometrySample& sample) const {
   bool faulted = false;
   for (const OdometryFault& fault : faults_.odometry) {
     if (!odometryFaultActive(fault, time, planner_period_)) continue;
@@ -36,18 +37,30 @@ OdometrySample FaultInjector::plannerOdometry(double time, const OdometrySample&
         break;
       }
       case OdometryFaultKind::dropout:
-        sample = received_;
+        sample = previous;
         break;
       case OdometryFaultKind::frozen: {
         const double stamp = sample.stamp;
-        sample = received_;
+        sample = previous;
         sample.stamp = stamp;
         break;
       }
     }
   }
-  if (faulted) ++faulted_steps_;
+  return faulted;
+}
+
+OdometrySample FaultInjector::plannerOdometry(double time, const OdometrySample& newest) {
+  OdometrySample sample = newest;
+  if (applyFaults(time, received_, sample)) ++faulted_steps_;
   received_ = sample;
+  return sample;
+}
+
+OdometrySample FaultInjector::observedOdometry(double time, const OdometrySample& newest) {
+  OdometrySample sample = newest;
+  applyFaults(time, observed_, sample);
+  observed_ = sample;
   return sample;
 }
 

@@ -234,6 +234,9 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
     const double time = step * clock.dt;
     if (progress && step % clock.progress_steps == 0) progress(time, clock.end_time);
     applySwaps(time, faults, simulator, *controller, recorder);
+    if (simulator.newOdometry()) {
+      controller->observe(time, faults.observedOdometry(time, simulator.odometry()));
+    }
     if (step % clock.planner_steps == 0 && controller->hasPlanner()) {
       if (controller->plannerBusy()) {
         recorder.skippedPlannerStep();

@@ -25,6 +25,7 @@ class CmpccFlightController final : public FlightController {
   bool plannerBusy() const override { return has_pending_; }
   PlannerTiming plan(double time, const OdometrySample& odometry, double injected_latency) override;
   void releasePlan(double time) override;
+  void observe(double time, const OdometrySample& odometry) override;
   FlightCommand command(double time, const PositionCommand& held) const override;
   void annotateTick(FlightTick& tick) const override;
   void snapshotPlan(PlanSnapshot& snapshot) const override;

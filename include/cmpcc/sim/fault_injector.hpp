@@ -28,6 +28,10 @@ class FaultInjector {
   /// the new stamp (frozen), in the order of the faults. Counts the steps a fault changed.
   OdometrySample plannerOdometry(double time, const OdometrySample& newest);
   long faultedOdometrySteps() const { return faulted_steps_; }
+  /// The same faults on the odometry the controller's observer takes between planner steps
+  /// (disturbance_observer.odometry_rate): its own previous sample for a dropout or a frozen
+  /// estimator, not counted.
+  OdometrySample observedOdometry(double time, const OdometrySample& newest);
 
   /// The first swap (in the order of FlightFaults) whose time has come by `time` and that has not
   /// been returned yet, or null; each swap is returned once.
@@ -40,7 +44,12 @@ class FaultInjector {
  private:
   const FlightFaults& faults_;
   double planner_period_;
+  // The faults at `time` applied to `newest`, `previous` the last sample received; true when one
+  // acted.
+  bool applyFaults(double time, const OdometrySample& previous, OdometrySample& sample) const;
+
   OdometrySample received_;
+  OdometrySample observed_;
   long faulted_steps_ = 0;
   std::vector<bool> corridor_swapped_;
   std::vector<bool> reference_swapped_;

@@ -176,7 +176,12 @@ void checkPlans(const Checker& c, const json& plans, const std::string& path) {
     c.vertices(horizon[i], index(dot(path, "horizon"), i), 1);
     const std::string stages = index(dot(path, "tubes"), i);
     if (!tubes[i].is_array()) c.fail(stages, "expected an array of stage polygons", &tubes[i]);
-    for (std::size_t k = 0; k < tubes[i].size(); ++k) c.vertices(tubes[i][k], index(stages, k), 3);
+    // A stage without a tube (a local corridor's step before its first cloud, or a stop) has
+    // an empty polygon, as PlanSnapshot keeps it.
+    for (std::size_t k = 0; k < tubes[i].size(); ++k) {
+      const bool empty = tubes[i][k].is_array() && tubes[i][k].empty();
+      if (!empty) c.vertices(tubes[i][k], index(stages, k), 3);
+    }
   }
 }
 

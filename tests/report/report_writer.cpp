@@ -208,6 +208,18 @@ TEST_F(ReportWriter, PlanCountsMustAgree) {
   expectError({"controllers.cmpcc.plans.tubes", "has 1 entries"});
 }
 
+// A stage without a tube (a local-corridor step before its first cloud) is an empty polygon; a
+// polygon of one or two vertices is still an error.
+TEST_F(ReportWriter, PlanStageWithoutATubeIsAnEmptyPolygon) {
+  json& stages = data_["controllers"]["cmpcc"]["plans"]["tubes"][0];
+  ASSERT_FALSE(stages.empty());
+  stages[0] = json::array();
+  EXPECT_NO_THROW(write());
+  std::filesystem::remove(dir_ + "/report.html");
+  stages[0] = json::array({0, 0, 0, 1, 0, 0});
+  expectError({"controllers.cmpcc.plans.tubes[0][0]", "at least 3 vertices", "got 6 numbers"});
+}
+
 TEST_F(ReportWriter, FanRegionAndDisturbanceFieldsAreCheckedByTheirDescription) {
   data_["disturbances"]["fans"][0]["cone"] = data_["disturbances"]["fans"][0]["box"];
   expectError({"disturbances.fans[0].cone", "unknown field"});

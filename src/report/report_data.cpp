@@ -193,12 +193,14 @@ void checkFields(const Checker& c, const json& value, const std::string& path,
                  const SettingFields<Spec>& fields,
                  std::initializer_list<const char*> other_keys = {}) {
   c.object(value, path);
-  for (const auto& [key, member] : value.items()) {
-    bool known = std::find_if(fields.begin(), fields.end(), [&](const SettingField<Spec>& field) {
-                   return key == field.description.key;
+  for (const auto& item : value.items()) {
+    // A named copy: C++17 lambdas cannot capture a structured binding.
+    const std::string key = item.key();
+    bool known = std::find_if(fields.begin(), fields.end(), [&key](const SettingField<Spec>& f) {
+                   return key == f.description.key;
                  }) != fields.end();
     for (const char* other : other_keys) known = known || key == other;
-    if (!known) c.fail(dot(path, key), "unknown field", &member);
+    if (!known) c.fail(dot(path, key), "unknown field", &item.value());
   }
   for (const SettingField<Spec>& field : fields) {
     const SettingDescription& setting = field.description;

@@ -19,6 +19,8 @@
 
 namespace cmpcc::io {
 
+class YamlReader;
+
 /// One node of a document, with its field path ("polyhedra[2].faces[0]", "" at the top level)
 /// and the line where it is, or where it is missing: a missing field is reported at the line of
 /// the mapping that lacks it. Cheap to copy; it refers to the YamlReader's file name.
@@ -83,8 +85,10 @@ class YamlField {
   /// fail() with text() as the value.
   [[noreturn]] void fail(const std::string& message) const;
 
+  // Only a YamlReader makes fields (root()), and a field its entries.
+  friend YamlReader;
+
  private:
-  friend class YamlReader;
   YamlField(std::shared_ptr<const std::string> file, YAML::Node node, std::string path, int line)
       : file_(std::move(file)), node_(std::move(node)), path_(std::move(path)), line_(line) {}
 

@@ -75,8 +75,8 @@ void Sweep::validate() const {
     throw std::invalid_argument("sweep " + name + ": MIN and MAX must be finite numbers");
   }
   if (min > max) {
-    throw std::invalid_argument("sweep " + name + ": MIN " + shortestNumberText(min) +
-                                " > MAX " + shortestNumberText(max));
+    throw std::invalid_argument("sweep " + name + ": MIN " + shortestNumberText(min) + " > MAX " +
+                                shortestNumberText(max));
   }
   if (steps < 1) {
     throw std::invalid_argument("sweep " + name + ": STEPS " + std::to_string(steps) +
@@ -84,8 +84,7 @@ void Sweep::validate() const {
   }
   if (isFactor(quantity) ? !(min > 0.0 || (quantity == DrawQuantity::drag && min == 0.0))
                          : min < 0.0) {
-    throw std::invalid_argument("sweep " + name + ": MIN " + shortestNumberText(min) +
-                                " must be " +
+    throw std::invalid_argument("sweep " + name + ": MIN " + shortestNumberText(min) + " must be " +
                                 (isFactor(quantity) ? "> 0 (a factor)" : ">= 0 (a magnitude)"));
   }
 }
@@ -150,8 +149,7 @@ void StudySpec::validate() const {
                                 std::to_string(shard.count) + ": need 0 <= index < count");
   }
   if (!std::isfinite(laps) || laps < 0.0) {
-    throw std::invalid_argument("StudySpec.laps = " + shortestNumberText(laps) +
-                                ": must be >= 0");
+    throw std::invalid_argument("StudySpec.laps = " + shortestNumberText(laps) + ": must be >= 0");
   }
   if (!std::isfinite(duration) || duration < 0.0) {
     throw std::invalid_argument("StudySpec.duration = " + shortestNumberText(duration) +

@@ -103,7 +103,8 @@ constexpr SettingField<Settings> integerSetting(const char* name, int Settings::
 template <class Settings>
 constexpr SettingField<Settings> flagSetting(const char* name, bool Settings::*field,
                                              const char* help) {
-  return {{name, SettingKind::flag, "", help, nullptr, 0.0, 1.0, false, false, nullptr, false, 0.0, false},
+  return {{name, SettingKind::flag, "", help, nullptr, 0.0, 1.0, false, false, nullptr, false, 0.0,
+           false},
           nullptr,
           nullptr,
           field,

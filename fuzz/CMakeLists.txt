@@ -17,6 +17,7 @@ add_library(cmpcc_fuzz_loaders STATIC
   ${src}/scenario/monte_carlo_settings.cpp
   ${src}/sim/flight_faults.cpp
   ${src}/sim/disturbance.cpp
+  ${src}/sim/disturbance_fields.cpp
   ${src}/sim/quadrotor_params.cpp
   ${src}/sim/random.cpp
   ${src}/core/planning/planner_settings.cpp

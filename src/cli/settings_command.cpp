@@ -223,7 +223,9 @@ void printMarkdown() {
                "(include/cmpcc/local/local_corridor_settings.hpp), as "
                "`localCorridorSettingFields()` describes them: what `validate()` accepts (the "
                "capacities and the map's cells bound the memory the cutter sets up once). The "
-               "cutter is not yet part of the controller, so no command sets them. Two rules join "
+               "controller's cutter takes them as `local_corridor.*` (the controller's table "
+               "above, `--set`), in its local modes (`corridor_source` 1 or 2), with "
+               "`max_stages` set to `mpc.horizon`. Two rules join "
                "fields: `min_overlap < max_half_size`, and the map (`2 map_half_size / "
                "voxel_size` cells a side) has at most 16 million cells.\n\n";
   printMarkdownTable(tableRows(local::localCorridorSettingFields(), ""));

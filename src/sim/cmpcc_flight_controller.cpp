@@ -11,6 +11,8 @@ CmpccFlightController::CmpccFlightController(const Trajectory& reference, const 
     : controller_(reference, corridor, settings.cmpcc),
       apply_solve_latency_(settings.apply_solve_latency),
       local_corridor_(settings.cmpcc.corridorSource() != CorridorSource::global),
+      odometry_rate_observer_(settings.cmpcc.disturbance_observer.enabled &&
+                              settings.cmpcc.disturbance_observer.odometry_rate),
       active_(settings.cmpcc.mpc.horizon, settings.cmpcc.mpc.dt),
       pending_(active_),
       progress_origin_(reference.startTime()) {}
@@ -54,8 +56,7 @@ void CmpccFlightController::releasePlan(double time) {
 }
 
 void CmpccFlightController::observe(double time, const OdometrySample& odometry) {
-  // Without disturbance_observer.odometry_rate observe() does nothing and returns false. The
-  // new estimate moves the feed-forward of the plans being flown and waiting, at once.
+  // The new estimate moves the feed-forward of the plans being flown and waiting, at once.
   if (controller_.observe(time, {odometry.position, odometry.velocity, odometry.stamp})) {
     active_.setDisturbanceAcceleration(controller_.plan().disturbanceAcceleration());
     pending_.setDisturbanceAcceleration(controller_.plan().disturbanceAcceleration());

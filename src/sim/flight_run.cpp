@@ -234,7 +234,7 @@ FlightLog runFlight(const Trajectory& reference, const Corridor& corridor,
     const double time = step * clock.dt;
     if (progress && step % clock.progress_steps == 0) progress(time, clock.end_time);
     applySwaps(time, faults, simulator, *controller, recorder);
-    if (simulator.newOdometry()) {
+    if (simulator.newOdometry() && controller->takesOdometrySamples()) {
       controller->observe(time, faults.observedOdometry(time, simulator.odometry()));
     }
     if (step % clock.planner_steps == 0 && controller->hasPlanner()) {

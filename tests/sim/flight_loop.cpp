@@ -176,6 +176,7 @@ class NumberedPlans final : public FlightController {
     return timing;
   }
   void releasePlan(double) override {}
+  bool takesOdometrySamples() const override { return false; }
   void observe(double, const OdometrySample&) override {}
   FlightCommand command(double, const PositionCommand& held) const override { return {held}; }
   void annotateTick(FlightTick& tick) const override {

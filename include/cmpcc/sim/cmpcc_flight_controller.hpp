@@ -25,6 +25,7 @@ class CmpccFlightController final : public FlightController {
   bool plannerBusy() const override { return has_pending_; }
   PlannerTiming plan(double time, const OdometrySample& odometry, double injected_latency) override;
   void releasePlan(double time) override;
+  bool takesOdometrySamples() const override { return odometry_rate_observer_; }
   void observe(double time, const OdometrySample& odometry) override;
   FlightCommand command(double time, const PositionCommand& held) const override;
   void annotateTick(FlightTick& tick) const override;
@@ -42,6 +43,7 @@ class CmpccFlightController final : public FlightController {
   CmpccController controller_;
   bool apply_solve_latency_ = false;
   bool local_corridor_ = false;
+  bool odometry_rate_observer_ = false;
   TrajectoryPlan active_;
   TrajectoryPlan pending_;
   double pending_ready_ = 0.0;

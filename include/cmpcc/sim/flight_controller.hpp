@@ -44,8 +44,10 @@ class FlightController {
   /// Every simulator step, after the planner's: a pending plan usable at `time` becomes the flown
   /// one (the first plan at once: before it there is nothing to fly).
   virtual void releasePlan(double time) = 0;
-  /// One odometry sample between planner steps, for a controller that takes them (the CMPCC
-  /// observer at odometry rate); the others ignore it.
+  /// Whether observe() wants every odometry sample between planner steps (the CMPCC observer at
+  /// odometry rate); the loop faults and hands over samples only then.
+  virtual bool takesOdometrySamples() const = 0;
+  /// One odometry sample between planner steps (only when takesOdometrySamples()).
   virtual void observe(double time, const OdometrySample& odometry) = 0;
   /// The command at a command tick; `held` is what the vehicle's position loop holds now (the
   /// simulator's command), kept while there is no plan to fly.

@@ -18,6 +18,7 @@ class TrackingFlightController final : public FlightController {
   /// Not called (no planner): an empty timing.
   PlannerTiming plan(double time, const OdometrySample& odometry, double injected_latency) override;
   void releasePlan(double) override {}
+  bool takesOdometrySamples() const override { return false; }
   void observe(double, const OdometrySample&) override {}
   FlightCommand command(double time, const PositionCommand& held) const override;
   void annotateTick(FlightTick&) const override {}

@@ -58,6 +58,7 @@ set(CMPCC_SLOW_TESTS
   "test_sim_hit_recovery|HitRecovery.UnderStrongGusts*|60"             # 4 s
   "test_planning_global_planner|RandomWorld.SameSeedSameBits|30"       # 3 s
   "test_scenario_world_scenario|BuiltinScenarios.PlannerMadeScenariosKeepTheirWorldAndAreCovered|30" # 2 s
+  "test_scenario_local_corridor_flights|*|120"                         # 6-17 s each
 )
 function(cmpcc_timeout seconds out)
   math(EXPR scaled "${seconds} * ${CMPCC_TEST_TIMEOUT_SCALE}")

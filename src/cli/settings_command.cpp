@@ -21,6 +21,7 @@
 #include "cmpcc/sim/disturbance_fields.hpp"
 #include "cmpcc/sim/flight_run.hpp"
 #include "cmpcc/sim/odometry.hpp"
+#include "cmpcc/sim/local_cloud.hpp"
 #include "cmpcc/sim/range_sensor.hpp"
 #include "commands.hpp"
 
@@ -280,6 +281,12 @@ void printMarkdown() {
   append(tableRows(sim::flightFaultFields(), "faults."));
   append(tableRows(sim::odometryFaultFields(), "faults.odometry[]."));
   printMarkdownTable(spec_rows);
+  std::cout << "\n# Local cloud settings\n\n"
+               "The fields of `sim::LocalCloudSettings` (include/cmpcc/sim/local_cloud.hpp): how "
+               "a flight turns the range sensor's scans into the cloud of a local-corridor "
+               "controller and sets the cutter's clearance (docs/decisions.md, \"Local corridor "
+               "flights\").\n\n";
+  printMarkdownTable(tableRows(sim::localCloudSettingFields(), "local_cloud."));
 }
 
 void printJson(const std::vector<Row>& rows) {

@@ -220,6 +220,8 @@ void writeFlightLog(std::ostream& out, const sim::FlightLog& log) {
   for (const FlightLogColumn& column : columns) {
     header += (header.empty() ? "" : ",") + std::string(column.name);
   }
+  // A local-corridor flight says why it slowed or stopped; the other logs keep their columns.
+  if (log.local_corridor) header += ",local_status,local_cause";
   out << header << '\n';
   std::string row;
   for (const sim::FlightTick& tick : log.ticks) {
@@ -228,6 +230,9 @@ void writeFlightLog(std::ostream& out, const sim::FlightLog& log) {
       if (c > 0) row += ',';
       const double value = columns[c].value(tick);
       row += columns[c].integer ? std::to_string(static_cast<long long>(value)) : number(value);
+    }
+    if (log.local_corridor) {
+      row += ',' + std::to_string(tick.local_status) + ',' + std::to_string(tick.local_cause);
     }
     out << row << '\n';
   }

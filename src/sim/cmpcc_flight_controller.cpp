@@ -8,14 +8,24 @@ namespace cmpcc::sim {
 
 CmpccFlightController::CmpccFlightController(const Trajectory& reference, const Corridor& corridor,
                                              const FlightSettings& settings)
-    : controller_(reference, corridor, settings.cmpcc),
+    : controller_(reference, corridor,
+                  localFlightControllerSettings(
+                      settings.cmpcc, settings.local_cloud, settings.range_sensor,
+                      settings.vehicle_radius,
+                      settings.obstacles ? &settings.obstacles->world() : nullptr)),
       apply_solve_latency_(settings.apply_solve_latency),
       local_corridor_(settings.cmpcc.corridorSource() != CorridorSource::global),
       odometry_rate_observer_(settings.cmpcc.disturbance_observer.enabled &&
                               settings.cmpcc.disturbance_observer.odometry_rate),
       active_(settings.cmpcc.mpc.horizon, settings.cmpcc.mpc.dt),
       pending_(active_),
-      progress_origin_(reference.startTime()) {}
+      progress_origin_(reference.startTime()) {
+  if (local_corridor_) {
+    cloud_ = std::make_unique<LocalCloud>(
+        settings.local_cloud, settings.obstacles ? &settings.obstacles->world() : nullptr,
+        settings.cmpcc.corridorSource() == CorridorSource::intersected);
+  }
+}
 
 PlannerTiming CmpccFlightController::plan(double time, const OdometrySample& odometry,
                                           double injected_latency) {
@@ -41,6 +51,9 @@ PlannerTiming CmpccFlightController::plan(double time, const OdometrySample& odo
   latest_.tube_slack = report.max_tube_slack;
   latest_.binding_tube_stages = report.binding_tube_stages;
   latest_.disturbance_estimate = report.disturbance_estimate;
+  const bool cut = report.local.used && !report.local.no_cloud;
+  latest_.local_status = cut ? static_cast<int>(report.local.status) : -1;
+  latest_.local_cause = cut ? static_cast<int>(report.local.cause) : 0;
   return {time, report.solver.solve_time_us, report.step_time_us, report.solver.iterations,
           step_cpu_us};
 }
@@ -86,6 +99,8 @@ void CmpccFlightController::annotateTick(FlightTick& tick) const {
   tick.tube_slack = latest_.tube_slack;
   tick.binding_tube_stages = latest_.binding_tube_stages;
   tick.disturbance_estimate = latest_.disturbance_estimate;
+  tick.local_status = latest_.local_status;
+  tick.local_cause = latest_.local_cause;
 }
 
 void CmpccFlightController::snapshotPlan(PlanSnapshot& snapshot) const {
@@ -114,8 +129,8 @@ void CmpccFlightController::replaceReference(const Trajectory& reference) {
 
 void CmpccFlightController::receiveScan(RangeScan& scan) {
   if (!local_corridor_) return;
-  cloud_ = std::move(scan.points);
-  controller_.setPointCloud(local::PointSpan(cloud_), scan.time);
+  cloud_->take(scan);
+  controller_.setPointCloud(local::PointSpan(cloud_->points()), scan.time);
 }
 
 }  // namespace cmpcc::sim

@@ -99,6 +99,8 @@ FlightLog FlightRecorder::finish(const FlightController& controller, long faulte
     collided = collided || tick.obstacle_distance < 0.0;
   }
   log_.completed = log_.reached_end && !exited && !collided;
+  // Only a local-corridor controller cuts its corridor from the scans.
+  log_.local_corridor = controller.needsScans();
   log_.statistics = controller.statistics();
   log_.faulted_odometry_steps = faulted_odometry_steps;
   return std::move(log_);

@@ -118,7 +118,10 @@ void FlightSettings::validate() const {
   stepsPer(1.0 / command_rate, simulator.dt, "command_rate");
   stepsPer(cmpcc.mpc.dt, simulator.dt, "cmpcc.mpc.dt");
   faults.validate();
-  if (range_sensor_enabled) range_sensor.validate();
+  if (range_sensor_enabled || cmpcc.corridorSource() != CorridorSource::global) {
+    range_sensor.validate();
+    local_cloud.validate();
+  }
   const double plan_length = cmpcc.mpc.horizon * cmpcc.mpc.dt;
   if (faults.solve_latency >= plan_length) {
     throw std::invalid_argument(

@@ -182,6 +182,9 @@ class LocalCorridorCutter {
   std::size_t cells_;
   Eigen::Vector3d map_lower_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d map_upper_ = Eigen::Vector3d::Zero();
+  // The map box cut off at z_min and z_max: what the spine, the search and the cuts stay inside.
+  Eigen::Vector3d free_lower_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d free_upper_ = Eigen::Vector3d::Zero();
 
   /// Points inside the map sorted by cell; cell c's are [cell_start_[c], cell_start_[c + 1]).
   std::vector<Eigen::Vector3d> points_;

@@ -36,10 +36,15 @@ struct LocalCorridorSettings {
   int max_faces = 40;
   /// Cells the path search may expand before it reports the reference blocked. Default 20000.
   int max_search_nodes = 20000;
+  /// Heights (m, world z) of a known floor and ceiling: the local map is cut off below z_min and
+  /// above z_max, so the polyhedra and the search stay robot_radius inside them like inside
+  /// the map's sides. Default -10000 and 10000 (none).
+  double z_min = -1e4;
+  double z_max = 1e4;
 
   /// Throws std::invalid_argument naming the field and value ("LocalCorridorSettings.voxel_size:
   /// 0 is not in [0.05, 2]"): the ranges of localCorridorSettingFields(), then min_overlap <
-  /// max_half_size and the map's cell count (at most 16 million).
+  /// max_half_size, z_min < z_max and the map's cell count (at most 16 million).
   void validate() const;
 };
 

@@ -5,19 +5,20 @@
 /// solve latency, the command sampled from the flown plan, and in the local corridor modes the
 /// range sensor's latest scan as the controller's point cloud.
 
-#include <Eigen/Core>
-#include <vector>
+#include <memory>
 
 #include "cmpcc/mpc/controller.hpp"
 #include "cmpcc/mpc/trajectory_plan.hpp"
 #include "cmpcc/sim/flight_controller.hpp"
+#include "cmpcc/sim/local_cloud.hpp"
 
 namespace cmpcc::sim {
 
 class CmpccFlightController final : public FlightController {
  public:
-  /// Plans with settings.cmpcc; settings.apply_solve_latency adds each step's measured time to
-  /// its plan's latency. `reference` and `corridor` must outlive the controller.
+  /// Plans with settings.cmpcc (in the local modes as localFlightControllerSettings adapts them
+  /// to the vehicle, the sensor and the known world); settings.apply_solve_latency adds each
+  /// step's measured time to its plan's latency. `reference` and `corridor` must outlive the controller.
   CmpccFlightController(const Trajectory& reference, const Corridor& corridor,
                         const FlightSettings& settings);
 
@@ -53,8 +54,9 @@ class CmpccFlightController final : public FlightController {
   bool origin_known_ = false;
   /// The latest planner step's fields of a tick (annotateTick).
   FlightTick latest_;
-  /// The latest delivered scan's points, kept for as long as the controller holds a view of them.
-  std::vector<Eigen::Vector3d> cloud_;
+  /// Local modes: the cloud made from the delivered scans, kept for as long as the controller
+  /// holds a view of its points.
+  std::unique_ptr<LocalCloud> cloud_;
 };
 
 }  // namespace cmpcc::sim

@@ -22,6 +22,7 @@
 #include "cmpcc/mpc/controller_settings.hpp"
 #include "cmpcc/sim/flight_end.hpp"
 #include "cmpcc/sim/flight_faults.hpp"
+#include "cmpcc/sim/local_cloud.hpp"
 #include "cmpcc/sim/obstacle_field.hpp"
 #include "cmpcc/sim/range_sensor.hpp"
 #include "cmpcc/sim/simulator.hpp"
@@ -83,6 +84,9 @@ struct FlightSettings {
   bool range_sensor_enabled = false;
   RangeSensorSettings range_sensor;
   std::function<void(const RangeScan& scan)> range_scans;
+  /// A local-corridor controller's cloud (known map left out in intersected mode) and the
+  /// cutter's clearance from vehicle_radius and the sensor's age (local_cloud.hpp).
+  LocalCloudSettings local_cloud;
 
   /// Throws std::invalid_argument naming the field: the controller's and simulator's settings,
   /// the ranges of flightSettingFields() ("FlightSettings.laps: 0 is not in (0, 100]"), then
@@ -140,6 +144,11 @@ struct FlightTick {
   /// Distance from the vehicle's ball (FlightSettings::vehicle_radius) to the nearest true
   /// obstacle surface at this time (m, < 0: in contact); +infinity without obstacles.
   double obstacle_distance = std::numeric_limits<double>::infinity();
+  /// CMPCC with a local corridor (FlightLog::local_corridor): the latest step's cutter status
+  /// (local::LocalCorridorStatus as int; -1 when the step cut none: no cloud yet or a rejected
+  /// estimate) and, when blocked, why (local::BlockCause as int; 0 none).
+  int local_status = -1;
+  int local_cause = 0;
 };
 
 /// A plan kept for display: predicted positions and the tube slices of its stages.
@@ -181,6 +190,9 @@ struct FlightLog {
   long skipped_planner_steps = 0;
   /// Whether the collision metric was measured (FlightSettings::obstacles set).
   bool has_obstacles = false;
+  /// The controller cut its tubes from a local corridor (corridor_source 1 or 2): the ticks'
+  /// local_status and local_cause are its steps'.
+  bool local_corridor = false;
   /// Range sensor (FlightSettings::range_sensor_enabled): scans delivered and their points.
   long range_scans = 0;
   long range_points = 0;

@@ -42,6 +42,9 @@ class ObstacleField {
   /// z = world.bounds_min.z (the ground, solid below) is one of them.
   explicit ObstacleField(const planning::World& world, bool floor = true);
 
+  /// The solids as given (mapped ones and the unmapped ones at their t = 0 place) and the bounds;
+  /// the world's point cloud is empty.
+  const planning::World& world() const { return world_; }
   /// No solid at all (nothing to hit, the distance is +infinity).
   bool empty() const;
 

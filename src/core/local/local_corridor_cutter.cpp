@@ -217,8 +217,8 @@ void LocalCorridorCutter::forEachPoint(const Eigen::Vector3d& lower, const Eigen
 }
 
 bool LocalCorridorCutter::insideMap(const Eigen::Vector3d& point, double margin) const {
-  return (point.array() >= map_lower_.array() + margin).all() &&
-         (point.array() <= map_upper_.array() - margin).all();
+  return (point.array() >= free_lower_.array() + margin).all() &&
+         (point.array() <= free_upper_.array() - margin).all();
 }
 
 double LocalCorridorCutter::firstBlocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -229,8 +229,8 @@ double LocalCorridorCutter::firstBlocked(const Eigen::Vector3d& a, const Eigen::
     map_exit = 0.0;
   } else {
     for (int axis = 0; axis < 3; ++axis) {
-      const double high = map_upper_(axis) - clearance;
-      const double low = map_lower_(axis) + clearance;
+      const double high = free_upper_(axis) - clearance;
+      const double low = free_lower_(axis) + clearance;
       if (b(axis) > high) map_exit = std::min(map_exit, (high - a(axis)) / ab(axis));
       if (b(axis) < low) map_exit = std::min(map_exit, (low - a(axis)) / ab(axis));
     }
@@ -435,8 +435,8 @@ LocalCorridorCutter::CutResult LocalCorridorCutter::cutPiece(int first, int last
     upper = upper.cwiseMax(spine_[static_cast<std::size_t>(v)]);
   }
   // Inside the map shrunk by the radius: no point outside the map can come within the radius.
-  lower = (lower.array() - half_size).max(map_lower_.array() + radius).matrix();
-  upper = (upper.array() + half_size).min(map_upper_.array() - radius).matrix();
+  lower = (lower.array() - half_size).max(free_lower_.array() + radius).matrix();
+  upper = (upper.array() + half_size).min(free_upper_.array() - radius).matrix();
   int faces = 0;
   for (int axis = 0; axis < 3; ++axis) {
     polyhedron.setFace(faces++, Eigen::Vector3d::Unit(axis), upper(axis));
@@ -626,6 +626,10 @@ LocalCorridorStatus LocalCorridorCutter::update(PointSpan cloud, PointSpan seed,
   const Eigen::Vector3d center = (0.5 * (lower + upper) / voxel).array().round() * voxel;
   map_lower_ = center - 0.5 * voxel * dims_.cast<double>().matrix();
   map_upper_ = map_lower_ + voxel * dims_.cast<double>().matrix();
+  free_lower_ = map_lower_;
+  free_upper_ = map_upper_;
+  free_lower_.z() = std::max(free_lower_.z(), settings_.z_min);
+  free_upper_.z() = std::min(free_upper_.z(), settings_.z_max);
   indexPoints(cloud, map_points);
 
   status_ = LocalCorridorStatus::ok;

@@ -54,6 +54,12 @@ constexpr SettingField<S> kFields[] = {
     integerSetting<S>("max_search_nodes", &S::max_search_nodes, closedRange(1, 1e6),
                       "Cells the path search around a blocked reference may expand before the "
                       "reference is reported blocked: bounds the time of one update."),
+    realSetting<S>("z_min", &S::z_min, "m", closedRange(-1e4, 1e4),
+                   "Height of a known floor: the local map ends there, so the polyhedra and a "
+                   "detour keep robot_radius above it (a sensor that sees little of the floor "
+                   "near the vehicle would let a detour pass under an obstacle). -10000: none."),
+    realSetting<S>("z_max", &S::z_max, "m", closedRange(-1e4, 1e4),
+                   "Height of a known ceiling, likewise (10000: none)."),
 };
 
 }  // namespace
@@ -68,6 +74,10 @@ void LocalCorridorSettings::validate() const {
     throw std::invalid_argument(
         "LocalCorridorSettings.min_overlap: " + shortestNumberText(min_overlap) +
         " is not < max_half_size (" + shortestNumberText(max_half_size) + ")");
+  }
+  if (!(z_min < z_max)) {
+    throw std::invalid_argument("LocalCorridorSettings.z_min: " + shortestNumberText(z_min) +
+                                " is not < z_max (" + shortestNumberText(z_max) + ")");
   }
   double cells = 1.0;
   for (int axis = 0; axis < 3; ++axis) cells *= std::ceil(2.0 * map_half_size(axis) / voxel_size);

@@ -382,3 +382,45 @@ TEST(LocalCorridorCutter, MapPointsAreObstaclesLikeTheCloud) {
 
 }  // namespace
 }  // namespace cmpcc::local
+
+namespace cmpcc::local {
+namespace {
+
+// A known floor (z_min): the local map ends there. A wall the seed crosses, seen only from
+// z = 1 m up (a sensor's lowest ray): without the floor the detour passes under it; with the
+// floor 0.5 m below the wall's bottom (less than two clearances) the seed is blocked, and no
+// polyhedron reaches below z_min + robot_radius.
+TEST(LocalCorridorCutter, AKnownFloorBoundsTheMapTheSearchAndThePolyhedra) {
+  LocalCorridorSettings settings;
+  std::vector<Eigen::Vector3d> seed;
+  for (int k = 0; k <= 20; ++k) seed.emplace_back(0.15 * k, 0.0, 1.5);
+  std::vector<Eigen::Vector3d> wall;
+  test::sampleBox(Eigen::Vector3d(1.4, -8.0, 1.0), Eigen::Vector3d(1.6, 8.0, 6.0), 0.08, wall);
+  LocalCorridorCutter open(settings);
+  ASSERT_EQ(open.update(wall, seed), LocalCorridorStatus::detoured);
+  double lowest = 1e9;
+  for (int v = 0; v < open.spineSize(); ++v) lowest = std::min(lowest, open.spineVertex(v).z());
+  EXPECT_LT(lowest, 1.0 - clearanceOf(settings)) << "under the wall";
+
+  settings.z_min = 0.5;
+  LocalCorridorCutter floored(settings);
+  ASSERT_EQ(floored.update(wall, seed), LocalCorridorStatus::blocked);
+  EXPECT_EQ(floored.blockCause(), BlockCause::obstacle);
+  for (int v = 0; v < floored.spineSize(); ++v) {
+    EXPECT_GE(floored.spineVertex(v).z(), settings.z_min + clearanceOf(settings) - 1e-9);
+  }
+  ASSERT_GT(floored.polyhedronCount(), 0);
+  for (int i = 0; i < floored.polyhedronCount(); ++i) {
+    for (int v = 0; v < floored.spineSize(); ++v) {
+      Eigen::Vector3d below = floored.spineVertex(v);
+      below.z() = settings.z_min + settings.robot_radius - 1e-6;
+      EXPECT_GT(floored.polyhedron(i).signedDistance(below), 0.0) << i << " " << v;
+    }
+  }
+  // z_min must stay below z_max.
+  settings.z_max = settings.z_min;
+  EXPECT_THROW(settings.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cmpcc::local

@@ -8,11 +8,11 @@ namespace cmpcc::sim {
 
 CmpccFlightController::CmpccFlightController(const Trajectory& reference, const Corridor& corridor,
                                              const FlightSettings& settings)
-    : controller_(reference, corridor,
-                  localFlightControllerSettings(
-                      settings.cmpcc, settings.local_cloud, settings.range_sensor,
-                      settings.vehicle_radius,
-                      settings.obstacles ? &settings.obstacles->world() : nullptr)),
+    : controller_(
+          reference, corridor,
+          localFlightControllerSettings(
+              settings.cmpcc, settings.local_cloud, settings.range_sensor, settings.vehicle_radius,
+              settings.obstacles ? &settings.obstacles->world() : nullptr)),
       apply_solve_latency_(settings.apply_solve_latency),
       local_corridor_(settings.cmpcc.corridorSource() != CorridorSource::global),
       odometry_rate_observer_(settings.cmpcc.disturbance_observer.enabled &&

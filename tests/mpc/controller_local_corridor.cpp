@@ -14,6 +14,7 @@
 #include "cmpcc/mpc/settings_description.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "mpc/local_corridor_world.hpp"
+#include "support/build_kind.hpp"
 #include "support/planner_tracks.hpp"
 
 namespace cmpcc {
@@ -111,8 +112,11 @@ bool insideBox(const planning::OrientedBox& box, const Eigen::Vector3d& point) {
 // to 4 m/s is too short (room seed 1 then ends within the clearance of the column), 2 s is not.
 constexpr int kLookAhead = 40;
 
-// The planner tracks the obstacle tests run on: forests and rooms, seeds 1 to 3.
-const std::size_t kObstacleTracks[] = {0, 1, 4, 5, 8, 9};
+// The planner tracks the obstacle tests run on: forests and rooms, seeds 1 to 3 (a sanitizer
+// build: seed 1 only).
+const std::vector<std::size_t> kObstacleTracks = test::kSanitizedBuild
+                                                     ? std::vector<std::size_t>{0, 1}
+                                                     : std::vector<std::size_t>{0, 1, 4, 5, 8, 9};
 
 // (1) A column on the reference that the global corridor does not know: the global corridor
 // flies through it, the local corridor around it, keeping the radius from every cloud point, and
@@ -220,11 +224,12 @@ TEST(ControllerLocalCorridor, StopsShortOfAFilledPassageAndSaysWhy) {
   }
 }
 
-// (3) Undisturbed planner tracks (every kind, seeds 1 and 2) with the world as the cloud: the
+// (3) Undisturbed planner tracks (every kind, seeds 1 and 2; a sanitizer build: seed 1) with
+// the world as the cloud: the
 // local corridor keeps the radius from every point and the flight the reference's pace (within
 // 2 % of its duration; the global corridor's flights complete on the reference's clock).
 TEST(ControllerLocalCorridor, UndisturbedPlannerTracksKeepTheRadiusAndThePace) {
-  for (std::size_t index = 0; index < 8; ++index) {
+  for (std::size_t index = 0; index < test::repetitions(8, 4); ++index) {
     const test::PlannerTrack& track = test::plannerTrack(index);
     SCOPED_TRACE(track.name());
     const std::vector<Eigen::Vector3d> cloud = worldCloud(track.world.world, kSpacing);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_test_support.hpp"
+#include "support/build_kind.hpp"
 
 namespace cmpcc::test {
 namespace {
@@ -59,6 +60,9 @@ TEST(ReadmeClaims, TheBuiltInFigureEightFanAndHit) {
 }
 
 TEST(ReadmeClaims, PinnedMonteCarloStudiesOfRoomAndFigureEight) {
+  // The pins are the Release build's numbers; under the sanitizers the study's code is run by
+  // MonteCarlo.* at fewer runs (this test alone took 85 s there).
+  if (kSanitizedBuild) GTEST_SKIP() << "pinned Release numbers, 160 flights";
   // 40 runs of seed 1, the first 40 of the README's 200-run studies.
   const nlohmann::json room = study("--scenario room --runs 40 --seed 1", "readme-mc-room");
   EXPECT_EQ(room["cmpcc"]["successes"], 36);

@@ -18,7 +18,8 @@ class CmpccFlightController final : public FlightController {
  public:
   /// Plans with settings.cmpcc (in the local modes as localFlightControllerSettings adapts them
   /// to the vehicle, the sensor and the known world); settings.apply_solve_latency adds each
-  /// step's measured time to its plan's latency. `reference` and `corridor` must outlive the controller.
+  /// step's measured time to its plan's latency. `reference` and `corridor` must outlive the
+  /// controller.
   CmpccFlightController(const Trajectory& reference, const Corridor& corridor,
                         const FlightSettings& settings);
 

@@ -54,8 +54,8 @@ class FlightController {
   virtual FlightCommand command(double time, const PositionCommand& held) const = 0;
   /// Writes the controller's own fields of a tick: the latest planner step's polyhedron, solve
   /// status, plan source, failure, iterations, tube slack, binding stages, disturbance
-  /// estimate and local corridor status. A controller without a planner leaves their defaults (and the polyhedron of the
-  /// clearance).
+  /// estimate and local corridor status. A controller without a planner leaves their defaults (and
+  /// the polyhedron of the clearance).
   virtual void annotateTick(FlightTick& tick) const = 0;
   /// Appends the latest plan's (the last plan()'s) positions and tube slices, for the report.
   virtual void snapshotPlan(PlanSnapshot& snapshot) const = 0;

@@ -12,7 +12,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -31,6 +30,8 @@ namespace fs = std::filesystem;
 struct ChildRun {
   int exit_code = -1;  ///< -1 when killed by a signal
   double peak_mb = 0.0;
+  /// CPU time (user + system): the planner's work, not the shared machine's load (wall time
+  /// under a parallel study ran 25 % over the bound).
   double seconds = 0.0;
   std::string err;
 };
@@ -50,7 +51,6 @@ ChildRun runLimited(const std::vector<std::string>& arguments, const fs::path& s
   std::vector<char*> argv;
   for (std::string& word : words) argv.push_back(word.data());
   argv.push_back(nullptr);
-  const auto started = std::chrono::steady_clock::now();
   const pid_t pid = fork();
   if (pid == 0) {
     const rlimit memory{3ul << 30, 3ul << 30};
@@ -69,7 +69,10 @@ ChildRun runLimited(const std::vector<std::string>& arguments, const fs::path& s
   int status = 0;
   rusage usage{};
   if (pid < 0 || wait4(pid, &status, 0, &usage) != pid) return run;
-  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const auto cpuSeconds = [](const timeval& value) {
+    return static_cast<double>(value.tv_sec) + 1e-6 * static_cast<double>(value.tv_usec);
+  };
+  run.seconds = cpuSeconds(usage.ru_utime) + cpuSeconds(usage.ru_stime);
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   run.peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB
   std::ifstream in(err);

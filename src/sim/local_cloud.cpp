@@ -26,6 +26,10 @@ constexpr SettingField<S> kFields[] = {
     flagSetting<S>("match_robot_radius", &S::match_robot_radius,
                    "Set the cutter's robot_radius by the obstacle_speed rule (false: keep "
                    "local_corridor.robot_radius)."),
+    flagSetting<S>("steer_within_allowance", &S::steer_within_allowance,
+                   "With match_robot_radius: the cutter's fallback_robot_radius is the vehicle's "
+                   "radius, so a vehicle inside the allowance for the points' motion steers away "
+                   "keeping its own size (false: it holds position)."),
     realSetting<S>("prediction_time", &S::prediction_time, "s", closedRange(0.0, 10.0),
                    "Intersected mode: a cluster of returns moving faster than moving_speed is "
                    "swept along its velocity this far ahead (0: no tracking); about the "
@@ -87,6 +91,11 @@ ControllerSettings localFlightControllerSettings(const ControllerSettings& contr
   if (cloud.match_robot_radius) {
     matched.local_corridor.robot_radius =
         vehicle_radius + scanAgeReach(sensor, cloud.obstacle_speed);
+    // Within the allowance for the points' motion the vehicle still steers, keeping its size.
+    if (cloud.steer_within_allowance) {
+      matched.local_corridor.fallback_robot_radius =
+          std::min(vehicle_radius, matched.local_corridor.robot_radius);
+    }
   }
   if (world) {
     matched.local_corridor.z_min = world->bounds_min.z();

@@ -424,3 +424,61 @@ TEST(LocalCorridorCutter, AKnownFloorBoundsTheMapTheSearchAndThePolyhedra) {
 
 }  // namespace
 }  // namespace cmpcc::local
+
+namespace cmpcc::local {
+namespace {
+
+// The fallback radius: the vehicle (stage 0) within robot_radius + min_overlap of a point but
+// beyond fallback_robot_radius + min_overlap. With robot_radius the seed is blocked at stage 0
+// (no polyhedron: the controller could only hold position); with the fallback the corridor is
+// cut and every point is the fallback radius beyond every polyhedron; switching back restores
+// the first answer bit for bit. Random clutter, the near point at a random bearing.
+TEST(LocalCorridorCutter, TheFallbackRadiusCutsWhereTheVehicleIsInsideTheClearance) {
+  LocalCorridorSettings settings;
+  settings.robot_radius = 0.35;
+  settings.fallback_robot_radius = 0.2;
+  settings.min_overlap = 0.03;
+  LocalCorridorCutter cutter(settings);
+  EXPECT_TRUE(cutter.hasFallbackRadius());
+  for (int seed_number = 1; seed_number <= kSeeds; ++seed_number) {
+    SCOPED_TRACE("seed " + std::to_string(seed_number));
+    std::mt19937 random(static_cast<unsigned>(300 + seed_number));
+    std::uniform_real_distribution<double> bearing(-M_PI, M_PI), gap(0.24, 0.37);
+    const std::vector<Eigen::Vector3d> seed = arcSeed(Eigen::Vector3d(0, 0, 1), 0.0, 0.0, 0.2, 20);
+    std::vector<Eigen::Vector3d> cloud = clutterAround(seed, 0.6, 0.08, 20, random);
+    // One point beside stage 0, across the seed: inside the full clearance (0.38), outside the
+    // fallback's (0.23).
+    const double angle = bearing(random);
+    cloud.push_back(seed[0] + gap(random) * Eigen::Vector3d(0.0, std::cos(angle), std::sin(angle)));
+    cutter.useFallbackRadius(false);
+    ASSERT_EQ(cutter.update(cloud, seed), LocalCorridorStatus::blocked);
+    EXPECT_EQ(cutter.blockedStage(), 0);
+    EXPECT_EQ(cutter.polyhedronCount(), 0);
+    cutter.useFallbackRadius(true);
+    EXPECT_EQ(cutter.activeRadius(), 0.2);
+    const LocalCorridorStatus status = cutter.update(cloud, seed);
+    EXPECT_NE(status, LocalCorridorStatus::blocked);
+    ASSERT_GT(cutter.polyhedronCount(), 0);
+    expectCorridorGuarantees(cutter, cloud);
+    cutter.useFallbackRadius(false);
+    EXPECT_EQ(cutter.activeRadius(), 0.35);
+    EXPECT_EQ(cutter.update(cloud, seed), LocalCorridorStatus::blocked);
+    EXPECT_EQ(cutter.polyhedronCount(), 0);
+  }
+  // Without a fallback radius the switch changes nothing; a fallback above the radius is refused.
+  LocalCorridorCutter plain{LocalCorridorSettings{}};
+  EXPECT_FALSE(plain.hasFallbackRadius());
+  plain.useFallbackRadius(true);
+  EXPECT_EQ(plain.activeRadius(), LocalCorridorSettings{}.robot_radius);
+  settings.fallback_robot_radius = 0.4;
+  try {
+    settings.validate();
+    ADD_FAILURE() << "a fallback radius above robot_radius validated";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("fallback_robot_radius: 0.4"), std::string::npos)
+        << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace cmpcc::local

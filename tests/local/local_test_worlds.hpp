@@ -113,10 +113,12 @@ inline std::vector<Eigen::Vector3d> clutterAround(const std::vector<Eigen::Vecto
 /// of each polyhedron it lies robot_radius beyond (so no point is closer than the radius to any
 /// polyhedron); each piece's spine vertices are min_overlap deep in its polyhedron; consecutive
 /// polyhedra share a ball of min_overlap (largest inscribed ball of the intersection, an LP
-/// independent of the cutter); the spine keeps robot_radius + min_overlap from every point.
+/// independent of the cutter); the spine keeps robot_radius + min_overlap from every point. The
+/// radius is the one the update kept (activeRadius: robot_radius, or the fallback radius).
 inline void expectCorridorGuarantees(const LocalCorridorCutter& cutter,
                                      const std::vector<Eigen::Vector3d>& points) {
-  const LocalCorridorSettings& s = cutter.settings();
+  LocalCorridorSettings s = cutter.settings();
+  s.robot_radius = cutter.activeRadius();
   const double depth_tolerance = 1e-8;  // the cut's 1e-9 slack plus rounding of n . x
   for (int i = 0; i < cutter.polyhedronCount(); ++i) {
     const Polyhedron& polyhedron = cutter.polyhedron(i);

@@ -115,6 +115,7 @@ void writeAroundSetSetting(ControllerSettings& settings, const std::string& key,
       : name == "corridor_source"  ? (settings.corridor_source = static_cast<int>(values[0]), true)
       : name == "local_stop_distance" ? (settings.local_stop_distance = values[0], true)
       : name == "local_seed_length"   ? (settings.local_seed_length = values[0], true)
+      : name == "local_lead_faces"    ? (settings.local_lead_faces = values[0] != 0.0, true)
                                       : false;
   ASSERT_TRUE(written) << key;
 }
@@ -129,7 +130,7 @@ TEST(SettingsDescription, ListsEveryFieldOnceInTheDocumentedOrder) {
                             projectionSettingFields().size() + tubeSettingFields().size() +
                             disturbanceObserverSettingFields().size() +
                             vehicleEnvelopeSettingFields().size() +
-                            local::localCorridorSettingFields().size() + 6);
+                            local::localCorridorSettingFields().size() + 7);
   std::set<std::string> keys;
   for (const SettingDescription& setting : all) {
     EXPECT_TRUE(keys.insert(setting.key).second) << "twice: " << setting.key;
@@ -151,7 +152,7 @@ TEST(SettingsDescription, ListsEveryFieldOnceInTheDocumentedOrder) {
     EXPECT_NE(findSetting(key), nullptr) << key;
   }
   EXPECT_EQ(std::string(all.front().key), "mpc.dt");
-  EXPECT_EQ(std::string(all.back().key), "local_seed_length");
+  EXPECT_EQ(std::string(all.back().key), "local_lead_faces");
   EXPECT_EQ(findSetting("mpc.nothing"), nullptr);
   EXPECT_EQ(findSetting(""), nullptr);
   EXPECT_EQ(std::string(findSetting("mpc.horizon")->rule), "[5, 400]");

@@ -83,6 +83,14 @@ class LocalCorridorCutter {
   /// ignored). The views are read during the call only. Returns status().
   LocalCorridorStatus update(PointSpan cloud, PointSpan seed, PointSpan map_points = PointSpan());
 
+  /// Whether the following updates keep fallback_robot_radius (true) or robot_radius (false,
+  /// the default) from the points; false when the settings have no fallback radius. Does not
+  /// allocate (both radii's look-up tables are set up by the constructor).
+  void useFallbackRadius(bool fallback);
+  bool hasFallbackRadius() const { return settings_.fallback_robot_radius > 0.0; }
+  /// The radius the latest update kept (robot_radius or fallback_robot_radius).
+  double activeRadius() const { return radius_; }
+
   const LocalCorridorSettings& settings() const { return settings_; }
   LocalCorridorStatus status() const { return status_; }
   BlockCause blockCause() const { return cause_; }
@@ -176,7 +184,8 @@ class LocalCorridorCutter {
   void cutPieces();
 
   LocalCorridorSettings settings_;
-  double clearance_;  ///< robot_radius + min_overlap
+  double radius_;     ///< the active radius: robot_radius, or fallback_robot_radius
+  double clearance_;  ///< radius_ + min_overlap
   double half_diagonal_;
   Eigen::Array3i dims_;
   std::size_t cells_;
@@ -211,7 +220,12 @@ class LocalCorridorCutter {
   std::vector<HeapEntry> heap_;
   /// Index offsets of the cells within a passability check's reach: wholly (a point there
   /// blocks) or partly (its points are measured).
-  std::vector<int> sure_offsets_, maybe_offsets_;
+  struct ReachOffsets {
+    std::vector<int> sure, maybe;
+  };
+  ReachOffsets full_offsets_, fallback_offsets_;
+  const std::vector<int>* sure_offsets_ = nullptr;
+  const std::vector<int>* maybe_offsets_ = nullptr;
   std::vector<std::int32_t> path_;
   int path_length_ = 0;
   std::vector<Eigen::Vector3d> detour_;

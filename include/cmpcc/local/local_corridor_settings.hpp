@@ -23,6 +23,12 @@ struct LocalCorridorSettings {
   Eigen::Vector3d map_half_size = Eigen::Vector3d(6.0, 6.0, 3.0);
   /// Vehicle radius (m): every point is kept this far from every polyhedron. Default 0.3 m.
   double robot_radius = 0.3;
+  /// A second, smaller radius (m) for when the vehicle itself (seed stage 0) is within
+  /// robot_radius + min_overlap of a point: the cut is tried again keeping this radius
+  /// (LocalCorridorCutter::useFallbackRadius), so that a vehicle whose clearance beyond its own
+  /// size (the allowance for the points' motion) is used up steers away rather than stopping
+  /// blind. 0 (default): none, at most robot_radius.
+  double fallback_robot_radius = 0.0;
   /// Radius of the ball consecutive polyhedra share (m), and the spine's clearance beyond the
   /// radius. Default 0.1 m.
   double min_overlap = 0.1;
@@ -44,7 +50,8 @@ struct LocalCorridorSettings {
 
   /// Throws std::invalid_argument naming the field and value ("LocalCorridorSettings.voxel_size:
   /// 0 is not in [0.05, 2]"): the ranges of localCorridorSettingFields(), then min_overlap <
-  /// max_half_size, z_min < z_max and the map's cell count (at most 16 million).
+  /// max_half_size, z_min < z_max, fallback_robot_radius <= robot_radius and the map's cell
+  /// count (at most 16 million).
   void validate() const;
 };
 

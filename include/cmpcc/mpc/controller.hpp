@@ -119,6 +119,9 @@ struct LocalCorridorStep {
   /// The seed was the re-timed reference (no solved plan, or the previous step was blocked),
   /// not the previous plan.
   bool reference_seed = false;
+  /// The vehicle was within robot_radius + min_overlap of a point, and the corridor was cut
+  /// keeping local_corridor.fallback_robot_radius instead (status and cause are that cut's).
+  bool fallback_radius = false;
 };
 
 /// Report of the latest step: output only (the controller keeps its memory elsewhere).
@@ -173,6 +176,8 @@ struct ControllerStatistics {
   std::int64_t local_detoured_steps = 0;
   std::int64_t local_blocked_steps = 0;
   std::int64_t local_corridor_failures = 0;
+  /// Local corridor modes: steps cut with the fallback radius (LocalCorridorStep).
+  std::int64_t local_fallback_radius_steps = 0;
 };
 
 class CmpccController {

@@ -76,6 +76,11 @@ struct ControllerSettings {
   /// horizon on a slow stretch of reference can end inside an obstacle, which leaves the cut no
   /// stage past it to detour to (it would stay blocked). [0, 20].
   double local_seed_length = 3.0;
+  /// Local corridor modes: each stage's tube also holds the faces of its polyhedron that face
+  /// forward (normal within 60 deg of the reference's tangent), so a stage running ahead of its
+  /// reference point cannot leave the polyhedron into the points ahead (the slice bounds it
+  /// across the reference only). Default true; false is the paper's prism alone.
+  bool local_lead_faces = true;
   /// The local corridor cutter's settings (local modes only; the cutter is not built in global
   /// mode). max_stages is ignored: the controller sets it to mpc.horizon.
   local::LocalCorridorSettings local_corridor;

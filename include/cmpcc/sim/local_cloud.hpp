@@ -30,6 +30,11 @@ struct LocalCloudSettings {
   /// Set the cutter's robot_radius by that rule (else ControllerSettings::local_corridor's own
   /// robot_radius is kept). Default true.
   bool match_robot_radius = true;
+  /// With match_robot_radius: the cutter's fallback_robot_radius is vehicle_radius, so a vehicle
+  /// that comes within the allowance for the points' motion steers away keeping its own size
+  /// instead of holding position blind (LocalCorridorSettings::fallback_robot_radius). Default
+  /// true.
+  bool steer_within_allowance = true;
   /// Intersected mode: the returns left (what the map does not know) are grouped into clusters
   /// (points within cluster_distance of each other), each cluster's centroid is matched to the
   /// nearest of the previous scan's, and a cluster moving faster than moving_speed is swept
@@ -61,9 +66,11 @@ SettingFields<LocalCloudSettings> localCloudSettingFields();
 double scanAgeReach(const RangeSensorSettings& sensor, double speed);
 
 /// The controller settings a local-corridor flight flies with: `controller` with the cutter's
-/// robot_radius = vehicle_radius + scanAgeReach(sensor, obstacle_speed) when
-/// match_robot_radius, and its z_min / z_max the known world's floor and ceiling
-/// (bounds_min.z, bounds_max.z) when `world` is given. The global mode's settings unchanged.
+/// robot_radius = vehicle_radius + scanAgeReach(sensor, obstacle_speed) and its
+/// fallback_robot_radius = vehicle_radius when match_robot_radius (and steer_within_allowance),
+/// and its z_min / z_max the known
+/// world's floor and ceiling (bounds_min.z, bounds_max.z) when `world` is given. The global mode's
+/// settings unchanged.
 ControllerSettings localFlightControllerSettings(const ControllerSettings& controller,
                                                  const LocalCloudSettings& cloud,
                                                  const RangeSensorSettings& sensor,

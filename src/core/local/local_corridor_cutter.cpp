@@ -51,7 +51,8 @@ const char* toString(BlockCause cause) {
 LocalCorridorCutter::LocalCorridorCutter(const LocalCorridorSettings& settings)
     : settings_(settings) {
   settings_.validate();
-  clearance_ = settings_.robot_radius + settings_.min_overlap;
+  radius_ = settings_.robot_radius;
+  clearance_ = radius_ + settings_.min_overlap;
   half_diagonal_ = 0.5 * std::sqrt(3.0) * settings_.voxel_size;
   for (int axis = 0; axis < 3; ++axis) {
     dims_(axis) = std::max(
@@ -81,8 +82,8 @@ LocalCorridorCutter::LocalCorridorCutter(const LocalCorridorSettings& settings)
   // The cells around a cell's centre its passability depends on: those wholly within the reach
   // (any point in them blocks it) and those the reach's ball only cuts (their points are
   // checked); nearest first, so a blocked cell is found early.
-  {
-    const double reach = clearance_ + half_diagonal_;
+  const auto buildOffsets = [this](double clearance, ReachOffsets& out) {
+    const double reach = clearance + half_diagonal_;
     const double v = settings_.voxel_size;
     const int span = static_cast<int>(std::ceil(reach / v + 0.5));
     struct Offset {
@@ -110,9 +111,15 @@ LocalCorridorCutter::LocalCorridorCutter(const LocalCorridorSettings& settings)
     std::stable_sort(offsets.begin(), offsets.end(),
                      [](const Offset& a, const Offset& b) { return a.nearest < b.nearest; });
     for (const Offset& offset : offsets) {
-      (offset.sure ? sure_offsets_ : maybe_offsets_).push_back(offset.delta);
+      (offset.sure ? out.sure : out.maybe).push_back(offset.delta);
     }
+  };
+  buildOffsets(clearance_, full_offsets_);
+  if (hasFallbackRadius()) {
+    buildOffsets(settings_.fallback_robot_radius + settings_.min_overlap, fallback_offsets_);
   }
+  sure_offsets_ = &full_offsets_.sure;
+  maybe_offsets_ = &full_offsets_.maybe;
 
   const auto stages = static_cast<std::size_t>(settings_.max_stages) + 1;
   const std::size_t spine_capacity = 2 * stages + 4 * static_cast<std::size_t>(dims_.sum());
@@ -273,13 +280,13 @@ bool LocalCorridorCutter::cellPassable(int cell) {
   const Eigen::Vector3d center = cellCenter(cell);
   const double reach = clearance_ + half_diagonal_;
   bool passable = insideMap(center, reach);
-  for (std::size_t i = 0; passable && i < sure_offsets_.size(); ++i) {
-    const auto other = static_cast<std::size_t>(cell + sure_offsets_[i]);
+  for (std::size_t i = 0; passable && i < sure_offsets_->size(); ++i) {
+    const auto other = static_cast<std::size_t>(cell + (*sure_offsets_)[i]);
     passable = cell_start_[other] == cell_start_[other + 1];
   }
   const double reach_squared = reach * reach;
-  for (std::size_t i = 0; passable && i < maybe_offsets_.size(); ++i) {
-    const auto other = static_cast<std::size_t>(cell + maybe_offsets_[i]);
+  for (std::size_t i = 0; passable && i < maybe_offsets_->size(); ++i) {
+    const auto other = static_cast<std::size_t>(cell + (*maybe_offsets_)[i]);
     for (std::uint32_t p = cell_start_[other]; p < cell_start_[other + 1]; ++p) {
       if ((points_[p] - center).squaredNorm() < reach_squared) {
         passable = false;
@@ -423,11 +430,20 @@ bool LocalCorridorCutter::appendSpine(const Eigen::Vector3d& point, int stage) {
   return true;
 }
 
+void LocalCorridorCutter::useFallbackRadius(bool fallback) {
+  const bool use = fallback && hasFallbackRadius();
+  radius_ = use ? settings_.fallback_robot_radius : settings_.robot_radius;
+  clearance_ = radius_ + settings_.min_overlap;
+  const ReachOffsets& offsets = use ? fallback_offsets_ : full_offsets_;
+  sure_offsets_ = &offsets.sure;
+  maybe_offsets_ = &offsets.maybe;
+}
+
 LocalCorridorCutter::CutResult LocalCorridorCutter::cutPiece(int first, int last,
                                                              double half_size) {
   const auto index = static_cast<std::size_t>(polyhedron_count_);
   Polyhedron& polyhedron = polyhedra_[index];
-  const double radius = settings_.robot_radius;
+  const double radius = radius_;
   Eigen::Vector3d lower = spine_[static_cast<std::size_t>(first)];
   Eigen::Vector3d upper = lower;
   for (int v = first + 1; v <= last; ++v) {

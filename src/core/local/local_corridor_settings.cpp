@@ -35,6 +35,12 @@ constexpr SettingField<S> kFields[] = {
     realSetting<S>("robot_radius", &S::robot_radius, "m", closedRange(0.0, 5.0),
                    "Every cloud point is kept at least this far from every polyhedron: the "
                    "vehicle's size plus a margin."),
+    realSetting<S>("fallback_robot_radius", &S::fallback_robot_radius, "m", closedRange(0.0, 5.0),
+                   "When the vehicle itself is within robot_radius + min_overlap of a point, the "
+                   "cut is tried again keeping this radius instead (the vehicle's own size: "
+                   "what robot_radius adds for the points' motion is used up), so the vehicle "
+                   "steers away rather than stopping blind; 0: none (an immediate stop). At "
+                   "most robot_radius."),
     realSetting<S>("min_overlap", &S::min_overlap, "m", closedRange(0.01, 5.0),
                    "Consecutive polyhedra share a ball of this radius around their common spine "
                    "vertex; the spine keeps robot_radius + min_overlap from every point (a seed "
@@ -70,6 +76,12 @@ SettingFields<LocalCorridorSettings> localCorridorSettingFields() {
 
 void LocalCorridorSettings::validate() const {
   checkSettingFields(localCorridorSettingFields(), *this, "LocalCorridorSettings.");
+  if (fallback_robot_radius > robot_radius) {
+    throw std::invalid_argument("LocalCorridorSettings.fallback_robot_radius: " +
+                                shortestNumberText(fallback_robot_radius) +
+                                " is above robot_radius (" + shortestNumberText(robot_radius) +
+                                ")");
+  }
   if (!(min_overlap < max_half_size)) {
     throw std::invalid_argument(
         "LocalCorridorSettings.min_overlap: " + shortestNumberText(min_overlap) +

@@ -24,6 +24,9 @@ constexpr int kMaxDeficitSamples = 200;
 // A reference seed spans at most this many horizons of reference time: where the reference
 // rests (its start), no stretch reaches further.
 constexpr double kMaxSeedStretch = 4.0;
+// A local polyhedron's face bounds a stage along the track when its normal is within 60 deg of
+// the reference's tangent.
+constexpr double kLeadFaceCosine = 0.5;
 
 const Corridor& nonEmpty(const Corridor& corridor) {
   if (corridor.empty()) {
@@ -356,7 +359,18 @@ bool CmpccController::cutLocalCorridor(double time, const Eigen::Vector3d& posit
   if (!from_plan && length < settings_.local_seed_length) {
     fill(std::min(kMaxSeedStretch, settings_.local_seed_length / std::max(length, 1e-3)));
   }
-  const local::LocalCorridorStatus status = cutter_->update(cloud_, seed_);
+  cutter_->useFallbackRadius(false);
+  local::LocalCorridorStatus status = cutter_->update(cloud_, seed_);
+  if (status == local::LocalCorridorStatus::blocked && cutter_->blockedStage() == 0 &&
+      cutter_->hasFallbackRadius()) {
+    // The vehicle is inside the clearance itself: holding position from speed would brake
+    // blind (and overshoot into the points); a corridor that keeps the vehicle's own radius
+    // still lets the plan steer away.
+    cutter_->useFallbackRadius(true);
+    status = cutter_->update(cloud_, seed_);
+    report.fallback_radius = true;
+    ++statistics_.local_fallback_radius_steps;
+  }
   report.status = status;
   report.cause = cutter_->blockCause();
   report.polyhedra = cutter_->polyhedronCount();
@@ -594,6 +608,25 @@ CmpccController::TubeSummary CmpccController::buildLocalTubes() {
       global_hints_[i] = global_tube_.polyhedron;
       if (global_tube_.polyhedron >= 0) global_hint = global_tube_.polyhedron;
       intersectTube(tube, global_tube_, capacity - 1);
+    }
+    // The slice bounds the stage across the reference only: a stage running ahead of its
+    // reference point along the tangent could leave the polyhedron into the points in front of
+    // it. Its faces that face forward bound it there (on the face: the QP's margin is made up).
+    if (settings_.local_lead_faces && tube.polyhedron >= 0 && tube.vertexCount() > 0) {
+      const Polyhedron& polyhedron = cutter.polyhedron(tube.polyhedron);
+      const Eigen::Vector3d ahead = slice_direction.normalized();
+      for (int face = 0; face < cutter.faceCount(tube.polyhedron) && tube.rowCount() < capacity;
+           ++face) {
+        const Eigen::Vector3d normal = polyhedron.normal(face);
+        if (normal.dot(ahead) < kLeadFaceCosine) continue;
+        const int row = tube.rowCount();
+        tube.C.conservativeResize(row + 1, 3);
+        tube.b.conservativeResize(row + 1);
+        tube.faces.conservativeResize(row + 1);
+        tube.C.row(row) = normal.transpose();
+        tube.b(row) = polyhedron.offset(face) + settings_.mpc.tube_margin;
+        tube.faces(row) = -1;
+      }
     }
     // The stop row: across the reference at the stop point. It lies beyond the slice's centroid
     // by the tube margin, so the QP's margin puts the bound on the stop point itself.

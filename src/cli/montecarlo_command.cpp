@@ -115,6 +115,17 @@ void printResult(const run::StudyResult& result, const std::string& report) {
                   c["success_rate"].is_number() ? 100.0 * c["success_rate"].get<double>() : 0.0,
                   100.0 * c["wilson_95"][0].get<double>(), 100.0 * c["wilson_95"][1].get<double>());
     std::cout << line << "\n";
+    if (c.contains("collision_free")) {
+      const nlohmann::json& free = c["collision_free"];
+      std::snprintf(
+          line, sizeof line,
+          "  %-9s collision-free %llu/%llu = %5.1f %%  (95 %% Wilson %.1f .. %.1f %%)", controller,
+          static_cast<unsigned long long>(free["successes"].get<std::uint64_t>()),
+          static_cast<unsigned long long>(free["runs"].get<std::uint64_t>()),
+          free["success_rate"].is_number() ? 100.0 * free["success_rate"].get<double>() : 0.0,
+          100.0 * free["wilson_95"][0].get<double>(), 100.0 * free["wilson_95"][1].get<double>());
+      std::cout << line << "\n";
+    }
   }
   if (!summary["sweep"].is_null()) {
     const nlohmann::json& sweep = summary["sweep"];
@@ -128,6 +139,16 @@ void printResult(const run::StudyResult& result, const std::string& report) {
       std::cout << "  " << controller << ": success >= 95 % up to "
                 << sweep["quantity"].get<std::string>() << " " << text("point_estimate")
                 << " (point estimate), " << text("lower_bound") << " (Wilson lower bound)\n";
+      if (largest.contains("collision_free")) {
+        const nlohmann::json& free = largest["collision_free"];
+        const auto free_text = [&](const char* key) {
+          return free[key].is_null() ? std::string("none")
+                                     : free[key].dump() + " " + sweep["unit"].get<std::string>();
+        };
+        std::cout << "  " << controller << ": collision-free >= 95 % up to "
+                  << sweep["quantity"].get<std::string>() << " " << free_text("point_estimate")
+                  << " (point estimate), " << free_text("lower_bound") << " (Wilson lower bound)\n";
+      }
     }
   }
   char line[128];

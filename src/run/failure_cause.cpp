@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cmpcc/local/local_corridor_cutter.hpp"
 #include "cmpcc/sim/disturbance.hpp"
 #include "cmpcc/sim/vehicle_envelope.hpp"
 
@@ -59,6 +60,10 @@ const char* toString(FailureCause cause) {
       return "controller";
     case FailureCause::collision:
       return "collision";
+    case FailureCause::detour:
+      return "detour";
+    case FailureCause::stopped:
+      return "stopped";
   }
   return "unknown";
 }
@@ -67,20 +72,32 @@ FailureCause classifyFailure(const sim::FlightLog& log, const sim::FlightMetrics
                              const sim::FlightSettings& settings, const Trajectory& reference,
                              const Corridor& corridor) {
   if (metrics.completed) return FailureCause::none;
-  if (metrics.fallbacks > 0 || metrics.rejected_estimates > 0 || metrics.resets > 0) {
+  // A local corridor's no-corridor stops are the controller's answer to the points, not faults.
+  const long local_stops = static_cast<long>(log.statistics.local_corridor_failures);
+  if (metrics.fallbacks > local_stops || metrics.rejected_estimates > 0 || metrics.resets > 0) {
     return FailureCause::fault;
   }
   const sim::FlightTick* exit = nullptr;
+  const sim::FlightTick* contact = nullptr;
   for (const sim::FlightTick& tick : log.ticks) {
-    if (tick.clearance < 0.0) {
-      exit = &tick;
-      break;
-    }
+    if (exit == nullptr && tick.clearance < 0.0) exit = &tick;
+    if (contact == nullptr && tick.obstacle_distance < 0.0) contact = &tick;
   }
-  // In contact without leaving the corridor: an obstacle the corridor was not cut around.
-  if (exit == nullptr && metrics.collisions > 0) return FailureCause::collision;
-  // Late without leaving (a timeout): nothing pushed it out.
-  if (exit == nullptr) return FailureCause::controller;
+  // In contact before leaving the corridor: an obstacle the corridor was not cut around.
+  if (contact != nullptr && (exit == nullptr || contact->time <= exit->time)) {
+    return FailureCause::collision;
+  }
+  if (exit == nullptr) {
+    // Late without leaving (a timeout): a local corridor that stopped for the points, else
+    // nothing pushed it out.
+    const bool stopped_for_points =
+        log.local_corridor && (local_stops > 0 || log.statistics.local_blocked_steps > 0);
+    return stopped_for_points ? FailureCause::stopped : FailureCause::controller;
+  }
+  if (log.local_corridor &&
+      exit->local_status == static_cast<int>(local::LocalCorridorStatus::detoured)) {
+    return FailureCause::detour;
+  }
 
   const sim::QuadrotorParams vehicle =
       sim::applyMismatch(settings.simulator.vehicle, settings.simulator.disturbances.mismatch);

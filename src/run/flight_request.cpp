@@ -114,6 +114,7 @@ bool isDisturbed(const sim::DisturbanceSpec& disturbances) {
 RunResult flyScenario(const PreparedFlight& flight, const ControllerProgress& progress) {
   const scenario::Scenario& scenario = flight.scenario;
   RunResult result;
+  result.obstacles = flight.settings.obstacles;
   for (const sim::ControllerKind kind : flight.controllers) {
     sim::FlightSettings settings = flight.settings;
     settings.controller = kind;

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
+#include "cmpcc/scenario/builtin_scenarios.hpp"
 #include "cmpcc/sim/random.hpp"
 
 namespace cmpcc::run {
@@ -30,6 +32,7 @@ const QuantityInfo& info(DrawQuantity quantity) {
       {"drag", "drag_factor", "", "drag_factor", true},
       {"motor", "motor_factor", "", "motor_factor", true},
       {"offset", "start_offset_m", "m", "start_offset", false},
+      {"obstacle-speed", "obstacle_speed_mps", "m/s", "obstacle_speed", false},
   }};
   return table[static_cast<std::size_t>(quantity)];
 }
@@ -38,6 +41,8 @@ const QuantityInfo& info(DrawQuantity quantity) {
 constexpr std::uint64_t kHitTimeStream = 100;
 constexpr std::uint64_t kNoiseSeedStream = 101;
 constexpr std::uint64_t kOdometrySeedStream = 1;
+constexpr std::uint64_t kObstacleCrossingStream = 102;
+constexpr std::uint64_t kObstacleRadiusStream = 103;
 
 double uniformIn(sim::GaussianSampler& sampler, double min, double max) {
   return min + (max - min) * sampler.uniform();
@@ -76,7 +81,8 @@ const std::array<DrawQuantity, kDrawQuantityCount>& drawQuantities() {
                                                                    DrawQuantity::mass,
                                                                    DrawQuantity::drag,
                                                                    DrawQuantity::motor,
-                                                                   DrawQuantity::offset};
+                                                                   DrawQuantity::offset,
+                                                                   DrawQuantity::obstacle_speed};
   return all;
 }
 
@@ -106,6 +112,8 @@ const scenario::DrawRange& rangeOf(const scenario::MonteCarloSettings& settings,
       return settings.drag_factor;
     case DrawQuantity::motor:
       return settings.motor_factor;
+    case DrawQuantity::obstacle_speed:
+      return settings.obstacle_speed;
     case DrawQuantity::offset:
       break;
   }
@@ -157,6 +165,12 @@ MonteCarloDraw drawRun(std::uint64_t seed, std::uint64_t draw_index,
   draw.hit_time_s =
       uniformIn(hit_time, settings.hit_time.min, settings.hit_time.max) * nominal_duration_s;
   draw.noise_seed = sim::deriveSeed(run_seed, kNoiseSeedStream);
+  sim::GaussianSampler crossing(sim::deriveSeed(run_seed, kObstacleCrossingStream));
+  draw.obstacle_crossing =
+      uniformIn(crossing, settings.obstacle_crossing.min, settings.obstacle_crossing.max);
+  sim::GaussianSampler radius(sim::deriveSeed(run_seed, kObstacleRadiusStream));
+  draw.obstacle_radius_m =
+      uniformIn(radius, settings.obstacle_radius.min, settings.obstacle_radius.max);
   return draw;
 }
 
@@ -204,6 +218,16 @@ void applyDraw(const MonteCarloDraw& draw, const scenario::MonteCarloSettings& s
   }
 }
 
+void applyObstacleDraw(const MonteCarloDraw& draw, const Trajectory& reference,
+                       const std::optional<planning::World>& world, sim::FlightSettings& flight) {
+  if (!draw.isApplied(DrawQuantity::obstacle_speed)) return;
+  planning::World with_ball = world ? *world : planning::World{};
+  with_ball.unmapped.push_back(scenario::crossingBall(reference, draw.obstacle_crossing,
+                                                      draw.value(DrawQuantity::obstacle_speed),
+                                                      draw.obstacle_radius_m));
+  flight.obstacles = std::make_shared<const sim::ObstacleField>(with_ball, world.has_value());
+}
+
 nlohmann::json drawJson(const MonteCarloDraw& draw) {
   nlohmann::json out = nlohmann::json::object();
   for (const DrawQuantity quantity : drawQuantities()) {
@@ -216,6 +240,10 @@ nlohmann::json drawJson(const MonteCarloDraw& draw) {
   if (draw.isApplied(DrawQuantity::wind)) out["wind_direction"] = vectorJson(draw.wind_direction);
   if (draw.isApplied(DrawQuantity::offset)) {
     out["start_offset_direction"] = vectorJson(draw.offset_direction);
+  }
+  if (draw.isApplied(DrawQuantity::obstacle_speed)) {
+    out["obstacle_crossing"] = draw.obstacle_crossing;
+    out["obstacle_radius_m"] = draw.obstacle_radius_m;
   }
   out["noise_seed"] = draw.noise_seed;
   return out;
@@ -238,6 +266,9 @@ nlohmann::json monteCarloSettingsJson(const scenario::MonteCarloSettings& settin
   out["drag_factor"] = rangeJson(settings.drag_factor);
   out["motor_factor"] = rangeJson(settings.motor_factor);
   out["start_offset"] = rangeJson(settings.start_offset);
+  out["obstacle_speed"] = rangeJson(settings.obstacle_speed);
+  out["obstacle_crossing"] = rangeJson(settings.obstacle_crossing);
+  out["obstacle_radius"] = rangeJson(settings.obstacle_radius);
   out["scenario_disturbances"] = settings.keep_scenario_disturbances;
   return out;
 }

@@ -20,7 +20,10 @@ sim::FlightSettings resolveFlightSettings(const scenario::Scenario& scenario,
     settings.plan_snapshot_every = overrides.plan_snapshot_every;
   }
   applyControllerOptions(overrides.controller, settings.cmpcc);
-  if (draw != nullptr) applyDraw(draw->draw, draw->ranges, settings);
+  if (draw != nullptr) {
+    applyDraw(draw->draw, draw->ranges, settings);
+    applyObstacleDraw(draw->draw, scenario.reference, scenario.world, settings);
+  }
   return settings;
 }
 

@@ -325,7 +325,12 @@ nlohmann::json reportData(const scenario::Scenario& scenario, const RunResult& r
     corridor.push_back(faces);
   }
   data["corridor"] = corridor;
-  if (scenario.world) data["world"] = worldJson(*scenario.world);
+  if (scenario.world || result.obstacles) {
+    // The obstacles as flown: a study run's drawn ball is not in the scenario's world.
+    planning::World shown = scenario.world ? *scenario.world : result.obstacles->world();
+    if (result.obstacles) shown.unmapped = result.obstacles->world().unmapped;
+    data["world"] = worldJson(shown);
+  }
   if (scenario.path) data["taught_path"] = taughtPathJson(*scenario.path);
 
   nlohmann::json disturbances = nlohmann::json::object();

@@ -29,6 +29,10 @@ MonteCarloDraw recordedDraw(const MonteCarloDraw& draw) {
   }
   if (!draw.isApplied(DrawQuantity::wind)) recorded.wind_direction = defaults.wind_direction;
   if (!draw.isApplied(DrawQuantity::offset)) recorded.offset_direction = defaults.offset_direction;
+  if (!draw.isApplied(DrawQuantity::obstacle_speed)) {
+    recorded.obstacle_crossing = defaults.obstacle_crossing;
+    recorded.obstacle_radius_m = defaults.obstacle_radius_m;
+  }
   return recorded;
 }
 
@@ -44,7 +48,8 @@ bool isWallClockMetric(const sim::MetricDescription& metric) {
 bool operator==(const MonteCarloDraw& a, const MonteCarloDraw& b) {
   return a.applied == b.applied && a.magnitude == b.magnitude && a.hit_time_s == b.hit_time_s &&
          a.hit_direction == b.hit_direction && a.wind_direction == b.wind_direction &&
-         a.offset_direction == b.offset_direction && a.noise_seed == b.noise_seed;
+         a.offset_direction == b.offset_direction && a.obstacle_crossing == b.obstacle_crossing &&
+         a.obstacle_radius_m == b.obstacle_radius_m && a.noise_seed == b.noise_seed;
 }
 
 bool operator==(const ControllerRecord& a, const ControllerRecord& b) {

@@ -102,6 +102,10 @@ MonteCarloDraw drawFromJson(const nlohmann::json& json, const Where& where) {
     draw.offset_direction =
         vectorAt(json, "start_offset_direction", "draw.start_offset_direction", where);
   }
+  if (draw.isApplied(DrawQuantity::obstacle_speed)) {
+    draw.obstacle_crossing = numberAt(json, "obstacle_crossing", "draw.obstacle_crossing", where);
+    draw.obstacle_radius_m = numberAt(json, "obstacle_radius_m", "draw.obstacle_radius_m", where);
+  }
   draw.noise_seed = unsignedAt(json, "noise_seed", "draw.noise_seed", where);
   return draw;
 }
@@ -160,14 +164,12 @@ std::optional<FailureCause> failureCauseFromJson(const nlohmann::json& json,
   if (found->is_null()) return FailureCause::none;
   const std::string name = field + ".failure_cause";
   if (!found->is_string()) fail(where, name, "expected null or a cause, " + got(*found));
-  for (const FailureCause cause :
-       {FailureCause::fault, FailureCause::beyond_envelope, FailureCause::no_room,
-        FailureCause::controller, FailureCause::collision}) {
+  std::string known;
+  for (const FailureCause cause : kFailureCauses) {
     if (found->get<std::string>() == toString(cause)) return cause;
+    known += std::string(known.empty() ? "" : ", ") + toString(cause);
   }
-  fail(where, name,
-       "unknown cause '" + found->get<std::string>() +
-           "' (known: fault, beyond_envelope, no_room, controller, collision)");
+  fail(where, name, "unknown cause '" + found->get<std::string>() + "' (known: " + known + ")");
 }
 
 // Erases `key` (dotted) from `json`, and the objects it leaves empty.

@@ -164,6 +164,17 @@ std::string summaryTable(const nlohmann::json& summary, const nlohmann::json& ti
     return percent(s.at("wilson_95").at(0).get<double>()) + " .. " +
            percent(s.at("wilson_95").at(1).get<double>());
   });
+  if (c.at("cmpcc").contains("collision_free")) {
+    row("collision-free rate (95 % Wilson)", [](const nlohmann::json& s, const char*) {
+      const nlohmann::json& free = s.at("collision_free");
+      return std::to_string(free.at("successes").get<std::uint64_t>()) + " / " +
+             std::to_string(free.at("runs").get<std::uint64_t>()) + " = " +
+             (free.at("success_rate").is_number() ? percent(free["success_rate"].get<double>())
+                                                  : std::string("&ndash;")) +
+             " (" + percent(free.at("wilson_95").at(0).get<double>()) + " .. " +
+             percent(free.at("wilson_95").at(1).get<double>()) + ")";
+    });
+  }
   // The per-run metrics a study summarises, as the description labels and rounds them; "-" for
   // a controller without the figure (the baseline's fallbacks).
   for (const sim::MetricDescription& metric : sim::flightMetricDescription()) {

@@ -68,6 +68,28 @@ nlohmann::json countJson(const std::vector<RunRecord>& runs, sim::ControllerKind
   return {{"total", total}, {"runs", with}};
 }
 
+// A study of a world (the collision metric measured in every run) also rates the runs without
+// a collision, whatever their corridor exits: the rate an obstacle study compares.
+bool allHaveObstacles(const std::vector<RunRecord>& runs) {
+  return !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const RunRecord& run) {
+    return std::all_of(run.controllers.begin(), run.controllers.end(),
+                       [](const ControllerRecord& record) { return record.metrics.has_obstacles; });
+  });
+}
+
+std::uint64_t collisionFreeRuns(const std::vector<RunRecord>& runs,
+                                sim::ControllerKind controller) {
+  return static_cast<std::uint64_t>(
+      std::count_if(runs.begin(), runs.end(), [controller](const RunRecord& run) {
+        return run.controller(controller).metrics.collisions == 0;
+      }));
+}
+
+nlohmann::json collisionFreeJson(const std::vector<RunRecord>& runs,
+                                 sim::ControllerKind controller) {
+  return rateJson(collisionFreeRuns(runs, controller), runs.size());
+}
+
 nlohmann::json controllerSummary(const std::vector<RunRecord>& runs,
                                  sim::ControllerKind controller) {
   std::uint64_t successes = 0;
@@ -79,6 +101,7 @@ nlohmann::json controllerSummary(const std::vector<RunRecord>& runs,
   }
   nlohmann::json out = rateJson(successes, runs.size());
   out["not_reached_end"] = timeouts;
+  if (allHaveObstacles(runs)) out["collision_free"] = collisionFreeJson(runs, controller);
   // The metrics the description says a study summarises; one missing from a run (a study
   // written before the metric existed) is left out rather than summarised over some runs.
   for (const sim::MetricDescription& metric : sim::flightMetricDescription()) {
@@ -100,11 +123,7 @@ nlohmann::json controllerSummary(const std::vector<RunRecord>& runs,
   }
   // Failed runs by cause (a study written before failure causes has none).
   nlohmann::json causes = nlohmann::json::object();
-  for (const FailureCause cause :
-       {FailureCause::beyond_envelope, FailureCause::no_room, FailureCause::fault,
-        FailureCause::controller, FailureCause::collision}) {
-    causes[toString(cause)] = 0;
-  }
+  for (const FailureCause cause : kFailureCauses) causes[toString(cause)] = 0;
   for (const RunRecord& run : runs) {
     const std::optional<FailureCause>& cause = run.controller(controller).failure_cause;
     if (cause && *cause != FailureCause::none) {
@@ -123,28 +142,41 @@ nlohmann::json sweepSummary(const StudySpec& spec, const std::vector<RunRecord>&
   const Sweep& sweep = *spec.sweep;
   nlohmann::json steps = nlohmann::json::array();
   nlohmann::json largest;
+  const bool obstacles = allHaveObstacles(runs);
   std::map<sim::ControllerKind, std::vector<SweepPoint>> points;
+  std::map<sim::ControllerKind, std::vector<SweepPoint>> free_points;
   for (int k = 0; k < sweep.steps; ++k) {
     nlohmann::json step;
     step["value"] = sweep.value(k);
     for (const sim::ControllerKind controller : kStudyControllers) {
       SweepPoint point{sweep.value(k), 0, 0};
+      SweepPoint free{sweep.value(k), 0, 0};
       for (const RunRecord& run : runs) {
         if (run.index / spec.runs != static_cast<std::uint64_t>(k)) continue;
         ++point.runs;
+        ++free.runs;
         if (run.controller(controller).metrics.completed) ++point.successes;
+        if (run.controller(controller).metrics.collisions == 0) ++free.successes;
       }
-      step[sim::toString(controller)] = rateJson(point.successes, point.runs);
+      nlohmann::json rates = rateJson(point.successes, point.runs);
+      if (obstacles) rates["collision_free"] = rateJson(free.successes, free.runs);
+      step[sim::toString(controller)] = rates;
       points[controller].push_back(point);
+      free_points[controller].push_back(free);
     }
     steps.push_back(step);
   }
+  const auto largestJson = [](const std::vector<SweepPoint>& tally) {
+    return nlohmann::json{
+        {"point_estimate",
+         optionalNumber(largestPassingValue(tally, 0.95, PassCriterion::point_estimate))},
+        {"lower_bound",
+         optionalNumber(largestPassingValue(tally, 0.95, PassCriterion::lower_bound))}};
+  };
   for (const sim::ControllerKind controller : kStudyControllers) {
-    largest[sim::toString(controller)] = {
-        {"point_estimate", optionalNumber(largestPassingValue(points[controller], 0.95,
-                                                              PassCriterion::point_estimate))},
-        {"lower_bound", optionalNumber(largestPassingValue(points[controller], 0.95,
-                                                           PassCriterion::lower_bound))}};
+    nlohmann::json entry = largestJson(points[controller]);
+    if (obstacles) entry["collision_free"] = largestJson(free_points[controller]);
+    largest[sim::toString(controller)] = entry;
   }
   return {{"quantity", sweepName(sweep.quantity)},
           {"unit", unit(sweep.quantity)},
@@ -164,7 +196,8 @@ nlohmann::json studySummary(const StudyResult& result) {
   summary["complete"] = result.complete;
   summary["success"] =
       "completed: reached the end (laps, or the open reference's end) with no corridor exit "
-      "and no collision with a true obstacle (scenarios with a world) before the timeout";
+      "and no collision with a true obstacle (scenarios with a world) before the timeout; "
+      "collision_free (scenarios with a world): no collision, whatever the exits";
   nlohmann::json controllers;
   for (const sim::ControllerKind controller : kStudyControllers) {
     controllers[sim::toString(controller)] = controllerSummary(result.runs, controller);

@@ -265,7 +265,8 @@ std::vector<std::string> builtinScenarioNames() {
           "forest",
           "window",
           "figure-eight-open",
-          "forest-unmapped"};
+          "forest-unmapped",
+          "forest-crossing"};
 }
 
 Scenario builtinScenario(const std::string& name) {
@@ -296,6 +297,19 @@ Scenario builtinScenario(const std::string& name) {
         "reference and a ball crossing it at 1 m/s",
         kForestSeed, planning::WorldKind::forest);
     addUnmappedObstacles(forest);
+    return forest;
+  }
+  if (name == "forest-crossing") {
+    Scenario forest = randomWorldScenario(
+        name,
+        "the forest track for obstacle studies: undisturbed, and each Monte Carlo run draws a "
+        "ball not in the map crossing it (0-2 m/s, radius 0.2-0.5 m) instead of hits, wind and "
+        "gusts",
+        kForestSeed, planning::WorldKind::forest);
+    forest.montecarlo.obstacle_speed = {true, 0.0, 2.0};
+    forest.montecarlo.hit_impulse.enabled = false;
+    forest.montecarlo.wind_speed.enabled = false;
+    forest.montecarlo.gust_intensity.enabled = false;
     return forest;
   }
   Scenario scenario{name, "", figureEightReference(), figureEightCorridor(), {}, 1.0};

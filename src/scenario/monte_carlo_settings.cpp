@@ -46,6 +46,14 @@ constexpr DrawRangeField kRanges[] = {
     range("start_offset", &S::start_offset, "m", closedRange(0.0, kUnbounded),
           "Distance of the initial position from the reference's start, in a direction uniform "
           "on the sphere."),
+    range("obstacle_speed", &S::obstacle_speed, "m/s", closedRange(0.0, kUnbounded),
+          "Speed of a ball not in the global map crossing the reference horizontally at right "
+          "angles, on it when a vehicle on time is there (0: standing on it); off adds none."),
+    range("obstacle_crossing", &S::obstacle_crossing, "", closedRange(0.0, 1.0),
+          "Where and when the ball crosses, as a fraction of the reference's duration; cannot "
+          "be off (turn obstacle_speed off)."),
+    range("obstacle_radius", &S::obstacle_radius, "m", openRange(0.0, kUnbounded),
+          "Radius of the crossing ball; cannot be off (turn obstacle_speed off)."),
 };
 
 constexpr SettingField<S> kFields[] = {
@@ -81,6 +89,12 @@ void MonteCarloSettings::validate() const {
     throw std::invalid_argument(
         "MonteCarloSettings.hit_time: off is not allowed: a range in [0, 1] (turn hit_impulse "
         "off instead)");
+  }
+  if (!obstacle_crossing.enabled || !obstacle_radius.enabled) {
+    throw std::invalid_argument(
+        std::string("MonteCarloSettings.") +
+        (obstacle_crossing.enabled ? "obstacle_radius" : "obstacle_crossing") +
+        ": off is not allowed (turn obstacle_speed off instead)");
   }
   for (const DrawRangeField& field : monteCarloRangeFields()) {
     const DrawRange& range = this->*field.range;

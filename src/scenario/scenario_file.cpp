@@ -16,6 +16,8 @@
 #include "cmpcc/io/world_file.hpp"
 #include "cmpcc/io/yaml_reader.hpp"
 #include "cmpcc/sim/disturbance_fields.hpp"
+#include "cmpcc/sim/local_cloud.hpp"
+#include "cmpcc/sim/range_sensor.hpp"
 
 namespace cmpcc::scenario {
 namespace {
@@ -78,6 +80,20 @@ sim::Region readRegion(const YamlField& node) {
 // A list field that may be absent (then empty).
 void requireListIfPresent(const YamlField& list) {
   if (list.present()) list.requireSequence("a list");
+}
+
+// An optional block read whole by its table, then checked by its own validate() (the rules
+// between fields) at the block's line.
+template <class Spec>
+Spec readSpec(const YamlField& node, const SettingFields<Spec>& fields, Spec spec) {
+  if (!node.present()) return spec;
+  readFields(node, fields, spec);
+  try {
+    spec.validate();
+  } catch (const std::invalid_argument& error) {
+    node.fail(error.what(), "");
+  }
+  return spec;
 }
 
 sim::FlightFaults readFaults(const YamlField& node) {
@@ -283,7 +299,8 @@ ScenarioFileContents readScenario(const std::string& text, const std::string& pa
   if (version.number() != 1.0) version.fail("only version 1 is known");
 
   root.checkKeys({"format", "version", "name", "description", "reference", "corridor", "world",
-                  "path", "planner", "laps", "jerk_limit", "disturbances", "montecarlo", "faults"});
+                  "path", "planner", "laps", "jerk_limit", "disturbances", "montecarlo", "faults",
+                  "range_sensor", "local_cloud"});
 
   const std::filesystem::path base(base_directory);
   const auto resolve = [&](const YamlField& field) {
@@ -328,6 +345,10 @@ ScenarioFileContents readScenario(const std::string& text, const std::string& pa
   contents.disturbances = readDisturbances(root["disturbances"]);
   contents.montecarlo = readMonteCarlo(root["montecarlo"]);
   contents.faults = readFaults(root["faults"]);
+  contents.range_sensor =
+      readSpec(root["range_sensor"], sim::rangeSensorSettingFields(), contents.range_sensor);
+  contents.local_cloud =
+      readSpec(root["local_cloud"], sim::localCloudSettingFields(), contents.local_cloud);
   contents.laps = root.number("laps", 1.0);
   if (!(contents.laps > 0.0)) root["laps"].fail("must be > 0");
   contents.jerk_limit = root.number("jerk_limit", 0.0);

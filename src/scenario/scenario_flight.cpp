@@ -25,6 +25,8 @@ sim::FlightSettings flightSettings(const Scenario& scenario, sim::ControllerKind
   settings.laps = scenario.laps;
   settings.simulator.disturbances = scenario.disturbances;
   settings.faults = scenario.faults;
+  settings.range_sensor = scenario.range_sensor;
+  settings.local_cloud = scenario.local_cloud;
   if (scenario.world) {
     settings.obstacles = std::make_shared<const sim::ObstacleField>(*scenario.world);
     if (scenario.planner) settings.vehicle_radius = scenario.planner->vehicle_radius;

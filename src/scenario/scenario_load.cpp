@@ -46,6 +46,8 @@ Scenario planScenarioFile(ScenarioFileContents contents, const std::string& sour
   scenario.jerk_limit = contents.jerk_limit;
   scenario.faults = std::move(contents.faults);
   scenario.montecarlo = contents.montecarlo;
+  scenario.range_sensor = contents.range_sensor;
+  scenario.local_cloud = contents.local_cloud;
   scenario.world = std::move(contents.world);
   scenario.path = std::move(contents.path);
   scenario.planner = contents.planner;

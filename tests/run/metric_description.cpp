@@ -333,8 +333,9 @@ TEST(MetricDescription, StudySummaryAndReportListExactlyTheMetricsTheDescription
     if (metric.study != sim::StudyStatistic::none) aggregated.insert(metric.key);
   }
   ASSERT_FALSE(aggregated.empty());
-  const std::set<std::string> rates = {"runs",      "successes",       "success_rate",
-                                       "wilson_95", "not_reached_end", "failure_causes"};
+  const std::set<std::string> rates = {"runs",          "successes",       "success_rate",
+                                       "wilson_95",     "not_reached_end", "failure_causes",
+                                       "collision_free"};
   for (const char* controller : {"cmpcc", "tracking"}) {
     std::set<std::string> keys;
     for (const auto& [key, value] : summary["controllers"][controller].items()) {

@@ -61,7 +61,8 @@ std::vector<std::string> lines(const std::string& text) {
 // ---- draws --------------------------------------------------------------------------------------
 
 TEST(MonteCarloDraw, SameSeedAndIndexSameDrawOtherIndexOrSeedAnother) {
-  const MonteCarloSettings ranges;
+  MonteCarloSettings ranges;
+  ranges.obstacle_speed.enabled = true;
   const MonteCarloDraw a = drawRun(5, 17, ranges, std::nullopt, 20.0);
   const MonteCarloDraw again = drawRun(5, 17, ranges, std::nullopt, 20.0);
   EXPECT_EQ(drawJson(a).dump(), drawJson(again).dump());
@@ -77,6 +78,8 @@ TEST(MonteCarloDraw, SameSeedAndIndexSameDrawOtherIndexOrSeedAnother) {
     EXPECT_LE(a.value(q), range.max) << sweepName(q);
   }
   EXPECT_NE(a.hit_time_s, next.hit_time_s);
+  EXPECT_NE(a.obstacle_crossing, next.obstacle_crossing);
+  EXPECT_NE(a.obstacle_radius_m, next.obstacle_radius_m);
   EXPECT_NE(a.noise_seed, next.noise_seed);
   // Hits within the flight's first 80 %, horizontal by default.
   EXPECT_LE(a.hit_time_s, 0.8 * 20.0);

@@ -81,11 +81,12 @@ ControllerRecord randomFlight(std::mt19937_64& random, const std::vector<std::st
   }
   const FailureCause causes[] = {
       FailureCause::none,    FailureCause::fault,      FailureCause::beyond_envelope,
-      FailureCause::no_room, FailureCause::controller, FailureCause::collision};
+      FailureCause::no_room, FailureCause::controller, FailureCause::collision,
+      FailureCause::detour,  FailureCause::stopped};
   record.failure_cause =
       rarely(random)
           ? std::nullopt
-          : std::optional<FailureCause>(causes[std::uniform_int_distribution<int>(0, 5)(random)]);
+          : std::optional<FailureCause>(causes[std::uniform_int_distribution<int>(0, 7)(random)]);
   const sim::FlightMetrics defaults;
   for (const std::string& key : absent) {
     record.absent_metrics.push_back(key);

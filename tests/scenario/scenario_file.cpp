@@ -8,6 +8,7 @@
 
 #include "cmpcc/io/load_error.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
+#include "cmpcc/scenario/scenario_flight.hpp"
 
 namespace cmpcc::scenario {
 namespace {
@@ -226,7 +227,7 @@ TEST(ScenarioFile, BadMonteCarloRangesNameTheField) {
 // The montecarlo: keys are the drawn quantities of monteCarloRangeFields(), each read into its
 // range and checked against the table's bounds (all of them start at 0).
 TEST(ScenarioFile, EveryDrawnRangeOfTheTableIsAKeyCheckedByItsBounds) {
-  ASSERT_EQ(monteCarloRangeFields().size(), 11u);
+  ASSERT_EQ(monteCarloRangeFields().size(), 14u);
   for (const DrawRangeField& field : monteCarloRangeFields()) {
     const std::string key = field.description.key;
     ASSERT_EQ(field.description.lower, 0.0) << key;
@@ -260,6 +261,39 @@ TEST(BuiltinScenarios, NamesResolveAndUnknownNamesAreListed) {
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find("figure-eight-hit"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace cmpcc::scenario
+
+namespace cmpcc::scenario {
+namespace {
+
+// The range sensor and the local cloud of a scenario file, read by their tables: a given field
+// replaces the default, the others keep it, a flight flies them, and a bad value or key is an
+// error naming the file, the field and the value (the rule between fields too).
+TEST(ScenarioFile, RangeSensorAndLocalCloudBlocksAreReadByTheirTables) {
+  const Scenario loaded = loadScenario(
+      writeScenario("sensor.yaml",
+                    "range_sensor:\n  rate: 5\n  latency: 0.1\nlocal_cloud:\n  obstacle_speed: "
+                    "2\n  steer_within_allowance: false\n"));
+  EXPECT_EQ(loaded.range_sensor.rate, 5.0);
+  EXPECT_EQ(loaded.range_sensor.latency, 0.1);
+  EXPECT_EQ(loaded.range_sensor.max_range, sim::RangeSensorSettings{}.max_range);
+  EXPECT_EQ(loaded.local_cloud.obstacle_speed, 2.0);
+  EXPECT_FALSE(loaded.local_cloud.steer_within_allowance);
+  EXPECT_EQ(loaded.local_cloud.known_map_band, sim::LocalCloudSettings{}.known_map_band);
+  const sim::FlightSettings flight = flightSettings(loaded);
+  EXPECT_EQ(flight.range_sensor.rate, 5.0);
+  EXPECT_EQ(flight.local_cloud.obstacle_speed, 2.0);
+  const Scenario plain = loadScenario(writeScenario("plain.yaml", ""));
+  EXPECT_EQ(plain.range_sensor.rate, sim::RangeSensorSettings{}.rate);
+
+  expectError("range_sensor:\n  rate: 0\n", "range_sensor.rate", "0");
+  expectError("range_sensor:\n  rat: 5\n", "range_sensor.rat", "rat");
+  expectError("range_sensor:\n  min_range: 50\n  max_range: 40\n", "range_sensor", "min_range");
+  expectError("local_cloud:\n  obstacle_speed: -1\n", "local_cloud.obstacle_speed", "-1");
+  expectError("local_cloud: 3\n", "local_cloud", "3");
 }
 
 }  // namespace

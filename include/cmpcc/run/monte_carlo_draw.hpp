@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "cmpcc/planning/world.hpp"
 #include "cmpcc/scenario/monte_carlo_settings.hpp"
 #include "cmpcc/sim/flight_run.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
@@ -28,14 +29,15 @@ enum class DrawQuantity {
   mass,            ///< mass factor
   drag,            ///< drag factor
   motor,           ///< thrust coefficient factor
-  offset           ///< start offset, m
+  offset,          ///< start offset, m
+  obstacle_speed   ///< speed of the crossing ball not in the map, m/s
 };
-inline constexpr int kDrawQuantityCount = 10;
+inline constexpr int kDrawQuantityCount = 11;
 /// Every quantity in declaration order.
 const std::array<DrawQuantity, kDrawQuantityCount>& drawQuantities();
 
 /// Name used by `--sweep` ("hit", "wind", "gust", "position-noise", "velocity-noise", "delay",
-/// "mass", "drag", "motor", "offset").
+/// "mass", "drag", "motor", "offset", "obstacle-speed").
 const char* sweepName(DrawQuantity quantity);
 /// Key of the quantity in a draw's JSON ("hit_impulse_ns", "wind_speed_mps", ...).
 const char* jsonKey(DrawQuantity quantity);
@@ -65,6 +67,10 @@ struct MonteCarloDraw {
   Eigen::Vector3d hit_direction = Eigen::Vector3d::UnitX();
   Eigen::Vector3d wind_direction = Eigen::Vector3d::UnitX();
   Eigen::Vector3d offset_direction = Eigen::Vector3d::UnitX();
+  /// The crossing ball (with obstacle_speed): where and when it crosses (a fraction of the
+  /// reference's duration) and its radius (m).
+  double obstacle_crossing = 0.0;
+  double obstacle_radius_m = 0.0;
   /// Seeds the gust processes and the odometry noise of the run.
   std::uint64_t noise_seed = 0;
 
@@ -93,8 +99,16 @@ double nominalFlightDuration(const Trajectory& reference, const sim::FlightSetti
 void applyDraw(const MonteCarloDraw& draw, const scenario::MonteCarloSettings& settings,
                sim::FlightSettings& flight);
 
+/// Adds the draw's crossing ball, when obstacle_speed is applied, to the obstacles the flight
+/// measures collisions against and its range sensor sees (scenario::crossingBall on
+/// `reference`, not in the global map: the corridor is unchanged): a new sim::ObstacleField of
+/// `world` (the scenario's; none: the ball alone, no floor) with the ball.
+void applyObstacleDraw(const MonteCarloDraw& draw, const Trajectory& reference,
+                       const std::optional<planning::World>& world, sim::FlightSettings& flight);
+
 /// The draw as runs.jsonl has it: each applied quantity under its jsonKey, the hit's start and
-/// direction, the wind's direction, the offset's direction, noise_seed (docs/run-output.md).
+/// direction, the wind's direction, the offset's direction, the crossing ball's crossing and
+/// radius, noise_seed (docs/run-output.md).
 nlohmann::json drawJson(const MonteCarloDraw& draw);
 
 /// scenario::MonteCarloSettings as JSON (ranges as [min, max] or "off").

@@ -64,7 +64,10 @@ std::vector<std::string> builtinScenarioNames();
 ///     two pillars, planned rest to rest, undisturbed;
 ///   - "forest-unmapped": "forest" with addUnmappedObstacles' pillar on the reference and ball
 ///     crossing it at 1 m/s, neither in the map the track was planned on (both controllers
-///     collide: the global corridor does not know them).
+///     collide: the global corridor does not know them);
+///   - "forest-crossing": "forest" undisturbed, whose `montecarlo:` ranges draw a ball not in
+///     the map crossing the reference (obstacle_speed 0-2 m/s, obstacle_crossing 0.3-0.8,
+///     obstacle_radius 0.2-0.5 m) and no hit, wind or gust (the obstacle study of issue 25).
 Scenario builtinScenario(const std::string& name);
 
 }  // namespace cmpcc::scenario

@@ -51,13 +51,23 @@ struct MonteCarloSettings {
   /// Distance (m) of the initial position from the reference's start, direction uniform on the
   /// sphere.
   DrawRange start_offset{true, 0.0, 0.1};
+  /// Speed (m/s) of a ball that is not in the global map and crosses the reference horizontally
+  /// at right angles (scenario::crossingBall): on it exactly when a vehicle on time is there; 0
+  /// stands on the reference. Off by default (a study adds no obstacle).
+  DrawRange obstacle_speed{false, 0.0, 2.0};
+  /// Where and when the ball crosses, as a fraction of the reference's duration, within [0, 1];
+  /// used only with obstacle_speed and cannot be off.
+  DrawRange obstacle_crossing{true, 0.3, 0.8};
+  /// The ball's radius (m); used only with obstacle_speed and cannot be off.
+  DrawRange obstacle_radius{true, 0.2, 0.5};
   /// Keep the scenario's own disturbances (fans, hits, wind, gusts, mismatch) under the drawn
   /// ones (true), or fly the drawn ones alone (false).
   bool keep_scenario_disturbances = true;
 
   /// Throws std::invalid_argument naming the field and the value: a bound of an enabled range
   /// outside its monteCarloRangeFields() range ("MonteCarloSettings.wind_speed.min: -1 is not
-  /// in [0, 100]"), min > max, hit_time off, a field outside its monteCarloSettingFields() range.
+  /// in [0, 100]"), min > max, hit_time, obstacle_crossing or obstacle_radius off, a field
+  /// outside its monteCarloSettingFields() range.
   void validate() const;
 };
 

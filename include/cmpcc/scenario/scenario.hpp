@@ -13,6 +13,8 @@
 #include "cmpcc/scenario/monte_carlo_settings.hpp"
 #include "cmpcc/sim/disturbance.hpp"
 #include "cmpcc/sim/flight_faults.hpp"
+#include "cmpcc/sim/local_cloud.hpp"
+#include "cmpcc/sim/range_sensor.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
 namespace cmpcc::scenario {
@@ -44,6 +46,10 @@ struct Scenario {
   std::optional<planning::TimeProfile> time_profile = std::nullopt;
   /// The ranges `cmpcc montecarlo` draws from (the file's `montecarlo:` section, else defaults).
   MonteCarloSettings montecarlo = MonteCarloSettings{};
+  /// The simulated range sensor (on for a local-corridor controller) and how its scans become
+  /// the controller's cloud (the file's `range_sensor:` and `local_cloud:`, else defaults).
+  sim::RangeSensorSettings range_sensor = {};
+  sim::LocalCloudSettings local_cloud = {};
 };
 
 /// An undisturbed one-lap scenario flying `track`: its corridor, and the path re-timed by its

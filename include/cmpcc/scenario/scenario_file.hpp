@@ -32,6 +32,8 @@ struct ScenarioFileContents {
   double jerk_limit = 0.0;
   MonteCarloSettings montecarlo;
   sim::FlightFaults faults;
+  sim::RangeSensorSettings range_sensor;
+  sim::LocalCloudSettings local_cloud;
   std::optional<planning::World> world;
   std::optional<planning::TaughtPath> path;
   std::optional<planning::PlannerSettings> planner;

@@ -114,6 +114,43 @@ TEST(ControllerAllocation, OdometryRateSamplesBetweenStepsDoNotAllocate) {
   EXPECT_TRUE(controller.disturbanceObserver().estimate().allFinite());
 }
 
+// The position loop's cut modelled in the observer (envelope off, model_vehicle_cut on) under a
+// 3 degree cone that the figure-eight's commands leave in the turns, per step and at odometry
+// rate.
+TEST(ControllerAllocation, ModellingThePositionLoopsCutDoesNotAllocate) {
+  const Trajectory reference = scenario::figureEightReference();
+  const Corridor corridor = scenario::figureEightCorridor();
+  for (const bool odometry_rate : {false, true}) {
+    ControllerSettings settings;
+    settings.envelope.model_vehicle_cut = true;
+    settings.envelope.max_tilt = 3.0 * 3.14159265358979323846 / 180.0;
+    settings.envelope.max_thrust_acceleration = 44.9;
+    settings.disturbance_observer.odometry_rate = odometry_rate;
+    settings.acceleration_lag = Eigen::Vector3d::Constant(0.04);
+    CmpccController controller(reference, corridor, settings);
+    StateEstimate estimate{reference.position(0.0), Eigen::Vector3d::Zero(), 0.0};
+    double time = 0.0;
+    const double dt = settings.mpc.dt;
+    const auto fly = [&](int steps) {
+      for (int step = 0; step < steps; ++step) {
+        controller.step(time, estimate);
+        for (int sample = 1; sample <= 20 && odometry_rate; ++sample) {
+          const double at = time + sample * dt / 20.0;
+          const PlanSample planned = controller.plan().sample(at);
+          estimate = {planned.position, planned.velocity, at};
+          controller.observe(at, estimate);
+        }
+        const PlanSample next = controller.plan().sample(time + dt);
+        time += dt;
+        estimate = {next.position, next.velocity, time};
+      }
+    };
+    fly(5);
+    EXPECT_EQ(allocationsDuring([&] { fly(100); }), 0) << "odometry rate " << odometry_rate;
+    EXPECT_TRUE(controller.disturbanceObserver().estimate().allFinite());
+  }
+}
+
 // A corridor whose polyhedra only touch: the stages near the shared faces slice the bridges.
 TEST(ControllerAllocation, StepsOnFaceOnlyHandOversDoNotAllocate) {
   const test::FaceTrack track = test::faceTrack(2, false);

@@ -1,6 +1,7 @@
 // The vehicle envelope: the bound on the command (altitude first, then the tilt cone), the MPC's
 // acceleration bounds it gives, and inside the controller on a point mass that gets only the
-// bounded command: the observer does not read what the envelope cut as a push.
+// bounded command: the observer does not read what the envelope cut as a push; and with the
+// envelope off, a vehicle whose own position loop cuts the command the same way.
 
 #include "cmpcc/mpc/vehicle_envelope.hpp"
 
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -194,6 +196,120 @@ TEST(VehicleEnvelope, InTheControllerTheObserverIsFedWhatTheVehicleCouldDo) {
   EXPECT_GT(off.max_estimate, 0.5);
   EXPECT_LE(on.max_plan_horizontal, 9.81 * std::tan(3.0 * kDegree) + 1e-6);
   EXPECT_GT(off.max_plan_horizontal, 9.81 * std::tan(3.0 * kDegree) + 0.1);
+}
+
+// The vehicle's own position loop cuts the command (as the simulator's does at its tilt cap):
+// a point mass whose acceleration follows envelope.limit(command) through a first-order lag of
+// `lag` (s) per axis, while the controller's envelope is off and sends the unbounded command.
+// The controller models that cut in the observer's residual when model_vehicle_cut is on.
+struct PositionLoopCut {
+  double max_estimate = 0.0;
+  double max_command_tilt = 0.0;
+  int limited_samples = 0;
+  int cut_samples = 0;
+};
+
+PositionLoopCut flyCutByTheVehicle(bool model_cut, bool odometry_rate, double lag) {
+  const Trajectory reference = scenario::figureEightReference();
+  const Corridor corridor = scenario::figureEightCorridor();
+  ControllerSettings settings;
+  settings.envelope.max_tilt = 3.0 * kDegree;
+  settings.envelope.max_thrust_acceleration = 44.9;
+  settings.envelope.model_vehicle_cut = model_cut;
+  settings.disturbance_observer.odometry_rate = odometry_rate;
+  settings.acceleration_lag.setConstant(lag);
+  CmpccController controller(reference, corridor, settings);
+  const VehicleEnvelope& envelope = settings.envelope;
+  const double dt = settings.mpc.dt;
+  // 0.5 ms of hold per sub-step, an odometry sample every 2.5 ms (400 Hz).
+  const int substeps = 100;
+  const int per_sample = 5;
+  const double h = dt / substeps;
+  StateEstimate estimate{reference.position(0.0), reference.velocity(0.0)};
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+  PositionLoopCut loop;
+  double time = 0.0;
+  for (int step = 0; step < 100; ++step) {
+    const TrajectoryPlan& plan = controller.step(time, estimate);
+    for (int i = 0; i < substeps; ++i) {
+      const PlanSample sample = plan.sample(time + (i + 0.5) * h);
+      bool cut = false;
+      const Eigen::Vector3d achieved = envelope.limit(sample.feedforward_acceleration, &cut);
+      loop.limited_samples += sample.feedforward_limited ? 1 : 0;
+      loop.cut_samples += cut ? 1 : 0;
+      loop.max_command_tilt =
+          std::max(loop.max_command_tilt, tiltOf(envelope, sample.feedforward_acceleration));
+      // a' = (achieved - a) / lag, exactly over the hold (a = achieved without a lag).
+      const Eigen::Vector3d start = acceleration;
+      const double decay = lag > 0.0 ? std::exp(-h / lag) : 0.0;
+      acceleration = achieved + (start - achieved) * decay;
+      const Eigen::Vector3d gained =
+          lag > 0.0 ? Eigen::Vector3d(achieved * h + (start - achieved) * lag * (1.0 - decay))
+                    : Eigen::Vector3d(achieved * h);
+      // Position to second order: the mean acceleration over the hold.
+      estimate.position += estimate.velocity * h + 0.5 * gained * h;
+      estimate.velocity += gained;
+      if (odometry_rate && (i + 1) % per_sample == 0 && i + 1 < substeps) {
+        controller.observe(time + (i + 1) * h, estimate);
+      }
+    }
+    time += dt;
+    loop.max_estimate =
+        std::max(loop.max_estimate, controller.disturbanceObserver().estimate().norm());
+  }
+  return loop;
+}
+
+TEST(VehicleEnvelope, ThePositionLoopsCutIsModelledInTheObserverWithoutBoundingTheCommand) {
+  for (const bool odometry_rate : {false, true}) {
+    for (const double lag : {0.0, 0.04}) {
+      SCOPED_TRACE(::testing::Message() << "odometry rate " << odometry_rate << ", lag " << lag);
+      const PositionLoopCut on = flyCutByTheVehicle(true, odometry_rate, lag);
+      const PositionLoopCut off = flyCutByTheVehicle(false, odometry_rate, lag);
+      std::printf(
+          "odometry rate %d, lag %.2f s: estimate up to %.4f m/s^2 modelled, %.3f not; %d of "
+          "%d samples cut; command tilt up to %.1f deg\n",
+          odometry_rate, lag, on.max_estimate, off.max_estimate, on.cut_samples, 100 * 100,
+          on.max_command_tilt / kDegree);
+      // The command is sent unbounded: beyond the cone, never marked as limited.
+      EXPECT_EQ(on.limited_samples, 0);
+      EXPECT_GT(on.cut_samples, 0);
+      EXPECT_GT(on.max_command_tilt, 3.0 * kDegree + 0.5 * kDegree);
+      // No push acts, and the model is exact for this vehicle up to the 0.5 ms hold against the
+      // controller's 5 ms midpoint rule (measured up to 1e-4 m/s^2): the estimate stays near 0.
+      EXPECT_LT(on.max_estimate, 0.01);
+      // Without the model the cut is read as a push and winds the estimate up.
+      EXPECT_GT(off.max_estimate, 0.5);
+    }
+  }
+}
+
+// With the envelope bounding the command it models its own cut: model_vehicle_cut changes
+// nothing, bit for bit.
+TEST(VehicleEnvelope, ModellingTheVehiclesCutHasNoEffectWhenTheEnvelopeBounds) {
+  const Trajectory reference = scenario::figureEightReference();
+  const Corridor corridor = scenario::figureEightCorridor();
+  ControllerSettings settings;
+  settings.envelope = simulatedLike();
+  settings.envelope.max_tilt = 3.0 * kDegree;
+  settings.disturbance_observer.odometry_rate = true;
+  settings.acceleration_lag.setConstant(0.04);
+  ControllerSettings modelled = settings;
+  modelled.envelope.model_vehicle_cut = true;
+  CmpccController bounding(reference, corridor, settings);
+  CmpccController both(reference, corridor, modelled);
+  StateEstimate estimate{reference.position(0.0), reference.velocity(0.0)};
+  for (int step = 0; step < 40; ++step) {
+    const double time = step * settings.mpc.dt;
+    const TrajectoryPlan& a = bounding.step(time, estimate);
+    const TrajectoryPlan& b = both.step(time, estimate);
+    ASSERT_EQ(a.state(1), b.state(1)) << step;
+    const PlanSample sample = a.sample(time + settings.mpc.dt);
+    ASSERT_EQ(bounding.disturbanceObserver().estimate(), both.disturbanceObserver().estimate());
+    // A vehicle slower than the plan, so that the observer reads a residual.
+    estimate.position = sample.position;
+    estimate.velocity = 0.9 * sample.velocity;
+  }
 }
 
 }  // namespace

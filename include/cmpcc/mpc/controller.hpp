@@ -297,10 +297,15 @@ class CmpccController {
   Eigen::Vector3d thrustSideAcceleration(double time) const;
   /// Advances the vehicle-lag model from vehicle_lag_time_ to `time` under the current plan and
   /// returns the velocity (m/s) the vehicle did not gain meanwhile against the plan: the lagged
-  /// part of what the envelope cut off the command and of the steps between plans.
+  /// part of what the envelope cut off the command (or, with model_vehicle_cut, what the
+  /// vehicle's position loop cuts) and of the steps between plans.
   Eigen::Vector3d advanceVehicleLag(double time);
-  /// The vehicle-lag model runs: with the envelope, or with the observer at odometry rate (whose
-  /// residual must not read the lagged response to the estimate's own steps as a push).
+  /// The envelope does not bound the command but the lag model takes the command as the
+  /// vehicle's position loop cuts it (VehicleEnvelope::model_vehicle_cut).
+  bool modelsPositionLoopCut() const;
+  /// The vehicle-lag model runs: with the envelope (bounding or modelled only), or with the
+  /// observer at odometry rate (whose residual must not read the lagged response to the
+  /// estimate's own steps as a push).
   bool modelsVehicleLag() const;
   bool odometryRateObserver() const;
   /// odometry_rate: after a step, the plan's start becomes the base of the next sample.

@@ -15,6 +15,13 @@ struct VehicleEnvelope {
   /// Off (default): the command and the MPC's bounds are the paper's (no envelope);
   /// `sim::vehicleEnvelope` gives the simulated vehicle's, which the scenarios switch on.
   bool enabled = false;
+  /// With enabled off: the controller's vehicle-lag model, which feeds the disturbance observer,
+  /// takes the command as cut by the vehicle's own position loop to this envelope (its tilt cone
+  /// and thrust range), while the command sent and the MPC's bounds stay unbounded. Off
+  /// (default): nothing models that cut, and a push the vehicle could not follow is read as a
+  /// disturbance (docs/decisions.md, "The position loop's cut in the observer"). No effect
+  /// with enabled on, which models the cut it makes itself.
+  bool model_vehicle_cut = false;
   /// rad, largest angle between the thrust and world z, in (0, 1.15] (66 deg). Default 60 deg, a
   /// usual limit of an agile flight controller (the simulator's So3ControllerSettings::max_tilt).
   double max_tilt = 1.0471975511965976;

@@ -715,13 +715,20 @@ Eigen::Vector3d CmpccController::advanceVehicleLag(double time) {
       std::clamp(static_cast<int>(std::ceil(span / kDeficitStep)), 1, kMaxDeficitSamples);
   const double step = span / samples;
   const Eigen::Vector3d& lag = settings_.acceleration_lag;
+  const bool models_cut = modelsPositionLoopCut();
   for (int i = 0; i < samples; ++i) {
-    // What the envelope took off the command over this sub-step (held at its midpoint).
+    // What the envelope took off the command over this sub-step (held at its midpoint): the
+    // controller's own bound, or else, modelled only, the vehicle's position loop's.
     const PlanSample sample = plan_.sample(vehicle_lag_time_ + (i + 0.5) * step);
     Eigen::Vector3d cut = Eigen::Vector3d::Zero();
     if (sample.feedforward_limited) {
       cut = sample.feedforward_acceleration -
             (sample.acceleration + lag.cwiseProduct(sample.jerk) - plan_.disturbanceAcceleration());
+    } else if (models_cut) {
+      bool limited = false;
+      const Eigen::Vector3d achieved =
+          settings_.envelope.limit(sample.feedforward_acceleration, &limited);
+      if (limited) cut = achieved - sample.feedforward_acceleration;
     }
     // e' = (cut - e) / T, exactly over the sub-step; its integral is the velocity lost.
     for (int axis = 0; axis < 3; ++axis) {
@@ -757,8 +764,12 @@ bool CmpccController::odometryRateObserver() const {
   return settings_.disturbance_observer.enabled && settings_.disturbance_observer.odometry_rate;
 }
 
+bool CmpccController::modelsPositionLoopCut() const {
+  return !settings_.envelope.enabled && settings_.envelope.model_vehicle_cut;
+}
+
 bool CmpccController::modelsVehicleLag() const {
-  return settings_.envelope.enabled || odometryRateObserver();
+  return settings_.envelope.enabled || modelsPositionLoopCut() || odometryRateObserver();
 }
 
 bool CmpccController::observe(double time, const StateEstimate& sample) {

@@ -25,6 +25,11 @@ constexpr SettingField<E> kFields[] = {
                    "Bound the command to the vehicle's tilt and thrust range and the MPC's "
                    "accelerations to what is left of it after the disturbance estimate; off (the "
                    "default) is the paper's command (docs/decisions.md, \"Vehicle envelope\")."),
+    flagSetting<E>("model_vehicle_cut", &E::model_vehicle_cut,
+                   "With enabled off: the observer is fed what the vehicle's own position loop "
+                   "cuts off the command at this envelope (tilt cone, thrust range); the command "
+                   "itself is not bounded (docs/decisions.md, \"The position loop's cut in the "
+                   "observer\")."),
     realSetting<E>("max_tilt", &E::max_tilt, "rad", openBelowRange(0.0, kMaxTilt),
                    "Largest angle of the thrust from world z the command may ask for (up to 66 "
                    "degrees: the default thrust range holds altitude there)."),

@@ -1,14 +1,17 @@
 // The disturbance observer at odometry rate in closed-loop flights of the studies' draws: the
 // figure-eight's fan edge, where the once-per-step update let the vehicle drift before the
-// estimate caught up, and run 126 of the room study, which the per-step update let flip.
+// estimate caught up, and run 126 of the room study, which the per-step update let flip; and a
+// hit after which the position loop's tilt cap cuts the recovery's command.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "cmpcc/run/monte_carlo.hpp"
 #include "cmpcc/run/monte_carlo_draw.hpp"
 #include "cmpcc/scenario/builtin_scenarios.hpp"
+#include "cmpcc/scenario/scenario_flight.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
 #include "cmpcc/sim/flight_run.hpp"
 
@@ -76,6 +79,57 @@ TEST(OdometryRateObserverFlights, RoomRun126DoesNotFlip) {
   EXPECT_GT(flights.odometry_rate.min_clearance_m, -0.02);
   EXPECT_TRUE(flights.odometry_rate.reached_end);
   EXPECT_GT(flights.per_step.max_tracking_error_m, 1.0);
+}
+
+// The 5 N s hit `figure-eight-calm --hit 11,-35.36,-35.36,0,0.1` at odometry rate: after it
+// the plan asks for up to 17 m/s^2, the position loop's 60 degree cap cuts it, and unmodelled
+// that cut is read as a push (measured: up to the estimate's bound of 10 m/s^2 from 11.4 s on,
+// 0.3 s or four time constants after the hit's end; the vehicle swings out again: 4 exits against
+// the baseline's 1). With envelope.model_vehicle_cut the observer is fed what the vehicle could
+// do (measured: 0.88 m/s^2, 2 exits, 0.23 m less error; docs/decisions.md, "The position loop's
+// cut in the observer"). The baseline's single exit is not reached: the second swing is the
+// plan's braking, which the cap cuts too.
+struct HitFlight {
+  double max_estimate_after = 0.0;  ///< largest horizontal estimate from 11.4 s on (m/s^2)
+  sim::FlightMetrics metrics;
+};
+
+HitFlight flyTheDiagonalHit(bool model_cut) {
+  scenario::Scenario calm = scenario::builtinScenario("figure-eight-calm");
+  sim::ImpulseDisturbance hit;
+  hit.start_time = 11.0;
+  hit.duration = 0.1;
+  hit.force = Eigen::Vector3d(-35.36, -35.36, 0.0);
+  calm.disturbances.impulses.push_back(hit);
+  sim::FlightSettings settings = scenario::flightSettings(calm);
+  settings.cmpcc.disturbance_observer.odometry_rate = true;
+  settings.cmpcc.envelope.model_vehicle_cut = model_cut;
+  const sim::FlightLog log = sim::runFlight(calm.reference, calm.corridor, settings);
+  HitFlight flight;
+  for (const sim::FlightTick& tick : log.ticks) {
+    if (tick.time >= 11.4) {
+      flight.max_estimate_after =
+          std::max(flight.max_estimate_after, tick.disturbance_estimate.head<2>().norm());
+    }
+  }
+  flight.metrics = sim::computeMetrics(log);
+  return flight;
+}
+
+TEST(OdometryRateObserverFlights, AfterAHitThePositionLoopsCutIsNotReadAsAPush) {
+  const HitFlight modelled = flyTheDiagonalHit(true);
+  const HitFlight unmodelled = flyTheDiagonalHit(false);
+  std::printf(
+      "diagonal 5 N s hit: estimate after it up to %.2f m/s^2 modelled, %.2f not; exits %d and "
+      "%d, largest error %.3f and %.3f m\n",
+      modelled.max_estimate_after, unmodelled.max_estimate_after, modelled.metrics.corridor_exits,
+      unmodelled.metrics.corridor_exits, modelled.metrics.max_tracking_error_m,
+      unmodelled.metrics.max_tracking_error_m);
+  EXPECT_LT(modelled.max_estimate_after, 1.5);
+  EXPECT_GT(unmodelled.max_estimate_after, 5.0);
+  EXPECT_LE(modelled.metrics.corridor_exits, 2);
+  EXPECT_GE(unmodelled.metrics.corridor_exits, 3);
+  EXPECT_LT(modelled.metrics.max_tracking_error_m, unmodelled.metrics.max_tracking_error_m - 0.1);
 }
 
 }  // namespace

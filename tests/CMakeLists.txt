@@ -59,7 +59,7 @@ set(CMPCC_SLOW_TESTS
   "test_planning_global_planner|RandomWorld.SameSeedSameBits|30"       # 3 s
   "test_scenario_world_scenario|BuiltinScenarios.PlannerMadeScenariosKeepTheirWorldAndAreCovered|30" # 2 s
   "test_scenario_local_corridor_flights|*|120"                         # 6-17 s each
-  "test_run_obstacle_study|ObstacleStudyFlights.*|120"                  # 8 s each
+  "test_run_obstacle_study|ObstacleStudyFlights.*|120"                  # 5-9 s each
 )
 function(cmpcc_timeout seconds out)
   math(EXPR scaled "${seconds} * ${CMPCC_TEST_TIMEOUT_SCALE}")

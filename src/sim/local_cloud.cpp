@@ -29,7 +29,7 @@ constexpr SettingField<S> kFields[] = {
     flagSetting<S>("steer_within_allowance", &S::steer_within_allowance,
                    "With match_robot_radius: the cutter's fallback_robot_radius is the vehicle's "
                    "radius, so a vehicle inside the allowance for the points' motion steers away "
-                   "keeping its own size (false: it holds position)."),
+                   "keeping its own size (false, default: it holds position)."),
     realSetting<S>("prediction_time", &S::prediction_time, "s", closedRange(0.0, 10.0),
                    "Intersected mode: a cluster of returns moving faster than moving_speed is "
                    "swept along its velocity this far ahead (0: no tracking); about the "

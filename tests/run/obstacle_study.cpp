@@ -85,8 +85,8 @@ struct Crossing {
   double ball_radius = 0.0;
 };
 
-// CMPCC in intersected mode on run `index` of the crossing study, `change` applied to its
-// settings after the study's.
+// CMPCC in intersected mode on run `index` of the crossing study with both opt-in mechanisms
+// (forward faces, steering within the allowance), `change` applied after them.
 template <class Change>
 Crossing flyCrossing(std::uint64_t index, Change change) {
   const scenario::Scenario built = scenario::builtinScenario("forest-crossing");
@@ -97,6 +97,8 @@ Crossing flyCrossing(std::uint64_t index, Change change) {
       studyDraw(spec, index, nominalFlightDuration(built.reference, before));
   sim::FlightSettings settings = studyFlightSettings(built, spec, &draw);
   settings.controller = sim::ControllerKind::cmpcc;
+  settings.cmpcc.local_lead_faces = true;
+  settings.local_cloud.steer_within_allowance = true;
   change(settings);
   Crossing result;
   result.metrics = sim::computeMetrics(sim::runFlight(built.reference, built.corridor, settings));
@@ -123,18 +125,42 @@ TEST(ObstacleStudyFlights, ForwardFacesKeepTheDetourOutOfTheBall) {
   EXPECT_LT(without.metrics.min_obstacle_distance_m, -0.1);
 }
 
-// Run 6: a 0.23 m ball crossing at 1.77 m/s. Once the ball comes within the clearance's
-// allowance for its motion, the vehicle holding position from 4 m/s braked blind into it
-// (measured: a collision); cutting again with the vehicle's own radius it steers round and
-// keeps 0.13 m.
+// Run 30: a 0.25 m ball crossing at 1.16 m/s. Once the ball comes within the clearance's
+// allowance for its motion, the vehicle holding position from speed braked blind into it
+// (measured: -0.11 m); cutting again with the vehicle's own radius it steers round, by 16 mm
+// (measured: 0.0156 m; the flight is the same bits on every run, so the bound is its sign).
+// On the study the fallback is worth 1 run in 40 (docs/decisions.md, "Obstacle studies").
 TEST(ObstacleStudyFlights, InsideTheAllowanceTheVehicleSteersInsteadOfHolding) {
   if (test::kSanitizedBuild) GTEST_SKIP() << "two 15 s flights; the cutter's code is in Local*";
-  const Crossing with = flyCrossing(6, [](sim::FlightSettings&) {});
+  const Crossing with = flyCrossing(30, [](sim::FlightSettings&) {});
   EXPECT_EQ(with.metrics.collisions, 0);
-  EXPECT_GT(with.metrics.min_obstacle_distance_m, 0.04);
+  EXPECT_GT(with.metrics.min_obstacle_distance_m, 0.0);
   const Crossing without =
-      flyCrossing(6, [](sim::FlightSettings& s) { s.local_cloud.steer_within_allowance = false; });
+      flyCrossing(30, [](sim::FlightSettings& s) { s.local_cloud.steer_within_allowance = false; });
   EXPECT_GE(without.metrics.collisions, 1);
+  EXPECT_LT(without.metrics.min_obstacle_distance_m, -0.05);
+}
+
+// forest-unmapped (a pillar on the reference, a ball crossing it at 1 m/s) with both: completed,
+// no collision, no corridor exit (measured: 0.153 m from the nearest obstacle, 23.2 s for the
+// 13.1 s reference: it waits in front of the pillar). With the defaults it passes without a
+// collision but leaves the global corridor once beside the pillar
+// (LocalCorridorFlights.ForestUnmappedIsFlownWithoutACollision).
+TEST(ObstacleStudyFlights, WithBothForestUnmappedIsCompleted) {
+  if (test::kSanitizedBuild) GTEST_SKIP() << "a 23 s flight; the step's code is in Controller*";
+  const scenario::Scenario built = scenario::builtinScenario("forest-unmapped");
+  StudySpec spec = crossingStudy(built);
+  addSetting(spec.controller, parseSettingAssignment("corridor_source=2"));
+  sim::FlightSettings settings = studyFlightSettings(built, spec);
+  settings.controller = sim::ControllerKind::cmpcc;
+  settings.cmpcc.local_lead_faces = true;
+  settings.local_cloud.steer_within_allowance = true;
+  const sim::FlightMetrics metrics =
+      sim::computeMetrics(sim::runFlight(built.reference, built.corridor, settings));
+  EXPECT_TRUE(metrics.completed);
+  EXPECT_EQ(metrics.collisions, 0);
+  EXPECT_EQ(metrics.corridor_exits, 0);
+  EXPECT_GT(metrics.min_obstacle_distance_m, 0.05);
 }
 
 }  // namespace

@@ -79,8 +79,9 @@ struct ControllerSettings {
   /// Local corridor modes: each stage's tube also holds the faces of its polyhedron that face
   /// forward (normal within 60 deg of the reference's tangent), so a stage running ahead of its
   /// reference point cannot leave the polyhedron into the points ahead (the slice bounds it
-  /// across the reference only). Default true; false is the paper's prism alone.
-  bool local_lead_faces = true;
+  /// across the reference only). Default false (the paper's prism alone): with it a stop in
+  /// front of a wall across the passage is not held (docs/decisions.md, "Obstacle studies").
+  bool local_lead_faces = false;
   /// The local corridor cutter's settings (local modes only; the cutter is not built in global
   /// mode). max_stages is ignored: the controller sets it to mpc.horizon.
   local::LocalCorridorSettings local_corridor;

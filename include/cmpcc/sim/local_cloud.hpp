@@ -33,8 +33,9 @@ struct LocalCloudSettings {
   /// With match_robot_radius: the cutter's fallback_robot_radius is vehicle_radius, so a vehicle
   /// that comes within the allowance for the points' motion steers away keeping its own size
   /// instead of holding position blind (LocalCorridorSettings::fallback_robot_radius). Default
-  /// true.
-  bool steer_within_allowance = true;
+  /// false: in a sparse scan the smaller radius lets the search pass between a wall's points
+  /// (docs/decisions.md, "Obstacle studies").
+  bool steer_within_allowance = false;
   /// Intersected mode: the returns left (what the map does not know) are grouped into clusters
   /// (points within cluster_distance of each other), each cluster's centroid is matched to the
   /// nearest of the previous scan's, and a cluster moving faster than moving_speed is swept

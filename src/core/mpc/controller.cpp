@@ -611,7 +611,10 @@ CmpccController::TubeSummary CmpccController::buildLocalTubes() {
     }
     // The slice bounds the stage across the reference only: a stage running ahead of its
     // reference point along the tangent could leave the polyhedron into the points in front of
-    // it. Its faces that face forward bound it there (on the face: the QP's margin is made up).
+    // it. Its faces that face forward bound it there, min_overlap inside (the QP's margin is made
+    // up): a plan held at such a face is still a free seed for the next cut, whose spine keeps
+    // the radius plus min_overlap (on the face itself it was not, and the steps alternated
+    // between a blocked and a detoured cut in front of forest-unmapped's pillar for ever).
     if (settings_.local_lead_faces && tube.polyhedron >= 0 && tube.vertexCount() > 0) {
       const Polyhedron& polyhedron = cutter.polyhedron(tube.polyhedron);
       const Eigen::Vector3d ahead = slice_direction.normalized();
@@ -624,7 +627,8 @@ CmpccController::TubeSummary CmpccController::buildLocalTubes() {
         tube.b.conservativeResize(row + 1);
         tube.faces.conservativeResize(row + 1);
         tube.C.row(row) = normal.transpose();
-        tube.b(row) = polyhedron.offset(face) + settings_.mpc.tube_margin;
+        tube.b(row) =
+            polyhedron.offset(face) - cutter.settings().min_overlap + settings_.mpc.tube_margin;
         tube.faces(row) = -1;
       }
     }

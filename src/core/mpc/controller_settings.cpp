@@ -39,10 +39,11 @@ constexpr SettingField<S> kTopLevelFields[] = {
     realSetting<S>("local_seed_length", &S::local_seed_length, "m", closedRange(0.0, 20.0),
                    "Local corridor modes: a seed taken from the reference (no plan yet, or "
                    "after a blocked step) spans at least this far along it."),
-    flagSetting<S>("local_lead_faces", &S::local_lead_faces,
-                   "Local corridor modes: each stage's tube also holds its polyhedron's faces "
-                   "that face forward (within 60 deg of the tangent), so a stage ahead of its "
-                   "reference point stays out of the points ahead; off is the paper's prism."),
+    flagSetting<S>(
+        "local_lead_faces", &S::local_lead_faces,
+        "Local corridor modes: each stage's tube also holds its polyhedron's faces "
+        "that face forward (within 60 deg of the tangent), so a stage ahead of its "
+        "reference point stays out of the points ahead; off (default) is the paper's prism."),
 };
 
 }  // namespace

@@ -60,6 +60,7 @@ set(CMPCC_SLOW_TESTS
   "test_scenario_world_scenario|BuiltinScenarios.PlannerMadeScenariosKeepTheirWorldAndAreCovered|30" # 2 s
   "test_scenario_local_corridor_flights|*|120"                         # 6-17 s each
   "test_run_obstacle_study|ObstacleStudyFlights.*|120"                  # 5-9 s each
+  "test_run_readme_claims|ReadmeClaims.PinnedObstacleStudyOfForestCrossing|240" # 30 s
 )
 function(cmpcc_timeout seconds out)
   math(EXPR scaled "${seconds} * ${CMPCC_TEST_TIMEOUT_SCALE}")

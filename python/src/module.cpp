@@ -351,12 +351,14 @@ void bindSettings(py::module_& m) {
                      "a blocked reference is stopped this far short, 0.3 m")
       .def_readwrite("local_seed_length", &ControllerSettings::local_seed_length,
                      "a seed from the reference spans at least this far, 3 m")
+      .def_readwrite("local_lead_faces", &ControllerSettings::local_lead_faces,
+                     "local tubes also hold their polyhedron's forward faces, False")
       .def_readwrite("local_corridor", &ControllerSettings::local_corridor, "LocalCorridorSettings")
       .def("validate", &ControllerSettings::validate, "Raises ValueError naming an invalid field.");
   setFields(controller,
             {"mpc", "solver", "projection", "tube", "disturbance_observer", "envelope",
              "acceleration_lag", "max_consecutive_failures", "max_estimate_age", "corridor_source",
-             "local_stop_distance", "local_seed_length", "local_corridor"});
+             "local_stop_distance", "local_seed_length", "local_lead_faces", "local_corridor"});
 }
 
 void bindStepResult(py::module_& m) {

@@ -83,3 +83,30 @@ TEST(ReadmeClaims, PinnedMonteCarloStudiesOfRoomAndFigureEight) {
 
 }  // namespace
 }  // namespace cmpcc::test
+
+namespace cmpcc::test {
+namespace {
+
+// The obstacle study (docs/decisions.md, "Obstacle studies"): the first 10 runs of the 200-run
+// `forest-crossing` studies. A ball not in the map crosses the track in every run: the baseline
+// collides in all of them, CMPCC on the global corridor in all but one (a fast ball gone before
+// the vehicle arrives), CMPCC on the local corridor (intersected) in 4. Exact counts: the study
+// is the same bits on every run.
+TEST(ReadmeClaims, PinnedObstacleStudyOfForestCrossing) {
+  if (kSanitizedBuild) GTEST_SKIP() << "pinned Release numbers, 40 flights";
+  const nlohmann::json local =
+      study("--scenario forest-crossing --runs 10 --seed 1 --corridor-source 2",
+            "readme-mc-crossing-local");
+  EXPECT_EQ(local["cmpcc"]["collision_free"]["successes"], 6);
+  EXPECT_EQ(local["tracking"]["collision_free"]["successes"], 0);
+  EXPECT_EQ(local["cmpcc"]["successes"], 4);
+  // README: 52.5 % of 200 runs collision-free.
+  expectRateInside(local["cmpcc"]["collision_free"], 0.525);
+  const nlohmann::json global =
+      study("--scenario forest-crossing --runs 10 --seed 1", "readme-mc-crossing-global");
+  EXPECT_EQ(global["cmpcc"]["collision_free"]["successes"], 1);
+  EXPECT_EQ(global["tracking"]["collision_free"]["successes"], 0);
+}
+
+}  // namespace
+}  // namespace cmpcc::test

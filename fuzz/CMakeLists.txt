@@ -18,6 +18,8 @@ add_library(cmpcc_fuzz_loaders STATIC
   ${src}/sim/flight_faults.cpp
   ${src}/sim/disturbance.cpp
   ${src}/sim/disturbance_fields.cpp
+  ${src}/sim/local_cloud_settings.cpp
+  ${src}/sim/range_sensor_settings.cpp
   ${src}/sim/quadrotor_params.cpp
   ${src}/sim/random.cpp
   ${src}/core/planning/planner_settings.cpp

@@ -16,8 +16,8 @@
 #include "cmpcc/io/world_file.hpp"
 #include "cmpcc/io/yaml_reader.hpp"
 #include "cmpcc/sim/disturbance_fields.hpp"
-#include "cmpcc/sim/local_cloud.hpp"
-#include "cmpcc/sim/range_sensor.hpp"
+#include "cmpcc/sim/local_cloud_settings.hpp"
+#include "cmpcc/sim/range_sensor_settings.hpp"
 
 namespace cmpcc::scenario {
 namespace {

@@ -13,8 +13,8 @@
 #include "cmpcc/scenario/monte_carlo_settings.hpp"
 #include "cmpcc/sim/disturbance.hpp"
 #include "cmpcc/sim/flight_faults.hpp"
-#include "cmpcc/sim/local_cloud.hpp"
-#include "cmpcc/sim/range_sensor.hpp"
+#include "cmpcc/sim/local_cloud_settings.hpp"
+#include "cmpcc/sim/range_sensor_settings.hpp"
 #include "cmpcc/trajectory/trajectory.hpp"
 
 namespace cmpcc::scenario {

@@ -16,6 +16,7 @@
 #include "cmpcc/scenario/scenario_flight.hpp"
 #include "cmpcc/sim/flight_metrics.hpp"
 #include "cmpcc/sim/flight_run.hpp"
+#include "support/build_kind.hpp"
 #include "support/planner_tracks.hpp"
 
 namespace cmpcc::scenario {
@@ -53,8 +54,8 @@ TEST(LocalCorridorFlights, ForestUnmappedIsFlownWithoutACollision) {
 }
 
 TEST(LocalCorridorFlights, UndisturbedPlannerTracksOnTimeWithoutACollision) {
-  // One track of each kind (seed 1): a few seconds each.
-  for (std::size_t i = 0; i < 4; ++i) {
+  // One track of each kind (seed 1): a few seconds each (a sanitizer build: the forest's).
+  for (std::size_t i = 0; i < test::repetitions(4, 1); ++i) {
     const test::PlannerTrack& track = test::plannerTrack(i);
     SCOPED_TRACE(track.name());
     const Scenario scenario = trackScenario(track);

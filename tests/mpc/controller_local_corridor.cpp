@@ -162,7 +162,8 @@ TEST(ControllerLocalCorridor, FliesAroundAnObstacleTheGlobalCorridorDoesNotKnow)
                   .norm(),
               0.1);
   }
-  EXPECT_GE(tracks_flown, 3) << "too few tracks with room for the column";
+  EXPECT_GE(tracks_flown, static_cast<int>(test::repetitions(3, 1)))
+      << "too few tracks with room for the column";
 }
 
 // (2) A wall across the whole passage (floor to ceiling, wall to wall): the local corridor is

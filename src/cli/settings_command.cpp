@@ -20,8 +20,8 @@
 #include "cmpcc/scenario/scenario_flight.hpp"
 #include "cmpcc/sim/disturbance_fields.hpp"
 #include "cmpcc/sim/flight_run.hpp"
-#include "cmpcc/sim/odometry.hpp"
 #include "cmpcc/sim/local_cloud.hpp"
+#include "cmpcc/sim/odometry.hpp"
 #include "cmpcc/sim/range_sensor.hpp"
 #include "commands.hpp"
 

@@ -105,49 +105,40 @@ void printResult(const run::StudyResult& result, const std::string& report) {
     std::cout << "controller options: " << run::controllerArgumentsText(result.spec.controller)
               << "\n";
   }
+  // A rate (success, or collision-free in a study of a world) and its Wilson interval.
+  const auto printRate = [](const char* controller, const char* what, const nlohmann::json& rate) {
+    char line[256];
+    std::snprintf(
+        line, sizeof line, "  %-9s %s %llu/%llu = %5.1f %%  (95 %% Wilson %.1f .. %.1f %%)",
+        controller, what, static_cast<unsigned long long>(rate["successes"].get<std::uint64_t>()),
+        static_cast<unsigned long long>(rate["runs"].get<std::uint64_t>()),
+        rate["success_rate"].is_number() ? 100.0 * rate["success_rate"].get<double>() : 0.0,
+        100.0 * rate["wilson_95"][0].get<double>(), 100.0 * rate["wilson_95"][1].get<double>());
+    std::cout << line << "\n";
+  };
   for (const char* controller : {"cmpcc", "tracking"}) {
     const nlohmann::json& c = summary["controllers"][controller];
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "  %-9s success %llu/%llu = %5.1f %%  (95 %% Wilson %.1f .. %.1f %%)", controller,
-                  static_cast<unsigned long long>(c["successes"].get<std::uint64_t>()),
-                  static_cast<unsigned long long>(c["runs"].get<std::uint64_t>()),
-                  c["success_rate"].is_number() ? 100.0 * c["success_rate"].get<double>() : 0.0,
-                  100.0 * c["wilson_95"][0].get<double>(), 100.0 * c["wilson_95"][1].get<double>());
-    std::cout << line << "\n";
-    if (c.contains("collision_free")) {
-      const nlohmann::json& free = c["collision_free"];
-      std::snprintf(
-          line, sizeof line,
-          "  %-9s collision-free %llu/%llu = %5.1f %%  (95 %% Wilson %.1f .. %.1f %%)", controller,
-          static_cast<unsigned long long>(free["successes"].get<std::uint64_t>()),
-          static_cast<unsigned long long>(free["runs"].get<std::uint64_t>()),
-          free["success_rate"].is_number() ? 100.0 * free["success_rate"].get<double>() : 0.0,
-          100.0 * free["wilson_95"][0].get<double>(), 100.0 * free["wilson_95"][1].get<double>());
-      std::cout << line << "\n";
-    }
+    printRate(controller, "success", c);
+    if (c.contains("collision_free")) printRate(controller, "collision-free", c["collision_free"]);
   }
   if (!summary["sweep"].is_null()) {
     const nlohmann::json& sweep = summary["sweep"];
-    for (const char* controller : {"cmpcc", "tracking"}) {
-      const nlohmann::json& largest = sweep["largest_95"][controller];
+    const auto printLargest = [&sweep](const char* controller, const char* what,
+                                       const nlohmann::json& largest) {
       const auto text = [&](const char* key) {
         return largest[key].is_null()
                    ? std::string("none")
                    : largest[key].dump() + " " + sweep["unit"].get<std::string>();
       };
-      std::cout << "  " << controller << ": success >= 95 % up to "
+      std::cout << "  " << controller << ": " << what << " >= 95 % up to "
                 << sweep["quantity"].get<std::string>() << " " << text("point_estimate")
                 << " (point estimate), " << text("lower_bound") << " (Wilson lower bound)\n";
+    };
+    for (const char* controller : {"cmpcc", "tracking"}) {
+      const nlohmann::json& largest = sweep["largest_95"][controller];
+      printLargest(controller, "success", largest);
       if (largest.contains("collision_free")) {
-        const nlohmann::json& free = largest["collision_free"];
-        const auto free_text = [&](const char* key) {
-          return free[key].is_null() ? std::string("none")
-                                     : free[key].dump() + " " + sweep["unit"].get<std::string>();
-        };
-        std::cout << "  " << controller << ": collision-free >= 95 % up to "
-                  << sweep["quantity"].get<std::string>() << " " << free_text("point_estimate")
-                  << " (point estimate), " << free_text("lower_bound") << " (Wilson lower bound)\n";
+        printLargest(controller, "collision-free", largest["collision_free"]);
       }
     }
   }

@@ -154,25 +154,24 @@ std::string summaryTable(const nlohmann::json& summary, const nlohmann::json& ti
     html += "<tr><th>" + label + "</th><td>" + cell(c.at("cmpcc"), "cmpcc") + "</td><td>" +
             cell(c.at("tracking"), "tracking") + "</td></tr>\n";
   };
-  row("success rate", [](const nlohmann::json& s, const char*) {
-    return std::to_string(s.at("successes").get<std::uint64_t>()) + " / " +
-           std::to_string(s.at("runs").get<std::uint64_t>()) + " = " +
-           (s.at("success_rate").is_number() ? percent(s["success_rate"].get<double>())
-                                             : std::string("&ndash;"));
-  });
-  row("95 % Wilson interval", [](const nlohmann::json& s, const char*) {
-    return percent(s.at("wilson_95").at(0).get<double>()) + " .. " +
-           percent(s.at("wilson_95").at(1).get<double>());
-  });
+  // "k / n = r %" of a rate, and its Wilson interval.
+  const auto rateText = [](const nlohmann::json& rate) {
+    return std::to_string(rate.at("successes").get<std::uint64_t>()) + " / " +
+           std::to_string(rate.at("runs").get<std::uint64_t>()) + " = " +
+           (rate.at("success_rate").is_number() ? percent(rate["success_rate"].get<double>())
+                                                : std::string("&ndash;"));
+  };
+  const auto intervalText = [](const nlohmann::json& rate) {
+    return percent(rate.at("wilson_95").at(0).get<double>()) + " .. " +
+           percent(rate.at("wilson_95").at(1).get<double>());
+  };
+  row("success rate", [&](const nlohmann::json& s, const char*) { return rateText(s); });
+  row("95 % Wilson interval",
+      [&](const nlohmann::json& s, const char*) { return intervalText(s); });
   if (c.at("cmpcc").contains("collision_free")) {
-    row("collision-free rate (95 % Wilson)", [](const nlohmann::json& s, const char*) {
+    row("collision-free rate (95 % Wilson)", [&](const nlohmann::json& s, const char*) {
       const nlohmann::json& free = s.at("collision_free");
-      return std::to_string(free.at("successes").get<std::uint64_t>()) + " / " +
-             std::to_string(free.at("runs").get<std::uint64_t>()) + " = " +
-             (free.at("success_rate").is_number() ? percent(free["success_rate"].get<double>())
-                                                  : std::string("&ndash;")) +
-             " (" + percent(free.at("wilson_95").at(0).get<double>()) + " .. " +
-             percent(free.at("wilson_95").at(1).get<double>()) + ")";
+      return rateText(free) + " (" + intervalText(free) + ")";
     });
   }
   // The per-run metrics a study summarises, as the description labels and rounds them; "-" for

@@ -59,6 +59,21 @@ if(CMPCC_SANITIZE)
   endif()
 endif()
 
+# Compiles through ccache when it is installed. Paths are made relative to the source root, so
+# a tree with the same layout elsewhere shares the cache: the mutation checks' scratch copy
+# (tests/mutation, its build in <copy>/build as this one's is in <root>/build) then compiles
+# only the file a mutation changes instead of the whole library (about six minutes of CI).
+# The sloppiness lets the precompiled headers and freshly copied headers be cached.
+option(CMPCC_CCACHE "Compile through ccache when it is found" ON)
+if(CMPCC_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(CMPCC_CCACHE_PROGRAM ccache)
+  if(CMPCC_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+      CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+      ${CMPCC_CCACHE_PROGRAM})
+  endif()
+endif()
+
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

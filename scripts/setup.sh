@@ -6,7 +6,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 
-packages=(build-essential cmake git pkg-config libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev
+packages=(build-essential cmake ccache git pkg-config libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libalglib-dev chromium
   clang libclang-rt-14-dev  # clang, its sanitizer and libFuzzer runtimes: test.sh, fuzz.sh
   # The Python package (docs/python.md), for Debian's /usr/bin/python3:

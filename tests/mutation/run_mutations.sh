@@ -12,7 +12,8 @@
 #   --list    print the mutations and the tests that must fail, then exit
 #   --jobs    parallel build jobs (default 2)
 # Environment: CMPCC_MUTATION_DIR (default build-mutation/ in the repository: the scratch copy in
-# src/ and its Release build in build/; kept between runs, so a second run builds incrementally).
+# src/ and its Release build in src/build/; kept between runs, so a second run builds
+# incrementally; with ccache, a first run reuses the objects of the tree's own build).
 #   CMPCC_MUTATION_TIMEOUT seconds per test executable run (default 600).
 #   CMPCC_MUTATION_TABLE another table (default tests/mutation/mutations.txt): to try a new
 #   mutation against whole executables (executable:*) before listing the tests that catch it.
@@ -36,7 +37,9 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 table="${CMPCC_MUTATION_TABLE:-$root/tests/mutation/mutations.txt}"
 work="${CMPCC_MUTATION_DIR:-$root/build-mutation}"
 src="$work/src"
-build="$work/build"
+# The build inside the copy, as build/ is inside the tree: with ccache (CMakeLists.txt) the same
+# relative paths hit the tree's cached objects, and only a mutated file is compiled.
+build="$src/build"
 test_timeout="${CMPCC_MUTATION_TIMEOUT:-600}"
 jobs=2
 short=0
@@ -116,7 +119,7 @@ while IFS= read -r -d '' file; do
     cp "$root/$file" "$src/$file"
   fi
 done <"$wanted"
-(cd "$src" && find . -path ./report/dist -prune -o \( -type f -o -type l \) -printf '%P\0') |
+(cd "$src" && find . \( -path ./report/dist -o -path ./build \) -prune -o \( -type f -o -type l \) -printf '%P\0') |
   sort -z -u >"$present"
 removed=0
 while IFS= read -r -d '' file; do
@@ -124,7 +127,7 @@ while IFS= read -r -d '' file; do
   removed=$((removed + 1))
 done < <(comm -z -23 "$present" "$wanted")
 [ "$removed" -eq 0 ] || log "deleted $removed file(s) git no longer has from the scratch copy"
-find "$src" -mindepth 1 -type d -empty -delete
+find "$src" -mindepth 1 -type d -empty -not -path "$src/build" -not -path "$src/build/*" -delete
 
 # The report bundle is built by npm (ignored by git): `cmpcc fly` needs it for report.html.
 if [ -d "$root/report/dist" ]; then

@@ -230,7 +230,8 @@ TEST(ControllerLocalCorridor, StopsShortOfAFilledPassageAndSaysWhy) {
 // local corridor keeps the radius from every point and the flight the reference's pace (within
 // 2 % of its duration; the global corridor's flights complete on the reference's clock).
 TEST(ControllerLocalCorridor, UndisturbedPlannerTracksKeepTheRadiusAndThePace) {
-  for (std::size_t index = 0; index < test::repetitions(8, 4); ++index) {
+  // The sanitizer build flies a forest and a room (a minute there).
+  for (std::size_t index = 0; index < test::repetitions(8, 2); ++index) {
     const test::PlannerTrack& track = test::plannerTrack(index);
     SCOPED_TRACE(track.name());
     const std::vector<Eigen::Vector3d> cloud = worldCloud(track.world.world, kSpacing);

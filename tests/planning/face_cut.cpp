@@ -12,6 +12,7 @@
 #include "cmpcc/planning/face_cut.hpp"
 #include "cmpcc/planning/global_planner.hpp"
 #include "cmpcc/planning/random_world.hpp"
+#include "support/build_kind.hpp"
 
 namespace cmpcc::planning {
 namespace {
@@ -19,7 +20,9 @@ namespace {
 TEST(FaceCut, PlannedCorridorsMeetFaceToFaceAndStillCoverTheReference) {
   int planned = 0;
   int plannable = 0;
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+  // The sanitizer build plans seed 1's eight tracks (two minutes there).
+  const std::uint64_t seeds = test::repetitions(3, 1);
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
     for (WorldKind kind : {WorldKind::forest, WorldKind::room, WorldKind::window, WorldKind::lap}) {
       for (CorridorKind corridor_kind : {CorridorKind::box, CorridorKind::polyhedron}) {
         SCOPED_TRACE(std::string(toString(kind)) + " seed " + std::to_string(seed) +
@@ -73,7 +76,7 @@ TEST(FaceCut, PlannedCorridorsMeetFaceToFaceAndStillCoverTheReference) {
   }
   std::printf("cut %d of %d planned tracks\n", planned, plannable);
   // Measured: 22 of the 24 (the two that fail say which pair).
-  EXPECT_GE(planned, 12);
+  EXPECT_GE(planned, static_cast<int>(test::repetitions(12, 4)));
   EXPECT_GE(3 * planned, 2 * plannable);
 }
 

@@ -112,6 +112,8 @@ const char* sourceName(PlanSource source) {
       return "reinitialized";
     case PlanSource::stop:
       return "stop";
+    case PlanSource::escape:
+      return "escape";
   }
   return "unknown";
 }
@@ -353,12 +355,17 @@ void bindSettings(py::module_& m) {
                      "a seed from the reference spans at least this far, 3 m")
       .def_readwrite("local_lead_faces", &ControllerSettings::local_lead_faces,
                      "local tubes also hold their polyhedron's forward faces, False")
+      .def_readwrite("local_slice_at_plan", &ControllerSettings::local_slice_at_plan,
+                     "local tubes are sliced where the previous plan is, False")
+      .def_readwrite("local_escape_speed", &ControllerSettings::local_escape_speed,
+                     "inside the clearance of points, move away at this speed, 0 m/s")
       .def_readwrite("local_corridor", &ControllerSettings::local_corridor, "LocalCorridorSettings")
       .def("validate", &ControllerSettings::validate, "Raises ValueError naming an invalid field.");
   setFields(controller,
             {"mpc", "solver", "projection", "tube", "disturbance_observer", "envelope",
              "acceleration_lag", "max_consecutive_failures", "max_estimate_age", "corridor_source",
-             "local_stop_distance", "local_seed_length", "local_lead_faces", "local_corridor"});
+             "local_stop_distance", "local_seed_length", "local_lead_faces", "local_slice_at_plan",
+             "local_escape_speed", "local_corridor"});
 }
 
 void bindStepResult(py::module_& m) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -307,6 +308,64 @@ TEST(ControllerLocalCorridor, IntersectedTubesAreBothSlices) {
     estimate = {next.position, next.velocity};
   }
   EXPECT_GT(global_rows, 0);
+}
+
+// A post 0.1 m beside the vehicle, inside the cutter's 0.15 m clearance: no corridor holds the
+// vehicle. It moves away from the post (horizontally, at most local_escape_speed), re-planned
+// each step, until a corridor holds it again: with 1.5 m/s and the acceleration limit of
+// 10 m/s^2 the 5 cm take 0.1 s, so a few steps. With the speed 0 it holds still beside the post
+// (the stop), however long.
+TEST(ControllerLocalCorridor, InsideTheClearanceTheVehicleMovesAwayFromThePoints) {
+  const test::PlannerTrack& track = test::plannerTrack(0);
+  const Eigen::Vector3d start = track.reference.position(track.reference.startTime());
+  std::vector<Eigen::Vector3d> post;
+  for (int i = -5; i <= 5; ++i) post.push_back(start + Eigen::Vector3d(0.0, 0.1, 0.05 * i));
+  const auto postDistance = [&](const Eigen::Vector3d& p) {
+    double least = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& q : post) least = std::min(least, (p - q).norm());
+    return least;
+  };
+  for (const double speed : {1.5, 0.0}) {
+    SCOPED_TRACE(speed);
+    ControllerSettings settings = localSettings(CorridorSource::local);
+    settings.local_escape_speed = speed;
+    CmpccController controller(track.reference, track.corridor, settings);
+    controller.setPointCloud(post, 0.0);
+    StateEstimate estimate{start, Eigen::Vector3d::Zero()};
+    double time = 0.0;
+    int first_solved = -1;
+    double least = postDistance(start);
+    for (int step = 0; step < 20 && first_solved < 0; ++step) {
+      const TrajectoryPlan& plan = controller.step(time, estimate);
+      ASSERT_TRUE(plan.isFinite());
+      const StepReport& report = controller.lastStep();
+      if (report.source == PlanSource::solved) {
+        first_solved = step;
+        break;
+      }
+      EXPECT_EQ(report.failure, FailureReason::no_local_corridor);
+      EXPECT_EQ(report.source, speed > 0.0 ? PlanSource::escape : PlanSource::stop);
+      for (int j = 1; j <= 10; ++j) {
+        const PlanSample sample = plan.sample(time + 0.01 * j);
+        EXPECT_LE(sample.velocity.head<2>().norm(), speed + 1e-9);
+        EXPECT_LE(sample.velocity.y(), 1e-12) << "towards the post";
+        least = std::min(least, postDistance(sample.position));
+      }
+      time += settings.mpc.dt;
+      const PlanSample next = plan.sample(time);
+      estimate = {next.position, next.velocity};
+    }
+    if (speed > 0.0) {
+      EXPECT_GE(first_solved, 1);
+      EXPECT_LE(first_solved, 6) << "still inside the clearance";
+      EXPECT_GT(controller.statistics().local_escape_steps, 0);
+      EXPECT_GE(least, postDistance(start) - 1e-12) << "closer to the post";
+    } else {
+      EXPECT_EQ(first_solved, -1);
+      EXPECT_EQ(controller.statistics().local_escape_steps, 0);
+      EXPECT_LT((estimate.position - start).norm(), 1e-12);
+    }
+  }
 }
 
 // No cloud yet, or more points than the cutter holds: no corridor, a stop at once, the reason

@@ -116,6 +116,8 @@ void writeAroundSetSetting(ControllerSettings& settings, const std::string& key,
       : name == "local_stop_distance" ? (settings.local_stop_distance = values[0], true)
       : name == "local_seed_length"   ? (settings.local_seed_length = values[0], true)
       : name == "local_lead_faces"    ? (settings.local_lead_faces = values[0] != 0.0, true)
+      : name == "local_slice_at_plan" ? (settings.local_slice_at_plan = values[0] != 0.0, true)
+      : name == "local_escape_speed"  ? (settings.local_escape_speed = values[0], true)
                                       : false;
   ASSERT_TRUE(written) << key;
 }
@@ -130,7 +132,7 @@ TEST(SettingsDescription, ListsEveryFieldOnceInTheDocumentedOrder) {
                             projectionSettingFields().size() + tubeSettingFields().size() +
                             disturbanceObserverSettingFields().size() +
                             vehicleEnvelopeSettingFields().size() +
-                            local::localCorridorSettingFields().size() + 7);
+                            local::localCorridorSettingFields().size() + 9);
   std::set<std::string> keys;
   for (const SettingDescription& setting : all) {
     EXPECT_TRUE(keys.insert(setting.key).second) << "twice: " << setting.key;
@@ -152,7 +154,7 @@ TEST(SettingsDescription, ListsEveryFieldOnceInTheDocumentedOrder) {
     EXPECT_NE(findSetting(key), nullptr) << key;
   }
   EXPECT_EQ(std::string(all.front().key), "mpc.dt");
-  EXPECT_EQ(std::string(all.back().key), "local_lead_faces");
+  EXPECT_EQ(std::string(all.back().key), "local_escape_speed");
   EXPECT_EQ(findSetting("mpc.nothing"), nullptr);
   EXPECT_EQ(findSetting(""), nullptr);
   EXPECT_EQ(std::string(findSetting("mpc.horizon")->rule), "[5, 400]");

@@ -141,6 +141,28 @@ TEST(ObstacleStudyFlights, InsideTheAllowanceTheVehicleSteersInsteadOfHolding) {
   EXPECT_LT(without.metrics.min_obstacle_distance_m, -0.05);
 }
 
+// Run 0 with neither of the two above. Sliced at the stages' reference points, the tube binds a
+// plan that lags them (slowing for the detour) to polyhedra further along the detour than it can
+// reach within the stages' time, and it bought tube slack towards the ball instead (measured:
+// -0.37 m). Sliced where the previous plan is (local_slice_at_plan) it passes 0.15 m clear.
+// Both bounds are a third of those margins.
+TEST(ObstacleStudyFlights, SlicedWhereThePlanIsItsDetourIsReachable) {
+  if (test::kSanitizedBuild) GTEST_SKIP() << "two 15 s flights; the step's code is in Controller*";
+  const auto sliced = [](bool at_plan) {
+    return [at_plan](sim::FlightSettings& s) {
+      s.cmpcc.local_lead_faces = false;
+      s.local_cloud.steer_within_allowance = false;
+      s.cmpcc.local_slice_at_plan = at_plan;
+    };
+  };
+  const Crossing with = flyCrossing(0, sliced(true));
+  EXPECT_EQ(with.metrics.collisions, 0);
+  EXPECT_GT(with.metrics.min_obstacle_distance_m, 0.05);
+  const Crossing without = flyCrossing(0, sliced(false));
+  EXPECT_GE(without.metrics.collisions, 1);
+  EXPECT_LT(without.metrics.min_obstacle_distance_m, -0.1);
+}
+
 // forest-unmapped (a pillar on the reference, a ball crossing it at 1 m/s) with both: completed,
 // no collision, no corridor exit (measured: 0.153 m from the nearest obstacle, 23.2 s for the
 // 13.1 s reference: it waits in front of the pillar). With the defaults it passes without a

@@ -55,6 +55,9 @@ enum class PlanSource {
   previous_plan,  ///< the solve failed: the previous plan, continued in time
   reinitialized,  ///< failures in a row: state re-initialised and solved from cold
   stop,           ///< nothing usable: hold the current position (brake)
+  /// Local corridor modes, the vehicle within the clearance of points (no corridor holds it):
+  /// move away from them at local_escape_speed, then brake (ControllerSettings).
+  escape,
 };
 const char* toString(PlanSource source);
 
@@ -178,6 +181,9 @@ struct ControllerStatistics {
   std::int64_t local_corridor_failures = 0;
   /// Local corridor modes: steps cut with the fallback radius (LocalCorridorStep).
   std::int64_t local_fallback_radius_steps = 0;
+  /// Local corridor modes: steps that moved away from points within the clearance
+  /// (PlanSource::escape) instead of stopping.
+  std::int64_t local_escape_steps = 0;
 };
 
 class CmpccController {
@@ -294,6 +300,15 @@ class CmpccController {
   /// Builds and solves the QP from `initial`; on success plan_ holds the new plan.
   SolveOutcome solve(double time, const MpcState& initial, bool warm);
   void holdPosition(double time, const Eigen::Vector3d& position);
+  /// The horizontal direction away from the cloud's points within the local corridor's clearance
+  /// of `position`, each weighted by how deep inside the clearance it is; false when there is
+  /// none (no such point, or they surround the position evenly).
+  bool escapeDirection(const Eigen::Vector3d& position, Eigen::Vector3d* away) const;
+  /// The escape plan: from `position` at `velocity`, constant accelerations (within
+  /// mpc.acceleration_limit on every axis) to `target` velocity, then to rest on a stage of the
+  /// horizon, and rest there; exact under zero jerk.
+  void escapePlan(double time, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
+                  const Eigen::Vector3d& target);
   /// With the envelope enabled: sets the QP's acceleration bounds from the envelope and the
   /// current disturbance estimate, and brings `initial`'s accelerations within them.
   void applyEnvelope(MpcState& initial);

@@ -82,6 +82,20 @@ struct ControllerSettings {
   /// across the reference only). Default false (the paper's prism alone): with it a stop in
   /// front of a wall across the passage is not held (docs/decisions.md, "Obstacle studies").
   bool local_lead_faces = false;
+  /// Local corridor modes, a plan seeded from the previous one: each stage's tube is the slice
+  /// in the plane through the previous plan's position at that stage (normal to the reference's
+  /// tangent there), not through the stage's reference point. A plan lagging its reference
+  /// (slowing for a detour) then gets the polyhedra it reaches at that time; sliced at the
+  /// reference it is bound to polyhedra further along a turning detour, out of its reach, and
+  /// buys tube slack towards the obstacle instead. Default off (the paper's slice at the
+  /// reference): with it forest-unmapped's pillar is hit (docs/decisions.md, "Obstacle studies").
+  bool local_slice_at_plan = false;
+  /// Local corridor modes: when the vehicle is within the clearance of points (no corridor can
+  /// hold it), it moves away from them at this speed (m/s, horizontally) and brakes, re-planned
+  /// every step, instead of holding still where a moving obstacle runs into it; 0 (default)
+  /// holds (the stop): on the crossing study it moved no rate and a wall's stop was not held
+  /// (docs/decisions.md, "Obstacle studies"). [0, 5].
+  double local_escape_speed = 0.0;
   /// The local corridor cutter's settings (local modes only; the cutter is not built in global
   /// mode). max_stages is ignored: the controller sets it to mpc.horizon.
   local::LocalCorridorSettings local_corridor;

@@ -27,6 +27,9 @@ constexpr double kMaxSeedStretch = 4.0;
 // A local polyhedron's face bounds a stage along the track when its normal is within 60 deg of
 // the reference's tangent.
 constexpr double kLeadFaceCosine = 0.5;
+// The escape direction's resultant must be at least this fraction of the points' summed weight:
+// below it they surround the vehicle (a way out one side is no better than the other).
+constexpr double kEscapeBalance = 0.2;
 
 const Corridor& nonEmpty(const Corridor& corridor) {
   if (corridor.empty()) {
@@ -118,6 +121,8 @@ const char* toString(PlanSource source) {
       return "previous plan (solve failed)";
     case PlanSource::reinitialized:
       return "re-initialised after repeated failures";
+    case PlanSource::escape:
+      return "escape from points within the clearance";
     case PlanSource::stop:
       return "stop: holding position";
   }
@@ -594,7 +599,13 @@ CmpccController::TubeSummary CmpccController::buildLocalTubes() {
     } else {
       // Nearest to where the previous plan is at this stage: a detour's side is kept.
       const Eigen::Vector3d& anchor = seed_from_plan_ ? seed_[i] : stage.position;
-      preferred = spineCrossing(stage.position, direction.normalized(), anchor, &point);
+      // With local_slice_at_plan, the plane through where the previous plan is at this stage:
+      // a plan lagging its reference is then bounded by the polyhedra it reaches in time, not
+      // by those a detour turns through ahead of it (which it cannot reach within the stage's
+      // time, so it bought slack towards the obstacle instead).
+      const Eigen::Vector3d& through =
+          settings_.local_slice_at_plan && seed_from_plan_ ? seed_[i] : stage.position;
+      preferred = spineCrossing(through, direction.normalized(), anchor, &point);
     }
     const Eigen::Vector3d slice_direction =
         capped && stop_normal_.squaredNorm() > 0.0 ? stop_normal_ : direction;
@@ -797,6 +808,67 @@ void CmpccController::holdPosition(double time, const Eigen::Vector3d& position)
   plan_solved_ = false;
 }
 
+bool CmpccController::escapeDirection(const Eigen::Vector3d& position,
+                                      Eigen::Vector3d* away) const {
+  const local::LocalCorridorSettings& cutter = cutter_->settings();
+  const double clearance = cutter.robot_radius + cutter.min_overlap;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double weight = 0.0;
+  for (std::size_t i = 0; i < cloud_.count; ++i) {
+    const Eigen::Vector3d offset = position - cloud_[i];
+    const double distance = offset.norm();
+    if (!(distance < clearance) || distance == 0.0) continue;
+    const double depth = clearance - distance;
+    const Eigen::Vector2d horizontal = offset.head<2>();
+    const double length = horizontal.norm();
+    if (length == 0.0) continue;
+    sum += depth * horizontal / length;
+    weight += depth;
+  }
+  // Points all around (in a gap narrower than the clearance) leave no side to move to.
+  if (!(weight > 0.0) || sum.norm() < kEscapeBalance * weight) return false;
+  *away = Eigen::Vector3d(sum.x(), sum.y(), 0.0).normalized();
+  return true;
+}
+
+void CmpccController::escapePlan(double time, const Eigen::Vector3d& position,
+                                 const Eigen::Vector3d& velocity, const Eigen::Vector3d& target) {
+  const double reference_time = plan_.stateAt(time)(kAxisT);
+  const double dt = plan_.dt();
+  const int horizon = plan_.horizon();
+  const double limit = settings_.mpc.acceleration_limit.minCoeff();
+  const auto stagesFor = [&](const Eigen::Vector3d& change) {
+    return std::max(1, static_cast<int>(std::ceil(change.norm() / (limit * dt))));
+  };
+  // Both phases on whole stages within the horizon (harder than the limit only where the
+  // horizon is too short for them).
+  int to_target = std::min(stagesFor(target - velocity), horizon - 1);
+  int to_rest = std::min(stagesFor(target), horizon - to_target);
+  to_target = std::max(to_target, 1);
+  const Eigen::Vector3d first = (target - velocity) / (to_target * dt);
+  const Eigen::Vector3d second = -target / (to_rest * dt);
+  plan_.setStartTime(time);
+  Eigen::Vector3d p = position;
+  Eigen::Vector3d v = velocity;
+  for (int k = 0; k <= horizon; ++k) {
+    const Eigen::Vector3d a = k < to_target             ? first
+                              : k < to_target + to_rest ? second
+                                                        : Eigen::Vector3d::Zero();
+    MpcState& state = plan_.state(k);
+    state.setZero();
+    for (int axis = 0; axis < 3; ++axis) {
+      state(3 * axis) = p(axis);
+      state(3 * axis + 1) = k < to_target + to_rest ? v(axis) : 0.0;
+      state(3 * axis + 2) = a(axis);
+    }
+    state(kAxisT) = reference_time;
+    p += v * dt + 0.5 * dt * dt * a;
+    v += dt * a;
+  }
+  for (int k = 0; k < horizon; ++k) plan_.input(k).setZero();
+  plan_solved_ = false;
+}
+
 bool CmpccController::odometryRateObserver() const {
   return settings_.disturbance_observer.enabled && settings_.disturbance_observer.odometry_rate;
 }
@@ -959,7 +1031,19 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
     const Eigen::Vector3d stop_point =
         stopped || !estimate_valid ? plan_.sample(time).position : estimate.position;
     report.source = PlanSource::previous_plan;
-    if (report.failure == FailureReason::no_local_corridor) {
+    Eigen::Vector3d away;
+    if (report.failure == FailureReason::no_local_corridor && estimate_valid &&
+        settings_.local_escape_speed > 0.0 &&
+        report.local.status == local::LocalCorridorStatus::blocked &&
+        cutter_->blockedStage() == 0 && escapeDirection(estimate.position, &away)) {
+      // Inside the clearance no corridor holds the vehicle, and holding still there is what a
+      // moving obstacle runs into: away from the points, re-planned every step until a
+      // corridor holds it again.
+      ++statistics_.local_escape_steps;
+      escapePlan(time, estimate.position, estimate.velocity, settings_.local_escape_speed * away);
+      report.source = PlanSource::escape;
+      phase_ = ControllerPhase::stopped;
+    } else if (report.failure == FailureReason::no_local_corridor) {
       // Nothing says where the points are: the previous plan may run into them.
       ++statistics_.stops;
       holdPosition(time, stop_point);

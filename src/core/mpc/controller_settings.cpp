@@ -44,6 +44,14 @@ constexpr SettingField<S> kTopLevelFields[] = {
         "Local corridor modes: each stage's tube also holds its polyhedron's faces "
         "that face forward (within 60 deg of the tangent), so a stage ahead of its "
         "reference point stays out of the points ahead; off (default) is the paper's prism."),
+    flagSetting<S>("local_slice_at_plan", &S::local_slice_at_plan,
+                   "Local corridor modes: each stage's tube is sliced where the previous plan is "
+                   "at that stage, not at its reference point, so a plan lagging its reference "
+                   "is bound by the polyhedra it reaches; off (default) is the paper's slice."),
+    realSetting<S>(
+        "local_escape_speed", &S::local_escape_speed, "m/s", closedRange(0.0, 5.0),
+        "Local corridor modes: a vehicle within the clearance of points moves away "
+        "from them at this speed, then brakes, instead of holding still; 0 (default) holds."),
 };
 
 }  // namespace

@@ -36,6 +36,10 @@ Scenario trackScenario(const test::PlannerTrack& track) {
 }
 
 TEST(LocalCorridorFlights, ForestUnmappedIsFlownWithoutACollision) {
+  if (test::kSanitizedBuild) {
+    GTEST_SKIP() << "a minute there; the cloud's and the cut's code run in LocalCloud*, "
+                    "UnmappedObstacles* and ControllerLocalCorridor*";
+  }
   const Scenario scenario = builtinScenario("forest-unmapped");
   const sim::FlightSettings settings = localSettings(scenario);
   const sim::FlightLog log = sim::runFlight(scenario.reference, scenario.corridor, settings);
@@ -73,6 +77,10 @@ TEST(LocalCorridorFlights, UndisturbedPlannerTracksOnTimeWithoutACollision) {
 // A wall the map does not have, across the whole world at half the track: no passage, so the
 // corridor is blocked, the vehicle stops short of it and the log says so.
 TEST(LocalCorridorFlights, AnUnmappedWallEndsInAStopShortOfItWithTheReason) {
+  if (test::kSanitizedBuild) {
+    GTEST_SKIP() << "80 s there; the blocked cut's stop runs in "
+                    "ControllerLocalCorridor.StopsShortOfAFilledPassageAndSaysWhy";
+  }
   Scenario scenario = builtinScenario("forest");
   const double crossing = 0.5 * scenario.reference.duration();
   const TrajectorySample at =

@@ -842,9 +842,8 @@ void CmpccController::escapePlan(double time, const Eigen::Vector3d& position,
   };
   // Both phases on whole stages within the horizon (harder than the limit only where the
   // horizon is too short for them).
-  int to_target = std::min(stagesFor(target - velocity), horizon - 1);
-  int to_rest = std::min(stagesFor(target), horizon - to_target);
-  to_target = std::max(to_target, 1);
+  const int to_target = std::min(stagesFor(target - velocity), horizon - 1);
+  const int to_rest = std::min(stagesFor(target), horizon - to_target);
   const Eigen::Vector3d first = (target - velocity) / (to_target * dt);
   const Eigen::Vector3d second = -target / (to_rest * dt);
   plan_.setStartTime(time);

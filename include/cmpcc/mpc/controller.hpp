@@ -299,16 +299,17 @@ class CmpccController {
                  PolygonTube& tube);
   /// Builds and solves the QP from `initial`; on success plan_ holds the new plan.
   SolveOutcome solve(double time, const MpcState& initial, bool warm);
+  /// The stop plan: velocityPlan from rest to rest, i.e. `position` held.
   void holdPosition(double time, const Eigen::Vector3d& position);
   /// The horizontal direction away from the cloud's points within the local corridor's clearance
   /// of `position`, each weighted by how deep inside the clearance it is; false when there is
   /// none (no such point, or they surround the position evenly).
   bool escapeDirection(const Eigen::Vector3d& position, Eigen::Vector3d* away) const;
-  /// The escape plan: from `position` at `velocity`, constant accelerations (within
-  /// mpc.acceleration_limit on every axis) to `target` velocity, then to rest on a stage of the
-  /// horizon, and rest there; exact under zero jerk.
-  void escapePlan(double time, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
-                  const Eigen::Vector3d& target);
+  /// A plan without a solve (the escape, the stop): from `position` at `velocity`, constant
+  /// accelerations (within mpc.acceleration_limit on every axis) to `target` velocity, then to
+  /// rest on a stage of the horizon, and rest there; exact under zero jerk.
+  void velocityPlan(double time, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
+                    const Eigen::Vector3d& target);
   /// With the envelope enabled: sets the QP's acceleration bounds from the envelope and the
   /// current disturbance estimate, and brings `initial`'s accelerations within them.
   void applyEnvelope(MpcState& initial);

@@ -796,16 +796,7 @@ Eigen::Vector3d CmpccController::advanceVehicleLag(double time) {
 }
 
 void CmpccController::holdPosition(double time, const Eigen::Vector3d& position) {
-  const double reference_time = plan_.stateAt(time)(kAxisT);
-  plan_.setStartTime(time);
-  for (int k = 0; k <= plan_.horizon(); ++k) {
-    MpcState& state = plan_.state(k);
-    state.setZero();
-    for (int axis = 0; axis < 3; ++axis) state(3 * axis) = position(axis);
-    state(kAxisT) = reference_time;
-  }
-  for (int k = 0; k < plan_.horizon(); ++k) plan_.input(k).setZero();
-  plan_solved_ = false;
+  velocityPlan(time, position, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
 }
 
 bool CmpccController::escapeDirection(const Eigen::Vector3d& position,
@@ -831,8 +822,8 @@ bool CmpccController::escapeDirection(const Eigen::Vector3d& position,
   return true;
 }
 
-void CmpccController::escapePlan(double time, const Eigen::Vector3d& position,
-                                 const Eigen::Vector3d& velocity, const Eigen::Vector3d& target) {
+void CmpccController::velocityPlan(double time, const Eigen::Vector3d& position,
+                                   const Eigen::Vector3d& velocity, const Eigen::Vector3d& target) {
   const double reference_time = plan_.stateAt(time)(kAxisT);
   const double dt = plan_.dt();
   const int horizon = plan_.horizon();
@@ -845,7 +836,8 @@ void CmpccController::escapePlan(double time, const Eigen::Vector3d& position,
   const int to_target = std::min(stagesFor(target - velocity), horizon - 1);
   const int to_rest = std::min(stagesFor(target), horizon - to_target);
   const Eigen::Vector3d first = (target - velocity) / (to_target * dt);
-  const Eigen::Vector3d second = -target / (to_rest * dt);
+  // 0 - target, not -target: a hold's accelerations stay +0 (a -0 would print as "-0").
+  const Eigen::Vector3d second = (Eigen::Vector3d::Zero() - target) / (to_rest * dt);
   plan_.setStartTime(time);
   Eigen::Vector3d p = position;
   Eigen::Vector3d v = velocity;
@@ -1039,7 +1031,7 @@ const TrajectoryPlan& CmpccController::step(double time, const StateEstimate& es
       // moving obstacle runs into: away from the points, re-planned every step until a
       // corridor holds it again.
       ++statistics_.local_escape_steps;
-      escapePlan(time, estimate.position, estimate.velocity, settings_.local_escape_speed * away);
+      velocityPlan(time, estimate.position, estimate.velocity, settings_.local_escape_speed * away);
       report.source = PlanSource::escape;
       phase_ = ControllerPhase::stopped;
     } else if (report.failure == FailureReason::no_local_corridor) {

@@ -22,6 +22,7 @@
 #include "cmpcc/geometry/union_clearance.hpp"
 #include "cmpcc/local/local_corridor_cutter.hpp"
 #include "cmpcc/local/local_corridor_settings.hpp"
+#include "cmpcc/local/moving_obstacle.hpp"
 #include "cmpcc/local/point_span.hpp"
 #include "cmpcc/mpc/contouring_problem.hpp"
 #include "cmpcc/mpc/controller.hpp"

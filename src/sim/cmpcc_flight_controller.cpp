@@ -131,6 +131,7 @@ void CmpccFlightController::receiveScan(RangeScan& scan) {
   if (!local_corridor_) return;
   cloud_->take(scan);
   controller_.setPointCloud(local::PointSpan(cloud_->points()), scan.time);
+  controller_.setMovingObstacles(cloud_->movingObstacles());
 }
 
 }  // namespace cmpcc::sim

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 
 #include "cmpcc/sim/obstacle_field.hpp"
@@ -22,6 +23,14 @@ constexpr double kMaxTrackedSize = 2.0;
 constexpr double kMatchSpeed = 4.0;
 // Spacing of a swept cluster's copies along its path (m): half a cutter cell.
 constexpr double kSweepStep = 0.1;
+// A track's velocity moves this fraction of the way to each new scan's estimate (about three
+// scans' average).
+constexpr double kTrackVelocityGain = 0.35;
+// How fast (m/s) a track's position is let drift from its prediction and still be matched.
+constexpr double kTrackDrift = 1.0;
+// A cluster tracked this long (s, three scans at 10 Hz) is static or moving by the distance its
+// centroid went; before, neither (it is in the latest scan's cloud only).
+constexpr double kMinTrackAge = 0.25;
 
 // The xy footprint of a solid.
 void footprint(const planning::OrientedBox& box, Eigen::Vector2d& low, Eigen::Vector2d& high) {
@@ -155,6 +164,7 @@ void LocalCloud::take(const RangeScan& scan) {
       points_.push_back(point);
     }
   }
+  moving_obstacles_.clear();
   if (!subtract_) return;
   if (settings_.prediction_time > 0.0) sweepMovingClusters(scan.time);
   if (settings_.accumulated_scans <= 1) return;
@@ -163,14 +173,24 @@ void LocalCloud::take(const RangeScan& scan) {
   // and their sweep.
   const std::size_t own = points_.size() - swept_;
   const bool tracked = settings_.prediction_time > 0.0;
-  const auto moving = [&](std::size_t i) {
-    return tracked &&
-           velocities_[static_cast<std::size_t>(cluster_[i])].norm() > settings_.moving_speed;
-  };
+  const auto moving = [&](std::size_t i) { return tracked && movingCluster(cluster_[i]); };
   history_.emplace_back();
   scan_.clear();
+  // With moving obstacles, only a cluster tracked as static joins the history: one tracked for
+  // less than kMinTrackAge may move, and would otherwise stay where it was seen for
+  // accumulated_scans scans, in front of the vehicle.
+  const auto confirmed_static = [&](std::size_t i) {
+    return !settings_.moving_obstacles ||
+           cluster_state_[static_cast<std::size_t>(cluster_[i])] == ClusterState::static_;
+  };
   for (std::size_t i = 0; i < own; ++i) {
-    (moving(i) ? scan_ : history_.back()).push_back(points_[i]);
+    if (moving(i)) {
+      scan_.push_back(points_[i]);
+    } else if (confirmed_static(i)) {
+      history_.back().push_back(points_[i]);
+    } else {
+      scan_.push_back(points_[i]);
+    }
   }
   scan_.insert(scan_.end(), points_.begin() + static_cast<std::ptrdiff_t>(own), points_.end());
   while (history_.size() > static_cast<std::size_t>(settings_.accumulated_scans)) {
@@ -181,6 +201,102 @@ void LocalCloud::take(const RangeScan& scan) {
     points_.insert(points_.end(), old.begin(), old.end());
   }
   points_.insert(points_.end(), scan_.begin(), scan_.end());
+}
+
+double LocalCloud::trackGate(const local::MovingObstacle& track, double time) const {
+  return settings_.cluster_distance + track.radius + kTrackDrift * (time - track.stamp);
+}
+
+bool LocalCloud::movingCluster(int cluster) const {
+  const auto c = static_cast<std::size_t>(cluster);
+  if (settings_.moving_obstacles) return cluster_state_[c] == ClusterState::moving;
+  const Eigen::Vector3d& velocity = velocities_[c];
+  return velocity.norm() > settings_.moving_speed && !velocity.isZero();
+}
+
+void LocalCloud::trackClusters(double time, const std::vector<Eigen::Vector3d>& lower,
+                               const std::vector<Eigen::Vector3d>& upper) {
+  const std::size_t clusters = centroids_.size();
+  std::vector<double> reach(clusters, 0.0);
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const auto c = static_cast<std::size_t>(cluster_[i]);
+    reach[c] = std::max(reach[c], (points_[i] - centroids_[c]).norm());
+  }
+  cluster_state_.assign(clusters, ClusterState::unconfirmed);
+  std::vector<char> seen(tracks_.size(), 0);
+  const std::size_t old_tracks = tracks_.size();
+  for (std::size_t c = 0; c < clusters; ++c) {
+    // A wall or a long obstacle: its visible part moves with the viewpoint, not with it.
+    if ((upper[c] - lower[c]).maxCoeff() > kMaxTrackedSize) {
+      cluster_state_[c] = ClusterState::static_;
+      continue;
+    }
+    int best = -1;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t t = 0; t < old_tracks; ++t) {
+      const local::MovingObstacle& last = tracks_[t].obstacle;
+      const double distance = (centroids_[c] - last.centerAt(time)).norm();
+      if (seen[t] == 0 && distance < trackGate(last, time) && distance < nearest) {
+        nearest = distance;
+        best = static_cast<int>(t);
+      }
+    }
+    if (best < 0) {
+      Track track;
+      track.obstacle.center = centroids_[c];
+      track.obstacle.radius = reach[c];
+      track.obstacle.stamp = time;
+      track.first_center = centroids_[c];
+      track.first_stamp = time;
+      tracks_.push_back(track);
+      seen.push_back(1);
+      continue;
+    }
+    seen[static_cast<std::size_t>(best)] = 1;
+    Track& track = tracks_[static_cast<std::size_t>(best)];
+    local::MovingObstacle& obstacle = track.obstacle;
+    const double dt = time - obstacle.stamp;
+    if (dt > 0.0) {
+      // The visible side's centroid jumps with the viewpoint and the noise (decimetres between
+      // scans): the velocity is filtered, and the ball only grows.
+      const Eigen::Vector3d measured = (centroids_[c] - obstacle.center) / dt;
+      obstacle.velocity =
+          track.updates == 0
+              ? measured
+              : obstacle.velocity + kTrackVelocityGain * (measured - obstacle.velocity);
+      ++track.updates;
+    }
+    obstacle.center = centroids_[c];
+    obstacle.radius = std::max(obstacle.radius, reach[c]);
+    obstacle.stamp = time;
+    // Moving or not by how far it went since it was first seen, horizontally: a static solid's
+    // visible side shifts with the viewpoint by a fraction of its size (up and down by metres
+    // per second near a pillar, with the sensor's lowest ray), a ball by its path.
+    const double age = time - track.first_stamp;
+    if (age >= kMinTrackAge) {
+      const double speed = (centroids_[c] - track.first_center).head<2>().norm() / age;
+      if (speed > settings_.moving_speed) track.moving = true;
+      cluster_state_[c] = track.moving ? ClusterState::moving : ClusterState::static_;
+    }
+    if (track.moving) {
+      velocities_[c] = obstacle.velocity;
+      ++moving_;
+    }
+  }
+  // A moving track this scan does not see (below the sensor's lowest ray, behind another
+  // obstacle) is kept, moving on at its velocity, for prediction_time after it was last seen;
+  // any other unseen track is dropped.
+  std::size_t kept = 0;
+  for (std::size_t t = 0; t < tracks_.size(); ++t) {
+    const Track& track = tracks_[t];
+    const bool keep =
+        seen[t] != 0 || (track.moving && time - track.obstacle.stamp <= settings_.prediction_time);
+    if (keep) tracks_[kept++] = track;
+  }
+  tracks_.resize(kept);
+  for (const Track& track : tracks_) {
+    if (track.moving) moving_obstacles_.push_back(track.obstacle);
+  }
 }
 
 void LocalCloud::sweepMovingClusters(double time) {
@@ -233,6 +349,17 @@ void LocalCloud::sweepMovingClusters(double time) {
   }
   velocities_.assign(centroids_.size(), Eigen::Vector3d::Zero());
   moving_ = 0;
+  std::vector<Eigen::Vector3d> lower(centroids_.size(), Eigen::Vector3d::Constant(1e300));
+  std::vector<Eigen::Vector3d> upper(centroids_.size(), Eigen::Vector3d::Constant(-1e300));
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto c = static_cast<std::size_t>(cluster_[i]);
+    lower[c] = lower[c].cwiseMin(points_[i]);
+    upper[c] = upper[c].cwiseMax(points_[i]);
+  }
+  if (settings_.moving_obstacles) {
+    trackClusters(time, lower, upper);
+    return;
+  }
   const double dt = time - previous_time_;
   if (has_previous_ && dt > 0.0) {
     const double gate = kMatchSpeed * dt + cell;
@@ -255,21 +382,14 @@ void LocalCloud::sweepMovingClusters(double time) {
   previous_centroids_ = centroids_;
   previous_time_ = time;
   has_previous_ = true;
-  std::vector<Eigen::Vector3d> lower(centroids_.size(), Eigen::Vector3d::Constant(1e300));
-  std::vector<Eigen::Vector3d> upper(centroids_.size(), Eigen::Vector3d::Constant(-1e300));
-  for (std::size_t i = 0; i < count; ++i) {
-    const auto c = static_cast<std::size_t>(cluster_[i]);
-    lower[c] = lower[c].cwiseMin(points_[i]);
-    upper[c] = upper[c].cwiseMax(points_[i]);
-  }
   swept_ = 0;
   std::vector<int> copies(centroids_.size(), 0);
   for (std::size_t c = 0; c < centroids_.size(); ++c) {
-    const double speed = velocities_[c].norm();
     if ((upper[c] - lower[c]).maxCoeff() > kMaxTrackedSize) velocities_[c].setZero();
-    if (speed <= settings_.moving_speed || velocities_[c].isZero()) continue;
+    if (!movingCluster(static_cast<int>(c))) continue;
     ++moving_;
-    copies[c] = static_cast<int>(std::ceil(speed * settings_.prediction_time / kSweepStep - 1e-9));
+    copies[c] = static_cast<int>(
+        std::ceil(velocities_[c].norm() * settings_.prediction_time / kSweepStep - 1e-9));
   }
   if (moving_ == 0) return;
   for (std::size_t i = 0; i < count; ++i) {

@@ -24,6 +24,11 @@ constexpr SettingField<S> kFields[] = {
                    "Intersected mode: a cluster of returns moving faster than moving_speed is "
                    "swept along its velocity this far ahead (0: no tracking); about the "
                    "horizon's length."),
+    flagSetting<S>("moving_obstacles", &S::moving_obstacles,
+                   "Intersected mode: clusters are tracked, and a moving one is handed to the "
+                   "controller as a ball with its velocity (each stage kept clear of where it "
+                   "will be then) instead of being swept into the cloud along its path; false "
+                   "(default) sweeps."),
     realSetting<S>("cluster_distance", &S::cluster_distance, "m", closedRange(0.05, 5.0),
                    "Returns closer than this belong to one cluster (one obstacle)."),
     realSetting<S>("moving_speed", &S::moving_speed, "m/s", closedRange(0.0, 10.0),

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <functional>
@@ -203,8 +204,28 @@ TEST(ControllerAllocation, LocalCorridorStepsAfterSetUpDoNotAllocate) {
     double time = 0.0;
     const auto fly = [&](int steps) { flyOnThePlan(controller, time, estimate, steps); };
     fly(5);
-    EXPECT_EQ(allocationsDuring([&] { fly(100); }), 0);
+    // A ball that will cross the reference 1.2 s ahead (before the column), handed over as a
+    // moving obstacle: its rows are appended to the tubes' fixed capacity.
+    const double crossing = controller.lastStep().reference_time + 1.2;
+    const Eigen::Vector3d side =
+        Eigen::Vector3d::UnitZ().cross(reference.velocity(crossing)).normalized();
+    std::vector<local::MovingObstacle> ball(1);
+    ball[0].velocity = side;
+    ball[0].center = reference.position(crossing) - 1.2 * side;
+    ball[0].radius = 0.3;
+    ball[0].stamp = time;
+    int most_rows = 0;
+    EXPECT_EQ(allocationsDuring([&] {
+                controller.setMovingObstacles(ball);
+                flyOnThePlan(controller, time, estimate, 100, [&] {
+                  most_rows = std::max(most_rows, controller.lastStep().local.moving_obstacle_rows);
+                });
+              }),
+              0);
+    EXPECT_GT(most_rows, 0);
     EXPECT_GT(controller.statistics().local_detoured_steps, 0);
+    ball.clear();
+    controller.setMovingObstacles(ball);
     EXPECT_EQ(allocationsDuring([&] {
                 controller.setPointCloud(wall_cloud, time);
                 fly(100);

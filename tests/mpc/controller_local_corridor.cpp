@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -370,6 +371,67 @@ TEST(ControllerLocalCorridor, InsideTheClearanceTheVehicleMovesAwayFromThePoints
 
 // No cloud yet, or more points than the cutter holds: no corridor, a stop at once, the reason
 // reported and counted; never a NaN.
+// The closest a perfect-tracking flight of the figure-eight (intersected mode, an empty cloud)
+// comes to the surface of a 0.3 m ball crossing the reference at 1 m/s exactly when the vehicle,
+// on time, is there (s after the 5th step), sampled 5 times a step; with or without the ball
+// handed over as a moving obstacle.
+double closestToACrossingBall(bool handed_over, double crossing_after) {
+  const Trajectory reference = scenario::figureEightReference();
+  const Corridor corridor = scenario::figureEightCorridor();
+  const ControllerSettings settings = localSettings(CorridorSource::intersected);
+  CmpccController controller(reference, corridor, settings);
+  const std::vector<Eigen::Vector3d> empty;
+  controller.setPointCloud(empty, 0.0);
+  const double dt = settings.mpc.dt;
+  StateEstimate estimate{reference.position(reference.startTime()), Eigen::Vector3d::Zero()};
+  double time = 0.0;
+  local::MovingObstacle ball;
+  ball.radius = 0.3;
+  double closest = std::numeric_limits<double>::infinity();
+  for (int step = 0; step < 100; ++step) {
+    const TrajectoryPlan& plan = controller.step(time, estimate);
+    EXPECT_TRUE(plan.isFinite());
+    if (step == 4) {
+      const double crossing = controller.lastStep().reference_time + crossing_after;
+      const Eigen::Vector3d side =
+          Eigen::Vector3d::UnitZ().cross(reference.velocity(crossing)).normalized();
+      ball.velocity = side;
+      ball.center = reference.position(crossing) - crossing_after * side;
+      ball.stamp = time;
+      if (handed_over) controller.setMovingObstacles({ball});
+    }
+    if (step > 4) {
+      for (int i = 0; i < 5; ++i) {
+        const double at = time + 0.2 * i * dt;
+        closest =
+            std::min(closest, (plan.sample(at).position - ball.centerAt(at)).norm() - ball.radius);
+      }
+    }
+    time += dt;
+    const PlanSample next = plan.sample(time);
+    estimate = {next.position, next.velocity};
+  }
+  return closest;
+}
+
+// A ball handed over as a moving obstacle: each stage is kept robot_radius (0.12 m) beyond where
+// the ball will be at the stage's time, plus the tube margin, on the side the previous plan
+// passes it. Measured: 0.120-0.143 m from its surface for crossings 1-2 s ahead (the rows bind
+// at the stages; the path between them is sampled too), where the flight without them runs
+// 0.21-0.29 m into the ball. The bound is the robot radius less 10 %, for the soft tube and the
+// path between stages; without, any point inside the ball.
+TEST(ControllerLocalCorridor, AMovingObstacleIsPassedWhereItWillBe) {
+  for (const double ahead : {1.0, 1.5, 2.0}) {
+    SCOPED_TRACE(ahead);
+    const double with = closestToACrossingBall(true, ahead);
+    const double without = closestToACrossingBall(false, ahead);
+    std::printf("crossing %.1f s ahead: %.3f m with the rows, %.3f m without\n", ahead, with,
+                without);
+    EXPECT_GT(with, 0.9 * kRadius);
+    EXPECT_LT(without, 0.0);
+  }
+}
+
 TEST(ControllerLocalCorridor, NoCorridorStopsAndSaysWhy) {
   const test::PlannerTrack& track = test::plannerTrack(0);
   ControllerSettings settings = localSettings(CorridorSource::local);

@@ -85,10 +85,10 @@ struct Crossing {
   double ball_radius = 0.0;
 };
 
-// CMPCC in intersected mode on run `index` of the crossing study with both opt-in mechanisms
-// (forward faces, steering within the allowance), `change` applied after them.
+// CMPCC in intersected mode on run `index` of the crossing study with `change` applied to the
+// defaults.
 template <class Change>
-Crossing flyCrossing(std::uint64_t index, Change change) {
+Crossing flyCrossingWith(std::uint64_t index, Change change) {
   const scenario::Scenario built = scenario::builtinScenario("forest-crossing");
   StudySpec spec = crossingStudy(built);
   addSetting(spec.controller, parseSettingAssignment("corridor_source=2"));
@@ -97,8 +97,6 @@ Crossing flyCrossing(std::uint64_t index, Change change) {
       studyDraw(spec, index, nominalFlightDuration(built.reference, before));
   sim::FlightSettings settings = studyFlightSettings(built, spec, &draw);
   settings.controller = sim::ControllerKind::cmpcc;
-  settings.cmpcc.local_lead_faces = true;
-  settings.local_cloud.steer_within_allowance = true;
   change(settings);
   Crossing result;
   result.metrics = sim::computeMetrics(sim::runFlight(built.reference, built.corridor, settings));
@@ -108,6 +106,37 @@ Crossing flyCrossing(std::uint64_t index, Change change) {
               static_cast<int>(index), result.ball_speed, result.ball_radius,
               static_cast<long>(result.metrics.collisions), result.metrics.min_obstacle_distance_m);
   return result;
+}
+
+// The same with both opt-in mechanisms (forward faces, steering within the allowance),
+// `change` applied after them.
+template <class Change>
+Crossing flyCrossing(std::uint64_t index, Change change) {
+  return flyCrossingWith(index, [&](sim::FlightSettings& settings) {
+    settings.cmpcc.local_lead_faces = true;
+    settings.local_cloud.steer_within_allowance = true;
+    change(settings);
+  });
+}
+
+// Run 11: a 0.48 m ball crossing at 1.98 m/s. Swept into the cloud along its path for 2 s (the
+// default), it is a wall across the reference that blocks the cut where the vehicle is, and the
+// vehicle, held at its stop, is hit (measured: -0.475 m). Handed over as a moving obstacle
+// (local_cloud.moving_obstacles), each stage is kept clear of where the ball will be at that
+// stage's time, and the vehicle passes (measured: 0.151 m, completed). Bounds: a third of
+// those margins.
+TEST(ObstacleStudyFlights, AMovingBallHandedOverIsPassedWhereItWillBe) {
+  if (test::kSanitizedBuild) GTEST_SKIP() << "two 15 s flights; the rows are in Controller*";
+  const Crossing with =
+      flyCrossingWith(11, [](sim::FlightSettings& s) { s.local_cloud.moving_obstacles = true; });
+  EXPECT_GT(with.ball_speed, 1.9);
+  EXPECT_EQ(with.metrics.collisions, 0);
+  EXPECT_GT(with.metrics.min_obstacle_distance_m, 0.05);
+  EXPECT_TRUE(with.metrics.completed);
+  const Crossing swept =
+      flyCrossingWith(11, [](sim::FlightSettings& s) { s.local_cloud.moving_obstacles = false; });
+  EXPECT_GE(swept.metrics.collisions, 1);
+  EXPECT_LT(swept.metrics.min_obstacle_distance_m, -0.15);
 }
 
 // Run 0: a 0.42 m ball almost standing (0.12 m/s) on the reference. The tube's slice bounds a

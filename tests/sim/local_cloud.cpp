@@ -132,6 +132,7 @@ std::vector<Eigen::Vector3d> ballFace(const Eigen::Vector3d& center, double radi
 TEST(LocalCloud, SweepsAClusterThatMovesAndAccumulatesScans) {
   planning::World world;  // no solids: only the floor at 0 is known
   LocalCloudSettings settings;
+  ASSERT_FALSE(settings.moving_obstacles);
   settings.accumulated_scans = 10;
   LocalCloud cloud(settings, &world, true);
   const Eigen::Vector3d velocity(0.0, 1.0, 0.0);
@@ -179,6 +180,84 @@ TEST(LocalCloud, SweepsAClusterThatMovesAndAccumulatesScans) {
   plain.take(scanAt(0.0));
   plain.take(scanAt(0.1));
   EXPECT_EQ(plain.points().size(), one_scan);
+}
+
+Eigen::Vector3d centroid(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) sum += p;
+  return sum / static_cast<double>(points.size());
+}
+
+// With moving_obstacles, a ball moving at 1 m/s is handed over as a moving obstacle once
+// tracked for kMinTrackAge (0.25 s): its visible side's centroid, the velocity (the same face
+// shifted: exactly the ball's) and the ball around the centroid holding the returns. Its returns
+// are in the latest scan's cloud only (never accumulated, never swept). A static ball and a wall
+// are accumulated once tracked as static (the wall, longer than 2 m, at once).
+// Unseen, the ball is kept, moving on, for prediction_time; seen again where it would be, it is
+// the same moving obstacle at once.
+TEST(LocalCloud, HandsAMovingBallOverAndKeepsItWhileUnseen) {
+  planning::World world;  // no solids: only the floor at 0 is known
+  LocalCloudSettings settings;
+  settings.moving_obstacles = true;
+  settings.accumulated_scans = 10;
+  LocalCloud cloud(settings, &world, true);
+  const Eigen::Vector3d velocity(0.0, 1.0, 0.0);
+  const Eigen::Vector3d start(5.0, 0.0, 1.5);
+  const Eigen::Vector3d still(6.0, -3.0, 1.5);
+  const auto ballAt = [&](double time) { return ballFace(start + velocity * time, 0.4); };
+  std::vector<Eigen::Vector3d> wall;
+  for (int k = 0; k <= 40; ++k) wall.emplace_back(9.0, -4.0 + 0.1 * k, 2.0);
+  const auto scanAt = [&](double time, bool with_ball) {
+    RangeScan scan;
+    scan.time = time;
+    if (with_ball) scan.points = ballAt(time);
+    for (const Eigen::Vector3d& p : ballFace(still, 0.3)) scan.points.push_back(p);
+    scan.points.insert(scan.points.end(), wall.begin(), wall.end());
+    return scan;
+  };
+  const std::size_t ball = ballAt(0.0).size();
+  const std::size_t still_ball = ballFace(still, 0.3).size();
+  for (int k = 0; k <= 2; ++k) {
+    cloud.take(scanAt(0.1 * k, true));
+    EXPECT_TRUE(cloud.movingObstacles().empty()) << "tracked for less than 0.25 s";
+    // The wall (longer than 2 m) is static at once and accumulates; both balls are the latest
+    // scan's only.
+    EXPECT_EQ(cloud.points().size(), wall.size() * (k + 1) + ball + still_ball) << k;
+  }
+  cloud.take(scanAt(0.3, true));
+  ASSERT_EQ(cloud.movingObstacles().size(), 1u);
+  const local::MovingObstacle& seen = cloud.movingObstacles()[0];
+  EXPECT_LT((seen.velocity - velocity).norm(), 1e-9) << seen.velocity.transpose();
+  const std::vector<Eigen::Vector3d> face = ballAt(0.3);
+  const Eigen::Vector3d middle = centroid(face);
+  EXPECT_LT((seen.center - middle).norm(), 1e-12);
+  double reach = 0.0;
+  for (const Eigen::Vector3d& p : face) reach = std::max(reach, (p - middle).norm());
+  EXPECT_NEAR(seen.radius, reach, 1e-12);
+  EXPECT_EQ(seen.stamp, 0.3);
+  // The moving ball's latest returns only, not swept; the still ball is static now and joins
+  // the wall's scans.
+  EXPECT_EQ(cloud.points().size(), wall.size() * 4 + still_ball + ball);
+  // Unseen (below the sensor's lowest ray): kept as it was, moving on, until prediction_time
+  // after it was last seen.
+  cloud.take(scanAt(0.4, false));
+  cloud.take(scanAt(0.5, false));
+  ASSERT_EQ(cloud.movingObstacles().size(), 1u);
+  EXPECT_EQ(cloud.movingObstacles()[0].stamp, 0.3);
+  EXPECT_LT((cloud.movingObstacles()[0].centerAt(0.5) - centroid(ballAt(0.5))).norm(), 1e-9);
+  // Seen again where it would be: the same obstacle, handed over at once.
+  cloud.take(scanAt(0.6, true));
+  ASSERT_EQ(cloud.movingObstacles().size(), 1u);
+  EXPECT_EQ(cloud.movingObstacles()[0].stamp, 0.6);
+  EXPECT_LT((cloud.movingObstacles()[0].velocity - velocity).norm(), 1e-9);
+  int on_the_ball = 0;
+  for (const Eigen::Vector3d& p : cloud.points()) on_the_ball += p.x() < 5.5 ? 1 : 0;
+  EXPECT_EQ(on_the_ball, static_cast<int>(ball)) << "the latest scan's returns of the ball";
+  // Unseen for longer than prediction_time (2 s) after it was last seen (0.6 s): dropped.
+  cloud.take(scanAt(2.5, false));
+  EXPECT_EQ(cloud.movingObstacles().size(), 1u);
+  cloud.take(scanAt(2.7, false));
+  EXPECT_TRUE(cloud.movingObstacles().empty());
 }
 
 TEST(LocalCloud, ClearanceCoversTheMotionUntilTheNextScanIsDelivered) {

@@ -16,6 +16,7 @@
 /// previous plan as for a failed solve. Every fallback is counted and reported.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -24,6 +25,7 @@
 #include "cmpcc/geometry/corridor.hpp"
 #include "cmpcc/geometry/polygon_tube.hpp"
 #include "cmpcc/local/local_corridor_cutter.hpp"
+#include "cmpcc/local/moving_obstacle.hpp"
 #include "cmpcc/local/point_span.hpp"
 #include "cmpcc/mpc/contouring_problem.hpp"
 #include "cmpcc/mpc/controller_settings.hpp"
@@ -125,6 +127,8 @@ struct LocalCorridorStep {
   /// The vehicle was within robot_radius + min_overlap of a point, and the corridor was cut
   /// keeping local_corridor.fallback_robot_radius instead (status and cause are that cut's).
   bool fallback_radius = false;
+  /// Rows of the moving obstacles (setMovingObstacles) in this step's tubes, all stages.
+  int moving_obstacle_rows = 0;
 };
 
 /// Report of the latest step: output only (the controller keeps its memory elsewhere).
@@ -226,11 +230,21 @@ class CmpccController {
   /// ignored. Until the first call a local step has no corridor (FailureReason::no_local_corridor).
   /// No allocation; ignored in global mode.
   void setPointCloud(local::PointSpan cloud, double stamp);
+  /// Local corridor modes: the obstacles that move (replacing the previous ones; at most
+  /// local::kMaxMovingObstacles, the rest ignored). Each obstacle is kept on one side over the
+  /// horizon: the previous plan's (seed's) side where the two come closest. Each stage whose
+  /// position in the previous plan comes within local::kMovingObstacleRange of the obstacle's
+  /// ball, grown by local_corridor.robot_radius, where the ball will be at the stage's time
+  /// gets a row: the plane across that side touching the grown ball. Copied; no allocation. The
+  /// cloud may hold their latest returns: the cut keeps the clearance from where they are, the
+  /// rows from where they will be.
+  void setMovingObstacles(const std::vector<local::MovingObstacle>& obstacles);
 
   const TrajectoryPlan& plan() const { return plan_; }
   /// Tube of stage k = 1..N used by the latest solve attempt. Local modes: `polyhedron` is the
   /// cutter's; intersected, a row from the global corridor's face f has faces() = -2 - f; a
-  /// blocked reference's stop row (last, across the tangent) has faces() = -1.
+  /// blocked reference's stop row (across the tangent) and the moving obstacles' rows (last)
+  /// have faces() = -1.
   const PolygonTube& tube(int stage) const { return tubes_[static_cast<std::size_t>(stage)]; }
   const StepReport& lastStep() const { return report_; }
   /// The QP of the latest solve attempt and its solution (relative re-timing, see
@@ -258,6 +272,7 @@ class CmpccController {
   struct TubeSummary {
     int stages_without_tube = 0;
     int polyhedron = -1;
+    int moving_obstacle_rows = 0;
   };
   struct SolveOutcome {
     IpmInfo solver;
@@ -288,7 +303,15 @@ class CmpccController {
   bool cutLocalCorridor(double time, const Eigen::Vector3d& position, LocalCorridorStep& report);
   /// Local modes: the tubes of stages 1..N from the cutter's polyhedra (intersected: with the
   /// global corridor's rows), the stop row on the capped stages.
-  TubeSummary buildLocalTubes();
+  TubeSummary buildLocalTubes(double time);
+  /// The side each moving obstacle is kept on over this step's horizon (a unit vector, the
+  /// previous plan's side where it comes closest to the obstacle).
+  void chooseMovingObstacleSides(double time);
+  /// Appends to the tube, up to `capacity` rows, one row per moving obstacle whose grown ball
+  /// at `stage_time` comes within local::kMovingObstacleRange of `linearization`: the plane
+  /// across its side, touching the ball. Returns how many.
+  int appendMovingObstacleRows(double stage_time, const Eigen::Vector3d& linearization,
+                               int capacity, PolygonTube& tube) const;
   /// The cutter's polyhedron whose piece of spine crosses the plane through `point` normal to
   /// the unit `normal` nearest to `anchor`, and that crossing (without one: the spine's end on
   /// the plane's side).
@@ -398,6 +421,9 @@ class CmpccController {
   local::PointSpan cloud_;
   bool cloud_set_ = false;
   double cloud_stamp_ = std::numeric_limits<double>::quiet_NaN();
+  std::array<local::MovingObstacle, local::kMaxMovingObstacles> moving_obstacles_{};
+  int moving_obstacle_count_ = 0;
+  std::array<Eigen::Vector3d, local::kMaxMovingObstacles> moving_obstacle_sides_{};
   /// plan_ is a solve's (its stage positions can seed the cutter), not initialize()'s or a stop.
   bool plan_solved_ = false;
   /// The latest step's corridor was blocked: the next seed is the reference, not the stopping

@@ -11,6 +11,7 @@
 #include <deque>
 #include <vector>
 
+#include "cmpcc/local/moving_obstacle.hpp"
 #include "cmpcc/mpc/controller_settings.hpp"
 #include "cmpcc/planning/world.hpp"
 #include "cmpcc/sim/local_cloud_settings.hpp"
@@ -54,6 +55,11 @@ class LocalCloud {
   /// The latest scan's cluster velocities (m/s; zero for a cluster without a match).
   const std::vector<Eigen::Vector3d>& clusterVelocities() const { return velocities_; }
   const std::vector<Eigen::Vector3d>& points() const { return points_; }
+  /// With LocalCloudSettings::moving_obstacles: the tracks that move, each as the ball around
+  /// its latest centroid holding its returns, with its filtered velocity and the time it was
+  /// last seen (kept for prediction_time while unseen). Their latest returns stay in points()
+  /// (never accumulated): a static solid taken for moving is never left out. Empty otherwise.
+  const std::vector<local::MovingObstacle>& movingObstacles() const { return moving_obstacles_; }
   /// Returns of the latest scan left out as known map.
   long dropped() const { return dropped_; }
 
@@ -77,6 +83,14 @@ class LocalCloud {
   std::vector<std::size_t> cell_start_;
   std::vector<std::size_t> cell_solids_;
   void sweepMovingClusters(double time);
+  /// moving_obstacles: matches the latest scan's clusters to the tracks, classifies them and
+  /// hands over the moving tracks. `lower`/`upper`: each cluster's bounding box.
+  void trackClusters(double time, const std::vector<Eigen::Vector3d>& lower,
+                     const std::vector<Eigen::Vector3d>& upper);
+  /// Whether the latest scan's cluster moves (faster than moving_speed, and tracked).
+  bool movingCluster(int cluster) const;
+  /// How far from a track's predicted centre a cluster is taken for it (m).
+  double trackGate(const local::MovingObstacle& track, double time) const;
 
   LocalCloudSettings settings_;
   std::vector<Eigen::Vector3d> points_;
@@ -93,6 +107,19 @@ class LocalCloud {
   bool has_previous_ = false;
   int moving_ = 0;
   std::size_t swept_ = 0;  // copies appended to points_ by the latest sweep
+  std::vector<local::MovingObstacle> moving_obstacles_;
+  // With moving_obstacles: every cluster seen is a track, matched scan to scan by where it
+  // would be; a moving one is kept while unseen (for prediction_time).
+  struct Track {
+    local::MovingObstacle obstacle;  // latest centre, filtered velocity, radius, stamp
+    Eigen::Vector3d first_center = Eigen::Vector3d::Zero();
+    double first_stamp = 0.0;
+    int updates = 0;
+    bool moving = false;
+  };
+  enum class ClusterState : char { unconfirmed, static_, moving };
+  std::vector<Track> tracks_;
+  std::vector<ClusterState> cluster_state_;  // per cluster of the latest scan
 };
 
 }  // namespace cmpcc::sim

@@ -33,6 +33,15 @@ struct LocalCloudSettings {
   /// the corridor keeps out of where it is going, not only of where it was. 0 turns it off.
   /// Default 2 s.
   double prediction_time = 2.0;
+  /// Intersected mode, with prediction_time > 0: every cluster is tracked scan to scan (matched
+  /// where it would be), and one whose centroid has gone horizontally faster than moving_speed
+  /// since it was first seen (after 0.25 s of tracking) is handed to the controller as a moving
+  /// obstacle (CmpccController::setMovingObstacles: its ball, filtered velocity and time), kept
+  /// for prediction_time while unseen, instead of being swept into the cloud along its path (a
+  /// wall across the reference that blocks the cut where the vehicle is). Only clusters tracked
+  /// as static are accumulated. Default false: the stop in front of an unmapped wall is then
+  /// not held (docs/decisions.md, "Moving obstacles: one side, one row per stage").
+  bool moving_obstacles = false;
   /// Default 0.3 m (a cell of the cutter's map and a half).
   double cluster_distance = 0.3;
   /// Default 0.3 m/s: the drift of a static obstacle's visible centroid while the vehicle flies

@@ -201,6 +201,12 @@ void CmpccController::setPointCloud(local::PointSpan cloud, double stamp) {
   cloud_set_ = true;
 }
 
+void CmpccController::setMovingObstacles(const std::vector<local::MovingObstacle>& obstacles) {
+  moving_obstacle_count_ =
+      static_cast<int>(std::min<std::size_t>(obstacles.size(), moving_obstacles_.size()));
+  std::copy_n(obstacles.begin(), moving_obstacle_count_, moving_obstacles_.begin());
+}
+
 void CmpccController::reset() {
   phase_ = ControllerPhase::waiting_for_estimate;
   plan_solved_ = false;
@@ -566,7 +572,59 @@ int CmpccController::spineCrossing(const Eigen::Vector3d& point, const Eigen::Ve
   return 0;
 }
 
-CmpccController::TubeSummary CmpccController::buildLocalTubes() {
+void CmpccController::chooseMovingObstacleSides(double time) {
+  const double dt = settings_.mpc.dt;
+  for (int i = 0; i < moving_obstacle_count_; ++i) {
+    const local::MovingObstacle& obstacle = moving_obstacles_[static_cast<std::size_t>(i)];
+    // One side per obstacle for the whole horizon: the direction from the obstacle to the
+    // previous plan where the two come closest. Per stage, a half-space facing each stage turns
+    // over along a plan that runs through the obstacle's path (in front of it at the first
+    // stages, behind it at the last), which no plan can meet; one side is a plane the plan keeps
+    // to, beside, ahead of or behind the obstacle as it was.
+    double nearest = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d side = Eigen::Vector3d::UnitZ();
+    for (int k = 1; k <= settings_.mpc.horizon; ++k) {
+      const std::size_t s = static_cast<std::size_t>(k);
+      const Eigen::Vector3d& stage = seed_from_plan_ ? seed_[s] : stages_[s].position;
+      const Eigen::Vector3d away = stage - obstacle.centerAt(time + dt * k);
+      const double distance = away.norm();
+      if (distance < nearest) {
+        nearest = distance;
+        // At the centre itself no side is nearer: above.
+        if (distance > 1e-6) side = away / distance;
+      }
+    }
+    moving_obstacle_sides_[static_cast<std::size_t>(i)] = side;
+  }
+}
+
+int CmpccController::appendMovingObstacleRows(double stage_time,
+                                              const Eigen::Vector3d& linearization, int capacity,
+                                              PolygonTube& tube) const {
+  const double clearance = settings_.local_corridor.robot_radius;
+  int added = 0;
+  for (int i = 0; i < moving_obstacle_count_ && tube.rowCount() < capacity; ++i) {
+    const local::MovingObstacle& obstacle = moving_obstacles_[static_cast<std::size_t>(i)];
+    const Eigen::Vector3d center = obstacle.centerAt(stage_time);
+    const double gap = (linearization - center).norm() - obstacle.radius - clearance;
+    if (!(gap <= local::kMovingObstacleRange)) continue;
+    const Eigen::Vector3d& side = moving_obstacle_sides_[static_cast<std::size_t>(i)];
+    const int row = tube.rowCount();
+    tube.C.conservativeResize(row + 1, 3);
+    tube.b.conservativeResize(row + 1);
+    tube.faces.conservativeResize(row + 1);
+    // side . p >= side . c + r + R; the QP's tube margin comes on top (the centroid of a
+    // ball's visible side lies in front of its centre).
+    tube.C.row(row) = -side.transpose();
+    tube.b(row) = -(side.dot(center) + obstacle.radius + clearance);
+    tube.faces(row) = -1;
+    ++added;
+  }
+  return added;
+}
+
+CmpccController::TubeSummary CmpccController::buildLocalTubes(double time) {
+  chooseMovingObstacleSides(time);
   const int horizon = settings_.mpc.horizon;
   const local::LocalCorridorCutter& cutter = *cutter_;
   const bool intersected = settings_.corridorSource() == CorridorSource::intersected;
@@ -658,6 +716,10 @@ CmpccController::TubeSummary CmpccController::buildLocalTubes() {
       tube.b(row) = stop_normal_.dot(stop_point_) + margin;
       tube.faces(row) = -1;
     }
+    if (moving_obstacle_count_ > 0) {
+      summary.moving_obstacle_rows += appendMovingObstacleRows(
+          time + settings_.mpc.dt * k, seed_from_plan_ ? seed_[i] : stage.position, capacity, tube);
+    }
     if (!tube.hasRows()) ++summary.stages_without_tube;
     if (tube.polyhedron >= 0) hint = tube.polyhedron;
   }
@@ -719,7 +781,8 @@ StepReport CmpccController::planStep(double time, const StateEstimate& estimate,
     // stopped is not made up.
     if (clock_suspended_ && !blocked) clock_offset_ = initial(kAxisT) - time;
     clock_suspended_ = blocked;
-    tubes = buildLocalTubes();
+    tubes = buildLocalTubes(time);
+    attempt.local.moving_obstacle_rows = tubes.moving_obstacle_rows;
   } else {
     tubes = buildTubes();
   }

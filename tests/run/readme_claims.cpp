@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_test_support.hpp"
@@ -106,6 +109,31 @@ TEST(ReadmeClaims, PinnedObstacleStudyOfForestCrossing) {
       study("--scenario forest-crossing --runs 10 --seed 1", "readme-mc-crossing-global");
   EXPECT_EQ(global["cmpcc"]["collision_free"]["successes"], 1);
   EXPECT_EQ(global["tracking"]["collision_free"]["successes"], 0);
+}
+
+// The same with moving obstacles handed over (README: 78.5 % of 200 runs collision-free at
+// 10 Hz): the built-in forest-crossing written as a file (`cmpcc scenario random --seed 1 --kind
+// forest` and its study ranges) with `local_cloud: {moving_obstacles: true}`. Exact counts of
+// the first 10 runs.
+TEST(ReadmeClaims, PinnedMovingObstacleStudyOfForestCrossing) {
+  if (kSanitizedBuild) GTEST_SKIP() << "pinned Release numbers, 20 flights";
+  const auto scratch = scratchDirectory("readme-mc-crossing-moving");
+  const std::filesystem::path file = scratch / "crossing.yaml";
+  const CommandRun written =
+      runCmpcc("scenario random --seed 1 --kind forest --out '" + file.string() + "'", scratch);
+  ASSERT_EQ(written.exit_code, 0) << written.err;
+  {
+    std::ofstream out(file, std::ios::app);
+    out << "montecarlo:\n  hit_impulse: off\n  wind_speed: off\n  gust_intensity: off\n"
+           "  obstacle_speed: [0, 2]\nlocal_cloud:\n  moving_obstacles: true\n";
+  }
+  const nlohmann::json moving =
+      study("--scenario '" + file.string() + "' --runs 10 --seed 1 --corridor-source 2",
+            "readme-mc-crossing-moving-study");
+  EXPECT_EQ(moving["cmpcc"]["collision_free"]["successes"], 8);
+  EXPECT_EQ(moving["cmpcc"]["successes"], 8);
+  EXPECT_EQ(moving["tracking"]["collision_free"]["successes"], 0);
+  expectRateInside(moving["cmpcc"]["collision_free"], 0.785);
 }
 
 }  // namespace

@@ -716,11 +716,11 @@ CmpccController::TubeSummary CmpccController::buildLocalTubes(double time) {
       tube.b(row) = stop_normal_.dot(stop_point_) + margin;
       tube.faces(row) = -1;
     }
+    if (!tube.hasRows()) ++summary.stages_without_tube;
     if (moving_obstacle_count_ > 0) {
       summary.moving_obstacle_rows += appendMovingObstacleRows(
           time + settings_.mpc.dt * k, seed_from_plan_ ? seed_[i] : stage.position, capacity, tube);
     }
-    if (!tube.hasRows()) ++summary.stages_without_tube;
     if (tube.polyhedron >= 0) hint = tube.polyhedron;
   }
   summary.polyhedron = tubes_[1].polyhedron;

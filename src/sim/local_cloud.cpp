@@ -181,16 +181,10 @@ void LocalCloud::take(const RangeScan& scan) {
   // accumulated_scans scans, in front of the vehicle.
   const auto confirmed_static = [&](std::size_t i) {
     return !settings_.moving_obstacles ||
-           cluster_state_[static_cast<std::size_t>(cluster_[i])] == ClusterState::static_;
+           cluster_state_[static_cast<std::size_t>(cluster_[i])] == ClusterState::stationary;
   };
   for (std::size_t i = 0; i < own; ++i) {
-    if (moving(i)) {
-      scan_.push_back(points_[i]);
-    } else if (confirmed_static(i)) {
-      history_.back().push_back(points_[i]);
-    } else {
-      scan_.push_back(points_[i]);
-    }
+    (!moving(i) && confirmed_static(i) ? history_.back() : scan_).push_back(points_[i]);
   }
   scan_.insert(scan_.end(), points_.begin() + static_cast<std::ptrdiff_t>(own), points_.end());
   while (history_.size() > static_cast<std::size_t>(settings_.accumulated_scans)) {
@@ -228,7 +222,7 @@ void LocalCloud::trackClusters(double time, const std::vector<Eigen::Vector3d>& 
   for (std::size_t c = 0; c < clusters; ++c) {
     // A wall or a long obstacle: its visible part moves with the viewpoint, not with it.
     if ((upper[c] - lower[c]).maxCoeff() > kMaxTrackedSize) {
-      cluster_state_[c] = ClusterState::static_;
+      cluster_state_[c] = ClusterState::stationary;
       continue;
     }
     int best = -1;
@@ -276,7 +270,7 @@ void LocalCloud::trackClusters(double time, const std::vector<Eigen::Vector3d>& 
     if (age >= kMinTrackAge) {
       const double speed = (centroids_[c] - track.first_center).head<2>().norm() / age;
       if (speed > settings_.moving_speed) track.moving = true;
-      cluster_state_[c] = track.moving ? ClusterState::moving : ClusterState::static_;
+      cluster_state_[c] = track.moving ? ClusterState::moving : ClusterState::stationary;
     }
     if (track.moving) {
       velocities_[c] = obstacle.velocity;

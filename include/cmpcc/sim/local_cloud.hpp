@@ -117,7 +117,7 @@ class LocalCloud {
     int updates = 0;
     bool moving = false;
   };
-  enum class ClusterState : char { unconfirmed, static_, moving };
+  enum class ClusterState : char { unconfirmed, stationary, moving };
   std::vector<Track> tracks_;
   std::vector<ClusterState> cluster_state_;  // per cluster of the latest scan
 };

@@ -113,6 +113,10 @@ void CmpccRosNode::onOdometry(const nav_msgs::Odometry::ConstPtr& message) {
                                                  pose.orientation.y, pose.orientation.z));
   if (parameters_.tick_source == TickSource::odometry) {
     const std::int64_t stamp_ns = (message->header.stamp - epoch_).toNSec();
+    // A lock-step simulator offers a sample again, same stamp, when the command of its tick did
+    // not reach it (sent before its subscription was connected): the same command goes again.
+    if (stamp_ns == last_sample_ns_ && command_sent_) command_publisher_.publish(command_message_);
+    last_sample_ns_ = stamp_ns;
     while (next_tick_ * tick_period_ns_ <= stamp_ns) {
       tick(epoch_ + ros::Duration().fromNSec(next_tick_ * tick_period_ns_));
       ++next_tick_;
@@ -185,6 +189,7 @@ void CmpccRosNode::tick(const ros::Time& now) {
   if (!command) return;
   fillCommand(*command, now, parameters_.frame_id, trajectory_id_, command_message_);
   command_publisher_.publish(command_message_);
+  command_sent_ = true;
   if (command->flag != last_flag_) {
     ROS_INFO("cmpcc_node: trajectory_flag %s", cmpcc::node::toString(command->flag));
     last_flag_ = command->flag;

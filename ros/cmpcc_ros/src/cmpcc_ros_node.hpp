@@ -62,6 +62,9 @@ class CmpccRosNode {
   std::int64_t tick_period_ns_ = 10'000'000;
   int ticks_per_step_ = 5;
   std::int64_t next_tick_ = 0;  ///< index of the next command tick (odometry tick source)
+  /// Stamp of the latest odometry sample (ns since the epoch; odometry tick source).
+  std::int64_t last_sample_ns_ = -1;
+  bool command_sent_ = false;
   std::int64_t ticks_ = 0;
   std::uint32_t trajectory_id_ = 1;
   cmpcc::node::TrajectoryFlag last_flag_ = cmpcc::node::TrajectoryFlag::empty;

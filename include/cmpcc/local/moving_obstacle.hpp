@@ -3,7 +3,7 @@
 /// An obstacle that moves: a ball seen at one instant with the velocity it keeps. The local
 /// corridor modes keep each stage of the plan clear of where the ball will be at that stage's
 /// time, instead of treating the ball's whole path as a wall (docs/decisions.md, "Moving
-/// obstacles: one row per stage").
+/// obstacles: one side, one row per stage").
 ///
 /// Units: metres, seconds; world frame.
 

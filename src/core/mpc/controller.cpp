@@ -11,6 +11,18 @@ namespace cmpcc {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// Appends the row normal . p <= offset to the tube (one not from a polyhedron face: faces() -1),
+// within its fixed-size storage (no allocation).
+void appendRow(PolygonTube& tube, const Eigen::Vector3d& normal, double offset) {
+  const int row = tube.rowCount();
+  tube.C.conservativeResize(row + 1, 3);
+  tube.b.conservativeResize(row + 1);
+  tube.faces.conservativeResize(row + 1);
+  tube.C.row(row) = normal.transpose();
+  tube.b(row) = offset;
+  tube.faces(row) = -1;
+}
 // Below this speed (m/s) a reference tangent gives no direction for the tube.
 constexpr double kTangentFloor = 1e-9;
 // A vehicle whose velocity moved it farther than this (m) since the last estimate cannot still be
@@ -609,15 +621,9 @@ int CmpccController::appendMovingObstacleRows(double stage_time,
     const double gap = (linearization - center).norm() - obstacle.radius - clearance;
     if (!(gap <= local::kMovingObstacleRange)) continue;
     const Eigen::Vector3d& side = moving_obstacle_sides_[static_cast<std::size_t>(i)];
-    const int row = tube.rowCount();
-    tube.C.conservativeResize(row + 1, 3);
-    tube.b.conservativeResize(row + 1);
-    tube.faces.conservativeResize(row + 1);
     // side . p >= side . c + r + R; the QP's tube margin comes on top (the centroid of a
     // ball's visible side lies in front of its centre).
-    tube.C.row(row) = -side.transpose();
-    tube.b(row) = -(side.dot(center) + obstacle.radius + clearance);
-    tube.faces(row) = -1;
+    appendRow(tube, -side, -(side.dot(center) + obstacle.radius + clearance));
     ++added;
   }
   return added;
@@ -691,14 +697,9 @@ CmpccController::TubeSummary CmpccController::buildLocalTubes(double time) {
            ++face) {
         const Eigen::Vector3d normal = polyhedron.normal(face);
         if (normal.dot(ahead) < kLeadFaceCosine) continue;
-        const int row = tube.rowCount();
-        tube.C.conservativeResize(row + 1, 3);
-        tube.b.conservativeResize(row + 1);
-        tube.faces.conservativeResize(row + 1);
-        tube.C.row(row) = normal.transpose();
-        tube.b(row) =
-            polyhedron.offset(face) - cutter.settings().min_overlap + settings_.mpc.tube_margin;
-        tube.faces(row) = -1;
+        appendRow(
+            tube, normal,
+            polyhedron.offset(face) - cutter.settings().min_overlap + settings_.mpc.tube_margin);
       }
     }
     // The stop row: across the reference at the stop point. It lies beyond the slice's centroid
@@ -708,13 +709,7 @@ CmpccController::TubeSummary CmpccController::buildLocalTubes(double time) {
         stop_normal_.squaredNorm() > 0.0 && (point - stop_point_).dot(stop_normal_) <= 0.0 &&
         tube.rowCount() < capacity) {
       const double margin = tube.vertexCount() > 0 ? settings_.mpc.tube_margin : 0.0;
-      const int row = tube.rowCount();
-      tube.C.conservativeResize(row + 1, 3);
-      tube.b.conservativeResize(row + 1);
-      tube.faces.conservativeResize(row + 1);
-      tube.C.row(row) = stop_normal_.transpose();
-      tube.b(row) = stop_normal_.dot(stop_point_) + margin;
-      tube.faces(row) = -1;
+      appendRow(tube, stop_normal_, stop_normal_.dot(stop_point_) + margin);
     }
     if (!tube.hasRows()) ++summary.stages_without_tube;
     if (moving_obstacle_count_ > 0) {
